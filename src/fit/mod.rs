@@ -1,1 +1,874 @@
-//! Rational fits of receptances.
+//! Rational fits of track receptances (issue #4).
+//!
+//! Input: the point receptance α_j(ω) (m/N, complex, e^{iωt}) of sections
+//! j = 0 … J−1 along a sleeper bay, on one list of frequencies in Hz
+//! ([`FitProblem`]). Output: stable rational transfer functions G_j(s)
+//! (s in rad/s) in pole–residue form ([`BayModel`]) with a [`FitReport`].
+//!
+//! Two methods ([`Method`]):
+//!
+//! * [`Method::VectorFitting`]: relaxed vector fitting (Gustavsen 2006) with
+//!   one pole set for the whole bay; only the residues vary with position.
+//! * [`Method::RfpGa`]: the paper's method (Correa et al. 2012, Sects.
+//!   2.3.3 b – 2.3.5): per section, Levy + damped Gauss–Newton fit of B/A of
+//!   Eq. (1) minimising Eq. (2), stability forced by reflecting poles, with a
+//!   binary weight vector over the frequency lines chosen by a two-objective
+//!   NSGA-II (fit error, coefficient magnitude).
+//!
+//! Both keep every pole strictly stable, reproduce the static value exactly
+//! (an equality constraint; with hysteretic damping |α(0)| with phase 0,
+//! reported in [`StaticFit`]), use relative weights 1/|α| unless the problem
+//! gives weights, and work internally in s̃ = s/ω_ref, ω_ref = 2π·f_max.
+//!
+//! Derived forms: the modal real state spaces ([`ModalStateSpace`], input-
+//! or output-side residues), the paper's polynomial form Eq. (1)
+//! ([`RationalPolynomial`]) and canonical ODE Eqs. (3)–(4)
+//! ([`CanonicalForm`]).
+//!
+//! ```
+//! use wheelrail::C64;
+//! use wheelrail::fit::{fit, FitOptions, FitProblem};
+//! // A one-mode receptance: 1/(k − mω² + icω), k = 1e8 N/m, m = 200 kg, c = 2e4 N s/m.
+//! let freqs_hz: Vec<f64> = (0..200).map(|i| 10.0 * i as f64).collect();
+//! let resp: Vec<C64> = freqs_hz
+//!     .iter()
+//!     .map(|f| {
+//!         let w = 2.0 * std::f64::consts::PI * f;
+//!         C64::new(1.0, 0.0) / C64::new(1e8 - 200.0 * w * w, 2e4 * w)
+//!     })
+//!     .collect();
+//! let problem = FitProblem { freqs_hz, responses: vec![resp], weights: None };
+//! let report = fit(&problem, &FitOptions::default()).unwrap();
+//! assert!(report.model.max_real_part() < 0.0);
+//! assert!(report.sections[0].static_fit.as_ref().unwrap().error_pct.abs() < 0.5);
+//! ```
+
+pub mod error;
+pub mod metrics;
+pub mod model;
+pub mod polynomial;
+
+mod data;
+mod linalg;
+mod nsga2;
+mod rfp;
+mod vector_fit;
+
+pub use error::FitError;
+pub use metrics::{BandErrors, ErrorStats, REPORT_BANDS_HZ, SectionErrors, StaticFit};
+pub use model::{
+    BayModel, ModalStateSpace, PoleResidueModel, ResidueSide, SectionResidues, StateSpace,
+};
+pub use polynomial::{CanonicalForm, RationalPolynomial};
+
+use crate::C64;
+use data::Prepared;
+use serde::{Deserialize, Serialize};
+use vector_fit::Poles;
+
+/// The data to fit: receptances of several sections on shared frequency
+/// lines.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FitProblem {
+    /// Frequency lines, Hz: finite, strictly increasing, ≥ 0; only the first
+    /// may be 0 Hz (the static line, fitted as |α(0)| with phase 0).
+    pub freqs_hz: Vec<f64>,
+    /// α_j(f_k), m/N, one vector per section (`responses[j][k]`). In JSON each
+    /// value is `[re, im]`.
+    #[serde(with = "c64_nested")]
+    pub responses: Vec<Vec<C64>>,
+    /// Optional amplitude weights `weights[j][k]` ≥ 0 multiplying the residual
+    /// α − G (so Eq. 2's wt(k) = weight²). `None`: relative weights 1/|α|.
+    #[serde(default)]
+    pub weights: Option<Vec<Vec<f64>>>,
+}
+
+/// How the model order n (number of poles) is chosen.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum OrderSelection {
+    /// Use exactly this order.
+    Fixed {
+        /// Number of poles n.
+        order: usize,
+    },
+    /// Try n = min, min+2, … ≤ max (even orders: conjugate pairs) with the
+    /// method's base fit; stop at the first n whose worst-section weighted
+    /// relative RMS error ([`SectionErrors::rms_relative`]) is ≤ `target`,
+    /// or when two further orders have not improved the best error by 5 %;
+    /// then take the order with the smallest error tried.
+    Auto {
+        /// Smallest order tried.
+        min_order: usize,
+        /// Largest order tried.
+        max_order: usize,
+        /// Target worst-section weighted relative RMS error.
+        target_rms_relative: f64,
+    },
+}
+
+impl Default for OrderSelection {
+    /// `Auto { min_order: 2, max_order: 24, target_rms_relative: 0.02 }`:
+    /// 2 % RMS relative error ≈ 0.17 dB, well inside the 1 dB goal; 24 poles
+    /// cover track, sleeper and pinned–pinned modes with room to spare.
+    fn default() -> Self {
+        OrderSelection::Auto {
+            min_order: 2,
+            max_order: 24,
+            target_rms_relative: 0.02,
+        }
+    }
+}
+
+/// Starting poles for vector fitting, rad/s. Unstable ones are accepted and
+/// reflected into the left half-plane before the first iteration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct InitialPoles {
+    /// Real poles, rad/s.
+    pub real: Vec<f64>,
+    /// Complex pairs `[re, im]` (either sign of im; the pair is ±im), rad/s.
+    pub pairs: Vec<[f64; 2]>,
+}
+
+/// Options of [`Method::VectorFitting`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VectorFitOptions {
+    /// Maximum number of pole relocations.
+    pub max_iterations: usize,
+    /// Converged when the largest relative pole change of an iteration is
+    /// below this.
+    pub pole_tolerance: f64,
+    /// Starting poles; `None` for the automatic log-spaced set. When given,
+    /// they fix the order (the order selection must be `Fixed` with the same
+    /// order, or `Auto`, which is then ignored).
+    pub initial_poles: Option<InitialPoles>,
+}
+
+impl Default for VectorFitOptions {
+    /// 30 relocations (VF typically settles in 5–15), tolerance 1e-10.
+    fn default() -> Self {
+        VectorFitOptions {
+            max_iterations: 30,
+            pole_tolerance: 1e-10,
+            initial_poles: None,
+        }
+    }
+}
+
+/// How the final solution is picked from the Pareto front of the GA.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum ParetoPick {
+    /// The member with the smallest fit error.
+    MinError,
+    /// Among members whose fit error is ≤ `factor` × the front's smallest
+    /// error, the one with the smallest coefficient norm.
+    MinNormWithinError {
+        /// Error factor ≥ 1.
+        factor: f64,
+    },
+    /// The knee: the member farthest from the line joining the two extreme
+    /// members, in objectives normalised to [0, 1].
+    Knee,
+}
+
+/// Options of [`Method::RfpGa`], the paper's method.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RfpGaOptions {
+    /// Maximum damped Gauss–Newton iterations per fit (invfreqs' `iter`).
+    pub gauss_newton_iterations: usize,
+    /// Gauss–Newton stops when an iteration lowers the error by less than
+    /// this fraction.
+    pub gauss_newton_tolerance: f64,
+    /// How many times Gauss–Newton may restart from reflected poles.
+    pub stability_restarts: usize,
+    /// GA population size.
+    pub population: usize,
+    /// GA generations.
+    pub generations: usize,
+    /// Probability of uniform crossover for a pair of parents.
+    pub crossover_probability: f64,
+    /// Expected number of flipped weight bits per child.
+    pub mutation_bits: f64,
+    /// Seed of the GA's random stream (PCG-64); section j uses seed + j.
+    pub seed: u64,
+    /// Choice from the Pareto front.
+    pub pick: ParetoPick,
+}
+
+impl Default for RfpGaOptions {
+    /// Gauss–Newton: 12 iterations, tolerance 1e-4, 5 restarts. GA:
+    /// population 20 × 12 generations (≈ 260 fits per section: a 9-section
+    /// bay on 300 lines takes a few seconds natively), crossover 0.9,
+    /// 2 flipped bits per child, seed 1, pick
+    /// `MinNormWithinError { factor: 1.1 }`.
+    fn default() -> Self {
+        RfpGaOptions {
+            gauss_newton_iterations: 12,
+            gauss_newton_tolerance: 1e-4,
+            stability_restarts: 5,
+            population: 20,
+            generations: 12,
+            crossover_probability: 0.9,
+            mutation_bits: 2.0,
+            seed: 1,
+            pick: ParetoPick::MinNormWithinError { factor: 1.1 },
+        }
+    }
+}
+
+/// The fitting method.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Method {
+    /// Relaxed vector fitting, one pole set for all sections.
+    VectorFitting(VectorFitOptions),
+    /// The paper's RFP fit per section with GA-chosen binary weights.
+    RfpGa(RfpGaOptions),
+}
+
+/// All options of [`fit`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FitOptions {
+    /// Method and its settings.
+    pub method: Method,
+    /// Model order.
+    pub order: OrderSelection,
+    /// Include a direct term D (G(∞) ≠ 0). Off by default: receptances decay
+    /// at high frequency, so a strictly proper model is adequate.
+    pub direct_term: bool,
+    /// Fit only the lines with f_lo ≤ f ≤ f_hi (Hz); `None` for all lines.
+    pub band_hz: Option<[f64; 2]>,
+}
+
+impl Default for FitOptions {
+    /// Vector fitting with its defaults, automatic order, no direct term,
+    /// all lines.
+    fn default() -> Self {
+        FitOptions {
+            method: Method::VectorFitting(VectorFitOptions::default()),
+            order: OrderSelection::default(),
+            direct_term: false,
+            band_hz: None,
+        }
+    }
+}
+
+/// Whether the iterations of a fit met their tolerance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FitStatus {
+    /// The tolerance was met (for RFP–GA: by every section's final fit).
+    Converged,
+    /// The iteration limit was reached first; the model is still usable.
+    IterationLimit,
+}
+
+/// Which method produced a report.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum MethodKind {
+    /// [`Method::VectorFitting`].
+    VectorFitting,
+    /// [`Method::RfpGa`].
+    RfpGa,
+}
+
+/// One order tried by [`OrderSelection::Auto`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OrderTrial {
+    /// Number of poles.
+    pub order: usize,
+    /// Worst-section weighted relative RMS error (`None` if the fit failed).
+    pub rms_relative: Option<f64>,
+}
+
+/// A member of a section's final Pareto front (paper, Sect. 2.3.4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ParetoPoint {
+    /// First objective: weighted relative RMS error on all lines, i.e.
+    /// √(Σ wₖ²|αₖ − Gₖ|² / Σ wₖ²|αₖ|²) — Eq. (2) with the relative weights,
+    /// normalised.
+    pub error: f64,
+    /// Second objective: ‖(a₁ … a_n, b)‖₂ of the normalised polynomial
+    /// coefficients (σ = s/ω_ref, α/α_ref).
+    pub coefficient_norm: f64,
+    /// Number of lines with weight 1.
+    pub lines_selected: usize,
+}
+
+/// GA outcome of one section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GaSummary {
+    /// The final non-dominated front, sorted by error.
+    pub front: Vec<ParetoPoint>,
+    /// Index in `front` of the solution kept.
+    pub chosen: usize,
+    /// Number of distinct weight vectors evaluated.
+    pub evaluations: usize,
+    /// Binary weight per line of the chosen solution.
+    pub weights: Vec<bool>,
+}
+
+/// The result of [`fit`]. Elapsed time is for the caller to measure.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FitReport {
+    /// Method used.
+    pub method: MethodKind,
+    /// The fitted model.
+    pub model: BayModel,
+    /// Model order n (poles per section).
+    pub order: usize,
+    /// Orders tried by the automatic selection (empty for a fixed order).
+    pub order_trials: Vec<OrderTrial>,
+    /// Convergence status.
+    pub status: FitStatus,
+    /// VF: pole relocations; RFP–GA: most Gauss–Newton iterations of a
+    /// section's final fit.
+    pub iterations: usize,
+    /// ω_ref = 2π·f_max (rad/s) used to normalise s internally.
+    pub omega_ref_rad_s: f64,
+    /// α_ref (m/N) used to normalise the data internally.
+    pub alpha_ref_m_per_n: f64,
+    /// Frequencies of the lines fitted, Hz.
+    pub freqs_hz: Vec<f64>,
+    /// Errors per section.
+    pub sections: Vec<SectionErrors>,
+    /// RFP–GA only: the GA outcome per section.
+    pub ga: Vec<GaSummary>,
+    /// Plain-language notes (e.g. the 0 Hz phase forced to 0).
+    pub notes: Vec<String>,
+}
+
+/// Fits all sections of `problem` with the chosen method.
+///
+/// Errors are returned for invalid input (see [`FitError`]); it never
+/// panics on user data.
+pub fn fit(problem: &FitProblem, options: &FitOptions) -> Result<FitReport, FitError> {
+    let prep = data::prepare(problem, options.band_hz)?;
+    match &options.method {
+        Method::VectorFitting(vo) => fit_vf(&prep, options, vo),
+        Method::RfpGa(ro) => fit_rfp(&prep, options, ro),
+    }
+}
+
+fn check_order_options(order: &OrderSelection) -> Result<(), FitError> {
+    if let OrderSelection::Auto {
+        min_order,
+        max_order,
+        target_rms_relative,
+    } = order
+    {
+        if *min_order == 0 || min_order > max_order {
+            return Err(FitError::InvalidOption {
+                field: "order",
+                reason: format!("need 1 <= min_order <= max_order, got {min_order}..{max_order}"),
+            });
+        }
+        if !(target_rms_relative.is_finite() && *target_rms_relative >= 0.0) {
+            return Err(FitError::InvalidOption {
+                field: "order.target_rms_relative",
+                reason: "must be finite and >= 0".into(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The automatic order search shared by both methods: `trial(n)` returns the
+/// worst-section error of order n.
+fn choose_order<F>(
+    prep: &Prepared,
+    order: &OrderSelection,
+    direct: bool,
+    mut trial: F,
+) -> Result<(usize, Vec<OrderTrial>), FitError>
+where
+    F: FnMut(usize) -> Result<f64, FitError>,
+{
+    /// An order counts as an improvement if it lowers the best error by 5 %.
+    const IMPROVEMENT: f64 = 0.95;
+    /// Orders without improvement before the search stops.
+    const PATIENCE: usize = 2;
+    check_order_options(order)?;
+    match *order {
+        OrderSelection::Fixed { order } => {
+            prep.check_order(order, direct)?;
+            Ok((order, Vec::new()))
+        }
+        OrderSelection::Auto {
+            min_order,
+            max_order,
+            target_rms_relative,
+        } => {
+            prep.check_order(min_order, direct)?;
+            let top = max_order.min(prep.max_order(direct));
+            let mut trials = Vec::new();
+            let mut best: Option<(usize, f64)> = None;
+            let mut stale = 0;
+            let mut n = min_order;
+            while n <= top {
+                let e = trial(n).ok().filter(|e| e.is_finite());
+                trials.push(OrderTrial {
+                    order: n,
+                    rms_relative: e,
+                });
+                if let Some(e) = e {
+                    match best {
+                        Some((_, be)) if e >= IMPROVEMENT * be => stale += 1,
+                        _ => stale = 0,
+                    }
+                    if best.is_none_or(|(_, be)| e < be) {
+                        best = Some((n, e));
+                    }
+                    if e <= target_rms_relative {
+                        break;
+                    }
+                } else {
+                    stale += 1;
+                }
+                if stale >= PATIENCE {
+                    break;
+                }
+                n += 2;
+            }
+            let (n, _) = best.ok_or(FitError::Numerical {
+                stage: "order selection: no order could be fitted",
+            })?;
+            Ok((n, trials))
+        }
+    }
+}
+
+fn poles_from_initial(ip: &InitialPoles, omega_ref: f64) -> Result<Poles, FitError> {
+    let ok = ip.real.iter().all(|v| v.is_finite())
+        && ip
+            .pairs
+            .iter()
+            .all(|p| p[0].is_finite() && p[1].is_finite());
+    if !ok {
+        return Err(FitError::NonFinite {
+            field: "initial_poles",
+            section: 0,
+            index: 0,
+        });
+    }
+    if let Some(i) = ip.pairs.iter().position(|p| p[1] == 0.0) {
+        return Err(FitError::InvalidOption {
+            field: "initial_poles",
+            reason: format!("pair {i} has zero imaginary part; list it as a real pole"),
+        });
+    }
+    Ok(Poles {
+        real: ip.real.iter().map(|p| p / omega_ref).collect(),
+        pairs: ip
+            .pairs
+            .iter()
+            .map(|p| C64::new(p[0] / omega_ref, p[1].abs() / omega_ref))
+            .collect(),
+    })
+}
+
+fn dc_notes(prep: &Prepared) -> Vec<String> {
+    let mut notes = Vec::new();
+    if !prep.has_dc() {
+        notes.push("no 0 Hz line in the data: the static value is not constrained".into());
+    } else if let Some(max_ph) = prep
+        .dc
+        .iter()
+        .flatten()
+        .map(|d| d.data_phase_deg.abs())
+        .reduce(f64::max)
+        .filter(|&p| p > 0.0)
+    {
+        notes.push(format!(
+            "static value fitted as |α(0)| with phase 0° (data phase at 0 Hz up to {max_ph:.3}°, \
+             e.g. hysteretic damping, which no real rational function can match)"
+        ));
+    }
+    notes
+}
+
+fn fit_vf(
+    prep: &Prepared,
+    opts: &FitOptions,
+    vo: &VectorFitOptions,
+) -> Result<FitReport, FitError> {
+    if vo.max_iterations == 0 {
+        return Err(FitError::InvalidOption {
+            field: "max_iterations",
+            reason: "must be at least 1".into(),
+        });
+    }
+    if !(vo.pole_tolerance.is_finite() && vo.pole_tolerance >= 0.0) {
+        return Err(FitError::InvalidOption {
+            field: "pole_tolerance",
+            reason: "must be finite and >= 0".into(),
+        });
+    }
+    let direct = opts.direct_term;
+    let worst = |out: &vector_fit::VfOutcome| -> f64 {
+        out.coefs
+            .iter()
+            .enumerate()
+            .map(|(j, c)| {
+                metrics::rms_relative(prep, j, &vector_fit::eval_norm(prep, &out.poles, c))
+            })
+            .fold(0.0, f64::max)
+    };
+    let (order, trials, start) = match &vo.initial_poles {
+        Some(ip) => {
+            let start = poles_from_initial(ip, prep.omega_ref)?;
+            let n = start.order();
+            if let OrderSelection::Fixed { order } = opts.order {
+                if order != n {
+                    return Err(FitError::InvalidOption {
+                        field: "initial_poles",
+                        reason: format!("{n} initial poles but order {order} requested"),
+                    });
+                }
+            }
+            prep.check_order(n, direct)?;
+            (n, Vec::new(), start)
+        }
+        None => {
+            // The order search uses at most 10 relocations per order.
+            let sweep_iter = vo.max_iterations.min(10);
+            let (n, trials) = choose_order(prep, &opts.order, direct, |n| {
+                let out = vector_fit::run(
+                    prep,
+                    vector_fit::initial_poles(prep, n),
+                    direct,
+                    sweep_iter,
+                    vo.pole_tolerance,
+                )?;
+                Ok(worst(&out))
+            })?;
+            (n, trials, vector_fit::initial_poles(prep, n))
+        }
+    };
+    let out = vector_fit::run(prep, start, direct, vo.max_iterations, vo.pole_tolerance)?;
+    // Physical model.
+    let (wr, ar) = (prep.omega_ref, prep.alpha_ref);
+    let nr = out.poles.real.len();
+    let model = PoleResidueModel {
+        real_poles: out.poles.real.iter().map(|p| p * wr).collect(),
+        pair_poles: out
+            .poles
+            .pairs
+            .iter()
+            .map(|p| [p.re * wr, p.im * wr])
+            .collect(),
+        sections: out
+            .coefs
+            .iter()
+            .map(|(c, d)| SectionResidues {
+                real: c[..nr].iter().map(|r| r * ar * wr).collect(),
+                pairs: c[nr..]
+                    .chunks_exact(2)
+                    .map(|q| [q[0] * ar * wr, q[1] * ar * wr])
+                    .collect(),
+                direct: d * ar,
+            })
+            .collect(),
+    };
+    let sections = section_report(prep, |j, w| model.eval(j, w))?;
+    Ok(FitReport {
+        method: MethodKind::VectorFitting,
+        order,
+        order_trials: trials,
+        status: out.status,
+        iterations: out.iterations,
+        omega_ref_rad_s: prep.omega_ref,
+        alpha_ref_m_per_n: prep.alpha_ref,
+        freqs_hz: prep.freqs_hz.clone(),
+        sections,
+        ga: Vec::new(),
+        notes: dc_notes(prep),
+        model: BayModel::SharedPoles(model),
+    })
+}
+
+fn section_report<F>(prep: &Prepared, eval: F) -> Result<Vec<SectionErrors>, FitError>
+where
+    F: Fn(usize, f64) -> Result<C64, FitError>,
+{
+    (0..prep.sections())
+        .map(|j| {
+            let g: Vec<C64> = prep
+                .freqs_hz
+                .iter()
+                .map(|f| eval(j, 2.0 * std::f64::consts::PI * f))
+                .collect::<Result<_, _>>()?;
+            Ok(metrics::section_errors(prep, j, &g))
+        })
+        .collect()
+}
+
+fn check_rfp_options(ro: &RfpGaOptions) -> Result<(), FitError> {
+    let bad = |field: &'static str, reason: &str| {
+        Err(FitError::InvalidOption {
+            field,
+            reason: reason.into(),
+        })
+    };
+    if ro.population < 2 {
+        return bad("population", "must be at least 2");
+    }
+    if !(0.0..=1.0).contains(&ro.crossover_probability) {
+        return bad("crossover_probability", "must be in [0, 1]");
+    }
+    if !(ro.mutation_bits.is_finite() && ro.mutation_bits >= 0.0) {
+        return bad("mutation_bits", "must be finite and >= 0");
+    }
+    if !(ro.gauss_newton_tolerance.is_finite() && ro.gauss_newton_tolerance >= 0.0) {
+        return bad("gauss_newton_tolerance", "must be finite and >= 0");
+    }
+    match ro.pick {
+        ParetoPick::MinNormWithinError { factor } if !(factor.is_finite() && factor >= 1.0) => {
+            bad("pick.factor", "must be finite and >= 1")
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Picks a member of a front sorted by error (objectives [error, norm]).
+fn pick(front: &[[f64; 2]], how: &ParetoPick) -> usize {
+    if front.is_empty() {
+        return 0;
+    }
+    let emin = front.iter().map(|o| o[0]).fold(f64::INFINITY, f64::min);
+    match how {
+        ParetoPick::MinError => (0..front.len())
+            .min_by(|&a, &b| front[a][0].total_cmp(&front[b][0]))
+            .unwrap_or(0),
+        ParetoPick::MinNormWithinError { factor } => (0..front.len())
+            .filter(|&i| front[i][0] <= factor * emin)
+            .min_by(|&a, &b| front[a][1].total_cmp(&front[b][1]))
+            .unwrap_or(0),
+        ParetoPick::Knee => {
+            let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+            for o in front {
+                for m in 0..2 {
+                    lo[m] = lo[m].min(o[m]);
+                    hi[m] = hi[m].max(o[m]);
+                }
+            }
+            let norm = |o: &[f64; 2], m: usize| {
+                if hi[m] > lo[m] {
+                    (o[m] - lo[m]) / (hi[m] - lo[m])
+                } else {
+                    0.0
+                }
+            };
+            // Extremes: min error (0, y0) and min norm (x1, 0) after
+            // normalisation the extremes are (0,1) and (1,0): distance to
+            // the line x + y = 1 is (1 − x − y)/√2.
+            (0..front.len())
+                .max_by(|&a, &b| {
+                    let da = 1.0 - norm(&front[a], 0) - norm(&front[a], 1);
+                    let db = 1.0 - norm(&front[b], 0) - norm(&front[b], 1);
+                    da.total_cmp(&db)
+                })
+                .unwrap_or(0)
+        }
+    }
+}
+
+/// Converts a normalised RFP fit to a physical single-section pole–residue
+/// model, checking it against B/A on the lines (and refitting the residues
+/// by LS on the same poles if partial fractions lost accuracy).
+fn rfp_to_model(
+    prep: &Prepared,
+    j: usize,
+    f: &rfp::RfpFit,
+    direct: bool,
+) -> Result<PoleResidueModel, FitError> {
+    /// B/A and its partial fractions must agree this well (relative, worst
+    /// line); beyond it the residues are recomputed.
+    const PF_TOL: f64 = 1e-8;
+    let poly = RationalPolynomial {
+        s_scale: 1.0,
+        b: f.b.clone(),
+        a: f.a.clone(),
+    };
+    let pr = poly.to_pole_residue();
+    let ba = f.eval_all(&prep.s);
+    let mut poles = match &pr {
+        Ok(m) => Poles {
+            real: m.real_poles.clone(),
+            pairs: m.pair_poles.iter().map(|p| C64::new(p[0], p[1])).collect(),
+        },
+        Err(_) => {
+            Poles::from_eigenvalues(&polynomial::monic_roots(&f.a).ok_or(FitError::Numerical {
+                stage: "roots of the RFP denominator",
+            })?)
+        }
+    };
+    let before = poles.clone();
+    poles.stabilise();
+    let mut coef = match (&pr, before == poles) {
+        (Ok(m), true) => {
+            let s = &m.sections[0];
+            let mut c = s.real.clone();
+            for r in &s.pairs {
+                c.extend_from_slice(r);
+            }
+            Some((c, s.direct))
+        }
+        _ => None,
+    };
+    if let Some(c) = &coef {
+        let g = vector_fit::eval_norm(prep, &poles, c);
+        let worst = g
+            .iter()
+            .zip(&ba)
+            .map(|(x, y)| (x - y).norm() / y.norm().max(1e-300))
+            .fold(0.0, f64::max);
+        if !(worst <= PF_TOL) {
+            coef = None;
+        }
+    }
+    let (c, d) = match coef {
+        Some(c) => c,
+        None => vector_fit::residues(prep, j, &poles, direct)?,
+    };
+    let (wr, ar) = (prep.omega_ref, prep.alpha_ref);
+    let nr = poles.real.len();
+    Ok(PoleResidueModel {
+        real_poles: poles.real.iter().map(|p| p * wr).collect(),
+        pair_poles: poles.pairs.iter().map(|p| [p.re * wr, p.im * wr]).collect(),
+        sections: vec![SectionResidues {
+            real: c[..nr].iter().map(|r| r * ar * wr).collect(),
+            pairs: c[nr..]
+                .chunks_exact(2)
+                .map(|q| [q[0] * ar * wr, q[1] * ar * wr])
+                .collect(),
+            direct: d * ar,
+        }],
+    })
+}
+
+fn fit_rfp(prep: &Prepared, opts: &FitOptions, ro: &RfpGaOptions) -> Result<FitReport, FitError> {
+    check_rfp_options(ro)?;
+    let direct = opts.direct_term;
+    let settings = |n| rfp::RfpSettings {
+        order: n,
+        direct,
+        gn_iterations: ro.gauss_newton_iterations,
+        gn_tolerance: ro.gauss_newton_tolerance,
+        stability_restarts: ro.stability_restarts,
+    };
+    // Order: the plain fit (all weights 1) of every section.
+    let (order, trials) = choose_order(prep, &opts.order, direct, |n| {
+        let set = settings(n);
+        let mut worst: f64 = 0.0;
+        for j in 0..prep.sections() {
+            let f = rfp::fit_section(prep, j, &prep.w[j], &set)
+                .ok_or(FitError::Numerical { stage: "RFP fit" })?;
+            worst = worst.max(metrics::rms_relative(prep, j, &f.eval_all(&prep.s)));
+        }
+        Ok(worst)
+    })?;
+    let set = settings(order);
+    let k = prep.lines();
+    let mut models = Vec::with_capacity(prep.sections());
+    let mut ga = Vec::with_capacity(prep.sections());
+    let mut status = FitStatus::Converged;
+    let mut iterations = 0;
+    for j in 0..prep.sections() {
+        let cfg = nsga2::GaConfig {
+            population: ro.population,
+            generations: ro.generations,
+            crossover_probability: ro.crossover_probability,
+            mutation_bits: ro.mutation_bits,
+            seed: ro.seed.wrapping_add(j as u64),
+        };
+        let masked = |g: &[bool]| -> Vec<f64> {
+            prep.w[j]
+                .iter()
+                .zip(g)
+                .enumerate()
+                .map(|(kk, (w, &b))| {
+                    // The static line is always kept (it is constrained anyway).
+                    if b || (kk == 0 && prep.has_dc()) {
+                        *w
+                    } else {
+                        0.0
+                    }
+                })
+                .collect()
+        };
+        let objective = |g: &[bool]| -> [f64; 2] {
+            match rfp::fit_section(prep, j, &masked(g), &set) {
+                Some(f) => [
+                    metrics::rms_relative(prep, j, &f.eval_all(&prep.s)),
+                    f.coefficient_norm(),
+                ],
+                None => [f64::INFINITY, f64::INFINITY],
+            }
+        };
+        let all_ones = vec![true; k];
+        let (front, evaluations) = nsga2::run(k, &cfg, &[all_ones.clone()], objective);
+        let objs: Vec<[f64; 2]> = front.iter().map(|m| m.objectives).collect();
+        let chosen = pick(&objs, &ro.pick);
+        let genome = front
+            .get(chosen)
+            .map(|m| m.genome.clone())
+            .unwrap_or(all_ones);
+        let f = rfp::fit_section(prep, j, &masked(&genome), &set).ok_or(FitError::Numerical {
+            stage: "RFP fit of the chosen weights",
+        })?;
+        if f.status == FitStatus::IterationLimit {
+            status = FitStatus::IterationLimit;
+        }
+        iterations = iterations.max(f.iterations);
+        models.push(rfp_to_model(prep, j, &f, direct)?);
+        ga.push(GaSummary {
+            front: front
+                .iter()
+                .map(|m| ParetoPoint {
+                    error: m.objectives[0],
+                    coefficient_norm: m.objectives[1],
+                    lines_selected: m.genome.iter().filter(|&&b| b).count(),
+                })
+                .collect(),
+            chosen,
+            evaluations,
+            weights: genome,
+        });
+    }
+    let model = BayModel::PerSection(models);
+    let sections = section_report(prep, |j, w| model.eval(j, w))?;
+    Ok(FitReport {
+        method: MethodKind::RfpGa,
+        model,
+        order,
+        order_trials: trials,
+        status,
+        iterations,
+        omega_ref_rad_s: prep.omega_ref,
+        alpha_ref_m_per_n: prep.alpha_ref,
+        freqs_hz: prep.freqs_hz.clone(),
+        sections,
+        ga,
+        notes: dc_notes(prep),
+    })
+}
+
+/// Serde adapter: `Vec<Vec<C64>>` as nested lists of `[re, im]`.
+mod c64_nested {
+    use crate::C64;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &[Vec<C64>], s: S) -> Result<S::Ok, S::Error> {
+        let pairs: Vec<Vec<[f64; 2]>> = v
+            .iter()
+            .map(|r| r.iter().map(|z| [z.re, z.im]).collect())
+            .collect();
+        pairs.serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Vec<C64>>, D::Error> {
+        let pairs: Vec<Vec<[f64; 2]>> = Vec::deserialize(d)?;
+        Ok(pairs
+            .into_iter()
+            .map(|r| r.into_iter().map(|[a, b]| C64::new(a, b)).collect())
+            .collect())
+    }
+}

@@ -1,0 +1,447 @@
+//! The fitted model in pole–residue form, and its real state-space forms.
+//!
+//! Pole–residue is the stored, stable form (STYLE.md); polynomials
+//! ([`RationalPolynomial`]) and the paper's canonical ODE
+//! ([`CanonicalForm`]) are derived from it.
+//!
+//! For one section j the model is
+//!
+//! ```text
+//! G_j(s) = D_j + Σ_real r_jk / (s − p_k) + Σ_pairs [ r_jk / (s − p_k) + r̄_jk / (s − p̄_k) ]
+//! ```
+//!
+//! with s = iω in rad/s, G in m/N, poles p in rad/s and residues r in
+//! m/(N·s). The pole set is shared by all sections of a [`PoleResidueModel`]
+//! (vector fitting); the paper's method gives each section its own model
+//! ([`BayModel::PerSection`]). Time convention e^{iωt}.
+
+use super::FitError;
+use super::polynomial::{RationalPolynomial, poly_mul};
+use crate::C64;
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+/// Residues and direct term of one section of a [`PoleResidueModel`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SectionResidues {
+    /// Residues of the real poles, in the order of
+    /// [`PoleResidueModel::real_poles`], m/(N·s).
+    pub real: Vec<f64>,
+    /// Residues `[re, im]` of the positive-imaginary member of each pair in
+    /// [`PoleResidueModel::pair_poles`], m/(N·s). The conjugate member has
+    /// the conjugate residue.
+    pub pairs: Vec<[f64; 2]>,
+    /// Direct term D (value of G at infinite frequency), m/N; 0 when the fit
+    /// is strictly proper.
+    pub direct: f64,
+}
+
+/// A rational model in pole–residue form with one pole set shared by all
+/// sections (positions along the sleeper bay); only residues vary with
+/// position. All poles have Re p < 0.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PoleResidueModel {
+    /// Real poles p (rad/s), each < 0.
+    pub real_poles: Vec<f64>,
+    /// Complex pole pairs, stored once as the member `[re, im]` with im > 0
+    /// (rad/s); the conjugate is implied. re < 0.
+    pub pair_poles: Vec<[f64; 2]>,
+    /// Residues per section, in section order.
+    pub sections: Vec<SectionResidues>,
+}
+
+/// Which side of the modal state space carries the position-dependent
+/// residues (see [`PoleResidueModel::to_state_space`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ResidueSide {
+    /// ż = Λz + b(x) f, y = cᵀz + D(x) f: residues in the input vector b(x),
+    /// c fixed.
+    Input,
+    /// ż = Λz + b f, y = c(x)ᵀz + D(x) f: residues in the output vector c(x),
+    /// b fixed. The state then evolves independently of the position, which
+    /// suits interpolating along the bay under a moving wheel.
+    Output,
+}
+
+/// Real modal state space of a [`PoleResidueModel`] for all sections.
+///
+/// Λ is block diagonal: one 1×1 block `[p]` per real pole (first, in order),
+/// then one 2×2 block `[[σ, ω₀], [−ω₀, σ]]` per pair p = σ + iω₀. The fixed
+/// vector is 1 for a real pole and `[1, 0]` for a pair; the varying vector is
+/// `r` for a real pole and `[2ρ, −2η]` (input side) or `[2ρ, 2η]` (output
+/// side) for a pair with residue r = ρ + iη. Then, for either side,
+/// cᵀ(sI − Λ)⁻¹b + D = G(s). Units: Λ in rad/s; the product b·c in m/(N·s).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModalStateSpace {
+    /// Which side holds the residues.
+    pub side: ResidueSide,
+    /// Λ as rows (n×n), rad/s.
+    pub a: Vec<Vec<f64>>,
+    /// The position-independent vector: c for [`ResidueSide::Input`], b for
+    /// [`ResidueSide::Output`].
+    pub fixed: Vec<f64>,
+    /// The position-dependent vector per section: b(x_j) for
+    /// [`ResidueSide::Input`], c(x_j) for [`ResidueSide::Output`].
+    pub varying: Vec<Vec<f64>>,
+    /// Direct term D(x_j) per section, m/N.
+    pub d: Vec<f64>,
+}
+
+/// A single-input single-output real state space
+/// ẋ = A x + b f, y = cᵀx + d f, so that H(s) = cᵀ(sI − A)⁻¹b + d
+/// (s in rad/s, H in m/N, f in N, y in m).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StateSpace {
+    /// A as rows (n×n), 1/s.
+    pub a: Vec<Vec<f64>>,
+    /// Input vector b.
+    pub b: Vec<f64>,
+    /// Output vector c.
+    pub c: Vec<f64>,
+    /// Direct term d, m/N.
+    pub d: f64,
+}
+
+/// The result of a fit: one shared pole set (vector fitting) or one model per
+/// section (the paper's RFP–GA method, which fits each section on its own).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum BayModel {
+    /// One pole set for the whole bay; residues per section.
+    SharedPoles(PoleResidueModel),
+    /// One single-section model per section, each with its own poles.
+    PerSection(Vec<PoleResidueModel>),
+}
+
+#[inline]
+fn pair_c(p: [f64; 2]) -> C64 {
+    C64::new(p[0], p[1])
+}
+
+impl PoleResidueModel {
+    /// Number of poles n (real poles + 2 × pairs), i.e. the model order and
+    /// the state dimension.
+    pub fn order(&self) -> usize {
+        self.real_poles.len() + 2 * self.pair_poles.len()
+    }
+
+    /// Number of sections.
+    pub fn n_sections(&self) -> usize {
+        self.sections.len()
+    }
+
+    /// All poles as complex numbers (both members of each pair), rad/s.
+    pub fn poles(&self) -> Vec<C64> {
+        let mut v: Vec<C64> = self.real_poles.iter().map(|&p| C64::new(p, 0.0)).collect();
+        for &p in &self.pair_poles {
+            v.push(pair_c(p));
+            v.push(pair_c(p).conj());
+        }
+        v
+    }
+
+    /// Largest real part over all poles (rad/s); < 0 for a stable model,
+    /// −∞ for a model without poles.
+    pub fn max_real_part(&self) -> f64 {
+        self.real_poles
+            .iter()
+            .cloned()
+            .chain(self.pair_poles.iter().map(|p| p[0]))
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    fn section(&self, section: usize) -> Result<&SectionResidues, FitError> {
+        self.sections
+            .get(section)
+            .ok_or(FitError::SectionOutOfRange {
+                section,
+                sections: self.sections.len(),
+            })
+    }
+
+    /// G_j(s) at a complex Laplace variable s (rad/s), m/N:
+    /// G(s) = D + Σ r/(s − p) (+ conjugates), the module-level formula.
+    pub fn eval_s(&self, section: usize, s: C64) -> Result<C64, FitError> {
+        let sec = self.section(section)?;
+        let mut g = C64::new(sec.direct, 0.0);
+        for (&p, &r) in self.real_poles.iter().zip(&sec.real) {
+            g += C64::new(r, 0.0) / (s - p);
+        }
+        for (&p, &r) in self.pair_poles.iter().zip(&sec.pairs) {
+            let (p, r) = (pair_c(p), pair_c(r));
+            g += r / (s - p) + r.conj() / (s - p.conj());
+        }
+        Ok(g)
+    }
+
+    /// Receptance G_j(iω) (m/N) at angular frequency ω (rad/s).
+    pub fn eval(&self, section: usize, omega: f64) -> Result<C64, FitError> {
+        self.eval_s(section, C64::new(0.0, omega))
+    }
+
+    /// Static receptance G_j(0) = D − Σ r/p (+ conjugates), m/N (real).
+    pub fn static_value(&self, section: usize) -> Result<f64, FitError> {
+        Ok(self.eval_s(section, C64::new(0.0, 0.0))?.re)
+    }
+
+    /// Checks that the residue lists match the pole lists.
+    pub fn check_shape(&self) -> Result<(), FitError> {
+        for (j, s) in self.sections.iter().enumerate() {
+            if s.real.len() != self.real_poles.len() {
+                return Err(FitError::LengthMismatch {
+                    field: "sections.real",
+                    section: j,
+                    expected: self.real_poles.len(),
+                    found: s.real.len(),
+                });
+            }
+            if s.pairs.len() != self.pair_poles.len() {
+                return Err(FitError::LengthMismatch {
+                    field: "sections.pairs",
+                    section: j,
+                    expected: self.pair_poles.len(),
+                    found: s.pairs.len(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The single-section model of section j (same poles).
+    pub fn single_section(&self, section: usize) -> Result<PoleResidueModel, FitError> {
+        Ok(PoleResidueModel {
+            real_poles: self.real_poles.clone(),
+            pair_poles: self.pair_poles.clone(),
+            sections: vec![self.section(section)?.clone()],
+        })
+    }
+
+    /// Real modal state space for all sections, with the residues on the
+    /// chosen side (see [`ModalStateSpace`] for the block layout).
+    pub fn to_state_space(&self, side: ResidueSide) -> Result<ModalStateSpace, FitError> {
+        self.check_shape()?;
+        let n = self.order();
+        let mut a = vec![vec![0.0; n]; n];
+        let mut fixed = vec![0.0; n];
+        let nr = self.real_poles.len();
+        for (k, &p) in self.real_poles.iter().enumerate() {
+            a[k][k] = p;
+            fixed[k] = 1.0;
+        }
+        for (q, &[sig, w0]) in self.pair_poles.iter().enumerate() {
+            let i = nr + 2 * q;
+            a[i][i] = sig;
+            a[i][i + 1] = w0;
+            a[i + 1][i] = -w0;
+            a[i + 1][i + 1] = sig;
+            fixed[i] = 1.0;
+        }
+        let varying = self
+            .sections
+            .iter()
+            .map(|sec| {
+                let mut v = vec![0.0; n];
+                v[..nr].copy_from_slice(&sec.real);
+                for (q, &[rho, eta]) in sec.pairs.iter().enumerate() {
+                    let i = nr + 2 * q;
+                    v[i] = 2.0 * rho;
+                    v[i + 1] = match side {
+                        ResidueSide::Input => -2.0 * eta,
+                        ResidueSide::Output => 2.0 * eta,
+                    };
+                }
+                v
+            })
+            .collect();
+        Ok(ModalStateSpace {
+            side,
+            a,
+            fixed,
+            varying,
+            d: self.sections.iter().map(|s| s.direct).collect(),
+        })
+    }
+
+    /// The paper's polynomial form B(s)/A(s) of Eq. (1) for one section, in
+    /// the scaled Laplace variable σ = s / `s_scale` (`s_scale` in rad/s;
+    /// pass 1.0 for the paper's physical coefficients, or a reference
+    /// frequency such as 2π·f_max to keep coefficients of order one).
+    ///
+    /// A(σ) = Π (σ − p/s_scale) is monic; B = D·A + Σ (r/s_scale)·Π_{other}.
+    pub fn to_polynomial(
+        &self,
+        section: usize,
+        s_scale: f64,
+    ) -> Result<RationalPolynomial, FitError> {
+        if !(s_scale.is_finite() && s_scale > 0.0) {
+            return Err(FitError::InvalidOption {
+                field: "s_scale",
+                reason: format!("must be finite and > 0, got {s_scale}"),
+            });
+        }
+        self.check_shape()?;
+        let sec = self.section(section)?;
+        // Factors of A and the numerators of each partial fraction, in σ.
+        let mut factors: Vec<Vec<f64>> = Vec::new();
+        let mut nums: Vec<Vec<f64>> = Vec::new();
+        for (&p, &r) in self.real_poles.iter().zip(&sec.real) {
+            factors.push(vec![1.0, -p / s_scale]);
+            nums.push(vec![r / s_scale]);
+        }
+        for (&[sig, w0], &[rho, eta]) in self.pair_poles.iter().zip(&sec.pairs) {
+            let (sig, w0) = (sig / s_scale, w0 / s_scale);
+            let (rho, eta) = (rho / s_scale, eta / s_scale);
+            factors.push(vec![1.0, -2.0 * sig, sig * sig + w0 * w0]);
+            // r/(σ−p) + r̄/(σ−p̄) = (2ρ(σ − σ₀) − 2ηω₀) / |σ − p|²
+            nums.push(vec![2.0 * rho, -2.0 * rho * sig - 2.0 * eta * w0]);
+        }
+        let n = self.order();
+        let mut a = vec![1.0];
+        for f in &factors {
+            a = poly_mul(&a, f);
+        }
+        let mut b = vec![0.0; n + 1];
+        for (k, num) in nums.iter().enumerate() {
+            let mut term = num.clone();
+            for (j, f) in factors.iter().enumerate() {
+                if j != k {
+                    term = poly_mul(&term, f);
+                }
+            }
+            let off = b.len() - term.len();
+            for (i, t) in term.iter().enumerate() {
+                b[off + i] += t;
+            }
+        }
+        for (bi, ai) in b.iter_mut().zip(&a) {
+            *bi += sec.direct * ai;
+        }
+        if sec.direct == 0.0 && n > 0 {
+            b.remove(0);
+        }
+        Ok(RationalPolynomial { s_scale, b, a })
+    }
+}
+
+impl ModalStateSpace {
+    /// Number of sections.
+    pub fn n_sections(&self) -> usize {
+        self.varying.len()
+    }
+
+    /// The SISO state space of section j.
+    pub fn section(&self, section: usize) -> Result<StateSpace, FitError> {
+        let v = self
+            .varying
+            .get(section)
+            .ok_or(FitError::SectionOutOfRange {
+                section,
+                sections: self.varying.len(),
+            })?;
+        let d = self.d.get(section).cloned().unwrap_or(0.0);
+        let (b, c) = match self.side {
+            ResidueSide::Input => (v.clone(), self.fixed.clone()),
+            ResidueSide::Output => (self.fixed.clone(), v.clone()),
+        };
+        Ok(StateSpace {
+            a: self.a.clone(),
+            b,
+            c,
+            d,
+        })
+    }
+
+    /// H_j(iω) = cᵀ(iωI − Λ)⁻¹b + D (m/N) at ω (rad/s), by a dense solve.
+    pub fn eval(&self, section: usize, omega: f64) -> Result<C64, FitError> {
+        self.section(section)?.eval(omega)
+    }
+}
+
+impl StateSpace {
+    /// State dimension n.
+    pub fn order(&self) -> usize {
+        self.b.len()
+    }
+
+    /// H(iω) = cᵀ(iωI − A)⁻¹b + d (m/N) at ω (rad/s), by a dense complex LU
+    /// solve (independent of the pole–residue evaluation, hence usable as a
+    /// cross-check).
+    pub fn eval(&self, omega: f64) -> Result<C64, FitError> {
+        let n = self.b.len();
+        if self.c.len() != n {
+            return Err(FitError::LengthMismatch {
+                field: "c",
+                section: 0,
+                expected: n,
+                found: self.c.len(),
+            });
+        }
+        if self.a.len() != n || self.a.iter().any(|r| r.len() != n) {
+            return Err(FitError::LengthMismatch {
+                field: "a",
+                section: 0,
+                expected: n,
+                found: self.a.len(),
+            });
+        }
+        let s = C64::new(0.0, omega);
+        let m = DMatrix::<C64>::from_fn(n, n, |i, j| {
+            let d = if i == j { s } else { C64::new(0.0, 0.0) };
+            d - C64::new(self.a[i][j], 0.0)
+        });
+        let rhs = DVector::<C64>::from_iterator(n, self.b.iter().map(|&v| C64::new(v, 0.0)));
+        let x = m.lu().solve(&rhs).ok_or(FitError::Numerical {
+            stage: "state-space evaluation (sI − A singular)",
+        })?;
+        let mut y = C64::new(self.d, 0.0);
+        for (ci, xi) in self.c.iter().zip(x.iter()) {
+            y += *xi * *ci;
+        }
+        Ok(y)
+    }
+}
+
+impl BayModel {
+    /// Number of sections.
+    pub fn n_sections(&self) -> usize {
+        match self {
+            BayModel::SharedPoles(m) => m.n_sections(),
+            BayModel::PerSection(v) => v.len(),
+        }
+    }
+
+    /// The single-section pole–residue model of section j.
+    pub fn section_model(&self, section: usize) -> Result<PoleResidueModel, FitError> {
+        match self {
+            BayModel::SharedPoles(m) => m.single_section(section),
+            BayModel::PerSection(v) => v.get(section).cloned().ok_or(FitError::SectionOutOfRange {
+                section,
+                sections: v.len(),
+            }),
+        }
+    }
+
+    /// Receptance of section j at ω (rad/s), m/N.
+    pub fn eval(&self, section: usize, omega: f64) -> Result<C64, FitError> {
+        match self {
+            BayModel::SharedPoles(m) => m.eval(section, omega),
+            BayModel::PerSection(v) => v
+                .get(section)
+                .ok_or(FitError::SectionOutOfRange {
+                    section,
+                    sections: v.len(),
+                })?
+                .eval(0, omega),
+        }
+    }
+
+    /// Largest real part over every pole of every section (rad/s).
+    pub fn max_real_part(&self) -> f64 {
+        match self {
+            BayModel::SharedPoles(m) => m.max_real_part(),
+            BayModel::PerSection(v) => v
+                .iter()
+                .map(|m| m.max_real_part())
+                .fold(f64::NEG_INFINITY, f64::max),
+        }
+    }
+}
