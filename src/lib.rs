@@ -19,6 +19,7 @@
 pub mod contact;
 pub mod fit;
 pub mod irregularity;
+pub mod plot;
 pub mod simulate;
 pub mod track;
 

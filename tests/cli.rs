@@ -1,0 +1,37 @@
+#![cfg(not(target_arch = "wasm32"))]
+//! The `wheelrail` binary answers `--version` and `--help`.
+
+use std::process::Command;
+
+fn run(args: &[&str]) -> (bool, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_wheelrail"))
+        .args(args)
+        .output()
+        .expect("the wheelrail binary runs");
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    (out.status.success(), text)
+}
+
+#[test]
+fn version_prints_the_crate_version() {
+    let (ok, out) = run(&["--version"]);
+    assert!(ok);
+    assert_eq!(
+        out.trim(),
+        format!("wheelrail {}", env!("CARGO_PKG_VERSION"))
+    );
+}
+
+#[test]
+fn help_describes_the_tool() {
+    let (ok, out) = run(&["--help"]);
+    assert!(ok);
+    assert!(out.contains("Usage: wheelrail"), "{out}");
+    assert!(out.contains("wheel–rail"), "{out}");
+}
+
+#[test]
+fn unknown_flag_fails() {
+    let (ok, _) = run(&["--no-such-flag"]);
+    assert!(!ok);
+}
