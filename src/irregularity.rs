@@ -1,1 +1,980 @@
-//! placeholder, filled by its issue
+//! Irregularity r(x) along the rail: weld profiles, wheel flats, the
+//! contact-patch filter.
+//!
+//! **Sign convention (paper, Eq. 7): r positive = a dip in the rail, negative
+//! = an asperity (a rise).** r enters the contact compression
+//! δ = x_w − y − r ([`crate::contact`]). x is the distance along the track.
+//!
+//! Interface units are mm for profiles and flats (as measured and as in the
+//! paper's figures) and m for positions along the track; the prepared
+//! evaluator [`RailProfile`] works in SI: [`RailProfile::r_m`] takes x in m
+//! and returns r in m.
+//!
+//! The pieces:
+//! - [`MeasuredProfile`]: samples (x mm, r mm, dip positive) at any spacing,
+//!   validated, linearly interpolated, **zero outside** its x range.
+//! - [`Weld`]: a profile with optional chord removal ([`Detrend`]), the
+//!   paper's contact-patch filter ([`ContactFilter`], a 25 mm moving average
+//!   by default, Section 5) and a [`Placement`] relative to the sleepers.
+//! - [`WheelFlat`]: Eq. (8), r = d/2·(1 − cos(2π z/l)) for 0 ≤ z ≤ l, once per
+//!   wheel revolution.
+//! - [`Irregularity`]: none, a weld, a flat, or a sum of these.
+//! - [`parse_profile_csv`]: two-column CSV text → [`MeasuredProfile`]
+//!   (no I/O; the browser passes pasted text).
+//!
+//! [`Irregularity::prepare`] turns the description into a [`RailProfile`]
+//! whose `r_m(x)` is O(1) per call: each weld is precomputed (detrended and
+//! filtered) on a uniform grid (1 mm by default) and linearly interpolated;
+//! flats are evaluated in closed form.
+//!
+//! ```
+//! use wheelrail::irregularity::{Irregularity, MeasuredProfile, Placement, Weld};
+//! // A 0.2 mm deep, 200 mm long cosine dip (r positive = dip), filtered over 25 mm.
+//! let x: Vec<f64> = (0..=200).map(|i| i as f64).collect();
+//! let r: Vec<f64> = x
+//!     .iter()
+//!     .map(|&x| 0.1 * (1.0 - (2.0 * std::f64::consts::PI * x / 200.0).cos()))
+//!     .collect();
+//! let profile = MeasuredProfile::new(x, r).unwrap();
+//! // Deepest point at midspan of the third bay of a 0.6 m sleeper spacing.
+//! let weld = Weld::new(profile, Placement::new(0.6, 0.0, 2, 0.5).unwrap());
+//! let rail = Irregularity::Weld(weld).prepare().unwrap();
+//! let r_mid = rail.r_m(1.5); // m
+//! assert!(r_mid > 0.19e-3 && r_mid < 0.2e-3); // the filter shaves the bottom slightly
+//! assert_eq!(rail.r_m(0.0), 0.0);
+//! ```
+
+use serde::{Deserialize, Serialize};
+
+/// Most grid points one prepared weld may hold (10⁷ ≈ 10 km at 1 mm).
+pub const MAX_GRID_POINTS: usize = 10_000_000;
+
+/// Invalid irregularity input: names the field, sample index and problem.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum IrregularityError {
+    /// Fewer than two samples.
+    #[error("profile: need at least 2 samples, found {found}")]
+    TooFewPoints { found: usize },
+    /// `x_mm` and `r_mm` differ in length.
+    #[error("profile: x_mm has {x_len} samples but r_mm has {r_len}")]
+    LengthMismatch { x_len: usize, r_len: usize },
+    /// A sample is NaN or infinite.
+    #[error("profile: {field}[{index}] = {value} is not finite")]
+    NonFiniteSample {
+        field: &'static str,
+        index: usize,
+        value: f64,
+    },
+    /// Two samples share the same x.
+    #[error("profile: duplicate x_mm = {x_mm} at index {index}")]
+    DuplicateX { index: usize, x_mm: f64 },
+    /// x decreases.
+    #[error("profile: x_mm must increase: x_mm[{index}] = {x_mm} after {previous_x_mm}")]
+    UnsortedX {
+        index: usize,
+        x_mm: f64,
+        previous_x_mm: f64,
+    },
+    /// A scalar parameter is out of range.
+    #[error("irregularity: {field} = {value} is invalid: {reason}")]
+    InvalidParameter {
+        field: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
+    /// The anchor x lies outside the profile.
+    #[error("weld: anchor x_mm = {x_mm} is outside the profile [{first_mm}, {last_mm}]")]
+    AnchorOutsideProfile {
+        x_mm: f64,
+        first_mm: f64,
+        last_mm: f64,
+    },
+    /// The precomputed grid would be too large (profile too long for the grid step).
+    #[error("weld: {points} grid points needed, at most {max} allowed; increase grid_step_mm")]
+    TooManyGridPoints { points: f64, max: usize },
+}
+
+fn param(
+    field: &'static str,
+    value: f64,
+    ok: bool,
+    reason: &'static str,
+) -> Result<(), IrregularityError> {
+    if ok && value.is_finite() {
+        Ok(())
+    } else {
+        Err(IrregularityError::InvalidParameter {
+            field,
+            value,
+            reason,
+        })
+    }
+}
+
+/// A measured (or synthetic) rail profile: samples x in mm (strictly
+/// increasing) and r in mm (**positive = dip**), at any spacing. Between
+/// samples r is linear; outside [x_first, x_last] it is zero.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "ProfileRaw")]
+pub struct MeasuredProfile {
+    x_mm: Vec<f64>,
+    r_mm: Vec<f64>,
+}
+
+#[derive(Deserialize)]
+struct ProfileRaw {
+    x_mm: Vec<f64>,
+    r_mm: Vec<f64>,
+}
+
+impl TryFrom<ProfileRaw> for MeasuredProfile {
+    type Error = IrregularityError;
+    fn try_from(raw: ProfileRaw) -> Result<Self, Self::Error> {
+        MeasuredProfile::new(raw.x_mm, raw.r_mm)
+    }
+}
+
+/// Deviations of a profile from the straightedge laid on its end points, mm.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Straightedge {
+    /// Largest dip below the chord (≥ 0), mm.
+    pub max_dip_mm: f64,
+    /// Largest rise above the chord (≥ 0), mm.
+    pub max_rise_mm: f64,
+}
+
+/// An acceptance band on a straightedge: dip ≤ `max_dip_mm`, rise ≤ `max_rise_mm`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct AcceptanceBand {
+    /// Largest dip allowed, mm (≥ 0).
+    pub max_dip_mm: f64,
+    /// Largest rise allowed, mm (≥ 0).
+    pub max_rise_mm: f64,
+}
+
+impl Default for AcceptanceBand {
+    /// −0.2 mm (dip) / +0.3 mm (rise) on a 1 m straightedge: the band the
+    /// shipped synthetic welds in `data/welds/` are labelled against.
+    fn default() -> Self {
+        Self {
+            max_dip_mm: 0.2,
+            max_rise_mm: 0.3,
+        }
+    }
+}
+
+impl Straightedge {
+    /// Whether both deviations lie within `band`.
+    pub fn within(&self, band: &AcceptanceBand) -> bool {
+        self.max_dip_mm <= band.max_dip_mm && self.max_rise_mm <= band.max_rise_mm
+    }
+}
+
+impl MeasuredProfile {
+    /// Validates and wraps samples: at least 2, equal lengths, all finite, x
+    /// strictly increasing. Errors name the sample index.
+    pub fn new(x_mm: Vec<f64>, r_mm: Vec<f64>) -> Result<Self, IrregularityError> {
+        if x_mm.len() != r_mm.len() {
+            return Err(IrregularityError::LengthMismatch {
+                x_len: x_mm.len(),
+                r_len: r_mm.len(),
+            });
+        }
+        if x_mm.len() < 2 {
+            return Err(IrregularityError::TooFewPoints { found: x_mm.len() });
+        }
+        for (i, (&x, &r)) in x_mm.iter().zip(&r_mm).enumerate() {
+            if !x.is_finite() {
+                return Err(IrregularityError::NonFiniteSample {
+                    field: "x_mm",
+                    index: i,
+                    value: x,
+                });
+            }
+            if !r.is_finite() {
+                return Err(IrregularityError::NonFiniteSample {
+                    field: "r_mm",
+                    index: i,
+                    value: r,
+                });
+            }
+            if i > 0 {
+                let p = x_mm[i - 1];
+                if x == p {
+                    return Err(IrregularityError::DuplicateX { index: i, x_mm: x });
+                }
+                if x < p {
+                    return Err(IrregularityError::UnsortedX {
+                        index: i,
+                        x_mm: x,
+                        previous_x_mm: p,
+                    });
+                }
+            }
+        }
+        Ok(Self { x_mm, r_mm })
+    }
+
+    /// Sample positions, mm.
+    pub fn x_mm(&self) -> &[f64] {
+        &self.x_mm
+    }
+
+    /// Sample values, mm, positive = dip.
+    pub fn r_mm(&self) -> &[f64] {
+        &self.r_mm
+    }
+
+    /// Length x_last − x_first, mm.
+    pub fn length_mm(&self) -> f64 {
+        self.x_mm[self.x_mm.len() - 1] - self.x_mm[0]
+    }
+
+    /// r at `x_mm` by linear interpolation, mm (positive = dip); zero outside
+    /// the profile. O(log n) — for reference and tests; simulations use
+    /// [`RailProfile`].
+    pub fn r_at_mm(&self, x_mm: f64) -> f64 {
+        let n = self.x_mm.len();
+        if !(x_mm >= self.x_mm[0] && x_mm <= self.x_mm[n - 1]) {
+            return 0.0;
+        }
+        let j = self.x_mm.partition_point(|&v| v <= x_mm).clamp(1, n - 1);
+        let (x0, x1) = (self.x_mm[j - 1], self.x_mm[j]);
+        let (r0, r1) = (self.r_mm[j - 1], self.r_mm[j]);
+        r0 + (r1 - r0) * (x_mm - x0) / (x1 - x0)
+    }
+
+    /// Cumulative integrals C_i = ∫_{x_0}^{x_i} r dx (trapezoid rule, exact
+    /// for the piecewise-linear profile), mm².
+    fn cumulative(&self) -> Vec<f64> {
+        let mut c = Vec::with_capacity(self.x_mm.len());
+        c.push(0.0);
+        for i in 1..self.x_mm.len() {
+            let dx = self.x_mm[i] - self.x_mm[i - 1];
+            c.push(c[i - 1] + 0.5 * dx * (self.r_mm[i] + self.r_mm[i - 1]));
+        }
+        c
+    }
+
+    /// ∫_{−∞}^{u} r dx of the zero-extended piecewise-linear profile, mm².
+    fn integral_to(&self, cum: &[f64], u: f64) -> f64 {
+        let n = self.x_mm.len();
+        if u <= self.x_mm[0] {
+            return 0.0;
+        }
+        if u >= self.x_mm[n - 1] {
+            return cum[n - 1];
+        }
+        let j = self.x_mm.partition_point(|&v| v <= u).clamp(1, n - 1);
+        let x0 = self.x_mm[j - 1];
+        cum[j - 1] + 0.5 * (u - x0) * (self.r_mm[j - 1] + self.r_at_mm(u))
+    }
+
+    /// The contact-patch filter at `x_mm`, exactly: the mean of the
+    /// (zero-extended, piecewise-linear) profile over [x − L/2, x + L/2],
+    /// r_f(x) = (1/L)∫ r ds, mm. `length_mm` = L > 0.
+    pub fn moving_average_mm(&self, x_mm: f64, length_mm: f64) -> Result<f64, IrregularityError> {
+        param(
+            "length_mm",
+            length_mm,
+            length_mm > 0.0,
+            "must be finite and > 0",
+        )?;
+        param("x_mm", x_mm, true, "must be finite")?;
+        let cum = self.cumulative();
+        let h = 0.5 * length_mm;
+        Ok((self.integral_to(&cum, x_mm + h) - self.integral_to(&cum, x_mm - h)) / length_mm)
+    }
+
+    /// The profile minus the chord between its end points (so both ends are 0).
+    pub fn chord_removed(&self) -> MeasuredProfile {
+        let n = self.x_mm.len();
+        let (x0, x1) = (self.x_mm[0], self.x_mm[n - 1]);
+        let (r0, r1) = (self.r_mm[0], self.r_mm[n - 1]);
+        let r_mm = self
+            .x_mm
+            .iter()
+            .zip(&self.r_mm)
+            .map(|(&x, &r)| r - (r0 + (r1 - r0) * (x - x0) / (x1 - x0)))
+            .collect();
+        MeasuredProfile {
+            x_mm: self.x_mm.clone(),
+            r_mm,
+        }
+    }
+
+    /// Deviations from a straightedge laid on the profile's end points (for a
+    /// 1 m profile, the usual 1 m straightedge), on the raw samples.
+    pub fn straightedge(&self) -> Straightedge {
+        let d = self.chord_removed();
+        let mut s = Straightedge {
+            max_dip_mm: 0.0,
+            max_rise_mm: 0.0,
+        };
+        for &r in &d.r_mm {
+            s.max_dip_mm = s.max_dip_mm.max(r);
+            s.max_rise_mm = s.max_rise_mm.max(-r);
+        }
+        s
+    }
+}
+
+/// Removal of a linear trend from a weld profile before use.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Detrend {
+    /// Use the samples as they are. Non-zero end values become steps to the
+    /// zero outside (smoothed by the filter, if any).
+    None,
+    /// Subtract the chord between the end points (default): the profile then
+    /// starts and ends at 0 and joins the smooth rail continuously, as a
+    /// straightedge measurement implies.
+    #[default]
+    Chord,
+}
+
+/// The contact-patch filter of Section 5 ("a continuous smoothing of five
+/// points (taking a 25 mm length)").
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum ContactFilter {
+    /// No filtering.
+    None,
+    /// Moving average over `length_mm`, computed exactly as the integral of
+    /// the piecewise-linear profile over [x − L/2, x + L/2] divided by L (the
+    /// continuous form of the paper's 5-point average of 5 mm samples).
+    /// Its transfer function is sin(πL/λ)/(πL/λ) for wavelength λ.
+    MovingAverage {
+        /// Window length L, mm (> 0).
+        length_mm: f64,
+    },
+}
+
+impl ContactFilter {
+    /// The paper's window, 25 mm.
+    pub const PAPER_LENGTH_MM: f64 = 25.0;
+}
+
+impl Default for ContactFilter {
+    /// `MovingAverage { length_mm: 25.0 }` (paper, Section 5).
+    fn default() -> Self {
+        ContactFilter::MovingAverage {
+            length_mm: Self::PAPER_LENGTH_MM,
+        }
+    }
+}
+
+/// Which point of the weld profile the [`Placement`] positions.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum WeldAnchor {
+    /// The deepest point (largest r) of the detrended, filtered profile
+    /// (default; the paper places "the dip" relative to the sleeper).
+    #[default]
+    DeepestPoint,
+    /// The middle of the profile's x range.
+    Centre,
+    /// A given profile abscissa, mm (within the profile).
+    ProfileX {
+        /// Abscissa in the profile's own x, mm.
+        x_mm: f64,
+    },
+}
+
+/// Where the weld's anchor sits along the simulated track: at
+/// x = `first_sleeper_m` + (`bay` + `fraction_of_spacing`)·`sleeper_spacing_m`.
+/// Sleepers are at `first_sleeper_m` + k·L; `fraction_of_spacing` 0 puts the
+/// anchor over a sleeper, 0.5 at midspan (paper, Fig. 16: 0L … 0.75L).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Placement {
+    /// Sleeper spacing L, m (> 0).
+    pub sleeper_spacing_m: f64,
+    /// Position along the simulated track of the sleeper where bay 0 starts, m.
+    pub first_sleeper_m: f64,
+    /// Bay index counted from that sleeper.
+    pub bay: u32,
+    /// Position within the bay as a fraction of L, in [0, 1).
+    pub fraction_of_spacing: f64,
+}
+
+impl Placement {
+    /// A validated placement (see the field docs).
+    pub fn new(
+        sleeper_spacing_m: f64,
+        first_sleeper_m: f64,
+        bay: u32,
+        fraction_of_spacing: f64,
+    ) -> Result<Self, IrregularityError> {
+        let p = Self {
+            sleeper_spacing_m,
+            first_sleeper_m,
+            bay,
+            fraction_of_spacing,
+        };
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// Checks the ranges.
+    pub fn validate(&self) -> Result<(), IrregularityError> {
+        param(
+            "sleeper_spacing_m",
+            self.sleeper_spacing_m,
+            self.sleeper_spacing_m > 0.0,
+            "must be finite and > 0",
+        )?;
+        param(
+            "first_sleeper_m",
+            self.first_sleeper_m,
+            true,
+            "must be finite",
+        )?;
+        param(
+            "fraction_of_spacing",
+            self.fraction_of_spacing,
+            (0.0..1.0).contains(&self.fraction_of_spacing),
+            "must be in [0, 1)",
+        )
+    }
+
+    /// Anchor position along the track, m.
+    pub fn anchor_m(&self) -> f64 {
+        self.first_sleeper_m
+            + (f64::from(self.bay) + self.fraction_of_spacing) * self.sleeper_spacing_m
+    }
+}
+
+/// A weld: a profile (r positive = dip), its treatment and its placement.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Weld {
+    /// The profile, x and r in mm, r positive = dip.
+    pub profile: MeasuredProfile,
+    /// Trend removal (default: chord).
+    #[serde(default)]
+    pub detrend: Detrend,
+    /// Contact-patch filter (default: 25 mm moving average).
+    #[serde(default)]
+    pub filter: ContactFilter,
+    /// Which profile point the placement positions (default: deepest point).
+    #[serde(default)]
+    pub anchor: WeldAnchor,
+    /// Position relative to the sleepers.
+    pub placement: Placement,
+    /// Step of the precomputed grid, mm (> 0; default 1 mm).
+    #[serde(default = "default_grid_step_mm")]
+    pub grid_step_mm: f64,
+}
+
+fn default_grid_step_mm() -> f64 {
+    1.0
+}
+
+impl Weld {
+    /// A weld with the defaults: chord removed, 25 mm moving average, deepest
+    /// point anchored, 1 mm grid.
+    pub fn new(profile: MeasuredProfile, placement: Placement) -> Self {
+        Self {
+            profile,
+            detrend: Detrend::default(),
+            filter: ContactFilter::default(),
+            anchor: WeldAnchor::default(),
+            placement,
+            grid_step_mm: default_grid_step_mm(),
+        }
+    }
+}
+
+/// A wheel flat, Eq. (8): r = d/2·(1 − cos(2π z/l)) for 0 ≤ z ≤ l (mm, r
+/// positive = dip: the flat lowers the wheel like a rail dip), where z is the
+/// distance rolled since the flat's leading edge met the rail. Met at
+/// x = `first_contact_m` + k·2πR (k = 0, 1, …) when `wheel_radius_m` = R is
+/// given, else once. Not filtered (the paper applies Eq. 8 directly).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WheelFlat {
+    /// Depth d, mm (≥ 0). Paper: 2 mm (Fig. 6), 0.9 mm (Fig. 8).
+    pub depth_mm: f64,
+    /// Length l, mm (> 0). Paper: 150 mm (Fig. 6), 100 mm (Fig. 8).
+    pub length_mm: f64,
+    /// Track position of the first meeting of the flat's leading edge, m.
+    pub first_contact_m: f64,
+    /// Wheel radius R, m, for repetition every 2πR; `None` = the flat is met once.
+    pub wheel_radius_m: Option<f64>,
+}
+
+impl WheelFlat {
+    /// Checks the ranges (and that the flat is shorter than the circumference).
+    pub fn validate(&self) -> Result<(), IrregularityError> {
+        param(
+            "depth_mm",
+            self.depth_mm,
+            self.depth_mm >= 0.0,
+            "must be finite and ≥ 0",
+        )?;
+        param(
+            "length_mm",
+            self.length_mm,
+            self.length_mm > 0.0,
+            "must be finite and > 0",
+        )?;
+        param(
+            "first_contact_m",
+            self.first_contact_m,
+            true,
+            "must be finite",
+        )?;
+        if let Some(r) = self.wheel_radius_m {
+            param("wheel_radius_m", r, r > 0.0, "must be finite and > 0")?;
+            param(
+                "wheel_radius_m",
+                r,
+                2.0 * std::f64::consts::PI * r * 1e3 > self.length_mm,
+                "circumference must exceed the flat's length",
+            )?;
+        }
+        Ok(())
+    }
+
+    /// Eq. (8) at distance z (mm) from the leading edge, mm; 0 outside [0, l].
+    pub fn r_of_z_mm(&self, z_mm: f64) -> f64 {
+        if (0.0..=self.length_mm).contains(&z_mm) {
+            0.5 * self.depth_mm * (1.0 - (2.0 * std::f64::consts::PI * z_mm / self.length_mm).cos())
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The rail irregularity of a simulation (r positive = dip).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Irregularity {
+    /// Smooth rail, r = 0.
+    #[default]
+    None,
+    /// A weld profile.
+    Weld(Weld),
+    /// A wheel flat, Eq. (8).
+    Flat(WheelFlat),
+    /// The sum of several irregularities.
+    Sum {
+        /// The terms.
+        parts: Vec<Irregularity>,
+    },
+}
+
+impl Irregularity {
+    /// Validates and precomputes: welds are detrended, filtered and sampled
+    /// on their grid; flats are kept in closed form.
+    pub fn prepare(&self) -> Result<RailProfile, IrregularityError> {
+        let mut parts = Vec::new();
+        self.collect(&mut parts)?;
+        Ok(RailProfile { parts })
+    }
+
+    fn collect(&self, out: &mut Vec<Part>) -> Result<(), IrregularityError> {
+        match self {
+            Irregularity::None => {}
+            Irregularity::Weld(w) => out.push(Part::Grid(GridPart::from_weld(w)?)),
+            Irregularity::Flat(f) => {
+                f.validate()?;
+                out.push(Part::Flat(FlatPart {
+                    depth_half_m: 0.5 * f.depth_mm * 1e-3,
+                    length_m: f.length_mm * 1e-3,
+                    k: 2.0 * std::f64::consts::PI / (f.length_mm * 1e-3),
+                    start_m: f.first_contact_m,
+                    period_m: f.wheel_radius_m.map(|r| 2.0 * std::f64::consts::PI * r),
+                }))
+            }
+            Irregularity::Sum { parts } => {
+                for p in parts {
+                    p.collect(out)?;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Prepared irregularity: r(x) in SI, O(1) per evaluation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RailProfile {
+    parts: Vec<Part>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Part {
+    Grid(GridPart),
+    Flat(FlatPart),
+}
+
+/// r on a uniform grid x_j = x0 + j·dx (m), linear in between, 0 outside.
+#[derive(Debug, Clone, PartialEq)]
+struct GridPart {
+    x0_m: f64,
+    inv_dx: f64,
+    dx_m: f64,
+    values_m: Vec<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct FlatPart {
+    depth_half_m: f64,
+    length_m: f64,
+    k: f64,
+    start_m: f64,
+    period_m: Option<f64>,
+}
+
+impl GridPart {
+    fn from_weld(w: &Weld) -> Result<Self, IrregularityError> {
+        w.placement.validate()?;
+        let g = w.grid_step_mm;
+        param("grid_step_mm", g, g > 0.0, "must be finite and > 0")?;
+        let half = match w.filter {
+            ContactFilter::None => 0.0,
+            ContactFilter::MovingAverage { length_mm } => {
+                param(
+                    "filter.length_mm",
+                    length_mm,
+                    length_mm > 0.0,
+                    "must be finite and > 0",
+                )?;
+                0.5 * length_mm
+            }
+        };
+        let prof = match w.detrend {
+            Detrend::None => w.profile.clone(),
+            Detrend::Chord => w.profile.chord_removed(),
+        };
+        let x = prof.x_mm();
+        let (first, last) = (x[0], x[x.len() - 1]);
+        // Grid aligned on the first sample, covering the filtered support.
+        let pad = (half / g).ceil();
+        let points = ((last - first) / g).ceil() + 2.0 * pad + 1.0;
+        if !points.is_finite() || points > MAX_GRID_POINTS as f64 {
+            return Err(IrregularityError::TooManyGridPoints {
+                points,
+                max: MAX_GRID_POINTS,
+            });
+        }
+        let points = points as usize;
+        let u0 = first - pad * g;
+        let cum = prof.cumulative();
+        let values_mm: Vec<f64> = (0..points)
+            .map(|j| {
+                let u = u0 + j as f64 * g;
+                if half > 0.0 {
+                    (prof.integral_to(&cum, u + half) - prof.integral_to(&cum, u - half))
+                        / (2.0 * half)
+                } else {
+                    prof.r_at_mm(u)
+                }
+            })
+            .collect();
+        let anchor_u = match w.anchor {
+            WeldAnchor::Centre => 0.5 * (first + last),
+            WeldAnchor::ProfileX { x_mm } => {
+                if !(x_mm >= first && x_mm <= last) {
+                    return Err(IrregularityError::AnchorOutsideProfile {
+                        x_mm,
+                        first_mm: first,
+                        last_mm: last,
+                    });
+                }
+                x_mm
+            }
+            WeldAnchor::DeepestPoint => {
+                let (j, _) = values_mm
+                    .iter()
+                    .enumerate()
+                    .fold((0, f64::NEG_INFINITY), |(bj, bv), (j, &v)| {
+                        if v > bv { (j, v) } else { (bj, bv) }
+                    });
+                u0 + j as f64 * g
+            }
+        };
+        let dx_m = g * 1e-3;
+        Ok(Self {
+            x0_m: w.placement.anchor_m() + (u0 - anchor_u) * 1e-3,
+            inv_dx: 1.0 / dx_m,
+            dx_m,
+            values_m: values_mm.iter().map(|v| v * 1e-3).collect(),
+        })
+    }
+
+    #[inline]
+    fn eval(&self, x_m: f64) -> f64 {
+        let s = (x_m - self.x0_m) * self.inv_dx;
+        let last = (self.values_m.len() - 1) as f64;
+        if !(s >= 0.0 && s <= last) {
+            return 0.0;
+        }
+        let j = (s as usize).min(self.values_m.len() - 2);
+        let f = s - j as f64;
+        self.values_m[j] + f * (self.values_m[j + 1] - self.values_m[j])
+    }
+}
+
+impl FlatPart {
+    #[inline]
+    fn eval(&self, x_m: f64) -> f64 {
+        let mut z = x_m - self.start_m;
+        if z.is_nan() || z < 0.0 {
+            return 0.0;
+        }
+        if let Some(p) = self.period_m {
+            z -= (z / p).floor() * p;
+        }
+        if z <= self.length_m {
+            self.depth_half_m * (1.0 - (self.k * z).cos())
+        } else {
+            0.0
+        }
+    }
+}
+
+impl RailProfile {
+    /// A smooth rail (r = 0 everywhere).
+    pub fn smooth() -> Self {
+        Self { parts: Vec::new() }
+    }
+
+    /// Irregularity r at track position `x_m` (m), in m, **positive = dip**.
+    /// O(1) per call (per component). Zero outside every component; 0 for a
+    /// NaN input.
+    #[inline]
+    pub fn r_m(&self, x_m: f64) -> f64 {
+        let mut r = 0.0;
+        for p in &self.parts {
+            r += match p {
+                Part::Grid(g) => g.eval(x_m),
+                Part::Flat(f) => f.eval(x_m),
+            };
+        }
+        r
+    }
+
+    /// Track interval [start, end] (m) outside which r = 0, or `None` if r is
+    /// zero everywhere; a repeating flat extends to +∞.
+    pub fn support_m(&self) -> Option<(f64, f64)> {
+        let mut acc: Option<(f64, f64)> = None;
+        for p in &self.parts {
+            let (a, b) = match p {
+                Part::Grid(g) => (g.x0_m, g.x0_m + (g.values_m.len() - 1) as f64 * g.dx_m),
+                Part::Flat(f) => (
+                    f.start_m,
+                    if f.period_m.is_some() {
+                        f64::INFINITY
+                    } else {
+                        f.start_m + f.length_m
+                    },
+                ),
+            };
+            acc = Some(acc.map_or((a, b), |(lo, hi)| (lo.min(a), hi.max(b))));
+        }
+        acc
+    }
+}
+
+/// Length unit of a CSV column.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LengthUnit {
+    /// Millimetres (default).
+    #[default]
+    Millimetres,
+    /// Metres.
+    Metres,
+}
+
+impl LengthUnit {
+    fn to_mm(self) -> f64 {
+        match self {
+            LengthUnit::Millimetres => 1.0,
+            LengthUnit::Metres => 1e3,
+        }
+    }
+}
+
+/// Sign convention of the r column in a CSV file.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SignConvention {
+    /// r positive = dip (the paper's and the core's convention; default).
+    #[default]
+    DipPositive,
+    /// Surface height, positive up (a dip is negative): negated on reading.
+    HeightUp,
+}
+
+/// How to read a profile CSV.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct CsvOptions {
+    /// Unit of the x column (default mm).
+    pub x_unit: LengthUnit,
+    /// Unit of the r column (default mm).
+    pub r_unit: LengthUnit,
+    /// Sign of the r column (default dip positive).
+    pub sign: SignConvention,
+}
+
+/// Profile CSV errors; `line` is 1-based.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CsvError {
+    /// A data line has fewer than two fields.
+    #[error("line {line}: expected two columns (x, r), found {found}")]
+    TooFewColumns { line: usize, found: usize },
+    /// A data line has more than two fields.
+    #[error("line {line}: expected two columns (x, r), found {found}")]
+    TooManyColumns { line: usize, found: usize },
+    /// A field is not a number (decimal point, not comma).
+    #[error("line {line}, column {column}: '{text}' is not a number")]
+    NotANumber {
+        line: usize,
+        column: usize,
+        text: String,
+    },
+    /// A field is NaN or infinite (also after unit conversion).
+    #[error("line {line}, column {column}: '{text}' is not a finite number")]
+    NonFinite {
+        line: usize,
+        column: usize,
+        text: String,
+    },
+    /// Same x as the previous data line.
+    #[error("line {line}: duplicate x = {x_mm} mm (same as line {previous_line})")]
+    DuplicateX {
+        line: usize,
+        previous_line: usize,
+        x_mm: f64,
+    },
+    /// x smaller than on the previous data line.
+    #[error(
+        "line {line}: x = {x_mm} mm is smaller than {previous_x_mm} mm on line {previous_line}; x must increase"
+    )]
+    UnsortedX {
+        line: usize,
+        previous_line: usize,
+        x_mm: f64,
+        previous_x_mm: f64,
+    },
+    /// Fewer than two data lines.
+    #[error("need at least 2 data lines, found {found}")]
+    TooFewPoints { found: usize },
+}
+
+fn is_separator(c: char) -> bool {
+    c == ',' || c == ';' || c.is_whitespace()
+}
+
+/// Parses profile text with two numeric columns (x, r) into a
+/// [`MeasuredProfile`] (mm, r positive = dip).
+///
+/// - Separators: comma, semicolon, tab or other whitespace (runs count once);
+///   numbers use a decimal point.
+/// - Blank lines and lines starting with `#` are skipped anywhere. Before the
+///   first data line, lines whose first field is not a number are headers and
+///   skipped; after it, such a line is an error.
+/// - Units per [`CsvOptions`] (mm by default); the sign switch negates r for
+///   height-up data.
+/// - x must increase strictly; errors name the 1-based line.
+///
+/// Never panics, whatever the text.
+pub fn parse_profile_csv(text: &str, options: &CsvOptions) -> Result<MeasuredProfile, CsvError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let (sx, sr) = (
+        options.x_unit.to_mm(),
+        options.r_unit.to_mm()
+            * match options.sign {
+                SignConvention::DipPositive => 1.0,
+                SignConvention::HeightUp => -1.0,
+            },
+    );
+    let mut x_mm = Vec::new();
+    let mut r_mm = Vec::new();
+    let mut prev_line = 0;
+    for (i, raw) in text.lines().enumerate() {
+        let line = i + 1;
+        let s = raw.trim();
+        if s.is_empty() || s.starts_with('#') {
+            continue;
+        }
+        let mut fields = s.split(is_separator).filter(|f| !f.is_empty());
+        let mut vals = [0.0f64; 2];
+        let mut found = 0usize;
+        for (col, f) in fields.by_ref().take(2).enumerate() {
+            found += 1;
+            match f.parse::<f64>() {
+                Ok(v) if v.is_finite() => {
+                    let v = v * if col == 0 { sx } else { sr };
+                    if !v.is_finite() {
+                        return Err(CsvError::NonFinite {
+                            line,
+                            column: col + 1,
+                            text: f.to_string(),
+                        });
+                    }
+                    vals[col] = v;
+                }
+                Ok(_) => {
+                    return Err(CsvError::NonFinite {
+                        line,
+                        column: col + 1,
+                        text: f.to_string(),
+                    });
+                }
+                Err(_) => {
+                    if col == 0 && x_mm.is_empty() {
+                        // Header line before the data.
+                        found = usize::MAX;
+                        break;
+                    }
+                    return Err(CsvError::NotANumber {
+                        line,
+                        column: col + 1,
+                        text: f.to_string(),
+                    });
+                }
+            }
+        }
+        if found == usize::MAX {
+            continue;
+        }
+        let extra = fields.count();
+        if extra > 0 {
+            return Err(CsvError::TooManyColumns {
+                line,
+                found: 2 + extra,
+            });
+        }
+        if found < 2 {
+            return Err(CsvError::TooFewColumns { line, found });
+        }
+        if let Some(&p) = x_mm.last() {
+            if vals[0] == p {
+                return Err(CsvError::DuplicateX {
+                    line,
+                    previous_line: prev_line,
+                    x_mm: vals[0],
+                });
+            }
+            if vals[0] < p {
+                return Err(CsvError::UnsortedX {
+                    line,
+                    previous_line: prev_line,
+                    x_mm: vals[0],
+                    previous_x_mm: p,
+                });
+            }
+        }
+        x_mm.push(vals[0]);
+        r_mm.push(vals[1]);
+        prev_line = line;
+    }
+    if x_mm.len() < 2 {
+        return Err(CsvError::TooFewPoints { found: x_mm.len() });
+    }
+    // Already validated line by line.
+    Ok(MeasuredProfile { x_mm, r_mm })
+}
