@@ -684,12 +684,12 @@ impl GridPart {
                 x_mm
             }
             WeldAnchor::DeepestPoint => {
-                let (j, _) = values_mm
-                    .iter()
-                    .enumerate()
-                    .fold((0, f64::NEG_INFINITY), |(bj, bv), (j, &v)| {
+                let (j, _) = values_mm.iter().enumerate().fold(
+                    (0, f64::NEG_INFINITY),
+                    |(bj, bv), (j, &v)| {
                         if v > bv { (j, v) } else { (bj, bv) }
-                    });
+                    },
+                );
                 u0 + j as f64 * g
             }
         };
