@@ -13,19 +13,22 @@
 //!   |y_new,i|)), and the 4th-order continuous extension for dense output
 //!   (Hairer et al. §II.6).
 //!
-//! **Dense output** serves two things without ever shortening a step:
-//! sampling on a fixed output grid ([`OutputGrid`], e.g. every Δx/V) and
-//! **event location**. An [`OdeSystem`] may declare scalar event functions
+//! **Dense output** serves two things: sampling on a fixed output grid
+//! ([`OutputGrid`], e.g. every Δx/V), which never changes the steps taken,
+//! and **event location**. An [`OdeSystem`] may declare scalar event functions
 //! g_i(t, y); a sign change of some g_i across a step is located on the dense
 //! output by a bracketing root finder (Illinois false position with a
 //! bisection safeguard) to [`SolverOptions::event_time_tol`] (default 1e-9 in
-//! the system's time unit), the step is cut there and [`Solver::advance`]
-//! returns [`Stop::Event`]. For the wheel–rail contact, g = δ = x_w − y − r
-//! (Eq. 7): a [`Crossing::Falling`] event is a loss of contact, a
-//! [`Crossing::Rising`] one is re-contact. The reported event time is the end
-//! of the final bracket that lies on the **new** side (so g at the returned
-//! state already has the new sign), and the next step restarts from there
-//! with a fresh f evaluation: no stage straddles the kink of Eq. (7).
+//! the system's time unit). Because the stages of a step that straddles the
+//! event mix both sides of a non-smooth RHS, that step is then **discarded
+//! and redone** so that a step ends on the located root (repeating the
+//! location on the shorter step if needed); the step that ends within the
+//! tolerance after the root is accepted, and [`Solver::advance`] returns
+//! [`Stop::Event`] with the solver sitting there, on the new side of g, with
+//! its full-order state. The next `advance` restarts from there with a fresh f
+//! evaluation, so the caller can switch the system's mode in between. For the
+//! wheel–rail contact, g = δ = x_w − y − r (Eq. 7): a [`Crossing::Falling`]
+//! event is a loss of contact, a [`Crossing::Rising`] one is re-contact.
 //!
 //! Limits: only forward integration (t_end ≥ t); two sign changes of the same
 //! g inside one step cancel and go unseen, so bound the step with `h_max`
