@@ -139,6 +139,26 @@ impl PoleResidueModel {
         v
     }
 
+    /// Geometric mean of the pole moduli, (Π|p_k|)^{1/n} (rad/s): the
+    /// natural `s_scale` for [`PoleResidueModel::to_polynomial`], making the
+    /// constant coefficient a_n = 1 so that the low- and high-frequency ends
+    /// of Eq. (1) and the c coefficients of Eq. (4b) are balanced. 1.0 for a
+    /// model without poles.
+    pub fn pole_scale(&self) -> f64 {
+        let n = self.order();
+        if n == 0 {
+            return 1.0;
+        }
+        let log_sum: f64 = self.real_poles.iter().map(|p| p.abs().ln()).sum::<f64>()
+            + self
+                .pair_poles
+                .iter()
+                .map(|p| 2.0 * p[0].hypot(p[1]).ln())
+                .sum::<f64>();
+        let g = (log_sum / n as f64).exp();
+        if g.is_finite() && g > 0.0 { g } else { 1.0 }
+    }
+
     /// Largest real part over all poles (rad/s); < 0 for a stable model,
     /// −∞ for a model without poles.
     pub fn max_real_part(&self) -> f64 {

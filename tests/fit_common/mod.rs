@@ -116,14 +116,17 @@ impl LumpedTrack {
         }
     }
 
-    /// The same with hysteretic loss factors (pad 0.29, ballast 1.0 as in
-    /// Table 1): α(0) is then complex.
+    /// The same with hysteretic pad damping (loss factor 0.29 as in
+    /// Table 1) and a lightly hysteretic ballast (0.1) on top of its viscous
+    /// damping: α(0) is then complex (phase ≈ −4°), so no real rational
+    /// function matches it at 0 Hz. (Table 1's ballast loss factor of 1 in
+    /// this single-support lumped model gives −40° at 10 Hz, far more than a
+    /// real track, whose rail spreads the load over several sleepers.)
     pub fn hysteretic() -> Self {
         LumpedTrack {
             eta_p: 0.29,
-            eta_b: 1.0,
             c_p: 1.0e4,
-            c_b: 0.0,
+            eta_b: 0.1,
             ..Self::viscous()
         }
     }
@@ -168,4 +171,18 @@ pub fn worst_rel(a: &[C64], b: &[C64]) -> (f64, usize) {
         .enumerate()
         .map(|(i, (x, y))| ((x - y).norm() / y.norm(), i))
         .fold((0.0, 0), |acc, v| if v.0 > acc.0 { v } else { acc })
+}
+
+/// 0 Hz plus `n − 1` log-spaced lines from `f_lo` to `f_max` (Hz): the low
+/// band, where the sleeper-passing frequency lies, gets as many lines per
+/// octave as the pinned–pinned band.
+pub fn log_lines(n: usize, f_lo: f64, f_max: f64) -> Vec<f64> {
+    let mut v = vec![0.0];
+    v.extend((0..n - 1).map(|i| f_lo * (f_max / f_lo).powf(i as f64 / (n - 2) as f64)));
+    v
+}
+
+/// Worst magnitude error (dB) over all bands of a report section.
+pub fn worst_mag_db(s: &wheelrail::fit::SectionErrors) -> f64 {
+    s.overall.as_ref().map(|o| o.mag_max_db).unwrap_or(0.0)
 }
