@@ -38,9 +38,10 @@ cargo fmt --check
 stage "lint native (cargo clippy --all-targets)"
 cargo clippy --all-targets -- -D warnings
 
-# src/wasm.rs and tests/web.rs only exist for wasm32: lint them there too.
-stage "lint wasm32 (cargo clippy --target wasm32-unknown-unknown --lib --tests)"
-cargo clippy --target wasm32-unknown-unknown --lib --tests -- -D warnings
+# src/wasm.rs and tests/web.rs only exist for wasm32: lint them there too (the
+# native-only test files are left out: under wasm32 their tests are dead code).
+stage "lint wasm32 (cargo clippy --target wasm32-unknown-unknown --lib --test web)"
+cargo clippy --target wasm32-unknown-unknown --lib --test web -- -D warnings
 
 stage "native tests (cargo test, incl. doctests)"
 cargo test
