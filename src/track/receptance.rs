@@ -1,0 +1,445 @@
+//! Point receptance α(x, ω) of an infinite rail on discrete supports.
+//!
+//! **Analytic model.** The rail is a free infinite Timoshenko beam
+//! ([`super::beam::BeamGreen`], Green's function G(x)) loaded by the force F at
+//! x₀ and by the support reactions at x_n = nL, n = −N … N. Each support has the
+//! dynamic stiffness K_s(ω) of [`Track::support_stiffness`], so its reaction on
+//! the rail is −K_s w_n. Superposition gives, for the support displacements,
+//!
+//! w_m + K_s Σ_n G(x_m − x_n) w_n = G(x_m − x₀) F,  m = −N … N,
+//!
+//! one complex linear system per frequency (its matrix does not depend on x₀,
+//! so it is factorised once for all positions), and then
+//!
+//! α(x₀, ω) = G(0) − K_s Σ_n G(x₀ − x_n) w_n / F.
+//!
+//! N is chosen per frequency by convergence ([`SupportTruncation::Auto`]):
+//! the support displacements decay away from the load, and N is raised until
+//! the outermost ones are below `rel_tol` of the largest ([`truncated`]).
+//!
+//! **N → ∞ in closed form** ([`periodic`], the default). Near the
+//! pinned–pinned frequency waves pass many bays with little decay and N must
+//! reach hundreds, so the sum is also taken over all supports exactly: the
+//! support equation is a discrete convolution on the lattice of sleepers, and
+//! the z-transform solves it (see [`periodic`]). The two agree (tested), which
+//! is the convergence statement for N.
+
+use super::beam::{BeamGreen, static_green};
+use super::{Track, TrackError, validate_frequencies, validate_positions};
+use crate::C64;
+use nalgebra::{DMatrix, DVector};
+use std::f64::consts::PI;
+
+/// How many supports on each side of the load the analytic model includes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SupportTruncation {
+    /// A fixed number N on each side.
+    Fixed(usize),
+    /// Chosen per frequency: N grows until |w_{±N}| ≤ `rel_tol` · max|w_n|,
+    /// at most `max_each_side`.
+    Auto {
+        /// Relative size of the outermost support displacement (-).
+        rel_tol: f64,
+        /// Upper bound on N.
+        max_each_side: usize,
+    },
+}
+
+impl Default for SupportTruncation {
+    /// `Auto { rel_tol: 1e-6, max_each_side: 400 }`: the truncated supports
+    /// carry reactions a millionth of the largest, so the receptance is
+    /// insensitive to N to about that level (tested).
+    fn default() -> Self {
+        SupportTruncation::Auto {
+            rel_tol: 1e-6,
+            max_each_side: 400,
+        }
+    }
+}
+
+/// A receptance computation: a track, positions along the rail and
+/// frequencies.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReceptanceProblem {
+    /// The track.
+    pub track: Track,
+    /// Load (and response) positions x (m), measured from a sleeper.
+    pub positions_m: Vec<f64>,
+    /// Frequencies (Hz), each > 0.
+    pub freq_hz: Vec<f64>,
+}
+
+/// Point receptances α(x, f) (m/N), one row per position.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Receptance {
+    /// Positions x (m).
+    pub positions_m: Vec<f64>,
+    /// Frequencies (Hz).
+    pub freq_hz: Vec<f64>,
+    /// `alpha[i][j]` = α(positions_m[i], freq_hz[j]) (m/N).
+    pub alpha: Vec<Vec<C64>>,
+    /// Supports on each side used at each frequency: `None` for all of them
+    /// (the infinite sum), or the N of a truncated sum, or the FE model's bays
+    /// on each side.
+    pub supports_each_side: Vec<Option<usize>>,
+}
+
+/// How the analytic model sums the support reactions.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum SupportSum {
+    /// Over all supports of the infinite track, exactly ([`periodic`]).
+    #[default]
+    Infinite,
+    /// Over N supports on each side ([`truncated`]).
+    Truncated(SupportTruncation),
+}
+
+/// The analytic model with the chosen support sum.
+pub fn analytic(problem: &ReceptanceProblem, sum: SupportSum) -> Result<Receptance, TrackError> {
+    match sum {
+        SupportSum::Infinite => periodic(problem),
+        SupportSum::Truncated(t) => truncated(problem, t),
+    }
+}
+
+/// Positions reduced into one bay, [0, L) or [−L/2, L/2).
+fn reduce(positions: &[f64], l: f64, centred: bool) -> Vec<f64> {
+    positions
+        .iter()
+        .map(|&x| {
+            let r = x.rem_euclid(l);
+            if centred && r >= 0.5 * l { r - l } else { r }
+        })
+        .collect()
+}
+
+/// The analytic model summed over all supports of the infinite periodic
+/// track, in closed form.
+///
+/// Write the free-beam Green's function as G(x) = Σ_j A_j e^{−ik_j|x|} and
+/// a_j = e^{−ik_j L} (|a_j| < 1). For the load at x₀ ∈ [0, L), the support
+/// equation w_m + K_s Σ_n G((m−n)L) w_n = g_m, g_m = G(mL − x₀), has the
+/// z-transform solution W(z) = Ĝ(z) / (1 + K_s H(z)) with
+///
+/// H(z) = Σ_j A_j (1 − a_j²) / (1 + a_j² − a_j u),  u = z + 1/z,
+/// Ĝ(z) = Σ_j A_j [c_j / (z − a_j) + b_j / (1 − a_j z)],
+/// b_j = e^{−ik_j x₀}, c_j = e^{−ik_j(L − x₀)}.
+///
+/// By Parseval, α(x₀) = G(0) − K_s Σ_n g_n w_n is a contour integral over
+/// |z| = 1 whose residues at z = a_j sum to G(0) exactly, leaving only the
+/// Floquet roots λ (|λ| < 1) of 1 + K_s H(λ) = 0:
+///
+/// α(x₀) = − Σ_λ Ĝ(λ) Ĝ(1/λ) / (λ H'(λ)),  H'(z) = H_u(u) (1 − 1/z²).
+///
+/// 1 + K_s H = 0 is a quadratic in u (two roots, one λ inside the unit
+/// circle for each), so each frequency costs a few complex operations.
+pub fn periodic(problem: &ReceptanceProblem) -> Result<Receptance, TrackError> {
+    problem.track.validate()?;
+    validate_positions(&problem.positions_m)?;
+    validate_frequencies(&problem.freq_hz)?;
+    let track = &problem.track;
+    let l = track.sleeper_spacing_m;
+    let local = reduce(&problem.positions_m, l, false);
+    let one = C64::new(1.0, 0.0);
+    let i = C64::new(0.0, 1.0);
+    let mut alpha = vec![Vec::with_capacity(problem.freq_hz.len()); local.len()];
+    for &f in &problem.freq_hz {
+        let singular = TrackError::Singular {
+            freq_hz: f,
+            model: "analytic",
+        };
+        let omega = 2.0 * PI * f;
+        let g = BeamGreen::new(&track.beam(omega), omega, C64::new(0.0, 0.0))
+            .ok_or(singular.clone())?;
+        let ks = track.support_stiffness(omega);
+        let a: [C64; 2] = std::array::from_fn(|j| (-i * g.k[j] * l).exp());
+        let e: [C64; 2] = std::array::from_fn(|j| ks * g.amp[j] * (one - a[j] * a[j]));
+        let s: [C64; 2] = std::array::from_fn(|j| one + a[j] * a[j]);
+        // (s1 − a1 u)(s2 − a2 u) + e1 (s2 − a2 u) + e2 (s1 − a1 u) = 0
+        let qa = a[0] * a[1];
+        let qb = -(a[0] * s[1] + a[1] * s[0] + e[0] * a[1] + e[1] * a[0]);
+        let qc = s[0] * s[1] + e[0] * s[1] + e[1] * s[0];
+        let roots_u = quadratic_roots(qa, qb, qc).ok_or(singular.clone())?;
+        let mut lambdas = Vec::with_capacity(2);
+        for u in roots_u {
+            let r = (u * u - 4.0).sqrt();
+            let z1 = (u + r) * 0.5;
+            let z2 = (u - r) * 0.5;
+            let lam = if z1.norm() < z2.norm() { z1 } else { z2 };
+            let hu: C64 = (0..2)
+                .map(|j| {
+                    let d = s[j] - a[j] * u;
+                    g.amp[j] * (one - a[j] * a[j]) * a[j] / (d * d)
+                })
+                .sum();
+            let dh = hu * (one - one / (lam * lam));
+            lambdas.push((lam, dh));
+        }
+        for (p, &x0) in local.iter().enumerate() {
+            let b: [C64; 2] = std::array::from_fn(|j| (-i * g.k[j] * x0).exp());
+            let c: [C64; 2] = std::array::from_fn(|j| (-i * g.k[j] * (l - x0)).exp());
+            let ghat = |z: C64| -> C64 {
+                (0..2)
+                    .map(|j| g.amp[j] * (c[j] / (z - a[j]) + b[j] / (one - a[j] * z)))
+                    .sum()
+            };
+            let mut v = C64::new(0.0, 0.0);
+            for &(lam, dh) in &lambdas {
+                v -= ghat(lam) * ghat(one / lam) / (lam * dh);
+            }
+            if !v.is_finite() {
+                return Err(TrackError::NonFinite {
+                    x_m: problem.positions_m[p],
+                    freq_hz: f,
+                    model: "analytic",
+                });
+            }
+            alpha[p].push(v);
+        }
+    }
+    Ok(Receptance {
+        positions_m: problem.positions_m.clone(),
+        freq_hz: problem.freq_hz.clone(),
+        alpha,
+        supports_each_side: vec![None; problem.freq_hz.len()],
+    })
+}
+
+/// Roots of a u² + b u + c = 0 (a ≠ 0), computed without cancellation.
+fn quadratic_roots(a: C64, b: C64, c: C64) -> Option<[C64; 2]> {
+    if a.norm() == 0.0 {
+        return None;
+    }
+    let sd = (b * b - a * c * 4.0).sqrt();
+    let q = if (b + sd).norm() >= (b - sd).norm() {
+        -(b + sd) * 0.5
+    } else {
+        -(b - sd) * 0.5
+    };
+    if q.norm() == 0.0 {
+        return None;
+    }
+    Some([q / a, c / q])
+}
+
+/// The analytic model summed over N supports on each side, N fixed or chosen
+/// by convergence.
+pub fn truncated(
+    problem: &ReceptanceProblem,
+    truncation: SupportTruncation,
+) -> Result<Receptance, TrackError> {
+    problem.track.validate()?;
+    validate_positions(&problem.positions_m)?;
+    validate_frequencies(&problem.freq_hz)?;
+    if let SupportTruncation::Auto { rel_tol, .. } = truncation
+        && !(rel_tol.is_finite() && rel_tol > 0.0 && rel_tol < 1.0)
+    {
+        return Err(TrackError::OutOfRange {
+            field: "truncation.rel_tol".into(),
+            value: rel_tol,
+            expected: "a number between 0 and 1".into(),
+        });
+    }
+    let track = &problem.track;
+    let l = track.sleeper_spacing_m;
+    // Work with positions reduced to [−L/2, L/2) so the supports sit
+    // symmetrically about the load.
+    let local = reduce(&problem.positions_m, l, true);
+    let np = local.len();
+    let mut alpha = vec![Vec::with_capacity(problem.freq_hz.len()); np];
+    let mut n_used = Vec::with_capacity(problem.freq_hz.len());
+    let mut n_guess = 12usize;
+    for &f in &problem.freq_hz {
+        let omega = 2.0 * PI * f;
+        let beam = track.beam(omega);
+        let green =
+            BeamGreen::new(&beam, omega, C64::new(0.0, 0.0)).ok_or(TrackError::Singular {
+                freq_hz: f,
+                model: "analytic",
+            })?;
+        let ks = track.support_stiffness(omega);
+        let (values, n) = match truncation {
+            SupportTruncation::Fixed(n) => (solve_supports(&green, ks, l, &local, n, f)?.0, n),
+            SupportTruncation::Auto {
+                rel_tol,
+                max_each_side,
+            } => {
+                let mut n = n_guess.clamp(4, max_each_side.max(4));
+                loop {
+                    let (vals, tail, decay) = solve_supports(&green, ks, l, &local, n, f)?;
+                    if tail <= rel_tol || n >= max_each_side {
+                        break (vals, n);
+                    }
+                    // Decay per bay estimated from the last half of the supports;
+                    // aim for the tolerance with a 25 % margin.
+                    let needed = if decay > 1e-9 {
+                        (rel_tol.ln() / -decay * 1.25).ceil() as usize
+                    } else {
+                        2 * n
+                    };
+                    n = needed.clamp(n + 4, max_each_side.max(4)).min(4 * n);
+                }
+            }
+        };
+        n_guess = ((n as f64) * 0.9) as usize;
+        for (i, v) in values.into_iter().enumerate() {
+            if !v.is_finite() {
+                return Err(TrackError::NonFinite {
+                    x_m: problem.positions_m[i],
+                    freq_hz: f,
+                    model: "analytic",
+                });
+            }
+            alpha[i].push(v);
+        }
+        n_used.push(Some(n));
+    }
+    Ok(Receptance {
+        positions_m: problem.positions_m.clone(),
+        freq_hz: problem.freq_hz.clone(),
+        alpha,
+        supports_each_side: n_used,
+    })
+}
+
+/// Solves the support system for N supports on each side. Returns the
+/// receptances at the local positions, the tail ratio max|w_{±N}| / max|w|,
+/// and the decay rate per bay estimated over the outer half.
+fn solve_supports(
+    green: &BeamGreen,
+    ks: C64,
+    l: f64,
+    local: &[f64],
+    n: usize,
+    freq_hz: f64,
+) -> Result<(Vec<C64>, f64, f64), TrackError> {
+    let m = 2 * n + 1;
+    // G at distances d·L, d = 0 … 2N (Toeplitz structure).
+    let gd: Vec<C64> = (0..m).map(|d| green.eval(d as f64 * l)).collect();
+    let mut a = DMatrix::<C64>::from_fn(m, m, |i, j| ks * gd[i.abs_diff(j)]);
+    for i in 0..m {
+        a[(i, i)] += C64::new(1.0, 0.0);
+    }
+    let rhs = DMatrix::<C64>::from_fn(m, local.len(), |i, p| {
+        let xi = (i as f64 - n as f64) * l;
+        green.eval(xi - local[p])
+    });
+    let lu = a.lu();
+    let w = lu.solve(&rhs).ok_or(TrackError::Singular {
+        freq_hz,
+        model: "analytic",
+    })?;
+    let g0 = green.eval(0.0);
+    let mut out = Vec::with_capacity(local.len());
+    let mut tail = 0.0f64;
+    let mut decay = f64::INFINITY;
+    for (p, &x0) in local.iter().enumerate() {
+        let col = w.column(p);
+        let mut s = C64::new(0.0, 0.0);
+        for i in 0..m {
+            let xi = (i as f64 - n as f64) * l;
+            s += green.eval(x0 - xi) * col[i];
+        }
+        out.push(g0 - ks * s);
+        let wmax = col.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        if wmax > 0.0 {
+            let edge = col[0].norm().max(col[m - 1].norm());
+            tail = tail.max(edge / wmax);
+            let half = col[n / 2].norm().max(col[m - 1 - n / 2].norm());
+            if edge > 0.0 && half > 0.0 && n >= 2 {
+                decay = decay.min((half / edge).ln() / ((n - n / 2) as f64));
+            }
+        }
+    }
+    if !decay.is_finite() {
+        decay = 0.0;
+    }
+    Ok((out, tail, decay))
+}
+
+/// Static compliance w(x₀)/F (m/N) of the same discretely supported rail,
+/// solved statically: the static beam kernel g(x) = |x|³/(12EI) − |x|/(2κGA)
+/// superposed over the load and `n_each_side` support reactions R_n = K_s(0) w_n,
+/// closed by a rigid-body motion a + bx and the equilibrium conditions
+/// Σ R_n = F, Σ R_n x_n = F x₀. Damping enters as at ω → 0 (a hysteretic track
+/// has a complex static compliance).
+pub fn static_compliance(track: &Track, x0: f64, n_each_side: usize) -> Result<C64, TrackError> {
+    track.validate()?;
+    let l = track.sleeper_spacing_m;
+    let beam = track.beam(0.0);
+    let ks = track.support_stiffness(0.0);
+    let m = 2 * n_each_side + 1;
+    let dim = m + 2;
+    let xs: Vec<f64> = (0..m)
+        .map(|i| (i as f64 - n_each_side as f64) * l)
+        .collect();
+    let g = |x: f64| static_green(beam.ei, beam.kga, x);
+    let one = C64::new(1.0, 0.0);
+    // Unknowns: R_0..R_{m-1}, a, b. Scale rows by K_s to keep them O(1).
+    let mut a = DMatrix::<C64>::zeros(dim, dim);
+    let mut rhs = DVector::<C64>::zeros(dim);
+    for i in 0..m {
+        // R_i / K_s + Σ_n R_n g(x_i − x_n) − a − b x_i = F g(x_i − x₀), with F = 1.
+        a[(i, i)] += one / ks;
+        for n in 0..m {
+            a[(i, n)] += g(xs[i] - xs[n]);
+        }
+        a[(i, m)] = -one;
+        a[(i, m + 1)] = C64::new(-xs[i], 0.0);
+        rhs[i] = g(xs[i] - x0);
+    }
+    for n in 0..m {
+        a[(m, n)] = one;
+        a[(m + 1, n)] = C64::new(xs[n], 0.0);
+    }
+    rhs[m] = one;
+    rhs[m + 1] = C64::new(x0, 0.0);
+    let sol = a.lu().solve(&rhs).ok_or(TrackError::Singular {
+        freq_hz: 0.0,
+        model: "static",
+    })?;
+    let mut w = g(0.0) + sol[m] + sol[m + 1] * x0;
+    for n in 0..m {
+        w -= sol[n] * g(x0 - xs[n]);
+    }
+    Ok(w)
+}
+
+/// Drive-point receptance (m/N) of the same rail on a continuous foundation:
+/// the supports smeared over the spacing, foundation stiffness per length
+/// s(ω) = K_s(ω)/L (pad, sleeper mass and ballast all per unit length).
+/// Closed form of [`BeamGreen`] with s ≠ 0; the limit of the discrete model
+/// for L → 0.
+pub fn continuous_foundation(track: &Track, freq_hz: f64) -> Result<C64, TrackError> {
+    track.validate()?;
+    validate_frequencies(&[freq_hz])?;
+    let omega = 2.0 * PI * freq_hz;
+    let s = track.support_stiffness(omega) / track.sleeper_spacing_m;
+    let g = BeamGreen::new(&track.beam(omega), omega, s).ok_or(TrackError::Singular {
+        freq_hz,
+        model: "continuous",
+    })?;
+    Ok(g.eval(0.0))
+}
+
+/// Frequencies from `lo` to `hi` (Hz), `n` points, linearly spaced.
+pub fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    match n {
+        0 => vec![],
+        1 => vec![lo],
+        _ => (0..n)
+            .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+            .collect(),
+    }
+}
+
+/// Frequencies from `lo` to `hi` (Hz), `n` points, logarithmically spaced.
+pub fn logspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    match n {
+        0 => vec![],
+        1 => vec![lo],
+        _ => (0..n)
+            .map(|i| lo * (hi / lo).powf(i as f64 / (n - 1) as f64))
+            .collect(),
+    }
+}
