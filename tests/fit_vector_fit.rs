@@ -9,8 +9,11 @@ use wheelrail::fit::{
     VectorFitOptions, fit,
 };
 
+/// Poles with their original index, sorted for matching.
+type Indexed<T> = Vec<(T, usize)>;
+
 /// Sorted poles (real ones by value, pairs by imaginary part) for matching.
-fn sorted(m: &PoleResidueModel) -> (Vec<(f64, usize)>, Vec<([f64; 2], usize)>) {
+fn sorted(m: &PoleResidueModel) -> (Indexed<f64>, Indexed<[f64; 2]>) {
     let mut r: Vec<(f64, usize)> = m.real_poles.iter().cloned().zip(0..).collect();
     r.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut p: Vec<([f64; 2], usize)> = m.pair_poles.iter().cloned().zip(0..).collect();
@@ -137,4 +140,42 @@ fn unstable_initial_poles_end_stable_and_recover() {
     );
     assert!(pe < RECOVERY_TOL && re < RECOVERY_TOL);
     assert_eq!(report.status, FitStatus::Converged);
+}
+
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn fits_a_hysteretic_lumped_bay_with_shared_poles() {
+    /// Required by the issue.
+    const STATIC_TOL_PCT: f64 = 0.5;
+    /// Required by the issue.
+    const MAG_TOL_DB: f64 = 1.0;
+    let track = fit_common::LumpedTrack::hysteretic();
+    let freqs = fit_common::log_lines(300, 2.0, 3000.0);
+    let problem = track.problem(&freqs, 9);
+    let report = fit(&problem, &FitOptions::default()).unwrap();
+    let m = shared(&report.model);
+    assert_eq!(m.n_sections(), 9);
+    assert!(m.max_real_part() < 0.0);
+    println!(
+        "auto order {} (trials {:?}), {:?} after {} iterations",
+        report.order,
+        report
+            .order_trials
+            .iter()
+            .map(|t| (t.order, t.rms_relative))
+            .collect::<Vec<_>>(),
+        report.status,
+        report.iterations
+    );
+    for (j, s) in report.sections.iter().enumerate() {
+        let st = s.static_fit.as_ref().unwrap();
+        let db = fit_common::worst_mag_db(s);
+        println!(
+            "section {j}: static {:.1e} %, max |mag err| {db:.3} dB, max |phase err| {:.2}°",
+            st.error_pct,
+            s.overall.as_ref().unwrap().phase_max_deg
+        );
+        assert!(st.error_pct.abs() < STATIC_TOL_PCT);
+        assert!(st.phase_forced_zero);
+        assert!(db < MAG_TOL_DB);
+    }
 }

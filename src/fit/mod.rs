@@ -144,11 +144,14 @@ pub struct VectorFitOptions {
 }
 
 impl Default for VectorFitOptions {
-    /// 30 relocations (VF typically settles in 5–15), tolerance 1e-10.
+    /// 30 relocations, relative pole change 1e-8 (exact rational data
+    /// converges in 3–5 relocations; on non-rational data such as hysteretic
+    /// receptances the poles keep moving by ~1e-6 and the fit stops at the
+    /// limit, reported as `IterationLimit`).
     fn default() -> Self {
         VectorFitOptions {
             max_iterations: 30,
-            pole_tolerance: 1e-10,
+            pole_tolerance: 1e-8,
             initial_poles: None,
         }
     }
@@ -515,13 +518,13 @@ fn fit_vf(
         Some(ip) => {
             let start = poles_from_initial(ip, prep.omega_ref)?;
             let n = start.order();
-            if let OrderSelection::Fixed { order } = opts.order {
-                if order != n {
-                    return Err(FitError::InvalidOption {
-                        field: "initial_poles",
-                        reason: format!("{n} initial poles but order {order} requested"),
-                    });
-                }
+            if let OrderSelection::Fixed { order } = opts.order
+                && order != n
+            {
+                return Err(FitError::InvalidOption {
+                    field: "initial_poles",
+                    reason: format!("{n} initial poles but order {order} requested"),
+                });
             }
             prep.check_order(n, direct)?;
             (n, Vec::new(), start)
@@ -720,7 +723,7 @@ fn rfp_to_model(
             .zip(&ba)
             .map(|(x, y)| (x - y).norm() / y.norm().max(1e-300))
             .fold(0.0, f64::max);
-        if !(worst <= PF_TOL) {
+        if worst.is_nan() || worst > PF_TOL {
             coef = None;
         }
     }
@@ -804,7 +807,7 @@ fn fit_rfp(prep: &Prepared, opts: &FitOptions, ro: &RfpGaOptions) -> Result<FitR
             }
         };
         let all_ones = vec![true; k];
-        let (front, evaluations) = nsga2::run(k, &cfg, &[all_ones.clone()], objective);
+        let (front, evaluations) = nsga2::run(k, &cfg, std::slice::from_ref(&all_ones), objective);
         let objs: Vec<[f64; 2]> = front.iter().map(|m| m.objectives).collect();
         let chosen = pick(&objs, &ro.pick);
         let genome = front

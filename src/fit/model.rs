@@ -2,7 +2,7 @@
 //!
 //! Pole–residue is the stored, stable form (STYLE.md); polynomials
 //! ([`RationalPolynomial`]) and the paper's canonical ODE
-//! ([`CanonicalForm`]) are derived from it.
+//! ([`CanonicalForm`](super::CanonicalForm)) are derived from it.
 //!
 //! For one section j the model is
 //!

@@ -85,7 +85,7 @@ fn crowding(obj: &[[f64; 2]], front: &[usize]) -> Vec<f64> {
     if l <= 2 {
         return vec![f64::INFINITY; l];
     }
-    for m in 0..2 {
+    for m in [0, 1] {
         let mut idx: Vec<usize> = (0..l).collect();
         idx.sort_by(|&x, &y| obj[front[x]][m].total_cmp(&obj[front[y]][m]));
         let lo = obj[front[idx[0]]][m];

@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 ///
 /// Indexing: `a[k]` is the paper's a_k (`a[0]` = 1, length n + 1, descending
 /// powers: A(σ) = σⁿ + a₁σⁿ⁻¹ + … + aₙ). `b[k]` is the paper's b_{k+1}
-/// (length m + 1, descending powers: B(σ) = b[0]σᵐ + … + b[m]); the paper's
+/// (length m + 1, descending powers: B(σ) = `b[0]`σᵐ + … + `b[m]`); the paper's
 /// list `b_1 … b_m` has one coefficient too few for degree m — a typo.
 /// Units: B/A in m/N.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -28,7 +28,7 @@ pub struct RationalPolynomial {
     pub s_scale: f64,
     /// Numerator coefficients, descending powers of σ, m/N.
     pub b: Vec<f64>,
-    /// Monic denominator coefficients, descending powers of σ, a[0] = 1.
+    /// Monic denominator coefficients, descending powers of σ, `a[0]` = 1.
     pub a: Vec<f64>,
 }
 

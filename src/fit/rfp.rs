@@ -234,10 +234,8 @@ pub(crate) fn fit_section(
         }
         for jj in 1..=n {
             let mut v = -(hk * pw[n - jj]);
-            if jj == n {
-                if let Some(h0) = lay.dc {
-                    v += h0;
-                }
+            if let (true, Some(h0)) = (jj == n, lay.dc) {
+                v += h0;
             }
             put_complex(&mut mat, kk, nb + jj - 1, v * wk);
         }
@@ -286,10 +284,8 @@ pub(crate) fn fit_section(
             let ga = -g * ia;
             for jj in 1..=n {
                 let mut d = ga * pw[n - jj];
-                if jj == n {
-                    if let Some(h0) = lay.dc {
-                        d += ia * h0;
-                    }
+                if let (true, Some(h0)) = (jj == n, lay.dc) {
+                    d += ia * h0;
                 }
                 put_complex(&mut jac, kk, nb + jj - 1, d * wk);
             }

@@ -28,7 +28,7 @@ pub fn known_model(sections: usize) -> PoleResidueModel {
         .iter()
         .map(|&(f, z)| {
             let w = 2.0 * PI * f;
-            [-z * w, w * (1.0 - z * z as f64).sqrt()]
+            [-z * w, w * (1.0 - z * z).sqrt()]
         })
         .collect();
     let real_poles = vec![-2.0 * PI * 300.0, -2.0 * PI * 2000.0];
