@@ -1,3 +1,4 @@
+#![cfg(not(target_arch = "wasm32"))]
 //! Receptance of the discretely supported Timoshenko rail: limits, passivity,
 //! the analytic model against the finite-element track, and the pinned–pinned
 //! resonance of the paper's Table 1 track.
