@@ -22,6 +22,12 @@ finish() {
   if [ -n "$SERVER_PID" ]; then kill "$SERVER_PID" 2>/dev/null || true; wait "$SERVER_PID" 2>/dev/null || true; fi
   if [ "$rc" -ne 0 ]; then
     printf '\n[test] FAILED at stage: %s (exit %d, after %ds)\n' "$STAGE" "$rc" $((SECONDS - T0)) >&2
+    case $STAGE in
+      "browser tests"*)
+        echo "[test] hint: wasm-pack test compiles every tests/*.rs for wasm32; gate native-only files" \
+          "(proptest, criterion, processes) with #![cfg(not(target_arch = \"wasm32\"))]" >&2 ;;
+      "format"*) echo "[test] hint: cargo fmt (or rustfmt --edition 2024 <your files>)" >&2 ;;
+    esac
   else
     printf '[test] %s: ok (%ds)\n\n[test] ALL STAGES PASSED (%ds)\n' "$STAGE" $((SECONDS - STAGE_T0)) $((SECONDS - T0))
   fi
