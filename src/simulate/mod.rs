@@ -11,3 +11,4 @@
 //!   non-smooth).
 
 pub mod integrate;
+pub mod moving;

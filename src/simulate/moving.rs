@@ -1,0 +1,782 @@
+//! The coupled moving-wheel model (issue #5): a wheel mass rolling at
+//! constant speed over a track whose receptance varies along the sleeper
+//! bay, coupled through the non-linear Hertzian contact of Eq. (7).
+//!
+//! **Model.** With x = x_start + V·t the contact position (sleepers at
+//! x = k·L), r(x) the irregularity (positive = dip), f the contact force:
+//!
+//! ```text
+//! track (Sects. 2.1–2.2):  ż = A(x) z + b(x) f,  y = c(x)ᵀ z      (see MovingTrack)
+//! wheel (Eq. 6):           m_w ẍ_w + f = W
+//! contact (Eq. 7):         f = C_H δ^{3/2} for δ = x_w − y − r > 0, else 0
+//! ```
+//!
+//! The run **starts from static equilibrium** at x_start: the frozen track
+//! system under f = W (y = G(x_start, 0)·W), the wheel at
+//! x_w = y + δ0 + r with δ0 = (W/C_H)^{2/3}, at rest. The start-up
+//! transient of the moving system then decays over a **run-in of
+//! [`RUN_IN_BAYS`] = 2 bays**, before which no irregularity may begin
+//! ([`SimError::IrregularityInRunIn`]).
+//!
+//! **Integration** ([`crate::simulate::integrate`]): RK4 with a fixed step,
+//! or Dormand–Prince 5(4) with event location on g = δ: contact loss and
+//! re-contact are located to 1 ns and a step ends on each, so the kink of
+//! Eq. (7) never sits inside a step. States are scaled so that the absolute
+//! tolerance is in metres for all of them (track states, see
+//! [`MovingTrack`]; wheel x_w in m; wheel velocity stored as v_w/ω_H, with
+//! ω_H = √(k_H/m_w) the wheel-on-contact-spring frequency, k_H the contact
+//! stiffness at W). Default [`default_method`]: Dopri5 with rtol 1e-7,
+//! atol 1e-10 m (≈ 1e-6 of δ0 ≈ 0.1 mm: contact force to ~1e-5
+//! relative; see `tests/simulate_methods.rs`).
+//!
+//! **Problem → solve → result**, plain serde data: [`Simulation`] (a
+//! [`TrackFit`], a [`TrackForm`] and a [`Run`]) → [`simulate`] →
+//! [`SimResult`] ([`Series`] + [`Summary`]). To run several cases on one
+//! track, build the [`MovingTrack`] once and call [`MovingTrack::simulate`].
+//! Core units are SI (m, s, N); the interfaces' km/h, mm and kN convert with
+//! [`kmh_to_m_per_s`], [`m_to_mm`], [`n_to_kn`] and friends.
+
+mod bay;
+mod track;
+
+pub use bay::{BayInterpolator, Interpolation};
+pub use track::{MAX_TRACK_ORDER, MovingTrack, TrackFit, TrackForm};
+
+use crate::contact::{Contact, ContactError};
+use crate::fit::FitError;
+use crate::irregularity::{Irregularity, IrregularityError, RailProfile};
+use crate::simulate::integrate::{
+    Crossing, IntegrateError, Method, OdeSystem, OutputGrid, Solver, SolverOptions, Stop,
+};
+use serde::{Deserialize, Serialize};
+
+/// Bays of smooth rail between the start and the first irregularity, during
+/// which the start-up transient decays.
+pub const RUN_IN_BAYS: f64 = 2.0;
+
+/// Most output samples of one run.
+pub const MAX_OUTPUT_POINTS: usize = 10_000_000;
+
+/// km/h → m/s.
+pub fn kmh_to_m_per_s(kmh: f64) -> f64 {
+    kmh / 3.6
+}
+
+/// m/s → km/h.
+pub fn m_per_s_to_kmh(m_per_s: f64) -> f64 {
+    m_per_s * 3.6
+}
+
+/// N → kN.
+pub fn n_to_kn(n: f64) -> f64 {
+    n * 1e-3
+}
+
+/// kN → N.
+pub fn kn_to_n(kn: f64) -> f64 {
+    kn * 1e3
+}
+
+/// m → mm.
+pub fn m_to_mm(m: f64) -> f64 {
+    m * 1e3
+}
+
+/// mm → m.
+pub fn mm_to_m(mm: f64) -> f64 {
+    mm * 1e-3
+}
+
+/// Errors of the moving-wheel model; each names the offending field.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// A scalar input is NaN, infinite or out of range.
+    #[error("simulation: {field} = {value} is invalid: {reason}")]
+    InvalidParameter {
+        /// Field path, e.g. `"speed_m_per_s"`, `"vehicle.unsprung_mass_kg"`.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+        /// What is required.
+        reason: &'static str,
+    },
+    /// The number of section positions differs from the model's sections.
+    #[error(
+        "track.sections_m has {positions} positions but the model has {model_sections} sections"
+    )]
+    SectionCountMismatch {
+        /// Length of `sections_m`.
+        positions: usize,
+        /// Sections in the model.
+        model_sections: usize,
+    },
+    /// A section lies outside the half bay.
+    #[error("track.sections_m[{index}] = {x_m} m is outside the half bay [0, {half_bay_m}] m")]
+    SectionOutsideHalfBay {
+        /// Index in `sections_m`.
+        index: usize,
+        /// Its position, m.
+        x_m: f64,
+        /// L/2, m.
+        half_bay_m: f64,
+    },
+    /// Section positions are not strictly increasing.
+    #[error(
+        "track.sections_m must increase strictly: sections_m[{index}] = {x_m} m after {previous_m} m"
+    )]
+    UnsortedSections {
+        /// Index of the first offending position.
+        index: usize,
+        /// Its position, m.
+        x_m: f64,
+        /// The previous position, m.
+        previous_m: f64,
+    },
+    /// Sections of different order (the canonical form needs equal orders).
+    #[error(
+        "track.model: section {section} has order {found}, section 0 has {expected}; \
+         the paper's canonical form needs the same order for all sections"
+    )]
+    UnequalOrder {
+        /// Offending section.
+        section: usize,
+        /// Order of section 0.
+        expected: usize,
+        /// Order found.
+        found: usize,
+    },
+    /// A fitted pole is not strictly stable.
+    #[error("track.model: section {section} has a pole with Re p = {re_rad_s} rad/s (must be < 0)")]
+    UnstablePole {
+        /// Offending section (0 for a shared pole set).
+        section: usize,
+        /// Largest real part, rad/s.
+        re_rad_s: f64,
+    },
+    /// The interpolated canonical system is unstable between sections.
+    #[error(
+        "track.model: the interpolated canonical system is unstable at x = {x_m} m in the bay \
+         (Re p = {re_rad_s} rad/s); use the common-pole form or more similar sections"
+    )]
+    UnstableInterpolation {
+        /// Position in the bay, m.
+        x_m: f64,
+        /// Largest real part, rad/s.
+        re_rad_s: f64,
+    },
+    /// The common-pole form needs one pole set for all sections.
+    #[error(
+        "track.model: the common-pole form needs one pole set for the bay (BayModel::SharedPoles), \
+         got per-section models"
+    )]
+    NotCommonPoles,
+    /// A direct term (G(∞) ≠ 0) would make the contact force implicit.
+    #[error(
+        "track.model: section {section} has a direct term D = {d_m_per_n} m/N; \
+         the moving model needs a strictly proper fit"
+    )]
+    DirectTerm {
+        /// Offending section.
+        section: usize,
+        /// Its direct term, m/N.
+        d_m_per_n: f64,
+    },
+    /// A section has no poles.
+    #[error("track.model: section {section} has no poles")]
+    EmptyModel {
+        /// Offending section.
+        section: usize,
+    },
+    /// A section's order exceeds [`MAX_TRACK_ORDER`].
+    #[error("track.model: section {section} has order {order}, at most {max} supported")]
+    OrderTooHigh {
+        /// Offending section.
+        section: usize,
+        /// Its order.
+        order: usize,
+        /// The limit.
+        max: usize,
+    },
+    /// A section's coefficients are not finite.
+    #[error("track.model: section {section} has non-finite coefficients")]
+    NonFiniteFit {
+        /// Offending section.
+        section: usize,
+    },
+    /// The irregularity begins inside the run-in.
+    #[error(
+        "irregularity starts at x = {starts_m} m, inside the run-in: it must start at or after \
+         {run_in_end_m} m (x_start_m + {RUN_IN_BAYS} bays)"
+    )]
+    IrregularityInRunIn {
+        /// Where r(x) first differs from zero, m.
+        starts_m: f64,
+        /// End of the run-in, m.
+        run_in_end_m: f64,
+    },
+    /// The run ends before the run-in does, yet an irregularity is given.
+    #[error(
+        "length_m = {length_m} m is shorter than the run-in of {run_in_m} m ({RUN_IN_BAYS} bays) \
+         that must precede the irregularity"
+    )]
+    LengthShorterThanRunIn {
+        /// The run length, m.
+        length_m: f64,
+        /// The run-in, m.
+        run_in_m: f64,
+    },
+    /// Too many output samples.
+    #[error("output: {points} samples requested (length_m / output_step_m), at most {max}")]
+    TooManyOutputPoints {
+        /// Samples requested.
+        points: f64,
+        /// The limit.
+        max: usize,
+    },
+    /// The frozen track system is singular at x (no static state).
+    #[error("track: the static state at x = {x_m} m is singular")]
+    SingularStatic {
+        /// Position, m.
+        x_m: f64,
+    },
+    /// A dense linear-algebra step failed.
+    #[error("track: numerical failure in {stage}")]
+    Numerical {
+        /// The step.
+        stage: &'static str,
+    },
+    /// A computed output is not finite.
+    #[error("result: non-finite {field} at t = {t_s} s")]
+    NonFiniteResult {
+        /// The series, e.g. `"force_n"`.
+        field: &'static str,
+        /// Time, s.
+        t_s: f64,
+    },
+    /// From the fit model.
+    #[error("track.model: {0}")]
+    Fit(#[from] FitError),
+    /// From the contact.
+    #[error("vehicle.contact: {0}")]
+    Contact(#[from] ContactError),
+    /// From the irregularity.
+    #[error("irregularity: {0}")]
+    Irregularity(#[from] IrregularityError),
+    /// From the integrator.
+    #[error("method: {0}")]
+    Integrate(#[from] IntegrateError),
+}
+
+/// The wheel and its contact (Eqs. 6–7).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Vehicle {
+    /// Static wheel load W (vehicle weight on this wheel), N.
+    pub wheel_load_n: f64,
+    /// Unsprung mass m_w, kg.
+    pub unsprung_mass_kg: f64,
+    /// Hertzian contact, C_H (Eq. 7).
+    pub contact: Contact,
+}
+
+impl Vehicle {
+    /// The paper's vehicle (Sects. 4–5): W = 100 kN, m_w = 600 kg,
+    /// C_H = 93.7 GN/m^1.5.
+    pub fn paper() -> Self {
+        Self {
+            wheel_load_n: 100e3,
+            unsprung_mass_kg: 600.0,
+            contact: Contact::paper(),
+        }
+    }
+}
+
+/// The default method: `Dopri5 { rtol: 1e-7, atol: 1e-10, h_max: None }`
+/// (states scaled to metres, see the module docs).
+pub fn default_method() -> Method {
+    Method::Dopri5 {
+        rtol: 1e-7,
+        atol: 1e-10,
+        h_max: None,
+    }
+}
+
+/// One run of a wheel over a track: everything but the track. Plain data.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Run {
+    /// Wheel and contact.
+    pub vehicle: Vehicle,
+    /// Rail (or wheel) irregularity r(x), positive = dip; must start at or
+    /// after x_start_m + 2 bays.
+    #[serde(default)]
+    pub irregularity: Irregularity,
+    /// Speed V, m/s (> 0).
+    pub speed_m_per_s: f64,
+    /// Start position of the contact along the track, m (sleepers at k·L).
+    #[serde(default)]
+    pub x_start_m: f64,
+    /// Distance rolled, m (> 0).
+    pub length_m: f64,
+    /// Output sample spacing along the track, m (> 0).
+    pub output_step_m: f64,
+    /// Integration method (time in s; atol in m).
+    #[serde(default = "default_method")]
+    pub method: Method,
+    /// Solver options (event tolerance 1e-9 s by default).
+    #[serde(default)]
+    pub solver: SolverOptions,
+}
+
+/// A complete problem: the fitted track, its ODE form and the run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Simulation {
+    /// The fitted bay.
+    pub track: TrackFit,
+    /// The track ODE form (default: common poles, input side, spline).
+    #[serde(default)]
+    pub form: TrackForm,
+    /// The run.
+    pub run: Run,
+}
+
+/// Sampled time series, one entry per output point x = x_start + k·Δx.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Series {
+    /// Contact position along the track, m.
+    pub x_m: Vec<f64>,
+    /// Time, s.
+    pub t_s: Vec<f64>,
+    /// Wheel displacement x_w, m, positive down.
+    pub wheel_m: Vec<f64>,
+    /// Rail displacement at the contact y, m, positive down.
+    pub rail_m: Vec<f64>,
+    /// Irregularity r, m, positive = dip.
+    pub irregularity_m: Vec<f64>,
+    /// Contact force f, N (≥ 0).
+    pub force_n: Vec<f64>,
+}
+
+impl Series {
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.x_m.len()
+    }
+
+    /// True when there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.x_m.is_empty()
+    }
+
+    /// Contact force in kN.
+    pub fn force_kn(&self) -> Vec<f64> {
+        self.force_n.iter().map(|&f| n_to_kn(f)).collect()
+    }
+
+    /// Wheel displacement in mm.
+    pub fn wheel_mm(&self) -> Vec<f64> {
+        self.wheel_m.iter().map(|&v| m_to_mm(v)).collect()
+    }
+
+    /// Rail displacement in mm.
+    pub fn rail_mm(&self) -> Vec<f64> {
+        self.rail_m.iter().map(|&v| m_to_mm(v)).collect()
+    }
+
+    /// Irregularity in mm.
+    pub fn irregularity_mm(&self) -> Vec<f64> {
+        self.irregularity_m.iter().map(|&v| m_to_mm(v)).collect()
+    }
+}
+
+/// A loss of contact (δ ≤ 0), located to the solver's event tolerance.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ContactLoss {
+    /// Position where contact was lost, m.
+    pub start_x_m: f64,
+    /// Position of re-contact, m; `None` if the run ended in flight.
+    pub end_x_m: Option<f64>,
+    /// Time of loss, s.
+    pub start_t_s: f64,
+    /// Time of re-contact, s; `None` if the run ended in flight.
+    pub end_t_s: Option<f64>,
+}
+
+/// How the run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum SimStatus {
+    /// Reached x_start + length.
+    Completed,
+    /// Stopped at the solver's `max_steps` (counted over the whole run).
+    StepLimit {
+        /// Position reached, m.
+        x_m: f64,
+    },
+}
+
+/// Figures of a run. Extremes are taken over the output samples and every
+/// integrator step end.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Largest contact force, N.
+    pub max_force_n: f64,
+    /// Where it occurred, m.
+    pub max_force_x_m: f64,
+    /// Smallest contact force, N (0 if contact was lost).
+    pub min_force_n: f64,
+    /// Static force W, N.
+    pub static_force_n: f64,
+    /// max_force / static_force − 1.
+    pub dynamic_increment: f64,
+    /// Losses of contact in order.
+    pub contact_losses: Vec<ContactLoss>,
+    /// Largest rail displacement (positive down), m.
+    pub max_rail_displacement_m: f64,
+    /// Where it occurred, m.
+    pub max_rail_displacement_x_m: f64,
+    /// Largest wheel displacement (positive down), m.
+    pub max_wheel_displacement_m: f64,
+    /// Static rail displacement at the start, G(x_start, 0)·W, m.
+    pub static_rail_displacement_m: f64,
+    /// Static contact compression δ0 = (W/C_H)^{2/3}, m.
+    pub static_compression_m: f64,
+    /// Accepted integrator steps.
+    pub steps: u64,
+    /// Rejected steps (error control, or redone to end on an event).
+    pub rejected_steps: u64,
+    /// Right-hand-side evaluations.
+    pub rhs_evals: u64,
+    /// How the run ended.
+    pub status: SimStatus,
+}
+
+/// The result of a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimResult {
+    /// Sampled series.
+    pub series: Series,
+    /// Figures.
+    pub summary: Summary,
+}
+
+/// Builds the track of `sim` and runs it: [`MovingTrack::new`] then
+/// [`MovingTrack::simulate`].
+pub fn simulate(sim: &Simulation) -> Result<SimResult, SimError> {
+    MovingTrack::new(&sim.track, sim.form)?.simulate(&sim.run)
+}
+
+fn finite_pos(field: &'static str, value: f64) -> Result<f64, SimError> {
+    if !value.is_finite() {
+        Err(SimError::InvalidParameter {
+            field,
+            value,
+            reason: "must be finite",
+        })
+    } else if value <= 0.0 {
+        Err(SimError::InvalidParameter {
+            field,
+            value,
+            reason: "must be > 0",
+        })
+    } else {
+        Ok(value)
+    }
+}
+
+/// The coupled system: track states (scaled), then x_w (m) and v_w/ω_H (m).
+struct Coupled<'a> {
+    track: &'a MovingTrack,
+    rail: &'a RailProfile,
+    contact: Contact,
+    load_n: f64,
+    inv_mass: f64,
+    omega_h: f64,
+    x0: f64,
+    v: f64,
+    n: usize,
+    coef: Vec<f64>,
+}
+
+/// Quantities at one instant.
+#[derive(Debug, Clone, Copy)]
+struct Point {
+    x: f64,
+    wheel: f64,
+    rail: f64,
+    r: f64,
+    force: f64,
+}
+
+impl Coupled<'_> {
+    #[inline]
+    fn point(&mut self, t: f64, s: &[f64]) -> Point {
+        let x = self.x0 + self.v * t;
+        self.track.load_coefficients(x, &mut self.coef);
+        let rail = self.track.rail_m(&self.coef, &s[..self.n]);
+        let r = self.rail.r_m(x);
+        let wheel = s[self.n];
+        let force = self.contact.force_n(Contact::compression_m(wheel, rail, r));
+        Point {
+            x,
+            wheel,
+            rail,
+            r,
+            force,
+        }
+    }
+}
+
+impl OdeSystem for Coupled<'_> {
+    fn dim(&self) -> usize {
+        self.n + 2
+    }
+
+    fn rhs(&mut self, t: f64, s: &[f64], ds: &mut [f64]) {
+        let p = self.point(t, s);
+        let n = self.n;
+        self.track
+            .derivative(&self.coef, &s[..n], p.force, &mut ds[..n]);
+        ds[n] = self.omega_h * s[n + 1];
+        ds[n + 1] = (self.load_n - p.force) * self.inv_mass / self.omega_h;
+    }
+
+    fn event_count(&self) -> usize {
+        1
+    }
+
+    fn events(&mut self, t: f64, s: &[f64], g: &mut [f64]) {
+        let p = self.point(t, s);
+        g[0] = Contact::compression_m(p.wheel, p.rail, p.r);
+    }
+}
+
+/// Running extremes.
+struct Extremes {
+    max_f: f64,
+    max_f_x: f64,
+    min_f: f64,
+    max_rail: f64,
+    max_rail_x: f64,
+    max_wheel: f64,
+}
+
+impl Extremes {
+    fn new() -> Self {
+        Self {
+            max_f: f64::NEG_INFINITY,
+            max_f_x: f64::NAN,
+            min_f: f64::INFINITY,
+            max_rail: f64::NEG_INFINITY,
+            max_rail_x: f64::NAN,
+            max_wheel: f64::NEG_INFINITY,
+        }
+    }
+
+    fn add(&mut self, p: &Point) {
+        if p.force > self.max_f {
+            self.max_f = p.force;
+            self.max_f_x = p.x;
+        }
+        self.min_f = self.min_f.min(p.force);
+        if p.rail > self.max_rail {
+            self.max_rail = p.rail;
+            self.max_rail_x = p.x;
+        }
+        self.max_wheel = self.max_wheel.max(p.wheel);
+    }
+}
+
+impl Run {
+    /// Checks the scalar fields and the vehicle.
+    pub fn validate(&self) -> Result<(), SimError> {
+        finite_pos("speed_m_per_s", self.speed_m_per_s)?;
+        finite_pos("length_m", self.length_m)?;
+        finite_pos("output_step_m", self.output_step_m)?;
+        finite_pos("vehicle.wheel_load_n", self.vehicle.wheel_load_n)?;
+        finite_pos("vehicle.unsprung_mass_kg", self.vehicle.unsprung_mass_kg)?;
+        if !self.x_start_m.is_finite() {
+            return Err(SimError::InvalidParameter {
+                field: "x_start_m",
+                value: self.x_start_m,
+                reason: "must be finite",
+            });
+        }
+        // A Contact is valid by construction (and by deserialisation).
+        Contact::new(self.vehicle.contact.c_h_n_per_m15())?;
+        self.method.validate()?;
+        self.solver.validate()?;
+        let points = (self.length_m / self.output_step_m).floor() + 1.0;
+        if points > MAX_OUTPUT_POINTS as f64 {
+            return Err(SimError::TooManyOutputPoints {
+                points,
+                max: MAX_OUTPUT_POINTS,
+            });
+        }
+        Ok(())
+    }
+}
+
+impl MovingTrack {
+    /// Runs the wheel over this track (see the module docs): static start
+    /// at `run.x_start_m`, run-in of 2 bays, integration to
+    /// x_start + length, outputs every `output_step_m`.
+    pub fn simulate(&self, run: &Run) -> Result<SimResult, SimError> {
+        run.validate()?;
+        let l = self.bay_m();
+        let rail = run.irregularity.prepare()?;
+        let run_in_m = RUN_IN_BAYS * l;
+        if let Some((start, _)) = rail.support_m() {
+            let run_in_end_m = run.x_start_m + run_in_m;
+            // A support that begins with zeros is fine as long as r is zero
+            // before the end of the run-in; the support bound is conservative.
+            if start < run_in_end_m - 1e-9 * l {
+                return Err(SimError::IrregularityInRunIn {
+                    starts_m: start,
+                    run_in_end_m,
+                });
+            }
+            if run.length_m < run_in_m {
+                return Err(SimError::LengthShorterThanRunIn {
+                    length_m: run.length_m,
+                    run_in_m,
+                });
+            }
+        }
+        let v = run.speed_m_per_s;
+        let w_n = run.vehicle.wheel_load_n;
+        let contact = run.vehicle.contact;
+        let delta0 = contact.static_compression_m(w_n)?;
+        let k_h = contact.static_stiffness_n_per_m(w_n)?;
+        let omega_h = (k_h / run.vehicle.unsprung_mass_kg).sqrt();
+        let n = self.dim();
+        let mut sys = Coupled {
+            track: self,
+            rail: &rail,
+            contact,
+            load_n: w_n,
+            inv_mass: 1.0 / run.vehicle.unsprung_mass_kg,
+            omega_h,
+            x0: run.x_start_m,
+            v,
+            n,
+            coef: vec![0.0; self.coefficient_len()],
+        };
+        // Static equilibrium at x_start.
+        let z0 = self.static_state(run.x_start_m, w_n)?;
+        let mut s0 = z0.clone();
+        self.load_coefficients(run.x_start_m, &mut sys.coef);
+        let y0 = self.rail_m(&sys.coef, &z0);
+        let r0 = rail.r_m(run.x_start_m);
+        s0.push(y0 + delta0 + r0);
+        s0.push(0.0);
+
+        let t_end = run.length_m / v;
+        let dt_out = run.output_step_m / v;
+        let n_out = (run.length_m / run.output_step_m).floor() as usize + 1;
+        let mut series = Series {
+            x_m: Vec::with_capacity(n_out),
+            t_s: Vec::with_capacity(n_out),
+            wheel_m: Vec::with_capacity(n_out),
+            rail_m: Vec::with_capacity(n_out),
+            irregularity_m: Vec::with_capacity(n_out),
+            force_n: Vec::with_capacity(n_out),
+        };
+        let mut ext = Extremes::new();
+        let max_steps = run.solver.max_steps;
+        let opts = SolverOptions {
+            max_steps: 1,
+            ..run.solver
+        };
+        let mut solver = Solver::new(&mut sys, 0.0, &s0, run.method, opts)?;
+        solver.set_output_grid(Some(OutputGrid {
+            t_first: 0.0,
+            dt: dt_out,
+        }))?;
+        let p0 = sys.point(0.0, &s0);
+        ext.add(&p0);
+        let mut losses: Vec<ContactLoss> = Vec::new();
+        let mut attempts: u64 = 0;
+        let status = loop {
+            let stop = solver.advance(&mut sys, t_end, |sys, t, y| {
+                let p = sys.point(t, y);
+                series.x_m.push(p.x);
+                series.t_s.push(t);
+                series.wheel_m.push(p.wheel);
+                series.rail_m.push(p.rail);
+                series.irregularity_m.push(p.r);
+                series.force_n.push(p.force);
+                ext.add(&p);
+            })?;
+            let t = solver.t();
+            let p = sys.point(t, solver.y());
+            ext.add(&p);
+            match stop {
+                Stop::Reached => break SimStatus::Completed,
+                Stop::Event(e) => match e.direction {
+                    Crossing::Falling => losses.push(ContactLoss {
+                        start_x_m: p.x,
+                        end_x_m: None,
+                        start_t_s: e.t,
+                        end_t_s: None,
+                    }),
+                    Crossing::Rising => {
+                        if let Some(last) = losses.last_mut().filter(|l| l.end_t_s.is_none()) {
+                            last.end_x_m = Some(p.x);
+                            last.end_t_s = Some(e.t);
+                        }
+                    }
+                },
+                Stop::MaxSteps { .. } => {}
+            }
+            attempts += 1;
+            if attempts >= max_steps {
+                break SimStatus::StepLimit { x_m: p.x };
+            }
+        };
+        let stats = solver.stats();
+        // No NaN in a result.
+        let checks: [(&'static str, &Vec<f64>); 5] = [
+            ("wheel_m", &series.wheel_m),
+            ("rail_m", &series.rail_m),
+            ("irregularity_m", &series.irregularity_m),
+            ("force_n", &series.force_n),
+            ("x_m", &series.x_m),
+        ];
+        for (field, v) in checks {
+            if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+                return Err(SimError::NonFiniteResult {
+                    field,
+                    t_s: series.t_s[k],
+                });
+            }
+        }
+        let summary = Summary {
+            max_force_n: ext.max_f,
+            max_force_x_m: ext.max_f_x,
+            min_force_n: ext.min_f,
+            static_force_n: w_n,
+            dynamic_increment: ext.max_f / w_n - 1.0,
+            contact_losses: losses,
+            max_rail_displacement_m: ext.max_rail,
+            max_rail_displacement_x_m: ext.max_rail_x,
+            max_wheel_displacement_m: ext.max_wheel,
+            static_rail_displacement_m: y0,
+            static_compression_m: delta0,
+            steps: stats.accepted_steps,
+            rejected_steps: stats.rejected_steps,
+            rhs_evals: stats.rhs_evals,
+            status,
+        };
+        let figures = [
+            ("max_force_n", summary.max_force_n),
+            ("max_rail_displacement_m", summary.max_rail_displacement_m),
+            ("max_wheel_displacement_m", summary.max_wheel_displacement_m),
+            ("min_force_n", summary.min_force_n),
+        ];
+        for (field, v) in figures {
+            if !v.is_finite() {
+                return Err(SimError::NonFiniteResult { field, t_s: t_end });
+            }
+        }
+        Ok(SimResult { series, summary })
+    }
+}

@@ -1,0 +1,622 @@
+//! The track as first-order ODEs whose coefficients depend on the contact
+//! position x along the bay (paper, Sects. 2.1–2.2), built from a fit.
+//!
+//! Two forms ([`TrackForm`]), both driven by the contact force f (N, positive
+//! in compression) and giving the rail displacement y (m, positive down) at
+//! the contact point:
+//!
+//! 1. **The paper's** ([`TrackForm::Canonical`]): per section, the
+//!    controllable canonical form of Eqs. (4a)–(4b) in the scaled time
+//!    τ = s·t (s the common `s_scale` of [`CanonicalForm`], rad/s),
+//!
+//!    ```text
+//!    x_k' = x_{k+1} + c_k f  (k < n),   x_n' = −a_n x₁ − … − a₁ x_n + c_n f,   y = x₁,
+//!    ```
+//!
+//!    with the a_i and c_i interpolated between the two nearest sections
+//!    (linearly, as in Sect. 2.2, or by a periodic spline). All sections
+//!    must have the same order n and no direct term. With per-section poles
+//!    (the paper's RFP fits) the interpolated a_i can in principle give an
+//!    unstable frozen system between sections; this is checked at three
+//!    points inside every segment (a typed error).
+//! 2. **Common poles** ([`TrackForm::CommonPole`]): one pole set Λ (real
+//!    poles, then real 2×2 blocks [[σ, ω], [−ω, σ]] for pairs σ ± iω) for
+//!    the whole bay, residues interpolated along it, either on the input
+//!    side (ż = Λz + b(x) f, y = cᵀz) or on the output side
+//!    (ż = Λz + b f, y = c(x)ᵀz); see
+//!    [`ModalStateSpace`](crate::fit::ModalStateSpace).
+//!
+//! At a section position both forms reproduce the fitted receptance of that
+//! section exactly (frozen in x). They differ between sections and when the
+//! wheel moves: interpolating polynomial coefficients is not interpolating
+//! receptances, and the input-side form evaluates the residues where the
+//! force was applied, the output-side form where the response is read.
+//!
+//! **Scaling** (so that one absolute tolerance, in metres, is meaningful for
+//! every state): input-side modal states are already in metres (c = 1 per
+//! mode); output-side modal states z (N·s) are stored as z·max_x|c_k(x)|;
+//! canonical states x_k are stored as x_k / d_k with d_k the largest static
+//! |x_k| over the sections divided by the largest static |x₁| (1 where that
+//! is zero). The scaling is internal: [`MovingTrack::rail_m`] returns metres.
+
+use super::SimError;
+use super::bay::{BayError, BayInterpolator, Interpolation};
+use crate::C64;
+use crate::fit::{BayModel, FitReport, ResidueSide, StateSpace};
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+/// A fitted bay: the model and where its sections lie. Plain data.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrackFit {
+    /// Sleeper spacing (bay length) L, m. Sleepers sit at x = k·L along the
+    /// simulated track.
+    pub bay_m: f64,
+    /// Section positions x_j in the half bay [0, L/2], m from a sleeper,
+    /// strictly increasing; one per section of `model`. The other half of
+    /// the bay is the mirror image (α(x) = α(L − x)).
+    pub sections_m: Vec<f64>,
+    /// The fitted receptances G_j(s) (m/N), section j at `sections_m[j]`.
+    pub model: BayModel,
+}
+
+impl TrackFit {
+    /// The fit of a [`FitReport`] at the given section positions.
+    pub fn from_report(report: &FitReport, bay_m: f64, sections_m: Vec<f64>) -> Self {
+        Self {
+            bay_m,
+            sections_m,
+            model: report.model.clone(),
+        }
+    }
+}
+
+/// Which ODE form the track takes (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum TrackForm {
+    /// The paper's per-section canonical form, Eqs. (4a)–(4b), a_i and c_i
+    /// interpolated (the paper: [`Interpolation::Linear`]).
+    Canonical {
+        /// Interpolation of a_i, c_i between sections.
+        interpolation: Interpolation,
+    },
+    /// Common poles, position-dependent residues (needs
+    /// [`BayModel::SharedPoles`]).
+    CommonPole {
+        /// Which side carries the residues.
+        side: ResidueSide,
+        /// Interpolation of the residues between sections.
+        interpolation: Interpolation,
+    },
+}
+
+impl TrackForm {
+    /// The paper's path: canonical form, linear interpolation.
+    pub const PAPER: TrackForm = TrackForm::Canonical {
+        interpolation: Interpolation::Linear,
+    };
+}
+
+impl Default for TrackForm {
+    /// `CommonPole { side: Input, interpolation: CubicSpline }`: the modal
+    /// form is well conditioned (the canonical form's states span many
+    /// orders of magnitude for n ≳ 10), and the spline is O(h⁴) accurate
+    /// between sections. Input side until the FE moving-load reference
+    /// decides between the sides.
+    fn default() -> Self {
+        TrackForm::CommonPole {
+            side: ResidueSide::Input,
+            interpolation: Interpolation::CubicSpline,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Core {
+    /// Coefficient layout: [Ã_1 … Ã_n, C̃_1 … C̃_n] with, in scaled states
+    /// x̃ = x/d and physical time, x̃_k' = e_k x̃_{k+1} + C̃_k f (k < n),
+    /// x̃_n' = Σ_j Ã_j x̃_j + C̃_n f, y = d₁ x̃₁.
+    Canonical { e: Vec<f64>, d1: f64 },
+    /// Modal blocks; coefficient layout: the varying vector (b(x) for the
+    /// input side, c(x) for the output side), scaled.
+    Modal {
+        side: ResidueSide,
+        real: Vec<f64>,
+        pairs: Vec<[f64; 2]>,
+        /// The fixed vector (c for the input side, b for the output side), scaled.
+        fixed: Vec<f64>,
+    },
+}
+
+/// The track ODE with position-dependent coefficients, ready to integrate.
+/// Built by [`MovingTrack::new`]; O(n) per evaluation, no allocation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MovingTrack {
+    form: TrackForm,
+    n: usize,
+    core: Core,
+    interp: BayInterpolator,
+    fit: TrackFit,
+}
+
+fn bay_error(e: BayError, fit: &TrackFit) -> SimError {
+    match e {
+        BayError::OutsideHalfBay { index, x_m } => SimError::SectionOutsideHalfBay {
+            index,
+            x_m,
+            half_bay_m: 0.5 * fit.bay_m,
+        },
+        BayError::Unsorted {
+            index,
+            x_m,
+            previous_m,
+        } => SimError::UnsortedSections {
+            index,
+            x_m,
+            previous_m,
+        },
+        BayError::BadValues { index } => SimError::NonFiniteFit { section: index },
+        BayError::Empty => SimError::SectionCountMismatch {
+            positions: fit.sections_m.len(),
+            model_sections: fit.model.n_sections(),
+        },
+    }
+}
+
+/// Most track states accepted (a fit of higher order is certainly a mistake
+/// for this model, and dense setup work grows as n³).
+pub const MAX_TRACK_ORDER: usize = 200;
+
+impl MovingTrack {
+    /// Builds the track ODE of `fit` in the chosen `form`. Checks the fit:
+    /// bay length, section positions (in [0, L/2], strictly increasing, one
+    /// per model section), stable poles, no direct term, equal orders
+    /// (canonical form), a common pole set (common-pole form), finite
+    /// coefficients and a stable interpolated system (canonical form).
+    pub fn new(fit: &TrackFit, form: TrackForm) -> Result<Self, SimError> {
+        if !(fit.bay_m.is_finite() && fit.bay_m > 0.0) {
+            return Err(SimError::InvalidParameter {
+                field: "track.bay_m",
+                value: fit.bay_m,
+                reason: "must be finite and > 0",
+            });
+        }
+        let ns = fit.model.n_sections();
+        if ns == 0 || ns != fit.sections_m.len() {
+            return Err(SimError::SectionCountMismatch {
+                positions: fit.sections_m.len(),
+                model_sections: ns,
+            });
+        }
+        if let Some(&x) = fit.sections_m.iter().find(|x| !x.is_finite()) {
+            return Err(SimError::InvalidParameter {
+                field: "track.sections_m",
+                value: x,
+                reason: "must be finite",
+            });
+        }
+        // Stability and direct terms, section by section.
+        for j in 0..ns {
+            let m = fit.model.section_model(j)?;
+            m.check_shape()?;
+            if m.order() == 0 {
+                return Err(SimError::EmptyModel { section: j });
+            }
+            if m.order() > MAX_TRACK_ORDER {
+                return Err(SimError::OrderTooHigh {
+                    section: j,
+                    order: m.order(),
+                    max: MAX_TRACK_ORDER,
+                });
+            }
+            let re = m.max_real_part();
+            if re >= 0.0 || re.is_nan() {
+                return Err(SimError::UnstablePole {
+                    section: j,
+                    re_rad_s: re,
+                });
+            }
+            let d = m.sections[0].direct;
+            if d != 0.0 {
+                return Err(SimError::DirectTerm {
+                    section: j,
+                    d_m_per_n: d,
+                });
+            }
+        }
+        match form {
+            TrackForm::Canonical { interpolation } => Self::canonical(fit, interpolation, form),
+            TrackForm::CommonPole {
+                side,
+                interpolation,
+            } => Self::modal(fit, side, interpolation, form),
+        }
+    }
+
+    fn canonical(
+        fit: &TrackFit,
+        interpolation: Interpolation,
+        form: TrackForm,
+    ) -> Result<Self, SimError> {
+        let ns = fit.sections_m.len();
+        let models: Vec<_> = (0..ns)
+            .map(|j| fit.model.section_model(j))
+            .collect::<Result<_, _>>()?;
+        // One s_scale for all sections (coefficients in different scaled
+        // variables cannot be interpolated): the geometric mean of the
+        // sections' pole scales.
+        let s = (models.iter().map(|m| m.pole_scale().ln()).sum::<f64>() / ns as f64).exp();
+        let mut forms = Vec::with_capacity(ns);
+        for (j, m) in models.iter().enumerate() {
+            let c = m.to_polynomial(0, s)?.to_canonical()?;
+            if c.order()
+                != forms
+                    .first()
+                    .map_or(c.order(), |f: &crate::fit::CanonicalForm| f.order())
+            {
+                return Err(SimError::UnequalOrder {
+                    section: j,
+                    expected: forms[0].order(),
+                    found: c.order(),
+                });
+            }
+            if !(c.a.iter().chain(&c.c).all(|v| v.is_finite())) {
+                return Err(SimError::NonFiniteFit { section: j });
+            }
+            forms.push(c);
+        }
+        let n = forms[0].order();
+        // Static states for f = 1 (τ units): x_{k+1} = −c_k, a_n x₁ = c_n − Σ_{j≥2} a_{n−j+1} x_j.
+        let statics: Vec<Vec<f64>> = forms
+            .iter()
+            .map(|c| {
+                let mut x = vec![0.0; n];
+                for (k, xk) in x.iter_mut().enumerate().skip(1) {
+                    *xk = -c.c[k - 1];
+                }
+                let mut acc = c.c[n - 1];
+                for (j, xj) in x.iter().enumerate().skip(1) {
+                    acc -= c.a[n - 1 - j] * xj;
+                }
+                x[0] = acc / c.a[n - 1];
+                x
+            })
+            .collect();
+        let y_max = statics.iter().map(|x| x[0].abs()).fold(0.0, f64::max);
+        let d: Vec<f64> = (0..n)
+            .map(|k| {
+                let m = statics.iter().map(|x| x[k].abs()).fold(0.0, f64::max);
+                let r = m / y_max;
+                if k == 0 || !(r.is_finite() && r > 1e-300) {
+                    1.0
+                } else {
+                    r
+                }
+            })
+            .collect();
+        let e: Vec<f64> = (0..n.saturating_sub(1))
+            .map(|k| s * d[k + 1] / d[k])
+            .collect();
+        let values: Vec<Vec<f64>> = forms
+            .iter()
+            .map(|c| {
+                let mut v = Vec::with_capacity(2 * n);
+                // Ã_j = −s a_{n−j+1} d_j / d_n, j = 1..n (0-based: a[n−1−j]).
+                for (j, dj) in d.iter().enumerate() {
+                    v.push(-s * c.a[n - 1 - j] * dj / d[n - 1]);
+                }
+                for (k, dk) in d.iter().enumerate() {
+                    v.push(s * c.c[k] / dk);
+                }
+                v
+            })
+            .collect();
+        let interp = BayInterpolator::new(fit.bay_m, &fit.sections_m, &values, interpolation)
+            .map_err(|e| bay_error(e, fit))?;
+        let track = Self {
+            form,
+            n,
+            core: Core::Canonical { e, d1: d[0] },
+            interp,
+            fit: fit.clone(),
+        };
+        track.check_interpolated_stability()?;
+        Ok(track)
+    }
+
+    fn modal(
+        fit: &TrackFit,
+        side: ResidueSide,
+        interpolation: Interpolation,
+        form: TrackForm,
+    ) -> Result<Self, SimError> {
+        let shared = match &fit.model {
+            BayModel::SharedPoles(m) => m,
+            BayModel::PerSection(v) if v.len() == 1 => &v[0],
+            BayModel::PerSection(_) => return Err(SimError::NotCommonPoles),
+        };
+        let ss = shared.to_state_space(side)?;
+        let n = shared.order();
+        let nr = shared.real_poles.len();
+        // Per-state scale: input side 1 (states in m); output side
+        // max over sections of |c_k| (pairs share one scale, keeping Λ's
+        // blocks intact), so the stored z·scale is in m.
+        let mut scale = vec![1.0; n];
+        if side == ResidueSide::Output {
+            let colmax = |k: usize| ss.varying.iter().map(|v| v[k].abs()).fold(0.0, f64::max);
+            for (k, s) in scale.iter_mut().enumerate().take(nr) {
+                *s = colmax(k);
+            }
+            for q in 0..shared.pair_poles.len() {
+                let i = nr + 2 * q;
+                let m = colmax(i).max(colmax(i + 1));
+                scale[i] = m;
+                scale[i + 1] = m;
+            }
+            for s in scale.iter_mut() {
+                if !(s.is_finite() && *s > 0.0) {
+                    *s = 1.0;
+                }
+            }
+        }
+        let (fixed, values): (Vec<f64>, Vec<Vec<f64>>) = match side {
+            // ż = Λz + b f, y = cᵀz; w = z (scale 1).
+            ResidueSide::Input => (ss.fixed.clone(), ss.varying.clone()),
+            // w = z ⊙ scale: ẇ = Λw + (b ⊙ scale) f, y = (c / scale)ᵀ w.
+            ResidueSide::Output => (
+                ss.fixed.iter().zip(&scale).map(|(b, s)| b * s).collect(),
+                ss.varying
+                    .iter()
+                    .map(|c| c.iter().zip(&scale).map(|(c, s)| c / s).collect())
+                    .collect(),
+            ),
+        };
+        let interp = BayInterpolator::new(fit.bay_m, &fit.sections_m, &values, interpolation)
+            .map_err(|e| bay_error(e, fit))?;
+        Ok(Self {
+            form,
+            n,
+            core: Core::Modal {
+                side,
+                real: shared.real_poles.clone(),
+                pairs: shared.pair_poles.clone(),
+                fixed,
+            },
+            interp,
+            fit: fit.clone(),
+        })
+    }
+
+    /// Checks the frozen canonical system at 1/4, 1/2 and 3/4 of every
+    /// segment between nodes (and at the nodes) for stable eigenvalues.
+    fn check_interpolated_stability(&self) -> Result<(), SimError> {
+        let nodes = self.interp.nodes_m();
+        let l = self.fit.bay_m;
+        let k = nodes.len();
+        for i in 0..k {
+            let a = nodes[i];
+            let b = if i + 1 < k {
+                nodes[i + 1]
+            } else {
+                nodes[0] + l
+            };
+            for frac in [0.0, 0.25, 0.5, 0.75] {
+                let x = a + frac * (b - a);
+                let re = self.frozen_max_real_part(x)?;
+                if re >= 0.0 || re.is_nan() {
+                    return Err(SimError::UnstableInterpolation {
+                        x_m: x.rem_euclid(l),
+                        re_rad_s: re,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Largest real part of the eigenvalues of the frozen system at x (rad/s).
+    fn frozen_max_real_part(&self, x_m: f64) -> Result<f64, SimError> {
+        let (a, _, _) = self.frozen_matrices(x_m);
+        let n = a.nrows();
+        let schur = nalgebra::linalg::Schur::try_new(a, f64::EPSILON, 200 * n.max(10)).ok_or(
+            SimError::Numerical {
+                stage: "eigenvalues of the frozen track system",
+            },
+        )?;
+        Ok(schur
+            .complex_eigenvalues()
+            .iter()
+            .map(|z| z.re)
+            .fold(f64::NEG_INFINITY, f64::max))
+    }
+
+    /// The frozen (x fixed) scaled system ż = A z + b f, y = cᵀz at x, dense.
+    fn frozen_matrices(&self, x_m: f64) -> (DMatrix<f64>, DVector<f64>, DVector<f64>) {
+        let n = self.n;
+        let mut coef = vec![0.0; self.coefficient_len()];
+        self.load_coefficients(x_m, &mut coef);
+        let mut a = DMatrix::<f64>::zeros(n, n);
+        let mut b = DVector::<f64>::zeros(n);
+        let mut c = DVector::<f64>::zeros(n);
+        match &self.core {
+            Core::Canonical { e, d1 } => {
+                for k in 0..n - 1 {
+                    a[(k, k + 1)] = e[k];
+                }
+                for j in 0..n {
+                    a[(n - 1, j)] += coef[j];
+                    b[j] = coef[n + j];
+                }
+                c[0] = *d1;
+            }
+            Core::Modal {
+                side,
+                real,
+                pairs,
+                fixed,
+            } => {
+                let nr = real.len();
+                for (k, &p) in real.iter().enumerate() {
+                    a[(k, k)] = p;
+                }
+                for (q, &[sig, w]) in pairs.iter().enumerate() {
+                    let i = nr + 2 * q;
+                    a[(i, i)] = sig;
+                    a[(i, i + 1)] = w;
+                    a[(i + 1, i)] = -w;
+                    a[(i + 1, i + 1)] = sig;
+                }
+                for k in 0..n {
+                    let (bk, ck) = match side {
+                        ResidueSide::Input => (coef[k], fixed[k]),
+                        ResidueSide::Output => (fixed[k], coef[k]),
+                    };
+                    b[k] = bk;
+                    c[k] = ck;
+                }
+            }
+        }
+        (a, b, c)
+    }
+
+    /// The frozen system at track position x as a [`StateSpace`]
+    /// (internally scaled states; its transfer function cᵀ(sI − A)⁻¹b is the
+    /// interpolated receptance at x, m/N).
+    pub fn frozen_state_space(&self, x_m: f64) -> StateSpace {
+        let (a, b, c) = self.frozen_matrices(x_m);
+        StateSpace {
+            a: (0..self.n)
+                .map(|i| a.row(i).iter().cloned().collect())
+                .collect(),
+            b: b.iter().cloned().collect(),
+            c: c.iter().cloned().collect(),
+            d: 0.0,
+        }
+    }
+
+    /// Receptance of the frozen system at track position x and angular
+    /// frequency ω (rad/s), m/N.
+    pub fn receptance(&self, x_m: f64, omega_rad_s: f64) -> Result<C64, SimError> {
+        Ok(self.frozen_state_space(x_m).eval(omega_rad_s)?)
+    }
+
+    /// Static state of the frozen system at x under a constant force f (N):
+    /// z = −A(x)⁻¹ b(x) f (scaled states).
+    pub fn static_state(&self, x_m: f64, force_n: f64) -> Result<Vec<f64>, SimError> {
+        let (a, b, _) = self.frozen_matrices(x_m);
+        let z = a
+            .lu()
+            .solve(&(-b * force_n))
+            .ok_or(SimError::SingularStatic { x_m })?;
+        if !z.iter().all(|v| v.is_finite()) {
+            return Err(SimError::SingularStatic { x_m });
+        }
+        Ok(z.iter().cloned().collect())
+    }
+
+    /// Static receptance G(x, 0) of the frozen system at x, m/N.
+    pub fn static_receptance_m_per_n(&self, x_m: f64) -> Result<f64, SimError> {
+        let z = self.static_state(x_m, 1.0)?;
+        let mut coef = vec![0.0; self.coefficient_len()];
+        self.load_coefficients(x_m, &mut coef);
+        Ok(self.rail_m(&coef, &z))
+    }
+
+    /// Number of track states n.
+    pub fn dim(&self) -> usize {
+        self.n
+    }
+
+    /// Bay length L, m.
+    pub fn bay_m(&self) -> f64 {
+        self.fit.bay_m
+    }
+
+    /// The form in use.
+    pub fn form(&self) -> TrackForm {
+        self.form
+    }
+
+    /// The fit this track was built from.
+    pub fn fit(&self) -> &TrackFit {
+        &self.fit
+    }
+
+    /// Positions of the interpolation nodes within the bay, [0, L), m: the
+    /// sections and their mirror images L − x_j.
+    pub fn nodes_m(&self) -> Vec<f64> {
+        self.interp.nodes_m()
+    }
+
+    /// Length of the coefficient buffer used by [`load_coefficients`](Self::load_coefficients).
+    pub fn coefficient_len(&self) -> usize {
+        self.interp.width()
+    }
+
+    /// Loads the interpolated coefficients at track position x (m; sleepers
+    /// at x = kL) into `coef` (length [`coefficient_len`](Self::coefficient_len)).
+    /// O(n), no search, no allocation.
+    #[inline]
+    pub fn load_coefficients(&self, x_m: f64, coef: &mut [f64]) {
+        self.interp.eval_into(x_m, coef);
+    }
+
+    /// Rail displacement at the contact y (m, positive down) from the
+    /// (scaled) track state `z` and the coefficients loaded for the current x.
+    #[inline]
+    pub fn rail_m(&self, coef: &[f64], z: &[f64]) -> f64 {
+        match &self.core {
+            Core::Canonical { d1, .. } => d1 * z[0],
+            Core::Modal { side, fixed, .. } => {
+                let c = match side {
+                    ResidueSide::Input => fixed.as_slice(),
+                    ResidueSide::Output => &coef[..self.n],
+                };
+                c.iter().zip(z).map(|(c, z)| c * z).sum()
+            }
+        }
+    }
+
+    /// Time derivative dz/dt (physical time, s) of the (scaled) track state
+    /// under the contact force `force_n`, with the coefficients loaded for
+    /// the current x. O(n), no allocation.
+    #[inline]
+    pub fn derivative(&self, coef: &[f64], z: &[f64], force_n: f64, dz: &mut [f64]) {
+        let n = self.n;
+        match &self.core {
+            Core::Canonical { e, .. } => {
+                let (at, ct) = coef.split_at(n);
+                for k in 0..n - 1 {
+                    dz[k] = e[k] * z[k + 1] + ct[k] * force_n;
+                }
+                let mut last = ct[n - 1] * force_n;
+                for j in 0..n {
+                    last += at[j] * z[j];
+                }
+                dz[n - 1] = last;
+            }
+            Core::Modal {
+                side,
+                real,
+                pairs,
+                fixed,
+            } => {
+                let b = match side {
+                    ResidueSide::Input => &coef[..n],
+                    ResidueSide::Output => fixed.as_slice(),
+                };
+                let nr = real.len();
+                for k in 0..nr {
+                    dz[k] = real[k] * z[k] + b[k] * force_n;
+                }
+                for (q, &[sig, w]) in pairs.iter().enumerate() {
+                    let i = nr + 2 * q;
+                    let (z0, z1) = (z[i], z[i + 1]);
+                    dz[i] = sig * z0 + w * z1 + b[i] * force_n;
+                    dz[i + 1] = -w * z0 + sig * z1 + b[i + 1] * force_n;
+                }
+            }
+        }
+    }
+}
