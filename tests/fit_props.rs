@@ -143,13 +143,14 @@ proptest! {
         order in prop_oneof![
             (0usize..12).prop_map(|order| OrderSelection::Fixed { order }),
             (0usize..8, 0usize..8, prop_oneof![Just(f64::NAN), Just(-1.0), 0.0..0.1f64])
-                .prop_map(|(a, b, t)| OrderSelection::Auto { min_order: a, max_order: b, target_rms_relative: t }),
+                .prop_map(|(a, b, t)| OrderSelection::Auto { min_order: a, max_order: b, target_rms_db: t }),
         ],
         band in prop::option::of((prop_oneof![Just(f64::NAN), -10.0..5000.0f64], -10.0..5000.0f64)),
         rfp in any::<bool>(),
         factor in prop_oneof![Just(f64::NAN), Just(0.5), 1.0..2.0f64],
         population in 0usize..5,
         direct in any::<bool>(),
+        min_decay in prop::option::of(prop_oneof![Just(f64::NAN), Just(-1.0), 0.0..100.0f64]),
     ) {
         let problem = FitProblem { freqs_hz: freqs, responses, weights };
         let method = if rfp {
@@ -167,6 +168,7 @@ proptest! {
             order,
             direct_term: direct,
             band_hz: band.map(|(a, b)| [a, b]),
+            min_decay_rad_s: min_decay,
         };
         // Ok or Err are both fine; a panic fails the property.
         let _ = fit(&problem, &opts);

@@ -48,7 +48,7 @@ fn fits_a_hysteretic_lumped_track() {
         report
             .order_trials
             .iter()
-            .map(|t| (t.order, t.rms_relative))
+            .map(|t| (t.order, t.rms_db))
             .collect::<Vec<_>>(),
         report.status,
         report.model.max_real_part()

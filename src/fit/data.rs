@@ -9,6 +9,7 @@
 //! so that poles, residues and polynomial coefficients are of order one
 //! (STYLE.md: "avoid fitting on unnormalised frequencies").
 
+use super::vector_fit::Margin;
 use super::{FitError, FitProblem};
 use crate::C64;
 use std::f64::consts::PI;
@@ -16,6 +17,11 @@ use std::f64::consts::PI;
 /// Floor on |α| used to form relative weights 1/|α|, relative to α_ref
 /// (protects against an exact zero in the data).
 const REL_WEIGHT_FLOOR: f64 = 1e-12;
+
+/// Default stability margin as a fraction of the lowest positive line:
+/// reflected poles decay at least this fast (see
+/// [`FitOptions::min_decay_rad_s`](super::FitOptions::min_decay_rad_s)).
+pub(crate) const DEFAULT_MIN_DECAY_FRACTION: f64 = 0.1;
 
 /// Static-value handling for one section.
 #[derive(Debug, Clone)]
@@ -48,6 +54,8 @@ pub(crate) struct Prepared {
     pub w: Vec<Vec<f64>>,
     /// Per section: the static line (index 0) if the data has a 0 Hz line.
     pub dc: Vec<Option<DcLine>>,
+    /// Smallest decay −Re p̃ of reflected poles (normalised).
+    pub margin: Margin,
 }
 
 impl Prepared {
@@ -92,7 +100,19 @@ impl Prepared {
 
 /// Validates the problem and builds the normalised data. `band_hz` keeps
 /// only the lines with f_lo ≤ f ≤ f_hi.
-pub(crate) fn prepare(p: &FitProblem, band_hz: Option<[f64; 2]>) -> Result<Prepared, FitError> {
+pub(crate) fn prepare(
+    p: &FitProblem,
+    band_hz: Option<[f64; 2]>,
+    min_decay_rad_s: Option<f64>,
+) -> Result<Prepared, FitError> {
+    if let Some(v) = min_decay_rad_s
+        && !(v.is_finite() && v >= 0.0)
+    {
+        return Err(FitError::InvalidOption {
+            field: "min_decay_rad_s",
+            reason: format!("must be finite and >= 0, got {v}"),
+        });
+    }
     let nf = p.freqs_hz.len();
     if nf == 0 {
         return Err(FitError::Empty { field: "freqs_hz" });
@@ -268,7 +288,17 @@ pub(crate) fn prepare(p: &FitProblem, band_hz: Option<[f64; 2]>) -> Result<Prepa
             })
             .collect(),
     };
+    // Default margin: a tenth of the lowest positive line (rad/s).
+    let lowest = s.iter().map(|z| z.im).find(|&w| w > 0.0).unwrap_or(0.0);
+    // One margin for pairs and real poles (kept apart in [`Margin`] so a
+    // method may tighten one of them).
+    let m = match min_decay_rad_s {
+        Some(v) => v / omega_ref,
+        None => DEFAULT_MIN_DECAY_FRACTION * lowest,
+    };
+    let margin = Margin { pair: m, real: m };
     Ok(Prepared {
+        margin,
         omega_ref,
         alpha_ref,
         freqs_hz,

@@ -36,7 +36,7 @@ pub struct BandErrors {
     /// Upper band edge, Hz (exclusive; the last band ends at f_max inclusive).
     pub f_hi_hz: f64,
     /// Number of lines in the band (the 0 Hz line is never counted: it is
-    /// reported in [`StaticFit`]).
+    /// reported in [`StaticFit`]; nor are lines where α = 0).
     pub lines: usize,
     /// Statistics, `None` when the band holds no line.
     pub stats: Option<ErrorStats>,
@@ -105,6 +105,23 @@ pub(crate) fn rms_relative(prep: &Prepared, j: usize, g: &[C64]) -> f64 {
     if den > 0.0 { (num / den).sqrt() } else { 0.0 }
 }
 
+/// RMS of the magnitude error 20·log10(|G|/|α|) (dB) of normalised model
+/// values `g` over the non-static lines of section j (lines with α = 0 are
+/// skipped): the order-selection criterion.
+pub(crate) fn rms_mag_db(prep: &Prepared, j: usize, g: &[C64]) -> f64 {
+    let (mut sum, mut n) = (0.0, 0usize);
+    for ((&f, h), gk) in prep.freqs_hz.iter().zip(&prep.h[j]).zip(g) {
+        let hn = h.norm();
+        if f == 0.0 || hn == 0.0 {
+            continue;
+        }
+        let d = 20.0 * (gk.norm() / hn).log10();
+        sum += d * d;
+        n += 1;
+    }
+    if n > 0 { (sum / n as f64).sqrt() } else { 0.0 }
+}
+
 /// All figures of section j, from the model's physical values `g_phys`
 /// (m/N) at the lines used.
 pub(crate) fn section_errors(prep: &Prepared, j: usize, g_phys: &[C64]) -> SectionErrors {
@@ -115,6 +132,10 @@ pub(crate) fn section_errors(prep: &Prepared, j: usize, g_phys: &[C64]) -> Secti
             continue;
         }
         let h = prep.h_phys[j][k];
+        if h.norm() == 0.0 {
+            // No relative error is defined against a zero.
+            continue;
+        }
         let ratio = g / h;
         let mag_db = 20.0 * ratio.norm().log10();
         let ph = ratio.arg().to_degrees();
@@ -144,7 +165,7 @@ pub(crate) fn section_errors(prep: &Prepared, j: usize, g_phys: &[C64]) -> Secti
         StaticFit {
             target_m_per_n: target,
             model_m_per_n: model,
-            error_pct: 100.0 * (model - target) / target.abs(),
+            error_pct: 100.0 * (model - target) / target.abs().max(f64::MIN_POSITIVE),
             data_phase_deg: dc.data_phase_deg,
             phase_forced_zero: dc.data_phase_deg != 0.0,
         }

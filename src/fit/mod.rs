@@ -91,30 +91,39 @@ pub enum OrderSelection {
         /// Number of poles n.
         order: usize,
     },
-    /// Try n = min, min+2, … ≤ max (even orders: conjugate pairs) with the
-    /// method's base fit; stop at the first n whose worst-section weighted
-    /// relative RMS error ([`SectionErrors::rms_relative`]) is ≤ `target`,
-    /// or when two further orders have not improved the best error by 5 %;
-    /// then take the order with the smallest error tried.
+    /// Try n = min, min+2, … ≤ max (steps of 2: one more conjugate pair)
+    /// with the method's base fit (VF: the full pole iteration; RFP–GA: the
+    /// fit with all weights 1), measuring e(n) = the worst section's RMS
+    /// magnitude error in dB over the non-static lines. Stop at the first n
+    /// with e(n) ≤ `target_rms_db`, or after two orders in a row that do not
+    /// lower the best e so far by 10 %. Then choose the *smallest* order
+    /// tried whose e is within 10 % of the best (parsimony: the paper,
+    /// Sect. 2.2, warns that surplus poles cancel against zeros and hamper
+    /// the integration).
+    ///
+    /// Magnitude rather than the complex error: with hysteretic damping the
+    /// complex error has a floor set by the low-frequency phase (a real
+    /// rational G has phase 0 at 0 Hz), which hides missing resonances such
+    /// as the pinned–pinned one; the magnitude error has no such floor.
     Auto {
         /// Smallest order tried.
         min_order: usize,
         /// Largest order tried.
         max_order: usize,
-        /// Target worst-section weighted relative RMS error.
-        target_rms_relative: f64,
+        /// Target worst-section RMS magnitude error, dB.
+        target_rms_db: f64,
     },
 }
 
 impl Default for OrderSelection {
-    /// `Auto { min_order: 2, max_order: 24, target_rms_relative: 0.02 }`:
-    /// 2 % RMS relative error ≈ 0.17 dB, well inside the 1 dB goal; 24 poles
-    /// cover track, sleeper and pinned–pinned modes with room to spare.
+    /// `Auto { min_order: 2, max_order: 24, target_rms_db: 0.1 }`: 0.1 dB
+    /// RMS (≈ 1.2 %) leaves the maximum error well inside the 1 dB goal; 24
+    /// poles cover track, sleeper and pinned–pinned modes with room to spare.
     fn default() -> Self {
         OrderSelection::Auto {
             min_order: 2,
             max_order: 24,
-            target_rms_relative: 0.02,
+            target_rms_db: 0.1,
         }
     }
 }
@@ -176,6 +185,12 @@ pub enum ParetoPick {
 /// Options of [`Method::RfpGa`], the paper's method.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RfpGaOptions {
+    /// Sanathanan–Koerner re-weightings of Levy's fit (weights w/|A_prev|)
+    /// before Gauss–Newton; 0 gives plain Levy → Gauss–Newton as in
+    /// invfreqs. They remove Levy's |A|² bias, giving Gauss–Newton a start
+    /// near the output-error minimum (an addition to the paper's method;
+    /// each re-weighting is kept only if it lowers the output error).
+    pub sk_iterations: usize,
     /// Maximum damped Gauss–Newton iterations per fit (invfreqs' `iter`).
     pub gauss_newton_iterations: usize,
     /// Gauss–Newton stops when an iteration lowers the error by less than
@@ -205,6 +220,7 @@ impl Default for RfpGaOptions {
     /// `MinNormWithinError { factor: 1.1 }`.
     fn default() -> Self {
         RfpGaOptions {
+            sk_iterations: 4,
             gauss_newton_iterations: 12,
             gauss_newton_tolerance: 1e-4,
             stability_restarts: 5,
@@ -239,6 +255,14 @@ pub struct FitOptions {
     pub direct_term: bool,
     /// Fit only the lines with f_lo ≤ f ≤ f_hi (Hz); `None` for all lines.
     pub band_hz: Option<[f64; 2]>,
+    /// Stability margin σ_min (rad/s): a pole found with Re p > −σ_min/2 is
+    /// reflected to Re p = −max(|Re p|, σ_min). `None`: a tenth of the lowest
+    /// positive frequency line (2π·f₁/10). Without a margin, fits of
+    /// hysteretic data tend to put a pole at ~10⁻³ rad/s (a near-integrator
+    /// that mimics the constant low-frequency phase), useless in the time
+    /// domain. `Some(0.0)` keeps only the rounding-level floor.
+    #[serde(default)]
+    pub min_decay_rad_s: Option<f64>,
 }
 
 impl Default for FitOptions {
@@ -250,6 +274,7 @@ impl Default for FitOptions {
             order: OrderSelection::default(),
             direct_term: false,
             band_hz: None,
+            min_decay_rad_s: None,
         }
     }
 }
@@ -277,6 +302,9 @@ pub enum MethodKind {
 pub struct OrderTrial {
     /// Number of poles.
     pub order: usize,
+    /// Worst-section RMS magnitude error, dB (the selection criterion;
+    /// `None` if the fit failed).
+    pub rms_db: Option<f64>,
     /// Worst-section weighted relative RMS error (`None` if the fit failed).
     pub rms_relative: Option<f64>,
 }
@@ -343,7 +371,7 @@ pub struct FitReport {
 /// Errors are returned for invalid input (see [`FitError`]); it never
 /// panics on user data.
 pub fn fit(problem: &FitProblem, options: &FitOptions) -> Result<FitReport, FitError> {
-    let prep = data::prepare(problem, options.band_hz)?;
+    let prep = data::prepare(problem, options.band_hz, options.min_decay_rad_s)?;
     match &options.method {
         Method::VectorFitting(vo) => fit_vf(&prep, options, vo),
         Method::RfpGa(ro) => fit_rfp(&prep, options, ro),
@@ -354,7 +382,7 @@ fn check_order_options(order: &OrderSelection) -> Result<(), FitError> {
     if let OrderSelection::Auto {
         min_order,
         max_order,
-        target_rms_relative,
+        target_rms_db,
     } = order
     {
         if *min_order == 0 || min_order > max_order {
@@ -363,9 +391,9 @@ fn check_order_options(order: &OrderSelection) -> Result<(), FitError> {
                 reason: format!("need 1 <= min_order <= max_order, got {min_order}..{max_order}"),
             });
         }
-        if !(target_rms_relative.is_finite() && *target_rms_relative >= 0.0) {
+        if !(target_rms_db.is_finite() && *target_rms_db >= 0.0) {
             return Err(FitError::InvalidOption {
-                field: "order.target_rms_relative",
+                field: "order.target_rms_db",
                 reason: "must be finite and >= 0".into(),
             });
         }
@@ -374,7 +402,7 @@ fn check_order_options(order: &OrderSelection) -> Result<(), FitError> {
 }
 
 /// The automatic order search shared by both methods: `trial(n)` returns the
-/// worst-section error of order n.
+/// worst-section (RMS dB, relative RMS) errors of order n.
 fn choose_order<F>(
     prep: &Prepared,
     order: &OrderSelection,
@@ -382,12 +410,14 @@ fn choose_order<F>(
     mut trial: F,
 ) -> Result<(usize, Vec<OrderTrial>), FitError>
 where
-    F: FnMut(usize) -> Result<f64, FitError>,
+    F: FnMut(usize) -> Result<(f64, f64), FitError>,
 {
-    /// An order counts as an improvement if it lowers the best error by 5 %.
-    const IMPROVEMENT: f64 = 0.95;
-    /// Orders without improvement before the search stops.
+    /// An order improves on the best error so far if it lowers it by 10 %.
+    const IMPROVEMENT: f64 = 0.9;
+    /// Orders in a row without improvement before the search stops.
     const PATIENCE: usize = 2;
+    /// The chosen order is the smallest within this factor of the best error.
+    const PARSIMONY: f64 = 1.1;
     check_order_options(order)?;
     match *order {
         OrderSelection::Fixed { order } => {
@@ -397,43 +427,47 @@ where
         OrderSelection::Auto {
             min_order,
             max_order,
-            target_rms_relative,
+            target_rms_db,
         } => {
             prep.check_order(min_order, direct)?;
             let top = max_order.min(prep.max_order(direct));
             let mut trials = Vec::new();
-            let mut best: Option<(usize, f64)> = None;
+            let mut best = f64::INFINITY;
             let mut stale = 0;
             let mut n = min_order;
             while n <= top {
-                let e = trial(n).ok().filter(|e| e.is_finite());
+                let r = trial(n)
+                    .ok()
+                    .filter(|(d, r)| d.is_finite() && r.is_finite());
+                let e = r.map(|(d, _)| d);
                 trials.push(OrderTrial {
                     order: n,
-                    rms_relative: e,
+                    rms_db: e,
+                    rms_relative: r.map(|(_, r)| r),
                 });
+                match e {
+                    Some(e) if e < IMPROVEMENT * best => stale = 0,
+                    _ => stale += 1,
+                }
                 if let Some(e) = e {
-                    match best {
-                        Some((_, be)) if e >= IMPROVEMENT * be => stale += 1,
-                        _ => stale = 0,
-                    }
-                    if best.is_none_or(|(_, be)| e < be) {
-                        best = Some((n, e));
-                    }
-                    if e <= target_rms_relative {
+                    best = best.min(e);
+                    if e <= target_rms_db {
                         break;
                     }
-                } else {
-                    stale += 1;
                 }
                 if stale >= PATIENCE {
                     break;
                 }
                 n += 2;
             }
-            let (n, _) = best.ok_or(FitError::Numerical {
-                stage: "order selection: no order could be fitted",
-            })?;
-            Ok((n, trials))
+            let chosen = trials
+                .iter()
+                .find(|t| t.rms_db.is_some_and(|e| e <= PARSIMONY * best))
+                .map(|t| t.order)
+                .ok_or(FitError::Numerical {
+                    stage: "order selection: no order could be fitted",
+                })?;
+            Ok((chosen, trials))
         }
     }
 }
@@ -505,14 +539,18 @@ fn fit_vf(
         });
     }
     let direct = opts.direct_term;
-    let worst = |out: &vector_fit::VfOutcome| -> f64 {
+    let worst = |out: &vector_fit::VfOutcome| -> (f64, f64) {
         out.coefs
             .iter()
             .enumerate()
             .map(|(j, c)| {
-                metrics::rms_relative(prep, j, &vector_fit::eval_norm(prep, &out.poles, c))
+                let g = vector_fit::eval_norm(prep, &out.poles, c);
+                (
+                    metrics::rms_mag_db(prep, j, &g),
+                    metrics::rms_relative(prep, j, &g),
+                )
             })
-            .fold(0.0, f64::max)
+            .fold((0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)))
     };
     let (order, trials, start) = match &vo.initial_poles {
         Some(ip) => {
@@ -704,7 +742,7 @@ fn rfp_to_model(
         }
     };
     let before = poles.clone();
-    poles.stabilise();
+    poles.stabilise(prep.margin);
     let mut coef = match (&pr, before == poles) {
         (Ok(m), true) => {
             let s = &m.sections[0];
@@ -753,6 +791,7 @@ fn fit_rfp(prep: &Prepared, opts: &FitOptions, ro: &RfpGaOptions) -> Result<FitR
     let settings = |n| rfp::RfpSettings {
         order: n,
         direct,
+        sk_iterations: ro.sk_iterations,
         gn_iterations: ro.gauss_newton_iterations,
         gn_tolerance: ro.gauss_newton_tolerance,
         stability_restarts: ro.stability_restarts,
@@ -760,11 +799,13 @@ fn fit_rfp(prep: &Prepared, opts: &FitOptions, ro: &RfpGaOptions) -> Result<FitR
     // Order: the plain fit (all weights 1) of every section.
     let (order, trials) = choose_order(prep, &opts.order, direct, |n| {
         let set = settings(n);
-        let mut worst: f64 = 0.0;
+        let mut worst = (0.0_f64, 0.0_f64);
         for j in 0..prep.sections() {
             let f = rfp::fit_section(prep, j, &prep.w[j], &set)
                 .ok_or(FitError::Numerical { stage: "RFP fit" })?;
-            worst = worst.max(metrics::rms_relative(prep, j, &f.eval_all(&prep.s)));
+            let g = f.eval_all(&prep.s);
+            worst.0 = worst.0.max(metrics::rms_mag_db(prep, j, &g));
+            worst.1 = worst.1.max(metrics::rms_relative(prep, j, &g));
         }
         Ok(worst)
     })?;

@@ -17,7 +17,7 @@ use super::FitStatus;
 use super::data::Prepared;
 use super::linalg::{lstsq, put_complex};
 use super::polynomial::{horner, monic_roots, poly_from_roots};
-use super::vector_fit::STABILITY_FLOOR;
+use super::vector_fit::{Margin, is_decayed};
 use crate::C64;
 use nalgebra::{DMatrix, DVector};
 
@@ -30,6 +30,7 @@ const MAX_HALVINGS: usize = 12;
 pub(crate) struct RfpSettings {
     pub order: usize,
     pub direct: bool,
+    pub sk_iterations: usize,
     pub gn_iterations: usize,
     pub gn_tolerance: f64,
     pub stability_restarts: usize,
@@ -141,23 +142,20 @@ fn weighted_error(h: &[C64], w: &[f64], lines: &Lines, a: &[f64], b: &[f64]) -> 
     e
 }
 
-/// Roots of A, or `None` if they cannot be computed.
-fn is_stable(a: &[f64]) -> Option<(bool, Vec<C64>)> {
+/// Roots of A and whether all count as stable (with the margin), or `None`
+/// if they cannot be computed.
+fn is_stable(a: &[f64], m: Margin) -> Option<(bool, Vec<C64>)> {
     let r = monic_roots(a)?;
-    let ok = r
-        .iter()
-        .all(|z| z.re < -STABILITY_FLOOR * z.norm().max(1e-3) * 0.5);
+    let ok = r.iter().all(|&z| is_decayed(z, m));
     Some((ok, r))
 }
 
-/// Reflects unstable roots of A (Re → −|Re|, with the stability floor).
-fn reflect(roots: &[C64]) -> Vec<f64> {
+/// The paper's stabilisation: the real parts of unstable roots of A change
+/// sign (at least to the margin), and A is rebuilt from the roots.
+fn reflect(roots: &[C64], m: Margin) -> Vec<f64> {
     let r: Vec<C64> = roots
         .iter()
-        .map(|z| {
-            let re = -(z.re.abs().max(STABILITY_FLOOR * z.norm().max(1e-3)));
-            C64::new(re, z.im)
-        })
+        .map(|&z| super::vector_fit::reflect(z, m))
         .collect();
     poly_from_roots(&r)
 }
@@ -167,13 +165,15 @@ fn reflect(roots: &[C64]) -> Vec<f64> {
 fn refit_b(h: &[C64], w: &[f64], lines: &Lines, lay: &Layout, a: &[f64]) -> Option<Vec<f64>> {
     let (n, m) = (lay.n, lay.m);
     let nb = lay.nb_free();
-    let k = h.len();
+    let k = w.iter().filter(|&&x| x != 0.0).count();
     let mut mat = DMatrix::<f64>::zeros(2 * k, nb);
     let mut rhs = DVector::<f64>::zeros(2 * k);
-    for (kk, ((hk, &wk), pw)) in h.iter().zip(w).zip(&lines.pow).enumerate() {
-        if wk == 0.0 {
-            continue;
-        }
+    let active = h
+        .iter()
+        .zip(w)
+        .zip(&lines.pow)
+        .filter(|((_, wk), _)| **wk != 0.0);
+    for (kk, ((hk, &wk), pw)) in active.enumerate() {
         let av: C64 = (0..=n).map(|i| pw[n - i] * a[i]).sum();
         let inv = av.inv() * wk;
         for i in 0..nb {
@@ -192,6 +192,83 @@ fn refit_b(h: &[C64], w: &[f64], lines: &Lines, lay: &Layout, a: &[f64]) -> Opti
         b.push(h0 * a[n]);
     }
     Some(b)
+}
+
+/// Levy's linearised (equation-error) fit:
+/// min Σ_k (w_k |B(s̃_k) − h_k A(s̃_k)|)² with A monic and b_m = h̃(0)·a_n,
+/// i.e. Σ b_i s^{m−i} − h Σ_{j≥1} a_j s^{n−j} = h sⁿ in the least-squares sense.
+fn levy(h: &[C64], w: &[f64], lines: &Lines, lay: &Layout) -> Option<(Vec<f64>, Vec<f64>)> {
+    let (n, m) = (lay.n, lay.m);
+    let k = w.iter().filter(|&&x| x != 0.0).count();
+    let p = lay.len();
+    let nb = lay.nb_free();
+    // Only lines with non-zero weight get rows (the GA masks many out).
+    let mut mat = DMatrix::<f64>::zeros(2 * k, p);
+    let mut rhs = DVector::<f64>::zeros(2 * k);
+    let active = h
+        .iter()
+        .zip(w)
+        .zip(&lines.pow)
+        .filter(|((_, wk), _)| **wk != 0.0);
+    for (kk, ((hk, &wk), pw)) in active.enumerate() {
+        for i in 0..nb {
+            put_complex(&mut mat, kk, i, pw[m - i] * wk);
+        }
+        for jj in 1..=n {
+            let mut v = -(hk * pw[n - jj]);
+            if let (true, Some(h0)) = (jj == n, lay.dc) {
+                v += h0;
+            }
+            put_complex(&mut mat, kk, nb + jj - 1, v * wk);
+        }
+        let r = hk * pw[n] * wk;
+        rhs[2 * kk] = r.re;
+        rhs[2 * kk + 1] = r.im;
+    }
+    let th = lstsq(mat, &rhs)?;
+    Some(lay.unpack(th.as_slice()))
+}
+
+/// Solves the column-equilibrated normal equations (D JᵀJ D + εI) y = D Jᵀe,
+/// Δ = D y, by Cholesky (upper triangle of JᵀJ given, row-major p×p). The
+/// tiny ridge ε only guards against exact singularity; the step-halving line
+/// search makes an inexact step harmless.
+fn solve_normal(jtj: &[f64], jte: &[f64], p: usize) -> Option<Vec<f64>> {
+    /// Ridge relative to the unit diagonal of the equilibrated matrix.
+    const RIDGE: [f64; 3] = [1e-14, 1e-10, 1e-6];
+    let d: Vec<f64> = (0..p)
+        .map(|i| {
+            let v = jtj[i * p + i];
+            if v > 0.0 && v.is_finite() {
+                1.0 / v.sqrt()
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    for ridge in RIDGE {
+        let m = DMatrix::<f64>::from_fn(p, p, |i, j| {
+            let (lo, hi) = if i <= j { (i, j) } else { (j, i) };
+            let v = jtj[lo * p + hi] * d[i] * d[j];
+            if i == j {
+                v + ridge + if d[i] == 0.0 { 1.0 } else { 0.0 }
+            } else {
+                v
+            }
+        });
+        if m.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        if let Some(ch) = m.cholesky() {
+            let rhs = DVector::<f64>::from_iterator(p, (0..p).map(|i| jte[i] * d[i]));
+            let y = ch.solve(&rhs);
+            let x: Vec<f64> = (0..p).map(|i| y[i] * d[i]).collect();
+            if x.iter().all(|v| v.is_finite()) {
+                return Some(x);
+            }
+        }
+    }
+    None
 }
 
 /// Fits section j with amplitude weights `w` (the relative weights times the
@@ -219,55 +296,64 @@ pub(crate) fn fit_section(
     }
     let lines = Lines::new(&prep.s, n.max(m));
     let k = h.len();
-    let p = lay.len();
-    let nb = lay.nb_free();
 
-    // 1. Levy: Σ b_i s^{m−i} − h Σ_{j≥1} a_j s^{n−j} = h sⁿ  (b_m = h0·a_n tied).
-    let mut mat = DMatrix::<f64>::zeros(2 * k, p);
-    let mut rhs = DVector::<f64>::zeros(2 * k);
-    for (kk, ((hk, &wk), pw)) in h.iter().zip(w).zip(&lines.pow).enumerate() {
-        if wk == 0.0 {
-            continue;
-        }
-        for i in 0..nb {
-            put_complex(&mut mat, kk, i, pw[m - i] * wk);
-        }
-        for jj in 1..=n {
-            let mut v = -(hk * pw[n - jj]);
-            if let (true, Some(h0)) = (jj == n, lay.dc) {
-                v += h0;
-            }
-            put_complex(&mut mat, kk, nb + jj - 1, v * wk);
-        }
-        let r = hk * pw[n] * wk;
-        rhs[2 * kk] = r.re;
-        rhs[2 * kk + 1] = r.im;
-    }
-    let th0 = lstsq(mat, &rhs)?;
-    let (mut a, mut b) = lay.unpack(th0.as_slice());
-
-    // Stabilise the Levy denominator and refit B.
-    let (ok, roots) = is_stable(&a)?;
+    // 1. Levy, then Sanathanan–Koerner re-weightings w/|A_prev| (each
+    //    stabilised); the best output error seeds Gauss–Newton.
+    let (mut a, mut b) = levy(h, w, &lines, &lay)?;
+    let (ok, roots) = is_stable(&a, prep.margin)?;
     if !ok {
-        a = reflect(&roots);
+        a = reflect(&roots, prep.margin);
         b = refit_b(h, w, &lines, &lay, &a)?;
     }
     let mut err = weighted_error(h, w, &lines, &a, &b);
+    let mut ws = vec![0.0; k];
+    for _ in 0..set.sk_iterations {
+        for ((wsk, &wk), pw) in ws.iter_mut().zip(w).zip(&lines.pow) {
+            let av: C64 = (0..=n).map(|i| pw[n - i] * a[i]).sum();
+            *wsk = wk / av.norm().max(1e-300);
+        }
+        let Some((mut ta, mut tb)) = levy(h, &ws, &lines, &lay) else {
+            break;
+        };
+        let Some((ok, roots)) = is_stable(&ta, prep.margin) else {
+            break;
+        };
+        if !ok {
+            ta = reflect(&roots, prep.margin);
+            match refit_b(h, w, &lines, &lay, &ta) {
+                Some(rb) => tb = rb,
+                None => break,
+            }
+        }
+        let te = weighted_error(h, w, &lines, &ta, &tb);
+        if !(te.is_finite() && te < err) {
+            break;
+        }
+        a = ta;
+        b = tb;
+        err = te;
+    }
     if !err.is_finite() {
         return None;
     }
+    let p = lay.len();
+    let nb = lay.nb_free();
 
     // 2. Damped Gauss–Newton on the output error.
     let mut status = FitStatus::IterationLimit;
     let mut restarts = 0;
     let mut it = 0;
-    let mut jac = DMatrix::<f64>::zeros(2 * k, p);
-    let mut res = DVector::<f64>::zeros(2 * k);
+    let mut jtj = vec![0.0; p * p];
+    let mut jte = vec![0.0; p];
+    let mut row_re = vec![0.0; p];
+    let mut row_im = vec![0.0; p];
     while it < set.gn_iterations {
         it += 1;
-        jac.fill(0.0);
-        res.fill(0.0);
-        for (kk, ((hk, &wk), pw)) in h.iter().zip(w).zip(&lines.pow).enumerate() {
+        // Normal equations JᵀJ Δ = Jᵀe of the real-stacked output error,
+        // accumulated line by line (upper triangle).
+        jtj.fill(0.0);
+        jte.fill(0.0);
+        for ((hk, &wk), pw) in h.iter().zip(w).zip(&lines.pow) {
             if wk == 0.0 {
                 continue;
             }
@@ -276,10 +362,10 @@ pub(crate) fn fit_section(
             let ia = av.inv();
             let g = bv * ia;
             let e = (hk - g) * wk;
-            res[2 * kk] = e.re;
-            res[2 * kk + 1] = e.im;
             for i in 0..nb {
-                put_complex(&mut jac, kk, i, pw[m - i] * ia * wk);
+                let d = pw[m - i] * ia * wk;
+                row_re[i] = d.re;
+                row_im[i] = d.im;
             }
             let ga = -g * ia;
             for jj in 1..=n {
@@ -287,10 +373,20 @@ pub(crate) fn fit_section(
                 if let (true, Some(h0)) = (jj == n, lay.dc) {
                     d += ia * h0;
                 }
-                put_complex(&mut jac, kk, nb + jj - 1, d * wk);
+                let d = d * wk;
+                row_re[nb + jj - 1] = d.re;
+                row_im[nb + jj - 1] = d.im;
+            }
+            for i in 0..p {
+                let (ri, ii) = (row_re[i], row_im[i]);
+                jte[i] += ri * e.re + ii * e.im;
+                let rowp = &mut jtj[i * p..(i + 1) * p];
+                for j in i..p {
+                    rowp[j] += ri * row_re[j] + ii * row_im[j];
+                }
             }
         }
-        let Some(delta) = lstsq(jac.clone(), &res) else {
+        let Some(delta) = solve_normal(&jtj, &jte, p) else {
             break;
         };
         let th = lay.pack(&a, &b);
@@ -303,13 +399,13 @@ pub(crate) fn fit_section(
                 .map(|(t, d)| t + mu * d)
                 .collect();
             let (ta, tb) = lay.unpack(&trial);
-            if let Some((ok, roots)) = is_stable(&ta) {
+            if let Some((ok, roots)) = is_stable(&ta, prep.margin) {
                 let cand = if ok {
                     Some((ta, tb))
                 } else if restarts < set.stability_restarts {
                     // The paper's restart: flip the unstable poles, refit B,
                     // and continue Gauss–Newton from there.
-                    let ra = reflect(&roots);
+                    let ra = reflect(&roots, prep.margin);
                     refit_b(h, w, &lines, &lay, &ra).map(|rb| (ra, rb))
                 } else {
                     None

@@ -30,10 +30,46 @@ use nalgebra::{DMatrix, DVector};
 const D_TILDE_LOW: f64 = 1e-8;
 const D_TILDE_HIGH: f64 = 1e8;
 
-/// Smallest allowed decay, normalised: a reflected pole gets
-/// Re p̃ ≤ −STABILITY_FLOOR·max(|p̃|, 1e-3), so "strictly stable" is robust
-/// to rounding.
+/// Relative part of the stability margin: a reflected pole gets
+/// Re p̃ ≤ −STABILITY_FLOOR·max(|p̃|, 1e-3) at least, so "strictly stable" is
+/// robust to rounding even with a zero absolute margin.
 pub(crate) const STABILITY_FLOOR: f64 = 1e-9;
+
+/// Stability margins (normalised): the smallest decay −Re p̃ of a reflected
+/// complex pair, and of a reflected real pole.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Margin {
+    pub pair: f64,
+    pub real: f64,
+}
+
+/// Decay a pole of modulus |p̃| must reach when it is reflected:
+/// max(margin, STABILITY_FLOOR·max(|p̃|, 1e-3)).
+#[inline]
+fn decay_margin(modulus: f64, margin: f64) -> f64 {
+    margin.max(STABILITY_FLOOR * modulus.max(1e-3))
+}
+
+/// Whether a pole (real if `im == 0`) counts as stable: Re p̃ ≤ −½·margin.
+/// The factor ½ lets a pole placed exactly at the margin survive a round
+/// trip through polynomial coefficients and root finding.
+#[inline]
+pub(crate) fn is_decayed(p: C64, m: Margin) -> bool {
+    let margin = if p.im == 0.0 { m.real } else { m.pair };
+    p.re <= -0.5 * decay_margin(p.norm(), margin)
+}
+
+/// Reflects a pole into the left half-plane with the margin (Re → −|Re|, at
+/// least the margin), leaving poles that already count as stable alone.
+#[inline]
+pub(crate) fn reflect(p: C64, m: Margin) -> C64 {
+    if is_decayed(p, m) {
+        p
+    } else {
+        let margin = if p.im == 0.0 { m.real } else { m.pair };
+        C64::new(-(p.re.abs().max(decay_margin(p.norm(), margin))), p.im)
+    }
+}
 
 /// A pole set in normalised units (p̃ = p/ω_ref).
 #[derive(Debug, Clone, PartialEq)]
@@ -49,14 +85,14 @@ impl Poles {
         self.real.len() + 2 * self.pairs.len()
     }
 
-    /// Reflects unstable poles into the left half-plane (Re p → −|Re p|),
-    /// with the small floor of [`STABILITY_FLOOR`].
-    pub fn stabilise(&mut self) {
+    /// Reflects unstable (or too slowly decaying) poles into the left
+    /// half-plane: Re p → −max(|Re p|, margin), see [`reflect`].
+    pub fn stabilise(&mut self, m: Margin) {
         for a in &mut self.real {
-            *a = stable_re(*a, a.abs());
+            *a = reflect(C64::new(*a, 0.0), m).re;
         }
         for p in &mut self.pairs {
-            p.re = stable_re(p.re, p.norm());
+            *p = reflect(*p, m);
         }
     }
 
@@ -130,11 +166,6 @@ impl Poles {
             out[nr + 2 * q + 1] = i * (u - v);
         }
     }
-}
-
-#[inline]
-fn stable_re(re: f64, modulus: f64) -> f64 {
-    -(re.abs().max(STABILITY_FLOOR * modulus.max(1e-3)))
 }
 
 /// Default starting poles for order n: ⌊n/2⌋ lightly damped pairs
@@ -284,7 +315,7 @@ fn relocate(prep: &Prepared, poles: &Poles, direct: bool) -> Result<Poles, FitEr
         stage: "vector fitting: zeros of σ",
     })?;
     let mut new = Poles::from_eigenvalues(&ev);
-    new.stabilise();
+    new.stabilise(prep.margin);
     Ok(new)
 }
 
@@ -395,7 +426,7 @@ pub(crate) fn run(
     tol: f64,
 ) -> Result<VfOutcome, FitError> {
     let mut poles = start;
-    poles.stabilise();
+    poles.stabilise(prep.margin);
     let mut status = FitStatus::IterationLimit;
     let mut it = 0;
     while it < max_iter {
