@@ -3,6 +3,9 @@
 
 mod fit_common;
 
+#[cfg(target_arch = "wasm32")]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+
 use fit_common::{known_model, lines, worst_rel};
 use std::f64::consts::PI;
 use wheelrail::C64;
@@ -29,6 +32,7 @@ fn pole_residue(model: &wheelrail::fit::PoleResidueModel, j: usize) -> Vec<C64> 
 }
 
 #[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 fn state_space_forms_match_pole_residue() {
     let mut model = known_model(3);
     model.sections[1].direct = 3e-11; // exercise D too
@@ -65,6 +69,7 @@ fn truncated(pairs: usize) -> wheelrail::fit::PoleResidueModel {
 }
 
 #[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 fn polynomial_form_matches_pole_residue() {
     let mut model = known_model(3);
     model.sections[2].direct = -2e-11;
@@ -100,6 +105,7 @@ fn polynomial_form_matches_pole_residue() {
 /// 2e-13 at 7, 3e-9 at 11, 1e-6 at 13, 3e-6 … 4e-5 at 14). Hence the tight check at
 /// up to 9 poles, and a looser bound at 14.
 #[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 fn canonical_form_matches_pole_residue() {
     /// Loose bound for Eq. (4) at 14 poles (observed ≤ 4e-5, see above).
     const CANONICAL_TOL_14: f64 = 1e-3;
@@ -141,6 +147,7 @@ fn canonical_form_matches_pole_residue() {
 /// Hand-checked Eq. (4b) on a small case: G = (2s + 3)/(s² + 4s + 5).
 /// c₁ = b₁ = 2, c₂ = b₂ − a₁c₁ = 3 − 8 = −5.
 #[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 fn eq_4b_small_case() {
     let p = RationalPolynomial {
         s_scale: 1.0,
@@ -164,6 +171,7 @@ fn eq_4b_small_case() {
 /// which is why the crate stores pole–residue and derives *scaled*
 /// polynomials.
 #[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 fn physical_coefficients() {
     let model = known_model(1);
     let r = pole_residue(&model, 0);

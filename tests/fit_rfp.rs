@@ -3,6 +3,9 @@
 
 mod fit_common;
 
+#[cfg(target_arch = "wasm32")]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+
 use fit_common::{LumpedTrack, log_lines, worst_mag_db};
 use wheelrail::fit::{
     BayModel, FitError, FitOptions, Method, MethodKind, OrderSelection, ParetoPick, RfpGaOptions,
@@ -26,6 +29,7 @@ fn small_ga(seed: u64) -> RfpGaOptions {
 }
 
 #[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 fn fits_a_hysteretic_lumped_track() {
     let track = LumpedTrack::hysteretic();
     let freqs = log_lines(300, 2.0, 3000.0);
@@ -73,6 +77,7 @@ fn fits_a_hysteretic_lumped_track() {
 }
 
 #[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 fn ga_is_reproducible_for_a_seed() {
     let track = LumpedTrack::hysteretic();
     let freqs = log_lines(120, 2.0, 3000.0);
@@ -95,6 +100,7 @@ fn ga_is_reproducible_for_a_seed() {
 }
 
 #[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 fn recovers_exact_rational_data() {
     /// The viscous lumped track is exactly rational of order 6 (2 DOF + one
     /// mode); the fit reaches rounding level, observed ~1e-13 dB.
@@ -116,6 +122,7 @@ fn recovers_exact_rational_data() {
 }
 
 #[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 fn pareto_picks_are_consistent() {
     let track = LumpedTrack::hysteretic();
     let freqs = log_lines(100, 2.0, 3000.0);
@@ -170,6 +177,7 @@ fn pareto_picks_are_consistent() {
 }
 
 #[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 fn invalid_ga_options_are_errors() {
     let track = LumpedTrack::viscous();
     let freqs = log_lines(50, 2.0, 3000.0);

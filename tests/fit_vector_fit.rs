@@ -2,6 +2,9 @@
 
 mod fit_common;
 
+#[cfg(target_arch = "wasm32")]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+
 use fit_common::{known_model, lines, sample};
 use wheelrail::C64;
 use wheelrail::fit::{
@@ -81,6 +84,7 @@ fn shared(model: &BayModel) -> &PoleResidueModel {
 const RECOVERY_TOL: f64 = 1e-8;
 
 #[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 fn recovers_known_poles_and_residues() {
     let truth = known_model(4);
     let freqs = lines(401, 4000.0);
@@ -107,6 +111,7 @@ fn recovers_known_poles_and_residues() {
 }
 
 #[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 fn unstable_initial_poles_end_stable_and_recover() {
     let truth = known_model(3);
     let freqs = lines(301, 4000.0);
@@ -143,6 +148,7 @@ fn unstable_initial_poles_end_stable_and_recover() {
 }
 
 #[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 fn fits_a_hysteretic_lumped_bay_with_shared_poles() {
     /// Required by the issue.
     const STATIC_TOL_PCT: f64 = 0.5;

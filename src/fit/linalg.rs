@@ -163,3 +163,53 @@ pub(crate) fn put_complex(a: &mut DMatrix<f64>, row: usize, col: usize, z: C64) 
     a[(2 * row, col)] = z.re;
     a[(2 * row + 1, col)] = z.im;
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn companion_roots_with_wide_spread() {
+        // (x + 1e-3)(x + 1)(x + 1e3): balancing keeps the small root
+        // accurate. Relative tolerance 1e-10: the spread is 1e6, so plain
+        // rounding costs ~1e-16·1e6.
+        let (a, b, c) = (1e-3, 1.0, 1e3);
+        let m = DMatrix::from_row_slice(
+            3,
+            3,
+            &[
+                -(a + b + c),
+                -(a * b + b * c + a * c),
+                -(a * b * c),
+                1.0,
+                0.0,
+                0.0,
+                0.0,
+                1.0,
+                0.0,
+            ],
+        );
+        let mut ev: Vec<f64> = eigenvalues(m).unwrap().iter().map(|z| z.re).collect();
+        ev.sort_by(f64::total_cmp);
+        for (x, y) in ev.iter().zip([-c, -b, -a]) {
+            assert!((x - y).abs() <= 1e-10 * y.abs(), "{x} vs {y}");
+        }
+    }
+
+    #[test]
+    fn non_finite_input_is_refused() {
+        let m = DMatrix::from_element(2, 2, f64::NAN);
+        assert!(eigenvalues(m).is_none());
+        let a = DMatrix::from_element(3, 2, f64::INFINITY);
+        assert!(lstsq(a, &DVector::zeros(3)).is_none());
+    }
+
+    #[test]
+    fn rank_deficient_least_squares_falls_back_to_svd() {
+        // Two identical columns: minimum-norm solution splits the weight.
+        let a = DMatrix::from_row_slice(3, 2, &[1.0, 1.0, 2.0, 2.0, 3.0, 3.0]);
+        let b = DVector::from_row_slice(&[2.0, 4.0, 6.0]);
+        let x = lstsq(a, &b).unwrap();
+        assert!((x[0] - 1.0).abs() < 1e-12 && (x[1] - 1.0).abs() < 1e-12);
+    }
+}

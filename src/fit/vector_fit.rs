@@ -463,3 +463,33 @@ pub(crate) fn eval_norm(prep: &Prepared, poles: &Poles, coef: &(Vec<f64>, f64)) 
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn equality_constrained_least_squares() {
+        // min ‖x − (1, 2, 3)‖ s.t. x₀ + x₁ + x₂ = 3: x = (0, 1, 2).
+        let a = DMatrix::<f64>::identity(3, 3);
+        let b = DVector::from_row_slice(&[1.0, 2.0, 3.0]);
+        let x = lstsq_eq(a, &b, &[1.0, 1.0, 1.0], 3.0).unwrap();
+        for (xi, yi) in x.iter().zip([0.0, 1.0, 2.0]) {
+            // A 3×3 problem with O(1) entries: rounding only.
+            assert!((xi - yi).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn reflection_respects_the_margin() {
+        let m = Margin {
+            pair: 0.1,
+            real: 0.2,
+        };
+        // Unstable pair → mirrored; stable but too slow real pole → margin.
+        assert_eq!(reflect(C64::new(0.3, 1.0), m), C64::new(-0.3, 1.0));
+        assert_eq!(reflect(C64::new(-0.05, 0.0), m), C64::new(-0.2, 0.0));
+        // Already stable enough: untouched (≤ −½ margin counts).
+        assert_eq!(reflect(C64::new(-0.06, 1.0), m), C64::new(-0.06, 1.0));
+    }
+}
