@@ -182,7 +182,9 @@ impl Track {
                 expected: TRACK_SCHEMA_VERSION,
             });
         }
-        let t: Track = serde_json::from_str(text).map_err(|e| TrackError::Parse(e.to_string()))?;
+        let de = &mut serde_json::Deserializer::from_str(text);
+        let t: Track = serde_path_to_error::deserialize(de)
+            .map_err(|e| TrackError::Parse(format!("at {}: {}", e.path(), e.inner())))?;
         t.validate()?;
         Ok(t)
     }
