@@ -10,15 +10,25 @@
 //! * [`Method::VectorFitting`]: relaxed vector fitting (Gustavsen 2006) with
 //!   one pole set for the whole bay; only the residues vary with position.
 //! * [`Method::RfpGa`]: the paper's method (Correa et al. 2012, Sects.
-//!   2.3.3 b – 2.3.5): per section, Levy + damped Gauss–Newton fit of B/A of
-//!   Eq. (1) minimising Eq. (2), stability forced by reflecting poles, with a
-//!   binary weight vector over the frequency lines chosen by a two-objective
-//!   NSGA-II (fit error, coefficient magnitude).
+//!   2.3.3 b – 2.3.5): per section, Levy (+ Sanathanan–Koerner
+//!   re-weightings, an addition) + damped Gauss–Newton fit of B/A of Eq. (1)
+//!   minimising Eq. (2), stability forced by reflecting poles and restarting,
+//!   with a binary weight vector over the frequency lines chosen by a
+//!   two-objective NSGA-II (fit error, coefficient magnitude).
 //!
-//! Both keep every pole strictly stable, reproduce the static value exactly
-//! (an equality constraint; with hysteretic damping |α(0)| with phase 0,
+//! Both keep every pole strictly stable (Re p ≤ −σ_min/2 with the margin
+//! [`FitOptions::min_decay_rad_s`]), reproduce the static value exactly (an
+//! equality constraint; with hysteretic damping |α(0)| with phase 0,
 //! reported in [`StaticFit`]), use relative weights 1/|α| unless the problem
-//! gives weights, and work internally in s̃ = s/ω_ref, ω_ref = 2π·f_max.
+//! gives weights, choose the order as in [`OrderSelection::Auto`] unless it
+//! is fixed, and work internally in s̃ = s/ω_ref, ω_ref = 2π·f_max, and
+//! α/α_ref.
+//!
+//! For the time domain prefer [`PoleResidueModel::to_state_space`] with
+//! [`ResidueSide::Output`]: Λ and b do not depend on the position, so
+//! interpolating c(x) along the bay never disturbs the state. The canonical
+//! form of Eq. (4) is ill-conditioned at high order (about two digits lost
+//! per pole pair, whatever the frequency scaling; see `tests/fit_forms.rs`).
 //!
 //! Derived forms: the modal real state spaces ([`ModalStateSpace`], input-
 //! or output-side residues), the paper's polynomial form Eq. (1)
@@ -213,11 +223,14 @@ pub struct RfpGaOptions {
 }
 
 impl Default for RfpGaOptions {
-    /// Gauss–Newton: 12 iterations, tolerance 1e-4, 5 restarts. GA:
-    /// population 20 × 12 generations (≈ 260 fits per section: a 9-section
-    /// bay on 300 lines takes a few seconds natively), crossover 0.9,
-    /// 2 flipped bits per child, seed 1, pick
-    /// `MinNormWithinError { factor: 1.1 }`.
+    /// 4 Sanathanan–Koerner re-weightings; Gauss–Newton: 12 iterations,
+    /// tolerance 1e-4, 5 restarts. GA: population 20 × 12 generations
+    /// (≈ 260 distinct fits per section; a 9-section bay on 300 lines takes
+    /// 1–5 s natively in release at orders 6–12), crossover 0.9, 2 flipped
+    /// bits per child, seed 1, pick `MinNormWithinError { factor: 1.1 }`
+    /// (the smallest coefficients among fits within 10 % of the best error:
+    /// the paper's aim of homogeneous coefficients along the bay at almost
+    /// no cost in accuracy).
     fn default() -> Self {
         RfpGaOptions {
             sk_iterations: 4,

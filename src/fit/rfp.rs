@@ -2,7 +2,11 @@
 //! (Sects. 2.3.3 b, 2.3.4 b, 2.3.5): an `invfreqs`-like fit of B/A,
 //!
 //! 1. Levy's linearisation: min Σ_k wt_k |B(s̃_k) − h_k A(s̃_k)|² (linear in
-//!    the coefficients, A monic);
+//!    the coefficients, A monic), then a few Sanathanan–Koerner re-weightings
+//!    wt_k/|A_prev(s̃_k)|² that remove Levy's |A|² bias (not in the paper or
+//!    invfreqs: without them Gauss–Newton from Levy's start often stalls in a
+//!    poor minimum at orders ≥ 8; each is kept only if it lowers the output
+//!    error, so they never make the start worse);
 //! 2. damped Gauss–Newton iterations on the output error of Eq. (2),
 //!    min Σ_k wt_k |h_k − B(s̃_k)/A(s̃_k)|², with step halving;
 //! 3. stability forced as in the paper: whenever A has roots with Re ≥ 0 their
