@@ -211,10 +211,11 @@ fn solve3(mut m: [[f64; 3]; 3], mut r: [f64; 3]) -> [f64; 3] {
             .unwrap_or(c);
         m.swap(c, p);
         r.swap(c, p);
+        let pivot = m[c];
         for row in c + 1..3 {
-            let f = m[row][c] / m[c][c];
-            for k in c..3 {
-                m[row][k] -= f * m[c][k];
+            let f = m[row][c] / pivot[c];
+            for (a, p) in m[row].iter_mut().zip(pivot).skip(c) {
+                *a -= f * p;
             }
             r[row] -= f * r[c];
         }
