@@ -348,6 +348,15 @@ impl CoefficientSet {
         })
     }
 
+    /// The fitted bay as the simulation takes it.
+    pub fn track_fit(&self) -> crate::simulate::moving::TrackFit {
+        crate::simulate::moving::TrackFit {
+            bay_m: self.track.sleeper_spacing_m,
+            sections_m: self.sections_x_m.clone(),
+            model: self.model.clone(),
+        }
+    }
+
     /// Pretty JSON text of the set.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).unwrap_or_default()

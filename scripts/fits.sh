@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Regenerates the shipped coefficient sets in data/fits/ from the standard
+# tracks (release build). tests/coefficients.rs checks that the committed
+# files match what this produces.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release --quiet --bin wheelrail
+W=target/release/wheelrail
+mkdir -p data/fits
+# Vector fitting, common poles: the default for the browser and the CLI.
+# correa2012-table1 needs order 20 for 1 dB above 100 Hz (its hysteretic
+# ballast makes the automatic choice, which weighs the unfittable
+# low-frequency phase, stop at 14).
+$W fit --track correa2012-table1 --method vf --order 20 --out data/fits/correa2012-table1.json
+$W fit --track pieringer2008 --method vf --out data/fits/pieringer2008.json
+# The paper's method (RFP + GA per section), for the paper's integration path.
+$W fit --track correa2012-table1 --method rfp-ga --out data/fits/correa2012-table1-rfp-ga.json
+$W fit --track pieringer2008 --method rfp-ga --out data/fits/pieringer2008-rfp-ga.json
