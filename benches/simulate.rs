@@ -69,7 +69,13 @@ fn bench(c: &mut Criterion) {
     let fit = table1_fit();
     let forms = [
         ("paper canonical", TrackForm::PAPER),
-        ("common-pole input", TrackForm::default()),
+        (
+            "common-pole input",
+            TrackForm::CommonPole {
+                side: ResidueSide::Input,
+                interpolation: Interpolation::CubicSpline,
+            },
+        ),
         (
             "common-pole output",
             TrackForm::CommonPole {
@@ -77,6 +83,7 @@ fn bench(c: &mut Criterion) {
                 interpolation: Interpolation::CubicSpline,
             },
         ),
+        ("common-pole split (default)", TrackForm::default()),
     ];
     let mut g = c.benchmark_group("moving wheel 6 m at 80 km/h over a weld");
     for (name, form) in forms {
@@ -99,7 +106,7 @@ fn bench(c: &mut Criterion) {
             });
         }
     }
-    g.bench_function("track build (common-pole input)", |b| {
+    g.bench_function("track build (common-pole split)", |b| {
         b.iter(|| MovingTrack::new(black_box(&fit), TrackForm::default()).expect("track"))
     });
     g.bench_function("track build (paper canonical)", |b| {

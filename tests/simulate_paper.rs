@@ -88,9 +88,9 @@ fn smooth_rail_at_36_m_per_s_oscillates_at_the_sleeper_passing_frequency() {
         100.0 * spread(&ranges)
     );
     // The paths agree on the peak force to 3 % (measured 0.7 %); the
-    // fluctuation itself differs more between input- and output-side
-    // residues (measured 8 %; it depends on the fit), which the FE
-    // reference must settle.
+    // fluctuation itself differs much more between the paths (measured
+    // 48 %: 4.2 kN split, 5.7 input, 5.9 output, 6.2 canonical; it depends
+    // on the fit), which the FE reference must settle.
     assert!(spread(&max_f) < 0.03);
 }
 
@@ -171,10 +171,11 @@ fn wheel_flat_peak_depends_on_its_position_in_the_bay() {
             .map(|(_, r)| peaks_after_losses(r))
             .collect();
         println!(
-            "flat at {frac} L: peaks (kN) canonical {:?} input {:?} output {:?}",
+            "flat at {frac} L: peaks (kN) canonical {:?} input {:?} output {:?} split {:?}",
             kn1(&peaks[0]),
             kn1(&peaks[1]),
-            kn1(&peaks[2])
+            kn1(&peaks[2]),
+            kn1(&peaks[3])
         );
         for p in &peaks {
             assert!(p[0] > 300e3 && p[1] < p[0]);

@@ -38,6 +38,9 @@ fn all_forms() -> Vec<TrackForm> {
         side: ResidueSide::Input,
         interpolation: Interpolation::Linear,
     });
+    v.push(TrackForm::CommonPoleSymmetric {
+        interpolation: Interpolation::CubicSpline,
+    });
     v
 }
 
@@ -133,7 +136,14 @@ fn spline_and_linear_agree_at_nodes_and_differ_between() {
         },
     )
     .unwrap();
-    let spl = MovingTrack::new(fit, TrackForm::default()).unwrap();
+    let spl = MovingTrack::new(
+        fit,
+        TrackForm::CommonPole {
+            side: ResidueSide::Input,
+            interpolation: Interpolation::CubicSpline,
+        },
+    )
+    .unwrap();
     let w = 2.0 * PI * 60.0;
     for x in [0.0, 0.075, 0.3, 0.45] {
         let (a, b) = (lin.receptance(x, w).unwrap(), spl.receptance(x, w).unwrap());

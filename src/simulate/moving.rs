@@ -331,7 +331,8 @@ pub struct Run {
 pub struct Simulation {
     /// The fitted bay.
     pub track: TrackFit,
-    /// The track ODE form (default: common poles, input side, spline).
+    /// The track ODE form (default: common poles, residues split between
+    /// input and output, periodic spline; see [`TrackForm::default`]).
     #[serde(default)]
     pub form: TrackForm,
     /// The run.

@@ -18,10 +18,11 @@ use wheelrail::track::receptance::{ReceptanceProblem, logspace, periodic};
 /// Sleeper spacing of `correa2012-table1`, m.
 pub const BAY_M: f64 = 0.6;
 
-/// The three track paths every case runs on: the paper's canonical form
-/// (linear interpolation of a_i, c_i) and the common-pole form with the
-/// residues on either side (periodic spline).
-pub const FORMS: [(&str, TrackForm); 3] = [
+/// The track paths every case runs on: the paper's canonical form (linear
+/// interpolation of a_i, c_i) and the common-pole form with the residues on
+/// the input side, the output side, or split between both (periodic
+/// spline).
+pub const FORMS: [(&str, TrackForm); 4] = [
     ("paper canonical", TrackForm::PAPER),
     (
         "common-pole input",
@@ -34,6 +35,12 @@ pub const FORMS: [(&str, TrackForm); 3] = [
         "common-pole output",
         TrackForm::CommonPole {
             side: ResidueSide::Output,
+            interpolation: Interpolation::CubicSpline,
+        },
+    ),
+    (
+        "common-pole split",
+        TrackForm::CommonPoleSymmetric {
             interpolation: Interpolation::CubicSpline,
         },
     ),

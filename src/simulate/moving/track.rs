@@ -24,7 +24,9 @@
 //!    the whole bay, residues interpolated along it, either on the input
 //!    side (ż = Λz + b(x) f, y = cᵀz) or on the output side
 //!    (ż = Λz + b f, y = c(x)ᵀz); see
-//!    [`ModalStateSpace`](crate::fit::ModalStateSpace).
+//!    [`ModalStateSpace`](crate::fit::ModalStateSpace); or split evenly
+//!    between both ([`TrackForm::CommonPoleSymmetric`], √r on each side),
+//!    which is exact for a reciprocal system of true modes.
 //!
 //! At a section position both forms reproduce the fitted receptance of that
 //! section exactly (frozen in x). They differ between sections and when the
@@ -33,8 +35,8 @@
 //! force was applied, the output-side form where the response is read.
 //!
 //! **Scaling** (so that one absolute tolerance, in metres, is meaningful for
-//! every state): input-side modal states are already in metres (c = 1 per
-//! mode); output-side modal states z (N·s) are stored as z·max_x|c_k(x)|;
+//! every state): modal states z are stored as z·max_j|c_k(x_j)| (the output
+//! weight; 1 or 2 for the input side, whose states are then in metres);
 //! canonical states x_k are stored as x_k / d_k with d_k the largest static
 //! |x_k| over the sections divided by the largest static |x₁| (1 where that
 //! is zero). The scaling is internal: [`MovingTrack::rail_m`] returns metres.
@@ -89,6 +91,20 @@ pub enum TrackForm {
         /// Interpolation of the residues between sections.
         interpolation: Interpolation,
     },
+    /// Common poles with each pair's residue split evenly between the input
+    /// and the output: r_k(x) = β_k(x)·β_k(x), β_k = √r_k (complex, the
+    /// branch continuous along the bay), ẇ_k = p_k w_k + β_k(x(t)) f,
+    /// y = Σ 2 Re[β_k(x(t)) w_k]. For a reciprocal system whose poles are
+    /// true modes, r_k(x) = φ_k(x)² and this is the exact modal moving-load
+    /// model y(t) = Σ φ_k(x(t)) ∫ e^{p_k(t−τ)} φ_k(x(τ)) f(τ) dτ, of which
+    /// the input- and output-side forms are first-order approximations
+    /// (tested against such an oracle in `tests/simulate_modal_oracle.rs`).
+    /// Real poles (whose residue may change sign along the bay) keep their
+    /// residue on the input side. β is what is interpolated.
+    CommonPoleSymmetric {
+        /// Interpolation of β between sections.
+        interpolation: Interpolation,
+    },
 }
 
 impl TrackForm {
@@ -99,14 +115,16 @@ impl TrackForm {
 }
 
 impl Default for TrackForm {
-    /// `CommonPole { side: Input, interpolation: CubicSpline }`: the modal
-    /// form is well conditioned (the canonical form's states span many
-    /// orders of magnitude for n ≳ 10), and the spline is O(h⁴) accurate
-    /// between sections. Input side until the FE moving-load reference
-    /// decides between the sides.
+    /// `CommonPoleSymmetric { interpolation: CubicSpline }`. The modal form
+    /// is well conditioned (the canonical form's states span many orders of
+    /// magnitude for n ≳ 10, and it takes 3–5× more steps), the spline is
+    /// O(h⁴) accurate between sections, and the symmetric split is exact
+    /// for a reciprocal track of true modes, where the input- and
+    /// output-side placements are off by ~25 % of the force swing under
+    /// strong parametric excitation (`tests/simulate_modal_oracle.rs`). To
+    /// be confirmed against the FE moving-load reference.
     fn default() -> Self {
-        TrackForm::CommonPole {
-            side: ResidueSide::Input,
+        TrackForm::CommonPoleSymmetric {
             interpolation: Interpolation::CubicSpline,
         }
     }
@@ -119,14 +137,24 @@ enum Core {
     /// x̃_n' = Σ_j Ã_j x̃_j + C̃_n f, y = d₁ x̃₁.
     Canonical { e: Vec<f64>, d1: f64 },
     /// Modal blocks; coefficient layout: the varying vector (b(x) for the
-    /// input side, c(x) for the output side), scaled.
+    /// input side, c(x) for the output side, [b(x), c(x)] for the split),
+    /// scaled.
     Modal {
-        side: ResidueSide,
+        side: Placement,
         real: Vec<f64>,
         pairs: Vec<[f64; 2]>,
-        /// The fixed vector (c for the input side, b for the output side), scaled.
+        /// The fixed vector (c for the input side, b for the output side,
+        /// empty for the split), scaled.
         fixed: Vec<f64>,
     },
+}
+
+/// Where the position-dependent residues sit in the modal form.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Placement {
+    Input,
+    Output,
+    Split,
 }
 
 /// The track ODE with position-dependent coefficients, ready to integrate.
@@ -230,7 +258,16 @@ impl MovingTrack {
             TrackForm::CommonPole {
                 side,
                 interpolation,
-            } => Self::modal(fit, side, interpolation, form),
+            } => {
+                let p = match side {
+                    ResidueSide::Input => Placement::Input,
+                    ResidueSide::Output => Placement::Output,
+                };
+                Self::modal(fit, p, interpolation, form)
+            }
+            TrackForm::CommonPoleSymmetric { interpolation } => {
+                Self::modal(fit, Placement::Split, interpolation, form)
+            }
         }
     }
 
@@ -327,7 +364,7 @@ impl MovingTrack {
 
     fn modal(
         fit: &TrackFit,
-        side: ResidueSide,
+        side: Placement,
         interpolation: Interpolation,
         form: TrackForm,
     ) -> Result<Self, SimError> {
@@ -336,39 +373,104 @@ impl MovingTrack {
             BayModel::PerSection(v) if v.len() == 1 => &v[0],
             BayModel::PerSection(_) => return Err(SimError::NotCommonPoles),
         };
-        let ss = shared.to_state_space(side)?;
+        shared.check_shape()?;
         let n = shared.order();
         let nr = shared.real_poles.len();
-        // Per-state scale: input side 1 (states in m); output side
-        // max over sections of |c_k| (pairs share one scale, keeping Λ's
-        // blocks intact), so the stored z·scale is in m.
-        let mut scale = vec![1.0; n];
-        if side == ResidueSide::Output {
-            let colmax = |k: usize| ss.varying.iter().map(|v| v[k].abs()).fold(0.0, f64::max);
-            for (k, s) in scale.iter_mut().enumerate().take(nr) {
-                *s = colmax(k);
-            }
-            for q in 0..shared.pair_poles.len() {
-                let i = nr + 2 * q;
-                let m = colmax(i).max(colmax(i + 1));
-                scale[i] = m;
-                scale[i + 1] = m;
-            }
-            for s in scale.iter_mut() {
-                if !(s.is_finite() && *s > 0.0) {
-                    *s = 1.0;
+        let np = shared.pair_poles.len();
+        // Per section: input vector b and output vector c (unscaled) in the
+        // block layout of ModalStateSpace (real poles, then pairs
+        // [[σ, ω], [−ω, σ]]); for a pair with residue r and complex state
+        // w = z₁ − i z₂ (ẇ = p w + β f, y = 2 Re(γ w), βγ = r):
+        // b = [Re β, −Im β], c = [2 Re γ, 2 Im γ].
+        let split_pair = |beta: C64, gamma: C64| -> ([f64; 2], [f64; 2]) {
+            ([beta.re, -beta.im], [2.0 * gamma.re, 2.0 * gamma.im])
+        };
+        // √r per pair and section, the sign chosen so that β is smooth along
+        // the bay: closest to the linear extrapolation of the previous two
+        // sections (value continuity alone cannot tell φ from |φ| where a
+        // mode shape changes sign).
+        let mut roots: Vec<Vec<C64>> = vec![Vec::new(); np];
+        for (q, rq) in roots.iter_mut().enumerate() {
+            for sec in &shared.sections {
+                let mut root = C64::new(sec.pairs[q][0], sec.pairs[q][1]).sqrt();
+                let guess = match rq.len() {
+                    0 => None,
+                    1 => Some(rq[0]),
+                    k => Some(rq[k - 1] * 2.0 - rq[k - 2]),
+                };
+                if let Some(g) = guess
+                    && (root + g).norm() < (root - g).norm()
+                {
+                    root = -root;
                 }
+                rq.push(root);
             }
         }
+        let mut bs: Vec<Vec<f64>> = Vec::with_capacity(shared.sections.len());
+        let mut cs: Vec<Vec<f64>> = Vec::with_capacity(shared.sections.len());
+        for (j, sec) in shared.sections.iter().enumerate() {
+            let mut b = vec![0.0; n];
+            let mut c = vec![0.0; n];
+            for k in 0..nr {
+                // Real poles: residue on the input side except for the output form.
+                let (bk, ck) = match side {
+                    Placement::Output => (1.0, sec.real[k]),
+                    _ => (sec.real[k], 1.0),
+                };
+                b[k] = bk;
+                c[k] = ck;
+            }
+            for (q, (pr, rq)) in sec.pairs.iter().zip(&roots).enumerate() {
+                let r = C64::new(pr[0], pr[1]);
+                let one = C64::new(1.0, 0.0);
+                let (bb, cc) = match side {
+                    Placement::Input => split_pair(r, one),
+                    Placement::Output => split_pair(one, r),
+                    Placement::Split => split_pair(rq[j], rq[j]),
+                };
+                let i = nr + 2 * q;
+                b[i..i + 2].copy_from_slice(&bb);
+                c[i..i + 2].copy_from_slice(&cc);
+            }
+            bs.push(b);
+            cs.push(c);
+        }
+        // Per-state scale: the stored state is z ⊙ scale with scale the
+        // largest |c_k| over the sections (pairs share one scale, keeping Λ's
+        // blocks intact), so that it is in metres: ẇ = Λw + (b ⊙ scale) f,
+        // y = (c / scale)ᵀ w. For the input side c is fixed (1 or [2, 0]).
+        let mut scale = vec![1.0; n];
+        let colmax = |k: usize| cs.iter().map(|v| v[k].abs()).fold(0.0, f64::max);
+        for (k, sk) in scale.iter_mut().enumerate().take(nr) {
+            *sk = colmax(k);
+        }
+        for q in 0..np {
+            let i = nr + 2 * q;
+            let m = colmax(i).max(colmax(i + 1));
+            scale[i] = m;
+            scale[i + 1] = m;
+        }
+        for sk in scale.iter_mut() {
+            if !(sk.is_finite() && *sk > 0.0) {
+                *sk = 1.0;
+            }
+        }
+        let scaled_b =
+            |b: &Vec<f64>| -> Vec<f64> { b.iter().zip(&scale).map(|(b, s)| b * s).collect() };
+        let scaled_c =
+            |c: &Vec<f64>| -> Vec<f64> { c.iter().zip(&scale).map(|(c, s)| c / s).collect() };
         let (fixed, values): (Vec<f64>, Vec<Vec<f64>>) = match side {
-            // ż = Λz + b f, y = cᵀz; w = z (scale 1).
-            ResidueSide::Input => (ss.fixed.clone(), ss.varying.clone()),
-            // w = z ⊙ scale: ẇ = Λw + (b ⊙ scale) f, y = (c / scale)ᵀ w.
-            ResidueSide::Output => (
-                ss.fixed.iter().zip(&scale).map(|(b, s)| b * s).collect(),
-                ss.varying
-                    .iter()
-                    .map(|c| c.iter().zip(&scale).map(|(c, s)| c / s).collect())
+            Placement::Input => (scaled_c(&cs[0]), bs.iter().map(scaled_b).collect()),
+            Placement::Output => (scaled_b(&bs[0]), cs.iter().map(scaled_c).collect()),
+            Placement::Split => (
+                Vec::new(),
+                bs.iter()
+                    .zip(&cs)
+                    .map(|(b, c)| {
+                        let mut v = scaled_b(b);
+                        v.extend(scaled_c(c));
+                        v
+                    })
                     .collect(),
             ),
         };
@@ -469,8 +571,9 @@ impl MovingTrack {
                 }
                 for k in 0..n {
                     let (bk, ck) = match side {
-                        ResidueSide::Input => (coef[k], fixed[k]),
-                        ResidueSide::Output => (fixed[k], coef[k]),
+                        Placement::Input => (coef[k], fixed[k]),
+                        Placement::Output => (fixed[k], coef[k]),
+                        Placement::Split => (coef[k], coef[n + k]),
                     };
                     b[k] = bk;
                     c[k] = ck;
@@ -570,8 +673,9 @@ impl MovingTrack {
             Core::Canonical { d1, .. } => d1 * z[0],
             Core::Modal { side, fixed, .. } => {
                 let c = match side {
-                    ResidueSide::Input => fixed.as_slice(),
-                    ResidueSide::Output => &coef[..self.n],
+                    Placement::Input => fixed.as_slice(),
+                    Placement::Output => &coef[..self.n],
+                    Placement::Split => &coef[self.n..2 * self.n],
                 };
                 c.iter().zip(z).map(|(c, z)| c * z).sum()
             }
@@ -603,8 +707,8 @@ impl MovingTrack {
                 fixed,
             } => {
                 let b = match side {
-                    ResidueSide::Input => &coef[..n],
-                    ResidueSide::Output => fixed.as_slice(),
+                    Placement::Input | Placement::Split => &coef[..n],
+                    Placement::Output => fixed.as_slice(),
                 };
                 let nr = real.len();
                 for k in 0..nr {
