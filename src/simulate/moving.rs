@@ -35,6 +35,41 @@
 //! track, build the [`MovingTrack`] once and call [`MovingTrack::simulate`].
 //! Core units are SI (m, s, N); the interfaces' km/h, mm and kN convert with
 //! [`kmh_to_m_per_s`], [`m_to_mm`], [`n_to_kn`] and friends.
+//!
+//! ```
+//! use wheelrail::fit::{BayModel, PoleResidueModel, SectionResidues};
+//! use wheelrail::irregularity::{Irregularity, WheelFlat};
+//! use wheelrail::simulate::moving::*;
+//! // A one-mode track G(s) = 1/(m s² + c s + k), the same all along the bay
+//! // (m = 150 kg, k = 100 MN/m, 30 % damping): poles σ ± iω_d, residue −i/(2mω_d).
+//! let (m, k) = (150.0, 1e8);
+//! let sigma = -0.3 * (k / m as f64).sqrt();
+//! let wd = (k / m - sigma * sigma).sqrt();
+//! let model = PoleResidueModel {
+//!     real_poles: vec![],
+//!     pair_poles: vec![[sigma, wd]],
+//!     sections: vec![SectionResidues { real: vec![], pairs: vec![[0.0, -1.0 / (2.0 * m * wd)]], direct: 0.0 }],
+//! };
+//! let fit = TrackFit { bay_m: 0.6, sections_m: vec![0.0], model: BayModel::SharedPoles(model) };
+//! let run = Run {
+//!     vehicle: Vehicle::paper(),
+//!     // A 2 mm × 150 mm wheel flat (Eq. 8) met after the 2-bay run-in.
+//!     irregularity: Irregularity::Flat(WheelFlat {
+//!         depth_mm: 2.0, length_mm: 150.0, first_contact_m: 1.5, wheel_radius_m: None,
+//!     }),
+//!     speed_m_per_s: kmh_to_m_per_s(80.0),
+//!     x_start_m: 0.0,
+//!     length_m: 2.5,
+//!     output_step_m: 1e-3,
+//!     method: default_method(),
+//!     solver: Default::default(),
+//! };
+//! let sim = Simulation { track: fit, form: TrackForm::default(), run };
+//! let res = simulate(&sim).unwrap();
+//! assert_eq!(res.series.len(), 2501);
+//! assert!(res.summary.max_force_n > 2.0 * res.summary.static_force_n);
+//! assert!(!res.summary.contact_losses.is_empty());
+//! ```
 
 mod bay;
 mod track;
@@ -414,8 +449,8 @@ pub enum SimStatus {
     },
 }
 
-/// Figures of a run. Extremes are taken over the output samples and every
-/// integrator step end.
+/// Figures of a run. Extremes are taken over the whole run (run-in
+/// included) at the output samples and at every integrator step end.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     /// Largest contact force, N.
