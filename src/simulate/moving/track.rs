@@ -137,15 +137,18 @@ enum Core {
     /// x̃_n' = Σ_j Ã_j x̃_j + C̃_n f, y = d₁ x̃₁.
     Canonical { e: Vec<f64>, d1: f64 },
     /// Modal blocks; coefficient layout: the varying vector (b(x) for the
-    /// input side, c(x) for the output side, [b(x), c(x)] for the split),
-    /// scaled.
+    /// input side and the split, c(x) for the output side), scaled.
     Modal {
         side: Placement,
         real: Vec<f64>,
         pairs: Vec<[f64; 2]>,
-        /// The fixed vector (c for the input side, b for the output side,
-        /// empty for the split), scaled.
+        /// The fixed vector (c for the input side, b for the output side),
+        /// scaled. For the split: the constant part of c.
         fixed: Vec<f64>,
+        /// Split only (else empty): c = gain ⊙ b + fixed, so that only b is
+        /// interpolated (for a pair b = s[Re β, −Im β], c = [2 Re β, 2 Im β]/s
+        /// with s its scale: gain = [2/s², −2/s²]; for a real pole gain = 0).
+        gain: Vec<f64>,
     },
 }
 
@@ -462,17 +465,27 @@ impl MovingTrack {
         let (fixed, values): (Vec<f64>, Vec<Vec<f64>>) = match side {
             Placement::Input => (scaled_c(&cs[0]), bs.iter().map(scaled_b).collect()),
             Placement::Output => (scaled_b(&bs[0]), cs.iter().map(scaled_c).collect()),
+            // Real poles: c = 1 (scale 1); pairs: c from b through `gain`.
             Placement::Split => (
-                Vec::new(),
-                bs.iter()
-                    .zip(&cs)
-                    .map(|(b, c)| {
-                        let mut v = scaled_b(b);
-                        v.extend(scaled_c(c));
-                        v
-                    })
+                (0..n)
+                    .map(|k| if k < nr { 1.0 / scale[k] } else { 0.0 })
                     .collect(),
+                bs.iter().map(scaled_b).collect(),
             ),
+        };
+        let gain: Vec<f64> = match side {
+            Placement::Split => (0..n)
+                .map(|k| {
+                    if k < nr {
+                        0.0
+                    } else if (k - nr) % 2 == 0 {
+                        2.0 / (scale[k] * scale[k])
+                    } else {
+                        -2.0 / (scale[k] * scale[k])
+                    }
+                })
+                .collect(),
+            _ => Vec::new(),
         };
         let interp = BayInterpolator::new(fit.bay_m, &fit.sections_m, &values, interpolation)
             .map_err(|e| bay_error(e, fit))?;
@@ -484,6 +497,7 @@ impl MovingTrack {
                 real: shared.real_poles.clone(),
                 pairs: shared.pair_poles.clone(),
                 fixed,
+                gain,
             },
             interp,
             fit: fit.clone(),
@@ -557,6 +571,7 @@ impl MovingTrack {
                 real,
                 pairs,
                 fixed,
+                gain,
             } => {
                 let nr = real.len();
                 for (k, &p) in real.iter().enumerate() {
@@ -573,7 +588,7 @@ impl MovingTrack {
                     let (bk, ck) = match side {
                         Placement::Input => (coef[k], fixed[k]),
                         Placement::Output => (fixed[k], coef[k]),
-                        Placement::Split => (coef[k], coef[n + k]),
+                        Placement::Split => (coef[k], gain[k] * coef[k] + fixed[k]),
                     };
                     b[k] = bk;
                     c[k] = ck;
@@ -671,14 +686,19 @@ impl MovingTrack {
     pub fn rail_m(&self, coef: &[f64], z: &[f64]) -> f64 {
         match &self.core {
             Core::Canonical { d1, .. } => d1 * z[0],
-            Core::Modal { side, fixed, .. } => {
-                let c = match side {
-                    Placement::Input => fixed.as_slice(),
-                    Placement::Output => &coef[..self.n],
-                    Placement::Split => &coef[self.n..2 * self.n],
-                };
-                c.iter().zip(z).map(|(c, z)| c * z).sum()
-            }
+            Core::Modal {
+                side, fixed, gain, ..
+            } => match side {
+                Placement::Input => fixed.iter().zip(z).map(|(c, z)| c * z).sum(),
+                Placement::Output => coef[..self.n].iter().zip(z).map(|(c, z)| c * z).sum(),
+                Placement::Split => coef[..self.n]
+                    .iter()
+                    .zip(gain)
+                    .zip(fixed)
+                    .zip(z)
+                    .map(|(((b, g), f), z)| (g * b + f) * z)
+                    .sum(),
+            },
         }
     }
 
@@ -705,6 +725,7 @@ impl MovingTrack {
                 real,
                 pairs,
                 fixed,
+                ..
             } => {
                 let b = match side {
                     Placement::Input | Placement::Split => &coef[..n],
