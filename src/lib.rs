@@ -21,6 +21,7 @@ pub mod contact;
 pub mod fit;
 pub mod irregularity;
 pub mod plot;
+pub mod reference;
 pub mod simulate;
 pub mod track;
 

@@ -208,12 +208,43 @@ impl FeTrack {
                 merged.push(x);
             }
         }
+        Ok(FeTrack::build(track, -nb, nb, ne, &merged))
+    }
+
+    /// Meshes the rail from `first_bay`·L to `last_bay`·L (a track for a
+    /// wheel that moves along it), `elements_per_bay` equal elements per bay,
+    /// sleepers at every kL.
+    pub fn spanning(
+        track: &Track,
+        first_bay: i64,
+        last_bay: i64,
+        elements_per_bay: usize,
+    ) -> Result<FeTrack, TrackError> {
+        track.validate()?;
+        if last_bay - first_bay < 2 || elements_per_bay < 2 {
+            return Err(TrackError::OutOfRange {
+                field: "fe.bays".into(),
+                value: (last_bay - first_bay) as f64,
+                expected: "at least 2 bays of at least 2 elements".into(),
+            });
+        }
+        let l = track.sleeper_spacing_m;
+        let uniform: Vec<f64> = (0..elements_per_bay)
+            .map(|i| l * i as f64 / elements_per_bay as f64)
+            .collect();
+        Ok(FeTrack::build(track, first_bay, last_bay, elements_per_bay, &uniform))
+    }
+
+    /// The mesh of bays first..last, bay 0 with the node offsets `central`
+    /// (sorted, in [0, L), starting at 0), the others uniform.
+    fn build(track: &Track, first: i64, last: i64, ne: usize, central: &[f64]) -> FeTrack {
+        let l = track.sleeper_spacing_m;
         let mut node_x = Vec::new();
         let mut is_sleeper = Vec::new();
-        for bay in -nb..nb {
+        for bay in first..last {
             let x0 = bay as f64 * l;
             if bay == 0 {
-                for (i, &x) in merged.iter().enumerate() {
+                for (i, &x) in central.iter().enumerate() {
                     node_x.push(x0 + x);
                     is_sleeper.push(i == 0);
                 }
@@ -224,7 +255,7 @@ impl FeTrack {
                 }
             }
         }
-        node_x.push(nb as f64 * l);
+        node_x.push(last as f64 * l);
         is_sleeper.push(true);
 
         let beam = track.beam(0.0);
@@ -257,7 +288,7 @@ impl FeTrack {
             .max()
             .unwrap_or(2)
             .max(2);
-        Ok(FeTrack {
+        FeTrack {
             track: track.clone(),
             node_x,
             w_dof,
@@ -265,7 +296,7 @@ impl FeTrack {
             elements,
             n_dof: dof,
             bandwidth,
-        })
+        }
     }
 
     /// Index of the node at `x` (m), if there is one within 1e-9 L.

@@ -1,0 +1,668 @@
+//! Ground truth: a wheel mass rolling along the full finite-element track
+//! ([`crate::track::fe::FeTrack`]), integrated in time with Newmark's
+//! average-acceleration method, with the same Hertzian contact (Eq. 7) and
+//! loss of contact as the fast model. It answers "how far can the fitted
+//! ODEs be trusted", case by case.
+//!
+//! **Equations.** Rail and sleepers: M ü + C u̇ + K u = N(x_c)ᵀ f, with the
+//! contact force f entering through the element's shape functions N at the
+//! contact point x_c = x₀ + V t (so the wheel truly moves over the sleepers).
+//! Wheel: m_w ẍ_w = W − f (Eq. 6). Contact: f = C_H (x_w − y − r)₊^{3/2}
+//! (Eq. 7), y the rail displacement under the wheel.
+//!
+//! **Moving-load correction.** Read through the shape functions, y between
+//! two nodes misses the element's own deflection under the load, so the
+//! track looks stiffer mid-element than at the nodes, a spurious stiffness
+//! variation at V/h. The element's clamped–clamped static deflection under the
+//! load (the "bubble", exact for the static Timoshenko element) is added to y
+//! and to the contact flexibility: y = N·u + b(ξ) f, with, for a load at a = ξh
+//! (b' = h − a, φ = 12EI/(κGA h²)),
+//!
+//! V_A = [3(b'/h)² − 2(b'/h)³ + φ b'/h] / (1 + φ),  M_A = V_A h/2 − b'²/(2h),
+//! b(ξ) = (M_A a²/2 − V_A a³/6)/EI + V_A a/κGA.
+//!
+//! **Time step.** K_eff = K + (2/Δt) C + (4/Δt²) M is factorised once
+//! (banded LU). Each step solves K_eff û = R_n, adds f·g with g = K_eff⁻¹Nᵀ
+//! (the unit solves of the current element's four DOFs are cached), so
+//! y = y₀ + f h; with the wheel's own Newmark update x_w = A − f Δt²/(4m_w),
+//! the contact law becomes one scalar equation f = C_H (D − f S)₊^{3/2},
+//! solved by a safeguarded Newton iteration (unique root in [0, D/S]).
+//!
+//! Only tracks with causal damping (stiffness-proportional rail, viscous pads
+//! and ballast) have an exact time-domain model; hysteretic ones are refused.
+
+use crate::contact::ContactError;
+use crate::irregularity::IrregularityError;
+use crate::simulate::moving::{ContactLoss, Run, Series, SimError, SimResult, SimStatus, Summary};
+use crate::track::banded::BandedLu;
+use crate::track::fe::{FeTrack, Part, shape};
+use crate::track::{RailDamping, SpringDamping, Track, TrackError};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// Errors of the reference model.
+#[derive(Debug, Error)]
+pub enum ReferenceError {
+    /// The track has hysteretic (loss-factor) damping.
+    #[error(
+        "the FE reference needs causal damping (stiffness-proportional rail, viscous pad and ballast); {field} is a loss factor"
+    )]
+    NotCausal {
+        /// The hysteretic field.
+        field: &'static str,
+    },
+    /// The track definition is invalid.
+    #[error(transparent)]
+    Track(#[from] TrackError),
+    /// The run is invalid.
+    #[error(transparent)]
+    Run(#[from] SimError),
+    /// The irregularity is invalid.
+    #[error(transparent)]
+    Irregularity(#[from] IrregularityError),
+    /// The contact is invalid.
+    #[error(transparent)]
+    Contact(#[from] ContactError),
+    /// An option is invalid.
+    #[error("{field} = {value}: {reason}")]
+    Option {
+        /// The option.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is wrong.
+        reason: &'static str,
+    },
+    /// The effective matrix could not be factorised.
+    #[error("the FE track matrix is singular")]
+    Singular,
+    /// A non-finite value appeared.
+    #[error("non-finite state at t = {t_s} s")]
+    NonFinite {
+        /// Time, s.
+        t_s: f64,
+    },
+}
+
+/// Mesh and time step of the reference.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ReferenceOptions {
+    /// Beam elements per sleeper bay.
+    pub elements_per_bay: usize,
+    /// Bays of track beyond the run at each end, so that waves reflected at
+    /// the rail ends do not come back during the run.
+    pub margin_bays: usize,
+    /// Time step Δt, s.
+    pub dt_s: f64,
+}
+
+impl Default for ReferenceOptions {
+    /// 24 elements per bay (25–27 mm), 40 bays of margin (24–26 m), Δt = 10 µs
+    /// (the contact resonance of ~1 kHz is resolved with 100 steps a period).
+    fn default() -> Self {
+        ReferenceOptions {
+            elements_per_bay: 24,
+            margin_bays: 40,
+            dt_s: 1e-5,
+        }
+    }
+}
+
+/// The element's clamped–clamped static deflection under a unit load at
+/// a = ξh (m/N): the bubble term of the moving-load correction (module docs).
+pub fn bubble_flexibility(h: f64, ei: f64, kga: f64, xi: f64) -> f64 {
+    let a = xi * h;
+    let bp = h - a;
+    let phi = 12.0 * ei / (kga * h * h);
+    let r = bp / h;
+    let va = (3.0 * r * r - 2.0 * r * r * r + phi * r) / (1.0 + phi);
+    let ma = va * h / 2.0 - bp * bp / (2.0 * h);
+    (ma * a * a / 2.0 - va * a * a * a / 6.0) / ei + va * a / kga
+}
+
+/// The causal damping coefficients: (β of the rail, c_pad, c_ballast).
+fn causal_damping(track: &Track) -> Result<(f64, f64, f64), ReferenceError> {
+    let beta = match track.rail.damping {
+        RailDamping::StiffnessProportionalS(b) => b,
+        RailDamping::LossFactor(_) => {
+            return Err(ReferenceError::NotCausal {
+                field: "rail.damping",
+            });
+        }
+    };
+    let c = |d: SpringDamping, field| match d {
+        SpringDamping::ViscousNSPerM(c) => Ok(c),
+        SpringDamping::LossFactor(_) => Err(ReferenceError::NotCausal { field }),
+    };
+    Ok((
+        beta,
+        c(track.pad.damping, "pad.damping")?,
+        c(track.ballast.damping, "ballast.damping")?,
+    ))
+}
+
+/// The contact point inside the mesh: element, local coordinate, the four
+/// DOFs and shape-function values, and the bubble flexibility.
+struct Contact4 {
+    element: usize,
+    dofs: [usize; 4],
+    n: [f64; 4],
+    bubble: f64,
+}
+
+impl Contact4 {
+    fn at(fe: &FeTrack, h_uniform: f64, x0: f64, x: f64, ei: f64, kga: f64) -> Contact4 {
+        let last = fe.elements.len() - 1;
+        let e = (((x - x0) / h_uniform).floor().max(0.0) as usize).min(last);
+        let el = &fe.elements[e];
+        let xi = ((x - fe.node_x[e]) / el.h).clamp(0.0, 1.0);
+        let (nw, _, _, _) = shape(el.h, el.phi, xi);
+        let d0 = fe.w_dof[e];
+        let d1 = fe.w_dof[e + 1];
+        Contact4 {
+            element: e,
+            dofs: [d0, d0 + 1, d1, d1 + 1],
+            n: nw,
+            bubble: bubble_flexibility(el.h, ei, kga, xi),
+        }
+    }
+}
+
+/// Solves f = C_H (D − f S)₊^{3/2} for f ≥ 0 (S > 0): f = 0 when D ≤ 0, else
+/// the unique root in (0, D/S), by Newton's method safeguarded by bisection.
+fn contact_force(c_h: f64, d: f64, s: f64) -> f64 {
+    if d <= 0.0 {
+        return 0.0;
+    }
+    let (mut lo, mut hi) = (0.0, d / s);
+    let mut f = (c_h * d.powf(1.5)).min(hi * 0.999);
+    for _ in 0..60 {
+        let delta = d - f * s;
+        let g = f - c_h * delta.max(0.0).powf(1.5);
+        if g > 0.0 {
+            hi = f;
+        } else {
+            lo = f;
+        }
+        let dg = 1.0 + 1.5 * c_h * s * delta.max(0.0).sqrt();
+        let mut next = f - g / dg;
+        if !(next > lo && next < hi) {
+            next = 0.5 * (lo + hi);
+        }
+        if (next - f).abs() <= 1e-14 * next.abs().max(1.0) {
+            return next;
+        }
+        f = next;
+    }
+    f
+}
+
+/// Runs the wheel over the FE track. The run's `method` and `solver` belong
+/// to the fast model and are not used; the time step is `options.dt_s`.
+pub fn simulate_reference(
+    track: &Track,
+    run: &Run,
+    options: &ReferenceOptions,
+) -> Result<SimResult, ReferenceError> {
+    track.validate()?;
+    let (beta, c_pad, c_ballast) = causal_damping(track)?;
+    run.validate()?;
+    if !(options.dt_s.is_finite() && options.dt_s > 0.0) {
+        return Err(ReferenceError::Option {
+            field: "dt_s",
+            value: options.dt_s,
+            reason: "must be a finite time step > 0",
+        });
+    }
+    let l = track.sleeper_spacing_m;
+    let x_start = run.x_start_m;
+    let x_end = x_start + run.length_m;
+    let margin = options.margin_bays as i64;
+    let first = (x_start / l).floor() as i64 - margin;
+    let last = (x_end / l).ceil() as i64 + margin;
+    let fe = FeTrack::spanning(track, first, last, options.elements_per_bay)?;
+    let mesh_x0 = fe.node_x[0];
+    let h_uniform = l / options.elements_per_bay as f64;
+    let beam = track.beam(0.0);
+    let (ei, kga) = (beam.ei.re, beam.kga.re);
+    let (kp, kb) = (track.pad.stiffness_n_per_m, track.ballast.stiffness_n_per_m);
+    let k = fe.assemble(|p| match p {
+        Part::RailStiffness => 1.0,
+        Part::Pad => kp,
+        Part::Ballast => kb,
+        Part::RailMass | Part::SleeperMass => 0.0,
+    });
+    let c = fe.assemble(|p| match p {
+        Part::RailStiffness => beta,
+        Part::Pad => c_pad,
+        Part::Ballast => c_ballast,
+        Part::RailMass | Part::SleeperMass => 0.0,
+    });
+    let m = fe.assemble(|p| match p {
+        Part::RailMass | Part::SleeperMass => 1.0,
+        _ => 0.0,
+    });
+    let dt = options.dt_s;
+    let (a0, a1) = (4.0 / (dt * dt), 2.0 / dt);
+    let keff = fe
+        .assemble(|p| match p {
+            Part::RailStiffness => 1.0 + a1 * beta,
+            Part::Pad => kp + a1 * c_pad,
+            Part::Ballast => kb + a1 * c_ballast,
+            Part::RailMass | Part::SleeperMass => a0,
+        })
+        .lu()
+        .ok_or(ReferenceError::Singular)?;
+    let kstat = k.clone().lu().ok_or(ReferenceError::Singular)?;
+
+    let profile = run.irregularity.prepare()?;
+    let veh = &run.vehicle;
+    let c_h = veh.contact.c_h_n_per_m15();
+    let w_load = veh.wheel_load_n;
+    let mw = veh.unsprung_mass_kg;
+    let delta0 = veh.contact.static_compression_m(w_load)?;
+    let n = fe.n_dof;
+
+    // Static equilibrium at x_start.
+    let cp = Contact4::at(&fe, h_uniform, mesh_x0, x_start, ei, kga);
+    let mut u = vec![0.0; n];
+    for (d, nv) in cp.dofs.iter().zip(cp.n) {
+        u[*d] = nv * w_load;
+    }
+    kstat.solve_in_place(&mut u);
+    let y_static = dot4(&cp, &u) + cp.bubble * w_load;
+    let mut v = vec![0.0; n];
+    let mut a = vec![0.0; n];
+    let mut xw = y_static + delta0 + profile.r_m(x_start);
+    let (mut vw, mut aw) = (0.0, 0.0);
+    let mut f = w_load;
+    let mut y = y_static;
+
+    // Cached unit solves for the current element's four DOFs.
+    let mut cached: Option<(usize, [Vec<f64>; 4])> = None;
+    let unit_solves = |lu: &BandedLu<f64>, dofs: [usize; 4]| -> [Vec<f64>; 4] {
+        std::array::from_fn(|k| {
+            let mut e = vec![0.0; n];
+            e[dofs[k]] = 1.0;
+            lu.solve_in_place(&mut e);
+            e
+        })
+    };
+
+    let speed = run.speed_m_per_s;
+    let t_end = run.length_m / speed;
+    let steps = (t_end / dt).ceil() as u64;
+    let dx_out = run.output_step_m;
+    let mut series = Series::default();
+    let mut next_out = 0usize;
+    let push = |s: &mut Series, t: f64, x: f64, xw: f64, y: f64, r: f64, f: f64| {
+        s.t_s.push(t);
+        s.x_m.push(x);
+        s.wheel_m.push(xw);
+        s.rail_m.push(y);
+        s.irregularity_m.push(r);
+        s.force_n.push(f);
+    };
+    let mut losses: Vec<ContactLoss> = Vec::new();
+    let mut in_contact = true;
+    let mut prev = (0.0, x_start, xw, y, profile.r_m(x_start), f, delta0);
+    let mut ext = Extremes::new(x_start, f, y, xw);
+    let mut rhs = vec![0.0; n];
+    let mut work = vec![0.0; n];
+    let mut solves = 0u64;
+    for step in 1..=steps {
+        let t = step as f64 * dt;
+        let x = x_start + speed * t;
+        let cp = Contact4::at(&fe, h_uniform, mesh_x0, x, ei, kga);
+        if cached.as_ref().is_none_or(|(e, _)| *e != cp.element) {
+            cached = Some((cp.element, unit_solves(&keff, cp.dofs)));
+            solves += 4;
+        }
+        let cols = match &cached {
+            Some((_, c)) => c,
+            None => return Err(ReferenceError::Singular),
+        };
+        // R = M(a0 u + (4/Δt) v + a) + C(a1 u + v)
+        for i in 0..n {
+            work[i] = a0 * u[i] + 4.0 / dt * v[i] + a[i];
+        }
+        let rm = m.mul_vec(&work);
+        for i in 0..n {
+            work[i] = a1 * u[i] + v[i];
+        }
+        let rc = c.mul_vec(&work);
+        for i in 0..n {
+            rhs[i] = rm[i] + rc[i];
+        }
+        keff.solve_in_place(&mut rhs);
+        solves += 1;
+        let y0 = dot4(&cp, &rhs);
+        // g·N = Σ_k N_k col_k; its value under the wheel gives the flexibility.
+        let mut hflex = cp.bubble;
+        for (k, nk) in cp.n.iter().enumerate() {
+            hflex += nk * dot4(&cp, &cols[k]);
+        }
+        let r = profile.r_m(x);
+        let big_a = xw + dt * vw + dt * dt / 4.0 * aw + dt * dt / (4.0 * mw) * w_load;
+        let s_flex = dt * dt / (4.0 * mw) + hflex;
+        let d = big_a - y0 - r;
+        let fnew = contact_force(c_h, d, s_flex);
+        // u_{n+1} = û + f g
+        for i in 0..n {
+            let mut g = 0.0;
+            for (k, nk) in cp.n.iter().enumerate() {
+                g += nk * cols[k][i];
+            }
+            let un = rhs[i] + fnew * g;
+            let an = a0 * (un - u[i]) - 4.0 / dt * v[i] - a[i];
+            v[i] += dt / 2.0 * (a[i] + an);
+            a[i] = an;
+            u[i] = un;
+        }
+        let xw_new = big_a - dt * dt / (4.0 * mw) * fnew;
+        let aw_new = (w_load - fnew) / mw;
+        vw += dt / 2.0 * (aw + aw_new);
+        aw = aw_new;
+        xw = xw_new;
+        f = fnew;
+        y = y0 + hflex * fnew;
+        let delta = xw - y - r;
+        if !(xw.is_finite() && y.is_finite() && f.is_finite()) {
+            return Err(ReferenceError::NonFinite { t_s: t });
+        }
+        // Contact changes, located by linear interpolation of δ.
+        let now_contact = f > 0.0;
+        if now_contact != in_contact {
+            let (tp, xp, dp) = (prev.0, prev.1, prev.6);
+            let s = if (dp - delta).abs() > 0.0 {
+                (dp / (dp - delta)).clamp(0.0, 1.0)
+            } else {
+                0.5
+            };
+            let (tc, xc) = (tp + s * (t - tp), xp + s * (x - xp));
+            if in_contact {
+                losses.push(ContactLoss {
+                    start_x_m: xc,
+                    end_x_m: None,
+                    start_t_s: tc,
+                    end_t_s: None,
+                });
+            } else if let Some(last) = losses.last_mut() {
+                last.end_x_m = Some(xc);
+                last.end_t_s = Some(tc);
+            }
+            in_contact = now_contact;
+        }
+        ext.update(x, f, y, xw);
+        // Output samples by linear interpolation within the step.
+        while next_out as f64 * dx_out <= run.length_m + 1e-12 * run.length_m {
+            let xo = x_start + next_out as f64 * dx_out;
+            if xo > x + 1e-12 {
+                break;
+            }
+            let s = if x > prev.1 {
+                ((xo - prev.1) / (x - prev.1)).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
+            let lerp = |p: f64, q: f64| p + s * (q - p);
+            push(
+                &mut series,
+                lerp(prev.0, t),
+                xo,
+                lerp(prev.2, xw),
+                lerp(prev.3, y),
+                lerp(prev.4, r),
+                lerp(prev.5, f),
+            );
+            next_out += 1;
+        }
+        prev = (t, x, xw, y, r, f, delta);
+    }
+    let summary = Summary {
+        max_force_n: ext.max_f,
+        max_force_x_m: ext.max_f_x,
+        min_force_n: ext.min_f,
+        static_force_n: w_load,
+        dynamic_increment: ext.max_f / w_load - 1.0,
+        contact_losses: losses,
+        max_rail_displacement_m: ext.max_y,
+        max_rail_displacement_x_m: ext.max_y_x,
+        max_wheel_displacement_m: ext.max_xw,
+        static_rail_displacement_m: y_static,
+        static_compression_m: delta0,
+        steps,
+        rejected_steps: 0,
+        rhs_evals: solves,
+        status: SimStatus::Completed,
+    };
+    Ok(SimResult { series, summary })
+}
+
+/// The FE track's steady response to a small harmonic force at a fixed
+/// point, in the time domain: F(t) = F₀ sin(ωt) at x (ramped in over the first
+/// `ramp_cycles`), Newmark steps of `options.dt_s`, the complex amplitude
+/// of y(t) at ω taken by correlation over the last `measure_cycles`, divided
+/// by F₀: an estimate of the point receptance α(x, f) (m/N, e^{iωt}).
+pub fn harmonic_receptance(
+    track: &Track,
+    x_m: f64,
+    freq_hz: f64,
+    ramp_cycles: usize,
+    total_cycles: usize,
+    measure_cycles: usize,
+    options: &ReferenceOptions,
+) -> Result<crate::C64, ReferenceError> {
+    track.validate()?;
+    let (beta, c_pad, c_ballast) = causal_damping(track)?;
+    if !(freq_hz.is_finite() && freq_hz > 0.0)
+        || measure_cycles == 0
+        || total_cycles <= ramp_cycles + measure_cycles
+    {
+        return Err(ReferenceError::Option {
+            field: "freq_hz / cycles",
+            value: freq_hz,
+            reason: "need f > 0 and total > ramp + measure > ramp",
+        });
+    }
+    let l = track.sleeper_spacing_m;
+    let margin = options.margin_bays as i64;
+    let fe = FeTrack::spanning(track, -margin, margin, options.elements_per_bay)?;
+    let h_uniform = l / options.elements_per_bay as f64;
+    let beam = track.beam(0.0);
+    let cp = Contact4::at(&fe, h_uniform, fe.node_x[0], x_m, beam.ei.re, beam.kga.re);
+    let (kp, kb) = (track.pad.stiffness_n_per_m, track.ballast.stiffness_n_per_m);
+    let dt = options.dt_s;
+    let (a0, a1) = (4.0 / (dt * dt), 2.0 / dt);
+    let c = fe.assemble(|p| match p {
+        Part::RailStiffness => beta,
+        Part::Pad => c_pad,
+        Part::Ballast => c_ballast,
+        _ => 0.0,
+    });
+    let m = fe.assemble(|p| match p {
+        Part::RailMass | Part::SleeperMass => 1.0,
+        _ => 0.0,
+    });
+    let keff = fe
+        .assemble(|p| match p {
+            Part::RailStiffness => 1.0 + a1 * beta,
+            Part::Pad => kp + a1 * c_pad,
+            Part::Ballast => kb + a1 * c_ballast,
+            Part::RailMass | Part::SleeperMass => a0,
+        })
+        .lu()
+        .ok_or(ReferenceError::Singular)?;
+    let n = fe.n_dof;
+    let omega = 2.0 * std::f64::consts::PI * freq_hz;
+    let period = 1.0 / freq_hz;
+    let steps = (total_cycles as f64 * period / dt).round() as usize;
+    let measure_from = ((total_cycles - measure_cycles) as f64 * period / dt).round() as usize;
+    let (mut u, mut v, mut a) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut work = vec![0.0; n];
+    let mut acc = crate::C64::new(0.0, 0.0);
+    let mut count = 0usize;
+    for step in 1..=steps {
+        let t = step as f64 * dt;
+        let ramp_t = ramp_cycles as f64 * period;
+        let env = if t < ramp_t {
+            0.5 * (1.0 - (std::f64::consts::PI * t / ramp_t).cos())
+        } else {
+            1.0
+        };
+        let force = env * (omega * t).sin();
+        for i in 0..n {
+            work[i] = a0 * u[i] + 4.0 / dt * v[i] + a[i];
+        }
+        let mut rhs = m.mul_vec(&work);
+        for i in 0..n {
+            work[i] = a1 * u[i] + v[i];
+        }
+        let rc = c.mul_vec(&work);
+        for i in 0..n {
+            rhs[i] += rc[i];
+        }
+        for (d, nv) in cp.dofs.iter().zip(cp.n) {
+            rhs[*d] += nv * force;
+        }
+        keff.solve_in_place(&mut rhs);
+        for i in 0..n {
+            let an = a0 * (rhs[i] - u[i]) - 4.0 / dt * v[i] - a[i];
+            v[i] += dt / 2.0 * (a[i] + an);
+            a[i] = an;
+            u[i] = rhs[i];
+        }
+        if step > measure_from {
+            let y = dot4(&cp, &u) + cp.bubble * force;
+            // y = Re(α e^{iωt}) · ... with F = sin ωt = Re(−i e^{iωt}):
+            // y = Re(−i α e^{iωt}); correlate with e^{−iωt}.
+            acc += crate::C64::from_polar(y, -omega * t);
+            count += 1;
+        }
+    }
+    if count == 0 {
+        return Err(ReferenceError::NonFinite { t_s: 0.0 });
+    }
+    // mean of y e^{−iωt} = (−i α)/2 over whole periods.
+    let alpha = acc * (2.0 / count as f64) * crate::C64::new(0.0, 1.0);
+    if !alpha.is_finite() {
+        return Err(ReferenceError::NonFinite {
+            t_s: steps as f64 * dt,
+        });
+    }
+    Ok(alpha)
+}
+
+#[inline]
+fn dot4(cp: &Contact4, u: &[f64]) -> f64 {
+    cp.dofs.iter().zip(cp.n).map(|(d, nv)| nv * u[*d]).sum()
+}
+
+struct Extremes {
+    max_f: f64,
+    max_f_x: f64,
+    min_f: f64,
+    max_y: f64,
+    max_y_x: f64,
+    max_xw: f64,
+}
+
+impl Extremes {
+    fn new(x: f64, f: f64, y: f64, xw: f64) -> Self {
+        Extremes {
+            max_f: f,
+            max_f_x: x,
+            min_f: f,
+            max_y: y,
+            max_y_x: x,
+            max_xw: xw,
+        }
+    }
+    fn update(&mut self, x: f64, f: f64, y: f64, xw: f64) {
+        if f > self.max_f {
+            self.max_f = f;
+            self.max_f_x = x;
+        }
+        self.min_f = self.min_f.min(f);
+        if y > self.max_y {
+            self.max_y = y;
+            self.max_y_x = x;
+        }
+        self.max_xw = self.max_xw.max(xw);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bubble plus the shape-function interpolation reproduces the static
+    /// deflection of a mesh with a node under the load: the correction is
+    /// exact for the static Timoshenko element.
+    #[test]
+    fn bubble_makes_the_static_element_exact() {
+        let t = Track::standard("pieringer2008").expect("track");
+        let l = t.sleeper_spacing_m;
+        let beam = t.beam(0.0);
+        let (ei, kga) = (beam.ei.re, beam.kga.re);
+        // Coarse mesh: 6 elements per bay; load at 0.37 of an element.
+        let coarse = FeTrack::spanning(&t, -20, 20, 6).expect("mesh");
+        let h = l / 6.0;
+        let x = 2.0 * h + 0.37 * h;
+        let cp = Contact4::at(&coarse, h, coarse.node_x[0], x, ei, kga);
+        let k = coarse.assemble(|p| match p {
+            Part::RailStiffness => 1.0,
+            Part::Pad => t.pad.stiffness_n_per_m,
+            Part::Ballast => t.ballast.stiffness_n_per_m,
+            _ => 0.0,
+        });
+        let mut u = vec![0.0; coarse.n_dof];
+        for (d, nv) in cp.dofs.iter().zip(cp.n) {
+            u[*d] = nv;
+        }
+        k.lu().expect("lu").solve_in_place(&mut u);
+        let with_bubble = dot4(&cp, &u) + cp.bubble;
+        let without = dot4(&cp, &u);
+        let exact = crate::track::fe::fe_static_compliance(
+            &t,
+            x,
+            crate::track::fe::FeOptions {
+                bays_each_side: 20,
+                elements_per_bay: 6,
+            },
+        )
+        .expect("static")
+        .re;
+        // Both are exact static Timoshenko solutions of the same structure:
+        // agreement to round-off.
+        assert!(
+            (with_bubble - exact).abs() < 1e-9 * exact,
+            "{with_bubble} vs {exact}"
+        );
+        // And the bubble matters: without it the track looks stiffer.
+        assert!(without < exact * (1.0 - 1e-4), "{without} vs {exact}");
+    }
+
+    /// Clamped–clamped Euler beam, central load: h³/(192 EI).
+    #[test]
+    fn bubble_euler_limit() {
+        let (h, ei) = (0.05, 6.38e6);
+        // κGA = 1e26 N leaves a shear correction of order φ ≈ 3e-16.
+        let b = bubble_flexibility(h, ei, 1e26, 0.5);
+        assert!((b - h * h * h / (192.0 * ei)).abs() < 1e-9 * b);
+    }
+
+    #[test]
+    fn contact_force_solves_the_scalar_equation() {
+        let (c_h, s) = (93.7e9, 2e-9);
+        for d in [1e-6, 5e-5, 2e-4, 1e-3] {
+            let f = contact_force(c_h, d, s);
+            let resid = f - c_h * (d - f * s).max(0.0).powf(1.5);
+            assert!(
+                resid.abs() < 1e-9 * f.max(1.0),
+                "d={d}: f={f}, residual {resid}"
+            );
+        }
+        assert_eq!(contact_force(c_h, -1e-6, s), 0.0);
+    }
+}
