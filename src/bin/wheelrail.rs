@@ -34,6 +34,87 @@ mod cli {
         Receptance(ReceptanceArgs),
         /// Fit a track's receptances along the bay and write the coefficient set (JSON).
         Fit(FitArgs),
+        /// Roll a wheel over a weld or with a wheel flat; print the summary (kN, mm).
+        Simulate(SimulateArgs),
+    }
+
+    /// Which track ODE path the fast model uses.
+    #[derive(ValueEnum, Clone, Copy, Debug, PartialEq)]
+    enum PathArg {
+        /// The paper's: canonical form per section (RFP-GA fit), coefficients interpolated linearly.
+        Paper,
+        /// Poles common to the bay (vector fit), residues interpolated.
+        CommonPole,
+    }
+
+    /// Which model integrates the run.
+    #[derive(ValueEnum, Clone, Copy, Debug, PartialEq)]
+    enum ModelArg {
+        /// The fitted track ODEs (fast).
+        Fast,
+        /// The full finite-element track (reference; causal tracks only).
+        Fe,
+    }
+
+    #[derive(clap::Args, Debug)]
+    struct SimulateArgs {
+        /// A standard track id (correa2012-table1, pieringer2008).
+        #[arg(long)]
+        track: String,
+        /// A coefficient-set file to use instead of the shipped one.
+        #[arg(long)]
+        fit: Option<std::path::PathBuf>,
+        /// Speed (km/h).
+        #[arg(long)]
+        speed_kmh: f64,
+        /// Static wheel load W (kN).
+        #[arg(long, default_value_t = 100.0)]
+        wheel_load_kn: f64,
+        /// Unsprung mass m_w (kg).
+        #[arg(long, default_value_t = 600.0)]
+        unsprung_kg: f64,
+        /// Hertz constant C_H (GN/m^1.5).
+        #[arg(long, default_value_t = 93.7)]
+        hertz_gn: f64,
+        /// Weld profile CSV: x (mm), r (mm, dip positive unless --height-up).
+        #[arg(long)]
+        weld: Option<std::path::PathBuf>,
+        /// The CSV's second column is the height of the running surface (up positive).
+        #[arg(long)]
+        height_up: bool,
+        /// Where the weld's deepest point sits in the bay, as a fraction of the spacing (0 = over a sleeper).
+        #[arg(long, default_value_t = 0.0)]
+        weld_at: f64,
+        /// Contact-filter length (mm).
+        #[arg(long, default_value_t = 25.0)]
+        filter_mm: f64,
+        /// Wheel flat depth d (mm), Eq. (8).
+        #[arg(long)]
+        flat_depth_mm: Option<f64>,
+        /// Wheel flat length l (mm), Eq. (8).
+        #[arg(long)]
+        flat_length_mm: Option<f64>,
+        /// Where the flat first meets the rail, as a fraction of the spacing.
+        #[arg(long, default_value_t = 0.0)]
+        flat_at: f64,
+        /// Wheel radius (m): the flat then recurs once per revolution.
+        #[arg(long)]
+        wheel_radius_m: Option<f64>,
+        /// Distance rolled (m), from a sleeper; the irregularity sits after 3 bays of run-in.
+        #[arg(long, default_value_t = 6.0)]
+        length_m: f64,
+        /// Track ODE path of the fast model.
+        #[arg(long, value_enum, default_value = "common-pole")]
+        path: PathArg,
+        /// The model: fitted ODEs or the FE reference.
+        #[arg(long, value_enum, default_value = "fast")]
+        model: ModelArg,
+        /// Write the series as CSV (x_m, t_s, wheel_mm, rail_mm, irregularity_mm, force_kn).
+        #[arg(long)]
+        out: Option<std::path::PathBuf>,
+        /// Print the summary as JSON.
+        #[arg(long)]
+        json: bool,
     }
 
     /// The fitting method.
@@ -269,6 +350,204 @@ mod cli {
         Ok(())
     }
 
+    /// The shipped coefficient sets, compiled into the CLI.
+    const SHIPPED_FITS: &[(&str, &str)] = &[
+        (
+            "correa2012-table1",
+            include_str!("../../data/fits/correa2012-table1.json"),
+        ),
+        (
+            "correa2012-table1-rfp-ga",
+            include_str!("../../data/fits/correa2012-table1-rfp-ga.json"),
+        ),
+        (
+            "pieringer2008",
+            include_str!("../../data/fits/pieringer2008.json"),
+        ),
+        (
+            "pieringer2008-rfp-ga",
+            include_str!("../../data/fits/pieringer2008-rfp-ga.json"),
+        ),
+    ];
+
+    fn simulate(a: &SimulateArgs) -> Result<(), String> {
+        use wheelrail::coefficients::CoefficientSet;
+        use wheelrail::contact::Contact;
+        use wheelrail::irregularity::{
+            ContactFilter, CsvOptions, Irregularity, Placement, SignConvention, Weld, WheelFlat,
+            parse_profile_csv,
+        };
+        use wheelrail::reference::{ReferenceOptions, simulate_reference};
+        use wheelrail::simulate::moving::{
+            Interpolation, MovingTrack, Run, TrackForm, Vehicle, default_method,
+        };
+        let set = match &a.fit {
+            Some(p) => {
+                let text = std::fs::read_to_string(p)
+                    .map_err(|e| format!("--fit {}: {e}", p.display()))?;
+                CoefficientSet::from_json(&text).map_err(|e| format!("{}: {e}", p.display()))?
+            }
+            None => {
+                let name = match a.path {
+                    PathArg::Paper => format!("{}-rfp-ga", a.track),
+                    PathArg::CommonPole => a.track.clone(),
+                };
+                let text = SHIPPED_FITS
+                    .iter()
+                    .find(|(n, _)| *n == name)
+                    .map(|(_, t)| *t)
+                    .ok_or_else(|| {
+                        format!(
+                            "--track {:?}: no shipped fit; the standard tracks are: {}",
+                            a.track,
+                            Track::standard_ids().join(", ")
+                        )
+                    })?;
+                CoefficientSet::from_json(text).map_err(|e| e.to_string())?
+            }
+        };
+        let l = set.track.sleeper_spacing_m;
+        let contact =
+            Contact::from_gn_per_m15(a.hertz_gn).map_err(|e| format!("--hertz-gn: {e}"))?;
+        let vehicle = Vehicle {
+            wheel_load_n: a.wheel_load_kn * 1e3,
+            unsprung_mass_kg: a.unsprung_kg,
+            contact,
+        };
+        let mut parts = Vec::new();
+        if let Some(p) = &a.weld {
+            let text =
+                std::fs::read_to_string(p).map_err(|e| format!("--weld {}: {e}", p.display()))?;
+            let opts = CsvOptions {
+                sign: if a.height_up {
+                    SignConvention::HeightUp
+                } else {
+                    SignConvention::DipPositive
+                },
+                ..CsvOptions::default()
+            };
+            let profile = parse_profile_csv(&text, &opts)
+                .map_err(|e| format!("--weld {}: {e}", p.display()))?;
+            let placement =
+                Placement::new(l, 0.0, 3, a.weld_at).map_err(|e| format!("--weld-at: {e}"))?;
+            let mut weld = Weld::new(profile, placement);
+            weld.filter = if a.filter_mm > 0.0 {
+                ContactFilter::MovingAverage {
+                    length_mm: a.filter_mm,
+                }
+            } else {
+                ContactFilter::None
+            };
+            parts.push(Irregularity::Weld(weld));
+        }
+        match (a.flat_depth_mm, a.flat_length_mm) {
+            (Some(depth_mm), Some(length_mm)) => parts.push(Irregularity::Flat(WheelFlat {
+                depth_mm,
+                length_mm,
+                first_contact_m: (3.0 + a.flat_at) * l,
+                wheel_radius_m: a.wheel_radius_m,
+            })),
+            (None, None) => {}
+            _ => return Err("--flat-depth-mm and --flat-length-mm go together".into()),
+        }
+        let irregularity = match parts.len() {
+            0 => Irregularity::None,
+            1 => parts.remove(0),
+            _ => Irregularity::Sum { parts },
+        };
+        let run = Run {
+            vehicle,
+            irregularity,
+            speed_m_per_s: a.speed_kmh / 3.6,
+            x_start_m: 0.0,
+            length_m: a.length_m,
+            output_step_m: 0.001,
+            method: default_method(),
+            solver: Default::default(),
+        };
+        let t0 = std::time::Instant::now();
+        let result = match a.model {
+            ModelArg::Fast => {
+                let form = match a.path {
+                    PathArg::Paper => TrackForm::Canonical {
+                        interpolation: Interpolation::Linear,
+                    },
+                    PathArg::CommonPole => TrackForm::default(),
+                };
+                MovingTrack::new(&set.track_fit(), form)
+                    .and_then(|t| t.simulate(&run))
+                    .map_err(|e| e.to_string())?
+            }
+            ModelArg::Fe => simulate_reference(&set.track, &run, &ReferenceOptions::default())
+                .map_err(|e| e.to_string())?,
+        };
+        let ms = t0.elapsed().as_secs_f64() * 1e3;
+        let s = &result.summary;
+        if let Some(p) = &a.out {
+            let mut text = String::from("x_m,t_s,wheel_mm,rail_mm,irregularity_mm,force_kn\n");
+            let se = &result.series;
+            for i in 0..se.len() {
+                text.push_str(&format!(
+                    "{},{},{},{},{},{}\n",
+                    se.x_m[i],
+                    se.t_s[i],
+                    se.wheel_m[i] * 1e3,
+                    se.rail_m[i] * 1e3,
+                    se.irregularity_m[i] * 1e3,
+                    se.force_n[i] * 1e-3
+                ));
+            }
+            std::fs::write(p, text).map_err(|e| format!("--out {}: {e}", p.display()))?;
+        }
+        let losses: Vec<serde_json::Value> = s
+            .contact_losses
+            .iter()
+            .map(|c| {
+                serde_json::json!({
+                    "start_x_m": c.start_x_m,
+                    "end_x_m": c.end_x_m,
+                    "length_mm": c.end_x_m.map(|e| (e - c.start_x_m) * 1e3),
+                })
+            })
+            .collect();
+        let summary = serde_json::json!({
+            "track": set.track.id,
+            "model": format!("{:?}", a.model).to_lowercase(),
+            "path": match a.path { PathArg::Paper => "paper", PathArg::CommonPole => "common-pole" },
+            "speed_kmh": a.speed_kmh,
+            "max_force_kn": s.max_force_n * 1e-3,
+            "max_force_x_m": s.max_force_x_m,
+            "min_force_kn": s.min_force_n * 1e-3,
+            "static_force_kn": s.static_force_n * 1e-3,
+            "dynamic_increment": s.dynamic_increment,
+            "contact_losses": losses,
+            "max_rail_displacement_mm": s.max_rail_displacement_m * 1e3,
+            "max_wheel_displacement_mm": s.max_wheel_displacement_m * 1e3,
+            "steps": s.steps,
+            "wall_time_ms": ms,
+        });
+        if a.json {
+            println!("{summary}");
+        } else {
+            println!(
+                "{} at {} km/h ({:?} model): max force {:.2} kN at x = {:.3} m, min {:.2} kN, static {:.2} kN, dynamic increment {:.3}, {} contact loss(es), max rail displacement {:.4} mm; {} steps, {:.1} ms",
+                set.track.id,
+                a.speed_kmh,
+                a.model,
+                s.max_force_n * 1e-3,
+                s.max_force_x_m,
+                s.min_force_n * 1e-3,
+                s.static_force_n * 1e-3,
+                s.dynamic_increment,
+                s.contact_losses.len(),
+                s.max_rail_displacement_m * 1e3,
+                s.steps,
+                ms
+            );
+        }
+        Ok(())
+    }
+
     pub fn main() -> ExitCode {
         let cli = Cli::parse();
         let result = match &cli.command {
@@ -278,6 +557,7 @@ mod cli {
             }
             Some(Command::Receptance(a)) => receptance(a),
             Some(Command::Fit(a)) => fit_track(a),
+            Some(Command::Simulate(a)) => simulate(a),
         };
         match result {
             Ok(()) => ExitCode::SUCCESS,
