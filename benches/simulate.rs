@@ -4,12 +4,13 @@
 //!
 //! The fit is built in the setup as in the tests: `correa2012-table1`, 5
 //! sections over half a bay, a static line + 249 log-spaced lines
-//! 5 Hz … 2.5 kHz from the periodic receptance, vector fitting with the
-//! default (automatic) order.
+//! 5 Hz … 2.5 kHz from the periodic receptance, vector fitting of order 14
+//! (as `tests/simulate_common`: the automatic order adds a fast real pole
+//! that the canonical form cannot represent).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use wheelrail::fit::{FitOptions, FitProblem, ResidueSide, fit};
+use wheelrail::fit::{FitOptions, FitProblem, OrderSelection, ResidueSide, fit};
 use wheelrail::irregularity::{CsvOptions, Irregularity, Placement, Weld, parse_profile_csv};
 use wheelrail::simulate::integrate::Method;
 use wheelrail::simulate::moving::{
@@ -36,7 +37,11 @@ fn table1_fit() -> TrackFit {
         responses: rec.alpha,
         weights: None,
     };
-    let report = fit(&problem, &FitOptions::default()).expect("fit");
+    let options = FitOptions {
+        order: OrderSelection::Fixed { order: 14 },
+        ..FitOptions::default()
+    };
+    let report = fit(&problem, &options).expect("fit");
     eprintln!("fit: order {}", report.order);
     TrackFit::from_report(&report, l, sections)
 }

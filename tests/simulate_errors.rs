@@ -275,20 +275,62 @@ fn an_unstable_interpolated_canonical_system_is_detected() {
 
 #[test]
 fn simulation_round_trips_through_json() {
-    let sim = Simulation {
-        track: table1_fit().clone(),
-        form: TrackForm::PAPER,
-        run: good_run(),
+    for (name, form) in FORMS {
+        let sim = Simulation {
+            track: table1_fit().clone(),
+            form,
+            run: good_run(),
+        };
+        let text = serde_json::to_string(&sim).expect("serialise");
+        let back: Simulation = serde_json::from_str(&text).expect("deserialise");
+        let a = simulate(&sim).expect("run");
+        let b = simulate(&back).expect("run");
+        // serde_json's float parsing may differ from the original in the
+        // last ulp; the runs then agree to the form's round-off amplified
+        // by the dynamics (×10), well below any physical tolerance.
+        assert_eq!(a.series.len(), b.series.len());
+        let d = rel(a.summary.max_force_n, b.summary.max_force_n);
+        assert!(d < 10.0 * round_off(&form), "{name}: {d:.1e}");
+        let json = serde_json::to_string(&a).expect("result to json");
+        assert!(json.contains("\"force_n\""));
+    }
+}
+
+#[test]
+fn a_canonical_form_beyond_double_precision_is_refused() {
+    // Six lightly damped pairs 50 Hz … 1.6 kHz plus real poles at −50 and
+    // −10⁶ rad/s (a "high-frequency correction" pole, 500× the pole scale):
+    // the c coefficients of Eq. (4b) then grow like (|p|/s)^k and the
+    // companion form loses all digits. The modal form is unaffected.
+    let pairs: Vec<[f64; 2]> = [50.0, 120.0, 300.0, 600.0, 1100.0, 1600.0]
+        .iter()
+        .map(|&f: &f64| {
+            let w = 2.0 * std::f64::consts::PI * f;
+            [-0.05 * w, w]
+        })
+        .collect();
+    let model = PoleResidueModel {
+        real_poles: vec![-50.0, -1e6],
+        pair_poles: pairs.clone(),
+        sections: vec![SectionResidues {
+            real: vec![2e-7, 5e-4],
+            pairs: pairs.iter().map(|p| [1e-9 * p[1], -2e-9 * p[1]]).collect(),
+            direct: 0.0,
+        }],
     };
-    let text = serde_json::to_string(&sim).expect("serialise");
-    let back: Simulation = serde_json::from_str(&text).expect("deserialise");
-    let a = simulate(&sim).expect("run");
-    let b = simulate(&back).expect("run");
-    // serde_json's float parsing may differ from the original in the last
-    // ulp (and the step sequence may then differ slightly); the runs agree
-    // to far better than 1e-9.
-    assert_eq!(a.series.len(), b.series.len());
-    assert!(rel(a.summary.max_force_n, b.summary.max_force_n) < 1e-9);
-    let json = serde_json::to_string(&a).expect("result to json");
-    assert!(json.contains("\"force_n\""));
+    let fit = TrackFit {
+        bay_m: BAY_M,
+        sections_m: vec![0.0],
+        model: BayModel::SharedPoles(model),
+    };
+    match MovingTrack::new(&fit, TrackForm::PAPER) {
+        Err(SimError::IllConditioned {
+            section: 0,
+            rel_error,
+        }) => assert!(rel_error > 1e-4),
+        other => panic!("{other:?}"),
+    }
+    for form in [FORMS[1].1, FORMS[2].1, FORMS[3].1] {
+        assert!(MovingTrack::new(&fit, form).is_ok(), "{form:?}");
+    }
 }

@@ -36,12 +36,11 @@ fn standing_wheel_stays_at_the_static_deflection_of_the_fit() {
             let g0 = fit.model.section_model(j).unwrap().static_value(0).unwrap();
             let res = track.simulate(&standing(x)).expect("run");
             assert_eq!(res.summary.status, SimStatus::Completed);
-            // Start: the static state solve reproduces G(0)·W to round-off
-            // of a dense solve (n ≈ 12; the canonical form is ill
-            // conditioned, hence 1e-9 rather than 1e-13).
+            // Start: the static state solve reproduces G(0)·W to the form's
+            // round-off (see `round_off`).
             let y0 = res.summary.static_rail_displacement_m;
             assert!(
-                rel(y0, g0 * w) < 1e-9,
+                rel(y0, g0 * w) < round_off(&form),
                 "{name} x={x}: y0 {y0} vs G(0)W {}",
                 g0 * w
             );
@@ -85,8 +84,9 @@ fn static_deflection_between_sections_interpolates_the_fits() {
             // to round-off of the static solve.
             let mirror = track.static_receptance_m_per_n(BAY_M - x).unwrap();
             let next = track.static_receptance_m_per_n(x + 3.0 * BAY_M).unwrap();
-            assert!(rel(mirror, gx) < 1e-9, "{name}: mirror {mirror} vs {gx}");
-            assert!(rel(next, gx) < 1e-9, "{name}: periodic {next} vs {gx}");
+            let tol = round_off(&form);
+            assert!(rel(mirror, gx) < tol, "{name}: mirror {mirror} vs {gx}");
+            assert!(rel(next, gx) < tol, "{name}: periodic {next} vs {gx}");
         }
     }
 }

@@ -62,10 +62,11 @@ fn frozen_system_at_each_section_is_that_sections_fit() {
                 }
             }
             // Same system up to the state scaling and (canonical form) the
-            // polynomial round trip: agreement to 1e-8 relative (dense
-            // complex solve of an n ≈ 10 system; the companion matrix is
-            // the ill-conditioned one).
-            assert!(worst < 1e-8, "{form:?} section {j}: worst rel {worst:.2e}");
+            // polynomial round trip: agreement to the form's round-off.
+            assert!(
+                worst < round_off(&form),
+                "{form:?} section {j}: worst rel {worst:.2e}"
+            );
         }
     }
 }

@@ -75,7 +75,7 @@ mod bay;
 mod track;
 
 pub use bay::{BayInterpolator, Interpolation};
-pub use track::{MAX_TRACK_ORDER, MovingTrack, TrackFit, TrackForm};
+pub use track::{CONDITIONING_TOL, MAX_TRACK_ORDER, MovingTrack, TrackFit, TrackForm};
 
 use crate::contact::{Contact, ContactError};
 use crate::fit::FitError;
@@ -231,6 +231,19 @@ pub enum SimError {
         order: usize,
         /// The limit.
         max: usize,
+    },
+    /// The track ODE does not reproduce a section's fit in double precision
+    /// (a canonical form of high order with widely spread poles).
+    #[error(
+        "track.model: the ODE of section {section} reproduces its fit only to {rel_error:.1e} \
+         (relative); the canonical form's coefficients span too many orders of magnitude \
+         for double precision: lower the fit order or use the common-pole form"
+    )]
+    IllConditioned {
+        /// Offending section.
+        section: usize,
+        /// Worst relative difference found.
+        rel_error: f64,
     },
     /// A section's coefficients are not finite.
     #[error("track.model: section {section} has non-finite coefficients")]

@@ -6,7 +6,8 @@
 use std::f64::consts::PI;
 use std::sync::OnceLock;
 use wheelrail::fit::{
-    BayModel, FitOptions, FitProblem, PoleResidueModel, ResidueSide, SectionResidues, fit,
+    BayModel, FitOptions, FitProblem, OrderSelection, PoleResidueModel, ResidueSide,
+    SectionResidues, fit,
 };
 use wheelrail::irregularity::{CsvOptions, Irregularity, MeasuredProfile, parse_profile_csv};
 use wheelrail::simulate::moving::{
@@ -46,6 +47,17 @@ pub const FORMS: [(&str, TrackForm); 4] = [
     ),
 ];
 
+/// Relative round-off of the frozen track ODE against its fit: ~1e-14 for
+/// the modal forms, but the canonical form of the order-14 fit, whose
+/// c coefficients span ~20 orders of magnitude, reproduces its fit only to
+/// 2.4e-6 (static value; 7e-7 between the same x one bay apart).
+pub fn round_off(form: &TrackForm) -> f64 {
+    match form {
+        TrackForm::Canonical { .. } => 1e-5,
+        _ => 1e-9,
+    }
+}
+
 /// Section positions: 5 over the half bay, 0 … L/2 every 75 mm.
 pub fn sections_m() -> Vec<f64> {
     (0..5).map(|i| 0.5 * BAY_M * i as f64 / 4.0).collect()
@@ -73,12 +85,26 @@ pub fn table1_problem() -> FitProblem {
     }
 }
 
-/// Vector fit (default options: automatic order) of [`table1_problem`],
+/// Fit order of the test fits. Fixed rather than automatic so that these
+/// tests do not follow the fit module's order selection: order 14 fits
+/// `correa2012-table1` best among 10–16 (worst 1.8 dB above the first
+/// band) and has no fast real pole; the automatic choice (18 on
+/// 2026-12-13) adds a real pole at −66 000 rad/s, which makes the paper's
+/// canonical form unrepresentable in double precision
+/// ([`SimError::IllConditioned`](wheelrail::simulate::moving::SimError))
+/// and the modal form stiff (explicit steps ≤ 40 µs).
+pub const FIT_ORDER: usize = 14;
+
+/// Vector fit (default options, order [`FIT_ORDER`]) of [`table1_problem`],
 /// computed once per test binary.
 pub fn table1_fit() -> &'static TrackFit {
     static FIT: OnceLock<TrackFit> = OnceLock::new();
     FIT.get_or_init(|| {
-        let report = fit(&table1_problem(), &FitOptions::default()).expect("vector fit");
+        let options = FitOptions {
+            order: OrderSelection::Fixed { order: FIT_ORDER },
+            ..FitOptions::default()
+        };
+        let report = fit(&table1_problem(), &options).expect("vector fit");
         TrackFit::from_report(&report, BAY_M, sections_m())
     })
 }

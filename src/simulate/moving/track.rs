@@ -195,6 +195,14 @@ fn bay_error(e: BayError, fit: &TrackFit) -> SimError {
     }
 }
 
+/// Largest relative difference allowed between a section's fit and the
+/// frozen track ODE at that section (static value and at each pole pair's
+/// frequency). Round-off in the modal forms is ~1e-14; the canonical form of
+/// an order-14 fit of `correa2012-table1` reaches 2.4e-6, one with a pole
+/// 40× faster than the pole scale is off by a factor 200. 1e-4 is far
+/// below a fit's own error (~1 dB ≈ 12 %) and far above round-off.
+pub const CONDITIONING_TOL: f64 = 1e-4;
+
 /// Most track states accepted (a fit of higher order is certainly a mistake
 /// for this model, and dense setup work grows as n³).
 pub const MAX_TRACK_ORDER: usize = 200;
@@ -256,7 +264,7 @@ impl MovingTrack {
                 });
             }
         }
-        match form {
+        let track = match form {
             TrackForm::Canonical { interpolation } => Self::canonical(fit, interpolation, form),
             TrackForm::CommonPole {
                 side,
@@ -271,7 +279,41 @@ impl MovingTrack {
             TrackForm::CommonPoleSymmetric { interpolation } => {
                 Self::modal(fit, Placement::Split, interpolation, form)
             }
+        }?;
+        track.check_against_fit()?;
+        Ok(track)
+    }
+
+    /// Checks that the frozen system at every section reproduces that
+    /// section's fit (statically and at each pole pair's frequency) to
+    /// [`CONDITIONING_TOL`]. Fails for a canonical form whose polynomial
+    /// coefficients double precision cannot hold (fast poles make the c_k
+    /// span tens of orders of magnitude, and the states cancel).
+    fn check_against_fit(&self) -> Result<(), SimError> {
+        for (j, &x) in self.fit.sections_m.iter().enumerate() {
+            let model = self.fit.model.section_model(j)?;
+            let mut worst = 0.0f64;
+            let g0 = model.static_value(0)?;
+            let s0 = self.static_receptance_m_per_n(x);
+            worst = match s0 {
+                Ok(v) => worst.max((v - g0).abs() / g0.abs()),
+                Err(_) => f64::INFINITY,
+            };
+            let ss = self.frozen_state_space(x);
+            for p in &model.pair_poles {
+                let w = p[1];
+                let g = model.eval(0, w)?;
+                let h = ss.eval(w).unwrap_or(C64::new(f64::NAN, 0.0));
+                worst = worst.max((h - g).norm() / g.norm());
+            }
+            if worst.is_nan() || worst > CONDITIONING_TOL {
+                return Err(SimError::IllConditioned {
+                    section: j,
+                    rel_error: worst,
+                });
+            }
         }
+        Ok(())
     }
 
     fn canonical(
@@ -533,8 +575,12 @@ impl MovingTrack {
 
     /// Largest real part of the eigenvalues of the frozen system at x (rad/s).
     fn frozen_max_real_part(&self, x_m: f64) -> Result<f64, SimError> {
-        let (a, _, _) = self.frozen_matrices(x_m);
+        let (mut a, _, _) = self.frozen_matrices(x_m);
         let n = a.nrows();
+        // The scaled companion matrix can span tens of orders of magnitude
+        // (fast real poles make c_k grow like (|p|/s)^k); without balancing
+        // the Schur iteration returns eigenvalues that are far off.
+        balance(&mut a);
         let schur = nalgebra::linalg::Schur::try_new(a, f64::EPSILON, 200 * n.max(10)).ok_or(
             SimError::Numerical {
                 stage: "eigenvalues of the frozen track system",
@@ -742,6 +788,51 @@ impl MovingTrack {
                     dz[i + 1] = -w * z0 + sig * z1 + b[i + 1] * force_n;
                 }
             }
+        }
+    }
+}
+
+/// Parlett–Reinsch balancing by powers of 2 (exact in floating point): a
+/// diagonal similarity D⁻¹AD making each row and column norm comparable,
+/// which leaves the eigenvalues unchanged and makes them computable.
+fn balance(a: &mut DMatrix<f64>) {
+    const RADIX: f64 = 2.0;
+    let n = a.nrows();
+    for _sweep in 0..1000 {
+        let mut done = true;
+        for i in 0..n {
+            let (mut c, mut r) = (0.0, 0.0);
+            for j in 0..n {
+                if j != i {
+                    c += a[(j, i)].abs();
+                    r += a[(i, j)].abs();
+                }
+            }
+            if c == 0.0 || r == 0.0 || !(c.is_finite() && r.is_finite()) {
+                continue;
+            }
+            let s = c + r;
+            let mut f = 1.0;
+            let mut g = r / RADIX;
+            while c < g {
+                f *= RADIX;
+                c *= RADIX * RADIX;
+            }
+            g = r * RADIX;
+            while c > g {
+                f /= RADIX;
+                c /= RADIX * RADIX;
+            }
+            if (c + r) / f < 0.95 * s {
+                done = false;
+                for j in 0..n {
+                    a[(i, j)] /= f;
+                    a[(j, i)] *= f;
+                }
+            }
+        }
+        if done {
+            break;
         }
     }
 }
