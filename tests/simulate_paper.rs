@@ -87,10 +87,10 @@ fn smooth_rail_at_36_m_per_s_oscillates_at_the_sleeper_passing_frequency() {
         100.0 * spread(&max_f),
         100.0 * spread(&ranges)
     );
-    // The paths agree on the peak force to 3 % (measured 0.7 %); the
-    // fluctuation itself differs much more between the paths (measured
-    // 48 %: 4.2 kN split, 5.7 input, 5.9 output, 6.2 canonical; it depends
-    // on the fit), which the FE reference must settle.
+    // The paths agree on the peak force to 3 % (measured 0.6 %); the
+    // fluctuation itself (max − min after the run-in) differs much more
+    // between the paths (measured 24 % with the order-14 fit: 6.1–7.5 kN;
+    // it depends on the fit), which the FE reference must settle.
     assert!(spread(&max_f) < 0.03);
 }
 
