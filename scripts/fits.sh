@@ -8,10 +8,9 @@ cargo build --release --quiet --bin wheelrail
 W=target/release/wheelrail
 mkdir -p data/fits
 # Vector fitting, common poles: the default for the browser and the CLI.
-# correa2012-table1 needs order 20 for 1 dB above 100 Hz (its hysteretic
-# ballast makes the automatic choice, which weighs the unfittable
-# low-frequency phase, stop at 14).
-$W fit --track correa2012-table1 --method vf --order 20 --out data/fits/correa2012-table1.json
+# Orders are chosen automatically (fit::OrderSelection::Auto: the smallest
+# order whose worst max magnitude error from 100 Hz up is within 0.75 dB).
+$W fit --track correa2012-table1 --method vf --out data/fits/correa2012-table1.json
 $W fit --track pieringer2008 --method vf --out data/fits/pieringer2008.json
 # The paper's method (RFP + GA per section), for the paper's integration path.
 $W fit --track correa2012-table1 --method rfp-ga --out data/fits/correa2012-table1-rfp-ga.json

@@ -142,8 +142,18 @@ proptest! {
         )),
         order in prop_oneof![
             (0usize..12).prop_map(|order| OrderSelection::Fixed { order }),
-            (0usize..8, 0usize..8, prop_oneof![Just(f64::NAN), Just(-1.0), 0.0..0.1f64])
-                .prop_map(|(a, b, t)| OrderSelection::Auto { min_order: a, max_order: b, target_rms_db: t }),
+            (
+                0usize..8,
+                0usize..8,
+                prop_oneof![Just(f64::NAN), Just(-1.0), 0.0..2.0f64],
+                prop_oneof![Just(f64::NAN), Just(-1.0), Just(0.0), 0.0..5000.0f64],
+            )
+                .prop_map(|(a, b, t, f)| OrderSelection::Auto {
+                    min_order: a,
+                    max_order: b,
+                    target_max_db: t,
+                    from_hz: f,
+                }),
         ],
         band in prop::option::of((prop_oneof![Just(f64::NAN), -10.0..5000.0f64], -10.0..5000.0f64)),
         rfp in any::<bool>(),

@@ -8,8 +8,8 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 use fit_common::{LumpedTrack, log_lines, worst_mag_db};
 use wheelrail::fit::{
-    BayModel, FitError, FitOptions, Method, MethodKind, OrderSelection, ParetoPick, RfpGaOptions,
-    fit,
+    BayModel, FitError, FitOptions, GaErrorObjective, Method, MethodKind, OrderSelection,
+    ParetoPick, RfpGaOptions, fit,
 };
 
 /// Static value tolerance required by the issue: 0.5 %.
@@ -52,7 +52,7 @@ fn fits_a_hysteretic_lumped_track() {
         report
             .order_trials
             .iter()
-            .map(|t| (t.order, t.rms_db))
+            .map(|t| (t.order, t.max_db))
             .collect::<Vec<_>>(),
         report.status,
         report.model.max_real_part()
@@ -127,52 +127,60 @@ fn pareto_picks_are_consistent() {
     let track = LumpedTrack::hysteretic();
     let freqs = log_lines(100, 2.0, 3000.0);
     let problem = track.problem(&freqs, 1);
-    for pick in [
-        ParetoPick::MinError,
-        ParetoPick::MinNormWithinError { factor: 1.5 },
-        ParetoPick::Knee,
+    for objective in [
+        GaErrorObjective::RelativeRms,
+        GaErrorObjective::MaxMagnitudeDb { from_hz: 0.0 },
     ] {
-        let opts = FitOptions {
-            method: Method::RfpGa(RfpGaOptions {
-                pick: pick.clone(),
-                ..small_ga(3)
-            }),
-            order: OrderSelection::Fixed { order: 6 },
-            ..FitOptions::default()
-        };
-        let r = fit(&problem, &opts).unwrap();
-        let ga = &r.ga[0];
-        let chosen = &ga.front[ga.chosen];
-        let emin = ga
-            .front
-            .iter()
-            .map(|p| p.error)
-            .fold(f64::INFINITY, f64::min);
-        println!(
-            "{pick:?}: front of {}, chosen error {:.4} norm {:.4}",
-            ga.front.len(),
-            chosen.error,
-            chosen.coefficient_norm
-        );
-        match pick {
-            ParetoPick::MinError => assert_eq!(chosen.error, emin),
-            ParetoPick::MinNormWithinError { factor } => {
-                assert!(chosen.error <= factor * emin);
-                for p in &ga.front {
-                    if p.error <= factor * emin {
-                        assert!(chosen.coefficient_norm <= p.coefficient_norm);
+        for pick in [
+            ParetoPick::MinError,
+            ParetoPick::MinNormWithinError { factor: 1.5 },
+            ParetoPick::Knee,
+        ] {
+            let opts = FitOptions {
+                method: Method::RfpGa(RfpGaOptions {
+                    pick: pick.clone(),
+                    error_objective: objective.clone(),
+                    ..small_ga(3)
+                }),
+                order: OrderSelection::Fixed { order: 6 },
+                ..FitOptions::default()
+            };
+            let r = fit(&problem, &opts).unwrap();
+            let ga = &r.ga[0];
+            let chosen = &ga.front[ga.chosen];
+            let emin = ga
+                .front
+                .iter()
+                .map(|p| p.error)
+                .fold(f64::INFINITY, f64::min);
+            println!(
+                "{objective:?} {pick:?}: front of {}, chosen error {:.4} norm {:.4}",
+                ga.front.len(),
+                chosen.error,
+                chosen.coefficient_norm
+            );
+            match pick {
+                ParetoPick::MinError => assert_eq!(chosen.error, emin),
+                ParetoPick::MinNormWithinError { factor } => {
+                    assert!(chosen.error <= factor * emin);
+                    for p in &ga.front {
+                        if p.error <= factor * emin {
+                            assert!(chosen.coefficient_norm <= p.coefficient_norm);
+                        }
                     }
                 }
+                ParetoPick::Knee => {}
             }
-            ParetoPick::Knee => {}
+            // The reported error is the chosen member's: the final refit is
+            // the same deterministic fit. The report evaluates the
+            // pole–residue model, which agrees with B/A to 1e-8 relative
+            // (the partial-fraction check), hence 1e-6 on the error.
+            let reported = match objective {
+                GaErrorObjective::RelativeRms => r.sections[0].rms_relative,
+                GaErrorObjective::MaxMagnitudeDb { .. } => worst_mag_db(&r.sections[0]),
+            };
+            approx::assert_relative_eq!(reported, chosen.error, max_relative = 1e-6);
         }
-        // The reported error is the chosen member's: the final refit is the
-        // same deterministic fit.
-        approx::assert_relative_eq!(
-            r.sections[0].rms_relative,
-            chosen.error,
-            max_relative = 1e-9
-        );
     }
 }
 

@@ -167,7 +167,7 @@ fn fits_a_hysteretic_lumped_bay_with_shared_poles() {
         report
             .order_trials
             .iter()
-            .map(|t| (t.order, t.rms_db))
+            .map(|t| (t.order, t.max_db))
             .collect::<Vec<_>>(),
         report.status,
         report.iterations

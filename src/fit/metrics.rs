@@ -105,21 +105,25 @@ pub(crate) fn rms_relative(prep: &Prepared, j: usize, g: &[C64]) -> f64 {
     if den > 0.0 { (num / den).sqrt() } else { 0.0 }
 }
 
-/// RMS of the magnitude error 20·log10(|G|/|α|) (dB) of normalised model
-/// values `g` over the non-static lines of section j (lines with α = 0 are
-/// skipped): the order-selection criterion.
-pub(crate) fn rms_mag_db(prep: &Prepared, j: usize, g: &[C64]) -> f64 {
-    let (mut sum, mut n) = (0.0, 0usize);
+/// Largest magnitude error |20·log10(|G|/|α|)| (dB) of normalised model
+/// values `g` over the non-static lines of section j at or above `from_hz`
+/// (lines with α = 0 are skipped); 0 if no line qualifies.
+pub(crate) fn max_mag_db(prep: &Prepared, j: usize, g: &[C64], from_hz: f64) -> f64 {
+    let mut worst = 0.0_f64;
     for ((&f, h), gk) in prep.freqs_hz.iter().zip(&prep.h[j]).zip(g) {
         let hn = h.norm();
-        if f == 0.0 || hn == 0.0 {
+        if f == 0.0 || f < from_hz || hn == 0.0 {
             continue;
         }
-        let d = 20.0 * (gk.norm() / hn).log10();
-        sum += d * d;
-        n += 1;
+        let d = (20.0 * (gk.norm() / hn).log10()).abs();
+        // A NaN model value must not read as a perfect fit.
+        worst = if d.is_nan() {
+            f64::INFINITY
+        } else {
+            worst.max(d)
+        };
     }
-    if n > 0 { (sum / n as f64).sqrt() } else { 0.0 }
+    worst
 }
 
 /// All figures of section j, from the model's physical values `g_phys`

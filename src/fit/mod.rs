@@ -103,37 +103,48 @@ pub enum OrderSelection {
     },
     /// Try n = min, min+2, … ≤ max (steps of 2: one more conjugate pair)
     /// with the method's base fit (VF: the full pole iteration; RFP–GA: the
-    /// fit with all weights 1), measuring e(n) = the worst section's RMS
-    /// magnitude error in dB over the non-static lines. Stop at the first n
-    /// with e(n) ≤ `target_rms_db`, or after two orders in a row that do not
+    /// fit with all weights 1), measuring e(n) = the worst section's
+    /// **maximum** magnitude error |20·log10(|G|/|α|)| in dB over the
+    /// non-static lines at or above `from_hz`. Stop at the first n with
+    /// e(n) ≤ `target_max_db`, or after three orders in a row that do not
     /// lower the best e so far by 10 %. Then choose the *smallest* order
-    /// tried whose e is within 10 % of the best (parsimony: the paper,
-    /// Sect. 2.2, warns that surplus poles cancel against zeros and hamper
-    /// the integration).
+    /// tried with e ≤ max(`target_max_db`, 1.1 × the best e) (parsimony: the
+    /// paper, Sect. 2.2, warns that surplus poles cancel against zeros and
+    /// hamper the integration).
     ///
     /// Magnitude rather than the complex error: with hysteretic damping the
     /// complex error has a floor set by the low-frequency phase (a real
     /// rational G has phase 0 at 0 Hz), which hides missing resonances such
-    /// as the pinned–pinned one; the magnitude error has no such floor.
+    /// as the pinned–pinned one. The maximum rather than the RMS: the goal
+    /// is a bound at every line, and an RMS lets one missed peak pass.
+    /// Lines below `from_hz` are left out because there the complex least
+    /// squares trades the unfittable hysteretic phase φ for a magnitude
+    /// error of about 20·log10(cos φ) (−1.25 dB at φ = 30°) at *every*
+    /// order, which would make e(n) flat and the choice arbitrary.
     Auto {
         /// Smallest order tried.
         min_order: usize,
         /// Largest order tried.
         max_order: usize,
-        /// Target worst-section RMS magnitude error, dB.
-        target_rms_db: f64,
+        /// Target worst-section maximum magnitude error, dB.
+        target_max_db: f64,
+        /// Lowest line (Hz) counted in e(n); 0 counts every non-static line.
+        from_hz: f64,
     },
 }
 
 impl Default for OrderSelection {
-    /// `Auto { min_order: 2, max_order: 24, target_rms_db: 0.1 }`: 0.1 dB
-    /// RMS (≈ 1.2 %) leaves the maximum error well inside the 1 dB goal; 24
-    /// poles cover track, sleeper and pinned–pinned modes with room to spare.
+    /// `Auto { min_order: 2, max_order: 24, target_max_db: 0.75, from_hz:
+    /// 100.0 }`: the issue's goal is 1 dB from 100 Hz up; 0.75 dB on the
+    /// fitted lines leaves a quarter of a dB for the error between lines.
+    /// 24 poles cover track, sleeper and pinned–pinned modes with room to
+    /// spare.
     fn default() -> Self {
         OrderSelection::Auto {
             min_order: 2,
             max_order: 24,
-            target_rms_db: 0.1,
+            target_max_db: 0.75,
+            from_hz: 100.0,
         }
     }
 }
@@ -192,6 +203,41 @@ pub enum ParetoPick {
     Knee,
 }
 
+/// The GA's first objective (paper, Sect. 2.3.4: "the weighted sum of
+/// quadratic errors at each frequency"): how well the RFP fit obtained with
+/// a weight vector reproduces the data. The inner fit always minimises
+/// Eq. (2) with the GA's binary weights; this only says how the GA scores
+/// the result.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum GaErrorObjective {
+    /// The paper's reading: Eq. (2) with the relative weights on *all*
+    /// lines, normalised, √(Σ wₖ²|αₖ − Gₖ|² / Σ wₖ²|αₖ|²). With hysteretic
+    /// damping it is dominated by the low-frequency phase that no real
+    /// rational function matches, so the GA spends its effort there and the
+    /// magnitude error above 100 Hz can exceed 1 dB (correa2012-table1:
+    /// 1.28 dB).
+    RelativeRms,
+    /// The largest magnitude error |20·log10(|G|/|α|)| in dB over the
+    /// non-static lines at or above `from_hz` (an addition to the paper):
+    /// the GA then selects the lines whose complex fit gives the best
+    /// magnitude everywhere, typically dropping lines whose hysteretic phase
+    /// would pull the magnitude off.
+    MaxMagnitudeDb {
+        /// Lowest line (Hz) scored; 0 scores every non-static line.
+        from_hz: f64,
+    },
+}
+
+impl Default for GaErrorObjective {
+    /// `MaxMagnitudeDb { from_hz: 0.0 }`: every non-static line counts, so
+    /// the low-frequency range that sleeper passing excites stays fitted
+    /// too (on correa2012-table1 this gives a smaller error above 100 Hz
+    /// than scoring only from 100 Hz).
+    fn default() -> Self {
+        GaErrorObjective::MaxMagnitudeDb { from_hz: 0.0 }
+    }
+}
+
 /// Options of [`Method::RfpGa`], the paper's method.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RfpGaOptions {
@@ -220,6 +266,9 @@ pub struct RfpGaOptions {
     pub seed: u64,
     /// Choice from the Pareto front.
     pub pick: ParetoPick,
+    /// The GA's first objective: how the fit of a weight vector is scored.
+    #[serde(default)]
+    pub error_objective: GaErrorObjective,
 }
 
 impl Default for RfpGaOptions {
@@ -243,6 +292,7 @@ impl Default for RfpGaOptions {
             mutation_bits: 2.0,
             seed: 1,
             pick: ParetoPick::MinNormWithinError { factor: 1.1 },
+            error_objective: GaErrorObjective::default(),
         }
     }
 }
@@ -315,9 +365,9 @@ pub enum MethodKind {
 pub struct OrderTrial {
     /// Number of poles.
     pub order: usize,
-    /// Worst-section RMS magnitude error, dB (the selection criterion;
-    /// `None` if the fit failed).
-    pub rms_db: Option<f64>,
+    /// Worst-section maximum magnitude error, dB, over the lines from
+    /// `from_hz` (the selection criterion; `None` if the fit failed).
+    pub max_db: Option<f64>,
     /// Worst-section weighted relative RMS error (`None` if the fit failed).
     pub rms_relative: Option<f64>,
 }
@@ -325,9 +375,9 @@ pub struct OrderTrial {
 /// A member of a section's final Pareto front (paper, Sect. 2.3.4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ParetoPoint {
-    /// First objective: weighted relative RMS error on all lines, i.e.
-    /// √(Σ wₖ²|αₖ − Gₖ|² / Σ wₖ²|αₖ|²) — Eq. (2) with the relative weights,
-    /// normalised.
+    /// First objective, as [`RfpGaOptions::error_objective`] defines it
+    /// (dB for [`GaErrorObjective::MaxMagnitudeDb`], a ratio for
+    /// [`GaErrorObjective::RelativeRms`]).
     pub error: f64,
     /// Second objective: ‖(a₁ … a_n, b)‖₂ of the normalised polynomial
     /// coefficients (σ = s/ω_ref, α/α_ref).
@@ -395,7 +445,8 @@ fn check_order_options(order: &OrderSelection) -> Result<(), FitError> {
     if let OrderSelection::Auto {
         min_order,
         max_order,
-        target_rms_db,
+        target_max_db,
+        from_hz,
     } = order
     {
         if *min_order == 0 || min_order > max_order {
@@ -404,9 +455,15 @@ fn check_order_options(order: &OrderSelection) -> Result<(), FitError> {
                 reason: format!("need 1 <= min_order <= max_order, got {min_order}..{max_order}"),
             });
         }
-        if !(target_rms_db.is_finite() && *target_rms_db >= 0.0) {
+        if !(target_max_db.is_finite() && *target_max_db >= 0.0) {
             return Err(FitError::InvalidOption {
-                field: "order.target_rms_db",
+                field: "order.target_max_db",
+                reason: "must be finite and >= 0".into(),
+            });
+        }
+        if !(from_hz.is_finite() && *from_hz >= 0.0) {
+            return Err(FitError::InvalidOption {
+                field: "order.from_hz",
                 reason: "must be finite and >= 0".into(),
             });
         }
@@ -414,8 +471,16 @@ fn check_order_options(order: &OrderSelection) -> Result<(), FitError> {
     Ok(())
 }
 
+/// The `from_hz` of an automatic order selection (0 for a fixed order).
+fn order_from_hz(order: &OrderSelection) -> f64 {
+    match order {
+        OrderSelection::Auto { from_hz, .. } => *from_hz,
+        OrderSelection::Fixed { .. } => 0.0,
+    }
+}
+
 /// The automatic order search shared by both methods: `trial(n)` returns the
-/// worst-section (RMS dB, relative RMS) errors of order n.
+/// worst-section (max dB from `from_hz`, relative RMS) errors of order n.
 fn choose_order<F>(
     prep: &Prepared,
     order: &OrderSelection,
@@ -427,8 +492,9 @@ where
 {
     /// An order improves on the best error so far if it lowers it by 10 %.
     const IMPROVEMENT: f64 = 0.9;
-    /// Orders in a row without improvement before the search stops.
-    const PATIENCE: usize = 2;
+    /// Orders in a row without improvement before the search stops (the
+    /// maximum error is noisier from order to order than an RMS).
+    const PATIENCE: usize = 3;
     /// The chosen order is the smallest within this factor of the best error.
     const PARSIMONY: f64 = 1.1;
     check_order_options(order)?;
@@ -440,9 +506,17 @@ where
         OrderSelection::Auto {
             min_order,
             max_order,
-            target_rms_db,
+            target_max_db,
+            from_hz,
         } => {
             prep.check_order(min_order, direct)?;
+            let f_top = prep.freqs_hz.last().copied().unwrap_or(0.0);
+            if from_hz > f_top {
+                return Err(FitError::InvalidOption {
+                    field: "order.from_hz",
+                    reason: format!("{from_hz} Hz is above the highest line fitted ({f_top} Hz)"),
+                });
+            }
             let top = max_order.min(prep.max_order(direct));
             let mut trials = Vec::new();
             let mut best = f64::INFINITY;
@@ -455,7 +529,7 @@ where
                 let e = r.map(|(d, _)| d);
                 trials.push(OrderTrial {
                     order: n,
-                    rms_db: e,
+                    max_db: e,
                     rms_relative: r.map(|(_, r)| r),
                 });
                 match e {
@@ -464,7 +538,7 @@ where
                 }
                 if let Some(e) = e {
                     best = best.min(e);
-                    if e <= target_rms_db {
+                    if e <= target_max_db {
                         break;
                     }
                 }
@@ -473,9 +547,10 @@ where
                 }
                 n += 2;
             }
+            let accept = target_max_db.max(PARSIMONY * best);
             let chosen = trials
                 .iter()
-                .find(|t| t.rms_db.is_some_and(|e| e <= PARSIMONY * best))
+                .find(|t| t.max_db.is_some_and(|e| e <= accept))
                 .map(|t| t.order)
                 .ok_or(FitError::Numerical {
                     stage: "order selection: no order could be fitted",
@@ -552,6 +627,7 @@ fn fit_vf(
         });
     }
     let direct = opts.direct_term;
+    let from_hz = order_from_hz(&opts.order);
     let worst = |out: &vector_fit::VfOutcome| -> (f64, f64) {
         out.coefs
             .iter()
@@ -559,7 +635,7 @@ fn fit_vf(
             .map(|(j, c)| {
                 let g = vector_fit::eval_norm(prep, &out.poles, c);
                 (
-                    metrics::rms_mag_db(prep, j, &g),
+                    metrics::max_mag_db(prep, j, &g, from_hz),
                     metrics::rms_relative(prep, j, &g),
                 )
             })
@@ -581,8 +657,9 @@ fn fit_vf(
             (n, Vec::new(), start)
         }
         None => {
-            // The order search uses at most 10 relocations per order.
-            let sweep_iter = vo.max_iterations.min(10);
+            // Each order tried is the full fit (VF is cheap: ~0.1 s per
+            // order for a bay), so e(n) is the error of the model returned.
+            let sweep_iter = vo.max_iterations;
             let (n, trials) = choose_order(prep, &opts.order, direct, |n| {
                 let out = vector_fit::run(
                     prep,
@@ -798,85 +875,126 @@ fn rfp_to_model(
     })
 }
 
-fn fit_rfp(prep: &Prepared, opts: &FitOptions, ro: &RfpGaOptions) -> Result<FitReport, FitError> {
-    check_rfp_options(ro)?;
-    let direct = opts.direct_term;
-    let settings = |n| rfp::RfpSettings {
-        order: n,
-        direct,
-        sk_iterations: ro.sk_iterations,
-        gn_iterations: ro.gauss_newton_iterations,
-        gn_tolerance: ro.gauss_newton_tolerance,
-        stability_restarts: ro.stability_restarts,
-    };
-    // Order: the plain fit (all weights 1) of every section.
-    let (order, trials) = choose_order(prep, &opts.order, direct, |n| {
-        let set = settings(n);
-        let mut worst = (0.0_f64, 0.0_f64);
-        for j in 0..prep.sections() {
-            let f = rfp::fit_section(prep, j, &prep.w[j], &set)
-                .ok_or(FitError::Numerical { stage: "RFP fit" })?;
-            let g = f.eval_all(&prep.s);
-            worst.0 = worst.0.max(metrics::rms_mag_db(prep, j, &g));
-            worst.1 = worst.1.max(metrics::rms_relative(prep, j, &g));
+/// Maps `f` over 0..n, on up to [`std::thread::available_parallelism`]
+/// threads natively (sequentially on wasm32). Results keep their order and
+/// do not depend on the number of threads: each item is computed alone.
+fn par_map<T, F>(n: usize, f: F) -> Vec<T>
+where
+    T: Send,
+    F: Fn(usize) -> T + Sync,
+{
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let threads = std::thread::available_parallelism()
+            .map(|t| t.get())
+            .unwrap_or(1)
+            .min(n);
+        if threads > 1 {
+            let next = std::sync::atomic::AtomicUsize::new(0);
+            let mut out: Vec<(usize, T)> = std::thread::scope(|sc| {
+                let handles: Vec<_> = (0..threads)
+                    .map(|_| {
+                        sc.spawn(|| {
+                            let mut mine = Vec::new();
+                            loop {
+                                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                                if i >= n {
+                                    break mine;
+                                }
+                                mine.push((i, f(i)));
+                            }
+                        })
+                    })
+                    .collect();
+                handles
+                    .into_iter()
+                    .flat_map(|h| match h.join() {
+                        Ok(v) => v,
+                        Err(e) => std::panic::resume_unwind(e),
+                    })
+                    .collect()
+            });
+            out.sort_by_key(|(i, _)| *i);
+            return out.into_iter().map(|(_, t)| t).collect();
         }
-        Ok(worst)
-    })?;
-    let set = settings(order);
+    }
+    (0..n).map(f).collect()
+}
+
+/// The GA's first objective of a fit `g` (normalised values) of section j.
+fn ga_error(prep: &Prepared, j: usize, g: &[C64], how: &GaErrorObjective) -> f64 {
+    match how {
+        GaErrorObjective::RelativeRms => metrics::rms_relative(prep, j, g),
+        GaErrorObjective::MaxMagnitudeDb { from_hz } => metrics::max_mag_db(prep, j, g, *from_hz),
+    }
+}
+
+/// One section fitted by the paper's method at one order.
+struct RfpSection {
+    model: PoleResidueModel,
+    ga: GaSummary,
+    status: FitStatus,
+    iterations: usize,
+    /// Normalised model values at the lines.
+    g: Vec<C64>,
+}
+
+/// The paper's method on section j at a given order: NSGA-II over binary
+/// line weights, each evaluated by the RFP fit; the pick's fit is kept.
+fn rfp_ga_section(
+    prep: &Prepared,
+    j: usize,
+    ro: &RfpGaOptions,
+    set: &rfp::RfpSettings,
+) -> Result<RfpSection, FitError> {
     let k = prep.lines();
-    let mut models = Vec::with_capacity(prep.sections());
-    let mut ga = Vec::with_capacity(prep.sections());
-    let mut status = FitStatus::Converged;
-    let mut iterations = 0;
-    for j in 0..prep.sections() {
-        let cfg = nsga2::GaConfig {
-            population: ro.population,
-            generations: ro.generations,
-            crossover_probability: ro.crossover_probability,
-            mutation_bits: ro.mutation_bits,
-            seed: ro.seed.wrapping_add(j as u64),
-        };
-        let masked = |g: &[bool]| -> Vec<f64> {
-            prep.w[j]
-                .iter()
-                .zip(g)
-                .enumerate()
-                .map(|(kk, (w, &b))| {
-                    // The static line is always kept (it is constrained anyway).
-                    if b || (kk == 0 && prep.has_dc()) {
-                        *w
-                    } else {
-                        0.0
-                    }
-                })
-                .collect()
-        };
-        let objective = |g: &[bool]| -> [f64; 2] {
-            match rfp::fit_section(prep, j, &masked(g), &set) {
-                Some(f) => [
-                    metrics::rms_relative(prep, j, &f.eval_all(&prep.s)),
-                    f.coefficient_norm(),
-                ],
-                None => [f64::INFINITY, f64::INFINITY],
-            }
-        };
-        let all_ones = vec![true; k];
-        let (front, evaluations) = nsga2::run(k, &cfg, std::slice::from_ref(&all_ones), objective);
-        let objs: Vec<[f64; 2]> = front.iter().map(|m| m.objectives).collect();
-        let chosen = pick(&objs, &ro.pick);
-        let genome = front
-            .get(chosen)
-            .map(|m| m.genome.clone())
-            .unwrap_or(all_ones);
-        let f = rfp::fit_section(prep, j, &masked(&genome), &set).ok_or(FitError::Numerical {
-            stage: "RFP fit of the chosen weights",
-        })?;
-        if f.status == FitStatus::IterationLimit {
-            status = FitStatus::IterationLimit;
+    let cfg = nsga2::GaConfig {
+        population: ro.population,
+        generations: ro.generations,
+        crossover_probability: ro.crossover_probability,
+        mutation_bits: ro.mutation_bits,
+        seed: ro.seed.wrapping_add(j as u64),
+    };
+    let masked = |g: &[bool]| -> Vec<f64> {
+        prep.w[j]
+            .iter()
+            .zip(g)
+            .enumerate()
+            .map(|(kk, (w, &b))| {
+                // The static line is always kept (it is constrained anyway).
+                if b || (kk == 0 && prep.has_dc()) {
+                    *w
+                } else {
+                    0.0
+                }
+            })
+            .collect()
+    };
+    let objective = |g: &[bool]| -> [f64; 2] {
+        match rfp::fit_section(prep, j, &masked(g), set) {
+            Some(f) => [
+                ga_error(prep, j, &f.eval_all(&prep.s), &ro.error_objective),
+                f.coefficient_norm(),
+            ],
+            None => [f64::INFINITY, f64::INFINITY],
         }
-        iterations = iterations.max(f.iterations);
-        models.push(rfp_to_model(prep, j, &f, direct)?);
-        ga.push(GaSummary {
+    };
+    let all_ones = vec![true; k];
+    let (front, evaluations) = nsga2::run(k, &cfg, std::slice::from_ref(&all_ones), objective);
+    let objs: Vec<[f64; 2]> = front.iter().map(|m| m.objectives).collect();
+    let chosen = pick(&objs, &ro.pick);
+    let genome = front
+        .get(chosen)
+        .map(|m| m.genome.clone())
+        .unwrap_or(all_ones);
+    let f = rfp::fit_section(prep, j, &masked(&genome), set).ok_or(FitError::Numerical {
+        stage: "RFP fit of the chosen weights",
+    })?;
+    let model = rfp_to_model(prep, j, &f, set.direct)?;
+    let g = f.eval_all(&prep.s);
+    Ok(RfpSection {
+        model,
+        ga: GaSummary {
             front: front
                 .iter()
                 .map(|m| ParetoPoint {
@@ -888,7 +1006,61 @@ fn fit_rfp(prep: &Prepared, opts: &FitOptions, ro: &RfpGaOptions) -> Result<FitR
             chosen,
             evaluations,
             weights: genome,
-        });
+        },
+        status: f.status,
+        iterations: f.iterations,
+        g,
+    })
+}
+
+fn fit_rfp(prep: &Prepared, opts: &FitOptions, ro: &RfpGaOptions) -> Result<FitReport, FitError> {
+    check_rfp_options(ro)?;
+    let direct = opts.direct_term;
+    let settings = |n| rfp::RfpSettings {
+        order: n,
+        direct,
+        sk_iterations: ro.sk_iterations,
+        gn_iterations: ro.gauss_newton_iterations,
+        gn_tolerance: ro.gauss_newton_tolerance,
+        stability_restarts: ro.stability_restarts,
+    };
+    // The whole method (GA included) at order n, sections in parallel.
+    let at_order = |n: usize| -> Result<Vec<RfpSection>, FitError> {
+        let set = settings(n);
+        par_map(prep.sections(), |j| rfp_ga_section(prep, j, ro, &set))
+            .into_iter()
+            .collect()
+    };
+    // Order: each order tried is the full method's fit (the plain fit with
+    // all weights 1 says little about what the GA reaches); the chosen
+    // order's fit is kept, not recomputed.
+    let from_hz = order_from_hz(&opts.order);
+    let mut tried: Vec<(usize, Vec<RfpSection>)> = Vec::new();
+    let (order, trials) = choose_order(prep, &opts.order, direct, |n| {
+        let secs = at_order(n)?;
+        let mut worst = (0.0_f64, 0.0_f64);
+        for (j, s) in secs.iter().enumerate() {
+            worst.0 = worst.0.max(metrics::max_mag_db(prep, j, &s.g, from_hz));
+            worst.1 = worst.1.max(metrics::rms_relative(prep, j, &s.g));
+        }
+        tried.push((n, secs));
+        Ok(worst)
+    })?;
+    let secs = match tried.into_iter().find(|(n, _)| *n == order) {
+        Some((_, secs)) => secs,
+        None => at_order(order)?,
+    };
+    let mut models = Vec::with_capacity(prep.sections());
+    let mut ga = Vec::with_capacity(prep.sections());
+    let mut status = FitStatus::Converged;
+    let mut iterations = 0;
+    for s in secs {
+        if s.status == FitStatus::IterationLimit {
+            status = FitStatus::IterationLimit;
+        }
+        iterations = iterations.max(s.iterations);
+        models.push(s.model);
+        ga.push(s.ga);
     }
     let model = BayModel::PerSection(models);
     let sections = section_report(prep, |j, w| model.eval(j, w))?;
