@@ -89,8 +89,9 @@ use serde::{Deserialize, Serialize};
 /// which the start-up transient decays.
 pub const RUN_IN_BAYS: f64 = 2.0;
 
-/// Most output samples of one run.
-pub const MAX_OUTPUT_POINTS: usize = 10_000_000;
+/// Most output samples of one run: 10⁶ (1 km at 1 mm spacing; the six
+/// series then take 48 MB, which a browser tab can still hold).
+pub const MAX_OUTPUT_POINTS: usize = 1_000_000;
 
 /// km/h → m/s.
 pub fn kmh_to_m_per_s(kmh: f64) -> f64 {
