@@ -121,8 +121,12 @@ impl Default for TrackForm {
     /// O(h⁴) accurate between sections, and the symmetric split is exact
     /// for a reciprocal track of true modes, where the input- and
     /// output-side placements are off by ~25 % of the force swing under
-    /// strong parametric excitation (`tests/simulate_modal_oracle.rs`). To
-    /// be confirmed against the FE moving-load reference.
+    /// strong parametric excitation (`tests/simulate_modal_oracle.rs`).
+    /// Against the FE moving-wheel reference (`tests/simulate_reference.rs`,
+    /// pieringer2008, 100 km/h, 9 sections) it is also the closest path:
+    /// sleeper-passing fluctuation +0.6 % (output side −3.4 %, canonical
+    /// +5.6 %, input side +7.0 %), flat RMS force error 0.22 kN (others
+    /// 0.37–0.59 kN).
     fn default() -> Self {
         TrackForm::CommonPoleSymmetric {
             interpolation: Interpolation::CubicSpline,
