@@ -1,0 +1,126 @@
+#![cfg(not(target_arch = "wasm32"))]
+//! `wheelrail simulate`: summary JSON in interface units, series CSV, and
+//! clear refusals of bad input (exit status 2, nothing half-done).
+
+use std::process::Command;
+
+fn run(args: &[&str]) -> (Option<i32>, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_wheelrail"))
+        .args(args)
+        .output()
+        .expect("the wheelrail binary runs");
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn weld() -> String {
+    format!(
+        "{}/data/welds/synthetic-dip-0.15mm-1mm.csv",
+        env!("CARGO_MANIFEST_DIR")
+    )
+}
+
+#[test]
+fn weld_summary_json_and_series_csv() {
+    let csv = std::env::temp_dir().join(format!("wheelrail-series-{}.csv", std::process::id()));
+    let w = weld();
+    let (code, out, err) = run(&[
+        "simulate",
+        "--track",
+        "correa2012-table1",
+        "--speed-kmh",
+        "80",
+        "--weld",
+        &w,
+        "--weld-at",
+        "0.8333",
+        "--json",
+        "--out",
+        csv.to_str().expect("utf8"),
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    let max = v["max_force_kn"].as_f64().expect("max_force_kn");
+    let stat = v["static_force_kn"].as_f64().expect("static_force_kn");
+    assert_eq!(stat, 100.0);
+    // A 0.15 mm weld dip at 80 km/h: a dynamic increment of some per cent,
+    // no loss of contact.
+    assert!(max > 105.0 && max < 200.0, "{max}");
+    assert!((v["dynamic_increment"].as_f64().expect("di") - (max / stat - 1.0)).abs() < 1e-12);
+    assert_eq!(v["contact_losses"].as_array().map(Vec::len), Some(0));
+    let text = std::fs::read_to_string(&csv).expect("series written");
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("x_m,t_s,wheel_mm,rail_mm,irregularity_mm,force_kn")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|c| c.parse().expect("number")).collect())
+        .collect();
+    // 6 m at 1 mm spacing, both ends included.
+    assert_eq!(rows.len(), 6001);
+    let fmax = rows.iter().map(|r| r[5]).fold(f64::MIN, f64::max);
+    // The summary's max is taken at every step, the series at 1 mm: close.
+    assert!(fmax <= max + 1e-9 && fmax > max - 1.0, "{fmax} vs {max}");
+}
+
+#[test]
+fn flat_loses_contact() {
+    let (code, out, err) = run(&[
+        "simulate",
+        "--track",
+        "correa2012-table1",
+        "--speed-kmh",
+        "86.4",
+        "--flat-depth-mm",
+        "2",
+        "--flat-length-mm",
+        "150",
+        "--json",
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    let losses = v["contact_losses"].as_array().expect("losses");
+    assert!(!losses.is_empty(), "{out}");
+    assert!(losses[0]["length_mm"].as_f64().expect("length") > 0.0);
+}
+
+#[test]
+fn bad_input_exits_2() {
+    let dir = std::env::temp_dir().join(format!("wheelrail-sim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("tmp");
+    let unsorted = dir.join("unsorted.csv");
+    std::fs::write(&unsorted, "x_mm,r_mm\n0,0\n10,0.1\n5,0.05\n20,0\n").expect("write");
+    let u = unsorted.to_str().expect("utf8").to_string();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["--speed-kmh", "-80"], "speed"),
+        (vec!["--speed-kmh", "80", "--unsprung-kg", "0"], "mass"),
+        (vec!["--speed-kmh", "80", "--wheel-load-kn", "NaN"], "load"),
+        (vec!["--speed-kmh", "80", "--weld", &u], "line 4"),
+        (
+            vec!["--speed-kmh", "80", "--flat-depth-mm", "1"],
+            "go together",
+        ),
+    ];
+    for (extra, needle) in cases {
+        let mut args = vec!["simulate", "--track", "pieringer2008"];
+        args.extend(extra);
+        let (code, out, err) = run(&args);
+        assert_eq!(code, Some(2), "{args:?}: {out} {err}");
+        assert!(err.to_lowercase().contains(needle), "{args:?}: {err}");
+    }
+    let (code, _, err) = run(&[
+        "simulate",
+        "--track",
+        "correa2012-table1",
+        "--speed-kmh",
+        "80",
+        "--model",
+        "fe",
+    ]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("causal"), "{err}");
+}
