@@ -135,6 +135,29 @@ fn invalid_inputs_give_structured_errors() {
         })
     ));
 
+    // The automatic order's band start: finite, >= 0, not above the lines.
+    for from_hz in [f64::NAN, -1.0, 4001.0] {
+        let auto = FitOptions {
+            order: OrderSelection::Auto {
+                min_order: 2,
+                max_order: 8,
+                target_max_db: 0.5,
+                from_hz,
+            },
+            ..FitOptions::default()
+        };
+        assert!(
+            matches!(
+                fit(&p, &auto),
+                Err(FitError::InvalidOption {
+                    field: "order.from_hz",
+                    ..
+                })
+            ),
+            "from_hz = {from_hz}"
+        );
+    }
+
     let model = known_model(2);
     assert_eq!(
         model.eval(5, 1.0),
@@ -292,5 +315,58 @@ fn per_section_models_convert_like_shared_ones() {
             // Dense solve vs partial fractions, O(1) numbers: rounding only.
             assert!((a - b).norm() <= 1e-9 * b.norm());
         }
+    }
+}
+
+/// The automatic order rule (`OrderSelection::Auto`): the search stops at the
+/// first order whose worst-section max magnitude error from `from_hz` is
+/// within the target, that order is chosen, and each trial's figure is the
+/// error of the model returned at that order (for both methods the trial is
+/// the full fit).
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+fn automatic_order_is_the_first_meeting_the_target() {
+    /// The report's per-band maxima and the trial's figure are computed from
+    /// the same model on the same lines (the report from the pole–residue
+    /// form, which agrees with the fit's own form to ~1e-8 relative).
+    const SAME_DB: f64 = 1e-6;
+    let problem = LumpedTrack::hysteretic().problem(&log_lines(150, 2.0, 3000.0), 2);
+    let rfp = Method::RfpGa(wheelrail::fit::RfpGaOptions {
+        population: 8,
+        generations: 3,
+        ..Default::default()
+    });
+    for method in [Method::VectorFitting(VectorFitOptions::default()), rfp] {
+        let (target, from_hz) = (0.5, 100.0);
+        let opts = FitOptions {
+            method,
+            order: OrderSelection::Auto {
+                min_order: 2,
+                max_order: 16,
+                target_max_db: target,
+                from_hz,
+            },
+            ..FitOptions::default()
+        };
+        let r = fit(&problem, &opts).unwrap();
+        let trials: Vec<(usize, f64)> = r
+            .order_trials
+            .iter()
+            .map(|t| (t.order, t.max_db.unwrap()))
+            .collect();
+        println!("{:?}: trials {trials:?}, chosen {}", r.method, r.order);
+        let (last_n, last_e) = *trials.last().unwrap();
+        assert!(last_e <= target, "target {target} dB not reached");
+        assert!(trials[..trials.len() - 1].iter().all(|&(_, e)| e > target));
+        assert_eq!(r.order, last_n);
+        // The chosen model's worst error from 100 Hz (report bands 1..) is
+        // the trial's figure.
+        let worst = r
+            .sections
+            .iter()
+            .flat_map(|s| s.bands.iter().filter(|b| b.f_lo_hz >= from_hz))
+            .filter_map(|b| b.stats.as_ref().map(|st| st.mag_max_db))
+            .fold(0.0, f64::max);
+        approx::assert_abs_diff_eq!(worst, last_e, epsilon = SAME_DB);
     }
 }

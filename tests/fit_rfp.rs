@@ -34,8 +34,7 @@ fn fits_a_hysteretic_lumped_track() {
     let track = LumpedTrack::hysteretic();
     let freqs = log_lines(300, 2.0, 3000.0);
     let problem = track.problem(&freqs, 3);
-    // The default GA (population 20 × 12 generations): with the small one
-    // the magnitude error creeps to ~1.05 dB in one section.
+    // The default GA (population 20 × 12 generations), as shipped.
     let opts = FitOptions {
         method: Method::RfpGa(RfpGaOptions::default()),
         ..FitOptions::default()

@@ -14,7 +14,11 @@
 //!   re-weightings, an addition) + damped Gauss–Newton fit of B/A of Eq. (1)
 //!   minimising Eq. (2), stability forced by reflecting poles and restarting,
 //!   with a binary weight vector over the frequency lines chosen by a
-//!   two-objective NSGA-II (fit error, coefficient magnitude).
+//!   two-objective NSGA-II (fit error, coefficient magnitude). The GA
+//!   scores the fit error by default as the worst magnitude error in dB
+//!   ([`GaErrorObjective`], an addition; `RelativeRms` is the paper's
+//!   complex Eq. 2 reading): with hysteretic damping the complex error is
+//!   dominated by the unfittable low-frequency phase.
 //!
 //! Both keep every pole strictly stable (Re p ≤ −σ_min/2 with the margin
 //! [`FitOptions::min_decay_rad_s`]), reproduce the static value exactly (an
@@ -102,8 +106,10 @@ pub enum OrderSelection {
         order: usize,
     },
     /// Try n = min, min+2, … ≤ max (steps of 2: one more conjugate pair)
-    /// with the method's base fit (VF: the full pole iteration; RFP–GA: the
-    /// fit with all weights 1), measuring e(n) = the worst section's
+    /// with the method's full fit (VF: the whole pole iteration; RFP–GA: the
+    /// GA over the weights of every section, whose fit with all weights 1
+    /// says little about what the GA reaches), measuring e(n) = the worst
+    /// section's
     /// **maximum** magnitude error |20·log10(|G|/|α|)| in dB over the
     /// non-static lines at or above `from_hz`. Stop at the first n with
     /// e(n) ≤ `target_max_db`, or after three orders in a row that do not
@@ -274,12 +280,15 @@ pub struct RfpGaOptions {
 impl Default for RfpGaOptions {
     /// 4 Sanathanan–Koerner re-weightings; Gauss–Newton: 12 iterations,
     /// tolerance 1e-4, 5 restarts. GA: population 20 × 12 generations
-    /// (≈ 260 distinct fits per section; a 9-section bay on 300 lines takes
-    /// 1–5 s natively in release at orders 6–12), crossover 0.9, 2 flipped
-    /// bits per child, seed 1, pick `MinNormWithinError { factor: 1.1 }`
-    /// (the smallest coefficients among fits within 10 % of the best error:
-    /// the paper's aim of homogeneous coefficients along the bay at almost
-    /// no cost in accuracy).
+    /// (≈ 260 distinct fits per section; a 9-section bay on 272 lines takes
+    /// 0.5–3 s per order natively in release on two cores at orders 2–10,
+    /// and the automatic order tries every even order up to the one chosen:
+    /// 4–9 s in all for the standard tracks), crossover 0.9, 2 flipped bits
+    /// per child, seed 1, pick `MinNormWithinError { factor: 1.1 }` (the
+    /// smallest coefficients among fits within 10 % of the best error: the
+    /// paper's aim of homogeneous coefficients along the bay at almost no
+    /// cost in accuracy), error objective
+    /// [`GaErrorObjective::MaxMagnitudeDb`] from 0 Hz.
     fn default() -> Self {
         RfpGaOptions {
             sk_iterations: 4,
