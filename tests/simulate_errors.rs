@@ -334,3 +334,36 @@ fn a_canonical_form_beyond_double_precision_is_refused() {
         assert!(MovingTrack::new(&fit, form).is_ok(), "{form:?}");
     }
 }
+
+#[test]
+fn interpolated_coefficients_that_leave_the_track_are_refused() {
+    // Two one-pole sections: G = 1e-8/(s/1 + 1)… i.e. p = −1 rad/s with
+    // G(0) = 1e-8 m/N, and p = −1000 rad/s with G(0) = 2e-8 m/N. Linear
+    // interpolation of a₁ and c₁ gives G(0) = c/a ≈ 2.0e-8 at midspan of the
+    // pair instead of ≈ 1.5e-8: a 33 % departure (> MAX_STATIC_DEVIATION).
+    let one_pole = |p: f64, g0: f64| PoleResidueModel {
+        real_poles: vec![p],
+        pair_poles: vec![],
+        sections: vec![SectionResidues {
+            real: vec![-p * g0],
+            pairs: vec![],
+            direct: 0.0,
+        }],
+    };
+    let fit = TrackFit {
+        bay_m: BAY_M,
+        sections_m: vec![0.0, 0.3],
+        model: BayModel::PerSection(vec![one_pole(-1.0, 1e-8), one_pole(-1000.0, 2e-8)]),
+    };
+    match MovingTrack::new(&fit, TrackForm::PAPER) {
+        Err(SimError::InterpolationDeviates {
+            x_m,
+            static_m_per_n,
+            expected_m_per_n,
+        }) => {
+            assert!(x_m > 0.0 && x_m < 0.3);
+            assert!((static_m_per_n / expected_m_per_n - 1.0).abs() > 0.05);
+        }
+        other => panic!("{other:?}"),
+    }
+}

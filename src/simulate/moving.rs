@@ -75,7 +75,9 @@ mod bay;
 mod track;
 
 pub use bay::{BayInterpolator, Interpolation};
-pub use track::{CONDITIONING_TOL, MAX_TRACK_ORDER, MovingTrack, TrackFit, TrackForm};
+pub use track::{
+    CONDITIONING_TOL, MAX_STATIC_DEVIATION, MAX_TRACK_ORDER, MovingTrack, TrackFit, TrackForm,
+};
 
 use crate::contact::{Contact, ContactError};
 use crate::fit::FitError;
@@ -245,6 +247,22 @@ pub enum SimError {
         section: usize,
         /// Worst relative difference found.
         rel_error: f64,
+    },
+    /// Between two sections the interpolated track departs from both
+    /// (canonical form of per-section fits with different poles).
+    #[error(
+        "track.model: the interpolated static receptance at x = {x_m} m is {static_m_per_n:.3e} m/N, \
+         but {expected_m_per_n:.3e} m/N between its neighbouring sections: interpolating the \
+         polynomial coefficients of fits with different poles does not interpolate the track; \
+         use a fit with common poles"
+    )]
+    InterpolationDeviates {
+        /// Position, m.
+        x_m: f64,
+        /// The interpolated static receptance, m/N.
+        static_m_per_n: f64,
+        /// The straight line between the neighbouring sections, m/N.
+        expected_m_per_n: f64,
     },
     /// A section's coefficients are not finite.
     #[error("track.model: section {section} has non-finite coefficients")]

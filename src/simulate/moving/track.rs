@@ -207,6 +207,14 @@ fn bay_error(e: BayError, fit: &TrackFit) -> SimError {
 /// below a fit's own error (~1 dB ≈ 12 %) and far above round-off.
 pub const CONDITIONING_TOL: f64 = 1e-4;
 
+/// Largest relative departure of the interpolated static receptance from
+/// the straight line between neighbouring sections: 5 %. The receptance of
+/// a real track varies by a few per cent over a whole bay; the common-pole
+/// fits of the standard tracks depart by ≤ 3e-3 (spline curvature), while
+/// the canonical form of the shipped per-section RFP–GA fits departs by a
+/// factor 145–395.
+pub const MAX_STATIC_DEVIATION: f64 = 0.05;
+
 /// Most track states accepted (a fit of higher order is certainly a mistake
 /// for this model, and dense setup work grows as n³).
 pub const MAX_TRACK_ORDER: usize = 200;
@@ -285,7 +293,39 @@ impl MovingTrack {
             }
         }?;
         track.check_against_fit()?;
+        track.check_static_between_sections()?;
         Ok(track)
+    }
+
+    /// Checks that the interpolated static receptance G(x, 0) stays within
+    /// [`MAX_STATIC_DEVIATION`] of the straight line between the two
+    /// neighbouring sections' values, at 1/4, 1/2 and 3/4 of every pair of
+    /// consecutive sections. Interpolating the polynomial coefficients of
+    /// per-section fits with different (especially slow real) poles can
+    /// make G(x, 0) = c_n/a_n jump by orders of magnitude between sections,
+    /// and the moving wheel then meets a track that does not exist.
+    fn check_static_between_sections(&self) -> Result<(), SimError> {
+        let xs = &self.fit.sections_m;
+        let g: Vec<f64> = xs
+            .iter()
+            .map(|&x| self.static_receptance_m_per_n(x))
+            .collect::<Result<_, _>>()?;
+        for j in 0..xs.len().saturating_sub(1) {
+            for frac in [0.25, 0.5, 0.75] {
+                let x = xs[j] + frac * (xs[j + 1] - xs[j]);
+                let expected = g[j] + frac * (g[j + 1] - g[j]);
+                let got = self.static_receptance_m_per_n(x)?;
+                let dev = (got - expected).abs() / expected.abs();
+                if dev.is_nan() || dev > MAX_STATIC_DEVIATION {
+                    return Err(SimError::InterpolationDeviates {
+                        x_m: x,
+                        static_m_per_n: got,
+                        expected_m_per_n: expected,
+                    });
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Checks that the frozen system at every section reproduces that
