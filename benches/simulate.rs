@@ -10,6 +10,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
+use wheelrail::coefficients::CoefficientSet;
 use wheelrail::fit::{FitOptions, FitProblem, OrderSelection, ResidueSide, fit};
 use wheelrail::irregularity::{CsvOptions, Irregularity, Placement, Weld, parse_profile_csv};
 use wheelrail::simulate::integrate::Method;
@@ -111,6 +112,32 @@ fn bench(c: &mut Criterion) {
             });
         }
     }
+    // The shipped vector-fitting set (data/fits, automatic order) on the
+    // default form.
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/fits/correa2012-table1.json"
+    ))
+    .expect("shipped fit");
+    let set = CoefficientSet::from_json(&text).expect("coefficient set");
+    eprintln!("shipped correa2012-table1: order {}", set.order);
+    let shipped = TrackFit {
+        bay_m: set.track.sleeper_spacing_m,
+        sections_m: set.sections_x_m.clone(),
+        model: set.model,
+    };
+    let track = MovingTrack::new(&shipped, TrackForm::default()).expect("track");
+    let run = weld_run(default_method());
+    let res = track.simulate(&run).expect("run");
+    eprintln!(
+        "shipped set, default form: {} steps, {} rhs, peak {:.1} kN",
+        res.summary.steps,
+        res.summary.rhs_evals,
+        res.summary.max_force_n * 1e-3
+    );
+    g.bench_function("shipped VF set, common-pole split (default) dopri5", |b| {
+        b.iter(|| track.simulate(black_box(&run)).expect("run"))
+    });
     g.bench_function("track build (common-pole split)", |b| {
         b.iter(|| MovingTrack::new(black_box(&fit), TrackForm::default()).expect("track"))
     });
