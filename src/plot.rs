@@ -55,6 +55,22 @@ pub enum PlotError {
     /// The drawing area is smaller than [`MIN_CHART_PX`] on a side.
     #[error("drawing area of {width}×{height} px is too small (need at least {min}×{min} px)")]
     TooSmall { width: u32, height: u32, min: u32 },
+    /// A series holds a NaN or infinite value.
+    #[error("cannot draw: {0} has a non-finite value")]
+    NonFinite(String),
+    /// A series' x and y differ in length.
+    #[error("cannot draw: {series} has {x_len} x values but {y_len} y values")]
+    LengthMismatch {
+        series: String,
+        x_len: usize,
+        y_len: usize,
+    },
+    /// A fixed axis range that is not finite and increasing.
+    #[error("cannot draw: axis range [{lo}, {hi}] must be finite with lo < hi")]
+    InvalidRange { lo: f64, hi: f64 },
+    /// Nothing to draw.
+    #[error("cannot draw: no data")]
+    Empty,
     /// The backend failed while drawing.
     #[error("drawing failed: {0}")]
     Draw(String),
@@ -190,6 +206,514 @@ pub fn draw_hertz_chart<DB: DrawingBackend>(
     Ok(())
 }
 
+/// The pixel ↔ data mapping of a drawn chart's plotting area, for
+/// interactive pages (e.g. dragging a profile point: pointer y → r).
+///
+/// Pixels are in the backend's units (device pixels on a canvas), measured
+/// from the top-left corner; data values are the displayed quantity (for an
+/// axis drawn positive-down, `y_top` < `y_bottom`). Both directions are
+/// linear.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChartMapping {
+    /// Left edge of the plotting area, px.
+    pub left_px: f64,
+    /// Right edge of the plotting area, px.
+    pub right_px: f64,
+    /// Top edge of the plotting area, px.
+    pub top_px: f64,
+    /// Bottom edge of the plotting area, px.
+    pub bottom_px: f64,
+    /// Data x at the left edge.
+    pub x_left: f64,
+    /// Data x at the right edge.
+    pub x_right: f64,
+    /// Data y at the top edge.
+    pub y_top: f64,
+    /// Data y at the bottom edge.
+    pub y_bottom: f64,
+}
+
+impl ChartMapping {
+    /// Data x at horizontal pixel `px`.
+    pub fn x_of_px(&self, px: f64) -> f64 {
+        self.x_left
+            + (px - self.left_px) / (self.right_px - self.left_px) * (self.x_right - self.x_left)
+    }
+
+    /// Data y at vertical pixel `px`.
+    pub fn y_of_px(&self, px: f64) -> f64 {
+        self.y_top
+            + (px - self.top_px) / (self.bottom_px - self.top_px) * (self.y_bottom - self.y_top)
+    }
+
+    /// Horizontal pixel of data x.
+    pub fn px_of_x(&self, x: f64) -> f64 {
+        self.left_px
+            + (x - self.x_left) / (self.x_right - self.x_left) * (self.right_px - self.left_px)
+    }
+
+    /// Vertical pixel of data y.
+    pub fn px_of_y(&self, y: f64) -> f64 {
+        self.top_px
+            + (y - self.y_top) / (self.y_bottom - self.y_top) * (self.bottom_px - self.top_px)
+    }
+}
+
+/// One curve of a [`LineChart`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Line<'a> {
+    /// Legend text.
+    pub label: &'a str,
+    /// Abscissae (chart x units).
+    pub x: &'a [f64],
+    /// Ordinates (chart y units, the displayed quantity).
+    pub y: &'a [f64],
+    /// Colour.
+    pub color: RGBColor,
+    /// Stroke width, CSS px.
+    pub width_css: f64,
+    /// Dashed instead of solid.
+    pub dashed: bool,
+}
+
+/// Sample markers of a [`LineChart`] (the editable points of a profile).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Markers<'a> {
+    /// Abscissae.
+    pub x: &'a [f64],
+    /// Ordinates.
+    pub y: &'a [f64],
+    /// Colour.
+    pub color: RGBColor,
+    /// Radius, CSS px.
+    pub radius_css: f64,
+    /// A marker drawn larger and ringed (the one being dragged).
+    pub highlight: Option<usize>,
+}
+
+/// A generic x–y line chart: the building block of the force, displacement
+/// and profile charts. Pure data; drawn by [`draw_line_chart`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct LineChart<'a> {
+    /// Title above the chart.
+    pub caption: String,
+    /// x-axis title, with its unit.
+    pub x_desc: &'a str,
+    /// y-axis title, with its unit and sign convention.
+    pub y_desc: &'a str,
+    /// Draw y positive downward (the paper's displacement axes).
+    pub y_down: bool,
+    /// The curves.
+    pub lines: Vec<Line<'a>>,
+    /// Optional sample markers.
+    pub markers: Option<Markers<'a>>,
+    /// Horizontal reference lines (y, legend text), e.g. the static load.
+    pub h_refs: Vec<(f64, String)>,
+    /// Vertical marks at these x (e.g. sleepers), labelled `v_mark_label`
+    /// at the top of the plotting area.
+    pub v_marks: Vec<f64>,
+    /// Label of each vertical mark (the paper's "S" for a sleeper).
+    pub v_mark_label: &'a str,
+    /// Include y = 0 in the range.
+    pub include_zero: bool,
+    /// A fixed y range (lo < hi, displayed units) instead of the data's
+    /// padded extent; e.g. held while a point is dragged, so the pixel
+    /// mapping does not move under the pointer.
+    pub y_range: Option<(f64, f64)>,
+}
+
+/// Colours of the charts (matplotlib's "tab10" blue, orange, green, red, grey).
+pub mod colors {
+    use plotters::style::RGBColor;
+    /// Main curve (force, rail, raw profile).
+    pub const BLUE: RGBColor = RGBColor(31, 119, 180);
+    /// Second curve (wheel, filtered profile).
+    pub const ORANGE: RGBColor = RGBColor(255, 127, 14);
+    /// Third curve (rail surface y + r).
+    pub const GREEN: RGBColor = RGBColor(44, 160, 44);
+    /// Reference lines (static load).
+    pub const RED: RGBColor = RGBColor(214, 39, 40);
+    /// Sleeper marks.
+    pub const GREY: RGBColor = RGBColor(127, 127, 127);
+}
+
+/// Decimals for tick labels over a span of `span` with ~5 ticks.
+fn tick_decimals(span: f64) -> usize {
+    if !(span.is_finite() && span > 0.0) {
+        return 2;
+    }
+    (-(span / 5.0).log10()).ceil().clamp(0.0, 5.0) as usize
+}
+
+/// Finite (lo, hi) of all values, or an error naming the series.
+fn extent<'b>(parts: impl Iterator<Item = (&'b str, &'b [f64])>) -> Result<(f64, f64), PlotError> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (name, v) in parts {
+        for &x in v {
+            if !x.is_finite() {
+                return Err(PlotError::NonFinite(name.to_string()));
+            }
+            lo = lo.min(x);
+            hi = hi.max(x);
+        }
+    }
+    if lo > hi {
+        return Err(PlotError::Empty);
+    }
+    Ok((lo, hi))
+}
+
+/// Pads a range by 6 % each side; widens a degenerate one.
+fn padded(lo: f64, hi: f64) -> (f64, f64) {
+    let span = hi - lo;
+    let pad = if span > 0.0 {
+        0.06 * span
+    } else {
+        (0.05 * lo.abs()).max(1e-3)
+    };
+    (lo - pad, hi + pad)
+}
+
+/// Draws `chart` onto `backend` (size in device pixels; `pixel_ratio` device
+/// px per CSS px) and returns the plotting area's mapping.
+pub fn draw_line_chart<DB: DrawingBackend>(
+    backend: DB,
+    chart: &LineChart,
+    pixel_ratio: f64,
+) -> Result<ChartMapping, PlotError> {
+    let pr = check_pixel_ratio(pixel_ratio)?;
+    let (width, height) = backend.get_size();
+    if width < MIN_CHART_PX || height < MIN_CHART_PX {
+        return Err(PlotError::TooSmall {
+            width,
+            height,
+            min: MIN_CHART_PX,
+        });
+    }
+    for l in &chart.lines {
+        if l.x.len() != l.y.len() {
+            return Err(PlotError::LengthMismatch {
+                series: l.label.to_string(),
+                x_len: l.x.len(),
+                y_len: l.y.len(),
+            });
+        }
+    }
+    if let Some(m) = &chart.markers
+        && m.x.len() != m.y.len()
+    {
+        return Err(PlotError::LengthMismatch {
+            series: "markers".into(),
+            x_len: m.x.len(),
+            y_len: m.y.len(),
+        });
+    }
+    let px = |css: f64| (css * pr).round().max(1.0) as u32;
+    let font = |css: f64| ("sans-serif", css * pr);
+    let sign = if chart.y_down { -1.0 } else { 1.0 };
+
+    let marker_parts = chart.markers.iter().flat_map(|m| [("markers", m.x)]);
+    let (x_lo, x_hi) = extent(
+        chart
+            .lines
+            .iter()
+            .map(|l| (l.label, l.x))
+            .chain(marker_parts),
+    )?;
+    let refs: Vec<f64> = chart.h_refs.iter().map(|r| r.0).collect();
+    let zero = [0.0];
+    let (y_lo, y_hi) = extent(
+        chart
+            .lines
+            .iter()
+            .map(|l| (l.label, l.y))
+            .chain(chart.markers.iter().map(|m| ("markers", m.y)))
+            .chain([("reference line", refs.as_slice())])
+            .chain(chart.include_zero.then_some(("zero", zero.as_slice()))),
+    )?;
+    let (y_lo, y_hi) = match chart.y_range {
+        Some((lo, hi)) if lo.is_finite() && hi.is_finite() && lo < hi => (lo, hi),
+        Some((lo, hi)) => return Err(PlotError::InvalidRange { lo, hi }),
+        None => padded(y_lo, y_hi),
+    };
+    let x_hi = if x_hi > x_lo { x_hi } else { x_lo + 1.0 };
+    // Plotted coordinate: sign·y, so a positive-down axis is increasing upward.
+    let (p_lo, p_hi) = if chart.y_down {
+        (-y_hi, -y_lo)
+    } else {
+        (y_lo, y_hi)
+    };
+    let x_dec = tick_decimals(x_hi - x_lo);
+    let y_dec = tick_decimals(y_hi - y_lo);
+
+    let root = backend.into_drawing_area();
+    root.fill(&WHITE).map_err(draw_err)?;
+    let mut ctx = ChartBuilder::on(&root)
+        .caption(&chart.caption, font(17.0))
+        .margin(px(10.0))
+        .margin_right(px(24.0))
+        .x_label_area_size(px(48.0))
+        .y_label_area_size(px(68.0))
+        .build_cartesian_2d(x_lo..x_hi, p_lo..p_hi)
+        .map_err(draw_err)?;
+    ctx.configure_mesh()
+        .x_desc(chart.x_desc)
+        .y_desc(chart.y_desc)
+        .label_style(font(13.0))
+        .axis_desc_style(font(14.0))
+        .axis_style(BLACK.stroke_width(px(1.0)))
+        .bold_line_style(RGBColor(215, 215, 215).stroke_width(px(1.0)))
+        .light_line_style(RGBColor(240, 240, 240).stroke_width(px(1.0)))
+        .set_all_tick_mark_size(px(4.0))
+        .x_labels(10)
+        .y_labels(6)
+        .x_label_formatter(&|v| format!("{v:.x_dec$}"))
+        .y_label_formatter(&|v| {
+            let s = format!("{:.y_dec$}", sign * v);
+            if s.trim_start_matches('-')
+                .chars()
+                .all(|c| c == '0' || c == '.')
+            {
+                s.trim_start_matches('-').to_string()
+            } else {
+                s
+            }
+        })
+        .draw()
+        .map_err(draw_err)?;
+
+    // Sleeper marks: thin dashed verticals with their label at the top.
+    for &x in chart.v_marks.iter().filter(|x| (x_lo..=x_hi).contains(*x)) {
+        ctx.draw_series(DashedLineSeries::new(
+            [(x, p_lo), (x, p_hi)],
+            px(4.0),
+            px(4.0),
+            colors::GREY.stroke_width(px(1.0)),
+        ))
+        .map_err(draw_err)?;
+        let (bx, by) = ctx.backend_coord(&(x, p_hi));
+        root.draw(&Text::new(
+            chart.v_mark_label.to_string(),
+            (bx + px(3.0) as i32, by + px(2.0) as i32),
+            font(12.0).into_font().color(&colors::GREY),
+        ))
+        .map_err(draw_err)?;
+    }
+    for (y, label) in &chart.h_refs {
+        let p = sign * y;
+        let style = colors::RED.stroke_width(px(1.5));
+        ctx.draw_series(DashedLineSeries::new(
+            [(x_lo, p), (x_hi, p)],
+            px(8.0),
+            px(5.0),
+            style,
+        ))
+        .map_err(draw_err)?
+        .label(label.as_str())
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style));
+    }
+    for l in &chart.lines {
+        let style = l.color.stroke_width(px(l.width_css));
+        let pts = l.x.iter().zip(l.y).map(|(&x, &y)| (x, sign * y));
+        let ann = if l.dashed {
+            ctx.draw_series(DashedLineSeries::new(pts, px(6.0), px(4.0), style))
+                .map_err(draw_err)?
+        } else {
+            ctx.draw_series(LineSeries::new(pts, style))
+                .map_err(draw_err)?
+        };
+        ann.label(l.label)
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style));
+    }
+    if let Some(m) = &chart.markers {
+        let r = px(m.radius_css);
+        let color = m.color;
+        ctx.draw_series(
+            m.x.iter()
+                .zip(m.y)
+                .map(|(&x, &y)| Circle::new((x, sign * y), r, color.filled())),
+        )
+        .map_err(draw_err)?;
+        if let Some(i) = m.highlight.filter(|&i| i < m.x.len()) {
+            let at = (m.x[i], sign * m.y[i]);
+            ctx.draw_series([
+                Circle::new(at, 2 * r + px(2.0), BLACK.stroke_width(px(1.5))),
+                Circle::new(at, r + px(1.0), color.filled()),
+            ])
+            .map_err(draw_err)?;
+        }
+    }
+    ctx.configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .label_font(font(12.0))
+        .margin(px(6.0))
+        .legend_area_size(px(26.0))
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(190, 190, 190))
+        .draw()
+        .map_err(draw_err)?;
+
+    let (l, t) = ctx.backend_coord(&(x_lo, p_hi));
+    let (r, b) = ctx.backend_coord(&(x_hi, p_lo));
+    root.present().map_err(draw_err)?;
+    Ok(ChartMapping {
+        left_px: f64::from(l),
+        right_px: f64::from(r),
+        top_px: f64::from(t),
+        bottom_px: f64::from(b),
+        x_left: x_lo,
+        x_right: x_hi,
+        y_top: sign * p_hi,
+        y_bottom: sign * p_lo,
+    })
+}
+
+/// Sleeper positions k·L (m) inside [x_lo, x_hi].
+pub fn sleepers_m(bay_m: f64, x_lo: f64, x_hi: f64) -> Vec<f64> {
+    if !(bay_m > 0.0 && x_lo.is_finite() && x_hi.is_finite()) || (x_hi - x_lo) / bay_m > 10_000.0 {
+        return Vec::new();
+    }
+    let first = (x_lo / bay_m).ceil() as i64;
+    let last = (x_hi / bay_m).floor() as i64;
+    (first..=last).map(|k| k as f64 * bay_m).collect()
+}
+
+/// The contact force chart: f (kN) against the contact position x (m),
+/// with the static load W and the sleepers ("S") marked.
+pub fn force_chart<'a>(
+    x_m: &'a [f64],
+    force_kn: &'a [f64],
+    static_kn: f64,
+    sleepers_m: Vec<f64>,
+    caption: String,
+) -> LineChart<'a> {
+    LineChart {
+        caption,
+        x_desc: "Contact position along the track x (m); S = sleeper",
+        y_desc: "Contact force f (kN)",
+        y_down: false,
+        lines: vec![Line {
+            label: "contact force f",
+            x: x_m,
+            y: force_kn,
+            color: colors::BLUE,
+            width_css: 1.8,
+            dashed: false,
+        }],
+        markers: None,
+        h_refs: vec![(
+            static_kn,
+            format!("static load W = {} kN", short(static_kn)),
+        )],
+        v_marks: sleepers_m,
+        v_mark_label: "S",
+        include_zero: false,
+        y_range: None,
+    }
+}
+
+/// The displacement chart: wheel x_w, rail y at the contact, and the rail
+/// surface y + r (mm) against x (m), drawn positive downward as in the
+/// paper (Figs. 12–14).
+pub fn displacement_chart<'a>(
+    x_m: &'a [f64],
+    wheel_mm: &'a [f64],
+    rail_mm: &'a [f64],
+    rail_surface_mm: &'a [f64],
+    sleepers_m: Vec<f64>,
+) -> LineChart<'a> {
+    LineChart {
+        caption: "Displacements at the contact".into(),
+        x_desc: "Contact position along the track x (m); S = sleeper",
+        y_desc: "Displacement (mm), positive down",
+        y_down: true,
+        lines: vec![
+            Line {
+                label: "wheel x_w",
+                x: x_m,
+                y: wheel_mm,
+                color: colors::ORANGE,
+                width_css: 1.8,
+                dashed: true,
+            },
+            Line {
+                label: "rail y",
+                x: x_m,
+                y: rail_mm,
+                color: colors::BLUE,
+                width_css: 1.8,
+                dashed: false,
+            },
+            Line {
+                label: "rail surface y + r",
+                x: x_m,
+                y: rail_surface_mm,
+                color: colors::GREEN,
+                width_css: 1.2,
+                dashed: false,
+            },
+        ],
+        markers: None,
+        h_refs: Vec::new(),
+        v_marks: sleepers_m,
+        v_mark_label: "S",
+        include_zero: false,
+        y_range: None,
+    }
+}
+
+/// The weld profile chart: the samples (editable markers and the raw line)
+/// and the profile as the wheel sees it (chord removed, contact-filtered),
+/// r in mm, dip positive and drawn downward, against the profile's own x (mm).
+pub fn profile_chart<'a>(
+    x_mm: &'a [f64],
+    r_mm: &'a [f64],
+    filtered_x_mm: &'a [f64],
+    filtered_r_mm: &'a [f64],
+    filter_label: &'a str,
+    highlight: Option<usize>,
+    y_range: Option<(f64, f64)>,
+) -> LineChart<'a> {
+    // Markers only where they can be told apart (and picked).
+    let markers = Markers {
+        x: x_mm,
+        y: r_mm,
+        color: colors::BLUE,
+        radius_css: if x_mm.len() <= 300 { 2.5 } else { 1.2 },
+        highlight,
+    };
+    LineChart {
+        caption: "Weld profile (drag a point to edit)".into(),
+        x_desc: "Position along the profile (mm)",
+        y_desc: "Irregularity r (mm), dip positive, drawn down",
+        y_down: true,
+        lines: vec![
+            Line {
+                label: "samples (raw)",
+                x: x_mm,
+                y: r_mm,
+                color: colors::BLUE,
+                width_css: 1.2,
+                dashed: false,
+            },
+            Line {
+                label: filter_label,
+                x: filtered_x_mm,
+                y: filtered_r_mm,
+                color: colors::ORANGE,
+                width_css: 2.0,
+                dashed: false,
+            },
+        ],
+        markers: Some(markers),
+        h_refs: Vec::new(),
+        v_marks: Vec::new(),
+        v_mark_label: "",
+        include_zero: true,
+        y_range,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -313,5 +837,120 @@ mod tests {
                 min: MIN_CHART_PX
             })
         );
+    }
+
+    fn render(chart: &LineChart, size: (u32, u32), pr: f64) -> (String, ChartMapping) {
+        let mut svg = String::new();
+        let m = draw_line_chart(SVGBackend::with_string(&mut svg, size), chart, pr).unwrap();
+        (svg, m)
+    }
+
+    fn ramp(n: usize, lo: f64, hi: f64) -> Vec<f64> {
+        (0..n)
+            .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+            .collect()
+    }
+
+    #[test]
+    fn force_chart_has_units_static_load_and_sleepers() {
+        let x = ramp(601, 0.0, 6.0);
+        let f: Vec<f64> = x.iter().map(|x| 100.0 + 10.0 * (x * 10.0).sin()).collect();
+        let chart = force_chart(&x, &f, 100.0, sleepers_m(0.6, 0.0, 6.0), "Force".into());
+        let (svg, m) = render(&chart, (1200, 400), 1.0);
+        let texts = svg_texts(&svg);
+        for want in [
+            "Contact force f (kN)",
+            "Contact position along the track x (m); S = sleeper",
+            "static load W = 100 kN",
+            "contact force f",
+            "Force",
+        ] {
+            assert!(texts.contains(&want), "missing {want:?} in {texts:?}");
+        }
+        // One "S" per sleeper at 0, 0.6, …, 6.0 m.
+        assert_eq!(texts.iter().filter(|t| **t == "S").count(), 11);
+        // The mapping: x runs 0 → 6 m left to right, force upward.
+        assert_eq!((m.x_left, m.x_right), (0.0, 6.0));
+        assert!(m.y_top > 110.0 && m.y_bottom < 90.0);
+        assert!(m.left_px > 50.0 && m.right_px < 1200.0 && m.top_px < m.bottom_px);
+        assert_relative_eq!(m.px_of_x(m.x_of_px(333.0)), 333.0, max_relative = 1e-12);
+        assert_relative_eq!(m.y_of_px(m.px_of_y(97.5)), 97.5, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn displacement_axis_is_drawn_positive_down_with_true_tick_values() {
+        let x = ramp(101, 0.0, 6.0);
+        let y: Vec<f64> = x.iter().map(|x| 0.7 + 0.1 * x.sin()).collect();
+        let w: Vec<f64> = y.iter().map(|v| v + 0.1).collect();
+        let chart = displacement_chart(&x, &w, &y, &y, vec![]);
+        let (svg, m) = render(&chart, (1200, 400), 1.0);
+        let texts = svg_texts(&svg);
+        assert!(texts.contains(&"Displacement (mm), positive down"));
+        // Larger displacements lower on the screen.
+        assert!(m.y_top < m.y_bottom, "{m:?}");
+        assert!(m.px_of_y(0.9) > m.px_of_y(0.7));
+        // Tick labels show the displacement itself, not its negative.
+        assert!(
+            texts.contains(&"0.70") && texts.contains(&"0.80"),
+            "{texts:?}"
+        );
+        assert!(!texts.iter().any(|t| t.starts_with("-0.")), "{texts:?}");
+    }
+
+    #[test]
+    fn profile_chart_draws_dips_down_and_holds_a_given_range() {
+        let x = ramp(41, 0.0, 400.0);
+        let r: Vec<f64> = x
+            .iter()
+            .map(|x| 0.1 * (1.0 - (2.0 * std::f64::consts::PI * x / 400.0).cos()))
+            .collect();
+        let chart = profile_chart(&x, &r, &x, &r, "filtered", Some(20), None);
+        let (svg, m) = render(&chart, (900, 330), 2.0);
+        assert!(svg_texts(&svg).contains(&"Irregularity r (mm), dip positive, drawn down"));
+        assert!(m.y_top <= 0.0 && m.y_bottom >= 0.2, "{m:?}");
+        assert!(m.px_of_y(0.2) > m.px_of_y(0.0), "a dip is drawn downward");
+        let held = profile_chart(&x, &r, &x, &r, "filtered", None, Some((-0.1, 0.5)));
+        let (_, m) = render(&held, (900, 330), 2.0);
+        assert_eq!((m.y_top, m.y_bottom), (-0.1, 0.5));
+        let bad = profile_chart(&x, &r, &x, &r, "filtered", None, Some((0.5, -0.1)));
+        let mut svg = String::new();
+        let err = draw_line_chart(SVGBackend::with_string(&mut svg, (900, 330)), &bad, 1.0);
+        assert!(matches!(err, Err(PlotError::InvalidRange { .. })));
+    }
+
+    #[test]
+    fn line_chart_rejects_nan_mismatch_and_empty_data() {
+        let x = [0.0, 1.0, 2.0];
+        let y = [0.0, f64::NAN, 1.0];
+        let draw = |chart: &LineChart| {
+            let mut svg = String::new();
+            draw_line_chart(SVGBackend::with_string(&mut svg, (400, 300)), chart, 1.0)
+        };
+        let chart = force_chart(&x, &y, 100.0, vec![], String::new());
+        assert_eq!(
+            draw(&chart).unwrap_err().to_string(),
+            "cannot draw: contact force f has a non-finite value"
+        );
+        let chart = force_chart(&x, &y[..2], 100.0, vec![], String::new());
+        assert!(matches!(
+            draw(&chart),
+            Err(PlotError::LengthMismatch {
+                x_len: 3,
+                y_len: 2,
+                ..
+            })
+        ));
+        let chart = force_chart(&[], &[], 100.0, vec![], String::new());
+        assert_eq!(draw(&chart), Err(PlotError::Empty));
+    }
+
+    #[test]
+    fn sleepers_are_the_multiples_of_the_bay_in_range() {
+        let s = sleepers_m(0.6, 0.1, 2.0);
+        assert_eq!(s.len(), 3);
+        assert_relative_eq!(s[0], 0.6);
+        assert_relative_eq!(s[2], 1.8, max_relative = 1e-15);
+        assert!(sleepers_m(0.0, 0.0, 1.0).is_empty());
+        assert!(sleepers_m(1e-9, 0.0, 1.0).is_empty());
     }
 }

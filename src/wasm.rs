@@ -3,15 +3,48 @@
 //! physics: every function here forwards to the core and turns its errors into
 //! `JsError`s, whose message is the core error's text.
 //!
-//! Units at this interface: mm, kN, GN/m^1.5 (SI inside the core).
+//! Units at this interface: mm, kN, km/h, GN/m^1.5 (SI inside the core), and
+//! every field name carries its unit.
+//!
+//! # The calculator (issue #7)
+//!
+//! ```js
+//! const calc = new Calculator(await (await fetch('../data/fits/correa2012-table1.json')).text());
+//! const out = calc.simulate({
+//!   speed_kmh: 80, wheel_load_kn: 100, unsprung_mass_kg: 600, hertz_gn_per_m15: 93.7,
+//!   weld: { x_mm: [...], r_mm: [...] },        // r positive = dip; null = smooth rail
+//!   weld_position_fraction_of_bay: 5 / 6,      // deepest point 10 cm before a sleeper
+//!   filter_mm: 25,                             // 0 = unfiltered
+//!   flat: null,                                // or { depth_mm, length_mm }
+//!   track_path: 'common-pole',                 // or 'paper'
+//! });
+//! out.forceKn; out.summary.max_force_kn; out.drawForce(canvas, devicePixelRatio);
+//! ```
+//!
+//! Errors are thrown as JS `Error`s whose message is the core's, prefixed by
+//! the input field it concerns, which is also given as the error's `field`
+//! property (e.g. `"speed_kmh"`), so a page can show it next to that field.
+//! (Hence `Result<_, JsValue>` here rather than `JsError`, which cannot carry
+//! a property.)
 
 use js_sys::Float64Array;
 use plotters_canvas::CanvasBackend;
+use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
+use crate::coefficients::CoefficientSet;
 use crate::contact::{Contact, PAPER_C_H_GN_PER_M15};
-use crate::plot::{self, HertzCurve};
+use crate::fit::BayModel;
+use crate::irregularity::{
+    ContactFilter, CsvOptions, Irregularity, IrregularityError, LengthUnit, MeasuredProfile,
+    Placement, SignConvention, Weld, WeldAnchor, WheelFlat, parse_profile_csv,
+};
+use crate::plot::{self, ChartMapping, HertzCurve};
+use crate::simulate::moving::{
+    MovingTrack, Run, SimError, SimResult, TrackForm, Vehicle, default_method, kmh_to_m_per_s,
+    kn_to_n, m_to_mm, mm_to_m, n_to_kn,
+};
 
 /// Samples drawn for a chart's curve: smooth at any canvas width.
 const CHART_SAMPLES: usize = 400;
@@ -88,4 +121,917 @@ pub fn draw_hertz_chart(
         .ok_or_else(|| JsError::new("canvas has no 2D rendering context"))?;
     plot::draw_hertz_chart(backend, &curve, pixel_ratio)?;
     Ok(curve.into())
+}
+
+// ---------------------------------------------------------------------------
+// The calculator: plain Rust first (conversions, testable from tests/web.rs),
+// then the exported JS surface.
+// ---------------------------------------------------------------------------
+
+/// Bay index of the weld: its anchor (the deepest point of the filtered
+/// profile) sits at x = (3 + fraction)·L, after the core's run-in of 2 bays
+/// from x = 0 (the paper's weld case, `tests/simulate_paper.rs`).
+pub const WELD_BAY: u32 = 3;
+
+/// Default distance rolled, m (10 bays of 0.6 m).
+pub const DEFAULT_LENGTH_M: f64 = 6.0;
+
+/// Default output step, mm.
+pub const DEFAULT_OUTPUT_STEP_MM: f64 = 1.0;
+
+/// Most points of the filtered-profile curve drawn on the profile chart.
+const PROFILE_VIEW_POINTS: usize = 2000;
+
+/// An input error: the interface field it concerns and the core's message.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputError {
+    /// Interface field, e.g. `"speed_kmh"`, `"weld"`, `"track_path"`.
+    pub field: String,
+    /// The message (the core error's text).
+    pub message: String,
+}
+
+impl InputError {
+    fn new(field: &str, e: impl std::fmt::Display) -> Self {
+        Self {
+            field: field.to_string(),
+            message: e.to_string(),
+        }
+    }
+
+    /// `"field: message"`.
+    pub fn text(&self) -> String {
+        format!("{}: {}", self.field, self.message)
+    }
+}
+
+impl From<InputError> for JsValue {
+    fn from(e: InputError) -> JsValue {
+        let err = js_sys::Error::new(&e.text());
+        // Setting a property on a fresh Error cannot fail.
+        let _ = js_sys::Reflect::set(&err, &"field".into(), &e.field.as_str().into());
+        err.into()
+    }
+}
+
+/// A weld profile as entered: x (mm) and r (mm, positive = dip).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ProfileInput {
+    /// Sample positions, mm, strictly increasing.
+    pub x_mm: Vec<f64>,
+    /// Sample values, mm, positive = dip.
+    pub r_mm: Vec<f64>,
+}
+
+/// A wheel flat (Eq. 8), met once with its leading edge at the weld's
+/// position x = (3 + fraction)·L.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FlatInput {
+    /// Depth d, mm.
+    pub depth_mm: f64,
+    /// Length l, mm.
+    pub length_mm: f64,
+}
+
+/// Which track ODE form: the common-pole modal form (the core's default) or
+/// the paper's per-section canonical form (Eqs. 4a–4b, linear interpolation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TrackPath {
+    /// `"common-pole"`: [`TrackForm::default`].
+    CommonPole,
+    /// `"paper"`: [`TrackForm::PAPER`].
+    Paper,
+}
+
+impl TrackPath {
+    fn form(self) -> TrackForm {
+        match self {
+            TrackPath::CommonPole => TrackForm::default(),
+            TrackPath::Paper => TrackForm::PAPER,
+        }
+    }
+
+    fn index(self) -> usize {
+        match self {
+            TrackPath::CommonPole => 0,
+            TrackPath::Paper => 1,
+        }
+    }
+}
+
+fn default_length_m() -> f64 {
+    DEFAULT_LENGTH_M
+}
+
+fn default_output_step_mm() -> f64 {
+    DEFAULT_OUTPUT_STEP_MM
+}
+
+/// The calculator's inputs, in interface units (a plain JS object).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CalculatorInputs {
+    /// Speed V, km/h.
+    pub speed_kmh: f64,
+    /// Static wheel load W, kN.
+    pub wheel_load_kn: f64,
+    /// Unsprung mass m_w, kg.
+    pub unsprung_mass_kg: f64,
+    /// Hertz constant C_H, GN/m^1.5.
+    pub hertz_gn_per_m15: f64,
+    /// The weld profile; `null` for a smooth rail.
+    #[serde(default)]
+    pub weld: Option<ProfileInput>,
+    /// Position of the weld's deepest (filtered) point in its bay, as a
+    /// fraction of the sleeper spacing in [0, 1) (5/6: 10 cm before the next
+    /// sleeper of a 0.6 m bay, as in the paper).
+    pub weld_position_fraction_of_bay: f64,
+    /// Contact-patch filter length, mm (moving average; 0 = none).
+    pub filter_mm: f64,
+    /// Optional wheel flat.
+    #[serde(default)]
+    pub flat: Option<FlatInput>,
+    /// Track ODE form.
+    pub track_path: TrackPath,
+    /// Distance rolled from x = 0 (over a sleeper), m.
+    #[serde(default = "default_length_m")]
+    pub length_m: f64,
+    /// Output step, mm.
+    #[serde(default = "default_output_step_mm")]
+    pub output_step_mm: f64,
+}
+
+/// Interface field of a core simulation error.
+fn sim_field(e: &SimError) -> &'static str {
+    match e {
+        SimError::InvalidParameter { field, .. } => match *field {
+            "speed_m_per_s" => "speed_kmh",
+            "vehicle.wheel_load_n" => "wheel_load_kn",
+            "vehicle.unsprung_mass_kg" => "unsprung_mass_kg",
+            "length_m" => "length_m",
+            "output_step_m" => "output_step_mm",
+            _ => "inputs",
+        },
+        SimError::TooManyOutputPoints { .. } => "output_step_mm",
+        SimError::LengthShorterThanRunIn { .. } => "length_m",
+        SimError::Contact(_) => "hertz_gn_per_m15",
+        SimError::Irregularity(_) | SimError::IrregularityInRunIn { .. } => "weld",
+        SimError::NotCommonPoles
+        | SimError::UnequalOrder { .. }
+        | SimError::UnstableInterpolation { .. }
+        | SimError::DirectTerm { .. }
+        | SimError::IllConditioned { .. }
+        | SimError::InterpolationDeviates { .. } => "track_path",
+        _ => "track",
+    }
+}
+
+/// Interface field of an irregularity error of the weld.
+fn weld_field(e: &IrregularityError) -> &'static str {
+    match e {
+        IrregularityError::InvalidParameter { field, .. } => match *field {
+            "fraction_of_spacing" => "weld_position_fraction_of_bay",
+            "filter.length_mm" => "filter_mm",
+            _ => "weld",
+        },
+        _ => "weld",
+    }
+}
+
+/// The contact filter of `filter_mm` (0 = none).
+fn contact_filter(filter_mm: f64) -> ContactFilter {
+    if filter_mm == 0.0 {
+        ContactFilter::None
+    } else {
+        ContactFilter::MovingAverage {
+            length_mm: filter_mm,
+        }
+    }
+}
+
+impl CalculatorInputs {
+    /// Reads a JS object; errors name the field (path) at fault.
+    pub fn from_js(value: JsValue) -> Result<Self, InputError> {
+        let de = serde_wasm_bindgen::Deserializer::from(value);
+        serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            let field = if path == "." || path.is_empty() {
+                "inputs".to_string()
+            } else {
+                path
+            };
+            InputError {
+                field,
+                message: e.into_inner().to_string(),
+            }
+        })
+    }
+
+    /// The weld's profile, validated.
+    pub fn profile(&self) -> Result<Option<MeasuredProfile>, InputError> {
+        self.weld
+            .as_ref()
+            .map(|w| MeasuredProfile::new(w.x_mm.clone(), w.r_mm.clone()))
+            .transpose()
+            .map_err(|e| InputError::new("weld", e))
+    }
+
+    /// The core's [`Run`] for a bay of `bay_m`: the conversion of units and
+    /// the placement (weld anchor at x = (3 + fraction)·L, see [`WELD_BAY`]),
+    /// nothing else. Every error names its interface field.
+    pub fn to_run(&self, bay_m: f64) -> Result<Run, InputError> {
+        let contact = Contact::from_gn_per_m15(self.hertz_gn_per_m15)
+            .map_err(|e| InputError::new("hertz_gn_per_m15", e))?;
+        let placement = Placement::new(bay_m, 0.0, WELD_BAY, self.weld_position_fraction_of_bay)
+            .map_err(|e| InputError::new("weld_position_fraction_of_bay", e))?;
+        if !(self.filter_mm.is_finite() && self.filter_mm >= 0.0) {
+            return Err(InputError::new(
+                "filter_mm",
+                format!(
+                    "filter_mm = {} is invalid: must be finite and ≥ 0 (0 = no filter)",
+                    self.filter_mm
+                ),
+            ));
+        }
+        let mut parts = Vec::new();
+        if let Some(profile) = self.profile()? {
+            let weld = Weld {
+                filter: contact_filter(self.filter_mm),
+                ..Weld::new(profile, placement)
+            };
+            let w = Irregularity::Weld(weld);
+            w.prepare()
+                .map_err(|e| InputError::new(weld_field(&e), e))?;
+            parts.push(w);
+        }
+        if let Some(f) = self.flat {
+            let flat = Irregularity::Flat(WheelFlat {
+                depth_mm: f.depth_mm,
+                length_mm: f.length_mm,
+                first_contact_m: placement.anchor_m(),
+                wheel_radius_m: None,
+            });
+            flat.prepare().map_err(|e| InputError::new("flat", e))?;
+            parts.push(flat);
+        }
+        let irregularity = match parts.len() {
+            0 => Irregularity::None,
+            1 => parts.remove(0),
+            _ => Irregularity::Sum { parts },
+        };
+        Ok(Run {
+            vehicle: Vehicle {
+                wheel_load_n: kn_to_n(self.wheel_load_kn),
+                unsprung_mass_kg: self.unsprung_mass_kg,
+                contact,
+            },
+            irregularity,
+            speed_m_per_s: kmh_to_m_per_s(self.speed_kmh),
+            x_start_m: 0.0,
+            length_m: self.length_m,
+            output_step_m: mm_to_m(self.output_step_mm),
+            method: default_method(),
+            solver: Default::default(),
+        })
+    }
+}
+
+/// A contact loss, in interface units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ContactLossOut {
+    /// Where contact was lost, m.
+    pub start_x_m: f64,
+    /// Where it was regained, m (`null`: still in flight at the end).
+    pub end_x_m: Option<f64>,
+    /// Length in flight, mm (`null`: still in flight at the end).
+    pub length_mm: Option<f64>,
+}
+
+/// The figures of a run, in interface units.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SummaryOut {
+    /// Largest contact force, kN.
+    pub max_force_kn: f64,
+    /// Where, m.
+    pub max_force_x_m: f64,
+    /// Smallest contact force, kN (0 if contact was lost).
+    pub min_force_kn: f64,
+    /// Static force W, kN.
+    pub static_force_kn: f64,
+    /// (max force / W − 1)·100, %.
+    pub dynamic_increment_percent: f64,
+    /// Whether contact was lost.
+    pub contact_lost: bool,
+    /// Each loss of contact.
+    pub contact_losses: Vec<ContactLossOut>,
+    /// Largest rail displacement (positive down), mm.
+    pub max_rail_displacement_mm: f64,
+    /// Where, m.
+    pub max_rail_displacement_x_m: f64,
+    /// Largest wheel displacement (positive down), mm.
+    pub max_wheel_displacement_mm: f64,
+    /// Static rail displacement at x = 0, mm.
+    pub static_rail_displacement_mm: f64,
+    /// Static contact compression δ0, mm.
+    pub static_compression_mm: f64,
+    /// False if the solver's step limit stopped the run early.
+    pub completed: bool,
+    /// Accepted integrator steps.
+    pub steps: u64,
+    /// Right-hand-side evaluations.
+    pub rhs_evals: u64,
+}
+
+impl From<&SimResult> for SummaryOut {
+    fn from(r: &SimResult) -> Self {
+        let s = &r.summary;
+        Self {
+            max_force_kn: n_to_kn(s.max_force_n),
+            max_force_x_m: s.max_force_x_m,
+            min_force_kn: n_to_kn(s.min_force_n),
+            static_force_kn: n_to_kn(s.static_force_n),
+            dynamic_increment_percent: 100.0 * s.dynamic_increment,
+            contact_lost: !s.contact_losses.is_empty(),
+            contact_losses: s
+                .contact_losses
+                .iter()
+                .map(|l| ContactLossOut {
+                    start_x_m: l.start_x_m,
+                    end_x_m: l.end_x_m,
+                    length_mm: l.end_x_m.map(|e| m_to_mm(e - l.start_x_m)),
+                })
+                .collect(),
+            max_rail_displacement_mm: m_to_mm(s.max_rail_displacement_m),
+            max_rail_displacement_x_m: s.max_rail_displacement_x_m,
+            max_wheel_displacement_mm: m_to_mm(s.max_wheel_displacement_m),
+            static_rail_displacement_mm: m_to_mm(s.static_rail_displacement_m),
+            static_compression_mm: m_to_mm(s.static_compression_m),
+            completed: matches!(s.status, crate::simulate::moving::SimStatus::Completed),
+            steps: s.steps,
+            rhs_evals: s.rhs_evals,
+        }
+    }
+}
+
+/// The filtered profile as the wheel sees it (chord removed, contact
+/// filter), in the profile's own x (mm), from the core's prepared profile;
+/// and the x (mm) of its deepest point (the weld's anchor).
+fn filtered_profile(
+    profile: &MeasuredProfile,
+    filter_mm: f64,
+) -> Result<(Vec<f64>, Vec<f64>, f64), InputError> {
+    let x = profile.x_mm();
+    let (first, last) = (x[0], x[x.len() - 1]);
+    let centre = 0.5 * (first + last);
+    // Anchored at its centre at x = 0 of a unit-spaced track: track x (m) =
+    // (profile x − centre)·1e-3.
+    let placement = Placement::new(1.0, 0.0, 0, 0.0)
+        .map_err(|e| InputError::new("weld_position_fraction_of_bay", e))?;
+    let weld = Weld {
+        filter: contact_filter(filter_mm),
+        anchor: WeldAnchor::Centre,
+        ..Weld::new(profile.clone(), placement)
+    };
+    let grid = weld.grid_step_mm;
+    let rail = Irregularity::Weld(weld)
+        .prepare()
+        .map_err(|e| InputError::new(weld_field(&e), e))?;
+    let half = 0.5 * filter_mm;
+    // The core's grid: aligned on the first sample, padded by the filter.
+    let pad = (half / grid).ceil() * grid;
+    let (lo, hi) = (first - pad, last + pad);
+    let n = (((hi - lo) / grid).round() as usize + 1).clamp(2, PROFILE_VIEW_POINTS);
+    let step = (hi - lo) / (n - 1) as f64;
+    let xs: Vec<f64> = (0..n).map(|i| lo + i as f64 * step).collect();
+    let rs: Vec<f64> = xs
+        .iter()
+        .map(|&u| m_to_mm(rail.r_m(mm_to_m(u - centre))))
+        .collect();
+    let deepest = xs
+        .iter()
+        .zip(&rs)
+        .fold((centre, f64::NEG_INFINITY), |(bx, bv), (&x, &v)| {
+            if v > bv { (x, v) } else { (bx, bv) }
+        })
+        .0;
+    Ok((xs, rs, deepest))
+}
+
+/// A coefficient set with its track ODEs, built once per path and reused
+/// across runs (plain Rust; the JS class [`Calculator`] wraps it).
+#[derive(Debug)]
+pub struct CalculatorCore {
+    set: CoefficientSet,
+    tracks: [Option<Result<MovingTrack, InputError>>; 2],
+}
+
+impl CalculatorCore {
+    /// Parses and validates a coefficient-set JSON text.
+    pub fn new(json: &str) -> Result<Self, InputError> {
+        let set = CoefficientSet::from_json(json).map_err(|e| InputError::new("track", e))?;
+        Ok(Self {
+            set,
+            tracks: [None, None],
+        })
+    }
+
+    /// The coefficient set.
+    pub fn set(&self) -> &CoefficientSet {
+        &self.set
+    }
+
+    /// Sleeper spacing L, m.
+    pub fn bay_m(&self) -> f64 {
+        self.set.track.sleeper_spacing_m
+    }
+
+    /// The track ODEs of `path`, built on first use.
+    pub fn track(&mut self, path: TrackPath) -> Result<&MovingTrack, InputError> {
+        let fit = &self.set;
+        let slot = &mut self.tracks[path.index()];
+        slot.get_or_insert_with(|| {
+            MovingTrack::new(&fit.track_fit(), path.form())
+                .map_err(|e| InputError::new(sim_field(&e), e))
+        })
+        .as_ref()
+        .map_err(Clone::clone)
+    }
+
+    /// One run of `inputs`.
+    pub fn simulate(&mut self, inputs: &CalculatorInputs) -> Result<SimResult, InputError> {
+        let run = inputs.to_run(self.bay_m())?;
+        self.track(inputs.track_path)?
+            .simulate(&run)
+            .map_err(|e| InputError::new(sim_field(&e), e))
+    }
+}
+
+/// Copies a slice into a new `Float64Array`.
+fn f64_array(v: &[f64]) -> Float64Array {
+    Float64Array::from(v)
+}
+
+fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsValue> {
+    value
+        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(|e| JsValue::from(js_sys::Error::new(&e.to_string())))
+}
+
+fn backend(canvas: &HtmlCanvasElement) -> Result<CanvasBackend, JsValue> {
+    CanvasBackend::with_canvas_object(canvas.clone())
+        .ok_or_else(|| js_sys::Error::new("canvas has no 2D rendering context").into())
+}
+
+fn plot_err(e: plot::PlotError) -> JsValue {
+    InputError::new("chart", e).into()
+}
+
+/// A chart's pixel ↔ data mapping as a plain JS object
+/// `{left_px, right_px, top_px, bottom_px, x_left, x_right, y_top, y_bottom}`
+/// (device pixels; data in the chart's units).
+fn mapping_js(m: &ChartMapping) -> Result<JsValue, JsValue> {
+    #[derive(Serialize)]
+    struct M {
+        left_px: f64,
+        right_px: f64,
+        top_px: f64,
+        bottom_px: f64,
+        x_left: f64,
+        x_right: f64,
+        y_top: f64,
+        y_bottom: f64,
+    }
+    to_js(&M {
+        left_px: m.left_px,
+        right_px: m.right_px,
+        top_px: m.top_px,
+        bottom_px: m.bottom_px,
+        x_left: m.x_left,
+        x_right: m.x_right,
+        y_top: m.y_top,
+        y_bottom: m.y_bottom,
+    })
+}
+
+/// The wheel-over-weld calculator for one coefficient set (a fitted track).
+/// Builds each track path's ODEs once and reuses them for every run.
+#[wasm_bindgen]
+pub struct Calculator {
+    core: CalculatorCore,
+}
+
+#[wasm_bindgen]
+impl Calculator {
+    /// Parses a coefficient-set JSON text (`data/fits/*.json`); throws the
+    /// core's message (field `"track"`) if it is not a valid set.
+    #[wasm_bindgen(constructor)]
+    pub fn new(coefficient_set_json: &str) -> Result<Calculator, JsValue> {
+        Ok(Self {
+            core: CalculatorCore::new(coefficient_set_json)?,
+        })
+    }
+
+    /// The track's id, e.g. `"correa2012-table1"`.
+    #[wasm_bindgen(getter, js_name = trackId)]
+    pub fn track_id(&self) -> String {
+        self.core.set.track.id.clone()
+    }
+
+    /// The track's descriptive name.
+    #[wasm_bindgen(getter, js_name = trackName)]
+    pub fn track_name(&self) -> String {
+        self.core.set.track.name.clone()
+    }
+
+    /// Sleeper spacing L, m.
+    #[wasm_bindgen(getter, js_name = bayM)]
+    pub fn bay_m(&self) -> f64 {
+        self.core.bay_m()
+    }
+
+    /// True for the paper's RFP–GA fits (one model per section: only the
+    /// `"paper"` path applies); false for a common-pole fit (both paths).
+    #[wasm_bindgen(getter, js_name = isPaperMethod)]
+    pub fn is_paper_method(&self) -> bool {
+        self.core.set.is_paper_method()
+    }
+
+    /// Whether the `"common-pole"` path applies (one pole set for the bay).
+    #[wasm_bindgen(getter, js_name = supportsCommonPole)]
+    pub fn supports_common_pole(&self) -> bool {
+        matches!(self.core.set.model, BayModel::SharedPoles(_))
+    }
+
+    /// Runs the wheel over the track (see the module docs for `inputs`).
+    pub fn simulate(&mut self, inputs: JsValue) -> Result<SimOutput, JsValue> {
+        let inputs = CalculatorInputs::from_js(inputs)?;
+        let result = self.core.simulate(&inputs)?;
+        Ok(SimOutput::new(&inputs, result, self.core.bay_m())?)
+    }
+
+    /// Largest contact force (kN) at each speed of `speeds_kmh`, all other
+    /// inputs as given (`speed_kmh` is ignored).
+    #[wasm_bindgen(js_name = sweepSpeeds)]
+    pub fn sweep_speeds(
+        &mut self,
+        inputs: JsValue,
+        speeds_kmh: Vec<f64>,
+    ) -> Result<Float64Array, JsValue> {
+        let mut inputs = CalculatorInputs::from_js(inputs)?;
+        let mut out = Vec::with_capacity(speeds_kmh.len());
+        for (i, &v) in speeds_kmh.iter().enumerate() {
+            inputs.speed_kmh = v;
+            let r = self.core.simulate(&inputs).map_err(|e| InputError {
+                field: format!("speeds_kmh[{i}]"),
+                message: e.text(),
+            })?;
+            out.push(n_to_kn(r.summary.max_force_n));
+        }
+        Ok(f64_array(&out))
+    }
+
+    /// Largest contact force (kN) with the weld at each fraction of the bay
+    /// in `fractions` (`weld_position_fraction_of_bay` is ignored).
+    #[wasm_bindgen(js_name = sweepPositions)]
+    pub fn sweep_positions(
+        &mut self,
+        inputs: JsValue,
+        fractions: Vec<f64>,
+    ) -> Result<Float64Array, JsValue> {
+        let mut inputs = CalculatorInputs::from_js(inputs)?;
+        let mut out = Vec::with_capacity(fractions.len());
+        for (i, &f) in fractions.iter().enumerate() {
+            inputs.weld_position_fraction_of_bay = f;
+            let r = self.core.simulate(&inputs).map_err(|e| InputError {
+                field: format!("fractions[{i}]"),
+                message: e.text(),
+            })?;
+            out.push(n_to_kn(r.summary.max_force_n));
+        }
+        Ok(f64_array(&out))
+    }
+}
+
+/// The result of one run: series copied out as `Float64Array`s, the summary
+/// as a plain object, and the charts.
+#[wasm_bindgen]
+pub struct SimOutput {
+    x_m: Vec<f64>,
+    force_kn: Vec<f64>,
+    wheel_mm: Vec<f64>,
+    rail_mm: Vec<f64>,
+    irregularity_mm: Vec<f64>,
+    irregularity_raw_mm: Vec<f64>,
+    summary: SummaryOut,
+    bay_m: f64,
+    speed_kmh: f64,
+}
+
+impl SimOutput {
+    /// Converts a core result to interface units. The raw irregularity is the
+    /// weld's samples as entered (no detrend, no filter, no flat), placed on
+    /// the track like the filtered one.
+    pub fn new(
+        inputs: &CalculatorInputs,
+        result: SimResult,
+        bay_m: f64,
+    ) -> Result<Self, InputError> {
+        let s = &result.series;
+        let irregularity_raw_mm = match inputs.profile()? {
+            Some(p) => {
+                let (_, _, deepest_mm) = filtered_profile(&p, inputs.filter_mm)?;
+                let anchor_m = (f64::from(WELD_BAY) + inputs.weld_position_fraction_of_bay) * bay_m;
+                s.x_m
+                    .iter()
+                    .map(|&x| p.r_at_mm(deepest_mm + m_to_mm(x - anchor_m)))
+                    .collect()
+            }
+            None => vec![0.0; s.len()],
+        };
+        Ok(Self {
+            summary: SummaryOut::from(&result),
+            x_m: s.x_m.clone(),
+            force_kn: s.force_kn(),
+            wheel_mm: s.wheel_mm(),
+            rail_mm: s.rail_mm(),
+            irregularity_mm: s.irregularity_mm(),
+            irregularity_raw_mm,
+            bay_m,
+            speed_kmh: inputs.speed_kmh,
+        })
+    }
+
+    /// The figures (plain Rust).
+    pub fn summary_out(&self) -> &SummaryOut {
+        &self.summary
+    }
+}
+
+#[wasm_bindgen]
+impl SimOutput {
+    /// Number of output samples.
+    #[wasm_bindgen(getter)]
+    pub fn len(&self) -> usize {
+        self.x_m.len()
+    }
+
+    /// True when there are no samples.
+    #[wasm_bindgen(getter, js_name = isEmpty)]
+    pub fn is_empty(&self) -> bool {
+        self.x_m.is_empty()
+    }
+
+    /// Contact position along the track, m (sleepers at k·L).
+    #[wasm_bindgen(getter, js_name = xM)]
+    pub fn x_m(&self) -> Float64Array {
+        f64_array(&self.x_m)
+    }
+
+    /// Contact force, kN.
+    #[wasm_bindgen(getter, js_name = forceKn)]
+    pub fn force_kn(&self) -> Float64Array {
+        f64_array(&self.force_kn)
+    }
+
+    /// Wheel displacement, mm, positive down.
+    #[wasm_bindgen(getter, js_name = wheelMm)]
+    pub fn wheel_mm(&self) -> Float64Array {
+        f64_array(&self.wheel_mm)
+    }
+
+    /// Rail displacement at the contact, mm, positive down.
+    #[wasm_bindgen(getter, js_name = railMm)]
+    pub fn rail_mm(&self) -> Float64Array {
+        f64_array(&self.rail_mm)
+    }
+
+    /// Irregularity the wheel sees (detrended, filtered, plus any flat), mm,
+    /// positive = dip.
+    #[wasm_bindgen(getter, js_name = irregularityMm)]
+    pub fn irregularity_mm(&self) -> Float64Array {
+        f64_array(&self.irregularity_mm)
+    }
+
+    /// The weld's samples as entered, placed on the track, mm, positive = dip.
+    #[wasm_bindgen(getter, js_name = irregularityRawMm)]
+    pub fn irregularity_raw_mm(&self) -> Float64Array {
+        f64_array(&self.irregularity_raw_mm)
+    }
+
+    /// The figures, as a plain object (see [`SummaryOut`]).
+    #[wasm_bindgen(getter)]
+    pub fn summary(&self) -> Result<JsValue, JsValue> {
+        to_js(&self.summary)
+    }
+
+    /// Draws the contact force chart (static load and sleepers marked) on
+    /// `canvas` (backing store in device px; `pixelRatio` = devicePixelRatio).
+    /// Returns the plotting area's pixel ↔ data mapping.
+    #[wasm_bindgen(js_name = drawForce)]
+    pub fn draw_force(
+        &self,
+        canvas: &HtmlCanvasElement,
+        pixel_ratio: f64,
+    ) -> Result<JsValue, JsValue> {
+        let (lo, hi) = self.x_range();
+        let chart = plot::force_chart(
+            &self.x_m,
+            &self.force_kn,
+            self.summary.static_force_kn,
+            plot::sleepers_m(self.bay_m, lo, hi),
+            format!(
+                "Contact force at {} km/h: max {:.1} kN",
+                short_num(self.speed_kmh),
+                self.summary.max_force_kn
+            ),
+        );
+        let m = plot::draw_line_chart(backend(canvas)?, &chart, pixel_ratio).map_err(plot_err)?;
+        mapping_js(&m)
+    }
+
+    /// Draws wheel and rail displacements (mm, positive down, drawn
+    /// downward as in the paper) and the rail surface y + r.
+    #[wasm_bindgen(js_name = drawDisplacements)]
+    pub fn draw_displacements(
+        &self,
+        canvas: &HtmlCanvasElement,
+        pixel_ratio: f64,
+    ) -> Result<JsValue, JsValue> {
+        let (lo, hi) = self.x_range();
+        let surface: Vec<f64> = self
+            .rail_mm
+            .iter()
+            .zip(&self.irregularity_mm)
+            .map(|(y, r)| y + r)
+            .collect();
+        let chart = plot::displacement_chart(
+            &self.x_m,
+            &self.wheel_mm,
+            &self.rail_mm,
+            &surface,
+            plot::sleepers_m(self.bay_m, lo, hi),
+        );
+        let m = plot::draw_line_chart(backend(canvas)?, &chart, pixel_ratio).map_err(plot_err)?;
+        mapping_js(&m)
+    }
+}
+
+impl SimOutput {
+    fn x_range(&self) -> (f64, f64) {
+        (
+            self.x_m.first().copied().unwrap_or(0.0),
+            self.x_m.last().copied().unwrap_or(0.0),
+        )
+    }
+}
+
+fn short_num(x: f64) -> String {
+    let s = format!("{x:.2}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// A weld profile ready to draw: the samples and the filtered profile the
+/// wheel sees, in the profile's own x (mm).
+#[wasm_bindgen]
+pub struct ProfileView {
+    x_mm: Vec<f64>,
+    r_mm: Vec<f64>,
+    filtered_x_mm: Vec<f64>,
+    filtered_r_mm: Vec<f64>,
+    deepest_x_mm: f64,
+    filter_label: String,
+}
+
+impl ProfileView {
+    /// Validates the samples and filters them as the simulation does.
+    pub fn build(x_mm: Vec<f64>, r_mm: Vec<f64>, filter_mm: f64) -> Result<Self, InputError> {
+        if !(filter_mm.is_finite() && filter_mm >= 0.0) {
+            return Err(InputError::new(
+                "filter_mm",
+                format!(
+                    "filter_mm = {filter_mm} is invalid: must be finite and ≥ 0 (0 = no filter)"
+                ),
+            ));
+        }
+        let profile = MeasuredProfile::new(x_mm, r_mm).map_err(|e| InputError::new("weld", e))?;
+        let (fx, fr, deepest) = filtered_profile(&profile, filter_mm)?;
+        Ok(Self {
+            x_mm: profile.x_mm().to_vec(),
+            r_mm: profile.r_mm().to_vec(),
+            filtered_x_mm: fx,
+            filtered_r_mm: fr,
+            deepest_x_mm: deepest,
+            filter_label: if filter_mm > 0.0 {
+                format!("as the wheel sees it ({} mm filter)", short_num(filter_mm))
+            } else {
+                "as the wheel sees it (chord removed, no filter)".into()
+            },
+        })
+    }
+}
+
+#[wasm_bindgen]
+impl ProfileView {
+    /// Validates and filters a profile (x mm increasing, r mm dip positive)
+    /// with a `filterMm` moving average (0 = none); throws naming the field.
+    #[wasm_bindgen(constructor)]
+    pub fn new(x_mm: Vec<f64>, r_mm: Vec<f64>, filter_mm: f64) -> Result<ProfileView, JsValue> {
+        Ok(Self::build(x_mm, r_mm, filter_mm)?)
+    }
+
+    /// The samples' x, mm.
+    #[wasm_bindgen(getter, js_name = xMm)]
+    pub fn x_mm(&self) -> Float64Array {
+        f64_array(&self.x_mm)
+    }
+
+    /// The samples' r, mm, dip positive.
+    #[wasm_bindgen(getter, js_name = rMm)]
+    pub fn r_mm(&self) -> Float64Array {
+        f64_array(&self.r_mm)
+    }
+
+    /// x of the filtered curve, mm.
+    #[wasm_bindgen(getter, js_name = filteredXMm)]
+    pub fn filtered_x_mm(&self) -> Float64Array {
+        f64_array(&self.filtered_x_mm)
+    }
+
+    /// The filtered, detrended r the wheel sees, mm, dip positive.
+    #[wasm_bindgen(getter, js_name = filteredRMm)]
+    pub fn filtered_r_mm(&self) -> Float64Array {
+        f64_array(&self.filtered_r_mm)
+    }
+
+    /// Profile x of the deepest filtered point (what the weld position
+    /// places), mm.
+    #[wasm_bindgen(getter, js_name = deepestXMm)]
+    pub fn deepest_x_mm(&self) -> f64 {
+        self.deepest_x_mm
+    }
+
+    /// Draws the profile chart; `highlight` is the index of a sample to ring
+    /// (the one being dragged), or undefined; `rMinMm`/`rMaxMm`, if both
+    /// given, fix the r axis (held during a drag). Returns the pixel ↔ data
+    /// mapping (x in mm, y = r in mm).
+    pub fn draw(
+        &self,
+        canvas: &HtmlCanvasElement,
+        pixel_ratio: f64,
+        highlight: Option<u32>,
+        r_min_mm: Option<f64>,
+        r_max_mm: Option<f64>,
+    ) -> Result<JsValue, JsValue> {
+        let chart = plot::profile_chart(
+            &self.x_mm,
+            &self.r_mm,
+            &self.filtered_x_mm,
+            &self.filtered_r_mm,
+            &self.filter_label,
+            highlight.map(|i| i as usize),
+            r_min_mm.zip(r_max_mm),
+        );
+        let m = plot::draw_line_chart(backend(canvas)?, &chart, pixel_ratio).map_err(plot_err)?;
+        mapping_js(&m)
+    }
+}
+
+/// CSV reading options from JS: `{ sign: "dip_positive" | "height_up",
+/// x_unit: "millimetres" | "metres", r_unit: ... }`, all optional.
+#[derive(Debug, Default, Deserialize)]
+#[serde(default)]
+struct CsvOptionsInput {
+    sign: SignConvention,
+    x_unit: LengthUnit,
+    r_unit: LengthUnit,
+}
+
+/// Parses pasted profile text (two columns x, r; header and `#` lines
+/// skipped) into `{ x_mm: Float64Array, r_mm: Float64Array }` (mm, dip
+/// positive); throws the core's message naming the line (field `"csv"`).
+#[wasm_bindgen(js_name = parseProfileCsv)]
+pub fn parse_profile_csv_js(text: &str, options: JsValue) -> Result<JsValue, JsValue> {
+    let opts: CsvOptionsInput = if options.is_undefined() || options.is_null() {
+        CsvOptionsInput::default()
+    } else {
+        serde_path_to_error::deserialize(serde_wasm_bindgen::Deserializer::from(options)).map_err(
+            |e| InputError {
+                field: format!("csv_options.{}", e.path()),
+                message: e.into_inner().to_string(),
+            },
+        )?
+    };
+    let profile = parse_profile_csv(
+        text,
+        &CsvOptions {
+            x_unit: opts.x_unit,
+            r_unit: opts.r_unit,
+            sign: opts.sign,
+        },
+    )
+    .map_err(|e| InputError::new("csv", e))?;
+    let obj = js_sys::Object::new();
+    js_sys::Reflect::set(&obj, &"x_mm".into(), &f64_array(profile.x_mm()))?;
+    js_sys::Reflect::set(&obj, &"r_mm".into(), &f64_array(profile.r_mm()))?;
+    Ok(obj.into())
 }

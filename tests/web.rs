@@ -153,3 +153,401 @@ fn bad_inputs_return_errors_with_the_core_message() {
     assert!(message(err).contains("too small"));
     tiny.remove();
 }
+
+// ---------------------------------------------------------------------------
+// The calculator (issue #7)
+// ---------------------------------------------------------------------------
+
+use js_sys::{Array, Float64Array, Object, Reflect};
+use wheelrail::coefficients::CoefficientSet;
+use wheelrail::irregularity::{
+    CsvOptions, Irregularity, MeasuredProfile, Placement, Weld, parse_profile_csv,
+};
+use wheelrail::simulate::moving::{MovingTrack, Run, SimResult, TrackForm, Vehicle};
+
+const TABLE1: &str = include_str!("../data/fits/correa2012-table1.json");
+const TABLE1_RFP: &str = include_str!("../data/fits/correa2012-table1-rfp-ga.json");
+const WELD_5MM: &str = include_str!("../data/welds/synthetic-dip-0.15mm-5mm.csv");
+
+fn weld_profile() -> MeasuredProfile {
+    parse_profile_csv(WELD_5MM, &CsvOptions::default()).expect("shipped weld")
+}
+
+fn set(obj: &Object, key: &str, value: impl Into<JsValue>) {
+    Reflect::set(obj, &key.into(), &value.into()).unwrap();
+}
+
+fn js_array(v: &[f64]) -> Array {
+    v.iter().map(|&x| JsValue::from_f64(x)).collect()
+}
+
+/// The page's inputs as a plain JS object: the paper's vehicle at 80 km/h over
+/// the shipped 5 mm synthetic weld, its deepest point 10 cm before a sleeper.
+fn paper_inputs(track_path: &str) -> Object {
+    let p = weld_profile();
+    let weld = Object::new();
+    set(&weld, "x_mm", js_array(p.x_mm()));
+    set(&weld, "r_mm", js_array(p.r_mm()));
+    let o = Object::new();
+    set(&o, "speed_kmh", 80.0);
+    set(&o, "wheel_load_kn", 100.0);
+    set(&o, "unsprung_mass_kg", 600.0);
+    set(&o, "hertz_gn_per_m15", 93.7);
+    set(&o, "weld", weld);
+    set(&o, "weld_position_fraction_of_bay", 5.0 / 6.0);
+    set(&o, "filter_mm", 25.0);
+    set(&o, "flat", JsValue::NULL);
+    set(&o, "track_path", track_path);
+    o
+}
+
+/// The same run built directly on the core, SI units: 6 m from x = 0 over a
+/// sleeper, output every 1 mm, weld anchored at (3 + 5/6)·L.
+fn core_result(json: &str, form: TrackForm, speed_kmh: f64) -> SimResult {
+    let set = CoefficientSet::from_json(json).expect("coefficient set");
+    let l = set.track.sleeper_spacing_m;
+    let track = MovingTrack::new(&set.track_fit(), form).expect("track");
+    let weld = Weld::new(
+        weld_profile(),
+        Placement::new(l, 0.0, 3, 5.0 / 6.0).expect("placement"),
+    );
+    let run = Run {
+        vehicle: Vehicle::paper(),
+        irregularity: Irregularity::Weld(weld),
+        speed_m_per_s: speed_kmh / 3.6,
+        x_start_m: 0.0,
+        length_m: 6.0,
+        output_step_m: 1e-3,
+        method: wheelrail::simulate::moving::default_method(),
+        solver: Default::default(),
+    };
+    track.simulate(&run).expect("core simulation")
+}
+
+/// Worst relative difference |a − b| / max(|b|, floor) over two series.
+fn worst_rel(a: &[f64], b: &[f64], floor: f64) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs() / y.abs().max(floor))
+        .fold(0.0, f64::max)
+}
+
+fn get(obj: &JsValue, key: &str) -> JsValue {
+    Reflect::get(obj, &key.into()).unwrap()
+}
+
+fn num(obj: &JsValue, key: &str) -> f64 {
+    get(obj, key)
+        .as_f64()
+        .unwrap_or_else(|| panic!("{key} is not a number"))
+}
+
+/// The thrown error's `field` property and message.
+fn field_and_message(err: JsValue) -> (String, String) {
+    let field = get(&err, "field").as_string().unwrap_or_default();
+    let e: js_sys::Error = err.dyn_into().expect("a JS Error");
+    (field, e.message().into())
+}
+
+/// The calculator against the core; `plausible`: also check the weld peak
+/// lies 5–60 % above the static load (the paper: +44 % for its weld).
+fn round_trip(json: &str, path: &str, form: TrackForm, plausible: bool) {
+    let mut calc = wasm::Calculator::new(json).expect("calculator");
+    let out = calc.simulate(paper_inputs(path).into()).expect("simulate");
+    let core = core_result(json, form, 80.0);
+    let s = &core.series;
+    // Same inputs, same core code in the same wasm instance: the only
+    // differences are the unit conversions at the boundary (a few ulps).
+    // 1e-9 relative, with a floor of 1 µm / 1 N where values cross zero.
+    let rel = 1e-9;
+    assert_eq!(out.len(), s.len());
+    assert!(worst_rel(&out.x_m().to_vec(), &s.x_m, 1.0) < rel);
+    let force_kn: Vec<f64> = s.force_n.iter().map(|f| f * 1e-3).collect();
+    let wheel_mm: Vec<f64> = s.wheel_m.iter().map(|v| v * 1e3).collect();
+    let rail_mm: Vec<f64> = s.rail_m.iter().map(|v| v * 1e3).collect();
+    let irr_mm: Vec<f64> = s.irregularity_m.iter().map(|v| v * 1e3).collect();
+    let d = worst_rel(&out.force_kn().to_vec(), &force_kn, 1e-3);
+    assert!(d < rel, "{path}: force differs by {d}");
+    assert!(worst_rel(&out.wheel_mm().to_vec(), &wheel_mm, 1e-3) < rel);
+    assert!(worst_rel(&out.rail_mm().to_vec(), &rail_mm, 1e-3) < rel);
+    assert!(worst_rel(&out.irregularity_mm().to_vec(), &irr_mm, 1e-3) < rel);
+
+    let sum: JsValue = out.summary().expect("summary");
+    let c = &core.summary;
+    for (key, want) in [
+        ("max_force_kn", c.max_force_n * 1e-3),
+        ("min_force_kn", c.min_force_n * 1e-3),
+        ("static_force_kn", 100.0),
+        ("dynamic_increment_percent", 100.0 * c.dynamic_increment),
+        ("max_rail_displacement_mm", c.max_rail_displacement_m * 1e3),
+        ("max_force_x_m", c.max_force_x_m),
+    ] {
+        let got = num(&sum, key);
+        assert!(
+            (got - want).abs() <= rel * want.abs().max(1e-3),
+            "{path}: {key} = {got}, core {want}"
+        );
+    }
+    assert_eq!(get(&sum, "completed").as_bool(), Some(true));
+    let losses = Array::from(&get(&sum, "contact_losses")).length() as usize;
+    assert_eq!(losses, c.contact_losses.len());
+    assert_eq!(get(&sum, "contact_lost").as_bool(), Some(losses > 0));
+    if plausible {
+        // A peak above the static 100 kN (paper: 144 kN for its weld).
+        let max = num(&sum, "max_force_kn");
+        assert!(max > 105.0 && max < 160.0, "{path}: max {max} kN");
+        assert_eq!(losses, 0);
+    }
+    // The raw profile placed on the track peaks at the weld's deepest point.
+    let raw = out.irregularity_raw_mm().to_vec();
+    let k = (0..raw.len())
+        .max_by(|&i, &j| raw[i].total_cmp(&raw[j]))
+        .unwrap();
+    let x_deep = out.x_m().to_vec()[k];
+    assert!((x_deep - 2.3).abs() < 0.01, "raw dip at {x_deep} m");
+    assert!(raw.iter().all(|v| v.is_finite()));
+}
+
+#[wasm_bindgen_test]
+fn calculator_matches_the_core_on_the_common_pole_path() {
+    round_trip(TABLE1, "common-pole", TrackForm::default(), true);
+}
+
+/// The calculator on `path` equals the core: the same result, or the same
+/// refusal (the core may refuse a fit on a path, e.g. the canonical form of a
+/// high-order or per-section fit), thrown on the `track_path` field.
+fn same_as_core(json: &str, path: &str, form: TrackForm) {
+    let set = CoefficientSet::from_json(json).unwrap();
+    match MovingTrack::new(&set.track_fit(), form) {
+        Ok(_) => round_trip(json, path, form, false),
+        Err(e) => {
+            let mut calc = wasm::Calculator::new(json).unwrap();
+            let err = calc.simulate(paper_inputs(path).into()).err().unwrap();
+            assert_eq!(
+                field_and_message(err),
+                ("track_path".to_string(), format!("track_path: {e}"))
+            );
+        }
+    }
+}
+
+#[wasm_bindgen_test]
+fn calculator_matches_the_core_on_the_paper_path() {
+    // At the time of writing the core refuses both shipped Table 1 sets on
+    // the canonical form (VF: ill-conditioned; RFP-GA: the interpolated
+    // static receptance leaves its sections); whatever it says, so does the
+    // calculator.
+    same_as_core(TABLE1, "paper", TrackForm::PAPER);
+    same_as_core(TABLE1_RFP, "paper", TrackForm::PAPER);
+}
+
+#[wasm_bindgen_test]
+fn sweeps_equal_single_runs() {
+    let mut calc = wasm::Calculator::new(TABLE1).unwrap();
+    let inputs = paper_inputs("common-pole");
+    let speeds = vec![40.0, 80.0];
+    let f = calc
+        .sweep_speeds(inputs.clone().into(), speeds.clone())
+        .unwrap()
+        .to_vec();
+    for (i, &v) in speeds.iter().enumerate() {
+        let want = core_result(TABLE1, TrackForm::default(), v)
+            .summary
+            .max_force_n
+            * 1e-3;
+        assert!((f[i] - want).abs() < 1e-9 * want, "{v} km/h");
+    }
+    // Paper, Fig. 15: the peak grows with speed.
+    assert!(f[1] > f[0]);
+    let p = calc
+        .sweep_positions(inputs.into(), vec![0.0, 0.25, 0.5, 0.75])
+        .unwrap()
+        .to_vec();
+    assert_eq!(p.len(), 4);
+    assert!(p.iter().all(|&f| f.is_finite() && f > 100.0), "{p:?}");
+}
+
+#[wasm_bindgen_test]
+fn bad_inputs_throw_naming_the_field() {
+    let mut calc = wasm::Calculator::new(TABLE1).unwrap();
+    let cases: [(&str, JsValue, &str, &str); 8] = [
+        (
+            "speed_kmh",
+            (-10.0).into(),
+            "speed_kmh",
+            "speed_m_per_s = -2.7",
+        ),
+        ("speed_kmh", f64::NAN.into(), "speed_kmh", "must be finite"),
+        ("speed_kmh", "fast".into(), "speed_kmh", "invalid type"),
+        ("wheel_load_kn", 0.0.into(), "wheel_load_kn", "must be > 0"),
+        (
+            "unsprung_mass_kg",
+            (-1.0).into(),
+            "unsprung_mass_kg",
+            "must be > 0",
+        ),
+        (
+            "hertz_gn_per_m15",
+            0.0.into(),
+            "hertz_gn_per_m15",
+            "c_h_gn_per_m15",
+        ),
+        (
+            "weld_position_fraction_of_bay",
+            1.5.into(),
+            "weld_position_fraction_of_bay",
+            "fraction_of_spacing = 1.5 is invalid: must be in [0, 1)",
+        ),
+        ("filter_mm", (-5.0).into(), "filter_mm", "filter_mm = -5"),
+    ];
+    for (key, value, field, text) in cases {
+        let o = paper_inputs("common-pole");
+        set(&o, key, value);
+        let err = calc.simulate(o.into()).err().expect("must throw");
+        let (f, m) = field_and_message(err);
+        assert_eq!(f, field, "{key}: {m}");
+        assert!(m.starts_with(&format!("{field}: ")), "{key}: {m}");
+        assert!(m.contains(text), "{key}: {m}");
+    }
+
+    // An unsorted profile: the core's message names the sample.
+    let o = paper_inputs("common-pole");
+    let weld = Object::new();
+    set(&weld, "x_mm", js_array(&[0.0, 10.0, 5.0]));
+    set(&weld, "r_mm", js_array(&[0.0, 0.1, 0.0]));
+    set(&o, "weld", weld);
+    let (f, m) = field_and_message(calc.simulate(o.into()).err().unwrap());
+    assert_eq!(f, "weld");
+    assert_eq!(m, "weld: profile: x_mm must increase: x_mm[2] = 5 after 10");
+
+    // Unknown path, missing field.
+    let o = paper_inputs("common-pole");
+    set(&o, "track_path", "fast");
+    let (f, m) = field_and_message(calc.simulate(o.into()).err().unwrap());
+    assert_eq!(f, "track_path", "{m}");
+    let o = paper_inputs("common-pole");
+    Reflect::delete_property(&o, &"speed_kmh".into()).unwrap();
+    let (_, m) = field_and_message(calc.simulate(o.into()).err().unwrap());
+    assert!(m.contains("missing field `speed_kmh`"), "{m}");
+
+    // The common-pole path needs a common-pole fit.
+    let mut rfp = wasm::Calculator::new(TABLE1_RFP).unwrap();
+    assert!(!rfp.supports_common_pole());
+    let (f, m) = field_and_message(
+        rfp.simulate(paper_inputs("common-pole").into())
+            .err()
+            .unwrap(),
+    );
+    assert_eq!(f, "track_path");
+    assert!(m.contains("common-pole form needs one pole set"), "{m}");
+
+    // Not a coefficient set.
+    let (f, m) = field_and_message(
+        wasm::Calculator::new("{\"schema_version\": 1}")
+            .err()
+            .unwrap(),
+    );
+    assert_eq!(f, "track");
+    assert!(m.starts_with("track: "), "{m}");
+}
+
+#[wasm_bindgen_test]
+fn a_flat_loses_contact_and_reports_the_flight() {
+    let mut calc = wasm::Calculator::new(TABLE1).unwrap();
+    let o = paper_inputs("common-pole");
+    set(&o, "weld", JsValue::NULL);
+    set(&o, "speed_kmh", 86.4); // 24 m/s, paper Fig. 7
+    let flat = Object::new();
+    set(&flat, "depth_mm", 2.0);
+    set(&flat, "length_mm", 150.0);
+    set(&o, "flat", flat);
+    let out = calc.simulate(o.into()).unwrap();
+    let sum = out.summary().unwrap();
+    assert_eq!(get(&sum, "contact_lost").as_bool(), Some(true));
+    let losses = Array::from(&get(&sum, "contact_losses"));
+    let first = losses.get(0);
+    let len = num(&first, "length_mm");
+    assert!(len > 1.0 && len < 1000.0, "flight {len} mm");
+    // Paper: above 500 kN after the first loss of contact.
+    assert!(num(&sum, "max_force_kn") > 300.0);
+    assert!(
+        out.force_kn()
+            .to_vec()
+            .iter()
+            .all(|f| f.is_finite() && *f >= 0.0)
+    );
+}
+
+#[wasm_bindgen_test]
+fn parses_csv_with_either_sign() {
+    let opts = Object::new();
+    set(&opts, "sign", "height_up");
+    let p = wasm::parse_profile_csv_js("x,h\n0,0\n10,-0.2\n20,0\n", opts.into()).unwrap();
+    let r = Float64Array::from(get(&p, "r_mm")).to_vec();
+    assert_eq!(r, vec![0.0, 0.2, 0.0]);
+    let p = wasm::parse_profile_csv_js(WELD_5MM, JsValue::UNDEFINED).unwrap();
+    let x = Float64Array::from(get(&p, "x_mm")).to_vec();
+    assert_eq!(x, weld_profile().x_mm());
+    let (f, m) = field_and_message(
+        wasm::parse_profile_csv_js("x,r\n0,0\n10,abc\n", JsValue::UNDEFINED)
+            .err()
+            .unwrap(),
+    );
+    assert_eq!(f, "csv");
+    assert_eq!(m, "csv: line 3, column 2: 'abc' is not a number");
+    let bad = Object::new();
+    set(&bad, "sign", "up");
+    let (f, _) = field_and_message(
+        wasm::parse_profile_csv_js("0,0\n1,1\n", bad.into())
+            .err()
+            .unwrap(),
+    );
+    assert!(f.starts_with("csv_options"), "{f}");
+}
+
+#[wasm_bindgen_test]
+fn draws_the_three_charts_sharp_with_a_usable_mapping() {
+    let ratio = 2.0;
+    let mut calc = wasm::Calculator::new(TABLE1).unwrap();
+    let out = calc.simulate(paper_inputs("common-pole").into()).unwrap();
+    for which in ["force", "displacements"] {
+        let c = canvas(900, 300, ratio);
+        let m = if which == "force" {
+            out.draw_force(&c, ratio).unwrap()
+        } else {
+            out.draw_displacements(&c, ratio).unwrap()
+        };
+        let (w, h) = (c.width(), c.height());
+        assert_eq!((w, h), (1800, 600));
+        // The plotting area lies inside the canvas and spans 0–6 m.
+        assert!(num(&m, "left_px") > 60.0 && num(&m, "right_px") < f64::from(w));
+        assert!(num(&m, "x_left") <= 0.0 && num(&m, "x_right") >= 5.999);
+        let px = pixels(&c);
+        let blue = count(&px, w, (0, w), (0, h), curve_blue);
+        assert!(blue > 2000, "{which}: curve pixels {blue}");
+        let y_title = count(&px, w, (0, 60), (0, h), dark);
+        assert!(y_title > 200, "{which}: y-axis title pixels {y_title}");
+        c.remove();
+    }
+    // Force axis upward, displacement and profile axes drawn positive-down.
+    let c = canvas(900, 300, ratio);
+    let m = out.draw_force(&c, ratio).unwrap();
+    assert!(num(&m, "y_top") > num(&m, "y_bottom"));
+    let m = out.draw_displacements(&c, ratio).unwrap();
+    assert!(num(&m, "y_top") < num(&m, "y_bottom"));
+    let p = weld_profile();
+    let view = wasm::ProfileView::new(p.x_mm().to_vec(), p.r_mm().to_vec(), 25.0).unwrap();
+    let m = view.draw(&c, ratio, Some(3), None, None).unwrap();
+    assert!(num(&m, "y_top") < 0.0 && num(&m, "y_bottom") > 0.15);
+    // The deepest filtered point sits at the dip (540 mm in the synthetic shape).
+    assert!((view.deepest_x_mm() - 540.0).abs() <= 5.0);
+    let m = view.draw(&c, ratio, None, Some(-0.1), Some(0.3)).unwrap();
+    assert_eq!((num(&m, "y_top"), num(&m, "y_bottom")), (-0.1, 0.3));
+    let err = view
+        .draw(&c, ratio, None, Some(0.3), Some(-0.1))
+        .err()
+        .unwrap();
+    assert!(field_and_message(err).1.contains("axis range"));
+    c.remove();
+}

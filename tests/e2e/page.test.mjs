@@ -1,10 +1,10 @@
-// End-to-end test of the served page (www/index.html + the release pkg/):
-// headless Debian Chromium driven by playwright-core from .tools/.
+// End-to-end test of the calculator page (www/index.html + www/app.js + the
+// release pkg/): headless Debian Chromium driven by playwright-core from .tools/.
 //
 //   WHEELRAIL_E2E_URL=http://127.0.0.1:8080/www/ node --test tests/e2e/
 //
 // scripts/test.sh builds pkg/, starts the server and sets the URL.
-// Screenshots land in target/e2e/.
+// Screenshots land in target/e2e/. Timings are printed, not asserted tightly.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { createRequire } from 'node:module';
@@ -20,12 +20,13 @@ const { chromium } = createRequire(join(root, '.tools', 'package.json'))('playwr
 const url = process.env.WHEELRAIL_E2E_URL;
 const executablePath = process.env.CHROMIUM ?? '/usr/bin/chromium';
 const shots = join(root, 'target', 'e2e');
-const DEVICE_SCALE = 2; // a high-DPI screen: the canvas must be sized for it
+const DEVICE_SCALE = 2; // a high-DPI screen: the canvases must be sized for it
 const ARGS = [
   '--headless=new', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
   '--disable-background-networking', '--disable-component-update', '--disable-sync',
   '--disable-dev-shm-usage',
 ];
+const CHARTS = ['force-chart', 'displacement-chart', 'profile-chart'];
 
 let userDataDir;
 let context;
@@ -41,7 +42,7 @@ before(async () => {
     executablePath,
     args: ARGS,
     headless: true,
-    viewport: { width: 1000, height: 800 },
+    viewport: { width: 1280, height: 900 },
     deviceScaleFactor: DEVICE_SCALE,
   });
   page = context.pages()[0] ?? (await context.newPage());
@@ -60,79 +61,335 @@ after(async () => {
   if (userDataDir) rmSync(userDataDir, { recursive: true, force: true });
 });
 
-/** Pixel statistics of the chart canvas, read back from its backing store. */
-function canvasStats() {
-  return page.evaluate(() => {
-    const c = document.getElementById('chart');
+/** Pixel statistics and a checksum of one chart canvas's backing store. */
+function canvasStats(id) {
+  return page.evaluate((id) => {
+    const c = document.getElementById(id);
     const { width: w, height: h } = c;
     const data = c.getContext('2d').getImageData(0, 0, w, h).data;
-    const at = (x, y) => (y * w + x) * 4;
     const isDark = (i) => data[i + 3] > 0 && data[i] < 110 && data[i + 1] < 110 && data[i + 2] < 110;
     const isBlue = (i) => data[i + 2] > 140 && data[i] < 90 && Math.abs(data[i + 1] - 119) < 40;
-    let nonWhite = 0, blue = 0, darkLeft = 0, darkBottom = 0;
-    const stripW = Math.round(40 * devicePixelRatio); // left of the y tick labels
-    const stripH = Math.round(30 * devicePixelRatio); // below the x tick labels
+    let nonWhite = 0, blue = 0, darkLeft = 0, darkBottom = 0, sum = 0;
+    const stripW = Math.round(30 * devicePixelRatio); // the y-axis title
+    const stripH = Math.round(24 * devicePixelRatio); // the x-axis title
     for (let y = 0; y < h; y++) {
       for (let x = 0; x < w; x++) {
-        const i = at(x, y);
+        const i = (y * w + x) * 4;
         if (!(data[i] > 250 && data[i + 1] > 250 && data[i + 2] > 250)) nonWhite++;
         if (isBlue(i)) blue++;
         if (isDark(i) && x < stripW) darkLeft++;
         if (isDark(i) && y >= h - stripH) darkBottom++;
+        sum = (sum * 31 + data[i] + 7 * data[i + 1] + 13 * data[i + 2]) % 2147483647;
       }
     }
     const rect = c.getBoundingClientRect();
-    return { w, h, cssW: rect.width, cssH: rect.height, ratio: devicePixelRatio,
-             total: w * h, nonWhite, blue, darkLeft, darkBottom };
-  });
+    return { id, w, h, cssW: rect.width, cssH: rect.height, ratio: devicePixelRatio,
+             total: w * h, nonWhite, blue, darkLeft, darkBottom, sum };
+  }, id);
 }
 
 function assertChartDrawn(stats) {
+  const s = JSON.stringify(stats);
   // Backing store = CSS box × devicePixelRatio: sharp on high-DPI screens.
   assert.equal(stats.ratio, DEVICE_SCALE);
-  assert.equal(stats.w, Math.round(stats.cssW * DEVICE_SCALE), JSON.stringify(stats));
-  assert.equal(stats.h, Math.round(stats.cssH * DEVICE_SCALE), JSON.stringify(stats));
-  assert.ok(stats.w >= 800, `canvas too narrow: ${JSON.stringify(stats)}`);
-  // White background with axes, grid, text and the curve on it.
-  assert.ok(stats.nonWhite > stats.total * 0.01, `canvas looks blank: ${JSON.stringify(stats)}`);
-  assert.ok(stats.nonWhite < stats.total * 0.5, `canvas looks filled: ${JSON.stringify(stats)}`);
-  assert.ok(stats.blue > 3000, `no curve: ${JSON.stringify(stats)}`);
+  assert.equal(stats.w, Math.round(stats.cssW * DEVICE_SCALE), s);
+  assert.equal(stats.h, Math.round(stats.cssH * DEVICE_SCALE), s);
+  assert.ok(stats.w >= 1200, `canvas too narrow: ${s}`);
+  // White background with axes, grid, text and curves on it.
+  assert.ok(stats.nonWhite > stats.total * 0.02, `canvas looks blank: ${s}`);
+  assert.ok(stats.nonWhite < stats.total * 0.6, `canvas looks filled: ${s}`);
+  assert.ok(stats.blue > 2000, `no blue curve: ${s}`);
   // Axis titles: no font would leave these strips empty.
-  assert.ok(stats.darkLeft > 200, `no y-axis title: ${JSON.stringify(stats)}`);
-  assert.ok(stats.darkBottom > 200, `no x-axis title: ${JSON.stringify(stats)}`);
+  assert.ok(stats.darkLeft > 200, `no y-axis title: ${s}`);
+  assert.ok(stats.darkBottom > 200, `no x-axis title: ${s}`);
 }
 
-test('page loads the wasm module and draws the chart', async () => {
+async function allCharts() {
+  const out = {};
+  for (const id of CHARTS) out[id] = await canvasStats(id);
+  return out;
+}
+
+const runs = () => page.evaluate(() => Number(document.body.dataset.runs ?? 0));
+const summaryText = () => page.textContent('#summary');
+
+/** Waits for a re-simulation after `runsBefore`, failing with the page's state. */
+async function waitForRun(runsBefore, what) {
+  try {
+    await page.waitForFunction((n) => Number(document.body.dataset.runs ?? 0) > n, runsBefore, { timeout: 20_000 });
+  } catch (err) {
+    await page.screenshot({ path: join(shots, 'page-failed.png'), fullPage: true });
+    assert.fail(`${what}: no re-simulation: ${err.message}\nstatus: ${await page.textContent('#status')}\n` +
+      `errors: ${await page.evaluate(() => [...document.querySelectorAll('.field-error')].map((e) => e.textContent).join(' | '))}\n` +
+      problems.join('\n'));
+  }
+  // Let the debounce settle: no further run for a moment.
+  let n = await runs();
+  for (;;) {
+    await page.waitForTimeout(150);
+    const m = await runs();
+    if (m === n) break;
+    n = m;
+  }
+}
+
+/** Parses "123.4 kN" out of the max-force tile. */
+async function maxForceKn() {
+  const t = await page.textContent('#sum-max-force');
+  const m = t.match(/^(\d+\.\d) kN at x = (\d+\.\d\d) m$/);
+  assert.ok(m, `max force tile: ${t}`);
+  return Number(m[1]);
+}
+
+async function assertNoNaN() {
+  const text = await page.evaluate(() => document.body.innerText);
+  assert.doesNotMatch(text, /NaN|undefined|Infinity/);
+}
+
+test('page loads the wasm module, simulates and draws all three charts', async () => {
   await page.goto(url, { waitUntil: 'load' });
   try {
     await page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 30_000 });
   } catch (err) {
     await page.screenshot({ path: join(shots, 'page-failed.png'), fullPage: true });
-    assert.fail(`chart not drawn: ${err.message}\nstatus: ${await page.textContent('#status')}\n${problems.join('\n')}`);
+    assert.fail(`no first result: ${err.message}\nstatus: ${await page.textContent('#status')}\n${problems.join('\n')}`);
   }
+  await waitForRun(0, 'first load');
   await page.screenshot({ path: join(shots, 'page.png'), fullPage: true });
-  await page.locator('#chart').screenshot({ path: join(shots, 'chart.png') });
+  for (const id of CHARTS) await page.locator(`#${id}`).screenshot({ path: join(shots, `${id}.png`) });
 
-  // Numbers computed in wasm reach the page: 93.7e9 N/m^1.5 · (0.2e-3 m)^1.5 = 265.0 kN.
-  assert.match(await page.textContent('#status'), /f\(δ = 0\.20 mm\) = 265\.0 kN with C_H = 93\.7 GN\/m\^1\.5/);
   assert.match(await page.textContent('#version'), /^v\d+\.\d+\.\d+/);
-  assertChartDrawn(await canvasStats());
+  assert.match(await page.textContent('#status'), /^Computed and drawn in \d+ ms \(correa2012-table1, common-pole form/);
+  // The paper's vehicle over the synthetic 0.15 mm weld at 80 km/h: a peak
+  // some 10–50 % above the static 100 kN (paper: 144 kN for its measured weld).
+  const f = await maxForceKn();
+  assert.ok(f > 110 && f < 150, `max force ${f} kN`);
+  assert.match(await page.textContent('#sum-increment'), /^\+\d+\.\d % over W = 100\.0 kN$/);
+  assert.match(await page.textContent('#sum-loss'), /^no min force \d+\.\d kN$/);
+  assert.match(await page.textContent('#sum-rail'), /^0\.\d{3} mm at x = \d\.\d\d m$/);
+  await assertNoNaN();
+  for (const stats of Object.values(await allCharts())) assertChartDrawn(stats);
   assert.deepEqual(problems, []);
 });
 
-test('bad input shows the Rust error and keeps the chart; good input redraws', async () => {
-  await page.fill('#delta-max', '-1');
-  await page.waitForSelector('#status.error');
-  assert.match(await page.textContent('#status'),
-    /Cannot draw: maximum compression must be finite and > 0 mm, got -1/);
-  assertChartDrawn(await canvasStats());
+test('changing the speed re-simulates: summary and force plot change', async () => {
+  const before = { text: await summaryText(), force: await canvasStats('force-chart'), f: await maxForceKn() };
+  const n = await runs();
+  await page.fill('#speed_kmh', '40');
+  await waitForRun(n, 'speed 40 km/h');
+  const f40 = await maxForceKn();
+  assert.notEqual(await summaryText(), before.text);
+  const force = await canvasStats('force-chart');
+  assert.notEqual(force.sum, before.force.sum, 'force chart pixels unchanged');
+  assertChartDrawn(force);
+  // Paper, Fig. 15: the peak grows with speed.
+  assert.ok(f40 < before.f, `40 km/h: ${f40} kN, 80 km/h: ${before.f} kN`);
+  await page.screenshot({ path: join(shots, 'page-40kmh.png'), fullPage: true });
 
-  await page.fill('#delta-max', '0.3');
-  await page.waitForFunction(() => !document.getElementById('status').classList.contains('error'));
-  // 93.7e9 · (0.3e-3)^1.5 N = 486.9 kN.
-  assert.match(await page.textContent('#status'), /f\(δ = 0\.30 mm\) = 486\.9 kN/);
-  assertChartDrawn(await canvasStats());
-  await page.screenshot({ path: join(shots, 'page-0.3mm.png'), fullPage: true });
+  const m = await runs();
+  await page.fill('#speed_kmh', '80');
+  await waitForRun(m, 'speed back to 80 km/h');
+  assert.equal(await maxForceKn(), before.f);
+  assert.deepEqual(problems, []);
+});
+
+test('dragging the deepest profile point deepens the dip; undo and redo', async () => {
+  const before = { text: await summaryText(), force: await canvasStats('force-chart'), f: await maxForceKn() };
+  const { profile, mapping, rect, ratio } = await page.evaluate(() => ({
+    profile: window.wheelrail.profile,
+    mapping: window.wheelrail.profileMapping,
+    rect: document.getElementById('profile-chart').getBoundingClientRect().toJSON(),
+    ratio: devicePixelRatio,
+  }));
+  const i = profile.r_mm.indexOf(Math.max(...profile.r_mm));
+  const px = mapping.left_px + (profile.x_mm[i] - mapping.x_left) / (mapping.x_right - mapping.x_left) * (mapping.right_px - mapping.left_px);
+  const py = mapping.top_px + (profile.r_mm[i] - mapping.y_top) / (mapping.y_bottom - mapping.y_top) * (mapping.bottom_px - mapping.top_px);
+  const [cx, cy] = [rect.x + px / ratio, rect.y + py / ratio];
+  await page.locator('#profile-chart').scrollIntoViewIfNeeded();
+  const rect2 = await page.evaluate(() => document.getElementById('profile-chart').getBoundingClientRect().toJSON());
+  const [sx, sy] = [cx + rect2.x - rect.x, cy + rect2.y - rect.y];
+  // r per CSS px on the profile axis (drawn downward: +y on screen = deeper).
+  const mmPerCss = (mapping.y_bottom - mapping.y_top) / (mapping.bottom_px - mapping.top_px) * ratio;
+  const n = await runs();
+  await page.mouse.move(sx, sy);
+  await page.mouse.down();
+  for (let k = 1; k <= 5; k++) await page.mouse.move(sx, sy + 8 * k);
+  await page.mouse.up();
+  await waitForRun(n, 'drag');
+  const after = await page.evaluate(() => window.wheelrail.profile);
+  const deeper = after.r_mm[i] - profile.r_mm[i];
+  assert.ok(Math.abs(deeper - 40 * mmPerCss) < 3 * mmPerCss, `dragged by ${deeper} mm, expected ${40 * mmPerCss}`);
+  assert.ok(deeper > 0.02, `dip deepened by ${deeper} mm`);
+  assert.notEqual(await summaryText(), before.text);
+  const force = await canvasStats('force-chart');
+  assert.notEqual(force.sum, before.force.sum, 'force chart pixels unchanged');
+  assertChartDrawn(force);
+  assert.ok(await maxForceKn() > before.f, 'a deeper dip gives a larger peak');
+  await page.locator('#profile-chart').screenshot({ path: join(shots, 'profile-chart-dragged.png') });
+
+  let m = await runs();
+  await page.click('#undo');
+  await waitForRun(m, 'undo');
+  assert.deepEqual(await page.evaluate(() => window.wheelrail.profile), profile);
+  assert.equal(await maxForceKn(), before.f);
+  m = await runs();
+  await page.click('#redo');
+  await waitForRun(m, 'redo');
+  assert.deepEqual(await page.evaluate(() => window.wheelrail.profile), after);
+  // (After the clicks: a full-page screenshot resizes the viewport and can
+  // leave the scroll position to jump at the next focus change.)
+  await page.screenshot({ path: join(shots, 'page-dragged.png'), fullPage: true });
+  assert.deepEqual(problems, []);
+});
+
+test('pasting a height-up CSV loads it as a dip; a bad CSV shows the parser error', async () => {
+  const before = { text: await summaryText(), force: await canvasStats('force-chart') };
+  // A 0.2 mm deep cosine dip over 300 mm, as a surface height (dip negative), 10 mm apart.
+  const lines = ['# pasted test profile', 'x (mm); height (mm)'];
+  for (let x = 0; x <= 600; x += 10) {
+    const h = x >= 150 && x <= 450 ? -0.1 * (1 - Math.cos(2 * Math.PI * (x - 150) / 300)) : 0;
+    lines.push(`${x}; ${h.toFixed(6)}`);
+  }
+  await page.fill('#csv-text', lines.join('\n'));
+  await page.check('input[name=csv-sign][value=height_up]');
+  const n = await runs();
+  await page.click('#csv-load');
+  await waitForRun(n, 'CSV load');
+  const p = await page.evaluate(() => window.wheelrail.profile);
+  assert.equal(p.x_mm.length, 61);
+  assert.ok(Math.abs(Math.max(...p.r_mm) - 0.2) < 1e-9, `deepest ${Math.max(...p.r_mm)} mm`);
+  assert.notEqual(await summaryText(), before.text);
+  const force = await canvasStats('force-chart');
+  assert.notEqual(force.sum, before.force.sum, 'force chart pixels unchanged');
+  assertChartDrawn(force);
+  assert.equal(await page.locator('#profile-table tbody tr').count(), 61);
+  await assertNoNaN();
+  await page.screenshot({ path: join(shots, 'page-csv.png'), fullPage: true });
+
+  // A malformed CSV: the core's message next to the CSV box, the profile kept.
+  await page.fill('#csv-text', 'x,r\n0,0\n10,abc\n');
+  await page.click('#csv-load');
+  await page.waitForFunction(() => document.getElementById('err-csv').textContent !== '');
+  assert.match(await page.textContent('#err-csv'), /^csv: line 3, column 2: 'abc' is not a number$/);
+  assert.deepEqual(await page.evaluate(() => window.wheelrail.profile), p);
+  assert.deepEqual(problems, []);
+});
+
+test('bad input shows the core message next to the field and keeps the profile', async () => {
+  const profile = await page.evaluate(() => window.wheelrail.profile);
+  const force = await canvasStats('force-chart');
+  await page.fill('#speed_kmh', '-10');
+  await page.waitForFunction(() => document.getElementById('err-speed_kmh').textContent !== '');
+  assert.match(await page.textContent('#err-speed_kmh'), /^speed_kmh: simulation: speed_m_per_s = -2\.7\d+ is invalid: must be > 0$/);
+  assert.match(await page.textContent('#status'), /Not recomputed/);
+  assert.equal((await canvasStats('force-chart')).sum, force.sum, 'the last chart stays');
+  assert.deepEqual(await page.evaluate(() => window.wheelrail.profile), profile);
+  await page.screenshot({ path: join(shots, 'page-bad-speed.png'), fullPage: true });
+
+  await page.fill('#speed_kmh', '');
+  await page.waitForFunction(() => /enter a number/.test(document.getElementById('err-speed_kmh').textContent));
+  assert.equal(await page.textContent('#err-speed_kmh'), 'speed_kmh: enter a number (km/h)');
+  await page.fill('#speed_kmh', '80');
+  await page.fill('#weld_position_fraction_of_bay', '1.5');
+  await page.waitForFunction(() => document.getElementById('err-weld_position_fraction_of_bay').textContent !== '');
+  assert.match(await page.textContent('#err-weld_position_fraction_of_bay'), /fraction_of_spacing = 1\.5 is invalid: must be in \[0, 1\)/);
+
+  const n = await runs();
+  await page.fill('#weld_position_fraction_of_bay', '0.8333');
+  await waitForRun(n, 'fixed input');
+  assert.equal(await page.textContent('#err-speed_kmh'), '');
+  assert.deepEqual(await page.evaluate(() => window.wheelrail.profile), profile);
+  await assertNoNaN();
+  assert.deepEqual(problems, []);
+});
+
+test('inputs and the edited profile survive a reload', async () => {
+  const profile = await page.evaluate(() => window.wheelrail.profile);
+  const n0 = await runs();
+  await page.fill('#unsprung_mass_kg', '750');
+  await waitForRun(n0, 'mass 750 kg');
+  const text = await summaryText();
+  await page.reload({ waitUntil: 'load' });
+  await page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 30_000 });
+  await waitForRun(0, 'reload');
+  assert.equal(await page.inputValue('#unsprung_mass_kg'), '750');
+  assert.equal(await page.inputValue('#speed_kmh'), '80');
+  // Through JSON (localStorage): -0 comes back as 0.
+  assert.deepEqual(await page.evaluate(() => window.wheelrail.profile), JSON.parse(JSON.stringify(profile)));
+  assert.equal(await summaryText(), text);
+  assert.deepEqual(problems, []);
+});
+
+test('the paper track path and a flat run too; timings (printed)', async () => {
+  // Back to the shipped synthetic weld at the paper's defaults.
+  let n = await runs();
+  await page.fill('#unsprung_mass_kg', '600');
+  await page.click('#reset');
+  await waitForRun(n, 'reset');
+  const common = await maxForceKn();
+  // The paper's RFP-GA fit: the page switches to the paper's form, since that
+  // fit has no common pole set. The core may refuse it (at the time of
+  // writing it does: the interpolated static receptance leaves its sections);
+  // then the refusal shows next to the form selector and the last charts stay.
+  const text = await summaryText();
+  n = await runs();
+  await page.selectOption('#track', 'correa2012-table1-rfp-ga.json');
+  await page.waitForFunction((n) => Number(document.body.dataset.runs) > n ||
+    document.getElementById('err-track_path').textContent !== '', n);
+  assert.equal(await page.inputValue('#track_path'), 'paper');
+  assert.ok(await page.locator('#track_path option[value=common-pole]').isDisabled());
+  const refusal = await page.textContent('#err-track_path');
+  if (refusal) {
+    assert.match(refusal, /^track_path: track\.model: /);
+    assert.match(await page.textContent('#status'), /Not recomputed/);
+    assert.equal(await summaryText(), text);
+    console.log(`[e2e] RFP-GA set on the paper path: refused by the core: ${refusal}`);
+  } else {
+    await waitForRun(n, 'RFP-GA set');
+    assert.match(await page.textContent('#status'), /paper form/);
+    console.log(`[e2e] weld peak at 80 km/h: VF/common-pole ${common} kN, RFP-GA/paper ${await maxForceKn()} kN`);
+  }
+  await page.screenshot({ path: join(shots, 'page-rfp-ga.png'), fullPage: true });
+
+  n = await runs();
+  await page.selectOption('#track', 'correa2012-table1.json');
+  await page.selectOption('#track_path', 'common-pole');
+  await page.fill('#flat_depth_mm', '2');
+  await page.fill('#flat_length_mm', '150');
+  await page.check('#flat_on');
+  await waitForRun(n, 'flat');
+  // A 2 mm × 150 mm flat (paper, Fig. 7) makes the wheel lose contact.
+  assert.match(await page.textContent('#sum-loss'), /^yes, \d+× in flight /);
+  assert.ok(await maxForceKn() > 300, 'impact after the flight');
+  await assertNoNaN();
+  await page.screenshot({ path: join(shots, 'page-flat.png'), fullPage: true });
+  n = await runs();
+  await page.uncheck('#flat_on');
+  await waitForRun(n, 'flat off');
+
+  // One re-simulation + redraw, 6 m at 80 km/h over the 5 mm synthetic weld.
+  const times = await page.evaluate(() => {
+    const t = [];
+    for (let k = 0; k < 40; k++) t.push(window.wheelrail.renderNow());
+    return t;
+  });
+  assert.ok(times.every(Number.isFinite), `a run failed: ${times}`);
+  const sorted = times.slice().sort((a, b) => a - b);
+  const median = sorted[Math.floor(sorted.length / 2)];
+  const sweep = await page.evaluate(() => {
+    const speeds = Array.from({ length: 20 }, (_, k) => 20 + 7 * k);
+    const t0 = performance.now();
+    const f = window.wheelrail.sweepSpeeds(speeds);
+    return { ms: performance.now() - t0, speeds, f };
+  });
+  assert.equal(sweep.f.length, 20);
+  assert.ok(sweep.f.every((f) => Number.isFinite(f) && f > 100), `sweep ${sweep.f}`);
+  console.log(`[e2e] re-simulation + redraw (6 m at 80 km/h, ${times.length} runs): median ${median.toFixed(1)} ms, ` +
+    `min ${sorted[0].toFixed(1)} ms, max ${sorted.at(-1).toFixed(1)} ms`);
+  console.log(`[e2e] 20-speed sweep ${sweep.speeds[0]}–${sweep.speeds.at(-1)} km/h: ${sweep.ms.toFixed(0)} ms; ` +
+    `max force ${sweep.f.map((f) => f.toFixed(1)).join(' ')} kN`);
+  // Interactive, loosely: well under a second per change.
+  assert.ok(median < 1000, `median ${median} ms`);
   assert.deepEqual(problems, []);
 });
 

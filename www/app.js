@@ -1,0 +1,559 @@
+// The browser calculator (issue #7): edit a weld profile and the inputs, see the
+// contact force and the displacements at once. All physics runs in the wasm
+// module (src/wasm.rs); this file only reads the form, keeps the profile being
+// edited (with undo/redo and localStorage), and calls the module.
+import init, { version, Calculator, ProfileView, parseProfileCsv } from '../pkg/wheelrail.js';
+
+const STORAGE_KEY = 'wheelrail.calculator.v1';
+/** Neighbours within this distance of a dragged sample follow it (raised cosine). */
+const BRUSH_MM = 20;
+/** Pick radius for dragging a sample, CSS px. */
+const PICK_CSS_PX = 12;
+/** Debounce of a full re-simulation after an input change, ms. */
+const DEBOUNCE_MS = 40;
+const NUMBER_FIELDS = ['speed_kmh', 'wheel_load_kn', 'unsprung_mass_kg', 'hertz_gn_per_m15',
+  'weld_position_fraction_of_bay', 'filter_mm', 'flat_depth_mm', 'flat_length_mm'];
+const FIELD_UNITS = { speed_kmh: 'km/h', wheel_load_kn: 'kN', unsprung_mass_kg: 'kg',
+  hertz_gn_per_m15: 'GN/m^1.5', weld_position_fraction_of_bay: 'fraction of the bay',
+  filter_mm: 'mm', flat_depth_mm: 'mm', flat_length_mm: 'mm' };
+
+const $ = (id) => document.getElementById(id);
+const form = $('inputs');
+const charts = { force: $('force-chart'), displacement: $('displacement-chart'), profile: $('profile-chart') };
+const status = $('status');
+
+/** The profile being edited, undo/redo stacks of earlier profiles. */
+const state = {
+  profile: { x_mm: [], r_mm: [] },
+  undo: [],
+  redo: [],
+  calculators: new Map(), // file → Calculator
+  calc: null,
+  profileMapping: null,
+  runs: 0,
+  lastMs: NaN,
+  drag: null,
+};
+
+// ---------------------------------------------------------------- formatting
+/** A number with `d` decimals, or an em dash for anything not finite: never "NaN" on the page. */
+function fmt(v, d) {
+  return Number.isFinite(v) ? v.toFixed(d) : '—';
+}
+
+function showStatus(text, isError = false) {
+  status.textContent = text;
+  status.classList.toggle('error', isError);
+}
+
+// ---------------------------------------------------------------- errors
+function clearErrors() {
+  for (const el of document.querySelectorAll('.field-error')) el.textContent = '';
+  for (const el of document.querySelectorAll('.invalid')) el.classList.remove('invalid');
+}
+
+/** Shows `message` next to the field it concerns (`field` as named by the wasm module). */
+function showError(field, message) {
+  const base = String(field ?? '').split(/[.[]/)[0];
+  const alias = { flat_depth_mm: 'flat', flat_length_mm: 'flat', csv_options: 'csv', chart: 'general', inputs: 'general' };
+  const key = alias[base] ?? base;
+  const slot = $(`err-${key}`) ?? $('err-general');
+  slot.textContent = slot.textContent ? `${slot.textContent}\n${message}` : message;
+  const input = $(base) ?? $(key);
+  if (input && input !== slot) input.classList.add('invalid');
+}
+
+/** Reports a thrown error: a panic (RuntimeError) is a bug and propagates. */
+function report(err, fallbackField) {
+  if (err instanceof WebAssembly.RuntimeError) throw err;
+  showError(err.field ?? fallbackField, err.message ?? String(err));
+}
+
+// ---------------------------------------------------------------- storage
+function save() {
+  const fields = {};
+  for (const el of form.elements) {
+    if (!el.id) continue;
+    fields[el.id] = el.type === 'checkbox' ? el.checked : el.value;
+  }
+  const sign = document.querySelector('input[name=csv-sign]:checked')?.value;
+  try {
+    localStorage.setItem(STORAGE_KEY, JSON.stringify({ fields, sign, profile: state.profile }));
+  } catch {
+    // Storage full or disabled: the page still works, it just forgets.
+  }
+}
+
+function restore() {
+  let saved;
+  try {
+    saved = JSON.parse(localStorage.getItem(STORAGE_KEY) ?? 'null');
+  } catch {
+    saved = null;
+  }
+  if (!saved || typeof saved !== 'object') return false;
+  for (const [id, value] of Object.entries(saved.fields ?? {})) {
+    const el = form.elements.namedItem(id);
+    if (!el || el instanceof RadioNodeList) continue;
+    if (el.type === 'checkbox') el.checked = Boolean(value);
+    else if (el.tagName === 'SELECT') {
+      if ([...el.options].some((o) => o.value === value)) el.value = value;
+    } else el.value = String(value);
+  }
+  const radio = document.querySelector(`input[name=csv-sign][value="${saved.sign}"]`);
+  if (radio) radio.checked = true;
+  const p = saved.profile;
+  if (p && Array.isArray(p.x_mm) && Array.isArray(p.r_mm) && p.x_mm.length === p.r_mm.length) {
+    state.profile = { x_mm: p.x_mm.map(Number), r_mm: p.r_mm.map(Number) };
+    return true;
+  }
+  return false;
+}
+
+// ---------------------------------------------------------------- data
+async function fetchText(url) {
+  const res = await fetch(url);
+  if (!res.ok) throw new Error(`${url}: HTTP ${res.status}`);
+  return res.text();
+}
+
+async function calculatorFor(file) {
+  if (!state.calculators.has(file)) {
+    state.calculators.set(file, new Calculator(await fetchText(`../data/fits/${file}`)));
+  }
+  return state.calculators.get(file);
+}
+
+async function exampleProfile(file) {
+  if (!file) return { x_mm: [], r_mm: [] };
+  const p = parseProfileCsv(await fetchText(`../data/welds/${file}`), { sign: 'dip_positive' });
+  return { x_mm: Array.from(p.x_mm), r_mm: Array.from(p.r_mm) };
+}
+
+// ---------------------------------------------------------------- profile edits
+function cloneProfile(p) {
+  return { x_mm: p.x_mm.slice(), r_mm: p.r_mm.slice() };
+}
+
+/** Replaces the profile, remembering the previous one for undo. */
+function commitProfile(next) {
+  state.undo.push(cloneProfile(state.profile));
+  if (state.undo.length > 200) state.undo.shift();
+  state.redo = [];
+  state.profile = next;
+  renderTable();
+  schedule(0);
+}
+
+function undo() {
+  if (!state.undo.length) return;
+  state.redo.push(state.profile);
+  state.profile = state.undo.pop();
+  renderTable();
+  schedule(0);
+}
+
+function redo() {
+  if (!state.redo.length) return;
+  state.undo.push(state.profile);
+  state.profile = state.redo.pop();
+  renderTable();
+  schedule(0);
+}
+
+function updateUndoButtons() {
+  $('undo').disabled = state.undo.length === 0;
+  $('redo').disabled = state.redo.length === 0;
+}
+
+function renderTable() {
+  const body = $('profile-table').tBodies[0];
+  const { x_mm: x, r_mm: r } = state.profile;
+  const rows = [];
+  for (let i = 0; i < x.length; i++) {
+    rows.push(`<tr><td>${i}</td>` +
+      `<td><input type="number" step="any" data-i="${i}" data-k="x_mm" value="${x[i]}" aria-label="x of point ${i} (mm)"></td>` +
+      `<td><input type="number" step="any" data-i="${i}" data-k="r_mm" value="${+r[i].toFixed(6)}" aria-label="r of point ${i} (mm, dip positive)"></td>` +
+      `<td><button type="button" data-del="${i}" aria-label="delete point ${i}">×</button></td></tr>`);
+  }
+  body.innerHTML = rows.join('');
+  updateUndoButtons();
+}
+
+// ---------------------------------------------------------------- inputs
+/** Reads the form into the wasm module's input object; empty fields are reported here. */
+function readInputs() {
+  const v = {};
+  let ok = true;
+  for (const id of NUMBER_FIELDS) {
+    const el = $(id);
+    v[id] = el.valueAsNumber;
+    const needed = !id.startsWith('flat_') || $('flat_on').checked;
+    if (needed && !Number.isFinite(v[id])) {
+      showError(id === 'flat_depth_mm' || id === 'flat_length_mm' ? 'flat' : id,
+        `${id}: enter a number (${FIELD_UNITS[id]})`);
+      el.classList.add('invalid');
+      ok = false;
+    }
+  }
+  const inputs = {
+    speed_kmh: v.speed_kmh,
+    wheel_load_kn: v.wheel_load_kn,
+    unsprung_mass_kg: v.unsprung_mass_kg,
+    hertz_gn_per_m15: v.hertz_gn_per_m15,
+    weld: state.profile.x_mm.length ? state.profile : null,
+    weld_position_fraction_of_bay: v.weld_position_fraction_of_bay,
+    filter_mm: v.filter_mm,
+    flat: $('flat_on').checked ? { depth_mm: v.flat_depth_mm, length_mm: v.flat_length_mm } : null,
+    track_path: $('track_path').value,
+  };
+  return ok ? inputs : null;
+}
+
+// ---------------------------------------------------------------- drawing
+/** Sizes a canvas's backing store to its CSS box × devicePixelRatio (only on change: it clears). */
+function fitBackingStore(canvas) {
+  const ratio = window.devicePixelRatio || 1;
+  const rect = canvas.getBoundingClientRect();
+  const width = Math.max(1, Math.round(rect.width * ratio));
+  const height = Math.max(1, Math.round(rect.height * ratio));
+  if (canvas.width !== width || canvas.height !== height) {
+    canvas.width = width;
+    canvas.height = height;
+  }
+  return ratio;
+}
+
+function drawProfile() {
+  const canvas = charts.profile;
+  const ratio = fitBackingStore(canvas);
+  const { x_mm, r_mm } = state.profile;
+  if (!x_mm.length) {
+    const ctx = canvas.getContext('2d');
+    ctx.fillStyle = '#fff';
+    ctx.fillRect(0, 0, canvas.width, canvas.height);
+    ctx.fillStyle = '#555';
+    ctx.font = `${14 * ratio}px sans-serif`;
+    ctx.fillText('Smooth rail: no weld profile (choose an example or paste a CSV)', 20 * ratio, 30 * ratio);
+    state.profileMapping = null;
+    return true;
+  }
+  let view;
+  try {
+    view = new ProfileView(x_mm, r_mm, $('filter_mm').valueAsNumber || 0);
+  } catch (err) {
+    report(err, 'weld');
+    return false;
+  }
+  try {
+    const d = state.drag;
+    let lo, hi;
+    if (d) {
+      // Hold the r axis while dragging (widened only if the point leaves it),
+      // so the pixel mapping stays put under the pointer.
+      const span = d.hi - d.lo;
+      lo = Math.min(d.lo, Math.min(...r_mm) - 0.05 * span);
+      hi = Math.max(d.hi, Math.max(...r_mm) + 0.05 * span);
+      d.lo = lo;
+      d.hi = hi;
+    }
+    state.profileMapping = view.draw(canvas, ratio, d?.index, lo, hi);
+  } finally {
+    view.free();
+  }
+  return true;
+}
+
+function showSummary(s) {
+  const set = (id, main, sub) => {
+    const el = $(id);
+    el.textContent = main;
+    const small = document.createElement('small');
+    small.textContent = sub;
+    el.append(' ', small);
+    el.title = `${main} ${sub}`; // the tile may cut a long text
+  };
+  set('sum-max-force', `${fmt(s.max_force_kn, 1)} kN`, `at x = ${fmt(s.max_force_x_m, 2)} m`);
+  const inc = s.dynamic_increment_percent;
+  set('sum-increment', `${inc >= 0 ? '+' : ''}${fmt(inc, 1)} %`, `over W = ${fmt(s.static_force_kn, 1)} kN`);
+  const loss = $('sum-loss');
+  if (s.contact_lost) {
+    const lengths = s.contact_losses.map((l) => (l.length_mm == null ? 'to the end' : `${fmt(l.length_mm, 1)} mm`));
+    set('sum-loss', `yes, ${s.contact_losses.length}×`, `in flight ${lengths.join(', ')}`);
+  } else {
+    set('sum-loss', 'no', `min force ${fmt(s.min_force_kn, 1)} kN`);
+  }
+  loss.classList.toggle('alert', s.contact_lost);
+  set('sum-rail', `${fmt(s.max_rail_displacement_mm, 3)} mm`, `at x = ${fmt(s.max_rail_displacement_x_m, 2)} m`);
+}
+
+function positionHint(bayM) {
+  const f = $('weld_position_fraction_of_bay').valueAsNumber;
+  $('position-hint').textContent = Number.isFinite(f) && bayM
+    ? `= ${fmt(f * bayM * 1000, 0)} mm after a sleeper, ${fmt((1 - f) * bayM * 1000, 0)} mm before the next (bay ${fmt(bayM * 1000, 0)} mm)`
+    : '';
+}
+
+/**
+ * Re-simulates and redraws everything, synchronously. Keeps the last good
+ * charts on bad input and shows why next to the field. Returns the time taken, ms.
+ */
+function render() {
+  const t0 = performance.now();
+  clearErrors();
+  updateUndoButtons();
+  const calc = state.calc;
+  positionHint(calc?.bayM);
+  const profileOk = drawProfile();
+  const inputs = readInputs();
+  save();
+  if (!calc || !inputs || !profileOk) {
+    showStatus('Not recomputed: fix the input marked in red (the charts show the last result).', true);
+    return NaN;
+  }
+  let out;
+  try {
+    out = calc.simulate(inputs);
+  } catch (err) {
+    report(err, 'general');
+    showStatus('Not recomputed: fix the input marked in red (the charts show the last result).', true);
+    return NaN;
+  }
+  try {
+    const r1 = fitBackingStore(charts.force);
+    out.drawForce(charts.force, r1);
+    const r2 = fitBackingStore(charts.displacement);
+    out.drawDisplacements(charts.displacement, r2);
+    showSummary(out.summary);
+  } catch (err) {
+    report(err, 'general');
+  } finally {
+    out.free();
+  }
+  const ms = performance.now() - t0;
+  state.runs += 1;
+  state.lastMs = ms;
+  showStatus(`Computed and drawn in ${fmt(ms, 0)} ms (${calc.trackId}, ${inputs.track_path} form, ` +
+    `6 m from x = 0 over a sleeper; the weld's deepest point at x = ${fmt((3 + inputs.weld_position_fraction_of_bay) * calc.bayM, 3)} m).`);
+  document.body.dataset.runs = String(state.runs);
+  document.body.dataset.ready = '1';
+  return ms;
+}
+
+let timer = 0;
+function schedule(delay = DEBOUNCE_MS) {
+  clearTimeout(timer);
+  timer = setTimeout(render, delay);
+}
+
+// ---------------------------------------------------------------- track choice
+async function selectTrack() {
+  const file = $('track').value;
+  try {
+    state.calc = await calculatorFor(file);
+  } catch (err) {
+    state.calc = null;
+    clearErrors();
+    report(err, 'track');
+    return;
+  }
+  // The paper's RFP–GA fits have one model per section: only the canonical form applies.
+  const common = $('track_path').querySelector('option[value="common-pole"]');
+  common.disabled = !state.calc.supportsCommonPole;
+  if (common.disabled) $('track_path').value = 'paper';
+  schedule(0);
+}
+
+// ---------------------------------------------------------------- dragging
+function pointerPx(e) {
+  const rect = charts.profile.getBoundingClientRect();
+  const ratio = window.devicePixelRatio || 1;
+  return [(e.clientX - rect.left) * ratio, (e.clientY - rect.top) * ratio];
+}
+
+const pxOfX = (m, x) => m.left_px + (x - m.x_left) / (m.x_right - m.x_left) * (m.right_px - m.left_px);
+const pxOfY = (m, y) => m.top_px + (y - m.y_top) / (m.y_bottom - m.y_top) * (m.bottom_px - m.top_px);
+const yOfPx = (m, py) => m.y_top + (py - m.top_px) / (m.bottom_px - m.top_px) * (m.y_bottom - m.y_top);
+
+function onPointerDown(e) {
+  const m = state.profileMapping;
+  if (!m || e.button !== 0) return;
+  const [px, py] = pointerPx(e);
+  const { x_mm: x, r_mm: r } = state.profile;
+  const pick = PICK_CSS_PX * (window.devicePixelRatio || 1);
+  let best = -1;
+  let bestD = Infinity;
+  for (let i = 0; i < x.length; i++) {
+    const d = Math.hypot(pxOfX(m, x[i]) - px, pxOfY(m, r[i]) - py);
+    if (d < bestD) { bestD = d; best = i; }
+  }
+  if (best < 0 || bestD > pick) return;
+  e.preventDefault();
+  charts.profile.setPointerCapture(e.pointerId);
+  charts.profile.classList.add('dragging');
+  state.drag = { index: best, before: cloneProfile(state.profile), mapping: m, y0: yOfPx(m, py),
+    lo: Math.min(m.y_top, m.y_bottom), hi: Math.max(m.y_top, m.y_bottom) };
+}
+
+function onPointerMove(e) {
+  const d = state.drag;
+  if (!d) return;
+  const [, py] = pointerPx(e);
+  // The pointer's travel in r, in the mapping of the drag's start.
+  const delta = yOfPx(d.mapping, py) - d.y0;
+  const x = d.before.x_mm;
+  const xi = x[d.index];
+  const r = d.before.r_mm.slice();
+  for (let j = 0; j < x.length; j++) {
+    const dist = Math.abs(x[j] - xi);
+    if (dist < BRUSH_MM) r[j] += delta * 0.5 * (1 + Math.cos(Math.PI * dist / BRUSH_MM));
+  }
+  state.profile = { x_mm: x.slice(), r_mm: r };
+  drawProfile();
+  schedule();
+}
+
+function onPointerUp(e) {
+  const d = state.drag;
+  if (!d) return;
+  state.drag = null;
+  charts.profile.classList.remove('dragging');
+  if (charts.profile.hasPointerCapture(e.pointerId)) charts.profile.releasePointerCapture(e.pointerId);
+  const moved = state.profile;
+  state.profile = d.before;
+  commitProfile(moved);
+}
+
+// ---------------------------------------------------------------- wiring
+async function main() {
+  try {
+    await init();
+  } catch (err) {
+    showStatus(`Failed to load the WebAssembly module: ${err.message}`, true);
+    throw err;
+  }
+  $('version').textContent = `v${version()}`;
+  const hadProfile = restore();
+
+  form.addEventListener('input', (e) => {
+    if (e.target.id === 'track' || e.target.id === 'example') return;
+    schedule();
+  });
+  form.addEventListener('submit', (e) => { e.preventDefault(); schedule(0); });
+  $('track').addEventListener('change', selectTrack);
+  $('example').addEventListener('change', async () => {
+    try {
+      commitProfile(await exampleProfile($('example').value));
+    } catch (err) {
+      report(err, 'weld');
+    }
+  });
+  $('reset').addEventListener('click', async () => {
+    try {
+      commitProfile(await exampleProfile($('example').value));
+    } catch (err) {
+      report(err, 'weld');
+    }
+  });
+  $('undo').addEventListener('click', undo);
+  $('redo').addEventListener('click', redo);
+  document.addEventListener('keydown', (e) => {
+    if (!(e.ctrlKey || e.metaKey) || e.target.matches('input, textarea, select')) return;
+    if (e.key === 'z' && !e.shiftKey) { e.preventDefault(); undo(); }
+    if (e.key === 'y' || (e.key === 'z' && e.shiftKey)) { e.preventDefault(); redo(); }
+  });
+
+  const table = $('profile-table');
+  table.addEventListener('input', (e) => {
+    const el = e.target;
+    if (!el.dataset.k) return;
+    const v = el.valueAsNumber;
+    if (!Number.isFinite(v)) {
+      clearErrors();
+      showError('weld', `weld: point ${el.dataset.i}: enter a number (mm)`);
+      el.classList.add('invalid');
+      return;
+    }
+    // Live edit; committed to the undo history on "change".
+    if (!state.drag && !state.editBefore) state.editBefore = cloneProfile(state.profile);
+    state.profile[el.dataset.k][Number(el.dataset.i)] = v;
+    schedule();
+  });
+  table.addEventListener('change', () => {
+    if (!state.editBefore) return;
+    state.undo.push(state.editBefore);
+    state.redo = [];
+    state.editBefore = null;
+    updateUndoButtons();
+  });
+  table.addEventListener('click', (e) => {
+    const i = e.target.dataset?.del;
+    if (i === undefined) return;
+    const p = cloneProfile(state.profile);
+    p.x_mm.splice(Number(i), 1);
+    p.r_mm.splice(Number(i), 1);
+    commitProfile(p);
+  });
+  $('add-row').addEventListener('click', () => {
+    const p = cloneProfile(state.profile);
+    const n = p.x_mm.length;
+    const step = n >= 2 ? p.x_mm[n - 1] - p.x_mm[n - 2] : 10;
+    p.x_mm.push(n ? p.x_mm[n - 1] + step : 0);
+    p.r_mm.push(0);
+    commitProfile(p);
+  });
+
+  $('csv-load').addEventListener('click', () => {
+    clearErrors();
+    const sign = document.querySelector('input[name=csv-sign]:checked').value;
+    let p;
+    try {
+      p = parseProfileCsv($('csv-text').value, { sign });
+    } catch (err) {
+      report(err, 'csv');
+      $('csv-text').classList.add('invalid');
+      return;
+    }
+    commitProfile({ x_mm: Array.from(p.x_mm), r_mm: Array.from(p.r_mm) });
+  });
+
+  charts.profile.addEventListener('pointerdown', onPointerDown);
+  charts.profile.addEventListener('pointermove', onPointerMove);
+  charts.profile.addEventListener('pointerup', onPointerUp);
+  charts.profile.addEventListener('pointercancel', onPointerUp);
+
+  let pending = 0;
+  new ResizeObserver(() => {
+    cancelAnimationFrame(pending);
+    pending = requestAnimationFrame(() => schedule(0));
+  }).observe(charts.force);
+
+  if (!hadProfile) {
+    try {
+      state.profile = await exampleProfile($('example').value);
+    } catch (err) {
+      report(err, 'weld');
+    }
+  }
+  renderTable();
+  await selectTrack();
+
+  // For tests and the curious: read-only views and timing hooks.
+  window.wheelrail = {
+    get profile() { return cloneProfile(state.profile); },
+    get profileMapping() { return state.profileMapping; },
+    get runs() { return state.runs; },
+    get history() { return { undo: state.undo.length, redo: state.redo.length, dragging: Boolean(state.drag) }; },
+    /** One synchronous re-simulation + redraw, ms. */
+    renderNow: render,
+    /** Max force (kN) at each speed (km/h), with the other inputs as in the form. */
+    sweepSpeeds(speeds) {
+      return Array.from(state.calc.sweepSpeeds(readInputs(), Float64Array.from(speeds)));
+    },
+    sweepPositions(fractions) {
+      return Array.from(state.calc.sweepPositions(readInputs(), Float64Array.from(fractions)));
+    },
+  };
+}
+
+main();
