@@ -714,6 +714,47 @@ pub fn profile_chart<'a>(
     }
 }
 
+/// A sweep chart: the largest contact force (kN) against a swept input
+/// (speed in km/h, weld position as a fraction of the bay), points joined,
+/// with the static load marked.
+pub fn sweep_chart<'a>(
+    x: &'a [f64],
+    max_force_kn: &'a [f64],
+    x_desc: &'a str,
+    static_kn: f64,
+    caption: String,
+) -> LineChart<'a> {
+    LineChart {
+        caption,
+        x_desc,
+        y_desc: "Largest contact force (kN)",
+        y_down: false,
+        lines: vec![Line {
+            label: "largest contact force",
+            x,
+            y: max_force_kn,
+            color: colors::BLUE,
+            width_css: 1.8,
+            dashed: false,
+        }],
+        markers: Some(Markers {
+            x,
+            y: max_force_kn,
+            color: colors::BLUE,
+            radius_css: 3.0,
+            highlight: None,
+        }),
+        h_refs: vec![(
+            static_kn,
+            format!("static load W = {} kN", short(static_kn)),
+        )],
+        v_marks: Vec::new(),
+        v_mark_label: "",
+        include_zero: false,
+        y_range: None,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -942,6 +983,24 @@ mod tests {
         ));
         let chart = force_chart(&[], &[], 100.0, vec![], String::new());
         assert_eq!(draw(&chart), Err(PlotError::Empty));
+    }
+
+    #[test]
+    fn sweep_chart_names_its_axes() {
+        let v = [40.0, 60.0, 80.0];
+        let f = [112.0, 118.0, 123.0];
+        let chart = sweep_chart(&v, &f, "Speed (km/h)", 100.0, "Sweep".into());
+        let (svg, m) = render(&chart, (800, 300), 1.0);
+        let texts = svg_texts(&svg);
+        for want in [
+            "Speed (km/h)",
+            "Largest contact force (kN)",
+            "static load W = 100 kN",
+        ] {
+            assert!(texts.contains(&want), "missing {want:?} in {texts:?}");
+        }
+        assert_eq!((m.x_left, m.x_right), (40.0, 80.0));
+        assert!(m.y_bottom < 100.0 && m.y_top > 123.0);
     }
 
     #[test]

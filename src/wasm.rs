@@ -1035,3 +1035,45 @@ pub fn parse_profile_csv_js(text: &str, options: JsValue) -> Result<JsValue, JsV
     js_sys::Reflect::set(&obj, &"r_mm".into(), &f64_array(profile.r_mm()))?;
     Ok(obj.into())
 }
+
+/// What a sweep varied: `"speed"` (x in km/h) or `"position"` (x as the
+/// fraction of the bay at which the weld's deepest point sits).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum SweepKind {
+    Speed,
+    Position,
+}
+
+/// Draws a sweep (from [`Calculator::sweep_speeds`] or
+/// [`Calculator::sweep_positions`]): `maxForceKn` against `x` (km/h for
+/// `kind` = "speed", fraction of the bay for "position"), the static load
+/// `staticKn` marked. Returns the pixel ↔ data mapping.
+#[wasm_bindgen(js_name = drawSweep)]
+pub fn draw_sweep(
+    canvas: &HtmlCanvasElement,
+    pixel_ratio: f64,
+    kind: JsValue,
+    x: Vec<f64>,
+    max_force_kn: Vec<f64>,
+    static_kn: f64,
+) -> Result<JsValue, JsValue> {
+    let kind: SweepKind =
+        serde_wasm_bindgen::from_value(kind).map_err(|e| InputError::new("kind", e))?;
+    let (x_desc, what) = match kind {
+        SweepKind::Speed => ("Speed V (km/h)", "speed"),
+        SweepKind::Position => (
+            "Deepest point of the weld in the bay (fraction of the sleeper spacing; 0 = over a sleeper)",
+            "weld position",
+        ),
+    };
+    let chart = plot::sweep_chart(
+        &x,
+        &max_force_kn,
+        x_desc,
+        static_kn,
+        format!("Largest contact force against {what}"),
+    );
+    let m = plot::draw_line_chart(backend(canvas)?, &chart, pixel_ratio).map_err(plot_err)?;
+    mapping_js(&m)
+}

@@ -551,3 +551,39 @@ fn draws_the_three_charts_sharp_with_a_usable_mapping() {
     assert!(field_and_message(err).1.contains("axis range"));
     c.remove();
 }
+
+#[wasm_bindgen_test]
+fn draws_a_sweep_and_refuses_bad_ones() {
+    let c = canvas(800, 300, 1.0);
+    let speeds = vec![40.0, 60.0, 80.0];
+    let m = wasm::draw_sweep(
+        &c,
+        1.0,
+        "speed".into(),
+        speeds.clone(),
+        vec![112.0, 118.0, 123.0],
+        100.0,
+    )
+    .unwrap();
+    assert_eq!((num(&m, "x_left"), num(&m, "x_right")), (40.0, 80.0));
+    let px = pixels(&c);
+    assert!(count(&px, c.width(), (0, c.width()), (0, c.height()), curve_blue) > 500);
+    let err = wasm::draw_sweep(
+        &c,
+        1.0,
+        "weight".into(),
+        speeds.clone(),
+        vec![1.0; 3],
+        100.0,
+    )
+    .err()
+    .unwrap();
+    assert_eq!(field_and_message(err).0, "kind");
+    let err = wasm::draw_sweep(&c, 1.0, "position".into(), speeds, vec![1.0; 2], 100.0)
+        .err()
+        .unwrap();
+    let (f, m) = field_and_message(err);
+    assert_eq!(f, "chart");
+    assert!(m.contains("3 x values but 2 y values"), "{m}");
+    c.remove();
+}

@@ -2,7 +2,7 @@
 // contact force and the displacements at once. All physics runs in the wasm
 // module (src/wasm.rs); this file only reads the form, keeps the profile being
 // edited (with undo/redo and localStorage), and calls the module.
-import init, { version, Calculator, ProfileView, parseProfileCsv } from '../pkg/wheelrail.js';
+import init, { version, Calculator, ProfileView, parseProfileCsv, drawSweep } from '../pkg/wheelrail.js';
 
 const STORAGE_KEY = 'wheelrail.calculator.v1';
 /** Neighbours within this distance of a dragged sample follow it (raised cosine). */
@@ -19,7 +19,7 @@ const FIELD_UNITS = { speed_kmh: 'km/h', wheel_load_kn: 'kN', unsprung_mass_kg: 
 
 const $ = (id) => document.getElementById(id);
 const form = $('inputs');
-const charts = { force: $('force-chart'), displacement: $('displacement-chart'), profile: $('profile-chart') };
+const charts = { force: $('force-chart'), displacement: $('displacement-chart'), profile: $('profile-chart'), sweep: $('sweep-chart') };
 const status = $('status');
 
 /** The profile being edited, undo/redo stacks of earlier profiles. */
@@ -55,7 +55,8 @@ function clearErrors() {
 /** Shows `message` next to the field it concerns (`field` as named by the wasm module). */
 function showError(field, message) {
   const base = String(field ?? '').split(/[.[]/)[0];
-  const alias = { flat_depth_mm: 'flat', flat_length_mm: 'flat', csv_options: 'csv', chart: 'general', inputs: 'general' };
+  const alias = { flat_depth_mm: 'flat', flat_length_mm: 'flat', csv_options: 'csv', chart: 'general', inputs: 'general',
+    speeds_kmh: 'sweep', fractions: 'sweep', kind: 'sweep' };
   const key = alias[base] ?? base;
   const slot = $(`err-${key}`) ?? $('err-general');
   slot.textContent = slot.textContent ? `${slot.textContent}\n${message}` : message;
@@ -346,6 +347,37 @@ function schedule(delay = DEBOUNCE_MS) {
   timer = setTimeout(render, delay);
 }
 
+// ---------------------------------------------------------------- sweeps
+/** Runs a sweep of `kind` ("speed" | "position") with the form's inputs and draws it. */
+function runSweep(kind) {
+  clearErrors();
+  const inputs = readInputs();
+  if (!inputs || !state.calc) return;
+  const xs = kind === 'speed'
+    ? Array.from({ length: 20 }, (_, k) => 20 + (140 * k) / 19)
+    : Array.from({ length: 20 }, (_, k) => k / 20);
+  const t0 = performance.now();
+  let f;
+  try {
+    f = kind === 'speed' ? state.calc.sweepSpeeds(inputs, xs) : state.calc.sweepPositions(inputs, xs);
+  } catch (err) {
+    report(err, 'sweep');
+    return;
+  }
+  const ms = performance.now() - t0;
+  try {
+    drawSweep(charts.sweep, fitBackingStore(charts.sweep), kind, xs, f, inputs.wheel_load_kn);
+  } catch (err) {
+    report(err, 'sweep');
+    return;
+  }
+  const k = f.indexOf(Math.max(...f));
+  const at = kind === 'speed' ? `${fmt(xs[k], 0)} km/h` : `${fmt(xs[k], 2)} of the bay`;
+  $('sweep-status').textContent = `${xs.length} runs in ${fmt(ms, 0)} ms; largest ${fmt(f[k], 1)} kN at ${at}. ` +
+    'Press again after changing the inputs.';
+  document.body.dataset.sweeps = String(Number(document.body.dataset.sweeps ?? 0) + 1);
+}
+
 // ---------------------------------------------------------------- track choice
 async function selectTrack() {
   const file = $('track').value;
@@ -516,6 +548,9 @@ async function main() {
     }
     commitProfile({ x_mm: Array.from(p.x_mm), r_mm: Array.from(p.r_mm) });
   });
+
+  $('sweep-speed').addEventListener('click', () => runSweep('speed'));
+  $('sweep-position').addEventListener('click', () => runSweep('position'));
 
   charts.profile.addEventListener('pointerdown', onPointerDown);
   charts.profile.addEventListener('pointermove', onPointerMove);

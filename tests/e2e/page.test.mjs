@@ -393,6 +393,20 @@ test('the paper track path and a flat run too; timings (printed)', async () => {
   assert.deepEqual(problems, []);
 });
 
+test('the sweep buttons draw the largest force against speed and weld position', async () => {
+  for (const kind of ['speed', 'position']) {
+    const before = await page.evaluate(() => Number(document.body.dataset.sweeps ?? 0));
+    await page.click(`#sweep-${kind}`);
+    await page.waitForFunction((n) => Number(document.body.dataset.sweeps ?? 0) > n, before, { timeout: 20_000 });
+    assert.match(await page.textContent('#sweep-status'), /^20 runs in \d+ ms; largest \d+\.\d kN at /);
+    assert.equal(await page.textContent('#err-sweep'), '');
+    assertChartDrawn(await canvasStats('sweep-chart'));
+    await page.locator('#sweep-chart').screenshot({ path: join(shots, `sweep-${kind}.png`) });
+  }
+  await assertNoNaN();
+  assert.deepEqual(problems, []);
+});
+
 test('no console errors, uncaught exceptions or failed requests', () => {
   assert.deepEqual(problems, []);
 });
