@@ -109,9 +109,8 @@ pub enum OrderSelection {
     /// with the method's full fit (VF: the whole pole iteration; RFP–GA: the
     /// GA over the weights of every section, whose fit with all weights 1
     /// says little about what the GA reaches), measuring e(n) = the worst
-    /// section's
-    /// **maximum** magnitude error |20·log10(|G|/|α|)| in dB over the
-    /// non-static lines at or above `from_hz`. Stop at the first n with
+    /// section's **maximum** magnitude error |20·log10(|G|/|α|)| in dB over
+    /// the non-static lines at or above `from_hz`. Stop at the first n with
     /// e(n) ≤ `target_max_db`, or after three orders in a row that do not
     /// lower the best e so far by 10 %. Then choose the *smallest* order
     /// tried with e ≤ max(`target_max_db`, 1.1 × the best e) (parsimony: the
@@ -273,7 +272,9 @@ pub struct RfpGaOptions {
     /// Choice from the Pareto front.
     pub pick: ParetoPick,
     /// The GA's first objective: how the fit of a weight vector is scored.
-    #[serde(default)]
+    /// Required in JSON (no default there): options written before it
+    /// existed meant [`GaErrorObjective::RelativeRms`], so a silent default
+    /// would change their meaning.
     pub error_objective: GaErrorObjective,
 }
 
