@@ -320,6 +320,13 @@ function render() {
     showStatus('Not recomputed: fix the input marked in red (the charts show the last result).', true);
     return NaN;
   }
+  // Kept (copied out of wasm) for the CSV export.
+  state.series = {
+    x_m: out.xM, force_kn: out.forceKn, wheel_mm: out.wheelMm, rail_mm: out.railMm,
+    irregularity_mm: out.irregularityMm, irregularity_raw_mm: out.irregularityRawMm,
+  };
+  state.seriesInputs = inputs;
+  $('export-series').disabled = false;
   try {
     const r1 = fitBackingStore(charts.force);
     out.drawForce(charts.force, r1);
@@ -345,6 +352,42 @@ let timer = 0;
 function schedule(delay = DEBOUNCE_MS) {
   clearTimeout(timer);
   timer = setTimeout(render, delay);
+}
+
+// ---------------------------------------------------------------- exports
+function download(name, text) {
+  const url = URL.createObjectURL(new Blob([text], { type: 'text/csv' }));
+  const a = document.createElement('a');
+  a.href = url;
+  a.download = name;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 1000);
+}
+
+/** The last result's series as CSV, with the inputs in # comment lines. */
+function seriesCsv() {
+  const s = state.series;
+  const i = state.seriesInputs;
+  const head = [
+    `# wheelrail v${version()} browser calculator: ${state.calc?.trackId} (${$('track').value}), ${i.track_path} form`,
+    `# speed_kmh=${i.speed_kmh} wheel_load_kn=${i.wheel_load_kn} unsprung_mass_kg=${i.unsprung_mass_kg} ` +
+      `hertz_gn_per_m15=${i.hertz_gn_per_m15} weld_position_fraction_of_bay=${i.weld_position_fraction_of_bay} ` +
+      `filter_mm=${i.filter_mm} flat=${i.flat ? `${i.flat.depth_mm}x${i.flat.length_mm} mm` : 'none'}`,
+    '# displacements positive down; irregularity positive = dip (raw: the weld samples as entered)',
+    'x_m,force_kn,wheel_mm,rail_mm,irregularity_mm,irregularity_raw_mm',
+  ];
+  const cols = ['x_m', 'force_kn', 'wheel_mm', 'rail_mm', 'irregularity_mm', 'irregularity_raw_mm'];
+  const rows = [];
+  for (let k = 0; k < s.x_m.length; k++) rows.push(cols.map((c) => +s[c][k].toPrecision(10)).join(','));
+  return `${head.concat(rows).join('\n')}\n`;
+}
+
+function profileCsv() {
+  const { x_mm, r_mm } = state.profile;
+  const rows = x_mm.map((x, k) => `${x},${r_mm[k]}`);
+  return `# weld profile edited in the wheelrail browser calculator; r positive = dip\nx_mm,r_mm\n${rows.join('\n')}\n`;
 }
 
 // ---------------------------------------------------------------- sweeps
@@ -549,6 +592,8 @@ async function main() {
     commitProfile({ x_mm: Array.from(p.x_mm), r_mm: Array.from(p.r_mm) });
   });
 
+  $('export-series').addEventListener('click', () => { if (state.series) download('wheelrail-series.csv', seriesCsv()); });
+  $('export-profile').addEventListener('click', () => download('wheelrail-weld-profile.csv', profileCsv()));
   $('sweep-speed').addEventListener('click', () => runSweep('speed'));
   $('sweep-position').addEventListener('click', () => runSweep('position'));
 

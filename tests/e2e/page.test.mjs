@@ -8,7 +8,7 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { createRequire } from 'node:module';
-import { mkdirSync, mkdtempSync, rmSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -404,6 +404,29 @@ test('the sweep buttons draw the largest force against speed and weld position',
     await page.locator('#sweep-chart').screenshot({ path: join(shots, `sweep-${kind}.png`) });
   }
   await assertNoNaN();
+  assert.deepEqual(problems, []);
+});
+
+test('the series and the profile download as CSV', async () => {
+  const [series] = await Promise.all([page.waitForEvent('download'), page.click('#export-series')]);
+  assert.equal(series.suggestedFilename(), 'wheelrail-series.csv');
+  const text = readFileSync(await series.path(), 'utf8');
+  const lines = text.trim().split('\n');
+  assert.match(lines[0], /^# wheelrail v\d+\.\d+\.\d+ browser calculator: correa2012-table1/);
+  assert.equal(lines[3], 'x_m,force_kn,wheel_mm,rail_mm,irregularity_mm,irregularity_raw_mm');
+  // 6 m every 1 mm: 6001 samples, all finite; forces near the static 100 kN.
+  const rows = lines.slice(4).map((l) => l.split(',').map(Number));
+  assert.equal(rows.length, 6001);
+  assert.ok(rows.every((r) => r.length === 6 && r.every(Number.isFinite)));
+  assert.equal(rows[0][0], 0);
+  assert.ok(Math.abs(rows[0][1] - 100) < 1, `force at x = 0: ${rows[0][1]} kN`);
+  const max = Math.max(...rows.map((r) => r[1]));
+  assert.ok(Math.abs(max - await maxForceKn()) < 1, `series max ${max} kN`);
+
+  const [profile] = await Promise.all([page.waitForEvent('download'), page.click('#export-profile')]);
+  const ptext = readFileSync(await profile.path(), 'utf8');
+  const p = await page.evaluate(() => window.wheelrail.profile);
+  assert.equal(ptext.trim().split('\n').length, p.x_mm.length + 2);
   assert.deepEqual(problems, []);
 });
 
