@@ -327,6 +327,7 @@ function render() {
   };
   state.seriesInputs = inputs;
   $('export-series').disabled = false;
+  fillSeriesTable(state.series);
   try {
     const r1 = fitBackingStore(charts.force);
     out.drawForce(charts.force, r1);
@@ -352,6 +353,16 @@ let timer = 0;
 function schedule(delay = DEBOUNCE_MS) {
   clearTimeout(timer);
   timer = setTimeout(render, delay);
+}
+
+/** A text alternative to the charts: every 100 mm (every 100th sample at the 1 mm step). */
+function fillSeriesTable(s) {
+  const rows = [];
+  for (let k = 0; k < s.x_m.length; k += 100) {
+    rows.push(`<tr><td>${fmt(s.x_m[k], 2)}</td><td>${fmt(s.force_kn[k], 2)}</td><td>${fmt(s.wheel_mm[k], 4)}</td>` +
+      `<td>${fmt(s.rail_mm[k], 4)}</td><td>${fmt(s.irregularity_mm[k], 4)}</td></tr>`);
+  }
+  $('series-table').tBodies[0].innerHTML = rows.join('');
 }
 
 // ---------------------------------------------------------------- exports

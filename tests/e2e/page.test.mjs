@@ -169,6 +169,9 @@ test('page loads the wasm module, simulates and draws all three charts', async (
   assert.match(await page.textContent('#sum-rail'), /^0\.\d{3} mm at x = \d\.\d\d m$/);
   await assertNoNaN();
   for (const stats of Object.values(await allCharts())) assertChartDrawn(stats);
+  // The charts' text alternative: 6 m every 100 mm.
+  assert.equal(await page.locator('#series-table tbody tr').count(), 61);
+  assert.match(await page.textContent('#series-table tbody tr:first-child'), /^0\.0099\.\d\d|^0\.00100\.\d\d/);
   assert.deepEqual(problems, []);
 });
 
