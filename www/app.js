@@ -85,12 +85,51 @@ function save() {
   }
 }
 
+/** The form fields and the profile as a URL fragment ("#v1&speed_kmh=80&…&profile=x:r,x:r"). */
+function permalink() {
+  const q = new URLSearchParams();
+  q.set('v', '1');
+  for (const el of form.elements) {
+    if (!el.id) continue;
+    q.set(el.id, el.type === 'checkbox' ? (el.checked ? '1' : '0') : el.value);
+  }
+  q.set('profile', state.profile.x_mm.map((x, k) => `${x}:${+state.profile.r_mm[k].toPrecision(8)}`).join(','));
+  return `${location.origin}${location.pathname}#${q.toString()}`;
+}
+
+/** A saved state from the URL fragment (see permalink), or null. */
+function fromHash() {
+  if (!location.hash.startsWith('#')) return null;
+  const q = new URLSearchParams(location.hash.slice(1));
+  if (q.get('v') !== '1') return null;
+  const fields = {};
+  for (const [k, v] of q) {
+    if (k === 'v' || k === 'profile') continue;
+    const el = form.elements.namedItem(k);
+    fields[k] = el?.type === 'checkbox' ? v === '1' : v;
+  }
+  const x_mm = [];
+  const r_mm = [];
+  for (const pair of (q.get('profile') ?? '').split(',').filter(Boolean)) {
+    const [x, r] = pair.split(':').map(Number);
+    x_mm.push(x);
+    r_mm.push(r);
+  }
+  return { fields, profile: { x_mm, r_mm } };
+}
+
 function restore() {
-  let saved;
-  try {
-    saved = JSON.parse(localStorage.getItem(STORAGE_KEY) ?? 'null');
-  } catch {
-    saved = null;
+  let saved = fromHash();
+  if (saved) {
+    // Applied once: from now on the page's own state (localStorage) is what a
+    // reload restores, so later edits are not undone by a stale link.
+    history.replaceState(null, '', `${location.pathname}${location.search}`);
+  } else {
+    try {
+      saved = JSON.parse(localStorage.getItem(STORAGE_KEY) ?? 'null');
+    } catch {
+      saved = null;
+    }
   }
   if (!saved || typeof saved !== 'object') return false;
   for (const [id, value] of Object.entries(saved.fields ?? {})) {
@@ -605,6 +644,11 @@ async function main() {
 
   $('export-series').addEventListener('click', () => { if (state.series) download('wheelrail-series.csv', seriesCsv()); });
   $('export-profile').addEventListener('click', () => download('wheelrail-weld-profile.csv', profileCsv()));
+  $('make-link').addEventListener('click', () => {
+    const link = permalink();
+    $('permalink').value = link;
+    $('permalink').select();
+  });
   $('sweep-speed').addEventListener('click', () => runSweep('speed'));
   $('sweep-position').addEventListener('click', () => runSweep('position'));
 

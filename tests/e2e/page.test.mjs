@@ -433,6 +433,39 @@ test('the series and the profile download as CSV', async () => {
   assert.deepEqual(problems, []);
 });
 
+test('a link carries the inputs and the profile', async () => {
+  const n = await runs();
+  await page.fill('#speed_kmh', '55');
+  await waitForRun(n, 'speed 55 km/h');
+  const text = await summaryText();
+  const profile = await page.evaluate(() => window.wheelrail.profile);
+  await page.click('#make-link');
+  const link = await page.inputValue('#permalink');
+  assert.match(link, /#v=1&/);
+  // Change the page (and so localStorage), then open the link: the link wins.
+  const m = await runs();
+  await page.fill('#speed_kmh', '120');
+  await waitForRun(m, 'speed 120 km/h');
+  const other = await context.newPage();
+  other.on('pageerror', (e) => problems.push(`uncaught exception (link page): ${e.message}`));
+  await other.goto(link, { waitUntil: 'load' });
+  await other.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 30_000 });
+  assert.equal(await other.inputValue('#speed_kmh'), '55');
+  assert.deepEqual(await other.evaluate(() => window.wheelrail.profile), JSON.parse(JSON.stringify(profile)));
+  await other.waitForTimeout(300);
+  assert.equal(await other.textContent('#summary'), text);
+  // The link is applied once: a later edit survives a reload of that page.
+  assert.equal(new URL(other.url()).hash, '');
+  const r = await other.evaluate(() => Number(document.body.dataset.runs));
+  await other.fill('#speed_kmh', '66');
+  await other.waitForFunction((k) => Number(document.body.dataset.runs) > k, r);
+  await other.reload({ waitUntil: 'load' });
+  await other.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 30_000 });
+  assert.equal(await other.inputValue('#speed_kmh'), '66');
+  await other.close();
+  assert.deepEqual(problems, []);
+});
+
 test('no console errors, uncaught exceptions or failed requests', () => {
   assert.deepEqual(problems, []);
 });
