@@ -141,6 +141,72 @@ fn causal_damping(track: &Track) -> Result<(f64, f64, f64), ReferenceError> {
     ))
 }
 
+/// The FE track's matrices for Newmark's average-acceleration method:
+/// C and M for the effective load, and K_eff = K + (2/Δt) C + (4/Δt²) M
+/// factorised once.
+struct Newmark {
+    c: crate::track::banded::Banded<f64>,
+    m: crate::track::banded::Banded<f64>,
+    keff: BandedLu<f64>,
+    dt: f64,
+}
+
+impl Newmark {
+    fn new(fe: &FeTrack, track: &Track, dt: f64) -> Result<Newmark, ReferenceError> {
+        let (beta, c_pad, c_ballast) = causal_damping(track)?;
+        let (kp, kb) = (track.pad.stiffness_n_per_m, track.ballast.stiffness_n_per_m);
+        let (a0, a1) = (4.0 / (dt * dt), 2.0 / dt);
+        let c = fe.assemble(|p| match p {
+            Part::RailStiffness => beta,
+            Part::Pad => c_pad,
+            Part::Ballast => c_ballast,
+            Part::RailMass | Part::SleeperMass => 0.0,
+        });
+        let m = fe.assemble(|p| match p {
+            Part::RailMass | Part::SleeperMass => 1.0,
+            _ => 0.0,
+        });
+        let keff = fe
+            .assemble(|p| match p {
+                Part::RailStiffness => 1.0 + a1 * beta,
+                Part::Pad => kp + a1 * c_pad,
+                Part::Ballast => kb + a1 * c_ballast,
+                Part::RailMass | Part::SleeperMass => a0,
+            })
+            .lu()
+            .ok_or(ReferenceError::Singular)?;
+        Ok(Newmark { c, m, keff, dt })
+    }
+
+    /// The effective load of the state (u, v, a) without the external force:
+    /// R = M((4/Δt²) u + (4/Δt) v + a) + C((2/Δt) u + v). `work` is scratch.
+    fn history_load(&self, u: &[f64], v: &[f64], a: &[f64], work: &mut [f64]) -> Vec<f64> {
+        let dt = self.dt;
+        for i in 0..u.len() {
+            work[i] = 4.0 / (dt * dt) * u[i] + 4.0 / dt * v[i] + a[i];
+        }
+        let mut r = self.m.mul_vec(work);
+        for i in 0..u.len() {
+            work[i] = 2.0 / dt * u[i] + v[i];
+        }
+        for (ri, ci) in r.iter_mut().zip(self.c.mul_vec(work)) {
+            *ri += ci;
+        }
+        r
+    }
+
+    /// Updates (u, v, a) in place to the new displacement `u_new` at
+    /// index i: a' = (4/Δt²)(u' − u) − (4/Δt) v − a, v' = v + Δt/2 (a + a').
+    #[inline]
+    fn advance(&self, i: usize, u_new: f64, u: &mut [f64], v: &mut [f64], a: &mut [f64]) {
+        let dt = self.dt;
+        let an = 4.0 / (dt * dt) * (u_new - u[i]) - 4.0 / dt * v[i] - a[i];
+        v[i] += dt / 2.0 * (a[i] + an);
+        a[i] = an;
+        u[i] = u_new;
+    }
+}
+
 /// The contact point inside the mesh: element, local coordinate, the four
 /// DOFs and shape-function values, and the bubble flexibility.
 struct Contact4 {
@@ -205,7 +271,7 @@ pub fn simulate_reference(
     options: &ReferenceOptions,
 ) -> Result<SimResult, ReferenceError> {
     track.validate()?;
-    let (beta, c_pad, c_ballast) = causal_damping(track)?;
+    causal_damping(track)?; // refuse hysteretic tracks before meshing
     run.validate()?;
     if !(options.dt_s.is_finite() && options.dt_s > 0.0) {
         return Err(ReferenceError::Option {
@@ -232,28 +298,10 @@ pub fn simulate_reference(
         Part::Ballast => kb,
         Part::RailMass | Part::SleeperMass => 0.0,
     });
-    let c = fe.assemble(|p| match p {
-        Part::RailStiffness => beta,
-        Part::Pad => c_pad,
-        Part::Ballast => c_ballast,
-        Part::RailMass | Part::SleeperMass => 0.0,
-    });
-    let m = fe.assemble(|p| match p {
-        Part::RailMass | Part::SleeperMass => 1.0,
-        _ => 0.0,
-    });
     let dt = options.dt_s;
-    let (a0, a1) = (4.0 / (dt * dt), 2.0 / dt);
-    let keff = fe
-        .assemble(|p| match p {
-            Part::RailStiffness => 1.0 + a1 * beta,
-            Part::Pad => kp + a1 * c_pad,
-            Part::Ballast => kb + a1 * c_ballast,
-            Part::RailMass | Part::SleeperMass => a0,
-        })
-        .lu()
-        .ok_or(ReferenceError::Singular)?;
-    let kstat = k.clone().lu().ok_or(ReferenceError::Singular)?;
+    let nm = Newmark::new(&fe, track, dt)?;
+    let keff = &nm.keff;
+    let kstat = k.lu().ok_or(ReferenceError::Singular)?;
 
     let profile = run.irregularity.prepare()?;
     let veh = &run.vehicle;
@@ -307,7 +355,6 @@ pub fn simulate_reference(
     let mut in_contact = true;
     let mut prev = (0.0, x_start, xw, y, profile.r_m(x_start), f, delta0);
     let mut ext = Extremes::new(x_start, f, y, xw);
-    let mut rhs = vec![0.0; n];
     let mut work = vec![0.0; n];
     let mut solves = 0u64;
     for step in 1..=steps {
@@ -315,25 +362,14 @@ pub fn simulate_reference(
         let x = x_start + speed * t;
         let cp = Contact4::at(&fe, h_uniform, mesh_x0, x, ei, kga);
         if cached.as_ref().is_none_or(|(e, _)| *e != cp.element) {
-            cached = Some((cp.element, unit_solves(&keff, cp.dofs)));
+            cached = Some((cp.element, unit_solves(keff, cp.dofs)));
             solves += 4;
         }
         let cols = match &cached {
             Some((_, c)) => c,
             None => return Err(ReferenceError::Singular),
         };
-        // R = M(a0 u + (4/Δt) v + a) + C(a1 u + v)
-        for i in 0..n {
-            work[i] = a0 * u[i] + 4.0 / dt * v[i] + a[i];
-        }
-        let rm = m.mul_vec(&work);
-        for i in 0..n {
-            work[i] = a1 * u[i] + v[i];
-        }
-        let rc = c.mul_vec(&work);
-        for i in 0..n {
-            rhs[i] = rm[i] + rc[i];
-        }
+        let mut rhs = nm.history_load(&u, &v, &a, &mut work);
         keff.solve_in_place(&mut rhs);
         solves += 1;
         let y0 = dot4(&cp, &rhs);
@@ -353,11 +389,7 @@ pub fn simulate_reference(
             for (k, nk) in cp.n.iter().enumerate() {
                 g += nk * cols[k][i];
             }
-            let un = rhs[i] + fnew * g;
-            let an = a0 * (un - u[i]) - 4.0 / dt * v[i] - a[i];
-            v[i] += dt / 2.0 * (a[i] + an);
-            a[i] = an;
-            u[i] = un;
+            nm.advance(i, rhs[i] + fnew * g, &mut u, &mut v, &mut a);
         }
         let xw_new = big_a - dt * dt / (4.0 * mw) * fnew;
         let aw_new = (w_load - fnew) / mw;
@@ -454,7 +486,7 @@ pub fn harmonic_receptance(
     options: &ReferenceOptions,
 ) -> Result<crate::C64, ReferenceError> {
     track.validate()?;
-    let (beta, c_pad, c_ballast) = causal_damping(track)?;
+    causal_damping(track)?; // refuse hysteretic tracks before meshing
     if !(freq_hz.is_finite() && freq_hz > 0.0)
         || measure_cycles == 0
         || total_cycles <= ramp_cycles + measure_cycles
@@ -471,28 +503,8 @@ pub fn harmonic_receptance(
     let h_uniform = l / options.elements_per_bay as f64;
     let beam = track.beam(0.0);
     let cp = Contact4::at(&fe, h_uniform, fe.node_x[0], x_m, beam.ei.re, beam.kga.re);
-    let (kp, kb) = (track.pad.stiffness_n_per_m, track.ballast.stiffness_n_per_m);
     let dt = options.dt_s;
-    let (a0, a1) = (4.0 / (dt * dt), 2.0 / dt);
-    let c = fe.assemble(|p| match p {
-        Part::RailStiffness => beta,
-        Part::Pad => c_pad,
-        Part::Ballast => c_ballast,
-        _ => 0.0,
-    });
-    let m = fe.assemble(|p| match p {
-        Part::RailMass | Part::SleeperMass => 1.0,
-        _ => 0.0,
-    });
-    let keff = fe
-        .assemble(|p| match p {
-            Part::RailStiffness => 1.0 + a1 * beta,
-            Part::Pad => kp + a1 * c_pad,
-            Part::Ballast => kb + a1 * c_ballast,
-            Part::RailMass | Part::SleeperMass => a0,
-        })
-        .lu()
-        .ok_or(ReferenceError::Singular)?;
+    let nm = Newmark::new(&fe, track, dt)?;
     let n = fe.n_dof;
     let omega = 2.0 * std::f64::consts::PI * freq_hz;
     let period = 1.0 / freq_hz;
@@ -511,26 +523,13 @@ pub fn harmonic_receptance(
             1.0
         };
         let force = env * (omega * t).sin();
-        for i in 0..n {
-            work[i] = a0 * u[i] + 4.0 / dt * v[i] + a[i];
-        }
-        let mut rhs = m.mul_vec(&work);
-        for i in 0..n {
-            work[i] = a1 * u[i] + v[i];
-        }
-        let rc = c.mul_vec(&work);
-        for i in 0..n {
-            rhs[i] += rc[i];
-        }
+        let mut rhs = nm.history_load(&u, &v, &a, &mut work);
         for (d, nv) in cp.dofs.iter().zip(cp.n) {
             rhs[*d] += nv * force;
         }
-        keff.solve_in_place(&mut rhs);
-        for i in 0..n {
-            let an = a0 * (rhs[i] - u[i]) - 4.0 / dt * v[i] - a[i];
-            v[i] += dt / 2.0 * (a[i] + an);
-            a[i] = an;
-            u[i] = rhs[i];
+        nm.keff.solve_in_place(&mut rhs);
+        for (i, &un) in rhs.iter().enumerate() {
+            nm.advance(i, un, &mut u, &mut v, &mut a);
         }
         if step > measure_from {
             let y = dot4(&cp, &u) + cp.bubble * force;
