@@ -755,6 +755,126 @@ pub fn sweep_chart<'a>(
     }
 }
 
+/// One curve of a [`ReceptanceChart`]: |α(f)| in m/N.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MagnitudeLine<'a> {
+    /// Legend text.
+    pub label: String,
+    /// |α| at each frequency, m/N (> 0).
+    pub magnitude_m_per_n: &'a [f64],
+    /// Colour.
+    pub color: RGBColor,
+    /// Dashed (the fit) or solid (the exact receptance).
+    pub dashed: bool,
+}
+
+/// The fit view: receptance magnitudes against frequency on log–log axes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReceptanceChart<'a> {
+    /// Title.
+    pub caption: String,
+    /// Frequencies, Hz (> 0, increasing).
+    pub freq_hz: &'a [f64],
+    /// The curves.
+    pub lines: Vec<MagnitudeLine<'a>>,
+}
+
+/// Draws a [`ReceptanceChart`] (log–log) onto `backend`; see
+/// [`draw_line_chart`] for sizes and the pixel ratio.
+pub fn draw_receptance_chart<DB: DrawingBackend>(
+    backend: DB,
+    chart: &ReceptanceChart,
+    pixel_ratio: f64,
+) -> Result<(), PlotError> {
+    let pr = check_pixel_ratio(pixel_ratio)?;
+    let (width, height) = backend.get_size();
+    if width < MIN_CHART_PX || height < MIN_CHART_PX {
+        return Err(PlotError::TooSmall {
+            width,
+            height,
+            min: MIN_CHART_PX,
+        });
+    }
+    let f = chart.freq_hz;
+    for l in &chart.lines {
+        if l.magnitude_m_per_n.len() != f.len() {
+            return Err(PlotError::LengthMismatch {
+                series: l.label.clone(),
+                x_len: f.len(),
+                y_len: l.magnitude_m_per_n.len(),
+            });
+        }
+        if l.magnitude_m_per_n
+            .iter()
+            .any(|m| !(m.is_finite() && *m > 0.0))
+        {
+            return Err(PlotError::NonFinite(l.label.clone()));
+        }
+    }
+    let (f_lo, f_hi) = extent([("frequency", f)].into_iter())?;
+    let (m_lo, m_hi) = extent(
+        chart
+            .lines
+            .iter()
+            .map(|l| (l.label.as_str(), l.magnitude_m_per_n)),
+    )?;
+    if !(f_lo > 0.0 && f_hi > f_lo) {
+        return Err(PlotError::InvalidRange { lo: f_lo, hi: f_hi });
+    }
+    let px = |css: f64| (css * pr).round().max(1.0) as u32;
+    let font = |css: f64| ("sans-serif", css * pr);
+    let root = backend.into_drawing_area();
+    root.fill(&WHITE).map_err(draw_err)?;
+    let mut ctx = ChartBuilder::on(&root)
+        .caption(&chart.caption, font(17.0))
+        .margin(px(10.0))
+        .margin_right(px(24.0))
+        .x_label_area_size(px(48.0))
+        .y_label_area_size(px(78.0))
+        .build_cartesian_2d(
+            (f_lo..f_hi).log_scale(),
+            (m_lo / 1.3..m_hi * 1.3).log_scale(),
+        )
+        .map_err(draw_err)?;
+    ctx.configure_mesh()
+        .x_desc("Frequency f (Hz)")
+        .y_desc("Receptance magnitude |α| (m/N)")
+        .label_style(font(13.0))
+        .axis_desc_style(font(14.0))
+        .axis_style(BLACK.stroke_width(px(1.0)))
+        .bold_line_style(RGBColor(215, 215, 215).stroke_width(px(1.0)))
+        .light_line_style(RGBColor(240, 240, 240).stroke_width(px(1.0)))
+        .set_all_tick_mark_size(px(4.0))
+        .x_label_formatter(&|v| short(*v))
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .draw()
+        .map_err(draw_err)?;
+    for l in &chart.lines {
+        let style = l.color.stroke_width(px(if l.dashed { 2.0 } else { 1.5 }));
+        let pts = f.iter().copied().zip(l.magnitude_m_per_n.iter().copied());
+        let ann = if l.dashed {
+            ctx.draw_series(DashedLineSeries::new(pts, px(6.0), px(4.0), style))
+                .map_err(draw_err)?
+        } else {
+            ctx.draw_series(LineSeries::new(pts, style))
+                .map_err(draw_err)?
+        };
+        ann.label(l.label.as_str())
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style));
+    }
+    ctx.configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .label_font(font(12.0))
+        .margin(px(6.0))
+        .legend_area_size(px(26.0))
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(190, 190, 190))
+        .draw()
+        .map_err(draw_err)?;
+    root.present().map_err(draw_err)?;
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1001,6 +1121,56 @@ mod tests {
         }
         assert_eq!((m.x_left, m.x_right), (40.0, 80.0));
         assert!(m.y_bottom < 100.0 && m.y_top > 123.0);
+    }
+
+    #[test]
+    fn receptance_chart_is_log_log_with_units() {
+        let f: Vec<f64> = (0..50).map(|i| 10f64 * 1.1f64.powi(i)).collect();
+        let a: Vec<f64> = f.iter().map(|f| 1e-8 / (1.0 + f / 100.0)).collect();
+        let b: Vec<f64> = a.iter().map(|v| v * 1.05).collect();
+        let chart = ReceptanceChart {
+            caption: "Fit".into(),
+            freq_hz: &f,
+            lines: vec![
+                MagnitudeLine {
+                    label: "exact".into(),
+                    magnitude_m_per_n: &a,
+                    color: colors::BLUE,
+                    dashed: false,
+                },
+                MagnitudeLine {
+                    label: "fit".into(),
+                    magnitude_m_per_n: &b,
+                    color: colors::ORANGE,
+                    dashed: true,
+                },
+            ],
+        };
+        let mut svg = String::new();
+        draw_receptance_chart(SVGBackend::with_string(&mut svg, (900, 300)), &chart, 1.0).unwrap();
+        let texts = svg_texts(&svg);
+        for want in [
+            "Frequency f (Hz)",
+            "Receptance magnitude |α| (m/N)",
+            "exact",
+            "fit",
+        ] {
+            assert!(texts.contains(&want), "missing {want:?} in {texts:?}");
+        }
+        let bad = [0.0; 50];
+        let chart = ReceptanceChart {
+            caption: String::new(),
+            freq_hz: &f,
+            lines: vec![MagnitudeLine {
+                label: "zero".into(),
+                magnitude_m_per_n: &bad,
+                color: colors::BLUE,
+                dashed: false,
+            }],
+        };
+        let mut svg = String::new();
+        let err = draw_receptance_chart(SVGBackend::with_string(&mut svg, (900, 300)), &chart, 1.0);
+        assert_eq!(err, Err(PlotError::NonFinite("zero".into())));
     }
 
     #[test]

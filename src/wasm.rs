@@ -662,6 +662,107 @@ impl Calculator {
         matches!(self.core.set.model, BayModel::SharedPoles(_))
     }
 
+    /// Draws the fit view: the fitted receptance magnitude (dashed) against
+    /// the exact periodic one (solid) at the sleeper and at midspan, 5 Hz to
+    /// the top of the fit band, log–log. Returns `{ sections: [{ x_m,
+    /// rms_relative_percent, magnitude_rms_db, phase_rms_deg }] }` (the set's
+    /// stored fit errors; the first is the weighted complex relative RMS) for
+    /// the sections drawn.
+    #[wasm_bindgen(js_name = drawFitView)]
+    pub fn draw_fit_view(
+        &self,
+        canvas: &HtmlCanvasElement,
+        pixel_ratio: f64,
+    ) -> Result<JsValue, JsValue> {
+        let set = &self.core.set;
+        let n = set.sections_x_m.len();
+        let picks = [0, n - 1];
+        let f_hi = set.band_hz[1].max(100.0);
+        let freq = crate::track::receptance::logspace(5.0, f_hi, 240);
+        let exact =
+            crate::track::receptance::periodic(&crate::track::receptance::ReceptanceProblem {
+                track: set.track.clone(),
+                positions_m: picks.iter().map(|&j| set.sections_x_m[j]).collect(),
+                freq_hz: freq.clone(),
+            })
+            .map_err(|e| InputError::new("track", e))?;
+        let mut mags: Vec<(String, Vec<f64>, bool, plotters::style::RGBColor)> = Vec::new();
+        #[derive(Serialize)]
+        struct Section {
+            x_m: f64,
+            rms_relative_percent: Option<f64>,
+            magnitude_rms_db: Option<f64>,
+            phase_rms_deg: Option<f64>,
+        }
+        let mut sections = Vec::new();
+        for (k, &j) in picks.iter().enumerate() {
+            let x = set.sections_x_m[j];
+            let what = if j == 0 { "sleeper" } else { "midspan" };
+            let color = if k == 0 {
+                plot::colors::BLUE
+            } else {
+                plot::colors::ORANGE
+            };
+            let fit: Vec<f64> = freq
+                .iter()
+                .map(|&f| set.eval(j, f).map(|a| a.norm()))
+                .collect::<Result<_, _>>()
+                .map_err(|e| InputError::new("track", e))?;
+            let errors = set.errors.get(j);
+            let rms = errors.map(|e| 100.0 * e.rms_relative);
+            let overall = errors.and_then(|e| e.overall.as_ref());
+            let (mag_db, phase_deg) = (
+                overall.map(|o| o.mag_rms_db),
+                overall.map(|o| o.phase_rms_deg),
+            );
+            mags.push((
+                format!("exact, {what} (x = {} m)", short_num(x)),
+                exact.alpha[k].iter().map(|a| a.norm()).collect(),
+                false,
+                color,
+            ));
+            mags.push((
+                match (mag_db, phase_deg) {
+                    (Some(m), Some(p)) => {
+                        format!("fit, {what} (RMS |α| {m:.2} dB, phase {p:.1}°)")
+                    }
+                    _ => format!("fit, {what}"),
+                },
+                fit,
+                true,
+                color,
+            ));
+            sections.push(Section {
+                x_m: x,
+                rms_relative_percent: rms,
+                magnitude_rms_db: mag_db,
+                phase_rms_deg: phase_deg,
+            });
+        }
+        let chart = plot::ReceptanceChart {
+            caption: format!(
+                "Fit view: {} ({:?}, order {}, {} sections)",
+                set.track.id, set.method, set.order, n
+            ),
+            freq_hz: &freq,
+            lines: mags
+                .iter()
+                .map(|(label, m, dashed, color)| plot::MagnitudeLine {
+                    label: label.clone(),
+                    magnitude_m_per_n: m,
+                    color: *color,
+                    dashed: *dashed,
+                })
+                .collect(),
+        };
+        plot::draw_receptance_chart(backend(canvas)?, &chart, pixel_ratio).map_err(plot_err)?;
+        #[derive(Serialize)]
+        struct Out {
+            sections: Vec<Section>,
+        }
+        to_js(&Out { sections })
+    }
+
     /// Runs the wheel over the track (see the module docs for `inputs`).
     pub fn simulate(&mut self, inputs: JsValue) -> Result<SimOutput, JsValue> {
         let inputs = CalculatorInputs::from_js(inputs)?;

@@ -587,3 +587,23 @@ fn draws_a_sweep_and_refuses_bad_ones() {
     assert!(m.contains("3 x values but 2 y values"), "{m}");
     c.remove();
 }
+
+#[wasm_bindgen_test]
+fn draws_the_fit_view() {
+    let calc = wasm::Calculator::new(TABLE1).unwrap();
+    let c = canvas(900, 300, 2.0);
+    let out = calc.draw_fit_view(&c, 2.0).unwrap();
+    let sections = Array::from(&get(&out, "sections"));
+    assert_eq!(sections.length(), 2);
+    assert_eq!(num(&sections.get(0), "x_m"), 0.0);
+    assert!((num(&sections.get(1), "x_m") - 0.3).abs() < 1e-12);
+    for k in 0..2 {
+        let rms = num(&sections.get(k), "rms_relative_percent");
+        assert!((0.0..50.0).contains(&rms), "rms {rms} %");
+        let db = num(&sections.get(k), "magnitude_rms_db");
+        assert!((0.0..3.0).contains(&db), "{db} dB");
+    }
+    let px = pixels(&c);
+    assert!(count(&px, c.width(), (0, c.width()), (0, c.height()), curve_blue) > 1000);
+    c.remove();
+}

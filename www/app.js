@@ -19,7 +19,8 @@ const FIELD_UNITS = { speed_kmh: 'km/h', wheel_load_kn: 'kN', unsprung_mass_kg: 
 
 const $ = (id) => document.getElementById(id);
 const form = $('inputs');
-const charts = { force: $('force-chart'), displacement: $('displacement-chart'), profile: $('profile-chart'), sweep: $('sweep-chart') };
+const charts = { force: $('force-chart'), displacement: $('displacement-chart'), profile: $('profile-chart'), sweep: $('sweep-chart'),
+  fit: $('fit-chart') };
 const status = $('status');
 
 /** The profile being edited, undo/redo stacks of earlier profiles. */
@@ -471,6 +472,24 @@ function runSweep(kind) {
   document.body.dataset.sweeps = String(Number(document.body.dataset.sweeps ?? 0) + 1);
 }
 
+// ---------------------------------------------------------------- fit view
+/** Draws the fit view of the current track, if its panel is open. */
+function drawFit() {
+  if (!$('fit-details').open || !state.calc) return;
+  $('err-fit').textContent = '';
+  const t0 = performance.now();
+  try {
+    const out = state.calc.drawFitView(charts.fit, fitBackingStore(charts.fit));
+    const parts = out.sections.map((s) => `x = ${fmt(s.x_m, 2)} m: RMS |α| error ${fmt(s.magnitude_rms_db, 2)} dB, ` +
+      `phase ${fmt(s.phase_rms_deg, 1)}°, complex ${fmt(s.rms_relative_percent, 1)} %`);
+    $('fit-status').textContent = `${state.calc.trackId}: ${parts.join('; ')} (drawn in ${fmt(performance.now() - t0, 0)} ms). ` +
+      'Solid: the exact periodic receptance of the track; dashed: the fitted rational model the simulation uses.';
+    document.body.dataset.fits = String(Number(document.body.dataset.fits ?? 0) + 1);
+  } catch (err) {
+    report(err, 'fit');
+  }
+}
+
 // ---------------------------------------------------------------- track choice
 async function selectTrack() {
   const file = $('track').value;
@@ -487,6 +506,7 @@ async function selectTrack() {
   common.disabled = !state.calc.supportsCommonPole;
   if (common.disabled) $('track_path').value = 'paper';
   schedule(0);
+  drawFit();
 }
 
 // ---------------------------------------------------------------- dragging
@@ -649,6 +669,7 @@ async function main() {
     $('permalink').value = link;
     $('permalink').select();
   });
+  $('fit-details').addEventListener('toggle', drawFit);
   $('sweep-speed').addEventListener('click', () => runSweep('speed'));
   $('sweep-position').addEventListener('click', () => runSweep('position'));
 

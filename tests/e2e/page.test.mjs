@@ -466,6 +466,17 @@ test('a link carries the inputs and the profile', async () => {
   assert.deepEqual(problems, []);
 });
 
+test('the fit view draws the fitted against the exact receptance', async () => {
+  await page.click('#fit-details summary');
+  await page.waitForFunction(() => Number(document.body.dataset.fits ?? 0) > 0, null, { timeout: 20_000 });
+  assert.match(await page.textContent('#fit-status'),
+    /^correa2012-table1: x = 0\.00 m: RMS \|α\| error \d+\.\d\d dB, phase \d+\.\d°, complex \d+\.\d %; x = 0\.30 m: /);
+  assert.equal(await page.textContent('#err-fit'), '');
+  assertChartDrawn(await canvasStats('fit-chart'));
+  await page.locator('#fit-chart').screenshot({ path: join(shots, 'fit-chart.png') });
+  assert.deepEqual(problems, []);
+});
+
 test('no console errors, uncaught exceptions or failed requests', () => {
   assert.deepEqual(problems, []);
 });
