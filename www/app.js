@@ -382,8 +382,11 @@ function render() {
   const ms = performance.now() - t0;
   state.runs += 1;
   state.lastMs = ms;
+  const at = `x = ${fmt((3 + inputs.weld_position_fraction_of_bay) * calc.bayM, 3)} m`;
+  const where = [inputs.weld ? `the weld's deepest point at ${at}` : 'smooth rail',
+    inputs.flat ? `the flat met at ${at}` : ''].filter(Boolean).join(', ');
   showStatus(`Computed and drawn in ${fmt(ms, 0)} ms (${calc.trackId}, ${inputs.track_path} form, ` +
-    `6 m from x = 0 over a sleeper; the weld's deepest point at x = ${fmt((3 + inputs.weld_position_fraction_of_bay) * calc.bayM, 3)} m).`);
+    `6 m from x = 0 over a sleeper; ${where}).`);
   document.body.dataset.runs = String(state.runs);
   document.body.dataset.ready = '1';
   return ms;
