@@ -627,14 +627,16 @@ pub fn displacement_chart<'a>(
         x_desc: "Contact position along the track x (m); S = sleeper",
         y_desc: "Displacement (mm), positive down",
         y_down: true,
+        // The surface first, so the rail line is drawn over it where they
+        // coincide (everywhere but at the irregularity).
         lines: vec![
             Line {
-                label: "wheel x_w",
+                label: "rail surface y + r",
                 x: x_m,
-                y: wheel_mm,
-                color: colors::ORANGE,
-                width_css: 1.8,
-                dashed: true,
+                y: rail_surface_mm,
+                color: colors::GREEN,
+                width_css: 1.2,
+                dashed: false,
             },
             Line {
                 label: "rail y",
@@ -645,12 +647,12 @@ pub fn displacement_chart<'a>(
                 dashed: false,
             },
             Line {
-                label: "rail surface y + r",
+                label: "wheel x_w",
                 x: x_m,
-                y: rail_surface_mm,
-                color: colors::GREEN,
-                width_css: 1.2,
-                dashed: false,
+                y: wheel_mm,
+                color: colors::ORANGE,
+                width_css: 1.8,
+                dashed: true,
             },
         ],
         markers: None,

@@ -462,6 +462,7 @@ function runSweep(kind) {
     return;
   }
   const ms = performance.now() - t0;
+  $('sweep-figure').hidden = false; // shown from the first sweep on (no blank box before)
   try {
     drawSweep(charts.sweep, fitBackingStore(charts.sweep), kind, xs, f, inputs.wheel_load_kn);
   } catch (err) {
