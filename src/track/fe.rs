@@ -232,7 +232,13 @@ impl FeTrack {
         let uniform: Vec<f64> = (0..elements_per_bay)
             .map(|i| l * i as f64 / elements_per_bay as f64)
             .collect();
-        Ok(FeTrack::build(track, first_bay, last_bay, elements_per_bay, &uniform))
+        Ok(FeTrack::build(
+            track,
+            first_bay,
+            last_bay,
+            elements_per_bay,
+            &uniform,
+        ))
     }
 
     /// The mesh of bays first..last, bay 0 with the node offsets `central`
