@@ -204,3 +204,34 @@ fn invalid_ga_options_are_errors() {
         })
     ));
 }
+
+/// The paper's plain method stays reachable: Levy straight into
+/// Gauss–Newton (no Sanathanan–Koerner start), the GA scoring the complex
+/// Eq. (2) error, no rejection of unresolved poles. On exactly rational data
+/// it recovers the model to rounding level, like the defaults.
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+fn the_papers_plain_method_is_reachable() {
+    /// As in `recovers_exact_rational_data`.
+    const EXACT_DB: f64 = 1e-8;
+    let track = LumpedTrack::viscous();
+    let problem = track.problem(&log_lines(150, 2.0, 3000.0), 2);
+    let opts = FitOptions {
+        method: Method::RfpGa(RfpGaOptions {
+            sk_iterations: 0,
+            error_objective: GaErrorObjective::RelativeRms,
+            reject_unresolved_poles: false,
+            ..small_ga(1)
+        }),
+        order: OrderSelection::Fixed { order: 6 },
+        ..FitOptions::default()
+    };
+    let report = fit(&problem, &opts).unwrap();
+    for s in &report.sections {
+        println!(
+            "paper's plain method: max |mag err| {:.2e} dB",
+            worst_mag_db(s)
+        );
+        assert!(worst_mag_db(s) < EXACT_DB);
+    }
+}

@@ -271,6 +271,12 @@ pub struct RfpGaOptions {
     pub seed: u64,
     /// Choice from the Pareto front.
     pub pick: ParetoPick,
+    /// Score a fit as infeasible when it has a pole pair too lightly damped
+    /// for the lines to resolve (half-power half bandwidth below a tenth of
+    /// the local line spacing; its peak or notch may lie between lines,
+    /// unseen by the error). An addition to the paper, in the spirit of its
+    /// stability constraint; `false` gives the paper's behaviour.
+    pub reject_unresolved_poles: bool,
     /// The GA's first objective: how the fit of a weight vector is scored.
     /// Required in JSON (no default there): options written before it
     /// existed meant [`GaErrorObjective::RelativeRms`], so a silent default
@@ -289,7 +295,9 @@ impl Default for RfpGaOptions {
     /// smallest coefficients among fits within 10 % of the best error: the
     /// paper's aim of homogeneous coefficients along the bay at almost no
     /// cost in accuracy), error objective
-    /// [`GaErrorObjective::MaxMagnitudeDb`] from 0 Hz.
+    /// [`GaErrorObjective::MaxMagnitudeDb`] from 0 Hz, unresolved poles
+    /// rejected. The paper's plain method: `sk_iterations: 0`,
+    /// `error_objective: RelativeRms`, `reject_unresolved_poles: false`.
     fn default() -> Self {
         RfpGaOptions {
             sk_iterations: 4,
@@ -303,6 +311,7 @@ impl Default for RfpGaOptions {
             seed: 1,
             pick: ParetoPick::MinNormWithinError { factor: 1.1 },
             error_objective: GaErrorObjective::default(),
+            reject_unresolved_poles: true,
         }
     }
 }
@@ -939,6 +948,33 @@ fn ga_error(prep: &Prepared, j: usize, g: &[C64], how: &GaErrorObjective) -> f64
     }
 }
 
+/// Whether the fit has a pole pair p̃ = σ + iω whose half-power half
+/// bandwidth |σ| is below a tenth of the spacing Δ of the lines around ω
+/// (the nearest end gap beyond the first or last line): its peak or notch
+/// can then hide between two lines, up to ~14 dB (1/√(1 + (Δ/2σ)²)) from
+/// what the lines show, where the fit error is not seen. Such poles come
+/// from near pole–zero cancellations where the GA has dropped lines (on
+/// correa2012-table1: a 4.7 Hz pair with ζ = 0.011, |σ| ≈ Δ/14, and an
+/// 8 dB notch between two lines). The factor is loose on purpose: real
+/// modes sampled coarsely (the pinned–pinned one on log-spaced lines,
+/// |σ| ≈ Δ/4) must stay feasible. Unknown roots count as unresolved.
+fn has_unresolved_pole(prep: &Prepared, f: &rfp::RfpFit) -> bool {
+    /// |σ| below this fraction of the local line spacing is unresolved.
+    const UNRESOLVED_FRACTION: f64 = 0.1;
+    let Some(roots) = polynomial::monic_roots(&f.a) else {
+        return true;
+    };
+    let w: Vec<f64> = prep.s.iter().map(|z| z.im).collect();
+    if w.len() < 2 {
+        return false;
+    }
+    roots.iter().filter(|z| z.im > 0.0).any(|z| {
+        let k = w.partition_point(|&x| x <= z.im).clamp(1, w.len() - 1);
+        let gap = w[k] - w[k - 1];
+        z.re.abs() < UNRESOLVED_FRACTION * gap
+    })
+}
+
 /// One section fitted by the paper's method at one order.
 struct RfpSection {
     model: PoleResidueModel,
@@ -982,6 +1018,9 @@ fn rfp_ga_section(
     };
     let objective = |g: &[bool]| -> [f64; 2] {
         match rfp::fit_section(prep, j, &masked(g), set) {
+            Some(f) if ro.reject_unresolved_poles && has_unresolved_pole(prep, &f) => {
+                [f64::INFINITY, f64::INFINITY]
+            }
             Some(f) => [
                 ga_error(prep, j, &f.eval_all(&prep.s), &ro.error_objective),
                 f.coefficient_norm(),
@@ -1109,5 +1148,42 @@ mod c64_nested {
             .into_iter()
             .map(|r| r.into_iter().map(|[a, b]| C64::new(a, b)).collect())
             .collect())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A pole pair narrower than half the local line spacing is flagged; a
+    /// well-damped one, or one as narrow but on a fine enough grid, is not.
+    #[test]
+    fn unresolved_poles_are_found() {
+        // Lines every 10 Hz to 1000 Hz: spacing 0.01 in s̃ = s/ω_ref.
+        let freqs_hz: Vec<f64> = (0..=100).map(|i| 10.0 * i as f64).collect();
+        let problem = FitProblem {
+            freqs_hz,
+            responses: vec![vec![C64::new(1.0, 0.0); 101]],
+            weights: None,
+        };
+        let prep = data::prepare(&problem, None, None).unwrap();
+        let fit_with = |re: f64, im: f64| rfp::RfpFit {
+            a: polynomial::poly_from_roots(&[C64::new(re, im), C64::new(re, -im)]),
+            b: vec![1.0],
+            status: FitStatus::Converged,
+            iterations: 0,
+        };
+        // |σ| = 0.0005 < 0.001: a peak 0.1 % of ω_ref wide between lines 1 %
+        // apart; |σ| = 0.003 is resolved enough.
+        assert!(has_unresolved_pole(&prep, &fit_with(-0.0005, 0.305)));
+        assert!(!has_unresolved_pole(&prep, &fit_with(-0.003, 0.305)));
+        // Beyond the last line the last gap applies.
+        assert!(has_unresolved_pole(&prep, &fit_with(-0.0005, 1.5)));
+        // Real poles never are.
+        let real = rfp::RfpFit {
+            a: polynomial::poly_from_roots(&[C64::new(-1e-6, 0.0)]),
+            ..fit_with(-0.1, 0.3)
+        };
+        assert!(!has_unresolved_pole(&prep, &real));
     }
 }
