@@ -12,6 +12,13 @@ mkdir -p data/fits
 # order whose worst max magnitude error from 100 Hz up is within 0.75 dB).
 $W fit --track correa2012-table1 --method vf --out data/fits/correa2012-table1.json
 $W fit --track pieringer2008 --method vf --out data/fits/pieringer2008.json
-# The paper's method (RFP + GA per section), for the paper's integration path.
+# For the paper's integration path (canonical form, Eqs. 4a-4b, a_i and c_i
+# interpolated linearly): common poles, so that interpolating c_i is
+# interpolating the receptance, at the highest order whose canonical form
+# double precision holds (order 14 and up: IllConditioned). pieringer2008's
+# automatic order (10) already qualifies, so its paper path uses the set above.
+$W fit --track correa2012-table1 --method vf --order 12 --out data/fits/correa2012-table1-canonical.json
+# The paper's method (RFP + GA per section): its sections' poles differ, and
+# the canonical forms of such fits do not interpolate (see the README).
 $W fit --track correa2012-table1 --method rfp-ga --out data/fits/correa2012-table1-rfp-ga.json
 $W fit --track pieringer2008 --method rfp-ga --out data/fits/pieringer2008-rfp-ga.json

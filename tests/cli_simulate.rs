@@ -88,6 +88,47 @@ fn flat_loses_contact() {
     assert!(losses[0]["length_mm"].as_f64().expect("length") > 0.0);
 }
 
+/// `--path paper` (canonical form, linear a_i/c_i) runs the shipped sets of
+/// both standard tracks and agrees with the default common-pole path on the
+/// paper's flat (2 mm × 150 mm, 86.4 km/h): the impact peak within 3 % (the
+/// paths differ by < 1 % on the order-14 test fit, tests/simulate_paper.rs;
+/// the paper path's set is of order 12 on correa2012-table1, the default's
+/// 18, which moves the peak by up to 2 %).
+#[test]
+fn paper_path_runs_on_both_standard_tracks() {
+    /// Relative agreement of the two paths' peak forces.
+    const PEAK_TOL: f64 = 0.03;
+    for track in ["correa2012-table1", "pieringer2008"] {
+        let peak = |path: &str| {
+            let (code, out, err) = run(&[
+                "simulate",
+                "--track",
+                track,
+                "--speed-kmh",
+                "86.4",
+                "--flat-depth-mm",
+                "2",
+                "--flat-length-mm",
+                "150",
+                "--path",
+                path,
+                "--json",
+            ]);
+            assert_eq!(code, Some(0), "{track} --path {path}: {err}");
+            let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+            assert_eq!(v["path"], path);
+            v["max_force_kn"].as_f64().expect("max_force_kn")
+        };
+        let (paper, common) = (peak("paper"), peak("common-pole"));
+        println!("{track}: peak {paper:.1} kN (paper path) vs {common:.1} kN (common-pole)");
+        assert!(paper > 200.0, "{track}: {paper} kN");
+        assert!(
+            (paper - common).abs() / common < PEAK_TOL,
+            "{track}: {paper} vs {common} kN"
+        );
+    }
+}
+
 #[test]
 fn bad_input_exits_2() {
     let dir = std::env::temp_dir().join(format!("wheelrail-sim-{}", std::process::id()));

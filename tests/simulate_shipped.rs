@@ -27,6 +27,7 @@ fn shipped_sets_on_every_path() {
     for name in [
         "correa2012-table1",
         "correa2012-table1-rfp-ga",
+        "correa2012-table1-canonical",
         "pieringer2008",
         "pieringer2008-rfp-ga",
     ] {
@@ -51,6 +52,12 @@ fn shipped_sets_on_every_path() {
                         !(name.ends_with("table1") || name.ends_with("2008"))
                             || form != TrackForm::default(),
                         "the default form must run the shipped VF set {name}"
+                    );
+                    // The CLI's --path paper sets (src/bin/wheelrail.rs).
+                    assert!(
+                        !(name == "correa2012-table1-canonical" || name == "pieringer2008")
+                            || form != TrackForm::PAPER,
+                        "the paper's path must run {name}"
                     );
                     continue;
                 }

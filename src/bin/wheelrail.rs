@@ -41,7 +41,7 @@ mod cli {
     /// Which track ODE path the fast model uses.
     #[derive(ValueEnum, Clone, Copy, Debug, PartialEq)]
     enum PathArg {
-        /// The paper's: canonical form per section (RFP-GA fit), coefficients interpolated linearly.
+        /// The paper's: canonical form per section (Eqs. 4a-4b), a_i and c_i interpolated linearly (on a common-pole fit).
         Paper,
         /// Poles common to the bay (vector fit), residues interpolated.
         CommonPole,
@@ -361,6 +361,10 @@ mod cli {
             include_str!("../../data/fits/correa2012-table1-rfp-ga.json"),
         ),
         (
+            "correa2012-table1-canonical",
+            include_str!("../../data/fits/correa2012-table1-canonical.json"),
+        ),
+        (
             "pieringer2008",
             include_str!("../../data/fits/pieringer2008.json"),
         ),
@@ -369,6 +373,21 @@ mod cli {
             include_str!("../../data/fits/pieringer2008-rfp-ga.json"),
         ),
     ];
+
+    /// The shipped set the paper's path uses for a track: one with common
+    /// poles whose canonical form double precision holds (`<id>-canonical`
+    /// where the track's default set is of too high an order, else the
+    /// default set). The per-section RFP–GA sets are refused by that path:
+    /// interpolating the c_i of Eq. (4b) between sections with different
+    /// poles does not interpolate the receptance (README, "Limits found").
+    fn paper_path_fit(track: &str) -> String {
+        let canonical = format!("{track}-canonical");
+        if SHIPPED_FITS.iter().any(|(n, _)| *n == canonical) {
+            canonical
+        } else {
+            track.to_string()
+        }
+    }
 
     fn simulate(a: &SimulateArgs) -> Result<(), String> {
         use wheelrail::coefficients::CoefficientSet;
@@ -389,7 +408,7 @@ mod cli {
             }
             None => {
                 let name = match a.path {
-                    PathArg::Paper => format!("{}-rfp-ga", a.track),
+                    PathArg::Paper => paper_path_fit(&a.track),
                     PathArg::CommonPole => a.track.clone(),
                 };
                 let text = SHIPPED_FITS
