@@ -11,7 +11,10 @@ mkdir -p data/fits
 # Orders are chosen automatically (fit::OrderSelection::Auto: the smallest
 # order whose worst max magnitude error from 100 Hz up is within 0.75 dB).
 $W fit --track correa2012-table1 --method vf --out data/fits/correa2012-table1.json
-$W fit --track pieringer2008 --method vf --out data/fits/pieringer2008.json
+# 33 sections (1 cm apart) on pieringer2008: the smooth-rail sleeper-passing
+# fluctuation at 36 km/h converges with the section spacing (9 / 17 / 33
+# sections: +24 / +10 / +5 % against the FE reference, docs/accuracy.md).
+$W fit --track pieringer2008 --method vf --sections 33 --out data/fits/pieringer2008.json
 # For the paper's integration path (canonical form, Eqs. 4a-4b, a_i and c_i
 # interpolated linearly): common poles, so that interpolating c_i is
 # interpolating the receptance, at the highest order whose canonical form

@@ -36,6 +36,36 @@ mod cli {
         Fit(FitArgs),
         /// Roll a wheel over a weld or with a wheel flat; print the summary (kN, mm).
         Simulate(SimulateArgs),
+        /// The accuracy table: every fast-model path against the FE reference (pieringer2008).
+        Validate(ValidateArgs),
+    }
+
+    #[derive(clap::Args, Debug)]
+    struct ValidateArgs {
+        /// A pieringer2008 coefficient-set file to use instead of the shipped one.
+        #[arg(long)]
+        fit: Option<std::path::PathBuf>,
+        /// Speeds (km/h), comma-separated.
+        #[arg(long, value_delimiter = ',', default_values_t = [36.0, 100.0, 180.0])]
+        speeds_kmh: Vec<f64>,
+        /// Weld profile CSV (x mm, r mm dip positive) [default: the shipped synthetic-dip-0.15mm-1mm.csv].
+        #[arg(long)]
+        weld: Option<std::path::PathBuf>,
+        /// Where the weld's deepest point sits in the bay, fraction of the spacing [default: 10 cm before a sleeper].
+        #[arg(long)]
+        weld_at: Option<f64>,
+        /// Reference mesh: beam elements per sleeper bay.
+        #[arg(long, default_value_t = 24)]
+        elements_per_bay: usize,
+        /// Reference time step (µs).
+        #[arg(long, default_value_t = 10.0)]
+        dt_us: f64,
+        /// Write the table (Markdown) to this file, e.g. docs/accuracy.md.
+        #[arg(long)]
+        out: Option<std::path::PathBuf>,
+        /// Print the report as JSON instead of Markdown.
+        #[arg(long)]
+        json: bool,
     }
 
     /// Which track ODE path the fast model uses.
@@ -300,13 +330,7 @@ mod cli {
         let t0 = std::time::Instant::now();
         let set = generate(&track, &opts).map_err(|e| e.to_string())?;
         let secs = t0.elapsed().as_secs_f64();
-        let text = set.to_json();
-        // Write beside the target and rename, so a failed write leaves no
-        // partial file and an existing one intact.
-        let tmp = a.out.with_extension("json.tmp");
-        std::fs::write(&tmp, format!("{text}\n"))
-            .and_then(|_| std::fs::rename(&tmp, &a.out))
-            .map_err(|e| format!("--out {}: {e}", a.out.display()))?;
+        write_atomically(&a.out, &format!("{}\n", set.to_json()))?;
         println!(
             "{}: {:?}, order {}, {} sections, {} lines to {} Hz, {:?}, {:.2} s -> {}",
             track.id,
@@ -567,6 +591,151 @@ mod cli {
         Ok(())
     }
 
+    /// Writes beside the target and renames, so a failed write leaves no
+    /// partial file and an existing one intact.
+    fn write_atomically(path: &std::path::Path, text: &str) -> Result<(), String> {
+        let mut tmp = path.as_os_str().to_owned();
+        tmp.push(".tmp");
+        let tmp = std::path::PathBuf::from(tmp);
+        std::fs::write(&tmp, text)
+            .and_then(|_| std::fs::rename(&tmp, path))
+            .map_err(|e| format!("--out {}: {e}", path.display()))
+    }
+
+    /// The shipped weld the accuracy table uses by default.
+    const VALIDATION_WELD: (&str, &str) = (
+        "synthetic-dip-0.15mm-1mm.csv",
+        include_str!("../../data/welds/synthetic-dip-0.15mm-1mm.csv"),
+    );
+
+    fn validate(a: &ValidateArgs) -> Result<(), String> {
+        use wheelrail::coefficients::CoefficientSet;
+        use wheelrail::fit::ResidueSide;
+        use wheelrail::irregularity::{CsvOptions, parse_profile_csv};
+        use wheelrail::reference::ReferenceOptions;
+        use wheelrail::reference::validate::{NamedProfile, ValidationProblem, validate};
+        use wheelrail::simulate::moving::{Interpolation, TrackFit, TrackForm};
+        let set = match &a.fit {
+            Some(p) => {
+                let text = std::fs::read_to_string(p)
+                    .map_err(|e| format!("--fit {}: {e}", p.display()))?;
+                CoefficientSet::from_json(&text).map_err(|e| format!("{}: {e}", p.display()))?
+            }
+            None => {
+                let text = SHIPPED_FITS
+                    .iter()
+                    .find(|(n, _)| *n == "pieringer2008")
+                    .map(|(_, t)| *t)
+                    .ok_or("no shipped pieringer2008 fit")?;
+                CoefficientSet::from_json(text).map_err(|e| e.to_string())?
+            }
+        };
+        if set.track.id != "pieringer2008" {
+            return Err(format!(
+                "--fit: the accuracy table is for pieringer2008, the set is for {}",
+                set.track.id
+            ));
+        }
+        let l = set.track.sleeper_spacing_m;
+        let (name, csv) = match &a.weld {
+            Some(p) => (
+                p.file_name()
+                    .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
+                std::fs::read_to_string(p).map_err(|e| format!("--weld {}: {e}", p.display()))?,
+            ),
+            None => (VALIDATION_WELD.0.to_string(), VALIDATION_WELD.1.to_string()),
+        };
+        let profile = parse_profile_csv(&csv, &CsvOptions::default())
+            .map_err(|e| format!("--weld {name}: {e}"))?;
+        let fraction = a.weld_at.unwrap_or((l - 0.1) / l);
+        let fit = TrackFit {
+            bay_m: l,
+            sections_m: set.sections_x_m.clone(),
+            model: set.model.clone(),
+        };
+        let spline = Interpolation::CubicSpline;
+        let forms = vec![
+            ("paper (canonical, linear)".to_string(), TrackForm::PAPER),
+            (
+                "common-pole input".to_string(),
+                TrackForm::CommonPole {
+                    side: ResidueSide::Input,
+                    interpolation: spline,
+                },
+            ),
+            (
+                "common-pole output".to_string(),
+                TrackForm::CommonPole {
+                    side: ResidueSide::Output,
+                    interpolation: spline,
+                },
+            ),
+            (
+                "common-pole split (default)".to_string(),
+                TrackForm::default(),
+            ),
+        ];
+        let weld = NamedProfile {
+            name: name.clone(),
+            profile,
+            fraction_of_spacing: fraction,
+        };
+        let mut problem =
+            ValidationProblem::pieringer2008(fit, forms, Some(weld)).map_err(|e| e.to_string())?;
+        problem.speeds_kmh = a.speeds_kmh.clone();
+        problem.reference = ReferenceOptions {
+            elements_per_bay: a.elements_per_bay,
+            dt_s: a.dt_us * 1e-6,
+            ..ReferenceOptions::default()
+        };
+        let t0 = std::time::Instant::now();
+        let report = validate(&problem).map_err(|e| e.to_string())?;
+        let notes = format!(
+            "Generated by `wheelrail validate` (wheelrail {}), release build, in {:.0} s. \
+             Track pieringer2008 (causal damping), W = 117.7 kN, m_w = 592.5 kg, \
+             C_H = 93.7 GN/m^1.5. Fast model: the vector fit {} \
+             (common poles, order {}, {} sections over the half bay) \
+             on each track path. Reference: FE track, {} Timoshenko elements per bay, {} bays of \
+             margin each side, Newmark average acceleration, Δt = {} µs. Run-in: two bays from \
+             x = 0 (over a sleeper); figures are taken after it. Flat: Eq. (8), d = {} mm, \
+             l = {} mm. Weld: {name}, deepest point at {:.3} L. Relative errors against the \
+             reference in brackets; a contact-loss length whose reference is zero has none.",
+            wheelrail::VERSION,
+            t0.elapsed().as_secs_f64(),
+            a.fit
+                .as_ref()
+                .map_or("`data/fits/pieringer2008.json`".to_string(), |p| format!(
+                    "`{}`",
+                    p.display()
+                )),
+            set.order,
+            set.sections_x_m.len(),
+            problem.reference.elements_per_bay,
+            problem.reference.margin_bays,
+            a.dt_us,
+            problem.flat_depth_mm,
+            problem.flat_length_mm,
+            fraction,
+        );
+        let md = report.to_markdown(
+            "Accuracy of the fast model against the FE reference",
+            &notes,
+        );
+        if let Some(p) = &a.out {
+            write_atomically(p, &md)?;
+            eprintln!("wrote {}", p.display());
+        }
+        if a.json {
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?
+            );
+        } else if a.out.is_none() {
+            print!("{md}");
+        }
+        Ok(())
+    }
+
     pub fn main() -> ExitCode {
         let cli = Cli::parse();
         let result = match &cli.command {
@@ -577,6 +746,7 @@ mod cli {
             Some(Command::Receptance(a)) => receptance(a),
             Some(Command::Fit(a)) => fit_track(a),
             Some(Command::Simulate(a)) => simulate(a),
+            Some(Command::Validate(a)) => validate(a),
         };
         match result {
             Ok(()) => ExitCode::SUCCESS,

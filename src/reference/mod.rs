@@ -40,6 +40,9 @@ use crate::track::{RailDamping, SpringDamping, Track, TrackError};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+#[cfg(not(target_arch = "wasm32"))]
+pub mod validate;
+
 /// Errors of the reference model.
 #[derive(Debug, Error)]
 pub enum ReferenceError {

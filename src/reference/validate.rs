@@ -1,0 +1,527 @@
+//! The accuracy table: the fast model, on every track path, against the FE
+//! moving-wheel reference ([`simulate_reference`]) on the same cases, with
+//! each model's wall time (issue #6; regenerate with `wheelrail validate`).
+//!
+//! Cases, for each speed: the smooth rail (sleeper-passing force
+//! fluctuation max − min and rail displacement range over the bays after
+//! the two-bay run-in), the paper's wheel flat (Eq. 8) meeting the rail
+//! over a sleeper and at midspan (peak force, total contact-loss length),
+//! and a weld profile (peak and lowest force after the run-in). A relative
+//! error is (fast − reference)/reference; a figure whose reference value is
+//! zero (no loss of contact) is compared in absolute terms only.
+//!
+//! Native only: the reference takes seconds per run.
+
+use super::{ReferenceError, ReferenceOptions, simulate_reference};
+use crate::contact::Contact;
+use crate::irregularity::{Irregularity, MeasuredProfile, Placement, Weld, WheelFlat};
+use crate::simulate::moving::{
+    MovingTrack, Run, SimError, SimResult, TrackFit, TrackForm, Vehicle, default_method,
+};
+use crate::track::Track;
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// A weld profile with the name it is reported under.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NamedProfile {
+    /// Shown in the table (e.g. the file name).
+    pub name: String,
+    /// The profile (x, r in mm, r positive = dip).
+    pub profile: MeasuredProfile,
+    /// Where the profile's anchor sits in the bay, fraction of the spacing.
+    pub fraction_of_spacing: f64,
+}
+
+/// What to validate. Plain data.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ValidationProblem {
+    /// The track (causal damping: the reference refuses hysteretic tracks).
+    pub track: Track,
+    /// The fitted bay of the fast model.
+    pub fit: TrackFit,
+    /// The fast model's track paths, each with the name it is reported under.
+    pub forms: Vec<(String, TrackForm)>,
+    /// Wheel and contact.
+    pub vehicle: Vehicle,
+    /// Speeds, km/h.
+    pub speeds_kmh: Vec<f64>,
+    /// The wheel flat, Eq. (8): depth d and length l, mm.
+    pub flat_depth_mm: f64,
+    /// See `flat_depth_mm`.
+    pub flat_length_mm: f64,
+    /// A weld case, if any.
+    pub weld: Option<NamedProfile>,
+    /// The reference's mesh and time step.
+    pub reference: ReferenceOptions,
+    /// Output sample spacing of every run, m.
+    pub output_step_m: f64,
+}
+
+impl ValidationProblem {
+    /// The table of issue #6: `pieringer2008` with the given fit, W = 117.7
+    /// kN, m_w = 592.5 kg, C_H = 93.7 GN/m^1.5, 36 / 100 / 180 km/h, the
+    /// paper's flat d = 0.9 mm, l = 100 mm, the default reference options
+    /// and 1 mm output.
+    pub fn pieringer2008(
+        fit: TrackFit,
+        forms: Vec<(String, TrackForm)>,
+        weld: Option<NamedProfile>,
+    ) -> Result<Self, ReferenceError> {
+        Ok(Self {
+            track: Track::standard("pieringer2008")?,
+            fit,
+            forms,
+            vehicle: Vehicle {
+                wheel_load_n: 117.7e3,
+                unsprung_mass_kg: 592.5,
+                contact: Contact::paper(),
+            },
+            speeds_kmh: vec![36.0, 100.0, 180.0],
+            flat_depth_mm: 0.9,
+            flat_length_mm: 100.0,
+            weld,
+            reference: ReferenceOptions::default(),
+            output_step_m: 1e-3,
+        })
+    }
+}
+
+/// One figure of one case: the reference value and each path's.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FigureRow {
+    /// The case, e.g. "flat over a sleeper".
+    pub case: String,
+    /// Speed, km/h.
+    pub speed_kmh: f64,
+    /// The figure, with its unit, e.g. "peak force (kN)".
+    pub figure: String,
+    /// The reference's value (in the figure's unit).
+    pub reference: f64,
+    /// Each path's value, in the order of [`ValidationProblem::forms`].
+    pub fast: Vec<f64>,
+}
+
+impl FigureRow {
+    /// (fast − reference)/reference of path `k`; `None` when the reference
+    /// value is zero.
+    pub fn relative_error(&self, k: usize) -> Option<f64> {
+        (self.reference != 0.0).then(|| self.fast[k] / self.reference - 1.0)
+    }
+}
+
+/// Wall times of one case, s.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseTiming {
+    /// The case.
+    pub case: String,
+    /// Speed, km/h.
+    pub speed_kmh: f64,
+    /// Distance rolled, m.
+    pub length_m: f64,
+    /// The reference's wall time, s.
+    pub reference_s: f64,
+    /// Each path's wall time (track set-up included), s.
+    pub fast_s: Vec<f64>,
+}
+
+/// The accuracy table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ValidationReport {
+    /// The paths' names, in column order.
+    pub forms: Vec<String>,
+    /// Every figure.
+    pub rows: Vec<FigureRow>,
+    /// Every case's wall times.
+    pub timings: Vec<CaseTiming>,
+}
+
+/// Errors of a validation run.
+#[derive(Debug, thiserror::Error)]
+pub enum ValidationError {
+    /// The reference model refused or failed.
+    #[error("reference model, {case} at {speed_kmh} km/h: {source}")]
+    Reference {
+        /// The case.
+        case: String,
+        /// Speed, km/h.
+        speed_kmh: f64,
+        /// Why.
+        source: ReferenceError,
+    },
+    /// A fast path refused or failed.
+    #[error("fast model ({form}), {case} at {speed_kmh} km/h: {source}")]
+    Fast {
+        /// The path.
+        form: String,
+        /// The case.
+        case: String,
+        /// Speed, km/h.
+        speed_kmh: f64,
+        /// Why.
+        source: SimError,
+    },
+    /// A parameter of the problem is out of range.
+    #[error("{field}: {reason}")]
+    Invalid {
+        /// The field.
+        field: &'static str,
+        /// Why.
+        reason: String,
+    },
+}
+
+/// What a case measures, after the run-in (x ≥ `from_m`).
+#[derive(Debug, Clone, Copy)]
+enum Measure {
+    /// Force max − min (kN) and rail displacement max − min (mm).
+    Smooth,
+    /// Peak force (kN) and total contact-loss length (mm).
+    Impact,
+    /// Peak and lowest force (kN).
+    Weld,
+}
+
+struct Case {
+    name: String,
+    irregularity: Irregularity,
+    bays: f64,
+    measure: Measure,
+}
+
+/// Figures of one result, in the order of the case's [`Measure`].
+fn figures(res: &SimResult, from_m: f64, measure: Measure) -> [f64; 2] {
+    let s = &res.series;
+    let idx: Vec<usize> = (0..s.len()).filter(|&k| s.x_m[k] >= from_m).collect();
+    let range = |v: &[f64]| {
+        idx.iter()
+            .map(|&k| v[k])
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                (lo.min(x), hi.max(x))
+            })
+    };
+    let (f_lo, f_hi) = range(&s.force_n);
+    match measure {
+        Measure::Smooth => {
+            let (y_lo, y_hi) = range(&s.rail_m);
+            [(f_hi - f_lo) * 1e-3, (y_hi - y_lo) * 1e3]
+        }
+        Measure::Impact => {
+            let end = s.x_m.last().copied().unwrap_or(0.0);
+            let lost: f64 = res
+                .summary
+                .contact_losses
+                .iter()
+                .map(|c| c.end_x_m.unwrap_or(end) - c.start_x_m)
+                .sum();
+            [res.summary.max_force_n * 1e-3, lost * 1e3]
+        }
+        Measure::Weld => [f_hi * 1e-3, f_lo * 1e-3],
+    }
+}
+
+fn figure_names(measure: Measure) -> [&'static str; 2] {
+    match measure {
+        Measure::Smooth => [
+            "force fluctuation max − min (kN)",
+            "rail displacement range (mm)",
+        ],
+        Measure::Impact => ["peak force (kN)", "contact-loss length (mm)"],
+        Measure::Weld => ["peak force (kN)", "lowest force (kN)"],
+    }
+}
+
+/// Runs every case on the reference and on every fast path.
+///
+/// Cases run in parallel on the available cores (natively); each model's
+/// wall time is measured alone, so concurrent cases slow each other only
+/// by memory contention.
+pub fn validate(problem: &ValidationProblem) -> Result<ValidationReport, ValidationError> {
+    let l = problem.track.sleeper_spacing_m;
+    if problem.speeds_kmh.is_empty()
+        || problem
+            .speeds_kmh
+            .iter()
+            .any(|v| !(v.is_finite() && *v > 0.0))
+    {
+        return Err(ValidationError::Invalid {
+            field: "speeds_kmh",
+            reason: "needs at least one speed, each finite and > 0".into(),
+        });
+    }
+    if problem.forms.is_empty() {
+        return Err(ValidationError::Invalid {
+            field: "forms",
+            reason: "needs at least one track path".into(),
+        });
+    }
+    let flat = |fraction: f64| {
+        Irregularity::Flat(WheelFlat {
+            depth_mm: problem.flat_depth_mm,
+            length_mm: problem.flat_length_mm,
+            first_contact_m: (2.0 + fraction) * l,
+            wheel_radius_m: None,
+        })
+    };
+    let mut cases = vec![
+        Case {
+            name: "smooth rail".into(),
+            irregularity: Irregularity::None,
+            bays: 6.0,
+            measure: Measure::Smooth,
+        },
+        Case {
+            name: "flat over a sleeper".into(),
+            irregularity: flat(0.0),
+            bays: 4.0,
+            measure: Measure::Impact,
+        },
+        Case {
+            name: "flat at midspan".into(),
+            irregularity: flat(0.5),
+            bays: 4.5,
+            measure: Measure::Impact,
+        },
+    ];
+    if let Some(w) = &problem.weld {
+        let placement = Placement::new(l, 0.0, 3, w.fraction_of_spacing).map_err(|e| {
+            ValidationError::Invalid {
+                field: "weld.fraction_of_spacing",
+                reason: e.to_string(),
+            }
+        })?;
+        let weld = Weld::new(w.profile.clone(), placement);
+        // The profile's end plus two bays for the decay of the response.
+        let end_m = Irregularity::Weld(weld.clone())
+            .prepare()
+            .ok()
+            .and_then(|p| p.support_m())
+            .map_or(5.0 * l, |(_, b)| b);
+        cases.push(Case {
+            name: format!("weld {}", w.name),
+            irregularity: Irregularity::Weld(weld),
+            bays: (end_m / l).ceil() + 2.0,
+            measure: Measure::Weld,
+        });
+    }
+    let jobs: Vec<(f64, &Case)> = problem
+        .speeds_kmh
+        .iter()
+        .flat_map(|&v| cases.iter().map(move |c| (v, c)))
+        .collect();
+    let results = par_map(&jobs, |&(v, case)| run_case(problem, case, v));
+    let mut rows = Vec::new();
+    let mut timings = Vec::new();
+    for r in results {
+        let (mut r_rows, t) = r?;
+        rows.append(&mut r_rows);
+        timings.push(t);
+    }
+    Ok(ValidationReport {
+        forms: problem.forms.iter().map(|(n, _)| n.clone()).collect(),
+        rows,
+        timings,
+    })
+}
+
+fn run_case(
+    problem: &ValidationProblem,
+    case: &Case,
+    speed_kmh: f64,
+) -> Result<(Vec<FigureRow>, CaseTiming), ValidationError> {
+    let l = problem.track.sleeper_spacing_m;
+    let run = Run {
+        vehicle: problem.vehicle,
+        irregularity: case.irregularity.clone(),
+        speed_m_per_s: speed_kmh / 3.6,
+        x_start_m: 0.0,
+        length_m: case.bays * l,
+        output_step_m: problem.output_step_m,
+        method: default_method(),
+        solver: Default::default(),
+    };
+    let t0 = Instant::now();
+    let reference = simulate_reference(&problem.track, &run, &problem.reference).map_err(|e| {
+        ValidationError::Reference {
+            case: case.name.clone(),
+            speed_kmh,
+            source: e,
+        }
+    })?;
+    let reference_s = t0.elapsed().as_secs_f64();
+    let from_m = 2.0 * l;
+    let ref_fig = figures(&reference, from_m, case.measure);
+    let mut fast_fig = Vec::new();
+    let mut fast_s = Vec::new();
+    for (name, form) in &problem.forms {
+        let err = |e| ValidationError::Fast {
+            form: name.clone(),
+            case: case.name.clone(),
+            speed_kmh,
+            source: e,
+        };
+        let t0 = Instant::now();
+        let res = MovingTrack::new(&problem.fit, *form)
+            .and_then(|t| t.simulate(&run))
+            .map_err(err)?;
+        fast_s.push(t0.elapsed().as_secs_f64());
+        fast_fig.push(figures(&res, from_m, case.measure));
+    }
+    let rows = figure_names(case.measure)
+        .iter()
+        .enumerate()
+        .map(|(i, name)| FigureRow {
+            case: case.name.clone(),
+            speed_kmh,
+            figure: (*name).into(),
+            reference: ref_fig[i],
+            fast: fast_fig.iter().map(|f| f[i]).collect(),
+        })
+        .collect();
+    Ok((
+        rows,
+        CaseTiming {
+            case: case.name.clone(),
+            speed_kmh,
+            length_m: run.length_m,
+            reference_s,
+            fast_s,
+        },
+    ))
+}
+
+/// Maps `f` over `items` on up to the available cores, keeping the order.
+fn par_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(items.len().max(1));
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let mut out: Vec<Option<R>> = (0..items.len()).map(|_| None).collect();
+    let slots = std::sync::Mutex::new(&mut out);
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    if i >= items.len() {
+                        break;
+                    }
+                    let r = f(&items[i]);
+                    if let Ok(mut g) = slots.lock() {
+                        g[i] = Some(r);
+                    }
+                }
+            });
+        }
+    });
+    out.into_iter()
+        .map(|r| r.expect("every item is computed once"))
+        .collect()
+}
+
+impl ValidationReport {
+    /// Largest |relative error| of path `k` over the rows whose figure is
+    /// `figure` (rows with a zero reference skipped).
+    pub fn worst_relative_error(&self, k: usize, figure: &str) -> f64 {
+        self.rows
+            .iter()
+            .filter(|r| r.figure == figure)
+            .filter_map(|r| r.relative_error(k))
+            .fold(0.0, |m, e| m.max(e.abs()))
+    }
+
+    /// The table as Markdown: figures with each path's value and relative
+    /// error, a worst-error summary per path, and the wall times.
+    pub fn to_markdown(&self, title: &str, notes: &str) -> String {
+        use std::fmt::Write;
+        let mut s = String::new();
+        let _ = writeln!(s, "# {title}\n\n{notes}\n");
+        let _ = write!(s, "| case | km/h | figure | FE reference |");
+        for f in &self.forms {
+            let _ = write!(s, " {f} |");
+        }
+        let _ = write!(s, "\n|---|---:|---|---:|");
+        for _ in &self.forms {
+            let _ = write!(s, "---:|");
+        }
+        s.push('\n');
+        for r in &self.rows {
+            let _ = write!(
+                s,
+                "| {} | {} | {} | {} |",
+                r.case,
+                r.speed_kmh,
+                r.figure,
+                fmt_value(r.reference)
+            );
+            for k in 0..self.forms.len() {
+                let e = r
+                    .relative_error(k)
+                    .map_or(String::new(), |e| format!(" ({:+.1} %)", 100.0 * e));
+                let _ = write!(s, " {}{e} |", fmt_value(r.fast[k]));
+            }
+            s.push('\n');
+        }
+        let _ = write!(s, "\nWorst |relative error| per path:\n\n| figure |");
+        for f in &self.forms {
+            let _ = write!(s, " {f} |");
+        }
+        let _ = write!(s, "\n|---|");
+        for _ in &self.forms {
+            let _ = write!(s, "---:|");
+        }
+        s.push('\n');
+        let mut names: Vec<&str> = Vec::new();
+        for r in &self.rows {
+            if !names.contains(&r.figure.as_str()) {
+                names.push(&r.figure);
+            }
+        }
+        for n in names {
+            let _ = write!(s, "| {n} |");
+            for k in 0..self.forms.len() {
+                let _ = write!(s, " {:.1} % |", 100.0 * self.worst_relative_error(k, n));
+            }
+            s.push('\n');
+        }
+        let _ = write!(
+            s,
+            "\nWall time per run (release build, cases run two at a time on this machine):\n\n\
+             | case | km/h | length (m) | FE reference (s) |"
+        );
+        for f in &self.forms {
+            let _ = write!(s, " {f} (ms) |");
+        }
+        let _ = write!(s, " FE / fastest |\n|---|---:|---:|---:|");
+        for _ in &self.forms {
+            let _ = write!(s, "---:|");
+        }
+        let _ = writeln!(s, "---:|");
+        for t in &self.timings {
+            let _ = write!(
+                s,
+                "| {} | {} | {:.2} | {:.2} |",
+                t.case, t.speed_kmh, t.length_m, t.reference_s
+            );
+            for f in &t.fast_s {
+                let _ = write!(s, " {:.1} |", f * 1e3);
+            }
+            let fastest = t.fast_s.iter().cloned().fold(f64::INFINITY, f64::min);
+            let _ = writeln!(s, " {:.0}× |", t.reference_s / fastest);
+        }
+        s
+    }
+}
+
+/// Four significant digits, no exponent for the table's ranges.
+fn fmt_value(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else if v.abs() >= 100.0 {
+        format!("{v:.1}")
+    } else if v.abs() >= 1.0 {
+        format!("{v:.3}")
+    } else {
+        format!("{v:.4}")
+    }
+}

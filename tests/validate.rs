@@ -1,0 +1,147 @@
+#![cfg(not(target_arch = "wasm32"))]
+//! The accuracy table of `docs/accuracy.md`, re-run: the fast model on every
+//! track path against the FE moving-wheel reference on pieringer2008 at 36,
+//! 100 and 180 km/h, with the tolerances each path reaches asserted, and the
+//! committed table checked against the run (figures, not times).
+//! Takes ~40 s (12 FE runs, two at a time).
+
+use wheelrail::coefficients::CoefficientSet;
+use wheelrail::fit::ResidueSide;
+use wheelrail::irregularity::{CsvOptions, parse_profile_csv};
+use wheelrail::reference::validate::{NamedProfile, ValidationProblem, validate};
+use wheelrail::simulate::moving::{Interpolation, TrackFit, TrackForm};
+
+const PEAK: &str = "peak force (kN)";
+const LOSS: &str = "contact-loss length (mm)";
+const LOWEST: &str = "lowest force (kN)";
+const FLUCT: &str = "force fluctuation max − min (kN)";
+const RANGE: &str = "rail displacement range (mm)";
+
+fn read(rel: &str) -> String {
+    let p = format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"));
+    std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{p}: {e}"))
+}
+
+/// The problem exactly as `wheelrail validate` builds it by default.
+fn problem() -> ValidationProblem {
+    let set = CoefficientSet::from_json(&read("data/fits/pieringer2008.json")).expect("set");
+    let l = set.track.sleeper_spacing_m;
+    let fit = TrackFit {
+        bay_m: l,
+        sections_m: set.sections_x_m.clone(),
+        model: set.model,
+    };
+    let spline = Interpolation::CubicSpline;
+    let forms = vec![
+        ("paper (canonical, linear)".to_string(), TrackForm::PAPER),
+        (
+            "common-pole input".to_string(),
+            TrackForm::CommonPole {
+                side: ResidueSide::Input,
+                interpolation: spline,
+            },
+        ),
+        (
+            "common-pole output".to_string(),
+            TrackForm::CommonPole {
+                side: ResidueSide::Output,
+                interpolation: spline,
+            },
+        ),
+        (
+            "common-pole split (default)".to_string(),
+            TrackForm::default(),
+        ),
+    ];
+    let profile = parse_profile_csv(
+        &read("data/welds/synthetic-dip-0.15mm-1mm.csv"),
+        &CsvOptions::default(),
+    )
+    .expect("weld");
+    let weld = NamedProfile {
+        name: "synthetic-dip-0.15mm-1mm.csv".into(),
+        profile,
+        fraction_of_spacing: (l - 0.1) / l,
+    };
+    ValidationProblem::pieringer2008(fit, forms, Some(weld)).expect("problem")
+}
+
+#[test]
+fn fast_model_against_the_fe_reference() {
+    let report = validate(&problem()).expect("validation");
+    println!("{}", report.to_markdown("accuracy", ""));
+    // Tolerances reached per path (measured worst in brackets, see
+    // docs/accuracy.md). Goal of issue #6: impact peaks within 2 %, the
+    // sleeper-passing fluctuation within 10 %, at every speed.
+    //                        (path, peak, loss, lowest, fluctuation, range)
+    let tolerances = [
+        // paper's canonical form: fluctuation +15.0 % at 36 km/h.
+        ("paper (canonical, linear)", 0.02, 0.02, 0.02, 0.20, 0.05),
+        // input-side residues: +13.6 % at 36 km/h.
+        ("common-pole input", 0.02, 0.02, 0.02, 0.20, 0.05),
+        // output-side residues: −3.1 %; rail range −3.8 % at 180 km/h.
+        ("common-pole output", 0.02, 0.02, 0.02, 0.05, 0.05),
+        // the default split: +4.6 % at 36 km/h; rail range 0.8 %.
+        ("common-pole split (default)", 0.02, 0.02, 0.02, 0.10, 0.02),
+    ];
+    assert_eq!(report.forms.len(), tolerances.len());
+    for (k, (name, peak, loss, lowest, fluct, range)) in tolerances.iter().enumerate() {
+        assert_eq!(&report.forms[k], name);
+        for (figure, tol) in [
+            (PEAK, peak),
+            (LOSS, loss),
+            (LOWEST, lowest),
+            (FLUCT, fluct),
+            (RANGE, range),
+        ] {
+            let worst = report.worst_relative_error(k, figure);
+            assert!(
+                worst < *tol,
+                "{name}: {figure} off by {:.2} % (tolerance {:.0} %)",
+                100.0 * worst,
+                100.0 * tol
+            );
+        }
+    }
+    // Contact loss where the reference has none, or the reverse, is an error
+    // the relative figures cannot show.
+    for r in report.rows.iter().filter(|r| r.figure == LOSS) {
+        for (k, v) in r.fast.iter().enumerate() {
+            assert_eq!(
+                *v == 0.0,
+                r.reference == 0.0,
+                "{} at {} km/h, {}: loss {v} mm vs reference {} mm",
+                r.case,
+                r.speed_kmh,
+                report.forms[k],
+                r.reference
+            );
+        }
+    }
+    // The flat at 180 km/h loses contact in the reference, so the table
+    // has a loss length to compare. (Wall times are reported in the table
+    // and benchmarked in benches/simulate.rs, not asserted here.)
+    assert!(
+        report
+            .rows
+            .iter()
+            .any(|r| r.figure == LOSS && r.speed_kmh == 180.0 && r.reference > 10.0)
+    );
+    // The committed table holds these figures (times aside): every figure
+    // row of this run appears verbatim in docs/accuracy.md.
+    let doc = read("docs/accuracy.md");
+    let md = report.to_markdown("", "");
+    for line in md.lines().filter(|l| {
+        l.starts_with("| ")
+            && (l.contains("(kN)") || l.contains("(mm)"))
+            && l.split('|')
+                .nth(2)
+                .is_some_and(|c| c.trim().parse::<f64>().is_ok())
+    }) {
+        assert!(
+            doc.contains(line),
+            "docs/accuracy.md is out of date (run `wheelrail validate --out docs/accuracy.md`): \
+             missing\n{line}"
+        );
+    }
+}
