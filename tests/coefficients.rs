@@ -43,7 +43,12 @@ fn shipped_sets_regenerate_from_the_code() {
         );
         let again = generate(&set.track, &set.options).expect("regenerate");
         assert_eq!(again.order, set.order, "{name}");
-        assert_eq!(again.sections_x_m, set.sections_x_m, "{name}");
+        // Positions to the last bits (linspace may round differently
+        // between builds).
+        assert_eq!(again.sections_x_m.len(), set.sections_x_m.len(), "{name}");
+        for (a, b) in again.sections_x_m.iter().zip(&set.sections_x_m) {
+            assert!((a - b).abs() < 1e-12, "{name}: section {a} vs {b}");
+        }
         let mut worst = 0.0f64;
         for j in 0..set.sections_x_m.len() {
             for f in linspace(1.0, 2500.0, 300) {

@@ -75,14 +75,15 @@ fn fast_model_against_the_fe_reference() {
     // sleeper-passing fluctuation within 10 %, at every speed.
     //                        (path, peak, loss, lowest, fluctuation, range)
     let tolerances = [
-        // paper's canonical form: fluctuation +15.0 % at 36 km/h.
-        ("paper (canonical, linear)", 0.02, 0.02, 0.02, 0.20, 0.05),
-        // input-side residues: +13.6 % at 36 km/h.
-        ("common-pole input", 0.02, 0.02, 0.02, 0.20, 0.05),
-        // output-side residues: −3.1 %; rail range −3.8 % at 180 km/h.
-        ("common-pole output", 0.02, 0.02, 0.02, 0.05, 0.05),
-        // the default split: +4.6 % at 36 km/h; rail range 0.8 %.
-        ("common-pole split (default)", 0.02, 0.02, 0.02, 0.10, 0.02),
+        // paper's canonical form: fluctuation +11.2 % at 36 km/h, rail
+        // range +8.3 % at 180 km/h; peaks ≤ 0.3 %.
+        ("paper (canonical, linear)", 0.01, 0.01, 0.01, 0.15, 0.10),
+        // input-side residues: +8.8 %, +8.4 %.
+        ("common-pole input", 0.01, 0.01, 0.01, 0.12, 0.10),
+        // output-side residues: −4.8 %, −4.9 %.
+        ("common-pole output", 0.01, 0.01, 0.01, 0.07, 0.07),
+        // the default split: +2.9 %, 1.7 %.
+        ("common-pole split (default)", 0.01, 0.01, 0.01, 0.05, 0.03),
     ];
     assert_eq!(report.forms.len(), tolerances.len());
     for (k, (name, peak, loss, lowest, fluct, range)) in tolerances.iter().enumerate() {
