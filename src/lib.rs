@@ -16,6 +16,7 @@
 //! Conventions everywhere in the core: SI units, time dependence e^{iωt},
 //! displacements positive downward, irregularity r positive = dip (paper, Eq. 7).
 
+pub mod assess;
 pub mod coefficients;
 pub mod contact;
 pub mod fit;
