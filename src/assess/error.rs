@@ -1,6 +1,7 @@
 //! The assessment's error type: every variant names the field and the problem.
 
 use crate::irregularity::IrregularityError;
+use crate::simulate::moving::SimError;
 
 /// Invalid assessment input. `field` is the interface name (a JSON path
 /// such as `"bands[1].from_kmh"`, or an argument such as `"speed_kmh"`).
@@ -9,6 +10,9 @@ pub enum AssessError {
     /// The profile itself is invalid.
     #[error("profile: {0}")]
     Profile(#[from] IrregularityError),
+    /// A moving-wheel run failed.
+    #[error("simulation: {0}")]
+    Simulation(#[from] SimError),
     /// A scalar is NaN, infinite or out of range.
     #[error("{field} = {value} is invalid: {reason}")]
     InvalidParameter {

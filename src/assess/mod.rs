@@ -24,6 +24,9 @@
 //!   each with a named `source`; [`Criteria::shipped`] loads the defaults.
 //! - [`assess_geometry`] → [`Assessment`]: all geometry figures and the
 //!   pass/fail verdicts at one speed.
+//! - [`bay_sweep`] → [`BaySweep`]: the dynamic figures, max contact force
+//!   over ≥ 9 weld positions in the sleeper bay at one speed, from short
+//!   runs (2 bays of run-in, the weld, a little after).
 //!
 //! ```
 //! use wheelrail::assess::{Criteria, GeometryOptions, assess_geometry};
@@ -50,11 +53,15 @@
 //! assert!(!a.straightedge_pass); // −0.0/+0.3 mm at or above 160 km/h
 //! ```
 
+mod dynamic;
 mod error;
 mod geometry;
 mod limits;
 mod rolling;
 
+pub use dynamic::{
+    BaySweep, BaySweepOptions, DEFAULT_BAY_POSITIONS, DynamicFilter, MIN_BAY_POSITIONS, bay_sweep,
+};
 pub use error::AssessError;
 pub use geometry::{
     GRADIENT_AVERAGE_SAMPLES, GRADIENT_STEP_MM, GradientIndex, STRAIGHTEDGE_BASE_MM,
