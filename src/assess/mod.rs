@@ -27,6 +27,8 @@
 //! - [`bay_sweep`] → [`BaySweep`]: the dynamic figures, max contact force
 //!   over ≥ 9 weld positions in the sleeper bay at one speed, from short
 //!   runs (2 bays of run-in, the weld, a little after).
+//! - [`batch`] (native only): the `wheelrail assess` folder run, CSV and
+//!   HTML reports, exit status.
 //!
 //! ```
 //! use wheelrail::assess::{Criteria, GeometryOptions, assess_geometry};
@@ -58,6 +60,9 @@ mod error;
 mod geometry;
 mod limits;
 mod rolling;
+
+#[cfg(not(target_arch = "wasm32"))]
+pub mod batch;
 
 pub use dynamic::{
     BaySweep, BaySweepOptions, DEFAULT_BAY_POSITIONS, DynamicFilter, MIN_BAY_POSITIONS, bay_sweep,

@@ -36,6 +36,91 @@ mod cli {
         Fit(FitArgs),
         /// Roll a wheel over a weld or with a wheel flat; print the summary (kN, mm).
         Simulate(SimulateArgs),
+        /// Assess weld profiles (a file or a folder): 1 m straightedge and gradient index
+        /// against the tolerance band and limit at the line speed, and the worst contact
+        /// force over the sleeper bay; one CSV row per file (and an HTML report).
+        ///
+        /// Exit status: 0 when every file was assessed; otherwise the number of files that
+        /// could not be assessed (listed in the reports with their reasons), capped at 125;
+        /// with --strict, out-of-tolerance welds count too. A setup error (unknown track,
+        /// bad --band file, unwritable --out) stops before any file with status 2 and an
+        /// "error:" line.
+        Assess(AssessArgs),
+    }
+
+    /// The contact filter of the assessment's runs.
+    #[derive(ValueEnum, Clone, Copy, Debug, PartialEq)]
+    enum AssessFilterArg {
+        /// The paper's moving average over --filter-mm.
+        MovingAverage,
+        /// The path of a wheel of --wheel-radius-mm rolling over the profile.
+        RollingCircle,
+        /// The profile as measured.
+        None,
+    }
+
+    /// Length unit of a profile column.
+    #[derive(ValueEnum, Clone, Copy, Debug, PartialEq)]
+    enum UnitArg {
+        Mm,
+        M,
+    }
+
+    #[derive(clap::Args, Debug)]
+    struct AssessArgs {
+        /// A profile file, or a folder searched (with subfolders) for *.csv, *.txt, *.dat.
+        input: std::path::PathBuf,
+        /// A standard track id (correa2012-table1, pieringer2008): its shipped fit is used.
+        #[arg(long)]
+        track: String,
+        /// A coefficient-set file to use instead of the shipped one.
+        #[arg(long)]
+        fit: Option<std::path::PathBuf>,
+        /// Line speed (km/h): selects the band and the gradient limit, and is the sweep's speed.
+        #[arg(long)]
+        speed_kmh: f64,
+        /// Tolerance bands JSON (default: data/bands/flash-butt-1m.json, built in).
+        #[arg(long)]
+        band: Option<std::path::PathBuf>,
+        /// Gradient-limit JSON (default: data/bands/gradient-index.json, built in).
+        #[arg(long)]
+        gradient_limits: Option<std::path::PathBuf>,
+        /// CSV report to write.
+        #[arg(long)]
+        out: std::path::PathBuf,
+        /// HTML report to write (self-contained, one file).
+        #[arg(long)]
+        html: Option<std::path::PathBuf>,
+        /// The profiles' second column is the height of the running surface (up positive).
+        #[arg(long)]
+        height_up: bool,
+        /// Unit of the profiles' x column.
+        #[arg(long, value_enum, default_value = "mm")]
+        x_unit: UnitArg,
+        /// Unit of the profiles' vertical column.
+        #[arg(long, value_enum, default_value = "mm")]
+        r_unit: UnitArg,
+        /// Weld centre in profile x (mm), where the 1 m straightedge is centred (default: the middle).
+        #[arg(long, allow_negative_numbers = true)]
+        weld_x_mm: Option<f64>,
+        /// Contact filter of the runs.
+        #[arg(long, value_enum, default_value = "moving-average")]
+        filter: AssessFilterArg,
+        /// Moving-average length (mm).
+        #[arg(long, default_value_t = 25.0)]
+        filter_mm: f64,
+        /// Wheel radius of the rolling-circle filter (mm).
+        #[arg(long, default_value_t = 460.0)]
+        wheel_radius_mm: f64,
+        /// Weld positions in the sleeper bay (at least 9).
+        #[arg(long, default_value_t = 9)]
+        positions: usize,
+        /// Static wheel load W (kN).
+        #[arg(long, default_value_t = 100.0)]
+        wheel_load_kn: f64,
+        /// Also count out-of-tolerance welds in the exit status.
+        #[arg(long)]
+        strict: bool,
     }
 
     /// Which track ODE path the fast model uses.
@@ -370,8 +455,69 @@ mod cli {
         ),
     ];
 
-    fn simulate(a: &SimulateArgs) -> Result<(), String> {
+    /// The coefficient set of `--fit FILE`, or the shipped fit `name`.
+    fn coefficient_set(
+        fit: Option<&std::path::Path>,
+        name: &str,
+        track: &str,
+    ) -> Result<wheelrail::coefficients::CoefficientSet, String> {
         use wheelrail::coefficients::CoefficientSet;
+        if let Some(p) = fit {
+            let text =
+                std::fs::read_to_string(p).map_err(|e| format!("--fit {}: {e}", p.display()))?;
+            return CoefficientSet::from_json(&text).map_err(|e| format!("{}: {e}", p.display()));
+        }
+        let text = SHIPPED_FITS
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, t)| *t)
+            .ok_or_else(|| {
+                format!(
+                    "--track {track:?}: no shipped fit; the standard tracks are: {}",
+                    Track::standard_ids().join(", ")
+                )
+            })?;
+        CoefficientSet::from_json(text).map_err(|e| e.to_string())
+    }
+
+    fn assess(a: &AssessArgs) -> Result<u8, String> {
+        use wheelrail::assess::{DynamicFilter, batch};
+        use wheelrail::irregularity::{LengthUnit, SignConvention};
+        use wheelrail::simulate::moving::{MovingTrack, TrackForm};
+        let set = coefficient_set(a.fit.as_deref(), &a.track, &a.track)?;
+        let track =
+            MovingTrack::new(&set.track_fit(), TrackForm::default()).map_err(|e| e.to_string())?;
+        let unit = |u| match u {
+            UnitArg::Mm => LengthUnit::Millimetres,
+            UnitArg::M => LengthUnit::Metres,
+        };
+        let criteria = batch::load_criteria(a.band.as_deref(), a.gradient_limits.as_deref())?;
+        let mut o = batch::BatchOptions::new(&set.track.id, a.speed_kmh, criteria);
+        o.csv.x_unit = unit(a.x_unit);
+        o.csv.r_unit = unit(a.r_unit);
+        if a.height_up {
+            o.csv.sign = SignConvention::HeightUp;
+        }
+        o.geometry.weld_x_mm = a.weld_x_mm;
+        o.geometry.moving_average_mm = a.filter_mm;
+        o.geometry.wheel_radius_mm = a.wheel_radius_mm;
+        o.sweep.positions = a.positions;
+        o.sweep.vehicle.wheel_load_n = a.wheel_load_kn * 1e3;
+        o.sweep.filter = match a.filter {
+            AssessFilterArg::MovingAverage => DynamicFilter::MovingAverage {
+                length_mm: a.filter_mm,
+            },
+            AssessFilterArg::RollingCircle => DynamicFilter::RollingCircle {
+                radius_mm: a.wheel_radius_mm,
+            },
+            AssessFilterArg::None => DynamicFilter::None,
+        };
+        let summary = batch::run_to_files(&track, &a.input, &o, &a.out, a.html.as_deref())?;
+        println!("{summary}");
+        Ok(batch::exit_status(&summary.counts, a.strict))
+    }
+
+    fn simulate(a: &SimulateArgs) -> Result<(), String> {
         use wheelrail::contact::Contact;
         use wheelrail::irregularity::{
             ContactFilter, CsvOptions, Irregularity, Placement, SignConvention, Weld, WheelFlat,
@@ -381,31 +527,11 @@ mod cli {
         use wheelrail::simulate::moving::{
             Interpolation, MovingTrack, Run, TrackForm, Vehicle, default_method,
         };
-        let set = match &a.fit {
-            Some(p) => {
-                let text = std::fs::read_to_string(p)
-                    .map_err(|e| format!("--fit {}: {e}", p.display()))?;
-                CoefficientSet::from_json(&text).map_err(|e| format!("{}: {e}", p.display()))?
-            }
-            None => {
-                let name = match a.path {
-                    PathArg::Paper => format!("{}-rfp-ga", a.track),
-                    PathArg::CommonPole => a.track.clone(),
-                };
-                let text = SHIPPED_FITS
-                    .iter()
-                    .find(|(n, _)| *n == name)
-                    .map(|(_, t)| *t)
-                    .ok_or_else(|| {
-                        format!(
-                            "--track {:?}: no shipped fit; the standard tracks are: {}",
-                            a.track,
-                            Track::standard_ids().join(", ")
-                        )
-                    })?;
-                CoefficientSet::from_json(text).map_err(|e| e.to_string())?
-            }
+        let name = match a.path {
+            PathArg::Paper => format!("{}-rfp-ga", a.track),
+            PathArg::CommonPole => a.track.clone(),
         };
+        let set = coefficient_set(a.fit.as_deref(), &name, &a.track)?;
         let l = set.track.sleeper_spacing_m;
         let contact =
             Contact::from_gn_per_m15(a.hertz_gn).map_err(|e| format!("--hertz-gn: {e}"))?;
@@ -550,6 +676,15 @@ mod cli {
 
     pub fn main() -> ExitCode {
         let cli = Cli::parse();
+        if let Some(Command::Assess(a)) = &cli.command {
+            return assess(a).map_or_else(
+                |e| {
+                    eprintln!("error: {e}");
+                    ExitCode::from(2)
+                },
+                ExitCode::from,
+            );
+        }
         let result = match &cli.command {
             Some(Command::Info) | None => {
                 println!("wheelrail {}", wheelrail::VERSION);
@@ -558,6 +693,7 @@ mod cli {
             Some(Command::Receptance(a)) => receptance(a),
             Some(Command::Fit(a)) => fit_track(a),
             Some(Command::Simulate(a)) => simulate(a),
+            Some(Command::Assess(_)) => Ok(()),
         };
         match result {
             Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,629 @@
+//! The folder run behind `wheelrail assess` (native only): find the
+//! profiles, assess each (geometry + bay sweep) in parallel over the cores,
+//! write one CSV row per weld and a self-contained HTML report.
+//!
+//! A file that cannot be read or assessed becomes a row with its error; the
+//! run goes on. [`exit_status`] turns the outcome into the CLI's exit code:
+//! **0 when every file was assessed, otherwise the number of files that
+//! could not be assessed, capped at 125**; with `strict`, out-of-tolerance
+//! welds count too.
+
+use super::{
+    AssessError, Assessment, BaySweep, BaySweepOptions, Criteria, GeometryOptions, GradientLimits,
+    ToleranceBands, assess_geometry, bay_sweep, rolling_circle,
+};
+use crate::irregularity::{CsvOptions, MeasuredProfile, parse_profile_csv};
+use crate::plot::{self, Line, LineChart};
+use crate::simulate::moving::MovingTrack;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// File extensions read as profiles in a folder (case-insensitive).
+pub const PROFILE_EXTENSIONS: &[&str] = &["csv", "txt", "dat"];
+
+/// Largest exit status [`exit_status`] returns (126 and up mean other
+/// things to shells).
+pub const MAX_EXIT_STATUS: usize = 125;
+
+/// Everything a batch run needs besides the track and the files.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BatchOptions {
+    /// Track id, for the report.
+    pub track_id: String,
+    /// Line speed V, km/h: the band, the gradient limit and the sweep.
+    pub speed_kmh: f64,
+    /// Tolerance bands and gradient limits.
+    pub criteria: Criteria,
+    /// How to read the profile files (units, sign).
+    pub csv: CsvOptions,
+    /// Straightedge centre and the compared filters.
+    pub geometry: GeometryOptions,
+    /// The bay sweep (its `speed_kmh` is replaced by this `speed_kmh`).
+    pub sweep: BaySweepOptions,
+}
+
+impl BatchOptions {
+    /// The defaults at `speed_kmh` on track `track_id` against `criteria`:
+    /// CSV in mm with dip positive, straightedge centred on the profile, the
+    /// paper's vehicle and 25 mm filter, 9 bay positions.
+    pub fn new(track_id: &str, speed_kmh: f64, criteria: Criteria) -> Self {
+        Self {
+            track_id: track_id.to_string(),
+            speed_kmh,
+            criteria,
+            csv: CsvOptions::default(),
+            geometry: GeometryOptions::default(),
+            sweep: BaySweepOptions {
+                speed_kmh,
+                ..BaySweepOptions::default()
+            },
+        }
+    }
+}
+
+/// The criteria from optional user files, else the shipped ones. Errors
+/// name the file and the field.
+pub fn load_criteria(bands: Option<&Path>, gradient: Option<&Path>) -> Result<Criteria, String> {
+    fn read(flag: &str, p: &Path) -> Result<String, String> {
+        std::fs::read_to_string(p).map_err(|e| format!("{flag} {}: {e}", p.display()))
+    }
+    let bands = match bands {
+        Some(p) => ToleranceBands::from_json(&read("--band", p)?)
+            .map_err(|e| format!("--band {}: {e}", p.display()))?,
+        None => ToleranceBands::shipped().map_err(|e| e.to_string())?,
+    };
+    let gradient_limits = match gradient {
+        Some(p) => GradientLimits::from_json(&read("--gradient-limits", p)?)
+            .map_err(|e| format!("--gradient-limits {}: {e}", p.display()))?,
+        None => GradientLimits::shipped().map_err(|e| e.to_string())?,
+    };
+    Ok(Criteria {
+        bands,
+        gradient_limits,
+    })
+}
+
+/// What [`run_to_files`] did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// Counts of the rows.
+    pub counts: BatchCounts,
+    /// Wall time of the assessment (reading, geometry, sweeps), s.
+    pub seconds: f64,
+    /// Threads used.
+    pub threads: usize,
+    /// The CSV report written.
+    pub csv: PathBuf,
+    /// The HTML report written, if asked for.
+    pub html: Option<PathBuf>,
+}
+
+impl std::fmt::Display for RunSummary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let c = &self.counts;
+        let n = c.assessed + c.errors;
+        write!(
+            f,
+            "{n} files: {} assessed ({} out of tolerance), {} could not be assessed; {:.2} s on {} threads ({:.1} files/s); CSV {}",
+            c.assessed,
+            c.out_of_tolerance,
+            c.errors,
+            self.seconds,
+            self.threads,
+            n as f64 / self.seconds.max(1e-9),
+            self.csv.display()
+        )?;
+        if let Some(h) = &self.html {
+            write!(f, ", HTML {}", h.display())?;
+        }
+        Ok(())
+    }
+}
+
+/// The whole `wheelrail assess` run: finds the profiles under `input`,
+/// assesses them ([`run`], progress bar on a terminal), writes the CSV to
+/// `csv_path` and the HTML to `html_path`. The report files are created
+/// before any work so that an unwritable path fails at once. Errors here
+/// are setup errors; per-file problems are rows.
+pub fn run_to_files(
+    track: &MovingTrack,
+    input: &Path,
+    options: &BatchOptions,
+    csv_path: &Path,
+    html_path: Option<&Path>,
+) -> Result<RunSummary, String> {
+    // Check the inputs that apply to every file once, up front.
+    options
+        .criteria
+        .bands
+        .band_for(options.speed_kmh)
+        .map_err(|e| format!("--band: {e}"))?;
+    options
+        .criteria
+        .gradient_limits
+        .limit_mrad(options.speed_kmh)
+        .map_err(|e| format!("--speed-kmh: {e}"))?;
+    let files = find_profiles(input).map_err(|e| format!("{}: {e}", input.display()))?;
+    let create = |p: &Path| {
+        std::fs::File::create(p).map_err(|e| format!("cannot write {}: {e}", p.display()))
+    };
+    let csv_file = create(csv_path)?;
+    let html_file = html_path.map(create).transpose()?;
+    let t0 = std::time::Instant::now();
+    let rows = run(track, &files, options, true);
+    let seconds = t0.elapsed().as_secs_f64();
+    write_csv(&rows, std::io::BufWriter::new(csv_file))
+        .map_err(|e| format!("cannot write {}: {e}", csv_path.display()))?;
+    if let (Some(mut f), Some(p)) = (html_file, html_path) {
+        f.write_all(html_report(&rows, options).as_bytes())
+            .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+    }
+    Ok(RunSummary {
+        counts: counts(&rows),
+        seconds,
+        threads: rayon::current_num_threads(),
+        csv: csv_path.to_path_buf(),
+        html: html_path.map(Path::to_path_buf),
+    })
+}
+
+/// One row of the report: a weld, or a file that could not be assessed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WeldRow {
+    /// The file, as found.
+    pub file: PathBuf,
+    /// The outcome.
+    pub outcome: Result<WeldFigures, String>,
+}
+
+/// The figures of an assessed weld.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WeldFigures {
+    /// The profile as read (mm, dip positive).
+    pub profile: MeasuredProfile,
+    /// Geometry and verdicts.
+    pub assessment: Assessment,
+    /// Dynamic figures.
+    pub sweep: BaySweep,
+}
+
+/// Counts of a run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct BatchCounts {
+    /// Files assessed.
+    pub assessed: usize,
+    /// Of those, out of tolerance (band or gradient).
+    pub out_of_tolerance: usize,
+    /// Files that could not be assessed.
+    pub errors: usize,
+}
+
+/// The profile files under `path`: `path` itself if it is a file, else every
+/// file in the folder and its subfolders whose extension is one of
+/// [`PROFILE_EXTENSIONS`] (hidden entries skipped), sorted by path.
+pub fn find_profiles(path: &Path) -> std::io::Result<Vec<PathBuf>> {
+    if !path.is_dir() {
+        // Reading it will report a missing file as that file's error.
+        std::fs::metadata(path)?;
+        return Ok(vec![path.to_path_buf()]);
+    }
+    let mut out = Vec::new();
+    let mut stack = vec![path.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir)? {
+            let p = entry?.path();
+            let hidden = p
+                .file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with('.'));
+            if hidden {
+                continue;
+            }
+            if p.is_dir() {
+                stack.push(p);
+            } else if p
+                .extension()
+                .and_then(|e| e.to_str())
+                .is_some_and(|e| PROFILE_EXTENSIONS.iter().any(|x| x.eq_ignore_ascii_case(e)))
+            {
+                out.push(p);
+            }
+        }
+    }
+    out.sort();
+    Ok(out)
+}
+
+/// Reads and assesses one file; any failure becomes the row's error text.
+pub fn assess_file(track: &MovingTrack, file: &Path, options: &BatchOptions) -> WeldRow {
+    let outcome = std::fs::read_to_string(file)
+        .map_err(|e| format!("cannot read: {e}"))
+        .and_then(|text| parse_profile_csv(&text, &options.csv).map_err(|e| e.to_string()))
+        .and_then(|profile| assess_profile(track, profile, options).map_err(|e| e.to_string()));
+    WeldRow {
+        file: file.to_path_buf(),
+        outcome,
+    }
+}
+
+/// Geometry and bay sweep of one profile.
+pub fn assess_profile(
+    track: &MovingTrack,
+    profile: MeasuredProfile,
+    options: &BatchOptions,
+) -> Result<WeldFigures, AssessError> {
+    let assessment = assess_geometry(
+        &profile,
+        options.speed_kmh,
+        &options.criteria,
+        &options.geometry,
+    )?;
+    let sweep = bay_sweep(
+        track,
+        &profile,
+        &BaySweepOptions {
+            speed_kmh: options.speed_kmh,
+            ..options.sweep.clone()
+        },
+    )?;
+    Ok(WeldFigures {
+        profile,
+        assessment,
+        sweep,
+    })
+}
+
+/// Assesses `files` in parallel (rayon, one task per file), keeping their
+/// order. With `progress`, draws a progress bar on stderr if stderr is a
+/// terminal.
+pub fn run(
+    track: &MovingTrack,
+    files: &[PathBuf],
+    options: &BatchOptions,
+    progress: bool,
+) -> Vec<WeldRow> {
+    let bar = progress && std::io::stderr().is_terminal();
+    let done = AtomicUsize::new(0);
+    let total = files.len();
+    let rows = files
+        .par_iter()
+        .map(|f| {
+            let row = assess_file(track, f, options);
+            let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+            if bar {
+                draw_bar(n, total);
+            }
+            row
+        })
+        .collect();
+    if bar {
+        eprintln!();
+    }
+    rows
+}
+
+fn draw_bar(done: usize, total: usize) {
+    const WIDTH: usize = 40;
+    let filled = (done * WIDTH).checked_div(total).unwrap_or(WIDTH);
+    let mut err = std::io::stderr().lock();
+    // A lost progress line is not worth failing the run for.
+    let _ = write!(
+        err,
+        "\r[{}{}] {done}/{total} welds",
+        "#".repeat(filled),
+        " ".repeat(WIDTH - filled)
+    );
+    let _ = err.flush();
+}
+
+/// Counts assessed, out-of-tolerance and failed rows.
+pub fn counts(rows: &[WeldRow]) -> BatchCounts {
+    let mut c = BatchCounts::default();
+    for r in rows {
+        match &r.outcome {
+            Ok(f) => {
+                c.assessed += 1;
+                if !f.assessment.pass {
+                    c.out_of_tolerance += 1;
+                }
+            }
+            Err(_) => c.errors += 1,
+        }
+    }
+    c
+}
+
+/// The CLI's exit status: the number of files that could not be assessed
+/// (plus, when `strict`, the out-of-tolerance welds), capped at
+/// [`MAX_EXIT_STATUS`]; 0 when there are none.
+pub fn exit_status(counts: &BatchCounts, strict: bool) -> u8 {
+    let n = counts.errors + if strict { counts.out_of_tolerance } else { 0 };
+    n.min(MAX_EXIT_STATUS) as u8
+}
+
+/// Columns of the CSV report, in order.
+pub const CSV_COLUMNS: &[&str] = &[
+    "file",
+    "speed_kmh",
+    "band_dip_low_min_mm",
+    "band_peak_high_max_mm",
+    "straightedge_peak_high_mm",
+    "straightedge_peak_high_x_mm",
+    "straightedge_dip_low_mm",
+    "straightedge_dip_low_x_mm",
+    "straightedge_pass",
+    "gradient_index_mrad",
+    "gradient_x_mm",
+    "gradient_limit_mrad",
+    "gradient_pass",
+    "dip_raw_mm",
+    "dip_moving_average_mm",
+    "dip_rolling_circle_mm",
+    "pass",
+    "worst_max_force_kn",
+    "worst_position_fraction_of_bay",
+    "dynamic_increment",
+    "min_force_kn",
+    "contact_loss",
+    "error",
+];
+
+fn verdict(pass: bool) -> &'static str {
+    if pass { "pass" } else { "fail" }
+}
+
+/// Writes the CSV report: a header ([`CSV_COLUMNS`]) and one row per weld,
+/// in the order given. Straightedge readings: rail high +, rail low −;
+/// dips: dip positive. Failed files have only `file` and `error`.
+pub fn write_csv<W: Write>(rows: &[WeldRow], out: W) -> Result<(), csv::Error> {
+    let mut w = csv::Writer::from_writer(out);
+    w.write_record(CSV_COLUMNS)?;
+    for row in rows {
+        let file = row.file.display().to_string();
+        let record: Vec<String> = match &row.outcome {
+            Ok(f) => {
+                let (a, s) = (&f.assessment, &f.sweep);
+                let se = &a.straightedge;
+                let num = |v: f64| format!("{v:.6}");
+                vec![
+                    file,
+                    num(a.speed_kmh),
+                    num(a.band.dip_low_min_mm),
+                    num(a.band.peak_high_max_mm),
+                    num(se.peak_high_mm),
+                    num(se.peak_high_x_mm),
+                    num(se.dip_low_mm),
+                    num(se.dip_low_x_mm),
+                    verdict(a.straightedge_pass).into(),
+                    num(a.gradient.max_abs_slope_mrad),
+                    num(a.gradient.x_mm),
+                    num(a.gradient_limit_mrad),
+                    verdict(a.gradient_pass).into(),
+                    num(a.filters.dip_raw_mm),
+                    num(a.filters.dip_moving_average_mm),
+                    num(a.filters.dip_rolling_circle_mm),
+                    verdict(a.pass).into(),
+                    num(s.worst_max_force_kn),
+                    num(s.worst_fraction),
+                    num(s.dynamic_increment),
+                    num(s.min_force_kn),
+                    s.contact_loss.to_string(),
+                    String::new(),
+                ]
+            }
+            Err(e) => {
+                let mut v = vec![String::new(); CSV_COLUMNS.len()];
+                v[0] = file;
+                v[CSV_COLUMNS.len() - 1] = e.clone();
+                v
+            }
+        };
+        w.write_record(&record)?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// Severity order of the HTML report: out-of-tolerance welds first, then
+/// by worst force over the bay, largest first.
+fn severity_order(rows: &[WeldRow]) -> Vec<&WeldRow> {
+    let mut ok: Vec<&WeldRow> = rows.iter().filter(|r| r.outcome.is_ok()).collect();
+    ok.sort_by(|a, b| match (&a.outcome, &b.outcome) {
+        (Ok(x), Ok(y)) => x.assessment.pass.cmp(&y.assessment.pass).then(
+            y.sweep
+                .worst_max_force_kn
+                .total_cmp(&x.sweep.worst_max_force_kn),
+        ),
+        _ => std::cmp::Ordering::Equal,
+    });
+    ok
+}
+
+/// A small SVG chart of one weld: the raw profile, the rolling-circle path
+/// and the straightedge (r in mm, dip positive, drawn down), the location
+/// of the max gradient marked "G".
+fn weld_svg(f: &WeldFigures) -> Result<String, String> {
+    let p = &f.profile;
+    let a = &f.assessment;
+    let rc = rolling_circle(p, a.filters.wheel_radius_mm).map_err(|e| e.to_string())?;
+    let se = &a.straightedge;
+    let (xa, xb) = (se.window_start_x_mm, se.window_start_x_mm + se.base_mm);
+    let sx = [xa, xb.min(p.x_mm()[p.x_mm().len() - 1])];
+    let sy = [p.r_at_mm(sx[0]), p.r_at_mm(sx[1])];
+    let rc_label = format!("rolling circle R = {} mm", a.filters.wheel_radius_mm);
+    let chart = LineChart {
+        caption: String::new(),
+        x_desc: "x (mm)",
+        y_desc: "r (mm), dip down",
+        y_down: true,
+        lines: vec![
+            Line {
+                label: "profile",
+                x: p.x_mm(),
+                y: p.r_mm(),
+                color: plot::colors::BLUE,
+                width_css: 1.2,
+                dashed: false,
+            },
+            Line {
+                label: &rc_label,
+                x: rc.x_mm(),
+                y: rc.r_mm(),
+                color: plot::colors::ORANGE,
+                width_css: 1.2,
+                dashed: false,
+            },
+            Line {
+                label: "1 m straightedge",
+                x: &sx,
+                y: &sy,
+                color: plot::colors::RED,
+                width_css: 1.0,
+                dashed: true,
+            },
+        ],
+        markers: None,
+        h_refs: Vec::new(),
+        v_marks: vec![a.gradient.x_mm],
+        v_mark_label: "G",
+        include_zero: true,
+        y_range: None,
+    };
+    let mut svg = String::new();
+    plot::draw_line_chart(
+        plotters::prelude::SVGBackend::with_string(&mut svg, (520, 230)),
+        &chart,
+        1.0,
+    )
+    .map_err(|e| e.to_string())?;
+    Ok(svg)
+}
+
+const CSS: &str = "body{font:14px/1.4 sans-serif;margin:2em;color:#222}\
+table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}\
+th{background:#f4f4f4}td.l,th.l{text-align:left}.fail{color:#b00;font-weight:bold}.pass{color:#070}\
+.weld{border-top:1px solid #ccc;margin-top:1.5em;padding-top:.5em;page-break-inside:avoid}\
+.weld svg{display:block}code{background:#f4f4f4;padding:0 3px}";
+
+/// The HTML report: one self-contained file (inline CSS and SVG, no
+/// scripts, no external resources) with the inputs, the criteria and their
+/// sources, the wheelrail version, a summary table, one section per weld
+/// sorted by severity (out of tolerance first, then by worst force), and
+/// the files that could not be assessed with their reasons.
+pub fn html_report(rows: &[WeldRow], options: &BatchOptions) -> String {
+    let c = counts(rows);
+    let mut h = String::new();
+    let b = &options.criteria.bands;
+    let g = &options.criteria.gradient_limits;
+    h.push_str(&format!(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>wheelrail weld assessment</title><style>{CSS}</style></head><body>\n\
+<h1>Weld assessment</h1>\n<p>wheelrail {ver} &middot; track <code>{track}</code> &middot; line speed {v} km/h &middot; {n} files: {ok} assessed, {oot} out of tolerance, {err} could not be assessed.</p>\n",
+        ver = crate::VERSION,
+        track = escape(&options.track_id),
+        v = options.speed_kmh,
+        n = rows.len(),
+        ok = c.assessed,
+        oot = c.out_of_tolerance,
+        err = c.errors,
+    ));
+    let band = b.band_for(options.speed_kmh).ok();
+    let limit = g.limit_mrad(options.speed_kmh).ok();
+    h.push_str(&format!(
+        "<h2>Criteria</h2><ul><li>Straightedge on a {base} mm base (feet at the ends of the window centred on the weld; rail high +, rail low &minus;): band {band}. Source: {bsrc}</li>\
+<li>Gradient index (5 mm resampling, 5-sample average): limit {limit} mrad at {v} km/h ({interp:?}). Source: {gsrc}</li>\
+<li>Dynamic: max contact force over {pos} weld positions in the bay, filter {filter:?}, wheel load {w} kN, unsprung mass {m} kg.</li></ul>\n",
+        base = b.base_mm,
+        band = band.map_or("none covers this speed".into(), |x| format!(
+            "{:+} / {:+} mm",
+            x.dip_low_min_mm, x.peak_high_max_mm
+        )),
+        bsrc = escape(&b.source),
+        limit = limit.map_or("—".into(), |l| format!("{l:.3}")),
+        v = options.speed_kmh,
+        interp = g.interpolation,
+        gsrc = escape(&g.source),
+        pos = options.sweep.positions,
+        filter = options.sweep.filter,
+        w = options.sweep.vehicle.wheel_load_n * 1e-3,
+        m = options.sweep.vehicle.unsprung_mass_kg,
+    ));
+    let sorted = severity_order(rows);
+    h.push_str("<h2>Welds, most severe first</h2><table><tr><th class=\"l\">file</th><th>verdict</th><th>peak high (mm)</th><th>dip low (mm)</th><th>gradient (mrad)</th><th>worst force (kN)</th><th>dyn. increment</th></tr>\n");
+    for r in &sorted {
+        if let Ok(f) = &r.outcome {
+            let a = &f.assessment;
+            h.push_str(&format!(
+                "<tr><td class=\"l\">{}</td><td class=\"{v}\">{v}</td><td>{:+.3}</td><td>{:+.3}</td><td>{:.2}</td><td>{:.1}</td><td>{:.3}</td></tr>\n",
+                escape(&r.file.display().to_string()),
+                a.straightedge.peak_high_mm,
+                a.straightedge.dip_low_mm,
+                a.gradient.max_abs_slope_mrad,
+                f.sweep.worst_max_force_kn,
+                f.sweep.dynamic_increment,
+                v = verdict(a.pass),
+            ));
+        }
+    }
+    h.push_str("</table>\n");
+    if c.errors > 0 {
+        h.push_str("<h2>Files that could not be assessed</h2><table><tr><th class=\"l\">file</th><th class=\"l\">reason</th></tr>\n");
+        for r in rows {
+            if let Err(e) = &r.outcome {
+                h.push_str(&format!(
+                    "<tr><td class=\"l\">{}</td><td class=\"l\">{}</td></tr>\n",
+                    escape(&r.file.display().to_string()),
+                    escape(e)
+                ));
+            }
+        }
+        h.push_str("</table>\n");
+    }
+    for r in &sorted {
+        let Ok(f) = &r.outcome else { continue };
+        let a = &f.assessment;
+        let s = &f.sweep;
+        h.push_str(&format!(
+            "<div class=\"weld\"><h3>{file} &mdash; <span class=\"{v}\">{v}</span></h3>\
+<p>Straightedge: peak {ph:+.3} mm (rail high) at x = {phx} mm, dip {dl:+.3} mm (rail low) at x = {dlx} mm: <span class=\"{sv}\">{sv}</span>. \
+Gradient index {gi:.2} mrad at x = {gx} mm, limit {gl:.2}: <span class=\"{gv}\">{gv}</span>. \
+Deepest point seen (dip +): raw {d0:.3} mm, {ma} mm average {d1:.3} mm, rolling circle {d2:.3} mm. \
+Worst force over the bay {wf:.1} kN at {wp:.3}·L (dynamic increment {di:.3}{loss}).</p>",
+            file = escape(&r.file.display().to_string()),
+            v = verdict(a.pass),
+            ph = a.straightedge.peak_high_mm,
+            phx = a.straightedge.peak_high_x_mm,
+            dl = a.straightedge.dip_low_mm,
+            dlx = a.straightedge.dip_low_x_mm,
+            sv = verdict(a.straightedge_pass),
+            gi = a.gradient.max_abs_slope_mrad,
+            gx = a.gradient.x_mm,
+            gl = a.gradient_limit_mrad,
+            gv = verdict(a.gradient_pass),
+            d0 = a.filters.dip_raw_mm,
+            ma = a.filters.moving_average_mm,
+            d1 = a.filters.dip_moving_average_mm,
+            d2 = a.filters.dip_rolling_circle_mm,
+            wf = s.worst_max_force_kn,
+            wp = s.worst_fraction,
+            di = s.dynamic_increment,
+            loss = if s.contact_loss { ", contact lost" } else { "" },
+        ));
+        match weld_svg(f) {
+            Ok(svg) => h.push_str(&svg),
+            Err(e) => h.push_str(&format!("<p>(no chart: {})</p>", escape(&e))),
+        }
+        h.push_str("</div>\n");
+    }
+    h.push_str("</body></html>\n");
+    h
+}
