@@ -540,8 +540,8 @@ pub fn html_report(rows: &[WeldRow], options: &BatchOptions) -> String {
     let limit = g.limit_mrad(options.speed_kmh).ok();
     h.push_str(&format!(
         "<h2>Criteria</h2><ul><li>Straightedge on a {base} mm base (feet at the ends of the window centred on the weld; rail high +, rail low &minus;): band {band}. Source: {bsrc}</li>\
-<li>Gradient index (5 mm resampling, 5-sample average): limit {limit} mrad at {v} km/h ({interp:?}). Source: {gsrc}</li>\
-<li>Dynamic: max contact force over {pos} weld positions in the bay, filter {filter:?}, wheel load {w} kN, unsprung mass {m} kg.</li></ul>\n",
+<li>Gradient index (5 mm resampling, 5-sample average): limit {limit} mrad at {v} km/h (table interpolated {interp}, clamped outside it). Source: {gsrc}</li>\
+<li>Dynamic: max contact force over {pos} weld positions in the bay, contact filter: {filter}, wheel load {w} kN, unsprung mass {m} kg.</li></ul>\n",
         base = b.base_mm,
         band = band.map_or("none covers this speed".into(), |x| format!(
             "{:+} / {:+} mm",

@@ -47,6 +47,20 @@ impl Default for DynamicFilter {
     }
 }
 
+impl std::fmt::Display for DynamicFilter {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            DynamicFilter::MovingAverage { length_mm } => {
+                write!(f, "{length_mm} mm moving average")
+            }
+            DynamicFilter::RollingCircle { radius_mm } => {
+                write!(f, "rolling circle R = {radius_mm} mm")
+            }
+            DynamicFilter::None => f.write_str("none"),
+        }
+    }
+}
+
 /// How [`bay_sweep`] runs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]

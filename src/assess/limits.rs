@@ -228,6 +228,16 @@ pub enum SpeedInterpolation {
     LinearInSpeed,
 }
 
+impl std::fmt::Display for SpeedInterpolation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            SpeedInterpolation::LinearInInverseSpeed => "linear in 1/V",
+            SpeedInterpolation::LinearInLogSpeed => "linear in log V",
+            SpeedInterpolation::LinearInSpeed => "linear in V",
+        })
+    }
+}
+
 /// One point of [`GradientLimits`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -44,7 +44,8 @@ mod cli {
         /// could not be assessed (listed in the reports with their reasons), capped at 125;
         /// with --strict, out-of-tolerance welds count too. A setup error (unknown track,
         /// bad --band file, unwritable --out) stops before any file with status 2 and an
-        /// "error:" line.
+        /// "error:" line. Runs on all cores (RAYON_NUM_THREADS=n to change); a progress bar
+        /// is drawn when stderr is a terminal.
         Assess(AssessArgs),
     }
 

@@ -1,0 +1,54 @@
+//! Weld-assessment throughput (issue #8: goal ≥ 100 welds/s per core):
+//! one weld = geometry (straightedge, gradient index, both filters) plus a
+//! 9-position bay sweep at one speed, on one thread, with the shipped
+//! `correa2012-table1` fit on the default track form and the synthetic
+//! 0.15 mm weld (1 m at 1 mm). welds/s = 1 / (time per iteration).
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use wheelrail::assess::{BaySweepOptions, Criteria, GeometryOptions, assess_geometry, bay_sweep};
+use wheelrail::coefficients::CoefficientSet;
+use wheelrail::irregularity::{CsvOptions, parse_profile_csv};
+use wheelrail::simulate::moving::{MovingTrack, TrackForm};
+
+fn bench(c: &mut Criterion) {
+    let set = CoefficientSet::from_json(include_str!("../data/fits/correa2012-table1.json"))
+        .expect("shipped fit");
+    let track = MovingTrack::new(&set.track_fit(), TrackForm::default()).expect("track");
+    let profile = parse_profile_csv(
+        include_str!("../data/welds/synthetic-dip-0.15mm-1mm.csv"),
+        &CsvOptions::default(),
+    )
+    .expect("weld");
+    let criteria = Criteria::shipped().expect("criteria");
+    let geometry = GeometryOptions::default();
+    let mut g = c.benchmark_group("assess one weld (1 thread)");
+    g.bench_function("geometry only", |b| {
+        b.iter(|| {
+            assess_geometry(black_box(&profile), 120.0, &criteria, &geometry).expect("geometry")
+        })
+    });
+    for v in [40.0, 80.0, 120.0, 300.0] {
+        let sweep = BaySweepOptions {
+            speed_kmh: v,
+            ..BaySweepOptions::default()
+        };
+        let s = bay_sweep(&track, &profile, &sweep).expect("sweep");
+        eprintln!(
+            "{v} km/h: worst {:.1} kN at {:.3}·L, {} steps over 9 runs",
+            s.worst_max_force_kn, s.worst_fraction, s.steps
+        );
+        g.bench_function(format!("geometry + 9-position sweep at {v} km/h"), |b| {
+            b.iter(|| {
+                let a = assess_geometry(black_box(&profile), v, &criteria, &geometry)
+                    .expect("geometry");
+                let s = bay_sweep(&track, black_box(&profile), &sweep).expect("sweep");
+                (a, s)
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
