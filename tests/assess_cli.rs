@@ -7,35 +7,33 @@ use std::f64::consts::PI;
 use std::path::Path;
 use std::process::Command;
 
-/// The shape of `data/welds/README.md`: r = −e·S(x) + d·D(x) on [0, 1000] mm
-/// (dip positive): a crown of e at 275 mm, a dip of d at 540 mm.
-fn weld_r(x: f64, d: f64, e: f64) -> f64 {
-    let s = if (100.0..=450.0).contains(&x) {
-        (PI * (x - 100.0) / 350.0).sin().powi(2)
-    } else {
-        0.0
+/// A weld on 1 m (dip positive): a cosine dip of depth d and length λ centred
+/// at 500 mm, and a cosine crown of d/5 over 150 mm centred at 250 mm.
+fn weld_r(x: f64, d: f64, lambda: f64) -> f64 {
+    let cosine = |depth: f64, len: f64, centre: f64| {
+        let u = x - centre + 0.5 * len;
+        if (0.0..=len).contains(&u) {
+            0.5 * depth * (1.0 - (2.0 * PI * u / len).cos())
+        } else {
+            0.0
+        }
     };
-    let dd = if (400.0..=540.0).contains(&x) {
-        0.5 * (1.0 - (PI * (x - 400.0) / 140.0).cos())
-    } else if x > 540.0 && x <= 620.0 {
-        0.5 * (1.0 + (PI * (x - 540.0) / 80.0).cos())
-    } else {
-        0.0
-    };
-    -e * s + d * dd
+    cosine(d, lambda, 500.0) + cosine(-d / 5.0, 150.0, 250.0)
 }
 
-/// 25 depths 0.05 … 0.41 mm × spacings 1 and 5 mm; returns (name, d).
+/// 25 depths 0.05 … 0.41 mm (dip lengths 100 … 340 mm) × spacings 1 and
+/// 5 mm; returns (name, d).
 fn write_profiles(dir: &Path) -> Vec<(String, f64)> {
     let mut out = Vec::new();
     for k in 0..25 {
         let d = 0.05 + 0.015 * k as f64;
+        let lambda = 100.0 + 10.0 * k as f64;
         for step in [1usize, 5] {
             let name = format!("weld-{k:02}-{step}mm.csv");
-            let mut text = format!("# generated weld, d = {d} mm\nx_mm,r_mm\n");
+            let mut text = format!("# generated weld, d = {d} mm, length {lambda} mm\nx_mm,r_mm\n");
             for i in (0..=1000).step_by(step) {
                 let x = i as f64;
-                text.push_str(&format!("{x},{:.6}\n", weld_r(x, d, d / 5.0)));
+                text.push_str(&format!("{x},{:.6}\n", weld_r(x, d, lambda)));
             }
             std::fs::write(dir.join(&name), text).unwrap();
             out.push((name, d));
