@@ -141,6 +141,10 @@ fn longer_profile_reads_the_window_centred_on_the_weld() {
     let s = straightedge(&p, 1000.0, Some(2102.5)).unwrap();
     assert_eq!(s.window_start_x_mm, 1602.5);
     assert_relative_eq!(s.dip_low_mm, -0.12, epsilon = ROUNDING_MM);
+    let [(xa, ra), (xb, rb)] = s.feet_mm(&p);
+    assert_eq!((xa, xb), (1602.5, 2602.5));
+    assert_relative_eq!(ra, 2e-3 * 1602.5, epsilon = ROUNDING_MM); // on the tilt
+    assert_relative_eq!(rb, 2e-3 * 2602.5, epsilon = ROUNDING_MM);
 }
 
 #[test]

@@ -456,10 +456,8 @@ fn weld_svg(f: &WeldFigures) -> Result<String, String> {
     let p = &f.profile;
     let a = &f.assessment;
     let rc = rolling_circle(p, a.filters.wheel_radius_mm).map_err(|e| e.to_string())?;
-    let se = &a.straightedge;
-    let (xa, xb) = (se.window_start_x_mm, se.window_start_x_mm + se.base_mm);
-    let sx = [xa, xb.min(p.x_mm()[p.x_mm().len() - 1])];
-    let sy = [p.r_at_mm(sx[0]), p.r_at_mm(sx[1])];
+    let feet = a.straightedge.feet_mm(p);
+    let (sx, sy) = ([feet[0].0, feet[1].0], [feet[0].1, feet[1].1]);
     let rc_label = format!("rolling circle R = {} mm", a.filters.wheel_radius_mm);
     let chart = LineChart {
         caption: String::new(),

@@ -61,6 +61,24 @@ pub struct StraightedgeReading {
     pub dip_low_x_mm: f64,
 }
 
+impl StraightedgeReading {
+    /// The straightedge's two feet on `profile` (the one it was read on):
+    /// (x mm, r mm, dip positive) at x = a and x = a + B (the far foot
+    /// clamped to the last sample within the 1e-9·B slack). The line between
+    /// them is the straightedge, for drawing.
+    pub fn feet_mm(&self, profile: &MeasuredProfile) -> [(f64, f64); 2] {
+        let x = profile.x_mm();
+        let b = (self.window_start_x_mm + self.base_mm).min(x[x.len() - 1]);
+        [
+            (
+                self.window_start_x_mm,
+                profile.r_at_mm(self.window_start_x_mm),
+            ),
+            (b, profile.r_at_mm(b)),
+        ]
+    }
+}
+
 /// The straightedge reading on a 1 m base ([`STRAIGHTEDGE_BASE_MM`])
 /// centred on the middle of the profile; see [`StraightedgeReading`].
 pub fn straightedge_1m(profile: &MeasuredProfile) -> Result<StraightedgeReading, AssessError> {

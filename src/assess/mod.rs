@@ -13,7 +13,8 @@
 //!   deviation from a straightedge standing on its two feet at the ends of a
 //!   1 m window centred on the weld (the chord of the surface at both
 //!   feet); the weld is at the middle of the profile unless given. Shorter
-//!   profiles are an error.
+//!   profiles are an error. [`StraightedgeReading::feet_mm`] gives the line
+//!   to draw.
 //! - [`gradient_index`] → [`GradientIndex`]: resample to 5 mm, 5-sample
 //!   moving average, max |slope| in mrad and its x.
 //! - [`rolling_circle`]: the path of a wheel of radius R rolling over the
