@@ -11,6 +11,30 @@ use wheelrail::coefficients::CoefficientSet;
 use wheelrail::irregularity::{CsvOptions, parse_profile_csv};
 use wheelrail::simulate::moving::{MovingTrack, TrackForm};
 
+/// CPU time of this thread, s (Linux: utime + stime of
+/// /proc/thread-self/stat, 10 ms ticks), or `None` elsewhere. On a machine
+/// shared with other jobs, wall time per iteration grows with the load;
+/// CPU time is what one core spends.
+fn thread_cpu_s() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/thread-self/stat").ok()?;
+    // Fields after the ")" that closes the command name; utime, stime are 14, 15.
+    let rest = stat.rsplit_once(')')?.1;
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
+/// Welds per CPU-second over at least 3 s of CPU time.
+fn cpu_rate(mut one: impl FnMut()) -> Option<f64> {
+    let t0 = thread_cpu_s()?;
+    let mut n = 0u32;
+    while thread_cpu_s()? - t0 < 3.0 {
+        one();
+        n += 1;
+    }
+    Some(f64::from(n) / (thread_cpu_s()? - t0))
+}
+
 fn bench(c: &mut Criterion) {
     let set = CoefficientSet::from_json(include_str!("../data/fits/correa2012-table1.json"))
         .expect("shipped fit");
@@ -34,9 +58,18 @@ fn bench(c: &mut Criterion) {
             ..BaySweepOptions::default()
         };
         let s = bay_sweep(&track, &profile, &sweep).expect("sweep");
+        let rate = cpu_rate(|| {
+            let a =
+                assess_geometry(black_box(&profile), v, &criteria, &geometry).expect("geometry");
+            let s = bay_sweep(&track, black_box(&profile), &sweep).expect("sweep");
+            black_box((a, s));
+        });
         eprintln!(
-            "{v} km/h: worst {:.1} kN at {:.3}·L, {} steps over 9 runs",
-            s.worst_max_force_kn, s.worst_fraction, s.steps
+            "{v} km/h: worst {:.1} kN at {:.3}·L, {} steps over 9 runs; {} welds per CPU-second",
+            s.worst_max_force_kn,
+            s.worst_fraction,
+            s.steps,
+            rate.map_or("?".into(), |r| format!("{r:.0}"))
         );
         g.bench_function(format!("geometry + 9-position sweep at {v} km/h"), |b| {
             b.iter(|| {
