@@ -163,6 +163,15 @@ fn short_profiles_are_errors_naming_the_problem() {
     assert!(e.to_string().starts_with("base_mm = NaN"), "{e}");
     let e = rolling_circle(&p, -1.0).unwrap_err();
     assert!(e.to_string().starts_with("wheel_radius_mm = -1"), "{e}");
+    // Absurd sizes are refused, not attempted: 1 km between two samples
+    // (2·10⁸ samples of 5 mm), and 2·10⁵ samples of 1 µm all within reach.
+    let p = MeasuredProfile::new(vec![0.0, 1e9], vec![0.0, 0.0]).unwrap();
+    let e = gradient_index(&p).unwrap_err();
+    assert!(matches!(e, AssessError::TooLarge { .. }), "{e}");
+    let x = grid(0.0, 200.0, 1e-3);
+    let r = x.iter().map(|&x| (x * 0.1).sin()).collect();
+    let e = rolling_circle(&MeasuredProfile::new(x, r).unwrap(), 460.0).unwrap_err();
+    assert!(e.to_string().contains("rolling circle needs"), "{e}");
 }
 
 #[test]

@@ -238,11 +238,26 @@ pub fn find_profiles(path: &Path) -> std::io::Result<Vec<PathBuf>> {
 }
 
 /// Reads and assesses one file; any failure becomes the row's error text.
+/// A panic (a bug: no input should cause one) is caught and reported as
+/// that file's error, so that one file cannot stop the run.
 pub fn assess_file(track: &MovingTrack, file: &Path, options: &BatchOptions) -> WeldRow {
-    let outcome = std::fs::read_to_string(file)
-        .map_err(|e| format!("cannot read: {e}"))
-        .and_then(|text| parse_profile_csv(&text, &options.csv).map_err(|e| e.to_string()))
-        .and_then(|profile| assess_profile(track, profile, options).map_err(|e| e.to_string()));
+    let work = || {
+        std::fs::read_to_string(file)
+            .map_err(|e| format!("cannot read: {e}"))
+            .and_then(|text| parse_profile_csv(&text, &options.csv).map_err(|e| e.to_string()))
+            .and_then(|profile| assess_profile(track, profile, options).map_err(|e| e.to_string()))
+    };
+    let outcome =
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(work)).unwrap_or_else(|p| {
+            let msg = p
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| p.downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            Err(format!(
+                "internal error (a wheelrail bug, please report): {msg}"
+            ))
+        });
     WeldRow {
         file: file.to_path_buf(),
         outcome,

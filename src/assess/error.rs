@@ -58,6 +58,21 @@ pub enum AssessError {
         /// Length needed, mm.
         needed_mm: f64,
     },
+    /// The profile would take too much work (too many samples for its
+    /// spacing, e.g. a kilometre at 1 µm).
+    #[error(
+        "profile: {what} needs {needed} {unit}, at most {max} allowed; resample the profile coarser"
+    )]
+    TooLarge {
+        /// Which computation.
+        what: &'static str,
+        /// What it would need.
+        needed: f64,
+        /// Of what.
+        unit: &'static str,
+        /// The limit.
+        max: f64,
+    },
     /// A JSON document could not be read.
     #[error("{document}: at {path}: {message}")]
     Json {

@@ -179,7 +179,17 @@ pub fn gradient_index(profile: &MeasuredProfile) -> Result<GradientIndex, Assess
     let length_mm = profile.length_mm();
     // Count of resampled points, with a small slack so that an end lying on
     // the grid up to rounding is kept.
-    let count = ((length_mm + 1e-9 * h) / h).floor() as usize + 1;
+    let count_f = ((length_mm + 1e-9 * h) / h).floor() + 1.0;
+    let max = crate::irregularity::MAX_GRID_POINTS as f64;
+    if count_f > max {
+        return Err(AssessError::TooLarge {
+            what: "the gradient index",
+            needed: count_f,
+            unit: "5 mm samples",
+            max,
+        });
+    }
+    let count = count_f as usize;
     if count < m + 1 {
         return Err(AssessError::ProfileTooShortForGradient {
             length_mm,

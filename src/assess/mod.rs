@@ -77,7 +77,7 @@ pub use limits::{
     DEFAULT_BANDS_JSON, DEFAULT_GRADIENT_LIMITS_JSON, GradientLimitPoint, GradientLimits,
     LIMITS_SCHEMA_VERSION, SpeedInterpolation, ToleranceBand, ToleranceBands,
 };
-pub use rolling::{DEFAULT_WHEEL_RADIUS_MM, rolling_circle};
+pub use rolling::{DEFAULT_WHEEL_RADIUS_MM, MAX_ROLLING_CIRCLE_PAIRS, rolling_circle};
 
 use crate::irregularity::{
     ContactFilter, Detrend, Irregularity, MeasuredProfile, Placement, Weld, WeldAnchor,

@@ -39,6 +39,10 @@ use crate::irregularity::MeasuredProfile;
 /// A typical wheel radius, mm (a 920 mm diameter wheel).
 pub const DEFAULT_WHEEL_RADIUS_MM: f64 = 460.0;
 
+/// Most (output point, candidate sample) pairs one call may visit, 10⁸
+/// (about 0.5 s); a 1 m weld at 1 mm needs ~10⁵.
+pub const MAX_ROLLING_CIRCLE_PAIRS: usize = 100_000_000;
+
 /// The rolling-circle filter of `profile` (x in mm, r in mm, dip positive)
 /// for a wheel of radius `radius_mm` (> 0), evaluated at the profile's own
 /// samples; returns r_f on the same x (see the module docs).
@@ -57,19 +61,35 @@ pub fn rolling_circle(
     let n = x.len();
     let z_max = z.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let rr2 = rr * rr;
+    // The reach of each output point: [lo, hi) of the samples that can win.
+    let reach: Vec<(usize, usize)> = (0..n)
+        .map(|i| {
+            let delta = z_max - z[i];
+            let w = if delta >= rr {
+                rr
+            } else {
+                (2.0 * rr * delta - delta * delta).sqrt()
+            };
+            // A little slack against rounding; extra candidates cannot win wrongly.
+            let w = (w * (1.0 + 1e-9) + 1e-9).min(rr);
+            (
+                x.partition_point(|&v| v < x[i] - w),
+                x.partition_point(|&v| v <= x[i] + w),
+            )
+        })
+        .collect();
+    let pairs: usize = reach.iter().map(|(lo, hi)| hi - lo).sum();
+    if pairs > MAX_ROLLING_CIRCLE_PAIRS {
+        return Err(AssessError::TooLarge {
+            what: "the rolling circle",
+            needed: pairs as f64,
+            unit: "point pairs",
+            max: MAX_ROLLING_CIRCLE_PAIRS as f64,
+        });
+    }
     let mut out = Vec::with_capacity(n);
-    for i in 0..n {
+    for (i, &(lo, hi)) in reach.iter().enumerate() {
         let xi = x[i];
-        let delta = z_max - z[i];
-        let w = if delta >= rr {
-            rr
-        } else {
-            (2.0 * rr * delta - delta * delta).sqrt()
-        };
-        // A little slack against rounding; extra candidates cannot win wrongly.
-        let w = (w * (1.0 + 1e-9) + 1e-9).min(rr);
-        let lo = x.partition_point(|&v| v < xi - w);
-        let hi = x.partition_point(|&v| v <= xi + w); // exclusive
         let mut c = z[i] + rr;
         // Samples within reach.
         for j in lo..hi {
