@@ -12,7 +12,7 @@ use super::{
     AssessError, Assessment, BaySweep, BaySweepOptions, Criteria, GeometryOptions, GradientLimits,
     ToleranceBands, assess_geometry, bay_sweep, rolling_circle,
 };
-use crate::irregularity::{CsvOptions, MeasuredProfile, parse_profile_csv};
+use crate::irregularity::{CsvOptions, MeasuredProfile, SignConvention, parse_profile_csv};
 use crate::plot::{self, Line, LineChart};
 use crate::simulate::moving::MovingTrack;
 use rayon::prelude::*;
@@ -554,7 +554,8 @@ pub fn html_report(rows: &[WeldRow], options: &BatchOptions) -> String {
     h.push_str(&format!(
         "<h2>Criteria</h2><ul><li>Straightedge on a {base} mm base (feet at the ends of the window centred on the weld; rail high +, rail low &minus;): band {band}. Source: {bsrc}</li>\
 <li>Gradient index (5 mm resampling, 5-sample average): limit {limit} mrad at {v} km/h (table interpolated {interp}, clamped outside it). Source: {gsrc}</li>\
-<li>Dynamic: max contact force over {pos} weld positions in the bay, contact filter: {filter}, wheel load {w} kN, unsprung mass {m} kg.</li></ul>\n",
+<li>Dynamic: max contact force over {pos} weld positions in the bay, contact filter: {filter}, wheel load {w} kN, unsprung mass {m} kg.</li>\
+<li>Profiles read as x in {xu:?}, vertical in {ru:?}, {sign}; straightedge centred on {centre}.</li></ul>\n",
         base = b.base_mm,
         band = band.map_or("none covers this speed".into(), |x| format!(
             "{:+} / {:+} mm",
@@ -569,6 +570,16 @@ pub fn html_report(rows: &[WeldRow], options: &BatchOptions) -> String {
         filter = options.sweep.filter,
         w = options.sweep.vehicle.wheel_load_n * 1e-3,
         m = options.sweep.vehicle.unsprung_mass_kg,
+        xu = options.csv.x_unit,
+        ru = options.csv.r_unit,
+        sign = match options.csv.sign {
+            SignConvention::DipPositive => "dip positive",
+            SignConvention::HeightUp => "height up (negated on reading)",
+        },
+        centre = options
+            .geometry
+            .weld_x_mm
+            .map_or("the middle of each profile".into(), |x| format!("x = {x} mm")),
     ));
     let sorted = severity_order(rows);
     h.push_str("<h2>Welds, most severe first</h2><table><tr><th class=\"l\">file</th><th>verdict</th><th>peak high (mm)</th><th>dip low (mm)</th><th>gradient (mrad)</th><th>worst force (kN)</th><th>dyn. increment</th></tr>\n");
