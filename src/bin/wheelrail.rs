@@ -848,7 +848,23 @@ mod cli {
         Ok(())
     }
 
+    /// Restores the default SIGPIPE action, so that `wheelrail … | head`
+    /// ends quietly when the reader closes the pipe, as Unix tools do,
+    /// instead of panicking in `println!` (Rust ignores SIGPIPE by default).
+    #[cfg(unix)]
+    fn default_sigpipe() {
+        // SAFETY: setting a signal's disposition to SIG_DFL before any other
+        // thread exists has no memory-safety preconditions.
+        unsafe {
+            libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+        }
+    }
+
+    #[cfg(not(unix))]
+    fn default_sigpipe() {}
+
     pub fn main() -> ExitCode {
+        default_sigpipe();
         let cli = Cli::parse();
         if let Some(Command::Assess(a)) = &cli.command {
             return assess(a).map_or_else(
