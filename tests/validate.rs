@@ -6,10 +6,8 @@
 //! Takes ~40 s (12 FE runs, two at a time).
 
 use wheelrail::coefficients::CoefficientSet;
-use wheelrail::fit::ResidueSide;
 use wheelrail::irregularity::{CsvOptions, parse_profile_csv};
-use wheelrail::reference::validate::{NamedProfile, ValidationProblem, validate};
-use wheelrail::simulate::moving::{Interpolation, TrackFit, TrackForm};
+use wheelrail::reference::validate::{NamedProfile, ValidationProblem, track_paths, validate};
 
 const PEAK: &str = "peak force (kN)";
 const LOSS: &str = "contact-loss length (mm)";
@@ -26,33 +24,6 @@ fn read(rel: &str) -> String {
 fn problem() -> ValidationProblem {
     let set = CoefficientSet::from_json(&read("data/fits/pieringer2008.json")).expect("set");
     let l = set.track.sleeper_spacing_m;
-    let fit = TrackFit {
-        bay_m: l,
-        sections_m: set.sections_x_m.clone(),
-        model: set.model,
-    };
-    let spline = Interpolation::CubicSpline;
-    let forms = vec![
-        ("paper (canonical, linear)".to_string(), TrackForm::PAPER),
-        (
-            "common-pole input".to_string(),
-            TrackForm::CommonPole {
-                side: ResidueSide::Input,
-                interpolation: spline,
-            },
-        ),
-        (
-            "common-pole output".to_string(),
-            TrackForm::CommonPole {
-                side: ResidueSide::Output,
-                interpolation: spline,
-            },
-        ),
-        (
-            "common-pole split (default)".to_string(),
-            TrackForm::default(),
-        ),
-    ];
     let profile = parse_profile_csv(
         &read("data/welds/synthetic-dip-0.15mm-1mm.csv"),
         &CsvOptions::default(),
@@ -63,7 +34,7 @@ fn problem() -> ValidationProblem {
         profile,
         fraction_of_spacing: (l - 0.1) / l,
     };
-    ValidationProblem::pieringer2008(fit, forms, Some(weld)).expect("problem")
+    ValidationProblem::pieringer2008(set.track_fit(), track_paths(), Some(weld)).expect("problem")
 }
 
 #[test]

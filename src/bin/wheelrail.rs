@@ -736,11 +736,11 @@ mod cli {
     );
 
     fn validate(a: &ValidateArgs) -> Result<(), String> {
-        use wheelrail::fit::ResidueSide;
         use wheelrail::irregularity::{CsvOptions, parse_profile_csv};
         use wheelrail::reference::ReferenceOptions;
-        use wheelrail::reference::validate::{NamedProfile, ValidationProblem, validate};
-        use wheelrail::simulate::moving::{Interpolation, TrackFit, TrackForm};
+        use wheelrail::reference::validate::{
+            NamedProfile, ValidationProblem, track_paths, validate,
+        };
         let set = coefficient_set(a.fit.as_deref(), "pieringer2008", "pieringer2008")?;
         if set.track.id != "pieringer2008" {
             return Err(format!(
@@ -760,40 +760,14 @@ mod cli {
         let profile = parse_profile_csv(&csv, &CsvOptions::default())
             .map_err(|e| format!("--weld {name}: {e}"))?;
         let fraction = a.weld_at.unwrap_or((l - 0.1) / l);
-        let fit = TrackFit {
-            bay_m: l,
-            sections_m: set.sections_x_m.clone(),
-            model: set.model.clone(),
-        };
-        let spline = Interpolation::CubicSpline;
-        let forms = vec![
-            ("paper (canonical, linear)".to_string(), TrackForm::PAPER),
-            (
-                "common-pole input".to_string(),
-                TrackForm::CommonPole {
-                    side: ResidueSide::Input,
-                    interpolation: spline,
-                },
-            ),
-            (
-                "common-pole output".to_string(),
-                TrackForm::CommonPole {
-                    side: ResidueSide::Output,
-                    interpolation: spline,
-                },
-            ),
-            (
-                "common-pole split (default)".to_string(),
-                TrackForm::default(),
-            ),
-        ];
         let weld = NamedProfile {
             name: name.clone(),
             profile,
             fraction_of_spacing: fraction,
         };
         let mut problem =
-            ValidationProblem::pieringer2008(fit, forms, Some(weld)).map_err(|e| e.to_string())?;
+            ValidationProblem::pieringer2008(set.track_fit(), track_paths(), Some(weld))
+                .map_err(|e| e.to_string())?;
         problem.speeds_kmh = a.speeds_kmh.clone();
         problem.reference = ReferenceOptions {
             elements_per_bay: a.elements_per_bay,

@@ -14,9 +14,11 @@
 
 use super::{ReferenceError, ReferenceOptions, simulate_reference};
 use crate::contact::Contact;
+use crate::fit::ResidueSide;
 use crate::irregularity::{Irregularity, MeasuredProfile, Placement, Weld, WheelFlat};
 use crate::simulate::moving::{
-    MovingTrack, Run, SimError, SimResult, TrackFit, TrackForm, Vehicle, default_method,
+    Interpolation, MovingTrack, Run, SimError, SimResult, TrackFit, TrackForm, Vehicle,
+    default_method,
 };
 use crate::track::Track;
 use serde::{Deserialize, Serialize};
@@ -85,6 +87,32 @@ impl ValidationProblem {
             output_step_m: 1e-3,
         })
     }
+}
+
+/// The fast model's track paths the table compares, with their column
+/// names: the paper's canonical form (linear a_i, c_i), common poles with
+/// the residues on the input side, on the output side (both with periodic
+/// splines), and split between both (the default).
+pub fn track_paths() -> Vec<(String, TrackForm)> {
+    let spline = Interpolation::CubicSpline;
+    vec![
+        ("paper (canonical, linear)".into(), TrackForm::PAPER),
+        (
+            "common-pole input".into(),
+            TrackForm::CommonPole {
+                side: ResidueSide::Input,
+                interpolation: spline,
+            },
+        ),
+        (
+            "common-pole output".into(),
+            TrackForm::CommonPole {
+                side: ResidueSide::Output,
+                interpolation: spline,
+            },
+        ),
+        ("common-pole split (default)".into(), TrackForm::default()),
+    ]
 }
 
 /// One figure of one case: the reference value and each path's.
