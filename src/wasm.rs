@@ -33,9 +33,9 @@ use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
-use crate::coefficients::CoefficientSet;
+use crate::coefficients::{CoefficientError, CoefficientSet, GenerateOptions, generate};
 use crate::contact::{Contact, PAPER_C_H_GN_PER_M15};
-use crate::fit::BayModel;
+use crate::fit::{BayModel, OrderSelection};
 use crate::irregularity::{
     ContactFilter, CsvOptions, Irregularity, IrregularityError, LengthUnit, MeasuredProfile,
     Placement, SignConvention, Weld, WeldAnchor, WheelFlat, parse_profile_csv,
@@ -45,6 +45,7 @@ use crate::simulate::moving::{
     MovingTrack, Run, SimError, SimResult, TrackForm, Vehicle, default_method, kmh_to_m_per_s,
     kn_to_n, m_to_mm, mm_to_m, n_to_kn,
 };
+use crate::track::{RailDamping, SpringDamping, Track};
 
 /// Samples drawn for a chart's curve: smooth at any canvas width.
 const CHART_SAMPLES: usize = 400;
@@ -613,6 +614,183 @@ fn mapping_js(m: &ChartMapping) -> Result<JsValue, JsValue> {
     })
 }
 
+/// The fit view's data: exact and fitted |α| at the sleeper and at midspan
+/// on a log grid, and the set's stored errors there.
+#[derive(Debug, Clone, Serialize)]
+pub struct FitView {
+    caption: String,
+    /// Frequencies, Hz (5 Hz to the top of the fit band, log-spaced).
+    pub freq_hz: Vec<f64>,
+    /// The curves: exact then fit, per section.
+    pub lines: Vec<FitViewLine>,
+    /// The sections drawn with their stored errors.
+    pub sections: Vec<FitViewSection>,
+}
+
+/// One curve of the [`FitView`].
+#[derive(Debug, Clone, Serialize)]
+pub struct FitViewLine {
+    /// Legend text.
+    pub label: String,
+    /// |α| at each frequency, m/N.
+    pub magnitude_m_per_n: Vec<f64>,
+    #[serde(skip)]
+    dashed: bool,
+    #[serde(skip)]
+    color: plotters::style::RGBColor,
+}
+
+/// A section of the [`FitView`] with the set's stored fit errors.
+#[derive(Debug, Clone, Serialize)]
+pub struct FitViewSection {
+    /// Position from the sleeper, m.
+    pub x_m: f64,
+    /// Weighted complex relative RMS error, %.
+    pub rms_relative_percent: Option<f64>,
+    /// RMS magnitude error, dB.
+    pub magnitude_rms_db: Option<f64>,
+    /// RMS phase error, degrees.
+    pub phase_rms_deg: Option<f64>,
+}
+
+impl FitView {
+    /// Evaluates the exact periodic receptance of the set's track and the
+    /// fitted model at the first and the last section.
+    pub fn of(set: &CoefficientSet) -> Result<Self, InputError> {
+        let n = set.sections_x_m.len();
+        let picks = [0, n - 1];
+        let f_hi = set.band_hz[1].max(100.0);
+        let freq = crate::track::receptance::logspace(5.0, f_hi, 240);
+        let exact =
+            crate::track::receptance::periodic(&crate::track::receptance::ReceptanceProblem {
+                track: set.track.clone(),
+                positions_m: picks.iter().map(|&j| set.sections_x_m[j]).collect(),
+                freq_hz: freq.clone(),
+            })
+            .map_err(|e| InputError::new("track", e))?;
+        let mut lines = Vec::new();
+        let mut sections = Vec::new();
+        for (k, &j) in picks.iter().enumerate() {
+            let x = set.sections_x_m[j];
+            let what = if j == 0 { "sleeper" } else { "midspan" };
+            let color = if k == 0 {
+                plot::colors::BLUE
+            } else {
+                plot::colors::ORANGE
+            };
+            let fit: Vec<f64> = freq
+                .iter()
+                .map(|&f| set.eval(j, f).map(|a| a.norm()))
+                .collect::<Result<_, _>>()
+                .map_err(|e| InputError::new("track", e))?;
+            let errors = set.errors.get(j);
+            let overall = errors.and_then(|e| e.overall.as_ref());
+            let (mag_db, phase_deg) = (
+                overall.map(|o| o.mag_rms_db),
+                overall.map(|o| o.phase_rms_deg),
+            );
+            lines.push(FitViewLine {
+                label: format!("exact, {what} (x = {} m)", short_num(x)),
+                magnitude_m_per_n: exact.alpha[k].iter().map(|a| a.norm()).collect(),
+                dashed: false,
+                color,
+            });
+            lines.push(FitViewLine {
+                label: match (mag_db, phase_deg) {
+                    (Some(m), Some(p)) => {
+                        format!("fit, {what} (RMS |α| {m:.2} dB, phase {p:.1}°)")
+                    }
+                    _ => format!("fit, {what}"),
+                },
+                magnitude_m_per_n: fit,
+                dashed: true,
+                color,
+            });
+            sections.push(FitViewSection {
+                x_m: x,
+                rms_relative_percent: errors.map(|e| 100.0 * e.rms_relative),
+                magnitude_rms_db: mag_db,
+                phase_rms_deg: phase_deg,
+            });
+        }
+        Ok(Self {
+            caption: format!(
+                "Fit view: {} ({:?}, order {}, {} sections)",
+                set.track.id, set.method, set.order, n
+            ),
+            freq_hz: freq,
+            lines,
+            sections,
+        })
+    }
+
+    /// The chart to draw.
+    pub fn chart(&self) -> plot::ReceptanceChart<'_> {
+        plot::ReceptanceChart {
+            caption: self.caption.clone(),
+            freq_hz: &self.freq_hz,
+            lines: self
+                .lines
+                .iter()
+                .map(|l| plot::MagnitudeLine {
+                    label: l.label.clone(),
+                    magnitude_m_per_n: &l.magnitude_m_per_n,
+                    color: l.color,
+                    dashed: l.dashed,
+                })
+                .collect(),
+        }
+    }
+}
+
+/// Largest SVG export side, CSS px.
+pub const MAX_SVG_PX: u32 = 4000;
+
+/// Renders `draw` onto an SVG document of `width`×`height` px (CSS px,
+/// pixel ratio 1) and returns its text. Sizes outside
+/// [[`plot::MIN_CHART_PX`], [`MAX_SVG_PX`]] are refused (field `"chart"`).
+fn svg_string(
+    width: u32,
+    height: u32,
+    draw: impl FnOnce(plotters::prelude::SVGBackend<'_>) -> Result<(), plot::PlotError>,
+) -> Result<String, JsValue> {
+    let ok = plot::MIN_CHART_PX..=MAX_SVG_PX;
+    if !(ok.contains(&width) && ok.contains(&height)) {
+        return Err(InputError::new(
+            "chart",
+            format!(
+                "SVG size {width}×{height} px is out of range: each side must be in [{}, {MAX_SVG_PX}] px",
+                plot::MIN_CHART_PX
+            ),
+        )
+        .into());
+    }
+    let mut text = String::new();
+    draw(plotters::prelude::SVGBackend::with_string(
+        &mut text,
+        (width, height),
+    ))
+    .map_err(plot_err)?;
+    Ok(text)
+}
+
+/// A line chart as an SVG document (see [`svg_string`]).
+fn line_chart_svg(chart: &plot::LineChart, width: u32, height: u32) -> Result<String, JsValue> {
+    svg_string(width, height, |b| {
+        plot::draw_line_chart(b, chart, 1.0).map(|_| ())
+    })
+}
+
+/// A line chart on a canvas; returns its pixel ↔ data mapping.
+fn line_chart_canvas(
+    chart: &plot::LineChart,
+    canvas: &HtmlCanvasElement,
+    pixel_ratio: f64,
+) -> Result<JsValue, JsValue> {
+    let m = plot::draw_line_chart(backend(canvas)?, chart, pixel_ratio).map_err(plot_err)?;
+    mapping_js(&m)
+}
+
 /// The wheel-over-weld calculator for one coefficient set (a fitted track).
 /// Builds each track path's ODEs once and reuses them for every run.
 #[wasm_bindgen]
@@ -665,102 +843,29 @@ impl Calculator {
     /// Draws the fit view: the fitted receptance magnitude (dashed) against
     /// the exact periodic one (solid) at the sleeper and at midspan, 5 Hz to
     /// the top of the fit band, log–log. Returns `{ sections: [{ x_m,
-    /// rms_relative_percent, magnitude_rms_db, phase_rms_deg }] }` (the set's
-    /// stored fit errors; the first is the weighted complex relative RMS) for
-    /// the sections drawn.
+    /// rms_relative_percent, magnitude_rms_db, phase_rms_deg }], freq_hz,
+    /// lines: [{ label, magnitude_m_per_n }] }`: the set's stored fit errors
+    /// (the first is the weighted complex relative RMS) for the sections
+    /// drawn, and the curves drawn (for a table).
     #[wasm_bindgen(js_name = drawFitView)]
     pub fn draw_fit_view(
         &self,
         canvas: &HtmlCanvasElement,
         pixel_ratio: f64,
     ) -> Result<JsValue, JsValue> {
-        let set = &self.core.set;
-        let n = set.sections_x_m.len();
-        let picks = [0, n - 1];
-        let f_hi = set.band_hz[1].max(100.0);
-        let freq = crate::track::receptance::logspace(5.0, f_hi, 240);
-        let exact =
-            crate::track::receptance::periodic(&crate::track::receptance::ReceptanceProblem {
-                track: set.track.clone(),
-                positions_m: picks.iter().map(|&j| set.sections_x_m[j]).collect(),
-                freq_hz: freq.clone(),
-            })
-            .map_err(|e| InputError::new("track", e))?;
-        let mut mags: Vec<(String, Vec<f64>, bool, plotters::style::RGBColor)> = Vec::new();
-        #[derive(Serialize)]
-        struct Section {
-            x_m: f64,
-            rms_relative_percent: Option<f64>,
-            magnitude_rms_db: Option<f64>,
-            phase_rms_deg: Option<f64>,
-        }
-        let mut sections = Vec::new();
-        for (k, &j) in picks.iter().enumerate() {
-            let x = set.sections_x_m[j];
-            let what = if j == 0 { "sleeper" } else { "midspan" };
-            let color = if k == 0 {
-                plot::colors::BLUE
-            } else {
-                plot::colors::ORANGE
-            };
-            let fit: Vec<f64> = freq
-                .iter()
-                .map(|&f| set.eval(j, f).map(|a| a.norm()))
-                .collect::<Result<_, _>>()
-                .map_err(|e| InputError::new("track", e))?;
-            let errors = set.errors.get(j);
-            let rms = errors.map(|e| 100.0 * e.rms_relative);
-            let overall = errors.and_then(|e| e.overall.as_ref());
-            let (mag_db, phase_deg) = (
-                overall.map(|o| o.mag_rms_db),
-                overall.map(|o| o.phase_rms_deg),
-            );
-            mags.push((
-                format!("exact, {what} (x = {} m)", short_num(x)),
-                exact.alpha[k].iter().map(|a| a.norm()).collect(),
-                false,
-                color,
-            ));
-            mags.push((
-                match (mag_db, phase_deg) {
-                    (Some(m), Some(p)) => {
-                        format!("fit, {what} (RMS |α| {m:.2} dB, phase {p:.1}°)")
-                    }
-                    _ => format!("fit, {what}"),
-                },
-                fit,
-                true,
-                color,
-            ));
-            sections.push(Section {
-                x_m: x,
-                rms_relative_percent: rms,
-                magnitude_rms_db: mag_db,
-                phase_rms_deg: phase_deg,
-            });
-        }
-        let chart = plot::ReceptanceChart {
-            caption: format!(
-                "Fit view: {} ({:?}, order {}, {} sections)",
-                set.track.id, set.method, set.order, n
-            ),
-            freq_hz: &freq,
-            lines: mags
-                .iter()
-                .map(|(label, m, dashed, color)| plot::MagnitudeLine {
-                    label: label.clone(),
-                    magnitude_m_per_n: m,
-                    color: *color,
-                    dashed: *dashed,
-                })
-                .collect(),
-        };
-        plot::draw_receptance_chart(backend(canvas)?, &chart, pixel_ratio).map_err(plot_err)?;
-        #[derive(Serialize)]
-        struct Out {
-            sections: Vec<Section>,
-        }
-        to_js(&Out { sections })
+        let view = FitView::of(&self.core.set)?;
+        plot::draw_receptance_chart(backend(canvas)?, &view.chart(), pixel_ratio)
+            .map_err(plot_err)?;
+        to_js(&view)
+    }
+
+    /// The fit view as an SVG document of `widthCss`×`heightCss` px.
+    #[wasm_bindgen(js_name = fitViewSvg)]
+    pub fn fit_view_svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
+        let view = FitView::of(&self.core.set)?;
+        svg_string(width_css, height_css, |b| {
+            plot::draw_receptance_chart(b, &view.chart(), 1.0)
+        })
     }
 
     /// Runs the wheel over the track (see the module docs for `inputs`).
@@ -823,6 +928,7 @@ pub struct SimOutput {
     rail_mm: Vec<f64>,
     irregularity_mm: Vec<f64>,
     irregularity_raw_mm: Vec<f64>,
+    rail_surface_mm: Vec<f64>,
     summary: SummaryOut,
     bay_m: f64,
     speed_kmh: f64,
@@ -849,14 +955,22 @@ impl SimOutput {
             }
             None => vec![0.0; s.len()],
         };
+        let rail_mm = s.rail_mm();
+        let irregularity_mm = s.irregularity_mm();
+        let rail_surface_mm = rail_mm
+            .iter()
+            .zip(&irregularity_mm)
+            .map(|(y, r)| y + r)
+            .collect();
         Ok(Self {
             summary: SummaryOut::from(&result),
             x_m: s.x_m.clone(),
             force_kn: s.force_kn(),
             wheel_mm: s.wheel_mm(),
-            rail_mm: s.rail_mm(),
-            irregularity_mm: s.irregularity_mm(),
+            rail_mm,
+            irregularity_mm,
             irregularity_raw_mm,
+            rail_surface_mm,
             bay_m,
             speed_kmh: inputs.speed_kmh,
         })
@@ -934,20 +1048,13 @@ impl SimOutput {
         canvas: &HtmlCanvasElement,
         pixel_ratio: f64,
     ) -> Result<JsValue, JsValue> {
-        let (lo, hi) = self.x_range();
-        let chart = plot::force_chart(
-            &self.x_m,
-            &self.force_kn,
-            self.summary.static_force_kn,
-            plot::sleepers_m(self.bay_m, lo, hi),
-            format!(
-                "Contact force at {} km/h: max {:.1} kN",
-                short_num(self.speed_kmh),
-                self.summary.max_force_kn
-            ),
-        );
-        let m = plot::draw_line_chart(backend(canvas)?, &chart, pixel_ratio).map_err(plot_err)?;
-        mapping_js(&m)
+        line_chart_canvas(&self.force_chart(), canvas, pixel_ratio)
+    }
+
+    /// The contact force chart as an SVG document of `widthCss`×`heightCss` px.
+    #[wasm_bindgen(js_name = forceSvg)]
+    pub fn force_svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
+        line_chart_svg(&self.force_chart(), width_css, height_css)
     }
 
     /// Draws wheel and rail displacements (mm, positive down, drawn
@@ -958,22 +1065,13 @@ impl SimOutput {
         canvas: &HtmlCanvasElement,
         pixel_ratio: f64,
     ) -> Result<JsValue, JsValue> {
-        let (lo, hi) = self.x_range();
-        let surface: Vec<f64> = self
-            .rail_mm
-            .iter()
-            .zip(&self.irregularity_mm)
-            .map(|(y, r)| y + r)
-            .collect();
-        let chart = plot::displacement_chart(
-            &self.x_m,
-            &self.wheel_mm,
-            &self.rail_mm,
-            &surface,
-            plot::sleepers_m(self.bay_m, lo, hi),
-        );
-        let m = plot::draw_line_chart(backend(canvas)?, &chart, pixel_ratio).map_err(plot_err)?;
-        mapping_js(&m)
+        line_chart_canvas(&self.displacement_chart(), canvas, pixel_ratio)
+    }
+
+    /// The displacement chart as an SVG document of `widthCss`×`heightCss` px.
+    #[wasm_bindgen(js_name = displacementsSvg)]
+    pub fn displacements_svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
+        line_chart_svg(&self.displacement_chart(), width_css, height_css)
     }
 }
 
@@ -982,6 +1080,37 @@ impl SimOutput {
         (
             self.x_m.first().copied().unwrap_or(0.0),
             self.x_m.last().copied().unwrap_or(0.0),
+        )
+    }
+
+    fn sleepers(&self) -> Vec<f64> {
+        let (lo, hi) = self.x_range();
+        plot::sleepers_m(self.bay_m, lo, hi)
+    }
+
+    /// The contact force chart.
+    pub fn force_chart(&self) -> plot::LineChart<'_> {
+        plot::force_chart(
+            &self.x_m,
+            &self.force_kn,
+            self.summary.static_force_kn,
+            self.sleepers(),
+            format!(
+                "Contact force at {} km/h: max {:.1} kN",
+                short_num(self.speed_kmh),
+                self.summary.max_force_kn
+            ),
+        )
+    }
+
+    /// The displacement chart (wheel, rail, rail surface y + r).
+    pub fn displacement_chart(&self) -> plot::LineChart<'_> {
+        plot::displacement_chart(
+            &self.x_m,
+            &self.wheel_mm,
+            &self.rail_mm,
+            &self.rail_surface_mm,
+            self.sleepers(),
         )
     }
 }
@@ -1083,17 +1212,32 @@ impl ProfileView {
         r_min_mm: Option<f64>,
         r_max_mm: Option<f64>,
     ) -> Result<JsValue, JsValue> {
-        let chart = plot::profile_chart(
+        let chart = self.chart(highlight.map(|i| i as usize), r_min_mm.zip(r_max_mm));
+        line_chart_canvas(&chart, canvas, pixel_ratio)
+    }
+
+    /// The profile chart as an SVG document of `widthCss`×`heightCss` px.
+    pub fn svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
+        line_chart_svg(&self.chart(None, None), width_css, height_css)
+    }
+}
+
+impl ProfileView {
+    /// The profile chart.
+    pub fn chart(
+        &self,
+        highlight: Option<usize>,
+        r_range_mm: Option<(f64, f64)>,
+    ) -> plot::LineChart<'_> {
+        plot::profile_chart(
             &self.x_mm,
             &self.r_mm,
             &self.filtered_x_mm,
             &self.filtered_r_mm,
             &self.filter_label,
-            highlight.map(|i| i as usize),
-            r_min_mm.zip(r_max_mm),
-        );
-        let m = plot::draw_line_chart(backend(canvas)?, &chart, pixel_ratio).map_err(plot_err)?;
-        mapping_js(&m)
+            highlight,
+            r_range_mm,
+        )
     }
 }
 
@@ -1159,8 +1303,43 @@ pub fn draw_sweep(
     max_force_kn: Vec<f64>,
     static_kn: f64,
 ) -> Result<JsValue, JsValue> {
-    let kind: SweepKind =
-        serde_wasm_bindgen::from_value(kind).map_err(|e| InputError::new("kind", e))?;
+    let kind = sweep_kind(kind)?;
+    line_chart_canvas(
+        &sweep_chart(kind, &x, &max_force_kn, static_kn),
+        canvas,
+        pixel_ratio,
+    )
+}
+
+/// A sweep chart (see [`draw_sweep`]) as an SVG document of
+/// `widthCss`×`heightCss` px.
+#[wasm_bindgen(js_name = sweepSvg)]
+pub fn sweep_svg(
+    width_css: u32,
+    height_css: u32,
+    kind: JsValue,
+    x: Vec<f64>,
+    max_force_kn: Vec<f64>,
+    static_kn: f64,
+) -> Result<String, JsValue> {
+    let kind = sweep_kind(kind)?;
+    line_chart_svg(
+        &sweep_chart(kind, &x, &max_force_kn, static_kn),
+        width_css,
+        height_css,
+    )
+}
+
+fn sweep_kind(kind: JsValue) -> Result<SweepKind, InputError> {
+    serde_wasm_bindgen::from_value(kind).map_err(|e| InputError::new("kind", e))
+}
+
+fn sweep_chart<'a>(
+    kind: SweepKind,
+    x: &'a [f64],
+    max_force_kn: &'a [f64],
+    static_kn: f64,
+) -> plot::LineChart<'a> {
     let (x_desc, what) = match kind {
         SweepKind::Speed => ("Speed V (km/h)", "speed"),
         SweepKind::Position => (
@@ -1168,13 +1347,313 @@ pub fn draw_sweep(
             "weld position",
         ),
     };
-    let chart = plot::sweep_chart(
-        &x,
-        &max_force_kn,
+    plot::sweep_chart(
+        x,
+        max_force_kn,
         x_desc,
         static_kn,
         format!("Largest contact force against {what}"),
-    );
-    let m = plot::draw_line_chart(backend(canvas)?, &chart, pixel_ratio).map_err(plot_err)?;
-    mapping_js(&m)
+    )
+}
+
+// ---------------------------------------------------------------------------
+// A custom track: its parameters in interface units, fitted in the browser
+// (receptance + vector fit; the page runs this in a Web Worker).
+// ---------------------------------------------------------------------------
+
+/// Damping of a rail pad or of the ballast, in interface units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", content = "value", rename_all = "snake_case")]
+pub enum SpringDampingInput {
+    /// Hysteretic loss factor η (–): k* = k(1 + iη).
+    LossFactor(f64),
+    /// Viscous dashpot c in kN·s/m: k* = k + iωc.
+    ViscousKnSPerM(f64),
+}
+
+/// Damping of the rail, in interface units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", content = "value", rename_all = "snake_case")]
+pub enum RailDampingInput {
+    /// Hysteretic loss factor η (–): E* = E(1 + iη).
+    LossFactor(f64),
+    /// Stiffness-proportional (viscous) β in µs: E* = E(1 + iωβ).
+    StiffnessProportionalUs(f64),
+}
+
+/// A track's parameters as the page edits them (interface units). The rail's
+/// E, ν, κ and ρ come from the base track: the bending stiffness sets I =
+/// EI/E and the mass per metre sets A = m/ρ.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CustomTrackInput {
+    /// Standard track the rail material and section shape come from.
+    pub base: String,
+    /// Rail bending stiffness EI, MN·m².
+    pub rail_bending_stiffness_mn_m2: f64,
+    /// Rail mass per metre ρA, kg/m.
+    pub rail_mass_kg_per_m: f64,
+    /// Rail damping.
+    pub rail_damping: RailDampingInput,
+    /// Rail pad stiffness, kN/mm (per rail seat).
+    pub pad_stiffness_kn_per_mm: f64,
+    /// Rail pad damping.
+    pub pad_damping: SpringDampingInput,
+    /// Sleeper mass under one rail (half a sleeper), kg.
+    pub sleeper_mass_kg: f64,
+    /// Ballast stiffness under one rail seat, kN/mm.
+    pub ballast_stiffness_kn_per_mm: f64,
+    /// Ballast damping.
+    pub ballast_damping: SpringDampingInput,
+    /// Sleeper spacing L, mm.
+    pub sleeper_spacing_mm: f64,
+}
+
+/// Options of the in-browser fit, all optional: the core's
+/// [`crate::coefficients::GenerateOptions`] sections and `fmax_hz` (defaults:
+/// the shipped sets' 4 cm sections and 2.5 kHz).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CustomFitOptions {
+    /// Sections over half a bay (≥ 2), or `null` for every 4 cm.
+    pub sections: Option<usize>,
+    /// Highest frequency line, Hz.
+    pub fmax_hz: Option<f64>,
+}
+
+/// Smallest model order tried for a custom track (see [`CustomTrackInput::fit`]).
+pub const CUSTOM_MIN_ORDER: usize = 6;
+
+/// Interface field of a track-definition error (the core names its field in
+/// SI; the page names it in interface units).
+fn track_field(e: &crate::track::TrackError) -> String {
+    use crate::track::TrackError as E;
+    let core = match e {
+        E::NotPositive { field, .. } | E::Negative { field, .. } | E::OutOfRange { field, .. } => {
+            field.as_str()
+        }
+        _ => return "custom_track".into(),
+    };
+    let field = match core {
+        "rail.second_moment_m4" | "rail.youngs_modulus_pa" => "rail_bending_stiffness_mn_m2",
+        "rail.area_m2" | "rail.density_kg_per_m3" => "rail_mass_kg_per_m",
+        f if f.starts_with("rail.damping") => "rail_damping",
+        "pad.stiffness_n_per_m" => "pad_stiffness_kn_per_mm",
+        f if f.starts_with("pad.damping") => "pad_damping",
+        "ballast.stiffness_n_per_m" => "ballast_stiffness_kn_per_mm",
+        f if f.starts_with("ballast.damping") => "ballast_damping",
+        "sleeper_mass_kg" => "sleeper_mass_kg",
+        "sleeper_spacing_m" => "sleeper_spacing_mm",
+        _ => "custom_track",
+    };
+    field.into()
+}
+
+impl CustomTrackInput {
+    /// Reads a JS object; errors name the field at fault.
+    pub fn from_js(value: JsValue) -> Result<Self, InputError> {
+        let de = serde_wasm_bindgen::Deserializer::from(value);
+        serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            InputError {
+                field: if path == "." || path.is_empty() {
+                    "custom_track".into()
+                } else {
+                    path
+                },
+                message: e.into_inner().to_string(),
+            }
+        })
+    }
+
+    /// The parameters of a track definition, in interface units.
+    pub fn of(track: &Track) -> Self {
+        let r = &track.rail;
+        let spring = |s: &crate::track::Spring| match s.damping {
+            SpringDamping::LossFactor(eta) => SpringDampingInput::LossFactor(eta),
+            SpringDamping::ViscousNSPerM(c) => SpringDampingInput::ViscousKnSPerM(n_to_kn(c)),
+        };
+        Self {
+            base: track.id.clone(),
+            rail_bending_stiffness_mn_m2: r.youngs_modulus_pa * r.second_moment_m4 * 1e-6,
+            rail_mass_kg_per_m: r.density_kg_per_m3 * r.area_m2,
+            rail_damping: match r.damping {
+                RailDamping::LossFactor(eta) => RailDampingInput::LossFactor(eta),
+                RailDamping::StiffnessProportionalS(b) => {
+                    RailDampingInput::StiffnessProportionalUs(b * 1e6)
+                }
+            },
+            // kN/mm = 1e6 N/m.
+            pad_stiffness_kn_per_mm: track.pad.stiffness_n_per_m * 1e-6,
+            pad_damping: spring(&track.pad),
+            sleeper_mass_kg: track.sleeper_mass_kg,
+            ballast_stiffness_kn_per_mm: track.ballast.stiffness_n_per_m * 1e-6,
+            ballast_damping: spring(&track.ballast),
+            sleeper_spacing_mm: m_to_mm(track.sleeper_spacing_m),
+        }
+    }
+
+    /// The core's track definition, validated; errors name the interface field.
+    pub fn to_track(&self) -> Result<Track, InputError> {
+        let base = Track::standard(&self.base).map_err(|e| InputError::new("base", e))?;
+        let r = &base.rail;
+        let spring = |k_kn_per_mm: f64, d: SpringDampingInput| crate::track::Spring {
+            stiffness_n_per_m: k_kn_per_mm * 1e6,
+            damping: match d {
+                SpringDampingInput::LossFactor(eta) => SpringDamping::LossFactor(eta),
+                SpringDampingInput::ViscousKnSPerM(c) => SpringDamping::ViscousNSPerM(kn_to_n(c)),
+            },
+        };
+        let track = Track {
+            id: "custom".into(),
+            name: format!("Custom track (edited from {})", base.id),
+            source: format!(
+                "Edited in the wheelrail browser calculator from {}: EI = {} MN·m², m = {} kg/m \
+                 (E, ν, κ, ρ of {}), pad {} kN/mm, sleeper {} kg, ballast {} kN/mm, L = {} mm.",
+                base.id,
+                self.rail_bending_stiffness_mn_m2,
+                self.rail_mass_kg_per_m,
+                r.name,
+                self.pad_stiffness_kn_per_mm,
+                self.sleeper_mass_kg,
+                self.ballast_stiffness_kn_per_mm,
+                self.sleeper_spacing_mm
+            ),
+            rail: crate::track::Rail {
+                second_moment_m4: self.rail_bending_stiffness_mn_m2 * 1e6 / r.youngs_modulus_pa,
+                area_m2: self.rail_mass_kg_per_m / r.density_kg_per_m3,
+                damping: match self.rail_damping {
+                    RailDampingInput::LossFactor(eta) => RailDamping::LossFactor(eta),
+                    RailDampingInput::StiffnessProportionalUs(b) => {
+                        RailDamping::StiffnessProportionalS(b * 1e-6)
+                    }
+                },
+                ..r.clone()
+            },
+            pad: spring(self.pad_stiffness_kn_per_mm, self.pad_damping),
+            sleeper_mass_kg: self.sleeper_mass_kg,
+            ballast: spring(self.ballast_stiffness_kn_per_mm, self.ballast_damping),
+            sleeper_spacing_m: mm_to_m(self.sleeper_spacing_mm),
+            ..base
+        };
+        track.validate().map_err(|e| InputError {
+            field: track_field(&e),
+            message: e.to_string(),
+        })?;
+        Ok(track)
+    }
+
+    /// Computes the receptances and fits them (the core's
+    /// [`crate::coefficients::generate`], vector fitting with automatic
+    /// order from [`CUSTOM_MIN_ORDER`]).
+    pub fn fit(&self, options: CustomFitOptions) -> Result<CoefficientSet, InputError> {
+        let track = self.to_track()?;
+        let defaults = GenerateOptions::default();
+        let mut fit = defaults.fit.clone();
+        if let OrderSelection::Auto { min_order, .. } = &mut fit.order {
+            // A discretely supported track has at least three resonances
+            // (track on ballast, rail on pads, pinned–pinned): three pole
+            // pairs. From order 2 the order search can stop early on a
+            // flat start (seen: order 2 at 10.5 dB for a 120 kN/mm pad,
+            // where order 14 meets 0.57 dB).
+            *min_order = (*min_order).max(CUSTOM_MIN_ORDER);
+        }
+        let opts = GenerateOptions {
+            fit,
+            sections: options.sections,
+            fmax_hz: options.fmax_hz.unwrap_or(defaults.fmax_hz),
+        };
+        generate(&track, &opts).map_err(|e| {
+            let field = match &e {
+                CoefficientError::Track(t) => track_field(t),
+                CoefficientError::Invalid { field, .. } => format!("fit_options.{field}"),
+                _ => "custom_track".into(),
+            };
+            InputError::new(&field, e)
+        })
+    }
+}
+
+/// The parameters of the standard track `id` in interface units (see
+/// [`CustomTrackInput`]), to start editing from.
+#[wasm_bindgen(js_name = customTrackParameters)]
+pub fn custom_track_parameters(id: &str) -> Result<JsValue, JsValue> {
+    let track = Track::standard(id).map_err(|e| InputError::new("base", e))?;
+    to_js(&CustomTrackInput::of(&track))
+}
+
+/// The worst fit errors of a coefficient set, for the page to show.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FitSummary {
+    /// Model order (states of the track ODE).
+    pub order: usize,
+    /// Sections fitted over half a bay.
+    pub sections: usize,
+    /// Frequency lines fitted.
+    pub frequency_lines: usize,
+    /// `"Converged"` or `"IterationLimit"`.
+    pub status: String,
+    /// Worst section's largest magnitude error at or above 100 Hz, dB.
+    pub worst_mag_max_db_above_100_hz: f64,
+    /// Worst section's largest magnitude error below 100 Hz, dB.
+    pub worst_mag_max_db_below_100_hz: f64,
+    /// Worst section's RMS phase error over all lines, degrees.
+    pub worst_phase_rms_deg: f64,
+}
+
+impl FitSummary {
+    /// The worst figures over the set's sections.
+    pub fn of(set: &CoefficientSet) -> Self {
+        let worst = |f: &dyn Fn(&crate::fit::metrics::SectionErrors) -> f64| {
+            set.errors.iter().map(f).fold(0.0_f64, f64::max)
+        };
+        let band_max = |above: bool| {
+            move |e: &crate::fit::metrics::SectionErrors| {
+                e.bands
+                    .iter()
+                    .filter(|b| (b.f_lo_hz >= 100.0) == above)
+                    .filter_map(|b| b.stats.as_ref().map(|s| s.mag_max_db))
+                    .fold(0.0_f64, f64::max)
+            }
+        };
+        Self {
+            order: set.order,
+            sections: set.sections_x_m.len(),
+            frequency_lines: set.frequency_lines,
+            status: format!("{:?}", set.status),
+            worst_mag_max_db_above_100_hz: worst(&band_max(true)),
+            worst_mag_max_db_below_100_hz: worst(&band_max(false)),
+            worst_phase_rms_deg: worst(&|e| e.overall.as_ref().map_or(0.0, |o| o.phase_rms_deg)),
+        }
+    }
+}
+
+/// Fits a custom track (`parameters` as [`CustomTrackInput`], `options` as
+/// [`CustomFitOptions`] or undefined) and returns `{ coefficient_set_json,
+/// summary }`: the set's JSON text (for `new Calculator(...)`) and its worst
+/// fit errors ([`FitSummary`]). Throws naming the field (e.g.
+/// `"pad_stiffness_kn_per_mm"`). Takes seconds: call it from a Web Worker.
+#[wasm_bindgen(js_name = fitCustomTrack)]
+pub fn fit_custom_track(parameters: JsValue, options: JsValue) -> Result<JsValue, JsValue> {
+    let input = CustomTrackInput::from_js(parameters)?;
+    let options: CustomFitOptions = if options.is_undefined() || options.is_null() {
+        CustomFitOptions::default()
+    } else {
+        serde_path_to_error::deserialize(serde_wasm_bindgen::Deserializer::from(options)).map_err(
+            |e| InputError {
+                field: format!("fit_options.{}", e.path()),
+                message: e.into_inner().to_string(),
+            },
+        )?
+    };
+    let set = input.fit(options)?;
+    #[derive(Serialize)]
+    struct Out {
+        coefficient_set_json: String,
+        summary: FitSummary,
+    }
+    to_js(&Out {
+        summary: FitSummary::of(&set),
+        coefficient_set_json: set.to_json(),
+    })
 }

@@ -607,3 +607,47 @@ fn draws_the_fit_view() {
     assert!(count(&px, c.width(), (0, c.width()), (0, c.height()), curve_blue) > 1000);
     c.remove();
 }
+
+/// Each chart exports as an SVG document with its axis titles and curves;
+/// an out-of-range size throws naming the field.
+#[wasm_bindgen_test]
+fn charts_export_as_svg() {
+    let mut calc = wasm::Calculator::new(TABLE1).unwrap();
+    let out = calc.simulate(paper_inputs("common-pole").into()).unwrap();
+    let p = weld_profile();
+    let view = wasm::ProfileView::new(p.x_mm().to_vec(), p.r_mm().to_vec(), 25.0).unwrap();
+    let speeds = vec![40.0, 80.0, 120.0];
+    let sweep = vec![120.0, 130.0, 140.0];
+    let svgs = [
+        (out.force_svg(900, 300).unwrap(), "Contact force f (kN)"),
+        (
+            out.displacements_svg(900, 300).unwrap(),
+            "Displacement (mm), positive down",
+        ),
+        (
+            view.svg(900, 330).unwrap(),
+            "Irregularity r (mm), dip positive",
+        ),
+        (
+            wasm::sweep_svg(900, 300, "speed".into(), speeds, sweep, 100.0).unwrap(),
+            "Speed V (km/h)",
+        ),
+        (
+            calc.fit_view_svg(900, 300).unwrap(),
+            "Fit view: correa2012-table1",
+        ),
+    ];
+    for (svg, title) in &svgs {
+        assert!(svg.starts_with("<svg"), "{}", &svg[..80.min(svg.len())]);
+        assert!(svg.contains(r#"width="9"#) || svg.contains(r#"width="900""#));
+        assert!(svg.contains(title), "no {title:?} in the SVG");
+        // Curves: plotters writes line series as <polyline> elements.
+        assert!(svg.matches("<polyline").count() >= 1, "{title}: no curve");
+        assert!(svg.trim_end().ends_with("</svg>"));
+    }
+    for (w, h) in [(50, 300), (900, 5000)] {
+        let (f, m) = field_and_message(out.force_svg(w, h).unwrap_err());
+        assert_eq!(f, "chart");
+        assert!(m.contains("out of range"), "{m}");
+    }
+}
