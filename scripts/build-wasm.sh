@@ -22,3 +22,17 @@ wasm=pkg/wheelrail_bg.wasm
 raw=$(stat -c %s "$wasm")
 gz=$(gzip -9 -c "$wasm" | wc -c)
 echo "[build-wasm] $wasm: $((raw / 1024)) KiB raw, $((gz / 1024)) KiB gzip -9 ($raw / $gz bytes)"
+
+# The service worker's precache list and build id (www/sw.js imports it): the
+# page's own files, and a hash of their contents, so that a new build gets a
+# new cache and the old one is dropped.
+files=(www/index.html www/app.js www/style.css www/fit-worker.js www/wheelrail-calculator.js
+  www/embed-example.html pkg/wheelrail.js pkg/wheelrail_bg.wasm data/fits/*.json data/welds/*.csv)
+id=$(cat "${files[@]}" | sha256sum | cut -c1-12)
+{
+  echo "// Written by scripts/build-wasm.sh: the service worker's build id and precache list."
+  printf 'self.WHEELRAIL_BUILD = { id: "%s", files: [\n  "./",\n' "$id"
+  for f in "${files[@]}"; do printf '  "../%s",\n' "$f"; done
+  echo ']};'
+} >pkg/build-id.js
+echo "[build-wasm] pkg/build-id.js: build $id, ${#files[@]} files precached by www/sw.js"

@@ -1536,11 +1536,36 @@ impl CustomTrackInput {
             sleeper_spacing_m: mm_to_m(self.sleeper_spacing_mm),
             ..base
         };
-        track.validate().map_err(|e| InputError {
-            field: track_field(&e),
-            message: e.to_string(),
+        track.validate().map_err(|e| {
+            let field = track_field(&e);
+            let message = match self.value_of(&field) {
+                Some(v) => format!("{v} is invalid ({e})"),
+                None => e.to_string(),
+            };
+            InputError { field, message }
         })?;
         Ok(track)
+    }
+
+    /// The value entered in interface field `field`, if it is a number field.
+    fn value_of(&self, field: &str) -> Option<f64> {
+        let damping = |d: SpringDampingInput| match d {
+            SpringDampingInput::LossFactor(v) | SpringDampingInput::ViscousKnSPerM(v) => v,
+        };
+        Some(match field {
+            "rail_bending_stiffness_mn_m2" => self.rail_bending_stiffness_mn_m2,
+            "rail_mass_kg_per_m" => self.rail_mass_kg_per_m,
+            "rail_damping" => match self.rail_damping {
+                RailDampingInput::LossFactor(v) | RailDampingInput::StiffnessProportionalUs(v) => v,
+            },
+            "pad_stiffness_kn_per_mm" => self.pad_stiffness_kn_per_mm,
+            "pad_damping" => damping(self.pad_damping),
+            "sleeper_mass_kg" => self.sleeper_mass_kg,
+            "ballast_stiffness_kn_per_mm" => self.ballast_stiffness_kn_per_mm,
+            "ballast_damping" => damping(self.ballast_damping),
+            "sleeper_spacing_mm" => self.sleeper_spacing_mm,
+            _ => return None,
+        })
     }
 
     /// Computes the receptances and fits them (the core's

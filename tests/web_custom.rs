@@ -140,6 +140,13 @@ fn bad_parameters_throw_naming_the_field() {
             m.starts_with(&format!("{field}: ")) && m.contains(text),
             "{m}"
         );
+        if key == "pad_stiffness_kn_per_mm" {
+            // The value as entered, in the field's unit, before the core's SI text.
+            assert!(
+                m.starts_with("pad_stiffness_kn_per_mm: -5 is invalid (pad.stiffness_n_per_m"),
+                "{m}"
+            );
+        }
     }
     // A damping given with a negative loss factor names the damping field.
     let js = wasm::custom_track_parameters("correa2012-table1").unwrap();

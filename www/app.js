@@ -2,9 +2,23 @@
 // contact force and the displacements at once. All physics runs in the wasm
 // module (src/wasm.rs); this file only reads the form, keeps the profile being
 // edited (with undo/redo and localStorage), and calls the module.
-import init, { version, Calculator, ProfileView, parseProfileCsv, drawSweep } from '../pkg/wheelrail.js';
+import init, {
+  version, Calculator, ProfileView, parseProfileCsv, drawSweep, sweepSvg, customTrackParameters,
+} from '../pkg/wheelrail.js';
 
 const STORAGE_KEY = 'wheelrail.calculator.v1';
+/** `?embed=1` (and the <wheelrail-calculator> element): no page chrome, no localStorage (the embedding page's attributes are the inputs). */
+const EMBED = new URLSearchParams(location.search).get('embed') === '1';
+/** Keyboard steps of a selected profile point, mm (Shift: the larger). */
+const KEY_STEP_MM = 0.01;
+const KEY_STEP_SHIFT_MM = 0.1;
+/** Debounce of a custom-track fit after an edit of its parameters, ms. */
+const FIT_DEBOUNCE_MS = 300;
+/** The custom track's parameter fields (ids = the wasm module's field names). */
+const CUSTOM_NUMBERS = { rail_bending_stiffness_mn_m2: 'MN·m²', rail_mass_kg_per_m: 'kg/m', rail_damping: '',
+  pad_stiffness_kn_per_mm: 'kN/mm', pad_damping: '', sleeper_mass_kg: 'kg', ballast_stiffness_kn_per_mm: 'kN/mm',
+  ballast_damping: '', sleeper_spacing_mm: 'mm' };
+const DAMPING_FIELDS = ['rail_damping', 'pad_damping', 'ballast_damping'];
 /** Neighbours within this distance of a dragged sample follow it (raised cosine). */
 const BRUSH_MM = 20;
 /** Pick radius for dragging a sample, CSS px. */
@@ -34,6 +48,16 @@ const state = {
   runs: 0,
   lastMs: NaN,
   drag: null,
+  /** Index of the profile point selected for keyboard moves (or null). */
+  selected: null,
+  /** A keyboard move in progress: the profile before it (one undo step per point). */
+  keyEdit: null,
+  /** The last simulation's output (kept for the SVG export; freed on the next). */
+  lastOut: null,
+  lastSweep: null,
+  /** Custom-track fits: parameters JSON → Calculator; the running fit. */
+  customCalcs: new Map(),
+  fit: { worker: null, id: 0, running: false, t0: 0, ms: NaN, summary: null, timer: 0, tick: 0 },
 };
 
 // ---------------------------------------------------------------- formatting
@@ -73,6 +97,7 @@ function report(err, fallbackField) {
 
 // ---------------------------------------------------------------- storage
 function save() {
+  if (EMBED) return;
   const fields = {};
   for (const el of form.elements) {
     if (!el.id) continue;
@@ -109,9 +134,12 @@ function fromHash() {
     const el = form.elements.namedItem(k);
     fields[k] = el?.type === 'checkbox' ? v === '1' : v;
   }
+  // profile_url: a CSV (x mm, r mm) to fetch, e.g. from <wheelrail-calculator profile-src>.
+  if (q.has('profile_url')) return { fields, profileUrl: q.get('profile_url'), sign: q.get('sign') };
+  if (!q.has('profile')) return { fields };
   const x_mm = [];
   const r_mm = [];
-  for (const pair of (q.get('profile') ?? '').split(',').filter(Boolean)) {
+  for (const pair of q.get('profile').split(',').filter(Boolean)) {
     const [x, r] = pair.split(':').map(Number);
     x_mm.push(x);
     r_mm.push(r);
@@ -119,13 +147,15 @@ function fromHash() {
   return { fields, profile: { x_mm, r_mm } };
 }
 
+/** Restores the inputs from the URL fragment or localStorage; returns whether a profile came with them. */
 function restore() {
   let saved = fromHash();
-  if (saved) {
+  if (saved && !EMBED) {
     // Applied once: from now on the page's own state (localStorage) is what a
-    // reload restores, so later edits are not undone by a stale link.
+    // reload restores, so later edits are not undone by a stale link. (An
+    // embedded page keeps it: its inputs are the element's attributes.)
     history.replaceState(null, '', `${location.pathname}${location.search}`);
-  } else {
+  } else if (!saved && !EMBED) {
     try {
       saved = JSON.parse(localStorage.getItem(STORAGE_KEY) ?? 'null');
     } catch {
@@ -143,6 +173,9 @@ function restore() {
   }
   const radio = document.querySelector(`input[name=csv-sign][value="${saved.sign}"]`);
   if (radio) radio.checked = true;
+  state.profileUrl = saved.profileUrl ?? null;
+  state.profileSign = saved.sign ?? null;
+  if (state.profileUrl) return true;
   const p = saved.profile;
   if (p && Array.isArray(p.x_mm) && Array.isArray(p.r_mm) && p.x_mm.length === p.r_mm.length) {
     state.profile = { x_mm: p.x_mm.map(Number), r_mm: p.r_mm.map(Number) };
@@ -165,10 +198,14 @@ async function calculatorFor(file) {
   return state.calculators.get(file);
 }
 
+async function profileFrom(url, sign = 'dip_positive') {
+  const p = parseProfileCsv(await fetchText(url), { sign });
+  return { x_mm: Array.from(p.x_mm), r_mm: Array.from(p.r_mm) };
+}
+
 async function exampleProfile(file) {
   if (!file) return { x_mm: [], r_mm: [] };
-  const p = parseProfileCsv(await fetchText(`../data/welds/${file}`), { sign: 'dip_positive' });
-  return { x_mm: Array.from(p.x_mm), r_mm: Array.from(p.r_mm) };
+  return profileFrom(`../data/welds/${file}`);
 }
 
 // ---------------------------------------------------------------- profile edits
@@ -178,6 +215,8 @@ function cloneProfile(p) {
 
 /** Replaces the profile, remembering the previous one for undo. */
 function commitProfile(next) {
+  state.keyEdit = null;
+  if (state.selected != null && state.selected >= next.x_mm.length) state.selected = null;
   state.undo.push(cloneProfile(state.profile));
   if (state.undo.length > 200) state.undo.shift();
   state.redo = [];
@@ -188,6 +227,7 @@ function commitProfile(next) {
 
 function undo() {
   if (!state.undo.length) return;
+  state.keyEdit = null;
   state.redo.push(state.profile);
   state.profile = state.undo.pop();
   renderTable();
@@ -196,6 +236,7 @@ function undo() {
 
 function redo() {
   if (!state.redo.length) return;
+  state.keyEdit = null;
   state.undo.push(state.profile);
   state.profile = state.redo.pop();
   renderTable();
@@ -298,7 +339,7 @@ function drawProfile() {
       d.lo = lo;
       d.hi = hi;
     }
-    state.profileMapping = view.draw(canvas, ratio, d?.index, lo, hi);
+    state.profileMapping = view.draw(canvas, ratio, d?.index ?? state.selected ?? undefined, lo, hi);
   } finally {
     view.free();
   }
@@ -377,7 +418,9 @@ function render() {
   } catch (err) {
     report(err, 'general');
   } finally {
-    out.free();
+    // Kept for the SVG export until the next run replaces it.
+    state.lastOut?.free();
+    state.lastOut = out;
   }
   const ms = performance.now() - t0;
   state.runs += 1;
@@ -409,8 +452,9 @@ function fillSeriesTable(s) {
 }
 
 // ---------------------------------------------------------------- exports
-function download(name, text) {
-  const url = URL.createObjectURL(new Blob([text], { type: 'text/csv' }));
+/** Saves `data` (a Blob, or text of MIME type `type`) as the file `name`. */
+function download(name, data, type = 'text/csv') {
+  const url = URL.createObjectURL(data instanceof Blob ? data : new Blob([data], { type }));
   const a = document.createElement('a');
   a.href = url;
   a.download = name;
@@ -444,6 +488,75 @@ function profileCsv() {
   return `# weld profile edited in the wheelrail browser calculator; r positive = dip\nx_mm,r_mm\n${rows.join('\n')}\n`;
 }
 
+// ---------------------------------------------------------------- chart exports
+/** The CSS size of a chart's canvas, rounded: the SVG's size. */
+function cssSize(canvas) {
+  const r = canvas.getBoundingClientRect();
+  return [Math.round(r.width), Math.round(r.height)];
+}
+
+/** SVG text of chart `name` at its on-page size (plotters' SVG backend, in wasm). */
+function chartSvg(name) {
+  const [w, h] = cssSize(charts[name]);
+  switch (name) {
+    case 'force': return state.lastOut?.forceSvg(w, h);
+    case 'displacement': return state.lastOut?.displacementsSvg(w, h);
+    case 'profile': {
+      const { x_mm, r_mm } = state.profile;
+      if (!x_mm.length) return null;
+      const view = new ProfileView(x_mm, r_mm, $('filter_mm').valueAsNumber || 0);
+      try { return view.svg(w, h); } finally { view.free(); }
+    }
+    case 'sweep': {
+      const s = state.lastSweep;
+      return s && sweepSvg(w, h, s.kind, Float64Array.from(s.xs), Float64Array.from(s.f), s.staticKn);
+    }
+    case 'fit': return state.calc?.fitViewSvg(w, h);
+    default: return null;
+  }
+}
+
+/** Downloads chart `name` as PNG (the canvas at devicePixelRatio) or SVG. */
+function exportChart(name, format) {
+  $('err-general').textContent = '';
+  const file = `wheelrail-${name}.${format}`;
+  if (format === 'png') {
+    charts[name].toBlob((blob) => {
+      if (blob) download(file, blob);
+      else showError('general', `chart: the ${name} chart could not be encoded as PNG`);
+    }, 'image/png');
+    return;
+  }
+  try {
+    const svg = chartSvg(name);
+    if (!svg) {
+      showError('general', `chart: nothing to export yet in the ${name} chart`);
+      return;
+    }
+    download(file, svg, 'image/svg+xml');
+  } catch (err) {
+    report(err, 'general');
+  }
+}
+
+// ---------------------------------------------------------------- tables for screen readers
+function fillSweepTable(s) {
+  $('sweep-details').hidden = false;
+  $('sweep-col').textContent = s.kind === 'speed' ? 'speed (km/h)' : 'deepest point in the bay (fraction)';
+  $('sweep-table').tBodies[0].innerHTML = s.xs.map((x, k) =>
+    `<tr><td>${fmt(x, s.kind === 'speed' ? 1 : 3)}</td><td>${fmt(s.f[k], 2)}</td></tr>`).join('');
+}
+
+function fillFitTable(view) {
+  const t = $('fit-table');
+  t.tHead.innerHTML = `<tr><th scope="col">f (Hz)</th>${view.lines.map((l) => `<th scope="col">${l.label}</th>`).join('')}</tr>`;
+  const rows = [];
+  for (let k = 0; k < view.freq_hz.length; k += 12) {
+    rows.push(`<tr><td>${fmt(view.freq_hz[k], 1)}</td>${view.lines.map((l) => `<td>${fmt(l.magnitude_m_per_n[k] * 1e9, 3)}</td>`).join('')}</tr>`);
+  }
+  t.tBodies[0].innerHTML = rows.join('');
+}
+
 // ---------------------------------------------------------------- sweeps
 /** Runs a sweep of `kind` ("speed" | "position") with the form's inputs and draws it. */
 function runSweep(kind) {
@@ -469,6 +582,8 @@ function runSweep(kind) {
     report(err, 'sweep');
     return;
   }
+  state.lastSweep = { kind, xs, f: Array.from(f), staticKn: inputs.wheel_load_kn };
+  fillSweepTable(state.lastSweep);
   const k = f.indexOf(Math.max(...f));
   const at = kind === 'speed' ? `${fmt(xs[k], 0)} km/h` : `${fmt(xs[k], 2)} of the bay`;
   $('sweep-status').textContent = `${xs.length} runs in ${fmt(ms, 0)} ms; largest ${fmt(f[k], 1)} kN at ${at}. ` +
@@ -484,6 +599,7 @@ function drawFit() {
   const t0 = performance.now();
   try {
     const out = state.calc.drawFitView(charts.fit, fitBackingStore(charts.fit));
+    fillFitTable(out);
     const parts = out.sections.map((s) => `x = ${fmt(s.x_m, 2)} m: RMS |α| error ${fmt(s.magnitude_rms_db, 2)} dB, ` +
       `phase ${fmt(s.phase_rms_deg, 1)}°, complex ${fmt(s.rms_relative_percent, 1)} %`);
     $('fit-status').textContent = `${state.calc.trackId}: ${parts.join('; ')} (drawn in ${fmt(performance.now() - t0, 0)} ms). ` +
@@ -495,22 +611,155 @@ function drawFit() {
 }
 
 // ---------------------------------------------------------------- track choice
+/** Applies a newly loaded calculator: the form selector, a re-run, the fit view. */
+function useCalculator(calc) {
+  state.calc = calc;
+  // The paper's RFP–GA fits have one model per section: only the canonical form applies.
+  const common = $('track_path').querySelector('option[value="common-pole"]');
+  common.disabled = !calc.supportsCommonPole;
+  if (common.disabled) $('track_path').value = 'paper';
+  schedule(0);
+  drawFit();
+}
+
 async function selectTrack() {
   const file = $('track').value;
+  const custom = file === 'custom';
+  $('custom-track').hidden = !custom;
+  if (custom) {
+    if (!$('rail_bending_stiffness_mn_m2').value) fillCustomFields($('custom_base').value);
+    scheduleFit(0);
+    return;
+  }
+  cancelFit();
   try {
-    state.calc = await calculatorFor(file);
+    useCalculator(await calculatorFor(file));
   } catch (err) {
     state.calc = null;
     clearErrors();
     report(err, 'track');
+  }
+}
+
+// ---------------------------------------------------------------- custom track (Web Worker)
+/** Fills the custom-track fields with the parameters of the standard track `id`. */
+function fillCustomFields(id) {
+  const p = customTrackParameters(id);
+  for (const [k, v] of Object.entries(p)) {
+    if (k === 'base') continue;
+    if (DAMPING_FIELDS.includes(k)) {
+      $(`${k}_kind`).value = v.kind;
+      $(k).value = String(+v.value.toPrecision(6));
+    } else {
+      $(k).value = String(+v.toPrecision(6));
+    }
+  }
+}
+
+/** The custom-track fields as the wasm module's parameters, or null (errors shown) if one is empty. */
+function readCustomTrack() {
+  const p = { base: $('custom_base').value };
+  let ok = true;
+  for (const [id, unit] of Object.entries(CUSTOM_NUMBERS)) {
+    const v = $(id).valueAsNumber;
+    if (!Number.isFinite(v)) {
+      showError(id, `${id}: enter a number${unit ? ` (${unit})` : ''}`);
+      ok = false;
+    }
+    p[id] = DAMPING_FIELDS.includes(id) ? { kind: $(`${id}_kind`).value, value: v } : v;
+  }
+  return ok ? p : null;
+}
+
+function fitStatus(text, busy = false) {
+  const el = $('custom-fit-status');
+  el.textContent = text;
+  el.classList.toggle('busy', busy);
+}
+
+/** Stops a running fit (its worker, with its own wasm instance, is discarded). */
+function cancelFit() {
+  const f = state.fit;
+  clearTimeout(f.timer);
+  clearInterval(f.tick);
+  if (f.running) {
+    f.worker.terminate();
+    f.worker = null;
+    f.running = false;
+    fitStatus('');
+  }
+}
+
+function scheduleFit(delay = FIT_DEBOUNCE_MS) {
+  clearTimeout(state.fit.timer);
+  state.fit.timer = setTimeout(startFit, delay);
+}
+
+/** Fits the custom track in a Web Worker; a later edit cancels it and starts again. */
+function startFit() {
+  for (const id of Object.keys(CUSTOM_NUMBERS).concat(['custom_base', 'custom_track'])) {
+    const slot = $(`err-${id}`);
+    if (slot) slot.textContent = '';
+    $(id)?.classList.remove('invalid');
+  }
+  const params = readCustomTrack();
+  if (!params) return;
+  const key = JSON.stringify(params);
+  if (state.customCalcs.has(key)) {
+    cancelFit();
+    fitStatus(state.customCalcs.get(key).text);
+    useCalculator(state.customCalcs.get(key).calc);
     return;
   }
-  // The paper's RFP–GA fits have one model per section: only the canonical form applies.
-  const common = $('track_path').querySelector('option[value="common-pole"]');
-  common.disabled = !state.calc.supportsCommonPole;
-  if (common.disabled) $('track_path').value = 'paper';
-  schedule(0);
-  drawFit();
+  cancelFit();
+  const f = state.fit;
+  if (!f.worker) {
+    f.worker = new Worker(new URL('fit-worker.js', import.meta.url), { type: 'module' });
+    f.worker.onerror = (e) => {
+      f.running = false;
+      clearInterval(f.tick);
+      fitStatus(`The fit worker failed: ${e.message ?? 'could not start'}`);
+    };
+  }
+  const id = ++f.id;
+  f.running = true;
+  f.t0 = performance.now();
+  document.body.dataset.fitting = '1';
+  const elapsed = () => fitStatus(`Fitting the custom track… ${fmt((performance.now() - f.t0) / 1000, 1)} s ` +
+    '(receptance at 9 sections, 272 lines to 2.5 kHz, vector fit). Edit again to restart.', true);
+  elapsed();
+  f.tick = setInterval(elapsed, 100);
+  f.worker.onmessage = ({ data }) => {
+    if (data.id !== id) return;
+    f.running = false;
+    clearInterval(f.tick);
+    delete document.body.dataset.fitting;
+    if (!data.ok) {
+      fitStatus('Not fitted: fix the parameter marked in red (the charts show the last result).');
+      const alias = { base: 'custom_base' };
+      const field = String(data.field ?? 'custom_track').replace(/^fit_options.*/, 'custom_track');
+      showError(alias[field] ?? field, data.message);
+      return;
+    }
+    let calc;
+    try {
+      calc = new Calculator(data.json);
+    } catch (err) {
+      report(err, 'custom_track');
+      return;
+    }
+    f.ms = data.ms;
+    f.summary = data.summary;
+    const s = data.summary;
+    const text = `Fitted in ${fmt(data.ms / 1000, 1)} s: order ${s.order} (${s.status === 'Converged' ? 'converged' : 'iteration limit'}), ` +
+      `worst |α| error ${fmt(s.worst_mag_max_db_above_100_hz, 2)} dB from 100 Hz up, ${fmt(s.worst_mag_max_db_below_100_hz, 2)} dB below; ` +
+      `phase ${fmt(s.worst_phase_rms_deg, 1)}° RMS (${s.sections} sections, ${s.frequency_lines} lines). See the fit view below.`;
+    state.customCalcs.set(key, { calc, text });
+    fitStatus(text);
+    document.body.dataset.customFits = String(Number(document.body.dataset.customFits ?? 0) + 1);
+    useCalculator(calc);
+  };
+  f.worker.postMessage({ id, parameters: params });
 }
 
 // ---------------------------------------------------------------- dragging
@@ -538,6 +787,9 @@ function onPointerDown(e) {
   }
   if (best < 0 || bestD > pick) return;
   e.preventDefault();
+  charts.profile.focus({ preventScroll: true });
+  state.selected = best;
+  state.keyEdit = null;
   charts.profile.setPointerCapture(e.pointerId);
   charts.profile.classList.add('dragging');
   state.drag = { index: best, before: cloneProfile(state.profile), mapping: m, y0: yOfPx(m, py),
@@ -549,15 +801,7 @@ function onPointerMove(e) {
   if (!d) return;
   const [, py] = pointerPx(e);
   // The pointer's travel in r, in the mapping of the drag's start.
-  const delta = yOfPx(d.mapping, py) - d.y0;
-  const x = d.before.x_mm;
-  const xi = x[d.index];
-  const r = d.before.r_mm.slice();
-  for (let j = 0; j < x.length; j++) {
-    const dist = Math.abs(x[j] - xi);
-    if (dist < BRUSH_MM) r[j] += delta * 0.5 * (1 + Math.cos(Math.PI * dist / BRUSH_MM));
-  }
-  state.profile = { x_mm: x.slice(), r_mm: r };
+  state.profile = brushed(d.before, d.index, yOfPx(d.mapping, py) - d.y0);
   drawProfile();
   schedule();
 }
@@ -571,6 +815,102 @@ function onPointerUp(e) {
   const moved = state.profile;
   state.profile = d.before;
   commitProfile(moved);
+  announcePoint();
+}
+
+// ---------------------------------------------------------------- keyboard editing
+/** Moves point `index` (and its neighbours, as a drag does) by `delta` mm. */
+function brushed(before, index, delta) {
+  const x = before.x_mm;
+  const xi = x[index];
+  const r = before.r_mm.slice();
+  for (let j = 0; j < x.length; j++) {
+    const dist = Math.abs(x[j] - xi);
+    if (dist < BRUSH_MM) r[j] += delta * 0.5 * (1 + Math.cos(Math.PI * dist / BRUSH_MM));
+  }
+  return { x_mm: x.slice(), r_mm: r };
+}
+
+function announcePoint() {
+  const i = state.selected;
+  const { x_mm, r_mm } = state.profile;
+  if (i == null || i >= x_mm.length) return;
+  const r = r_mm[i];
+  $('profile-announce').textContent = `Point ${i + 1} of ${x_mm.length}: x = ${fmt(x_mm[i], 1)} mm, ` +
+    `r = ${fmt(r, 3)} mm (${r > 0 ? 'dip' : r < 0 ? 'high' : 'level'})`;
+}
+
+/** Arrow keys on the focused profile chart: pick a point, move it by 0.01 mm (Shift: 0.1 mm). */
+function onProfileKey(e) {
+  const n = state.profile.x_mm.length;
+  if (!n || e.ctrlKey || e.metaKey || e.altKey) return;
+  let i = state.selected ?? state.profile.r_mm.indexOf(Math.max(...state.profile.r_mm));
+  const step = e.shiftKey ? KEY_STEP_SHIFT_MM : KEY_STEP_MM;
+  let delta = 0;
+  switch (e.key) {
+    case 'ArrowLeft': i = Math.max(0, i - 1); break;
+    case 'ArrowRight': i = Math.min(n - 1, i + 1); break;
+    case 'Home': i = 0; break;
+    case 'End': i = n - 1; break;
+    // The r axis is drawn downward (dip positive): Down deepens the dip.
+    case 'ArrowDown': delta = step; break;
+    case 'ArrowUp': delta = -step; break;
+    default: return;
+  }
+  e.preventDefault();
+  if (i !== state.selected) state.keyEdit = null;
+  state.selected = i;
+  if (delta) {
+    if (!state.keyEdit) {
+      // One undo step per run of moves of one point.
+      state.undo.push(cloneProfile(state.profile));
+      state.redo = [];
+      state.keyEdit = { index: i };
+    }
+    state.profile = brushed(state.profile, i, delta);
+    renderTable();
+    schedule(0);
+  } else {
+    drawProfile();
+  }
+  announcePoint();
+}
+
+// ---------------------------------------------------------------- start-up helpers
+/** The profile at start-up: from a profile_url, as restored, or the selected example. */
+async function loadStartProfile(hadProfile) {
+  try {
+    if (state.profileUrl) {
+      state.profile = await profileFrom(new URL(state.profileUrl, location.href).href,
+        state.profileSign ?? 'dip_positive');
+    } else if (!hadProfile) {
+      state.profile = await exampleProfile($('example').value);
+    }
+  } catch (err) {
+    report(err, 'weld');
+  }
+}
+
+/** In an iframe (the custom element), tells the embedding page the content height. */
+function postHeight() {
+  if (window.parent === window) return;
+  new ResizeObserver(() => {
+    // The body's own height (the document's scroll height never shrinks below the iframe's).
+    const cs = getComputedStyle(document.body);
+    const height = document.body.offsetHeight + parseFloat(cs.marginTop) + parseFloat(cs.marginBottom);
+    window.parent.postMessage({ wheelrail: 'height', height }, '*');
+  }).observe(document.body);
+}
+
+/** Offline after the first load: sw.js caches the page's own files. */
+function registerServiceWorker() {
+  if (!('serviceWorker' in navigator)) return;
+  navigator.serviceWorker.register('sw.js').then(() => {
+    document.body.dataset.sw = 'registered';
+  }, (err) => {
+    // Not fatal: the page works online without it (e.g. pkg/build-id.js missing).
+    document.body.dataset.sw = `failed: ${err.message}`;
+  });
 }
 
 // ---------------------------------------------------------------- wiring
@@ -582,10 +922,20 @@ async function main() {
     throw err;
   }
   $('version').textContent = `v${version()}`;
+  document.body.classList.toggle('embed', EMBED);
   const hadProfile = restore();
 
   form.addEventListener('input', (e) => {
     if (e.target.id === 'track' || e.target.id === 'example') return;
+    if (e.target.id === 'custom_base') {
+      fillCustomFields(e.target.value);
+      scheduleFit(0);
+      return;
+    }
+    if (e.target.closest('#custom-track')) {
+      scheduleFit();
+      return;
+    }
     schedule();
   });
   form.addEventListener('submit', (e) => { e.preventDefault(); schedule(0); });
@@ -677,6 +1027,20 @@ async function main() {
   $('sweep-speed').addEventListener('click', () => runSweep('speed'));
   $('sweep-position').addEventListener('click', () => runSweep('position'));
 
+  charts.profile.addEventListener('keydown', onProfileKey);
+  charts.profile.addEventListener('focus', () => {
+    // Keyboard users start on the deepest point.
+    const r = state.profile.r_mm;
+    if (state.selected == null && r.length) {
+      state.selected = r.indexOf(Math.max(...r));
+      drawProfile();
+    }
+    announcePoint();
+  });
+  charts.profile.addEventListener('blur', () => { state.keyEdit = null; });
+  for (const b of document.querySelectorAll('button[data-export]')) {
+    b.addEventListener('click', () => exportChart(b.dataset.export, b.dataset.format));
+  }
   charts.profile.addEventListener('pointerdown', onPointerDown);
   charts.profile.addEventListener('pointermove', onPointerMove);
   charts.profile.addEventListener('pointerup', onPointerUp);
@@ -688,15 +1052,22 @@ async function main() {
     pending = requestAnimationFrame(() => schedule(0));
   }).observe(charts.force);
 
-  if (!hadProfile) {
-    try {
-      state.profile = await exampleProfile($('example').value);
-    } catch (err) {
-      report(err, 'weld');
-    }
-  }
+  await loadStartProfile(hadProfile);
   renderTable();
   await selectTrack();
+  if (EMBED) {
+    // A new fragment from the embedding element: apply it as a fresh start.
+    window.addEventListener('hashchange', async () => {
+      const p = restore();
+      await loadStartProfile(p);
+      state.undo = [];
+      state.redo = [];
+      renderTable();
+      await selectTrack();
+    });
+    postHeight();
+  }
+  registerServiceWorker();
 
   // For tests and the curious: read-only views and timing hooks.
   window.wheelrail = {
@@ -704,6 +1075,9 @@ async function main() {
     get profileMapping() { return state.profileMapping; },
     get runs() { return state.runs; },
     get history() { return { undo: state.undo.length, redo: state.redo.length, dragging: Boolean(state.drag) }; },
+    get selected() { return state.selected; },
+    /** The last custom-track fit: worker time (ms) and its error summary. */
+    get fit() { return { running: state.fit.running, ms: state.fit.ms, summary: state.fit.summary }; },
     /** One synchronous re-simulation + redraw, ms. */
     renderNow: render,
     /** Max force (kN) at each speed (km/h), with the other inputs as in the form. */

@@ -8,7 +8,8 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { createRequire } from 'node:module';
-import { mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, readFileSync, rmSync, readdirSync } from 'node:fs';
+import { gzipSync } from 'node:zlib';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -33,6 +34,8 @@ let context;
 let page;
 /** Console errors, uncaught exceptions and failed requests, as they happen. */
 const problems = [];
+/** Every request of the context (pages, workers, the service worker): URL and where from. */
+const requests = [];
 
 before(async () => {
   assert.ok(url, 'set WHEELRAIL_E2E_URL to the page, e.g. http://127.0.0.1:8080/www/');
@@ -45,6 +48,7 @@ before(async () => {
     viewport: { width: 1280, height: 900 },
     deviceScaleFactor: DEVICE_SCALE,
   });
+  context.on('request', (r) => requests.push(r.url()));
   page = context.pages()[0] ?? (await context.newPage());
   page.on('console', (m) => {
     if (m.type() === 'error') problems.push(`console error: ${m.text()}`);
@@ -475,6 +479,260 @@ test('the fit view draws the fitted against the exact receptance', async () => {
   assertChartDrawn(await canvasStats('fit-chart'));
   await page.locator('#fit-chart').screenshot({ path: join(shots, 'fit-chart.png') });
   assert.deepEqual(problems, []);
+});
+
+/** Opens or closes a <details> (its toggle event fires only on a change). */
+const setOpen = (id, open) => page.evaluate(([id, open]) => { document.getElementById(id).open = open; }, [id, open]);
+
+/** Counts requestAnimationFrame ticks and the longest gap between two, in the page. */
+async function startHeartbeat(p) {
+  await p.evaluate(() => {
+    const hb = { ticks: 0, maxGapMs: 0, last: performance.now(), on: true };
+    window.__heartbeat = hb;
+    const tick = (t) => {
+      hb.maxGapMs = Math.max(hb.maxGapMs, t - hb.last);
+      hb.last = t;
+      hb.ticks++;
+      if (hb.on) requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  });
+}
+const stopHeartbeat = (p) => p.evaluate(() => { window.__heartbeat.on = false; return window.__heartbeat; });
+
+test('a custom track is fitted in a worker without freezing the page, and changes the result', async () => {
+  await page.selectOption('#track', 'correa2012-table1.json');
+  await page.selectOption('#track_path', 'common-pole');
+  let n = await runs();
+  await page.fill('#speed_kmh', '80');
+  await page.click('#reset');
+  await waitForRun(n, 'reset before the custom track');
+  const shipped = { f: await maxForceKn(), force: await canvasStats('force-chart') };
+  const fits = () => page.evaluate(() => Number(document.body.dataset.customFits ?? 0));
+  const fits0 = await fits();
+  await startHeartbeat(page);
+  n = await runs();
+  await page.selectOption('#track', 'custom');
+  // Prefilled from the shipped track: its parameters in interface units.
+  assert.equal(await page.inputValue('#pad_stiffness_kn_per_mm'), '348.6');
+  assert.equal(await page.inputValue('#sleeper_spacing_mm'), '600');
+  await page.waitForFunction(() => document.body.dataset.fitting === '1', null, { timeout: 5_000 }).catch(() => {});
+  await page.waitForFunction((k) => Number(document.body.dataset.customFits ?? 0) > k, fits0, { timeout: 60_000 });
+  const hb1 = await stopHeartbeat(page);
+  await waitForRun(n, 'custom track fitted');
+  const same = await page.evaluate(() => window.wheelrail.fit);
+  assert.match(await page.textContent('#custom-fit-status'),
+    /^Fitted in \d+\.\d s: order \d+ \((converged|iteration limit)\), worst \|α\| error \d\.\d\d dB from 100 Hz up/);
+  assert.ok(same.summary.worst_mag_max_db_above_100_hz < 0.8, JSON.stringify(same.summary));
+  // The shipped track's own parameters: the same force within the fits' difference.
+  assert.ok(Math.abs(await maxForceKn() - shipped.f) < 1, `${await maxForceKn()} vs ${shipped.f} kN`);
+  assert.match(await page.textContent('#status'), /\(custom, common-pole form/);
+
+  // A softer pad (120 kN/mm): a new fit, a different result.
+  await startHeartbeat(page);
+  n = await runs();
+  await page.fill('#pad_stiffness_kn_per_mm', '120');
+  await page.waitForFunction((k) => Number(document.body.dataset.customFits ?? 0) > k, fits0 + 1, { timeout: 60_000 });
+  const hb2 = await stopHeartbeat(page);
+  await waitForRun(n, 'softer pad fitted');
+  const soft = await page.evaluate(() => window.wheelrail.fit);
+  assert.notEqual(await maxForceKn(), shipped.f);
+  assert.notEqual((await canvasStats('force-chart')).sum, shipped.force.sum);
+  assertChartDrawn(await canvasStats('force-chart'));
+  console.log(`[e2e] custom-track fit in a worker (wasm): ${same.ms.toFixed(0)} ms (shipped parameters, order ${same.summary.order}, ` +
+    `${same.summary.worst_mag_max_db_above_100_hz.toFixed(2)} dB), ${soft.ms.toFixed(0)} ms (120 kN/mm pad, order ${soft.summary.order}, ` +
+    `${soft.summary.worst_mag_max_db_above_100_hz.toFixed(2)} dB); main thread meanwhile: ${hb1.ticks} and ${hb2.ticks} animation frames, ` +
+    `longest gap ${hb1.maxGapMs.toFixed(0)} and ${hb2.maxGapMs.toFixed(0)} ms; peak ${shipped.f} → ${await maxForceKn()} kN`);
+  // The page kept drawing frames while the worker fitted (a fit on the main
+  // thread would stall it for the whole fit, ~1 s).
+  assert.ok(hb2.ticks >= 5, `only ${hb2.ticks} frames during the fit`);
+  assert.ok(hb2.maxGapMs < Math.max(500, 0.5 * soft.ms), `main thread blocked ${hb2.maxGapMs} ms during a ${soft.ms} ms fit`);
+  await page.screenshot({ path: join(shots, 'page-custom-track.png'), fullPage: true });
+
+  // A bad parameter: the message next to that field, the last result kept.
+  const text = await summaryText();
+  await page.fill('#sleeper_mass_kg', '-5');
+  await page.waitForFunction(() => document.getElementById('err-sleeper_mass_kg').textContent !== '', null, { timeout: 20_000 });
+  assert.match(await page.textContent('#err-sleeper_mass_kg'), /^sleeper_mass_kg: -5 is invalid \(sleeper_mass_kg must be a finite number > 0/);
+  assert.match(await page.textContent('#custom-fit-status'), /^Not fitted/);
+  assert.equal(await summaryText(), text);
+  await page.fill('#sleeper_mass_kg', '');
+  await page.waitForFunction(() => /enter a number/.test(document.getElementById('err-sleeper_mass_kg').textContent), null, { timeout: 5_000 });
+
+  // The fit view and its table follow the custom track.
+  await page.fill('#sleeper_mass_kg', '162');
+  await page.waitForFunction(() => document.getElementById('err-sleeper_mass_kg').textContent === '');
+  await page.waitForFunction(() => /^Fitted/.test(document.getElementById('custom-fit-status').textContent), null, { timeout: 60_000 });
+  await setOpen('fit-details', true);
+  await page.waitForFunction(() => /^custom: /.test(document.getElementById('fit-status').textContent), null, { timeout: 20_000 });
+  assert.ok(await page.locator('#fit-table tbody tr').count() >= 15);
+  await page.locator('#fit-chart').screenshot({ path: join(shots, 'fit-chart-custom.png') });
+  await setOpen('fit-details', false);
+
+  n = await runs();
+  await page.selectOption('#track', 'correa2012-table1.json');
+  await waitForRun(n, 'back to the shipped track');
+  assert.equal(await maxForceKn(), shipped.f);
+  await assertNoNaN();
+  assert.deepEqual(problems, []);
+});
+
+test('each chart downloads as PNG and as SVG', async () => {
+  await page.click('#sweep-speed');
+  await page.waitForFunction(() => !document.getElementById('sweep-figure').hidden);
+  assert.equal(await page.locator('#sweep-table tbody tr').count(), 20);
+  await setOpen('fit-details', true);
+  await page.waitForFunction(() => document.getElementById('fit-table').tBodies[0].rows.length > 0);
+  const sizes = [];
+  for (const name of ['force', 'displacement', 'profile', 'sweep', 'fit']) {
+    for (const format of ['png', 'svg']) {
+      const [d] = await Promise.all([page.waitForEvent('download'), page.click(`button[data-export=${name}][data-format=${format}]`)]);
+      assert.equal(d.suggestedFilename(), `wheelrail-${name}.${format}`);
+      const bytes = readFileSync(await d.path());
+      if (format === 'png') {
+        assert.deepEqual([...bytes.subarray(0, 8)], [137, 80, 78, 71, 13, 10, 26, 10], `${name}: not a PNG`);
+        // Width and height in the IHDR chunk: the canvas at devicePixelRatio.
+        assert.ok(bytes.readUInt32BE(16) >= 1200, `${name}.png is ${bytes.readUInt32BE(16)} px wide`);
+      } else {
+        const text = bytes.toString('utf8');
+        assert.match(text, /^<svg[^>]+width="\d+"/);
+        assert.ok(text.includes('<polyline') && text.includes('<text'), `${name}.svg has no curve or text`);
+      }
+      assert.ok(bytes.length > 2000, `${name}.${format}: ${bytes.length} bytes`);
+      sizes.push(`${name}.${format} ${(bytes.length / 1024).toFixed(0)} KiB`);
+    }
+  }
+  console.log(`[e2e] exports: ${sizes.join(', ')}`);
+  await setOpen('fit-details', false);
+  assert.equal(await page.textContent('#err-general'), '');
+  assert.deepEqual(problems, []);
+});
+
+test('the keyboard moves a profile point; the summary changes and undo restores it', async () => {
+  const before = { text: await summaryText(), profile: await page.evaluate(() => window.wheelrail.profile), f: await maxForceKn() };
+  await page.focus('#profile-chart');
+  // Focus selects the deepest point and announces it.
+  const i = before.profile.r_mm.indexOf(Math.max(...before.profile.r_mm));
+  assert.equal(await page.evaluate(() => window.wheelrail.selected), i);
+  assert.match(await page.textContent('#profile-announce'), new RegExp(`^Point ${i + 1} of ${before.profile.x_mm.length}: x = `));
+  const n = await runs();
+  for (let k = 0; k < 3; k++) await page.keyboard.press('Shift+ArrowDown');
+  await page.keyboard.press('ArrowDown');
+  await waitForRun(n, 'keyboard move');
+  const after = await page.evaluate(() => window.wheelrail.profile);
+  assert.ok(Math.abs(after.r_mm[i] - before.profile.r_mm[i] - 0.31) < 1e-9, `moved by ${after.r_mm[i] - before.profile.r_mm[i]} mm`);
+  assert.match(await page.textContent('#profile-announce'), /r = \d\.\d{3} mm \(dip\)$/);
+  assert.notEqual(await summaryText(), before.text);
+  assert.ok(await maxForceKn() > before.f);
+  // ← → pick the neighbours: the selection moves, the profile does not.
+  await page.keyboard.press('ArrowRight');
+  assert.equal(await page.evaluate(() => window.wheelrail.selected), i + 1);
+  await page.locator('#profile-chart').screenshot({ path: join(shots, 'profile-chart-keyboard.png') });
+  // Four key presses on one point: one undo step.
+  const m = await runs();
+  await page.keyboard.press('Control+z');
+  await waitForRun(m, 'undo of the keyboard move');
+  assert.deepEqual(await page.evaluate(() => window.wheelrail.profile), before.profile);
+  assert.equal(await summaryText(), before.text);
+  assert.deepEqual(problems, []);
+});
+
+test('the custom element renders the calculator on an embedding page', async () => {
+  const embed = await context.newPage();
+  embed.on('pageerror', (e) => problems.push(`uncaught exception (embed page): ${e.message}`));
+  embed.on('console', (m) => { if (m.type() === 'error') problems.push(`console error (embed page): ${m.text()}`); });
+  await embed.goto(new URL('embed-example.html', url).href, { waitUntil: 'load' });
+  const frames = {};
+  for (const id of ['shipped', 'inline']) {
+    const handle = await embed.waitForSelector(`#${id} >> iframe`);
+    const frame = await handle.contentFrame();
+    await frame.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 30_000 });
+    frames[id] = frame;
+  }
+  // Attributes are the inputs; no page chrome; nothing written to localStorage.
+  assert.equal(await frames.shipped.inputValue('#speed_kmh'), '120');
+  assert.equal(await frames.inline.inputValue('#speed_kmh'), '100');
+  assert.equal(await frames.inline.inputValue('#wheel_load_kn'), '90');
+  assert.equal(await frames.inline.inputValue('#track'), 'pieringer2008.json');
+  assert.deepEqual((await frames.inline.evaluate(() => window.wheelrail.profile)).r_mm, [0, 0.02, 0.08, 0.12, 0.08, 0.02, 0]);
+  assert.equal((await frames.shipped.evaluate(() => window.wheelrail.profile)).x_mm.length, 1001);
+  assert.ok(await frames.shipped.locator('header').isHidden());
+  for (const f of Object.values(frames)) {
+    const t = await f.textContent('#sum-max-force');
+    assert.match(t, /^\d+\.\d kN at x = /);
+  }
+  // The element follows the content height (no inner scroll bar).
+  const h = await embed.evaluate(() => document.querySelector('#inline').shadowRoot.querySelector('iframe').getBoundingClientRect().height);
+  assert.ok(h > 1000, `iframe height ${h}`);
+  // A changed attribute updates the embedded calculator.
+  const before = await frames.inline.textContent('#sum-max-force');
+  const r = await frames.inline.evaluate(() => Number(document.body.dataset.runs));
+  await embed.evaluate(() => document.querySelector('#inline').setAttribute('speed-kmh', '40'));
+  await frames.inline.waitForFunction((k) => Number(document.body.dataset.runs) > k && document.getElementById('speed_kmh').value === '40', r, { timeout: 20_000 });
+  await frames.inline.waitForTimeout(200);
+  assert.notEqual(await frames.inline.textContent('#sum-max-force'), before);
+  await embed.screenshot({ path: join(shots, 'embed-example.png'), fullPage: true });
+  await embed.close();
+  assert.deepEqual(problems, []);
+});
+
+test('every request is for the page\'s own files (same origin)', () => {
+  const origin = new URL(url).origin;
+  const foreign = requests.filter((u) => !(u.startsWith(`${origin}/`) || u.startsWith('blob:') || u.startsWith('data:')));
+  assert.deepEqual(foreign, []);
+  assert.ok(requests.some((u) => u.endsWith('/pkg/wheelrail_bg.wasm')), 'the wasm was requested');
+  assert.ok(requests.some((u) => u.endsWith('/www/fit-worker.js')), 'the worker was requested');
+  console.log(`[e2e] ${requests.length} requests, all to ${origin}: ${[...new Set(requests.map((u) => new URL(u).pathname))].sort().join(' ')}`);
+});
+
+test('after the first load the page works offline (service worker)', async () => {
+  // The service worker registered on the first load and controls the page.
+  await page.waitForFunction(() => navigator.serviceWorker?.controller != null, null, { timeout: 20_000 });
+  const cached = await page.evaluate(async () => {
+    const names = await caches.keys();
+    const c = await caches.open(names.find((n) => n.startsWith('wheelrail-')));
+    return { names, urls: (await c.keys()).map((r) => new URL(r.url).pathname) };
+  });
+  assert.equal(cached.names.filter((n) => n.startsWith('wheelrail-')).length, 1, `caches: ${cached.names}`);
+  for (const f of ['/www/', '/www/app.js', '/pkg/wheelrail_bg.wasm', '/data/fits/correa2012-table1.json']) {
+    assert.ok(cached.urls.includes(f), `${f} not cached: ${cached.urls}`);
+  }
+  const text = await summaryText();
+  const failedBefore = problems.length;
+  await context.setOffline(true);
+  try {
+    // Offline: a plain fetch from the page fails, so what loads next comes from the cache.
+    const online = await page.evaluate(() => fetch('http://127.0.0.1:9/').then(() => true, () => false));
+    assert.equal(online, false);
+    await page.waitForTimeout(100);
+    problems.splice(failedBefore); // the probe's own failure
+    await page.reload({ waitUntil: 'load' });
+    await page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 30_000 });
+    await waitForRun(0, 'offline reload');
+    assert.equal(await summaryText(), text);
+    assertChartDrawn(await canvasStats('force-chart'));
+    // A custom-track fit offline: the worker and the wasm come from the cache too.
+    const fits = await page.evaluate(() => Number(document.body.dataset.customFits ?? 0));
+    await page.selectOption('#track', 'custom');
+    await page.waitForFunction((k) => Number(document.body.dataset.customFits ?? 0) > k, fits, { timeout: 60_000 });
+    await page.screenshot({ path: join(shots, 'page-offline.png'), fullPage: true });
+    await page.selectOption('#track', 'correa2012-table1.json');
+  } finally {
+    await context.setOffline(false);
+  }
+  assert.deepEqual(problems, []);
+});
+
+test('page sizes (gzip -9, reported)', () => {
+  const files = ['www/index.html', 'www/app.js', 'www/style.css', 'www/fit-worker.js', 'www/sw.js',
+    'www/wheelrail-calculator.js', 'pkg/wheelrail.js', 'pkg/wheelrail_bg.wasm', 'pkg/build-id.js'];
+  const gz = (f) => gzipSync(readFileSync(join(root, f)), { level: 9 }).length;
+  const parts = files.map((f) => [f, gz(f)]);
+  const fits = readdirSync(join(root, 'data', 'fits')).map((f) => gz(join('data', 'fits', f)));
+  const total = parts.reduce((a, [, b]) => a + b, 0);
+  console.log(`[e2e] gzip -9: ${parts.map(([f, b]) => `${f} ${(b / 1024).toFixed(1)} KiB`).join(', ')}; ` +
+    `page total ${(total / 1024).toFixed(0)} KiB + one coefficient set ${(Math.min(...fits) / 1024).toFixed(1)}–${(Math.max(...fits) / 1024).toFixed(1)} KiB`);
+  assert.ok(total > 0);
 });
 
 test('no console errors, uncaught exceptions or failed requests', () => {

@@ -1,0 +1,95 @@
+// <wheelrail-calculator>: the calculator embedded in any page (issue #7).
+//
+//   <script type="module" src="https://…/www/wheelrail-calculator.js"></script>
+//   <wheelrail-calculator track="correa2012-table1" speed-kmh="120" example="synthetic-dip-0.15mm-1mm.csv">
+//   </wheelrail-calculator>
+//
+// It shows the page in ?embed=1 mode (no page chrome, nothing stored) in an
+// iframe, with the attributes as its inputs; changing an attribute updates it.
+// The iframe keeps the calculator's styles and wasm instance apart from the
+// embedding page. Attributes (all optional; the page's defaults otherwise):
+//   track             correa2012-table1 | correa2012-table1-rfp-ga | pieringer2008 | pieringer2008-rfp-ga
+//   track-path        common-pole | paper
+//   speed-kmh, wheel-load-kn, unsprung-mass-kg, hertz-gn-per-m15, filter-mm
+//   weld-position     deepest point of the weld in the bay, fraction of the sleeper spacing
+//   flat-depth-mm, flat-length-mm   a wheel flat (both needed)
+//   example           a shipped weld file name (data/welds/)
+//   profile           an inline profile, "x:r" pairs in mm (r positive = dip): "0:0, 100:0.08, 200:0"
+//   profile-src       a CSV profile URL (x mm, r mm), relative to the embedding page; it must be
+//                     same-origin with the calculator or served with CORS
+//   sign              dip_positive (default) | height_up: the sign of r in profile-src
+//   height            iframe height in px (default: follows the content)
+
+const PAGE = new URL('index.html', import.meta.url);
+
+/** Attribute → the page's form field (URL fragment key). */
+const FIELDS = {
+  'track': 'track', 'track-path': 'track_path', 'speed-kmh': 'speed_kmh', 'wheel-load-kn': 'wheel_load_kn',
+  'unsprung-mass-kg': 'unsprung_mass_kg', 'hertz-gn-per-m15': 'hertz_gn_per_m15',
+  'weld-position': 'weld_position_fraction_of_bay', 'filter-mm': 'filter_mm', 'example': 'example',
+  'flat-depth-mm': 'flat_depth_mm', 'flat-length-mm': 'flat_length_mm',
+};
+
+class WheelrailCalculator extends HTMLElement {
+  static get observedAttributes() {
+    return [...Object.keys(FIELDS), 'profile', 'profile-src', 'sign', 'height'];
+  }
+
+  constructor() {
+    super();
+    const root = this.attachShadow({ mode: 'open' });
+    root.innerHTML = '<style>:host { display: block; } iframe { display: block; width: 100%; border: 0; }</style>' +
+      '<iframe title="wheelrail calculator" loading="lazy"></iframe>';
+    this.frame = root.querySelector('iframe');
+    this.onMessage = (e) => {
+      if (e.source !== this.frame.contentWindow || e.data?.wheelrail !== 'height') return;
+      if (!this.hasAttribute('height')) this.frame.style.height = `${Math.ceil(e.data.height)}px`;
+    };
+  }
+
+  connectedCallback() {
+    window.addEventListener('message', this.onMessage);
+    this.update();
+  }
+
+  disconnectedCallback() {
+    window.removeEventListener('message', this.onMessage);
+  }
+
+  attributeChangedCallback() {
+    if (this.isConnected) this.update();
+  }
+
+  /** The page URL for the current attributes: ?embed=1 and the inputs in the fragment. */
+  src() {
+    const q = new URLSearchParams();
+    q.set('v', '1');
+    for (const [attr, field] of Object.entries(FIELDS)) {
+      let v = this.getAttribute(attr);
+      if (v == null) continue;
+      if (attr === 'track' && !v.endsWith('.json')) v = `${v}.json`;
+      q.set(field, v);
+    }
+    if (this.hasAttribute('flat-depth-mm') && this.hasAttribute('flat-length-mm')) q.set('flat_on', '1');
+    if (this.hasAttribute('profile-src')) {
+      q.set('profile_url', new URL(this.getAttribute('profile-src'), document.baseURI).href);
+      q.set('sign', this.getAttribute('sign') ?? 'dip_positive');
+    } else if (this.hasAttribute('profile')) {
+      q.set('profile', this.getAttribute('profile').replace(/\s+/g, ''));
+    }
+    const url = new URL(PAGE);
+    url.search = '?embed=1';
+    url.hash = q.toString();
+    return url.href;
+  }
+
+  update() {
+    const h = this.getAttribute('height');
+    this.frame.style.height = h ? `${Number(h)}px` : this.frame.style.height || '900px';
+    const src = this.src();
+    // Same page, new fragment: the page applies it without reloading.
+    if (this.frame.src !== src) this.frame.src = src;
+  }
+}
+
+if (!customElements.get('wheelrail-calculator')) customElements.define('wheelrail-calculator', WheelrailCalculator);
