@@ -46,8 +46,8 @@ cargo clippy --all-targets -- -D warnings
 
 # src/wasm.rs and tests/web.rs only exist for wasm32: lint them there too (the
 # native-only test files are left out: under wasm32 their tests are dead code).
-stage "lint wasm32 (cargo clippy --target wasm32-unknown-unknown --lib --test web --test web_track)"
-cargo clippy --target wasm32-unknown-unknown --lib --test web --test web_track -- -D warnings
+stage "lint wasm32 (cargo clippy --target wasm32-unknown-unknown --lib --test web --test web_track --test web_custom)"
+cargo clippy --target wasm32-unknown-unknown --lib --test web --test web_track --test web_custom -- -D warnings
 
 stage "native tests (cargo test, incl. doctests)"
 cargo test

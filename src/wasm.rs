@@ -33,6 +33,7 @@ use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
+use crate::assess;
 use crate::coefficients::{CoefficientError, CoefficientSet, GenerateOptions, generate};
 use crate::contact::{Contact, PAPER_C_H_GN_PER_M15};
 use crate::fit::{BayModel, OrderSelection};
@@ -929,6 +930,9 @@ pub struct SimOutput {
     irregularity_mm: Vec<f64>,
     irregularity_raw_mm: Vec<f64>,
     rail_surface_mm: Vec<f64>,
+    max_force_label: String,
+    max_force_mark_x: Vec<f64>,
+    max_force_mark_y: Vec<f64>,
     summary: SummaryOut,
     bay_m: f64,
     speed_kmh: f64,
@@ -962,8 +966,17 @@ impl SimOutput {
             .zip(&irregularity_mm)
             .map(|(y, r)| y + r)
             .collect();
+        let summary = SummaryOut::from(&result);
+        let (fx, fmax, w) = (
+            summary.max_force_x_m,
+            summary.max_force_kn,
+            summary.static_force_kn,
+        );
         Ok(Self {
-            summary: SummaryOut::from(&result),
+            max_force_label: format!("max force {fmax:.1} kN at x = {fx:.3} m"),
+            max_force_mark_x: vec![fx, fx],
+            max_force_mark_y: vec![w, fmax],
+            summary,
             x_m: s.x_m.clone(),
             force_kn: s.force_kn(),
             wheel_mm: s.wheel_mm(),
@@ -1088,9 +1101,9 @@ impl SimOutput {
         plot::sleepers_m(self.bay_m, lo, hi)
     }
 
-    /// The contact force chart.
+    /// The contact force chart, the largest force marked.
     pub fn force_chart(&self) -> plot::LineChart<'_> {
-        plot::force_chart(
+        let mut chart = plot::force_chart(
             &self.x_m,
             &self.force_kn,
             self.summary.static_force_kn,
@@ -1100,7 +1113,16 @@ impl SimOutput {
                 short_num(self.speed_kmh),
                 self.summary.max_force_kn
             ),
-        )
+        );
+        chart.lines.push(plot::Line {
+            label: &self.max_force_label,
+            x: &self.max_force_mark_x,
+            y: &self.max_force_mark_y,
+            color: plot::colors::RED,
+            width_css: 1.6,
+            dashed: false,
+        });
+        chart
     }
 
     /// The displacement chart (wheel, rail, rail surface y + r).
@@ -1130,6 +1152,20 @@ pub struct ProfileView {
     filtered_r_mm: Vec<f64>,
     deepest_x_mm: f64,
     filter_label: String,
+    /// Marks of the last [`ProfileView::assess`], drawn on the chart.
+    marks: Vec<ProfileMark>,
+}
+
+/// A line drawn over the profile chart for the assessment (the straightedge,
+/// its reading, the location of the largest gradient): points in the chart's
+/// units (x mm, r mm dip positive).
+#[derive(Debug, Clone, PartialEq)]
+struct ProfileMark {
+    label: String,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    color: plotters::style::RGBColor,
+    dashed: bool,
 }
 
 impl ProfileView {
@@ -1156,7 +1192,68 @@ impl ProfileView {
             } else {
                 "as the wheel sees it (chord removed, no filter)".into()
             },
+            marks: Vec::new(),
         })
+    }
+
+    /// The geometry assessment of the samples at `speed_kmh` against
+    /// `criteria` (the core's [`assess::assess_geometry`], straightedge
+    /// centred on the middle of the profile); keeps the marks to draw.
+    pub fn assessment(
+        &mut self,
+        speed_kmh: f64,
+        criteria: &assess::Criteria,
+    ) -> Result<assess::Assessment, InputError> {
+        let profile = MeasuredProfile::new(self.x_mm.clone(), self.r_mm.clone())
+            .map_err(|e| InputError::new("weld", e))?;
+        let a = assess::assess_geometry(
+            &profile,
+            speed_kmh,
+            criteria,
+            &assess::GeometryOptions::default(),
+        )
+        .map_err(|e| assess_error(&e))?;
+        let se = &a.straightedge;
+        let (x0, x1) = (se.window_start_x_mm, se.window_start_x_mm + se.base_mm);
+        let (r0, r1) = (profile.r_at_mm(x0), profile.r_at_mm(x1));
+        // The straightedge in r (dip positive): the chord between its feet.
+        let chord = |x: f64| r0 + (x - x0) / (x1 - x0) * (r1 - r0);
+        let r_lo = self.r_mm.iter().copied().fold(f64::INFINITY, f64::min);
+        let r_hi = self.r_mm.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let xd = se.dip_low_x_mm;
+        self.marks = vec![
+            ProfileMark {
+                label: format!(
+                    "{} m straightedge (feet at x = {x0:.0}, {x1:.0} mm)",
+                    short_num(se.base_mm / 1000.0)
+                ),
+                x: vec![x0, x1],
+                y: vec![r0, r1],
+                color: plotters::style::RGBColor(60, 60, 60),
+                dashed: true,
+            },
+            ProfileMark {
+                label: format!(
+                    "straightedge reading {:+.3} mm (rail low) at x = {:.0} mm",
+                    se.dip_low_mm, xd
+                ),
+                x: vec![xd, xd],
+                y: vec![chord(xd), profile.r_at_mm(xd)],
+                color: plot::colors::RED,
+                dashed: false,
+            },
+            ProfileMark {
+                label: format!(
+                    "max gradient {:.2} mrad at x = {:.0} mm",
+                    a.gradient.max_abs_slope_mrad, a.gradient.x_mm
+                ),
+                x: vec![a.gradient.x_mm, a.gradient.x_mm],
+                y: vec![r_lo, r_hi],
+                color: plot::colors::GREEN,
+                dashed: true,
+            },
+        ];
+        Ok(a)
     }
 }
 
@@ -1216,6 +1313,19 @@ impl ProfileView {
         line_chart_canvas(&chart, canvas, pixel_ratio)
     }
 
+    /// Assesses the samples' geometry at `speedKmh` against `criteria` (an
+    /// object as from [`shipped_criteria`]; null = the shipped defaults) and
+    /// returns the core's assessment as a plain object (straightedge rail
+    /// high +/rail low −, gradient index, band and limit with their sources,
+    /// pass/fail). Later draws mark the straightedge, its reading and the
+    /// largest gradient. Throws naming the field (`"weld"`, `"speed_kmh"`,
+    /// `"criteria.bands.bands[1].from_kmh"`, …).
+    pub fn assess(&mut self, speed_kmh: f64, criteria: JsValue) -> Result<JsValue, JsValue> {
+        let criteria = criteria_from_js(criteria)?;
+        let a = self.assessment(speed_kmh, &criteria)?;
+        to_js(&a)
+    }
+
     /// The profile chart as an SVG document of `widthCss`×`heightCss` px.
     pub fn svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
         line_chart_svg(&self.chart(None, None), width_css, height_css)
@@ -1229,7 +1339,7 @@ impl ProfileView {
         highlight: Option<usize>,
         r_range_mm: Option<(f64, f64)>,
     ) -> plot::LineChart<'_> {
-        plot::profile_chart(
+        let mut chart = plot::profile_chart(
             &self.x_mm,
             &self.r_mm,
             &self.filtered_x_mm,
@@ -1237,7 +1347,16 @@ impl ProfileView {
             &self.filter_label,
             highlight,
             r_range_mm,
-        )
+        );
+        chart.lines.extend(self.marks.iter().map(|m| plot::Line {
+            label: &m.label,
+            x: &m.x,
+            y: &m.y,
+            color: m.color,
+            width_css: 1.6,
+            dashed: m.dashed,
+        }));
+        chart
     }
 }
 
@@ -1681,4 +1800,132 @@ pub fn fit_custom_track(parameters: JsValue, options: JsValue) -> Result<JsValue
         summary: FitSummary::of(&set),
         coefficient_set_json: set.to_json(),
     })
+}
+
+// ---------------------------------------------------------------------------
+// Weld assessment (issue #8): thin conversions over `crate::assess`.
+// ---------------------------------------------------------------------------
+
+/// Interface field of an assessment error.
+fn assess_error(e: &assess::AssessError) -> InputError {
+    use assess::AssessError as E;
+    let field = match e {
+        E::InvalidParameter { field, .. } if field == "speed_kmh" => "speed_kmh".to_string(),
+        E::InvalidParameter { field, .. } => format!("assessment.{field}"),
+        E::SpeedNotCovered { .. } => "speed_kmh".into(),
+        E::Simulation(s) => sim_field(s).into(),
+        _ => "weld".into(),
+    };
+    InputError::new(&field, e)
+}
+
+/// Reads `{ bands, gradient_limits }` (null or undefined: the shipped
+/// criteria) and validates both; errors name the field path under
+/// `criteria.`.
+fn criteria_from_js(value: JsValue) -> Result<assess::Criteria, InputError> {
+    if value.is_null() || value.is_undefined() {
+        return assess::Criteria::shipped().map_err(|e| InputError::new("criteria", e));
+    }
+    let de = serde_wasm_bindgen::Deserializer::from(value);
+    let c: assess::Criteria = serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        let message = e.into_inner().to_string();
+        let message = message
+            .strip_prefix("Error: ")
+            .unwrap_or(&message)
+            .to_string();
+        // The documents validate as they are read (the core's try_from): the
+        // core's message then starts with the field inside the document.
+        let inner = message
+            .split_whitespace()
+            .next()
+            .filter(|t| {
+                t.chars()
+                    .all(|c| c.is_ascii_lowercase() || "_[].0123456789".contains(c))
+                    && t.starts_with(|c: char| c.is_ascii_lowercase())
+            })
+            .filter(|_| path == "bands" || path == "gradient_limits");
+        InputError {
+            field: match inner {
+                Some(f) => format!("criteria.{path}.{f}"),
+                None => format!("criteria.{path}"),
+            },
+            message,
+        }
+    })?;
+    let field_of = |doc: &str, e: &assess::AssessError| {
+        use assess::AssessError as E;
+        let f = match e {
+            E::InvalidParameter { field, .. }
+            | E::Empty { field, .. }
+            | E::SpeedRangeNotContiguous { field, .. }
+            | E::SpeedsNotIncreasing { field, .. }
+            | E::OpenRangeNotLast { field } => field.clone(),
+            _ => String::new(),
+        };
+        let field = if f.is_empty() {
+            format!("criteria.{doc}")
+        } else {
+            format!("criteria.{doc}.{f}")
+        };
+        InputError::new(&field, e)
+    };
+    c.bands.validate().map_err(|e| field_of("bands", &e))?;
+    c.gradient_limits
+        .validate()
+        .map_err(|e| field_of("gradient_limits", &e))?;
+    Ok(c)
+}
+
+/// The shipped acceptance criteria `{ bands, gradient_limits }` (tolerance
+/// bands on a 1 m straightedge by speed range, gradient-index limits against
+/// speed), each with its named `source`, as a plain object to edit.
+#[wasm_bindgen(js_name = shippedCriteria)]
+pub fn shipped_criteria() -> Result<JsValue, JsValue> {
+    let c = assess::Criteria::shipped().map_err(|e| InputError::new("criteria", e))?;
+    to_js(&c)
+}
+
+#[wasm_bindgen]
+impl Calculator {
+    /// The worst case over the bay: the core's [`assess::bay_sweep`] with
+    /// the weld's deepest point at `positions` (≥ 9) fractions of the
+    /// sleeper spacing, at `inputs.speed_kmh`, with the vehicle and the
+    /// contact filter of `inputs` (the weld position, flat and run length of
+    /// `inputs` do not apply). Returns the core's `BaySweep` as a plain
+    /// object (forces in kN).
+    #[wasm_bindgen(js_name = baySweep)]
+    pub fn bay_sweep(&mut self, inputs: JsValue, positions: u32) -> Result<JsValue, JsValue> {
+        let inputs = CalculatorInputs::from_js(inputs)?;
+        let profile = inputs
+            .profile()?
+            .ok_or_else(|| InputError::new("weld", "no weld profile: nothing to sweep"))?;
+        let run = inputs.to_run(self.core.bay_m())?;
+        let options = assess::BaySweepOptions {
+            speed_kmh: inputs.speed_kmh,
+            positions: positions as usize,
+            vehicle: run.vehicle,
+            filter: if inputs.filter_mm > 0.0 {
+                assess::DynamicFilter::MovingAverage {
+                    length_mm: inputs.filter_mm,
+                }
+            } else {
+                assess::DynamicFilter::None
+            },
+            ..Default::default()
+        };
+        let track = self.core.track(inputs.track_path)?;
+        let sweep = assess::bay_sweep(track, &profile, &options).map_err(|e| {
+            let e = assess_error(&e);
+            if e.field == "assessment.positions" {
+                InputError {
+                    field: "positions".into(),
+                    ..e
+                }
+            } else {
+                e
+            }
+        })?;
+        to_js(&sweep)
+    }
 }

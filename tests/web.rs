@@ -651,3 +651,118 @@ fn charts_export_as_svg() {
         assert!(m.contains("out of range"), "{m}");
     }
 }
+
+// ---------------------------------------------------------------------------
+// Weld assessment (issue #8)
+// ---------------------------------------------------------------------------
+
+/// A cosine dip of `depth_mm` over `length_mm` centred in 1 m, 5 mm samples.
+fn cosine_dip(depth_mm: f64, length_mm: f64) -> (Vec<f64>, Vec<f64>) {
+    let x: Vec<f64> = (0..=200).map(|k| 5.0 * f64::from(k)).collect();
+    let r = x
+        .iter()
+        .map(|&x| {
+            let u = x - (500.0 - 0.5 * length_mm);
+            if (0.0..=length_mm).contains(&u) {
+                0.5 * depth_mm * (1.0 - (2.0 * std::f64::consts::PI * u / length_mm).cos())
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    (x, r)
+}
+
+/// The geometry figures cross the boundary as the core computes them; a
+/// deeper dip fails the shipped band; bad criteria name their field.
+#[wasm_bindgen_test]
+fn assesses_the_profile_against_the_shipped_criteria() {
+    let (x, r) = cosine_dip(0.1, 400.0);
+    let mut view = wasm::ProfileView::new(x.clone(), r.clone(), 25.0).unwrap();
+    let a = view.assess(80.0, JsValue::NULL).unwrap();
+    let se = get(&a, "straightedge");
+    // Straightedge on the level ends: rail low = −depth exactly.
+    assert!((num(&se, "dip_low_mm") + 0.1).abs() < 1e-12);
+    assert_eq!(get(&a, "pass").as_bool(), Some(true));
+    let core = wheelrail::assess::assess_geometry(
+        &MeasuredProfile::new(x.clone(), r).unwrap(),
+        80.0,
+        &wheelrail::assess::Criteria::shipped().unwrap(),
+        &Default::default(),
+    )
+    .unwrap();
+    let g = get(&a, "gradient");
+    assert_eq!(
+        num(&g, "max_abs_slope_mrad"),
+        core.gradient.max_abs_slope_mrad
+    );
+    assert_eq!(num(&a, "gradient_limit_mrad"), core.gradient_limit_mrad);
+    assert!(
+        get(&a, "band_source")
+            .as_string()
+            .unwrap()
+            .contains("not values from an EN standard")
+    );
+    // The marks are drawn: the chart has a legend entry per mark, in the SVG.
+    let svg = view.svg(900, 330).unwrap();
+    assert!(svg.contains("1 m straightedge"), "no straightedge mark");
+    assert!(svg.contains("max gradient"), "no gradient mark");
+    assert!(
+        svg.contains("straightedge reading -0.100 mm"),
+        "no reading mark"
+    );
+
+    let (x, r) = cosine_dip(0.3, 400.0);
+    let mut deep = wasm::ProfileView::new(x, r, 25.0).unwrap();
+    let a = deep.assess(80.0, JsValue::NULL).unwrap();
+    assert_eq!(get(&a, "straightedge_pass").as_bool(), Some(false));
+    assert_eq!(get(&a, "pass").as_bool(), Some(false));
+
+    // Edited criteria: a gap between bands names the field under criteria.
+    let c = wasm::shipped_criteria().unwrap();
+    let bands = Array::from(&get(&get(&c, "bands"), "bands"));
+    set(&Object::from(bands.get(1)), "from_kmh", 150.0);
+    let (f, m) = field_and_message(deep.assess(80.0, c).unwrap_err());
+    assert_eq!(f, "criteria.bands.bands[1].from_kmh", "{m}");
+    assert!(m.contains("must join without gap or overlap"), "{m}");
+    // A non-object criteria and a bad speed.
+    let (f, _) = field_and_message(deep.assess(80.0, "strict".into()).unwrap_err());
+    assert!(f.starts_with("criteria"), "{f}");
+    let (f, m) = field_and_message(deep.assess(-5.0, JsValue::NULL).unwrap_err());
+    assert_eq!(f, "speed_kmh", "{m}");
+    // Shorter than the 1 m straightedge: the weld is at fault.
+    let mut short =
+        wasm::ProfileView::new(vec![0.0, 300.0, 600.0], vec![0.0, 0.1, 0.0], 25.0).unwrap();
+    let (f, m) = field_and_message(short.assess(80.0, JsValue::NULL).unwrap_err());
+    assert_eq!(f, "weld", "{m}");
+    assert!(m.contains("shorter than the 1000 mm straightedge"), "{m}");
+}
+
+/// The worst case over the bay equals the core's bay sweep; too few
+/// positions and a smooth rail are refused with their field.
+#[wasm_bindgen_test]
+fn bay_sweep_matches_the_core() {
+    let mut calc = wasm::Calculator::new(TABLE1).unwrap();
+    let inputs = paper_inputs("common-pole");
+    let out = calc.bay_sweep(inputs.clone().into(), 9).unwrap();
+    let set_ = CoefficientSet::from_json(TABLE1).unwrap();
+    let track = MovingTrack::new(&set_.track_fit(), TrackForm::default()).unwrap();
+    let core = wheelrail::assess::bay_sweep(
+        &track,
+        &weld_profile(),
+        &wheelrail::assess::BaySweepOptions {
+            speed_kmh: 80.0,
+            vehicle: Vehicle::paper(),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let worst = num(&out, "worst_max_force_kn");
+    assert!((worst - core.worst_max_force_kn).abs() <= 1e-9 * core.worst_max_force_kn);
+    assert_eq!(Array::from(&get(&out, "fractions")).length(), 9);
+    let (f, m) = field_and_message(calc.bay_sweep(inputs.clone().into(), 3).unwrap_err());
+    assert_eq!(f, "positions", "{m}");
+    set(&inputs, "weld", JsValue::NULL);
+    let (f, m) = field_and_message(calc.bay_sweep(inputs.into(), 9).unwrap_err());
+    assert_eq!(f, "weld", "{m}");
+}

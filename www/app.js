@@ -3,7 +3,7 @@
 // module (src/wasm.rs); this file only reads the form, keeps the profile being
 // edited (with undo/redo and localStorage), and calls the module.
 import init, {
-  version, Calculator, ProfileView, parseProfileCsv, drawSweep, sweepSvg, customTrackParameters,
+  version, Calculator, ProfileView, parseProfileCsv, drawSweep, sweepSvg, customTrackParameters, shippedCriteria,
 } from '../pkg/wheelrail.js';
 
 const STORAGE_KEY = 'wheelrail.calculator.v1';
@@ -58,6 +58,12 @@ const state = {
   /** Custom-track fits: parameters JSON → Calculator; the running fit. */
   customCalcs: new Map(),
   fit: { worker: null, id: 0, running: false, t0: 0, ms: NaN, summary: null, timer: 0, tick: 0 },
+  /** Acceptance criteria { bands, gradient_limits } (editable; shipped by default). */
+  criteria: null,
+  /** The last geometry assessment (or the error that prevented it). */
+  assessment: null,
+  assessmentError: null,
+  bayTimer: 0,
 };
 
 // ---------------------------------------------------------------- formatting
@@ -105,7 +111,7 @@ function save() {
   }
   const sign = document.querySelector('input[name=csv-sign]:checked')?.value;
   try {
-    localStorage.setItem(STORAGE_KEY, JSON.stringify({ fields, sign, profile: state.profile }));
+    localStorage.setItem(STORAGE_KEY, JSON.stringify({ fields, sign, profile: state.profile, criteria: state.criteria }));
   } catch {
     // Storage full or disabled: the page still works, it just forgets.
   }
@@ -173,6 +179,7 @@ function restore() {
   }
   const radio = document.querySelector(`input[name=csv-sign][value="${saved.sign}"]`);
   if (radio) radio.checked = true;
+  if (saved.criteria && typeof saved.criteria === 'object') state.criteria = saved.criteria;
   state.profileUrl = saved.profileUrl ?? null;
   state.profileSign = saved.sign ?? null;
   if (state.profileUrl) return true;
@@ -318,6 +325,8 @@ function drawProfile() {
     ctx.font = `${14 * ratio}px sans-serif`;
     ctx.fillText('Smooth rail: no weld profile (choose an example or paste a CSV)', 20 * ratio, 30 * ratio);
     state.profileMapping = null;
+    state.assessment = null;
+    state.assessmentError = 'no weld profile: nothing to assess';
     return true;
   }
   let view;
@@ -339,6 +348,7 @@ function drawProfile() {
       d.lo = lo;
       d.hi = hi;
     }
+    assessOn(view);
     state.profileMapping = view.draw(canvas, ratio, d?.index ?? state.selected ?? undefined, lo, hi);
   } finally {
     view.free();
@@ -415,6 +425,8 @@ function render() {
     const r2 = fitBackingStore(charts.displacement);
     out.drawDisplacements(charts.displacement, r2);
     showSummary(out.summary);
+    showAssessment(out.summary);
+    scheduleBaySweep(inputs);
   } catch (err) {
     report(err, 'general');
   } finally {
@@ -488,6 +500,139 @@ function profileCsv() {
   return `# weld profile edited in the wheelrail browser calculator; r positive = dip\nx_mm,r_mm\n${rows.join('\n')}\n`;
 }
 
+// ---------------------------------------------------------------- assessment (issue #8)
+/** Assesses the profile of `view` at the form's speed (the view then marks the figures). */
+function assessOn(view) {
+  const v = $('speed_kmh').valueAsNumber;
+  try {
+    state.assessment = view.assess(v, state.criteria);
+    state.assessmentError = null;
+  } catch (err) {
+    if (err instanceof WebAssembly.RuntimeError) throw err;
+    state.assessment = null;
+    state.assessmentError = { field: err.field, message: err.message };
+  }
+}
+
+function setCell(id, text, ok) {
+  const el = $(id);
+  el.textContent = text;
+  if (ok !== undefined) {
+    el.className = ok ? 'pass' : 'fail';
+  }
+}
+
+/** Fills the assessment panel from the last geometry assessment and the run's summary. */
+function showAssessment(summary) {
+  const a = state.assessment;
+  $('err-assessment').textContent = '';
+  $('err-criteria').textContent = '';
+  const verdict = $('assess-verdict');
+  if (!a) {
+    for (const id of ['as-dip', 'as-peak', 'as-band', 'as-grad', 'as-grad-limit']) setCell(id, '—');
+    for (const id of ['as-dip-ok', 'as-peak-ok', 'as-grad-ok']) setCell(id, '');
+    verdict.textContent = '';
+    verdict.className = 'verdict';
+    const e = state.assessmentError;
+    if (e) {
+      const slot = String(e.field ?? '').startsWith('criteria') ? 'err-criteria' : 'err-assessment';
+      $(slot).textContent = e.message ?? String(e);
+      if (slot === 'err-criteria') {
+        $('criteria-details').open = true;
+        // "criteria.bands.bands[1].from_kmh" → the field with data-path "bands.bands.1.from_kmh".
+        const path = String(e.field).replace(/^criteria\./, '').replace(/\[(\d+)\]/g, '.$1');
+        document.querySelector(`#criteria-editor [data-path="${path}"]`)?.classList.add('invalid');
+      }
+    }
+  } else {
+    const se = a.straightedge;
+    const b = a.band;
+    const range = `${fmt(b.from_kmh, 0)}–${b.to_kmh == null ? '' : `${fmt(b.to_kmh, 0)} `}km/h`;
+    setCell('as-dip', `${se.dip_low_mm >= 0 ? '' : '−'}${fmt(Math.abs(se.dip_low_mm), 3)} mm`);
+    setCell('as-dip-ok', se.dip_low_mm >= b.dip_low_min_mm ? 'pass' : 'fail', se.dip_low_mm >= b.dip_low_min_mm);
+    setCell('as-peak', `+${fmt(se.peak_high_mm, 3)} mm`);
+    setCell('as-peak-ok', se.peak_high_mm <= b.peak_high_max_mm ? 'pass' : 'fail', se.peak_high_mm <= b.peak_high_max_mm);
+    setCell('as-band', `${b.dip_low_min_mm < 0 ? '−' : ''}${fmt(Math.abs(b.dip_low_min_mm), 2)} / +${fmt(b.peak_high_max_mm, 2)} mm (${range})`);
+    setCell('as-grad', `${fmt(a.gradient.max_abs_slope_mrad, 2)} mrad at x = ${fmt(a.gradient.x_mm, 0)} mm`);
+    setCell('as-grad-ok', a.gradient_pass ? 'pass' : 'fail', a.gradient_pass);
+    setCell('as-grad-limit', `${fmt(a.gradient_limit_mrad, 2)} mrad at ${fmt(a.speed_kmh, 0)} km/h`);
+    verdict.textContent = a.pass ? 'PASS' : 'FAIL';
+    verdict.className = `verdict ${a.pass ? 'pass' : 'fail'}`;
+    $('as-sources').textContent = `Band: ${a.band_source}. Gradient limit: ${a.gradient_source}.`;
+  }
+  document.body.dataset.verdict = a ? (a.pass ? 'pass' : 'fail') : 'none';
+  if (summary) {
+    setCell('as-force', `${fmt(summary.max_force_kn, 1)} kN at x = ${fmt(summary.max_force_x_m, 2)} m`);
+    const inc = summary.dynamic_increment_percent;
+    setCell('as-inc', `${inc >= 0 ? '+' : ''}${fmt(inc, 1)} % over W = ${fmt(summary.static_force_kn, 1)} kN`);
+    setCell('as-loss', summary.contact_lost ? `yes (${summary.contact_losses.length}×)` : 'no', !summary.contact_lost);
+  }
+}
+
+/** The worst case over the bay (9 weld positions at this speed), after the edits settle. */
+function scheduleBaySweep(inputs) {
+  clearTimeout(state.bayTimer);
+  setCell('as-bay', inputs.weld ? 'computing…' : '— (smooth rail)');
+  if (!inputs.weld) return;
+  const calc = state.calc;
+  state.bayTimer = setTimeout(() => {
+    const t0 = performance.now();
+    try {
+      const b = calc.baySweep(inputs, 9);
+      const ms = performance.now() - t0;
+      setCell('as-bay', `${fmt(b.worst_max_force_kn, 1)} kN (+${fmt(100 * b.dynamic_increment, 1)} %) with the deepest point at ` +
+        `${fmt(b.worst_fraction, 2)} of the bay`);
+      $('as-bay').title = `9 positions at ${fmt(b.speed_kmh, 0)} km/h in ${fmt(ms, 0)} ms: ` +
+        b.max_force_kn.map((f, k) => `${fmt(b.fractions[k], 2)}: ${fmt(f, 1)} kN`).join(', ');
+      state.lastBay = { ...b, ms };
+      document.body.dataset.bays = String(Number(document.body.dataset.bays ?? 0) + 1);
+    } catch (err) {
+      if (err instanceof WebAssembly.RuntimeError) throw err;
+      setCell('as-bay', '—');
+      $('err-assessment').textContent = err.message;
+    }
+  }, 250);
+}
+
+/** The criteria editor: bands and gradient-limit points as number fields, sources as text. */
+function renderCriteria() {
+  const c = state.criteria;
+  const num = (path, v, label) => `<input type="number" step="any" data-path="${path}" value="${v ?? ''}" aria-label="${label}">`;
+  const bands = c.bands.bands.map((b, k) => `<tr><td>${num(`bands.bands.${k}.from_kmh`, b.from_kmh, `band ${k + 1} from (km/h)`)}</td>` +
+    `<td>${num(`bands.bands.${k}.to_kmh`, b.to_kmh, `band ${k + 1} to (km/h, empty = no upper limit)`)}</td>` +
+    `<td>${num(`bands.bands.${k}.dip_low_min_mm`, b.dip_low_min_mm, `band ${k + 1} rail low limit (mm, negative)`)}</td>` +
+    `<td>${num(`bands.bands.${k}.peak_high_max_mm`, b.peak_high_max_mm, `band ${k + 1} rail high limit (mm)`)}</td></tr>`).join('');
+  const points = c.gradient_limits.points.map((p, k) => `<tr><td>${num(`gradient_limits.points.${k}.speed_kmh`, p.speed_kmh, `gradient point ${k + 1} speed (km/h)`)}</td>` +
+    `<td>${num(`gradient_limits.points.${k}.limit_mrad`, p.limit_mrad, `gradient point ${k + 1} limit (mrad)`)}</td></tr>`).join('');
+  $('criteria-editor').innerHTML =
+    `<table><caption>Straightedge bands on a ${fmt(c.bands.base_mm, 0)} mm base</caption>` +
+    '<thead><tr><th>from (km/h)</th><th>to (km/h)</th><th>rail low ≥ (mm)</th><th>rail high ≤ (mm)</th></tr></thead>' +
+    `<tbody>${bands}</tbody></table>` +
+    '<label for="criteria-band-source">Source of the bands</label>' +
+    `<textarea id="criteria-band-source" data-path="bands.source" rows="3">${c.bands.source}</textarea>` +
+    '<table><caption>Gradient-index limit against speed</caption><thead><tr><th>speed (km/h)</th><th>limit (mrad)</th></tr></thead>' +
+    `<tbody>${points}</tbody></table>` +
+    '<label for="criteria-grad-source">Source of the gradient limits</label>' +
+    `<textarea id="criteria-grad-source" data-path="gradient_limits.source" rows="3">${c.gradient_limits.source}</textarea>`;
+}
+
+/** An edit in the criteria editor: written into state.criteria (null for an empty "to"), then a re-run. */
+function onCriteriaInput(e) {
+  const path = e.target.dataset.path;
+  if (!path) return;
+  const keys = path.split('.');
+  let o = state.criteria;
+  for (const k of keys.slice(0, -1)) o = o[k];
+  const last = keys.at(-1);
+  if (e.target.type === 'number') {
+    const v = e.target.valueAsNumber;
+    o[last] = Number.isFinite(v) ? v : (last === 'to_kmh' ? null : NaN);
+  } else {
+    o[last] = e.target.value;
+  }
+  schedule();
+}
+
 // ---------------------------------------------------------------- chart exports
 /** The CSS size of a chart's canvas, rounded: the SVG's size. */
 function cssSize(canvas) {
@@ -505,7 +650,12 @@ function chartSvg(name) {
       const { x_mm, r_mm } = state.profile;
       if (!x_mm.length) return null;
       const view = new ProfileView(x_mm, r_mm, $('filter_mm').valueAsNumber || 0);
-      try { return view.svg(w, h); } finally { view.free(); }
+      try {
+        assessOn(view);
+        return view.svg(w, h);
+      } finally {
+        view.free();
+      }
     }
     case 'sweep': {
       const s = state.lastSweep;
@@ -1052,6 +1202,22 @@ async function main() {
     pending = requestAnimationFrame(() => schedule(0));
   }).observe(charts.force);
 
+  if (!state.criteria) state.criteria = shippedCriteria();
+  renderCriteria();
+  $('criteria-editor').addEventListener('input', onCriteriaInput);
+  $('criteria-reset').addEventListener('click', () => {
+    state.criteria = shippedCriteria();
+    renderCriteria();
+    schedule(0);
+  });
+  $('print-report').addEventListener('click', () => window.print());
+  window.addEventListener('beforeprint', () => {
+    $('print-meta').textContent = `wheelrail v${version()} (model of Correa et al., J. Sound Vib. 331 (2012)), ` +
+      `${state.calc?.trackName ?? ''}; printed ${new Date().toISOString().slice(0, 16).replace('T', ' ')} UTC. ` +
+      `Weld profile: ${state.profile.x_mm.length} samples from x = ${fmt(state.profile.x_mm[0], 0)} to ` +
+      `${fmt(state.profile.x_mm.at(-1), 0)} mm (as edited; the example list names only where it started). ` +
+      'Displacements positive down; irregularity r positive = dip; straightedge rail high +, rail low −.';
+  });
   await loadStartProfile(hadProfile);
   renderTable();
   await selectTrack();
@@ -1076,6 +1242,8 @@ async function main() {
     get runs() { return state.runs; },
     get history() { return { undo: state.undo.length, redo: state.redo.length, dragging: Boolean(state.drag) }; },
     get selected() { return state.selected; },
+    get assessment() { return state.assessment; },
+    get bay() { return state.lastBay; },
     /** The last custom-track fit: worker time (ms) and its error summary. */
     get fit() { return { running: state.fit.running, ms: state.fit.ms, summary: state.fit.summary }; },
     /** One synchronous re-simulation + redraw, ms. */

@@ -676,6 +676,109 @@ test('the custom element renders the calculator on an embedding page', async () 
   assert.deepEqual(problems, []);
 });
 
+/** Drags profile point `i` down by `mm` (r grows: a deeper dip), as a user would. */
+async function dragPoint(i, mm) {
+  await page.locator('#profile-chart').scrollIntoViewIfNeeded();
+  const { profile, mapping, rect, ratio } = await page.evaluate(() => ({
+    profile: window.wheelrail.profile,
+    mapping: window.wheelrail.profileMapping,
+    rect: document.getElementById('profile-chart').getBoundingClientRect().toJSON(),
+    ratio: devicePixelRatio,
+  }));
+  const px = mapping.left_px + (profile.x_mm[i] - mapping.x_left) / (mapping.x_right - mapping.x_left) * (mapping.right_px - mapping.left_px);
+  const py = mapping.top_px + (profile.r_mm[i] - mapping.y_top) / (mapping.y_bottom - mapping.y_top) * (mapping.bottom_px - mapping.top_px);
+  const cssPerMm = (mapping.bottom_px - mapping.top_px) / (mapping.y_bottom - mapping.y_top) / ratio;
+  const [sx, sy] = [rect.x + px / ratio, rect.y + py / ratio];
+  await page.mouse.move(sx, sy);
+  await page.mouse.down();
+  for (let k = 1; k <= 5; k++) await page.mouse.move(sx, sy + (mm * cssPerMm * k) / 5);
+  await page.mouse.up();
+}
+
+test('assessment panel: a dragged point takes the weld from pass to fail; bands are editable; one-page report', async () => {
+  // A gentle 0.10 mm, 400 mm cosine dip, 5 mm samples over 1 m: within the band and the gradient limit at 80 km/h.
+  const lines = ['x_mm,r_mm'];
+  for (let x = 0; x <= 1000; x += 5) {
+    const u = x - 300;
+    lines.push(`${x},${(u >= 0 && u <= 400 ? 0.05 * (1 - Math.cos(2 * Math.PI * u / 400)) : 0).toFixed(6)}`);
+  }
+  await page.fill('#csv-text', lines.join('\n'));
+  await page.check('input[name=csv-sign][value=dip_positive]');
+  const b0 = await page.evaluate(() => Number(document.body.dataset.bays ?? 0));
+  let n = await runs();
+  await page.click('#csv-load');
+  await waitForRun(n, 'gentle dip');
+  await page.waitForFunction((k) => Number(document.body.dataset.bays ?? 0) > k, b0, { timeout: 20_000 });
+  assert.equal(await page.evaluate(() => document.body.dataset.verdict), 'pass');
+  assert.equal(await page.textContent('#assess-verdict'), 'PASS');
+  assert.equal(await page.textContent('#as-dip'), '−0.100 mm');
+  assert.equal(await page.textContent('#as-dip-ok'), 'pass');
+  // Max slope of the cosine: 0.05·2π/400 = 0.785 mrad, less after the 5-sample average.
+  const grad = Number((await page.textContent('#as-grad')).match(/^(\d+\.\d\d) mrad/)[1]);
+  assert.ok(grad > 0.6 && grad <= 0.79, `gradient ${grad} mrad`);
+  assert.match(await page.textContent('#as-grad-limit'), /^1\.93 mrad at 80 km\/h$/);
+  assert.match(await page.textContent('#as-band'), /^−0\.20 \/ \+0\.30 mm \(0–160 km\/h\)$/);
+  assert.match(await page.textContent('#as-sources'), /not values from an EN standard/);
+  assert.match(await page.textContent('#as-force'), /^\d+\.\d kN at x = \d\.\d\d m$/);
+  assert.match(await page.textContent('#as-bay'), /^\d+\.\d kN \(\+\d+\.\d %\) with the deepest point at 0\.\d\d of the bay$/);
+  const bay = await page.evaluate(() => window.wheelrail.bay);
+  assert.equal(bay.fractions.length, 9);
+  assert.ok(bay.worst_max_force_kn >= Math.max(...bay.max_force_kn) - 1e-9 && bay.worst_max_force_kn > 100);
+  console.log(`[e2e] worst case over the bay (9 positions at 80 km/h, core bay_sweep in wasm): ${bay.worst_max_force_kn.toFixed(1)} kN ` +
+    `at ${bay.worst_fraction.toFixed(2)} of the bay, ${bay.ms.toFixed(0)} ms`);
+  await page.locator('.force-row').screenshot({ path: join(shots, 'assessment-pass.png') });
+
+  // Drag the deepest point 0.2 mm deeper: rail low −0.3 mm, below the −0.2 mm band.
+  const p = await page.evaluate(() => window.wheelrail.profile);
+  const i = p.r_mm.indexOf(Math.max(...p.r_mm));
+  n = await runs();
+  await dragPoint(i, 0.2);
+  await waitForRun(n, 'drag below the band');
+  assert.equal(await page.evaluate(() => document.body.dataset.verdict), 'fail');
+  assert.equal(await page.textContent('#assess-verdict'), 'FAIL');
+  assert.equal(await page.textContent('#as-dip-ok'), 'fail');
+  const dip = Number((await page.textContent('#as-dip')).replace('−', '-').match(/^(-\d\.\d{3}) mm$/)[1]);
+  assert.ok(dip < -0.2, `rail low ${dip} mm`);
+  await page.locator('.force-row').screenshot({ path: join(shots, 'assessment-fail.png') });
+  await page.locator('#profile-chart').screenshot({ path: join(shots, 'profile-chart-assessed.png') });
+
+  // The band is editable: allow −0.4 mm and the straightedge passes again.
+  await setOpen('criteria-details', true);
+  n = await runs();
+  await page.fill('input[data-path="bands.bands.0.dip_low_min_mm"]', '-0.4');
+  await waitForRun(n, 'band edited');
+  assert.equal(await page.textContent('#as-dip-ok'), 'pass');
+  assert.match(await page.textContent('#as-band'), /^−0\.40 \/ \+0\.30 mm/);
+  // A bad band: the core's message names the field; then back to the shipped values.
+  await page.fill('input[data-path="bands.bands.1.from_kmh"]', '150');
+  await page.waitForFunction(() => document.getElementById('err-criteria').textContent !== '');
+  assert.match(await page.textContent('#err-criteria'), /bands\[1\]\.from_kmh = 150 km\/h: speed ranges must join without gap or overlap/);
+  n = await runs();
+  await page.click('#criteria-reset');
+  await waitForRun(n, 'criteria reset');
+  assert.equal(await page.textContent('#err-criteria'), '');
+  assert.equal(await page.textContent('#as-dip-ok'), 'fail');
+  await setOpen('criteria-details', false);
+
+  // The printable report: one A4 page with the charts, inputs, figures and the model version.
+  await page.emulateMedia({ media: 'print' });
+  await page.setViewportSize({ width: 794, height: 1123 });
+  await page.evaluate(() => window.dispatchEvent(new Event('beforeprint')));
+  await page.waitForTimeout(300);
+  assert.match(await page.textContent('#print-meta'), /^wheelrail v\d+\.\d+\.\d+ \(model of Correa et al/);
+  await page.screenshot({ path: join(shots, 'report-print.png'), fullPage: true });
+  const pdf = await page.pdf({ path: join(shots, 'report.pdf'), format: 'A4', printBackground: true });
+  const pages = (pdf.toString('latin1').match(/\/Type\s*\/Page[^s]/g) ?? []).length;
+  console.log(`[e2e] printed report: ${pages} page(s), ${(pdf.length / 1024).toFixed(0)} KiB`);
+  await page.emulateMedia({ media: 'screen' });
+  await page.setViewportSize({ width: 1280, height: 900 });
+  assert.equal(pages, 1, 'the report fits one page');
+  n = await runs();
+  await page.click('#reset');
+  await waitForRun(n, 'reset after the assessment');
+  assert.deepEqual(problems, []);
+});
+
 test('every request is for the page\'s own files (same origin)', () => {
   const origin = new URL(url).origin;
   const foreign = requests.filter((u) => !(u.startsWith(`${origin}/`) || u.startsWith('blob:') || u.startsWith('data:')));
