@@ -222,6 +222,86 @@ impl TrackPath {
     }
 }
 
+fn default_wheel_radius_mm() -> f64 {
+    assess::DEFAULT_WHEEL_RADIUS_MM
+}
+
+/// The contact filter applied to the weld profile before a run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactFilterKind {
+    /// The paper's moving average over `filter_mm` (0 = none).
+    #[default]
+    MovingAverage,
+    /// The path of a wheel of radius `wheel_radius_mm` rolling over the
+    /// profile ([`assess::rolling_circle`]), then no further filter.
+    RollingCircle,
+}
+
+/// A contact filter with its parameter, validated by [`prefilter`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WheelFilter {
+    /// Moving average over `length_mm` (0 = none).
+    MovingAverage {
+        /// Window, mm.
+        length_mm: f64,
+    },
+    /// Rolling circle of radius `radius_mm`.
+    RollingCircle {
+        /// Wheel radius, mm.
+        radius_mm: f64,
+    },
+}
+
+impl WheelFilter {
+    fn label(self) -> String {
+        match self {
+            WheelFilter::MovingAverage { length_mm } if length_mm > 0.0 => {
+                format!("as the wheel sees it ({} mm filter)", short_num(length_mm))
+            }
+            WheelFilter::MovingAverage { .. } => {
+                "as the wheel sees it (chord removed, no filter)".into()
+            }
+            WheelFilter::RollingCircle { radius_mm } => format!(
+                "as the wheel sees it (rolling circle, R = {} mm)",
+                short_num(radius_mm)
+            ),
+        }
+    }
+}
+
+/// The profile the core's weld is built from and its contact filter: the
+/// samples with the moving average, or the rolling-circle path (computed by
+/// [`assess::rolling_circle`] on the chord-removed samples) with no filter.
+fn prefilter(
+    profile: &MeasuredProfile,
+    filter: WheelFilter,
+) -> Result<(MeasuredProfile, ContactFilter), InputError> {
+    match filter {
+        WheelFilter::MovingAverage { length_mm } => {
+            if !(length_mm.is_finite() && length_mm >= 0.0) {
+                return Err(InputError::new(
+                    "filter_mm",
+                    format!(
+                        "filter_mm = {length_mm} is invalid: must be finite and ≥ 0 (0 = no filter)"
+                    ),
+                ));
+            }
+            Ok((profile.clone(), contact_filter(length_mm)))
+        }
+        WheelFilter::RollingCircle { radius_mm } => {
+            let path =
+                assess::rolling_circle(&profile.chord_removed(), radius_mm).map_err(|e| {
+                    InputError {
+                        field: "wheel_radius_mm".into(),
+                        ..assess_error(&e)
+                    }
+                })?;
+            Ok((path, ContactFilter::None))
+        }
+    }
+}
+
 fn default_length_m() -> f64 {
     DEFAULT_LENGTH_M
 }
@@ -250,6 +330,13 @@ pub struct CalculatorInputs {
     pub weld_position_fraction_of_bay: f64,
     /// Contact-patch filter length, mm (moving average; 0 = none).
     pub filter_mm: f64,
+    /// Which contact filter: `"moving_average"` (default, over `filter_mm`)
+    /// or `"rolling_circle"` (a wheel of `wheel_radius_mm`).
+    #[serde(default)]
+    pub contact_filter: ContactFilterKind,
+    /// Wheel radius R of the rolling-circle filter, mm.
+    #[serde(default = "default_wheel_radius_mm")]
+    pub wheel_radius_mm: f64,
     /// Optional wheel flat.
     #[serde(default)]
     pub flat: Option<FlatInput>,
@@ -329,6 +416,18 @@ impl CalculatorInputs {
         })
     }
 
+    /// The contact filter chosen.
+    pub fn wheel_filter(&self) -> WheelFilter {
+        match self.contact_filter {
+            ContactFilterKind::MovingAverage => WheelFilter::MovingAverage {
+                length_mm: self.filter_mm,
+            },
+            ContactFilterKind::RollingCircle => WheelFilter::RollingCircle {
+                radius_mm: self.wheel_radius_mm,
+            },
+        }
+    }
+
     /// The weld's profile, validated.
     pub fn profile(&self) -> Result<Option<MeasuredProfile>, InputError> {
         self.weld
@@ -346,19 +445,11 @@ impl CalculatorInputs {
             .map_err(|e| InputError::new("hertz_gn_per_m15", e))?;
         let placement = Placement::new(bay_m, 0.0, WELD_BAY, self.weld_position_fraction_of_bay)
             .map_err(|e| InputError::new("weld_position_fraction_of_bay", e))?;
-        if !(self.filter_mm.is_finite() && self.filter_mm >= 0.0) {
-            return Err(InputError::new(
-                "filter_mm",
-                format!(
-                    "filter_mm = {} is invalid: must be finite and ≥ 0 (0 = no filter)",
-                    self.filter_mm
-                ),
-            ));
-        }
         let mut parts = Vec::new();
         if let Some(profile) = self.profile()? {
+            let (profile, filter) = prefilter(&profile, self.wheel_filter())?;
             let weld = Weld {
-                filter: contact_filter(self.filter_mm),
+                filter,
                 ..Weld::new(profile, placement)
             };
             let w = Irregularity::Weld(weld);
@@ -480,8 +571,13 @@ impl From<&SimResult> for SummaryOut {
 /// and the x (mm) of its deepest point (the weld's anchor).
 fn filtered_profile(
     profile: &MeasuredProfile,
-    filter_mm: f64,
+    wheel_filter: WheelFilter,
 ) -> Result<(Vec<f64>, Vec<f64>, f64), InputError> {
+    let (prepared, filter) = prefilter(profile, wheel_filter)?;
+    let filter_mm = match filter {
+        ContactFilter::MovingAverage { length_mm } => length_mm,
+        _ => 0.0,
+    };
     let x = profile.x_mm();
     let (first, last) = (x[0], x[x.len() - 1]);
     let centre = 0.5 * (first + last);
@@ -490,9 +586,9 @@ fn filtered_profile(
     let placement = Placement::new(1.0, 0.0, 0, 0.0)
         .map_err(|e| InputError::new("weld_position_fraction_of_bay", e))?;
     let weld = Weld {
-        filter: contact_filter(filter_mm),
+        filter,
         anchor: WeldAnchor::Centre,
-        ..Weld::new(profile.clone(), placement)
+        ..Weld::new(prepared, placement)
     };
     let grid = weld.grid_step_mm;
     let rail = Irregularity::Weld(weld)
@@ -950,7 +1046,7 @@ impl SimOutput {
         let s = &result.series;
         let irregularity_raw_mm = match inputs.profile()? {
             Some(p) => {
-                let (_, _, deepest_mm) = filtered_profile(&p, inputs.filter_mm)?;
+                let (_, _, deepest_mm) = filtered_profile(&p, inputs.wheel_filter())?;
                 let anchor_m = (f64::from(WELD_BAY) + inputs.weld_position_fraction_of_bay) * bay_m;
                 s.x_m
                     .iter()
@@ -1170,28 +1266,16 @@ struct ProfileMark {
 
 impl ProfileView {
     /// Validates the samples and filters them as the simulation does.
-    pub fn build(x_mm: Vec<f64>, r_mm: Vec<f64>, filter_mm: f64) -> Result<Self, InputError> {
-        if !(filter_mm.is_finite() && filter_mm >= 0.0) {
-            return Err(InputError::new(
-                "filter_mm",
-                format!(
-                    "filter_mm = {filter_mm} is invalid: must be finite and ≥ 0 (0 = no filter)"
-                ),
-            ));
-        }
+    pub fn build(x_mm: Vec<f64>, r_mm: Vec<f64>, filter: WheelFilter) -> Result<Self, InputError> {
         let profile = MeasuredProfile::new(x_mm, r_mm).map_err(|e| InputError::new("weld", e))?;
-        let (fx, fr, deepest) = filtered_profile(&profile, filter_mm)?;
+        let (fx, fr, deepest) = filtered_profile(&profile, filter)?;
         Ok(Self {
             x_mm: profile.x_mm().to_vec(),
             r_mm: profile.r_mm().to_vec(),
             filtered_x_mm: fx,
             filtered_r_mm: fr,
             deepest_x_mm: deepest,
-            filter_label: if filter_mm > 0.0 {
-                format!("as the wheel sees it ({} mm filter)", short_num(filter_mm))
-            } else {
-                "as the wheel sees it (chord removed, no filter)".into()
-            },
+            filter_label: filter.label(),
             marks: Vec::new(),
         })
     }
@@ -1260,10 +1344,23 @@ impl ProfileView {
 #[wasm_bindgen]
 impl ProfileView {
     /// Validates and filters a profile (x mm increasing, r mm dip positive)
-    /// with a `filterMm` moving average (0 = none); throws naming the field.
+    /// with a `filterMm` moving average (0 = none), or, if `wheelRadiusMm`
+    /// is given, with the rolling-circle filter of that wheel radius; throws
+    /// naming the field.
     #[wasm_bindgen(constructor)]
-    pub fn new(x_mm: Vec<f64>, r_mm: Vec<f64>, filter_mm: f64) -> Result<ProfileView, JsValue> {
-        Ok(Self::build(x_mm, r_mm, filter_mm)?)
+    pub fn new(
+        x_mm: Vec<f64>,
+        r_mm: Vec<f64>,
+        filter_mm: f64,
+        wheel_radius_mm: Option<f64>,
+    ) -> Result<ProfileView, JsValue> {
+        let filter = match wheel_radius_mm {
+            Some(radius_mm) => WheelFilter::RollingCircle { radius_mm },
+            None => WheelFilter::MovingAverage {
+                length_mm: filter_mm,
+            },
+        };
+        Ok(Self::build(x_mm, r_mm, filter)?)
     }
 
     /// The samples' x, mm.
@@ -1905,12 +2002,14 @@ impl Calculator {
             speed_kmh: inputs.speed_kmh,
             positions: positions as usize,
             vehicle: run.vehicle,
-            filter: if inputs.filter_mm > 0.0 {
-                assess::DynamicFilter::MovingAverage {
-                    length_mm: inputs.filter_mm,
+            filter: match inputs.wheel_filter() {
+                WheelFilter::MovingAverage { length_mm } if length_mm > 0.0 => {
+                    assess::DynamicFilter::MovingAverage { length_mm }
                 }
-            } else {
-                assess::DynamicFilter::None
+                WheelFilter::MovingAverage { .. } => assess::DynamicFilter::None,
+                WheelFilter::RollingCircle { radius_mm } => {
+                    assess::DynamicFilter::RollingCircle { radius_mm }
+                }
             },
             ..Default::default()
         };

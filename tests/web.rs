@@ -537,7 +537,7 @@ fn draws_the_three_charts_sharp_with_a_usable_mapping() {
     let m = out.draw_displacements(&c, ratio).unwrap();
     assert!(num(&m, "y_top") < num(&m, "y_bottom"));
     let p = weld_profile();
-    let view = wasm::ProfileView::new(p.x_mm().to_vec(), p.r_mm().to_vec(), 25.0).unwrap();
+    let view = wasm::ProfileView::new(p.x_mm().to_vec(), p.r_mm().to_vec(), 25.0, None).unwrap();
     let m = view.draw(&c, ratio, Some(3), None, None).unwrap();
     assert!(num(&m, "y_top") < 0.0 && num(&m, "y_bottom") > 0.15);
     // The deepest filtered point sits at the dip (540 mm in the synthetic shape).
@@ -615,7 +615,7 @@ fn charts_export_as_svg() {
     let mut calc = wasm::Calculator::new(TABLE1).unwrap();
     let out = calc.simulate(paper_inputs("common-pole").into()).unwrap();
     let p = weld_profile();
-    let view = wasm::ProfileView::new(p.x_mm().to_vec(), p.r_mm().to_vec(), 25.0).unwrap();
+    let view = wasm::ProfileView::new(p.x_mm().to_vec(), p.r_mm().to_vec(), 25.0, None).unwrap();
     let speeds = vec![40.0, 80.0, 120.0];
     let sweep = vec![120.0, 130.0, 140.0];
     let svgs = [
@@ -678,7 +678,7 @@ fn cosine_dip(depth_mm: f64, length_mm: f64) -> (Vec<f64>, Vec<f64>) {
 #[wasm_bindgen_test]
 fn assesses_the_profile_against_the_shipped_criteria() {
     let (x, r) = cosine_dip(0.1, 400.0);
-    let mut view = wasm::ProfileView::new(x.clone(), r.clone(), 25.0).unwrap();
+    let mut view = wasm::ProfileView::new(x.clone(), r.clone(), 25.0, None).unwrap();
     let a = view.assess(80.0, JsValue::NULL).unwrap();
     let se = get(&a, "straightedge");
     // Straightedge on the level ends: rail low = −depth exactly.
@@ -713,7 +713,7 @@ fn assesses_the_profile_against_the_shipped_criteria() {
     );
 
     let (x, r) = cosine_dip(0.3, 400.0);
-    let mut deep = wasm::ProfileView::new(x, r, 25.0).unwrap();
+    let mut deep = wasm::ProfileView::new(x, r, 25.0, None).unwrap();
     let a = deep.assess(80.0, JsValue::NULL).unwrap();
     assert_eq!(get(&a, "straightedge_pass").as_bool(), Some(false));
     assert_eq!(get(&a, "pass").as_bool(), Some(false));
@@ -732,7 +732,7 @@ fn assesses_the_profile_against_the_shipped_criteria() {
     assert_eq!(f, "speed_kmh", "{m}");
     // Shorter than the 1 m straightedge: the weld is at fault.
     let mut short =
-        wasm::ProfileView::new(vec![0.0, 300.0, 600.0], vec![0.0, 0.1, 0.0], 25.0).unwrap();
+        wasm::ProfileView::new(vec![0.0, 300.0, 600.0], vec![0.0, 0.1, 0.0], 25.0, None).unwrap();
     let (f, m) = field_and_message(short.assess(80.0, JsValue::NULL).unwrap_err());
     assert_eq!(f, "weld", "{m}");
     assert!(m.contains("shorter than the 1000 mm straightedge"), "{m}");
@@ -765,4 +765,57 @@ fn bay_sweep_matches_the_core() {
     set(&inputs, "weld", JsValue::NULL);
     let (f, m) = field_and_message(calc.bay_sweep(inputs.into(), 9).unwrap_err());
     assert_eq!(f, "weld", "{m}");
+}
+
+/// The rolling-circle contact filter: a run on the core's rolling-circle
+/// path of the weld, equal to a core run on that path; a bad radius names
+/// its field.
+#[wasm_bindgen_test]
+fn rolling_circle_filter_runs_the_core_path() {
+    let mut calc = wasm::Calculator::new(TABLE1).unwrap();
+    let inputs = paper_inputs("common-pole");
+    set(&inputs, "contact_filter", "rolling_circle");
+    set(&inputs, "wheel_radius_mm", 460.0);
+    let out = calc.simulate(inputs.clone().into()).unwrap();
+    // The same run on the core: the weld replaced by its rolling-circle path, no filter.
+    let set_ = CoefficientSet::from_json(TABLE1).unwrap();
+    let l = set_.track.sleeper_spacing_m;
+    let track = MovingTrack::new(&set_.track_fit(), TrackForm::default()).unwrap();
+    let path = wheelrail::assess::rolling_circle(&weld_profile().chord_removed(), 460.0).unwrap();
+    let weld = Weld {
+        filter: wheelrail::irregularity::ContactFilter::None,
+        ..Weld::new(path, Placement::new(l, 0.0, 3, 5.0 / 6.0).unwrap())
+    };
+    let run = Run {
+        vehicle: Vehicle::paper(),
+        irregularity: Irregularity::Weld(weld),
+        speed_m_per_s: 80.0 / 3.6,
+        x_start_m: 0.0,
+        length_m: 6.0,
+        output_step_m: 1e-3,
+        method: wheelrail::simulate::moving::default_method(),
+        solver: Default::default(),
+    };
+    let core = track.simulate(&run).unwrap();
+    let f = out.force_kn().to_vec();
+    let fc: Vec<f64> = core.series.force_kn();
+    // Same inputs, same core code: equal within 1e-9 relative.
+    assert!(worst_rel(&f, &fc, 1.0) < 1e-9);
+    // It differs from the moving average run.
+    set(&inputs, "contact_filter", "moving_average");
+    let ma = calc.simulate(inputs.clone().into()).unwrap();
+    assert!(worst_rel(&ma.force_kn().to_vec(), &f, 1.0) > 1e-6);
+    // The profile view labels it.
+    let p = weld_profile();
+    let view =
+        wasm::ProfileView::new(p.x_mm().to_vec(), p.r_mm().to_vec(), 25.0, Some(460.0)).unwrap();
+    assert!(
+        view.svg(900, 330)
+            .unwrap()
+            .contains("rolling circle, R = 460 mm")
+    );
+    set(&inputs, "contact_filter", "rolling_circle");
+    set(&inputs, "wheel_radius_mm", -1.0);
+    let (field, m) = field_and_message(calc.simulate(inputs.into()).err().unwrap());
+    assert_eq!(field, "wheel_radius_mm", "{m}");
 }

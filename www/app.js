@@ -26,10 +26,10 @@ const PICK_CSS_PX = 12;
 /** Debounce of a full re-simulation after an input change, ms. */
 const DEBOUNCE_MS = 40;
 const NUMBER_FIELDS = ['speed_kmh', 'wheel_load_kn', 'unsprung_mass_kg', 'hertz_gn_per_m15',
-  'weld_position_fraction_of_bay', 'filter_mm', 'flat_depth_mm', 'flat_length_mm'];
+  'weld_position_fraction_of_bay', 'filter_mm', 'wheel_radius_mm', 'flat_depth_mm', 'flat_length_mm'];
 const FIELD_UNITS = { speed_kmh: 'km/h', wheel_load_kn: 'kN', unsprung_mass_kg: 'kg',
   hertz_gn_per_m15: 'GN/m^1.5', weld_position_fraction_of_bay: 'fraction of the bay',
-  filter_mm: 'mm', flat_depth_mm: 'mm', flat_length_mm: 'mm' };
+  filter_mm: 'mm', wheel_radius_mm: 'mm', flat_depth_mm: 'mm', flat_length_mm: 'mm' };
 
 const $ = (id) => document.getElementById(id);
 const form = $('inputs');
@@ -277,7 +277,9 @@ function readInputs() {
   for (const id of NUMBER_FIELDS) {
     const el = $(id);
     v[id] = el.valueAsNumber;
-    const needed = !id.startsWith('flat_') || $('flat_on').checked;
+    const rolling = $('contact_filter').value === 'rolling_circle';
+    const needed = id.startsWith('flat_') ? $('flat_on').checked
+      : id === 'wheel_radius_mm' ? rolling : id === 'filter_mm' ? !rolling : true;
     if (needed && !Number.isFinite(v[id])) {
       showError(id === 'flat_depth_mm' || id === 'flat_length_mm' ? 'flat' : id,
         `${id}: enter a number (${FIELD_UNITS[id]})`);
@@ -293,6 +295,8 @@ function readInputs() {
     weld: state.profile.x_mm.length ? state.profile : null,
     weld_position_fraction_of_bay: v.weld_position_fraction_of_bay,
     filter_mm: v.filter_mm,
+    contact_filter: $('contact_filter').value,
+    wheel_radius_mm: v.wheel_radius_mm,
     flat: $('flat_on').checked ? { depth_mm: v.flat_depth_mm, length_mm: v.flat_length_mm } : null,
     track_path: $('track_path').value,
   };
@@ -313,6 +317,13 @@ function fitBackingStore(canvas) {
   return ratio;
 }
 
+/** The profile as the wheel sees it with the form's contact filter. */
+function newProfileView(x_mm, r_mm) {
+  const rolling = $('contact_filter').value === 'rolling_circle';
+  return new ProfileView(x_mm, r_mm, $('filter_mm').valueAsNumber || 0,
+    rolling ? $('wheel_radius_mm').valueAsNumber : undefined);
+}
+
 function drawProfile() {
   const canvas = charts.profile;
   const ratio = fitBackingStore(canvas);
@@ -331,7 +342,7 @@ function drawProfile() {
   }
   let view;
   try {
-    view = new ProfileView(x_mm, r_mm, $('filter_mm').valueAsNumber || 0);
+    view = newProfileView(x_mm, r_mm);
   } catch (err) {
     report(err, 'weld');
     return false;
@@ -484,7 +495,8 @@ function seriesCsv() {
     `# wheelrail v${version()} browser calculator: ${state.calc?.trackId} (${$('track').value}), ${i.track_path} form`,
     `# speed_kmh=${i.speed_kmh} wheel_load_kn=${i.wheel_load_kn} unsprung_mass_kg=${i.unsprung_mass_kg} ` +
       `hertz_gn_per_m15=${i.hertz_gn_per_m15} weld_position_fraction_of_bay=${i.weld_position_fraction_of_bay} ` +
-      `filter_mm=${i.filter_mm} flat=${i.flat ? `${i.flat.depth_mm}x${i.flat.length_mm} mm` : 'none'}`,
+      `filter_mm=${i.filter_mm} contact_filter=${i.contact_filter}` +
+      `${i.contact_filter === 'rolling_circle' ? ` wheel_radius_mm=${i.wheel_radius_mm}` : ''} flat=${i.flat ? `${i.flat.depth_mm}x${i.flat.length_mm} mm` : 'none'}`,
     '# displacements positive down; irregularity positive = dip (raw: the weld samples as entered)',
     'x_m,force_kn,wheel_mm,rail_mm,irregularity_mm,irregularity_raw_mm',
   ];
@@ -649,7 +661,7 @@ function chartSvg(name) {
     case 'profile': {
       const { x_mm, r_mm } = state.profile;
       if (!x_mm.length) return null;
-      const view = new ProfileView(x_mm, r_mm, $('filter_mm').valueAsNumber || 0);
+      const view = newProfileView(x_mm, r_mm);
       try {
         assessOn(view);
         return view.svg(w, h);

@@ -637,6 +637,30 @@ test('the keyboard moves a profile point; the summary changes and undo restores 
   assert.deepEqual(problems, []);
 });
 
+test('the rolling-circle contact filter changes what the wheel sees and the force', async () => {
+  const before = { text: await summaryText(), f: await maxForceKn(), profile: await canvasStats('profile-chart') };
+  let n = await runs();
+  await page.selectOption('#contact_filter', 'rolling_circle');
+  await waitForRun(n, 'rolling circle');
+  assert.notEqual(await summaryText(), before.text);
+  assert.notEqual((await canvasStats('profile-chart')).sum, before.profile.sum);
+  const f = await maxForceKn();
+  await page.locator('#profile-chart').screenshot({ path: join(shots, 'profile-chart-rolling-circle.png') });
+  n = await runs();
+  await page.fill('#wheel_radius_mm', '-1');
+  await page.waitForFunction(() => document.getElementById('err-wheel_radius_mm').textContent !== '');
+  assert.match(await page.textContent('#err-wheel_radius_mm'), /^wheel_radius_mm: .*wheel_radius_mm = -1 is invalid/);
+  await page.fill('#wheel_radius_mm', '460');
+  await waitForRun(n, 'radius back');
+  assert.equal(await maxForceKn(), f);
+  n = await runs();
+  await page.selectOption('#contact_filter', 'moving_average');
+  await waitForRun(n, 'moving average again');
+  assert.equal(await maxForceKn(), before.f);
+  console.log(`[e2e] weld peak at 80 km/h: moving average 25 mm ${before.f} kN, rolling circle R = 460 mm ${f} kN`);
+  assert.deepEqual(problems, []);
+});
+
 test('the custom element renders the calculator on an embedding page', async () => {
   const embed = await context.newPage();
   embed.on('pageerror', (e) => problems.push(`uncaught exception (embed page): ${e.message}`));
