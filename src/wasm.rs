@@ -1298,8 +1298,7 @@ impl ProfileView {
         )
         .map_err(|e| assess_error(&e))?;
         let se = &a.straightedge;
-        let (x0, x1) = (se.window_start_x_mm, se.window_start_x_mm + se.base_mm);
-        let (r0, r1) = (profile.r_at_mm(x0), profile.r_at_mm(x1));
+        let [(x0, r0), (x1, r1)] = se.feet_mm(&profile);
         // The straightedge in r (dip positive): the chord between its feet.
         let chord = |x: f64| r0 + (x - x0) / (x1 - x0) * (r1 - r0);
         let r_lo = self.r_mm.iter().copied().fold(f64::INFINITY, f64::min);

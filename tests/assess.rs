@@ -141,6 +141,10 @@ fn longer_profile_reads_the_window_centred_on_the_weld() {
     let s = straightedge(&p, 1000.0, Some(2102.5)).unwrap();
     assert_eq!(s.window_start_x_mm, 1602.5);
     assert_relative_eq!(s.dip_low_mm, -0.12, epsilon = ROUNDING_MM);
+    let [(xa, ra), (xb, rb)] = s.feet_mm(&p);
+    assert_eq!((xa, xb), (1602.5, 2602.5));
+    assert_relative_eq!(ra, 2e-3 * 1602.5, epsilon = ROUNDING_MM); // on the tilt
+    assert_relative_eq!(rb, 2e-3 * 2602.5, epsilon = ROUNDING_MM);
 }
 
 #[test]
@@ -159,6 +163,15 @@ fn short_profiles_are_errors_naming_the_problem() {
     assert!(e.to_string().starts_with("base_mm = NaN"), "{e}");
     let e = rolling_circle(&p, -1.0).unwrap_err();
     assert!(e.to_string().starts_with("wheel_radius_mm = -1"), "{e}");
+    // Absurd sizes are refused, not attempted: 1 km between two samples
+    // (2·10⁸ samples of 5 mm), and 2·10⁵ samples of 1 µm all within reach.
+    let p = MeasuredProfile::new(vec![0.0, 1e9], vec![0.0, 0.0]).unwrap();
+    let e = gradient_index(&p).unwrap_err();
+    assert!(matches!(e, AssessError::TooLarge { .. }), "{e}");
+    let x = grid(0.0, 200.0, 1e-3);
+    let r = x.iter().map(|&x| (x * 0.1).sin()).collect();
+    let e = rolling_circle(&MeasuredProfile::new(x, r).unwrap(), 460.0).unwrap_err();
+    assert!(e.to_string().contains("rolling circle needs"), "{e}");
 }
 
 #[test]

@@ -12,7 +12,7 @@ use super::{
     AssessError, Assessment, BaySweep, BaySweepOptions, Criteria, GeometryOptions, GradientLimits,
     ToleranceBands, assess_geometry, bay_sweep, rolling_circle,
 };
-use crate::irregularity::{CsvOptions, MeasuredProfile, parse_profile_csv};
+use crate::irregularity::{CsvOptions, MeasuredProfile, SignConvention, parse_profile_csv};
 use crate::plot::{self, Line, LineChart};
 use crate::simulate::moving::MovingTrack;
 use rayon::prelude::*;
@@ -238,11 +238,26 @@ pub fn find_profiles(path: &Path) -> std::io::Result<Vec<PathBuf>> {
 }
 
 /// Reads and assesses one file; any failure becomes the row's error text.
+/// A panic (a bug: no input should cause one) is caught and reported as
+/// that file's error, so that one file cannot stop the run.
 pub fn assess_file(track: &MovingTrack, file: &Path, options: &BatchOptions) -> WeldRow {
-    let outcome = std::fs::read_to_string(file)
-        .map_err(|e| format!("cannot read: {e}"))
-        .and_then(|text| parse_profile_csv(&text, &options.csv).map_err(|e| e.to_string()))
-        .and_then(|profile| assess_profile(track, profile, options).map_err(|e| e.to_string()));
+    let work = || {
+        std::fs::read_to_string(file)
+            .map_err(|e| format!("cannot read: {e}"))
+            .and_then(|text| parse_profile_csv(&text, &options.csv).map_err(|e| e.to_string()))
+            .and_then(|profile| assess_profile(track, profile, options).map_err(|e| e.to_string()))
+    };
+    let outcome =
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(work)).unwrap_or_else(|p| {
+            let msg = p
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| p.downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            Err(format!(
+                "internal error (a wheelrail bug, please report): {msg}"
+            ))
+        });
     WeldRow {
         file: file.to_path_buf(),
         outcome,
@@ -456,10 +471,8 @@ fn weld_svg(f: &WeldFigures) -> Result<String, String> {
     let p = &f.profile;
     let a = &f.assessment;
     let rc = rolling_circle(p, a.filters.wheel_radius_mm).map_err(|e| e.to_string())?;
-    let se = &a.straightedge;
-    let (xa, xb) = (se.window_start_x_mm, se.window_start_x_mm + se.base_mm);
-    let sx = [xa, xb.min(p.x_mm()[p.x_mm().len() - 1])];
-    let sy = [p.r_at_mm(sx[0]), p.r_at_mm(sx[1])];
+    let feet = a.straightedge.feet_mm(p);
+    let (sx, sy) = ([feet[0].0, feet[1].0], [feet[0].1, feet[1].1]);
     let rc_label = format!("rolling circle R = {} mm", a.filters.wheel_radius_mm);
     let chart = LineChart {
         caption: String::new(),
@@ -540,8 +553,9 @@ pub fn html_report(rows: &[WeldRow], options: &BatchOptions) -> String {
     let limit = g.limit_mrad(options.speed_kmh).ok();
     h.push_str(&format!(
         "<h2>Criteria</h2><ul><li>Straightedge on a {base} mm base (feet at the ends of the window centred on the weld; rail high +, rail low &minus;): band {band}. Source: {bsrc}</li>\
-<li>Gradient index (5 mm resampling, 5-sample average): limit {limit} mrad at {v} km/h ({interp:?}). Source: {gsrc}</li>\
-<li>Dynamic: max contact force over {pos} weld positions in the bay, filter {filter:?}, wheel load {w} kN, unsprung mass {m} kg.</li></ul>\n",
+<li>Gradient index (5 mm resampling, 5-sample average): limit {limit} mrad at {v} km/h (table interpolated {interp}, clamped outside it). Source: {gsrc}</li>\
+<li>Dynamic: max contact force over {pos} weld positions in the bay, contact filter: {filter}, wheel load {w} kN, unsprung mass {m} kg.</li>\
+<li>Profiles read as x in {xu:?}, vertical in {ru:?}, {sign}; straightedge centred on {centre}.</li></ul>\n",
         base = b.base_mm,
         band = band.map_or("none covers this speed".into(), |x| format!(
             "{:+} / {:+} mm",
@@ -556,6 +570,16 @@ pub fn html_report(rows: &[WeldRow], options: &BatchOptions) -> String {
         filter = options.sweep.filter,
         w = options.sweep.vehicle.wheel_load_n * 1e-3,
         m = options.sweep.vehicle.unsprung_mass_kg,
+        xu = options.csv.x_unit,
+        ru = options.csv.r_unit,
+        sign = match options.csv.sign {
+            SignConvention::DipPositive => "dip positive",
+            SignConvention::HeightUp => "height up (negated on reading)",
+        },
+        centre = options
+            .geometry
+            .weld_x_mm
+            .map_or("the middle of each profile".into(), |x| format!("x = {x} mm")),
     ));
     let sorted = severity_order(rows);
     h.push_str("<h2>Welds, most severe first</h2><table><tr><th class=\"l\">file</th><th>verdict</th><th>peak high (mm)</th><th>dip low (mm)</th><th>gradient (mrad)</th><th>worst force (kN)</th><th>dyn. increment</th></tr>\n");

@@ -61,6 +61,24 @@ pub struct StraightedgeReading {
     pub dip_low_x_mm: f64,
 }
 
+impl StraightedgeReading {
+    /// The straightedge's two feet on `profile` (the one it was read on):
+    /// (x mm, r mm, dip positive) at x = a and x = a + B (the far foot
+    /// clamped to the last sample within the 1e-9·B slack). The line between
+    /// them is the straightedge, for drawing.
+    pub fn feet_mm(&self, profile: &MeasuredProfile) -> [(f64, f64); 2] {
+        let x = profile.x_mm();
+        let b = (self.window_start_x_mm + self.base_mm).min(x[x.len() - 1]);
+        [
+            (
+                self.window_start_x_mm,
+                profile.r_at_mm(self.window_start_x_mm),
+            ),
+            (b, profile.r_at_mm(b)),
+        ]
+    }
+}
+
 /// The straightedge reading on a 1 m base ([`STRAIGHTEDGE_BASE_MM`])
 /// centred on the middle of the profile; see [`StraightedgeReading`].
 pub fn straightedge_1m(profile: &MeasuredProfile) -> Result<StraightedgeReading, AssessError> {
@@ -161,7 +179,17 @@ pub fn gradient_index(profile: &MeasuredProfile) -> Result<GradientIndex, Assess
     let length_mm = profile.length_mm();
     // Count of resampled points, with a small slack so that an end lying on
     // the grid up to rounding is kept.
-    let count = ((length_mm + 1e-9 * h) / h).floor() as usize + 1;
+    let count_f = ((length_mm + 1e-9 * h) / h).floor() + 1.0;
+    let max = crate::irregularity::MAX_GRID_POINTS as f64;
+    if count_f > max {
+        return Err(AssessError::TooLarge {
+            what: "the gradient index",
+            needed: count_f,
+            unit: "5 mm samples",
+            max,
+        });
+    }
+    let count = count_f as usize;
     if count < m + 1 {
         return Err(AssessError::ProfileTooShortForGradient {
             length_mm,
