@@ -549,6 +549,16 @@ test('a custom track is fitted in a worker without freezing the page, and change
   assert.ok(hb2.maxGapMs < Math.max(500, 0.5 * soft.ms), `main thread blocked ${hb2.maxGapMs} ms during a ${soft.ms} ms fit`);
   await page.screenshot({ path: join(shots, 'page-custom-track.png'), fullPage: true });
 
+  // An edit during a fit cancels it: of two fits started, only the second reports.
+  const k = await fits();
+  await page.fill('#pad_stiffness_kn_per_mm', '150');
+  await page.waitForFunction(() => document.body.dataset.fitting === '1', null, { timeout: 5_000 });
+  await page.fill('#pad_stiffness_kn_per_mm', '130');
+  await page.waitForFunction((j) => Number(document.body.dataset.customFits ?? 0) > j, k, { timeout: 60_000 });
+  await page.waitForTimeout(1500);
+  assert.equal(await fits(), k + 1, 'the cancelled fit reported too');
+  assert.match(await page.textContent('#custom-fit-status'), /^Fitted in /);
+
   // A bad parameter: the message next to that field, the last result kept.
   const text = await summaryText();
   await page.fill('#sleeper_mass_kg', '-5');
