@@ -537,7 +537,7 @@ fn draws_the_three_charts_sharp_with_a_usable_mapping() {
     let m = out.draw_displacements(&c, ratio).unwrap();
     assert!(num(&m, "y_top") < num(&m, "y_bottom"));
     let p = weld_profile();
-    let view = wasm::ProfileView::new(p.x_mm().to_vec(), p.r_mm().to_vec(), 25.0).unwrap();
+    let view = wasm::ProfileView::new(p.x_mm().to_vec(), p.r_mm().to_vec(), 25.0, None).unwrap();
     let m = view.draw(&c, ratio, Some(3), None, None).unwrap();
     assert!(num(&m, "y_top") < 0.0 && num(&m, "y_bottom") > 0.15);
     // The deepest filtered point sits at the dip (540 mm in the synthetic shape).
@@ -606,4 +606,216 @@ fn draws_the_fit_view() {
     let px = pixels(&c);
     assert!(count(&px, c.width(), (0, c.width()), (0, c.height()), curve_blue) > 1000);
     c.remove();
+}
+
+/// Each chart exports as an SVG document with its axis titles and curves;
+/// an out-of-range size throws naming the field.
+#[wasm_bindgen_test]
+fn charts_export_as_svg() {
+    let mut calc = wasm::Calculator::new(TABLE1).unwrap();
+    let out = calc.simulate(paper_inputs("common-pole").into()).unwrap();
+    let p = weld_profile();
+    let view = wasm::ProfileView::new(p.x_mm().to_vec(), p.r_mm().to_vec(), 25.0, None).unwrap();
+    let speeds = vec![40.0, 80.0, 120.0];
+    let sweep = vec![120.0, 130.0, 140.0];
+    let svgs = [
+        (out.force_svg(900, 300).unwrap(), "Contact force f (kN)"),
+        (
+            out.displacements_svg(900, 300).unwrap(),
+            "Displacement (mm), positive down",
+        ),
+        (
+            view.svg(900, 330).unwrap(),
+            "Irregularity r (mm), dip positive",
+        ),
+        (
+            wasm::sweep_svg(900, 300, "speed".into(), speeds, sweep, 100.0).unwrap(),
+            "Speed V (km/h)",
+        ),
+        (
+            calc.fit_view_svg(900, 300).unwrap(),
+            "Fit view: correa2012-table1",
+        ),
+    ];
+    for (svg, title) in &svgs {
+        assert!(svg.starts_with("<svg"), "{}", &svg[..80.min(svg.len())]);
+        assert!(svg.contains(r#"width="9"#) || svg.contains(r#"width="900""#));
+        assert!(svg.contains(title), "no {title:?} in the SVG");
+        // Curves: plotters writes line series as <polyline> elements.
+        assert!(svg.matches("<polyline").count() >= 1, "{title}: no curve");
+        assert!(svg.trim_end().ends_with("</svg>"));
+    }
+    for (w, h) in [(50, 300), (900, 5000)] {
+        let (f, m) = field_and_message(out.force_svg(w, h).unwrap_err());
+        assert_eq!(f, "chart");
+        assert!(m.contains("out of range"), "{m}");
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Weld assessment (issue #8)
+// ---------------------------------------------------------------------------
+
+/// A cosine dip of `depth_mm` over `length_mm` centred in 1 m, 5 mm samples.
+fn cosine_dip(depth_mm: f64, length_mm: f64) -> (Vec<f64>, Vec<f64>) {
+    let x: Vec<f64> = (0..=200).map(|k| 5.0 * f64::from(k)).collect();
+    let r = x
+        .iter()
+        .map(|&x| {
+            let u = x - (500.0 - 0.5 * length_mm);
+            if (0.0..=length_mm).contains(&u) {
+                0.5 * depth_mm * (1.0 - (2.0 * std::f64::consts::PI * u / length_mm).cos())
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    (x, r)
+}
+
+/// The geometry figures cross the boundary as the core computes them; a
+/// deeper dip fails the shipped band; bad criteria name their field.
+#[wasm_bindgen_test]
+fn assesses_the_profile_against_the_shipped_criteria() {
+    let (x, r) = cosine_dip(0.1, 400.0);
+    let mut view = wasm::ProfileView::new(x.clone(), r.clone(), 25.0, None).unwrap();
+    let a = view.assess(80.0, JsValue::NULL).unwrap();
+    let se = get(&a, "straightedge");
+    // Straightedge on the level ends: rail low = −depth exactly.
+    assert!((num(&se, "dip_low_mm") + 0.1).abs() < 1e-12);
+    assert_eq!(get(&a, "pass").as_bool(), Some(true));
+    let core = wheelrail::assess::assess_geometry(
+        &MeasuredProfile::new(x.clone(), r).unwrap(),
+        80.0,
+        &wheelrail::assess::Criteria::shipped().unwrap(),
+        &Default::default(),
+    )
+    .unwrap();
+    let g = get(&a, "gradient");
+    assert_eq!(
+        num(&g, "max_abs_slope_mrad"),
+        core.gradient.max_abs_slope_mrad
+    );
+    assert_eq!(num(&a, "gradient_limit_mrad"), core.gradient_limit_mrad);
+    assert!(
+        get(&a, "band_source")
+            .as_string()
+            .unwrap()
+            .contains("not values from an EN standard")
+    );
+    // The marks are drawn: the chart has a legend entry per mark, in the SVG.
+    let svg = view.svg(900, 330).unwrap();
+    assert!(svg.contains("1 m straightedge"), "no straightedge mark");
+    assert!(svg.contains("max gradient"), "no gradient mark");
+    assert!(
+        svg.contains("straightedge reading -0.100 mm"),
+        "no reading mark"
+    );
+
+    let (x, r) = cosine_dip(0.3, 400.0);
+    let mut deep = wasm::ProfileView::new(x, r, 25.0, None).unwrap();
+    let a = deep.assess(80.0, JsValue::NULL).unwrap();
+    assert_eq!(get(&a, "straightedge_pass").as_bool(), Some(false));
+    assert_eq!(get(&a, "pass").as_bool(), Some(false));
+
+    // Edited criteria: a gap between bands names the field under criteria.
+    let c = wasm::shipped_criteria().unwrap();
+    let bands = Array::from(&get(&get(&c, "bands"), "bands"));
+    set(&Object::from(bands.get(1)), "from_kmh", 150.0);
+    let (f, m) = field_and_message(deep.assess(80.0, c).unwrap_err());
+    assert_eq!(f, "criteria.bands.bands[1].from_kmh", "{m}");
+    assert!(m.contains("must join without gap or overlap"), "{m}");
+    // A non-object criteria and a bad speed.
+    let (f, _) = field_and_message(deep.assess(80.0, "strict".into()).unwrap_err());
+    assert!(f.starts_with("criteria"), "{f}");
+    let (f, m) = field_and_message(deep.assess(-5.0, JsValue::NULL).unwrap_err());
+    assert_eq!(f, "speed_kmh", "{m}");
+    // Shorter than the 1 m straightedge: the weld is at fault.
+    let mut short =
+        wasm::ProfileView::new(vec![0.0, 300.0, 600.0], vec![0.0, 0.1, 0.0], 25.0, None).unwrap();
+    let (f, m) = field_and_message(short.assess(80.0, JsValue::NULL).unwrap_err());
+    assert_eq!(f, "weld", "{m}");
+    assert!(m.contains("shorter than the 1000 mm straightedge"), "{m}");
+}
+
+/// The worst case over the bay equals the core's bay sweep; too few
+/// positions and a smooth rail are refused with their field.
+#[wasm_bindgen_test]
+fn bay_sweep_matches_the_core() {
+    let mut calc = wasm::Calculator::new(TABLE1).unwrap();
+    let inputs = paper_inputs("common-pole");
+    let out = calc.bay_sweep(inputs.clone().into(), 9).unwrap();
+    let set_ = CoefficientSet::from_json(TABLE1).unwrap();
+    let track = MovingTrack::new(&set_.track_fit(), TrackForm::default()).unwrap();
+    let core = wheelrail::assess::bay_sweep(
+        &track,
+        &weld_profile(),
+        &wheelrail::assess::BaySweepOptions {
+            speed_kmh: 80.0,
+            vehicle: Vehicle::paper(),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let worst = num(&out, "worst_max_force_kn");
+    assert!((worst - core.worst_max_force_kn).abs() <= 1e-9 * core.worst_max_force_kn);
+    assert_eq!(Array::from(&get(&out, "fractions")).length(), 9);
+    let (f, m) = field_and_message(calc.bay_sweep(inputs.clone().into(), 3).unwrap_err());
+    assert_eq!(f, "positions", "{m}");
+    set(&inputs, "weld", JsValue::NULL);
+    let (f, m) = field_and_message(calc.bay_sweep(inputs.into(), 9).unwrap_err());
+    assert_eq!(f, "weld", "{m}");
+}
+
+/// The rolling-circle contact filter: a run on the core's rolling-circle
+/// path of the weld, equal to a core run on that path; a bad radius names
+/// its field.
+#[wasm_bindgen_test]
+fn rolling_circle_filter_runs_the_core_path() {
+    let mut calc = wasm::Calculator::new(TABLE1).unwrap();
+    let inputs = paper_inputs("common-pole");
+    set(&inputs, "contact_filter", "rolling_circle");
+    set(&inputs, "wheel_radius_mm", 460.0);
+    let out = calc.simulate(inputs.clone().into()).unwrap();
+    // The same run on the core: the weld replaced by its rolling-circle path, no filter.
+    let set_ = CoefficientSet::from_json(TABLE1).unwrap();
+    let l = set_.track.sleeper_spacing_m;
+    let track = MovingTrack::new(&set_.track_fit(), TrackForm::default()).unwrap();
+    let path = wheelrail::assess::rolling_circle(&weld_profile().chord_removed(), 460.0).unwrap();
+    let weld = Weld {
+        filter: wheelrail::irregularity::ContactFilter::None,
+        ..Weld::new(path, Placement::new(l, 0.0, 3, 5.0 / 6.0).unwrap())
+    };
+    let run = Run {
+        vehicle: Vehicle::paper(),
+        irregularity: Irregularity::Weld(weld),
+        speed_m_per_s: 80.0 / 3.6,
+        x_start_m: 0.0,
+        length_m: 6.0,
+        output_step_m: 1e-3,
+        method: wheelrail::simulate::moving::default_method(),
+        solver: Default::default(),
+    };
+    let core = track.simulate(&run).unwrap();
+    let f = out.force_kn().to_vec();
+    let fc: Vec<f64> = core.series.force_kn();
+    // Same inputs, same core code: equal within 1e-9 relative.
+    assert!(worst_rel(&f, &fc, 1.0) < 1e-9);
+    // It differs from the moving average run.
+    set(&inputs, "contact_filter", "moving_average");
+    let ma = calc.simulate(inputs.clone().into()).unwrap();
+    assert!(worst_rel(&ma.force_kn().to_vec(), &f, 1.0) > 1e-6);
+    // The profile view labels it.
+    let p = weld_profile();
+    let view =
+        wasm::ProfileView::new(p.x_mm().to_vec(), p.r_mm().to_vec(), 25.0, Some(460.0)).unwrap();
+    assert!(
+        view.svg(900, 330)
+            .unwrap()
+            .contains("rolling circle, R = 460 mm")
+    );
+    set(&inputs, "contact_filter", "rolling_circle");
+    set(&inputs, "wheel_radius_mm", -1.0);
+    let (field, m) = field_and_message(calc.simulate(inputs.into()).err().unwrap());
+    assert_eq!(field, "wheel_radius_mm", "{m}");
 }

@@ -8,7 +8,8 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { createRequire } from 'node:module';
-import { mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, readFileSync, rmSync, readdirSync } from 'node:fs';
+import { gzipSync } from 'node:zlib';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -33,6 +34,8 @@ let context;
 let page;
 /** Console errors, uncaught exceptions and failed requests, as they happen. */
 const problems = [];
+/** Every request of the context (pages, workers, the service worker): URL and where from. */
+const requests = [];
 
 before(async () => {
   assert.ok(url, 'set WHEELRAIL_E2E_URL to the page, e.g. http://127.0.0.1:8080/www/');
@@ -45,6 +48,7 @@ before(async () => {
     viewport: { width: 1280, height: 900 },
     deviceScaleFactor: DEVICE_SCALE,
   });
+  context.on('request', (r) => requests.push(r.url()));
   page = context.pages()[0] ?? (await context.newPage());
   page.on('console', (m) => {
     if (m.type() === 'error') problems.push(`console error: ${m.text()}`);
@@ -475,6 +479,397 @@ test('the fit view draws the fitted against the exact receptance', async () => {
   assertChartDrawn(await canvasStats('fit-chart'));
   await page.locator('#fit-chart').screenshot({ path: join(shots, 'fit-chart.png') });
   assert.deepEqual(problems, []);
+});
+
+/** Opens or closes a <details> (its toggle event fires only on a change). */
+const setOpen = (id, open) => page.evaluate(([id, open]) => { document.getElementById(id).open = open; }, [id, open]);
+
+/** Counts requestAnimationFrame ticks and the longest gap between two, in the page. */
+async function startHeartbeat(p) {
+  await p.evaluate(() => {
+    const hb = { ticks: 0, maxGapMs: 0, last: performance.now(), on: true };
+    window.__heartbeat = hb;
+    const tick = (t) => {
+      hb.maxGapMs = Math.max(hb.maxGapMs, t - hb.last);
+      hb.last = t;
+      hb.ticks++;
+      if (hb.on) requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  });
+}
+const stopHeartbeat = (p) => p.evaluate(() => { window.__heartbeat.on = false; return window.__heartbeat; });
+
+test('a custom track is fitted in a worker without freezing the page, and changes the result', async () => {
+  await page.selectOption('#track', 'correa2012-table1.json');
+  await page.selectOption('#track_path', 'common-pole');
+  let n = await runs();
+  await page.fill('#speed_kmh', '80');
+  await page.click('#reset');
+  await waitForRun(n, 'reset before the custom track');
+  const shipped = { f: await maxForceKn(), force: await canvasStats('force-chart') };
+  const fits = () => page.evaluate(() => Number(document.body.dataset.customFits ?? 0));
+  const fits0 = await fits();
+  await startHeartbeat(page);
+  n = await runs();
+  await page.selectOption('#track', 'custom');
+  // Prefilled from the shipped track: its parameters in interface units.
+  assert.equal(await page.inputValue('#pad_stiffness_kn_per_mm'), '348.6');
+  assert.equal(await page.inputValue('#sleeper_spacing_mm'), '600');
+  await page.waitForFunction(() => document.body.dataset.fitting === '1', null, { timeout: 5_000 }).catch(() => {});
+  await page.waitForFunction((k) => Number(document.body.dataset.customFits ?? 0) > k, fits0, { timeout: 60_000 });
+  const hb1 = await stopHeartbeat(page);
+  await waitForRun(n, 'custom track fitted');
+  const same = await page.evaluate(() => window.wheelrail.fit);
+  assert.match(await page.textContent('#custom-fit-status'),
+    /^Fitted in \d+\.\d s: order \d+ \((converged|iteration limit)\), worst \|α\| error \d\.\d\d dB from 100 Hz up/);
+  assert.ok(same.summary.worst_mag_max_db_above_100_hz < 0.8, JSON.stringify(same.summary));
+  // The shipped track's own parameters: the same force within the fits' difference.
+  assert.ok(Math.abs(await maxForceKn() - shipped.f) < 1, `${await maxForceKn()} vs ${shipped.f} kN`);
+  assert.match(await page.textContent('#status'), /\(custom, common-pole form/);
+
+  // A softer pad (120 kN/mm): a new fit, a different result.
+  await startHeartbeat(page);
+  n = await runs();
+  await page.fill('#pad_stiffness_kn_per_mm', '120');
+  await page.waitForFunction((k) => Number(document.body.dataset.customFits ?? 0) > k, fits0 + 1, { timeout: 60_000 });
+  const hb2 = await stopHeartbeat(page);
+  await waitForRun(n, 'softer pad fitted');
+  const soft = await page.evaluate(() => window.wheelrail.fit);
+  assert.notEqual(await maxForceKn(), shipped.f);
+  assert.notEqual((await canvasStats('force-chart')).sum, shipped.force.sum);
+  assertChartDrawn(await canvasStats('force-chart'));
+  console.log(`[e2e] custom-track fit in a worker (wasm): ${same.ms.toFixed(0)} ms (shipped parameters, order ${same.summary.order}, ` +
+    `${same.summary.worst_mag_max_db_above_100_hz.toFixed(2)} dB), ${soft.ms.toFixed(0)} ms (120 kN/mm pad, order ${soft.summary.order}, ` +
+    `${soft.summary.worst_mag_max_db_above_100_hz.toFixed(2)} dB); main thread meanwhile: ${hb1.ticks} and ${hb2.ticks} animation frames, ` +
+    `longest gap ${hb1.maxGapMs.toFixed(0)} and ${hb2.maxGapMs.toFixed(0)} ms; peak ${shipped.f} → ${await maxForceKn()} kN`);
+  // The page kept drawing frames while the worker fitted (a fit on the main
+  // thread would stall it for the whole fit, ~1 s).
+  assert.ok(hb2.ticks >= 5, `only ${hb2.ticks} frames during the fit`);
+  assert.ok(hb2.maxGapMs < Math.max(500, 0.5 * soft.ms), `main thread blocked ${hb2.maxGapMs} ms during a ${soft.ms} ms fit`);
+  await page.screenshot({ path: join(shots, 'page-custom-track.png'), fullPage: true });
+
+  // An edit during a fit cancels it: of two fits started, only the second reports.
+  const k = await fits();
+  await page.fill('#pad_stiffness_kn_per_mm', '150');
+  await page.waitForFunction(() => document.body.dataset.fitting === '1', null, { timeout: 5_000 });
+  await page.fill('#pad_stiffness_kn_per_mm', '130');
+  await page.waitForFunction((j) => Number(document.body.dataset.customFits ?? 0) > j, k, { timeout: 60_000 });
+  await page.waitForTimeout(1500);
+  assert.equal(await fits(), k + 1, 'the cancelled fit reported too');
+  assert.match(await page.textContent('#custom-fit-status'), /^Fitted in /);
+
+  // A bad parameter: the message next to that field, the last result kept.
+  const text = await summaryText();
+  await page.fill('#sleeper_mass_kg', '-5');
+  await page.waitForFunction(() => document.getElementById('err-sleeper_mass_kg').textContent !== '', null, { timeout: 20_000 });
+  assert.match(await page.textContent('#err-sleeper_mass_kg'), /^sleeper_mass_kg: -5 is invalid \(sleeper_mass_kg must be a finite number > 0/);
+  assert.match(await page.textContent('#custom-fit-status'), /^Not fitted/);
+  assert.equal(await summaryText(), text);
+  await page.fill('#sleeper_mass_kg', '');
+  await page.waitForFunction(() => /enter a number/.test(document.getElementById('err-sleeper_mass_kg').textContent), null, { timeout: 5_000 });
+
+  // The fit view and its table follow the custom track.
+  await page.fill('#sleeper_mass_kg', '162');
+  await page.waitForFunction(() => document.getElementById('err-sleeper_mass_kg').textContent === '');
+  await page.waitForFunction(() => /^Fitted/.test(document.getElementById('custom-fit-status').textContent), null, { timeout: 60_000 });
+  await setOpen('fit-details', true);
+  await page.waitForFunction(() => /^custom: /.test(document.getElementById('fit-status').textContent), null, { timeout: 20_000 });
+  assert.ok(await page.locator('#fit-table tbody tr').count() >= 15);
+  await page.locator('#fit-chart').screenshot({ path: join(shots, 'fit-chart-custom.png') });
+  await setOpen('fit-details', false);
+
+  n = await runs();
+  await page.selectOption('#track', 'correa2012-table1.json');
+  await waitForRun(n, 'back to the shipped track');
+  assert.equal(await maxForceKn(), shipped.f);
+  await assertNoNaN();
+  assert.deepEqual(problems, []);
+});
+
+test('each chart downloads as PNG and as SVG', async () => {
+  await page.click('#sweep-speed');
+  await page.waitForFunction(() => !document.getElementById('sweep-figure').hidden);
+  assert.equal(await page.locator('#sweep-table tbody tr').count(), 20);
+  await setOpen('fit-details', true);
+  await page.waitForFunction(() => document.getElementById('fit-table').tBodies[0].rows.length > 0);
+  const sizes = [];
+  for (const name of ['force', 'displacement', 'profile', 'sweep', 'fit']) {
+    for (const format of ['png', 'svg']) {
+      const [d] = await Promise.all([page.waitForEvent('download'), page.click(`button[data-export=${name}][data-format=${format}]`)]);
+      assert.equal(d.suggestedFilename(), `wheelrail-${name}.${format}`);
+      const bytes = readFileSync(await d.path());
+      if (format === 'png') {
+        assert.deepEqual([...bytes.subarray(0, 8)], [137, 80, 78, 71, 13, 10, 26, 10], `${name}: not a PNG`);
+        // Width and height in the IHDR chunk: the canvas at devicePixelRatio.
+        assert.ok(bytes.readUInt32BE(16) >= 1200, `${name}.png is ${bytes.readUInt32BE(16)} px wide`);
+      } else {
+        const text = bytes.toString('utf8');
+        assert.match(text, /^<svg[^>]+width="\d+"/);
+        assert.ok(text.includes('<polyline') && text.includes('<text'), `${name}.svg has no curve or text`);
+      }
+      assert.ok(bytes.length > 2000, `${name}.${format}: ${bytes.length} bytes`);
+      sizes.push(`${name}.${format} ${(bytes.length / 1024).toFixed(0)} KiB`);
+    }
+  }
+  console.log(`[e2e] exports: ${sizes.join(', ')}`);
+  await setOpen('fit-details', false);
+  assert.equal(await page.textContent('#err-general'), '');
+  assert.deepEqual(problems, []);
+});
+
+test('the keyboard moves a profile point; the summary changes and undo restores it', async () => {
+  const before = { text: await summaryText(), profile: await page.evaluate(() => window.wheelrail.profile), f: await maxForceKn() };
+  await page.focus('#profile-chart');
+  // Focus selects the deepest point and announces it.
+  const i = before.profile.r_mm.indexOf(Math.max(...before.profile.r_mm));
+  assert.equal(await page.evaluate(() => window.wheelrail.selected), i);
+  assert.match(await page.textContent('#profile-announce'), new RegExp(`^Point ${i + 1} of ${before.profile.x_mm.length}: x = `));
+  const n = await runs();
+  for (let k = 0; k < 3; k++) await page.keyboard.press('Shift+ArrowDown');
+  await page.keyboard.press('ArrowDown');
+  await waitForRun(n, 'keyboard move');
+  const after = await page.evaluate(() => window.wheelrail.profile);
+  assert.ok(Math.abs(after.r_mm[i] - before.profile.r_mm[i] - 0.31) < 1e-9, `moved by ${after.r_mm[i] - before.profile.r_mm[i]} mm`);
+  assert.match(await page.textContent('#profile-announce'), /r = \d\.\d{3} mm \(dip\)$/);
+  assert.notEqual(await summaryText(), before.text);
+  assert.ok(await maxForceKn() > before.f);
+  // ← → pick the neighbours: the selection moves, the profile does not.
+  await page.keyboard.press('ArrowRight');
+  assert.equal(await page.evaluate(() => window.wheelrail.selected), i + 1);
+  await page.locator('#profile-chart').screenshot({ path: join(shots, 'profile-chart-keyboard.png') });
+  // Four key presses on one point: one undo step.
+  const m = await runs();
+  await page.keyboard.press('Control+z');
+  await waitForRun(m, 'undo of the keyboard move');
+  assert.deepEqual(await page.evaluate(() => window.wheelrail.profile), before.profile);
+  assert.equal(await summaryText(), before.text);
+  assert.deepEqual(problems, []);
+});
+
+test('the rolling-circle contact filter changes what the wheel sees and the force', async () => {
+  const before = { text: await summaryText(), f: await maxForceKn(), profile: await canvasStats('profile-chart') };
+  let n = await runs();
+  await page.selectOption('#contact_filter', 'rolling_circle');
+  await waitForRun(n, 'rolling circle');
+  assert.notEqual(await summaryText(), before.text);
+  assert.notEqual((await canvasStats('profile-chart')).sum, before.profile.sum);
+  const f = await maxForceKn();
+  await page.locator('#profile-chart').screenshot({ path: join(shots, 'profile-chart-rolling-circle.png') });
+  n = await runs();
+  await page.fill('#wheel_radius_mm', '-1');
+  await page.waitForFunction(() => document.getElementById('err-wheel_radius_mm').textContent !== '');
+  assert.match(await page.textContent('#err-wheel_radius_mm'), /^wheel_radius_mm: .*wheel_radius_mm = -1 is invalid/);
+  await page.fill('#wheel_radius_mm', '460');
+  await waitForRun(n, 'radius back');
+  assert.equal(await maxForceKn(), f);
+  n = await runs();
+  await page.selectOption('#contact_filter', 'moving_average');
+  await waitForRun(n, 'moving average again');
+  assert.equal(await maxForceKn(), before.f);
+  console.log(`[e2e] weld peak at 80 km/h: moving average 25 mm ${before.f} kN, rolling circle R = 460 mm ${f} kN`);
+  assert.deepEqual(problems, []);
+});
+
+test('the custom element renders the calculator on an embedding page', async () => {
+  const embed = await context.newPage();
+  embed.on('pageerror', (e) => problems.push(`uncaught exception (embed page): ${e.message}`));
+  embed.on('console', (m) => { if (m.type() === 'error') problems.push(`console error (embed page): ${m.text()}`); });
+  await embed.goto(new URL('embed-example.html', url).href, { waitUntil: 'load' });
+  const frames = {};
+  for (const id of ['shipped', 'inline']) {
+    const handle = await embed.waitForSelector(`#${id} >> iframe`);
+    const frame = await handle.contentFrame();
+    await frame.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 30_000 });
+    frames[id] = frame;
+  }
+  // Attributes are the inputs; no page chrome; nothing written to localStorage.
+  assert.equal(await frames.shipped.inputValue('#speed_kmh'), '120');
+  assert.equal(await frames.inline.inputValue('#speed_kmh'), '100');
+  assert.equal(await frames.inline.inputValue('#wheel_load_kn'), '90');
+  assert.equal(await frames.inline.inputValue('#track'), 'pieringer2008.json');
+  assert.deepEqual((await frames.inline.evaluate(() => window.wheelrail.profile)).r_mm, [0, 0.02, 0.08, 0.12, 0.08, 0.02, 0]);
+  assert.equal((await frames.shipped.evaluate(() => window.wheelrail.profile)).x_mm.length, 1001);
+  assert.ok(await frames.shipped.locator('header').isHidden());
+  for (const f of Object.values(frames)) {
+    const t = await f.textContent('#sum-max-force');
+    assert.match(t, /^\d+\.\d kN at x = /);
+  }
+  // The element follows the content height (no inner scroll bar).
+  const h = await embed.evaluate(() => document.querySelector('#inline').shadowRoot.querySelector('iframe').getBoundingClientRect().height);
+  assert.ok(h > 1000, `iframe height ${h}`);
+  // A changed attribute updates the embedded calculator.
+  const before = await frames.inline.textContent('#sum-max-force');
+  const r = await frames.inline.evaluate(() => Number(document.body.dataset.runs));
+  await embed.evaluate(() => document.querySelector('#inline').setAttribute('speed-kmh', '40'));
+  await frames.inline.waitForFunction((k) => Number(document.body.dataset.runs) > k && document.getElementById('speed_kmh').value === '40', r, { timeout: 20_000 });
+  await frames.inline.waitForTimeout(200);
+  assert.notEqual(await frames.inline.textContent('#sum-max-force'), before);
+  await embed.screenshot({ path: join(shots, 'embed-example.png'), fullPage: true });
+  await embed.close();
+  assert.deepEqual(problems, []);
+});
+
+/** Drags profile point `i` down by `mm` (r grows: a deeper dip), as a user would. */
+async function dragPoint(i, mm) {
+  await page.locator('#profile-chart').scrollIntoViewIfNeeded();
+  const { profile, mapping, rect, ratio } = await page.evaluate(() => ({
+    profile: window.wheelrail.profile,
+    mapping: window.wheelrail.profileMapping,
+    rect: document.getElementById('profile-chart').getBoundingClientRect().toJSON(),
+    ratio: devicePixelRatio,
+  }));
+  const px = mapping.left_px + (profile.x_mm[i] - mapping.x_left) / (mapping.x_right - mapping.x_left) * (mapping.right_px - mapping.left_px);
+  const py = mapping.top_px + (profile.r_mm[i] - mapping.y_top) / (mapping.y_bottom - mapping.y_top) * (mapping.bottom_px - mapping.top_px);
+  const cssPerMm = (mapping.bottom_px - mapping.top_px) / (mapping.y_bottom - mapping.y_top) / ratio;
+  const [sx, sy] = [rect.x + px / ratio, rect.y + py / ratio];
+  await page.mouse.move(sx, sy);
+  await page.mouse.down();
+  for (let k = 1; k <= 5; k++) await page.mouse.move(sx, sy + (mm * cssPerMm * k) / 5);
+  await page.mouse.up();
+}
+
+test('assessment panel: a dragged point takes the weld from pass to fail; bands are editable; one-page report', async () => {
+  // A gentle 0.10 mm, 400 mm cosine dip, 5 mm samples over 1 m: within the band and the gradient limit at 80 km/h.
+  const lines = ['x_mm,r_mm'];
+  for (let x = 0; x <= 1000; x += 5) {
+    const u = x - 300;
+    lines.push(`${x},${(u >= 0 && u <= 400 ? 0.05 * (1 - Math.cos(2 * Math.PI * u / 400)) : 0).toFixed(6)}`);
+  }
+  await page.fill('#csv-text', lines.join('\n'));
+  await page.check('input[name=csv-sign][value=dip_positive]');
+  const b0 = await page.evaluate(() => Number(document.body.dataset.bays ?? 0));
+  let n = await runs();
+  await page.click('#csv-load');
+  await waitForRun(n, 'gentle dip');
+  await page.waitForFunction((k) => Number(document.body.dataset.bays ?? 0) > k, b0, { timeout: 20_000 });
+  assert.equal(await page.evaluate(() => document.body.dataset.verdict), 'pass');
+  assert.equal(await page.textContent('#assess-verdict'), 'PASS');
+  assert.equal(await page.textContent('#as-dip'), '−0.100 mm');
+  assert.equal(await page.textContent('#as-dip-ok'), 'pass');
+  // Max slope of the cosine: 0.05·2π/400 = 0.785 mrad, less after the 5-sample average.
+  const grad = Number((await page.textContent('#as-grad')).match(/^(\d+\.\d\d) mrad/)[1]);
+  assert.ok(grad > 0.6 && grad <= 0.79, `gradient ${grad} mrad`);
+  assert.match(await page.textContent('#as-grad-limit'), /^1\.93 mrad at 80 km\/h$/);
+  assert.match(await page.textContent('#as-band'), /^−0\.20 \/ \+0\.30 mm \(0–160 km\/h\)$/);
+  assert.match(await page.textContent('#as-sources'), /not values from an EN standard/);
+  assert.match(await page.textContent('#as-force'), /^\d+\.\d kN at x = \d\.\d\d m$/);
+  assert.match(await page.textContent('#as-bay'), /^\d+\.\d kN \(\+\d+\.\d %\) with the deepest point at 0\.\d\d of the bay$/);
+  const bay = await page.evaluate(() => window.wheelrail.bay);
+  assert.equal(bay.fractions.length, 9);
+  assert.ok(bay.worst_max_force_kn >= Math.max(...bay.max_force_kn) - 1e-9 && bay.worst_max_force_kn > 100);
+  console.log(`[e2e] worst case over the bay (9 positions at 80 km/h, core bay_sweep in wasm): ${bay.worst_max_force_kn.toFixed(1)} kN ` +
+    `at ${bay.worst_fraction.toFixed(2)} of the bay, ${bay.ms.toFixed(0)} ms`);
+  await page.locator('.force-row').screenshot({ path: join(shots, 'assessment-pass.png') });
+
+  // Drag the deepest point 0.2 mm deeper: rail low −0.3 mm, below the −0.2 mm band.
+  const p = await page.evaluate(() => window.wheelrail.profile);
+  const i = p.r_mm.indexOf(Math.max(...p.r_mm));
+  n = await runs();
+  await dragPoint(i, 0.2);
+  await waitForRun(n, 'drag below the band');
+  assert.equal(await page.evaluate(() => document.body.dataset.verdict), 'fail');
+  assert.equal(await page.textContent('#assess-verdict'), 'FAIL');
+  assert.equal(await page.textContent('#as-dip-ok'), 'fail');
+  const dip = Number((await page.textContent('#as-dip')).replace('−', '-').match(/^(-\d\.\d{3}) mm$/)[1]);
+  assert.ok(dip < -0.2, `rail low ${dip} mm`);
+  await page.locator('.force-row').screenshot({ path: join(shots, 'assessment-fail.png') });
+  await page.locator('#profile-chart').screenshot({ path: join(shots, 'profile-chart-assessed.png') });
+
+  // The band is editable: allow −0.4 mm and the straightedge passes again.
+  await setOpen('criteria-details', true);
+  n = await runs();
+  await page.fill('input[data-path="bands.bands.0.dip_low_min_mm"]', '-0.4');
+  await waitForRun(n, 'band edited');
+  assert.equal(await page.textContent('#as-dip-ok'), 'pass');
+  assert.match(await page.textContent('#as-band'), /^−0\.40 \/ \+0\.30 mm/);
+  // A bad band: the core's message names the field; then back to the shipped values.
+  await page.fill('input[data-path="bands.bands.1.from_kmh"]', '150');
+  await page.waitForFunction(() => document.getElementById('err-criteria').textContent !== '');
+  assert.match(await page.textContent('#err-criteria'), /bands\[1\]\.from_kmh = 150 km\/h: speed ranges must join without gap or overlap/);
+  n = await runs();
+  await page.click('#criteria-reset');
+  await waitForRun(n, 'criteria reset');
+  assert.equal(await page.textContent('#err-criteria'), '');
+  assert.equal(await page.textContent('#as-dip-ok'), 'fail');
+  await setOpen('criteria-details', false);
+
+  // The printable report: one A4 page with the charts, inputs, figures and the model version.
+  await page.emulateMedia({ media: 'print' });
+  await page.setViewportSize({ width: 794, height: 1123 });
+  await page.evaluate(() => window.dispatchEvent(new Event('beforeprint')));
+  await page.waitForTimeout(300);
+  assert.match(await page.textContent('#print-meta'), /^wheelrail v\d+\.\d+\.\d+ \(model of Correa et al/);
+  await page.screenshot({ path: join(shots, 'report-print.png'), fullPage: true });
+  const pdf = await page.pdf({ path: join(shots, 'report.pdf'), format: 'A4', printBackground: true });
+  const pages = (pdf.toString('latin1').match(/\/Type\s*\/Page[^s]/g) ?? []).length;
+  console.log(`[e2e] printed report: ${pages} page(s), ${(pdf.length / 1024).toFixed(0)} KiB`);
+  await page.emulateMedia({ media: 'screen' });
+  await page.setViewportSize({ width: 1280, height: 900 });
+  assert.equal(pages, 1, 'the report fits one page');
+  n = await runs();
+  await page.click('#reset');
+  await waitForRun(n, 'reset after the assessment');
+  assert.deepEqual(problems, []);
+});
+
+test('every request is for the page\'s own files (same origin)', () => {
+  const origin = new URL(url).origin;
+  const foreign = requests.filter((u) => !(u.startsWith(`${origin}/`) || u.startsWith('blob:') || u.startsWith('data:')));
+  assert.deepEqual(foreign, []);
+  assert.ok(requests.some((u) => u.endsWith('/pkg/wheelrail_bg.wasm')), 'the wasm was requested');
+  assert.ok(requests.some((u) => u.endsWith('/www/fit-worker.js')), 'the worker was requested');
+  console.log(`[e2e] ${requests.length} requests, all to ${origin}: ${[...new Set(requests.map((u) => new URL(u).pathname))].sort().join(' ')}`);
+});
+
+test('after the first load the page works offline (service worker)', async () => {
+  // The service worker registered on the first load and controls the page.
+  await page.waitForFunction(() => navigator.serviceWorker?.controller != null, null, { timeout: 20_000 });
+  const cached = await page.evaluate(async () => {
+    const names = await caches.keys();
+    const c = await caches.open(names.find((n) => n.startsWith('wheelrail-')));
+    return { names, urls: (await c.keys()).map((r) => new URL(r.url).pathname) };
+  });
+  assert.equal(cached.names.filter((n) => n.startsWith('wheelrail-')).length, 1, `caches: ${cached.names}`);
+  for (const f of ['/www/', '/www/app.js', '/pkg/wheelrail_bg.wasm', '/data/fits/correa2012-table1.json']) {
+    assert.ok(cached.urls.includes(f), `${f} not cached: ${cached.urls}`);
+  }
+  const text = await summaryText();
+  const failedBefore = problems.length;
+  await context.setOffline(true);
+  try {
+    // Offline: a plain fetch from the page fails, so what loads next comes from the cache.
+    const online = await page.evaluate(() => fetch('http://127.0.0.1:9/').then(() => true, () => false));
+    assert.equal(online, false);
+    await page.waitForTimeout(100);
+    problems.splice(failedBefore); // the probe's own failure
+    await page.reload({ waitUntil: 'load' });
+    await page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 30_000 });
+    await waitForRun(0, 'offline reload');
+    assert.equal(await summaryText(), text);
+    assertChartDrawn(await canvasStats('force-chart'));
+    // A custom-track fit offline: the worker and the wasm come from the cache too.
+    const fits = await page.evaluate(() => Number(document.body.dataset.customFits ?? 0));
+    await page.selectOption('#track', 'custom');
+    await page.waitForFunction((k) => Number(document.body.dataset.customFits ?? 0) > k, fits, { timeout: 60_000 });
+    await page.screenshot({ path: join(shots, 'page-offline.png'), fullPage: true });
+    await page.selectOption('#track', 'correa2012-table1.json');
+  } finally {
+    await context.setOffline(false);
+  }
+  assert.deepEqual(problems, []);
+});
+
+test('page sizes (gzip -9, reported)', () => {
+  const files = ['www/index.html', 'www/app.js', 'www/style.css', 'www/fit-worker.js', 'www/sw.js',
+    'www/wheelrail-calculator.js', 'pkg/wheelrail.js', 'pkg/wheelrail_bg.wasm', 'pkg/build-id.js'];
+  const gz = (f) => gzipSync(readFileSync(join(root, f)), { level: 9 }).length;
+  const parts = files.map((f) => [f, gz(f)]);
+  const fits = readdirSync(join(root, 'data', 'fits')).map((f) => gz(join('data', 'fits', f)));
+  const total = parts.reduce((a, [, b]) => a + b, 0);
+  console.log(`[e2e] gzip -9: ${parts.map(([f, b]) => `${f} ${(b / 1024).toFixed(1)} KiB`).join(', ')}; ` +
+    `page total ${(total / 1024).toFixed(0)} KiB + one coefficient set ${(Math.min(...fits) / 1024).toFixed(1)}–${(Math.max(...fits) / 1024).toFixed(1)} KiB`);
+  assert.ok(total > 0);
 });
 
 test('no console errors, uncaught exceptions or failed requests', () => {
