@@ -8,7 +8,8 @@
 // iframe, with the attributes as its inputs; changing an attribute updates it.
 // The iframe keeps the calculator's styles and wasm instance apart from the
 // embedding page. Attributes (all optional; the page's defaults otherwise):
-//   track             correa2012-table1 | correa2012-table1-rfp-ga | pieringer2008 | pieringer2008-rfp-ga
+//   track             correa2012-table1 | correa2012-table1-canonical | correa2012-table1-rfp-ga |
+//                     pieringer2008 | pieringer2008-rfp-ga
 //   track-path        common-pole | paper
 //   speed-kmh, wheel-load-kn, unsprung-mass-kg, hertz-gn-per-m15, filter-mm
 //   weld-position     deepest point of the weld in the bay, fraction of the sleeper spacing

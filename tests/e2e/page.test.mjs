@@ -358,6 +358,19 @@ test('the paper track path and a flat run too; timings (printed)', async () => {
   }
   await page.screenshot({ path: join(shots, 'page-rfp-ga.png'), fullPage: true });
 
+  // The set made for the paper's path (common poles, order 12) runs on it.
+  n = await runs();
+  await page.selectOption('#track', 'correa2012-table1-canonical.json');
+  await page.selectOption('#track_path', 'paper');
+  await waitForRun(n, 'canonical set on the paper path');
+  assert.equal(await page.textContent('#err-track_path'), '');
+  assert.match(await page.textContent('#status'), /paper form/);
+  const paper = await maxForceKn();
+  // Same weld, same speed: the paths agree within a few per cent
+  // (tests/cli_simulate.rs: 1.1 % on the paper's flat).
+  assert.ok(Math.abs(paper / common - 1) < 0.05, `paper path ${paper} vs common-pole ${common} kN`);
+  console.log(`[e2e] weld peak at 80 km/h: common-pole ${common} kN, paper path (canonical set) ${paper} kN`);
+
   n = await runs();
   await page.selectOption('#track', 'correa2012-table1.json');
   await page.selectOption('#track_path', 'common-pole');
