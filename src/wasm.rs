@@ -1793,9 +1793,10 @@ impl CustomTrackInput {
         if let OrderSelection::Auto { min_order, .. } = &mut fit.order {
             // A discretely supported track has at least three resonances
             // (track on ballast, rail on pads, pinned–pinned): three pole
-            // pairs. From order 2 the order search can stop early on a
-            // flat start (seen: order 2 at 10.5 dB for a 120 kN/mm pad,
-            // where order 14 meets 0.57 dB).
+            // pairs, so lower orders are not tried (it saves the worker
+            // their fits; the core's search no longer stops on their
+            // plateau either: 10.5 dB at orders 2–6 for a 120 kN/mm pad,
+            // 0.57 dB at 14, tests/coefficients.rs).
             *min_order = (*min_order).max(CUSTOM_MIN_ORDER);
         }
         let opts = GenerateOptions {

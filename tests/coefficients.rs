@@ -241,3 +241,33 @@ fn cli_fit_refuses_bad_tracks_and_writes_nothing() {
         assert!(!out.with_extension("json.tmp").exists());
     }
 }
+
+/// The automatic order does not stop on a plateau far from its target: a
+/// track with a stiff 120 kN/mm pad is fitted by vector fitting to 10.5 dB
+/// at orders 2–6 and 0.57 dB at order 14; the search must go on and reach
+/// the 0.75 dB target from 100 Hz up (on the fitted lines, every section).
+#[test]
+fn automatic_order_passes_a_plateau_far_from_the_target() {
+    /// The default target of `OrderSelection::Auto` on the fitted lines.
+    const TARGET_DB: f64 = 0.75;
+    let mut track = Track::standard("correa2012-table1").expect("track");
+    track.pad.stiffness_n_per_m = 120e6;
+    let set = generate(&track, &Default::default()).expect("fit");
+    let worst = set
+        .errors
+        .iter()
+        .flat_map(|e| e.bands.iter())
+        .filter(|b| b.f_lo_hz >= 100.0)
+        .filter_map(|b| b.stats.as_ref().map(|s| s.mag_max_db))
+        .fold(0.0, f64::max);
+    println!(
+        "stiff pad: order {}, worst {worst:.3} dB from 100 Hz",
+        set.order
+    );
+    assert!(set.order >= 8, "order {}", set.order);
+    assert!(
+        worst <= TARGET_DB,
+        "worst {worst} dB at order {}",
+        set.order
+    );
+}

@@ -112,7 +112,8 @@ pub enum OrderSelection {
     /// section's **maximum** magnitude error |20·log10(|G|/|α|)| in dB over
     /// the non-static lines at or above `from_hz`. Stop at the first n with
     /// e(n) ≤ `target_max_db`, or after three orders in a row that do not
-    /// lower the best e so far by 10 %. Then choose the *smallest* order
+    /// lower the best e so far by 10 % once that best is within twice the
+    /// target (else go on to `max_order`). Then choose the *smallest* order
     /// tried with e ≤ max(`target_max_db`, 1.1 × the best e) (parsimony: the
     /// paper, Sect. 2.2, warns that surplus poles cancel against zeros and
     /// hamper the integration).
@@ -514,6 +515,11 @@ where
     /// Orders in a row without improvement before the search stops (the
     /// maximum error is noisier from order to order than an RMS).
     const PATIENCE: usize = 3;
+    /// Patience applies only once the best error is within this factor of
+    /// the target: far from it, a plateau of a few orders (a stiff pad's
+    /// track: 10 dB at orders 2–6, 0.6 dB at 14) is not convergence, and
+    /// the search goes on to `max_order`.
+    const PATIENCE_FROM: f64 = 2.0;
     /// The chosen order is the smallest within this factor of the best error.
     const PARSIMONY: f64 = 1.1;
     check_order_options(order)?;
@@ -561,7 +567,7 @@ where
                         break;
                     }
                 }
-                if stale >= PATIENCE {
+                if stale >= PATIENCE && best <= PATIENCE_FROM * target_max_db {
                     break;
                 }
                 n += 2;
