@@ -701,7 +701,10 @@ test('the custom element renders the calculator on an embedding page', async () 
   assert.equal(await frames.inline.inputValue('#speed_kmh'), '100');
   assert.equal(await frames.inline.inputValue('#wheel_load_kn'), '90');
   assert.equal(await frames.inline.inputValue('#track'), 'pieringer2008.json');
-  assert.deepEqual((await frames.inline.evaluate(() => window.wheelrail.profile)).r_mm, [0, 0.02, 0.08, 0.12, 0.08, 0.02, 0]);
+  assert.deepEqual((await frames.inline.evaluate(() => window.wheelrail.profile)).r_mm, [0, 0, 0.02, 0.08, 0.12, 0.08, 0.02, 0, 0]);
+  // The inline profile spans the 1 m straightedge, so the embedded panel
+  // assesses it (a shorter one is refused with a message).
+  await frames.inline.waitForFunction(() => /^(PASS|FAIL)$/.test(document.getElementById('assess-verdict').textContent.trim()), null, { timeout: 20_000 });
   assert.equal((await frames.shipped.evaluate(() => window.wheelrail.profile)).x_mm.length, 1001);
   assert.ok(await frames.shipped.locator('header').isHidden());
   for (const f of Object.values(frames)) {
