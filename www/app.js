@@ -854,6 +854,9 @@ function cancelFit() {
 
 function scheduleFit(delay = FIT_DEBOUNCE_MS) {
   clearTimeout(state.fit.timer);
+  // An edit cancels the fit in flight at once (its result no longer matches
+  // the fields), not only when the next fit starts after the debounce.
+  if (state.fit.running) state.fit.id++;
   state.fit.timer = setTimeout(startFit, delay);
 }
 
@@ -892,7 +895,7 @@ function startFit() {
   elapsed();
   f.tick = setInterval(elapsed, 100);
   f.worker.onmessage = ({ data }) => {
-    if (data.id !== id) return;
+    if (data.id !== id || id !== f.id) return;
     f.running = false;
     clearInterval(f.tick);
     delete document.body.dataset.fitting;

@@ -201,6 +201,10 @@ test('changing the speed re-simulates: summary and force plot change', async () 
 });
 
 test('dragging the deepest profile point deepens the dip; undo and redo', async () => {
+  // Let the last run's bay sweep finish first: the test measures the chart's
+  // position and mapping once, then drags.
+  await page.waitForFunction(() => !/computing/.test(document.getElementById('as-bay').textContent));
+  await page.locator('#profile-chart').scrollIntoViewIfNeeded();
   const before = { text: await summaryText(), force: await canvasStats('force-chart'), f: await maxForceKn() };
   const { profile, mapping, rect, ratio } = await page.evaluate(() => ({
     profile: window.wheelrail.profile,
@@ -566,7 +570,16 @@ test('a custom track is fitted in a worker without freezing the page, and change
   const k = await fits();
   await page.fill('#pad_stiffness_kn_per_mm', '150');
   await page.waitForFunction(() => document.body.dataset.fitting === '1', null, { timeout: 5_000 });
-  await page.fill('#pad_stiffness_kn_per_mm', '130');
+  // The second edit while the first fit runs (checked in the page, in the
+  // same task as the edit, so the first cannot finish in between).
+  const wasRunning = await page.evaluate(() => {
+    const running = window.wheelrail.fit.running;
+    const el = document.getElementById('pad_stiffness_kn_per_mm');
+    el.value = '130';
+    el.dispatchEvent(new Event('input', { bubbles: true }));
+    return running;
+  });
+  assert.ok(wasRunning, 'the first fit was still running at the second edit');
   await page.waitForFunction((j) => Number(document.body.dataset.customFits ?? 0) > j, k, { timeout: 60_000 });
   await page.waitForTimeout(1500);
   assert.equal(await fits(), k + 1, 'the cancelled fit reported too');
