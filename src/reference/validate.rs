@@ -21,6 +21,7 @@ use crate::simulate::moving::{
     default_method,
 };
 use crate::track::Track;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -261,7 +262,7 @@ fn figure_names(measure: Measure) -> [&'static str; 2] {
 
 /// Runs every case on the reference and on every fast path.
 ///
-/// Cases run in parallel on the available cores (natively); each model's
+/// Cases run in parallel on the available cores (rayon); each model's
 /// wall time is measured alone, so concurrent cases slow each other only
 /// by memory contention.
 pub fn validate(problem: &ValidationProblem) -> Result<ValidationReport, ValidationError> {
@@ -337,7 +338,10 @@ pub fn validate(problem: &ValidationProblem) -> Result<ValidationReport, Validat
         .iter()
         .flat_map(|&v| cases.iter().map(move |c| (v, c)))
         .collect();
-    let results = par_map(&jobs, |&(v, case)| run_case(problem, case, v));
+    let results: Vec<_> = jobs
+        .par_iter()
+        .map(|&(v, case)| run_case(problem, case, v))
+        .collect();
     let mut rows = Vec::new();
     let mut timings = Vec::new();
     for r in results {
@@ -416,35 +420,6 @@ fn run_case(
             fast_s,
         },
     ))
-}
-
-/// Maps `f` over `items` on up to the available cores, keeping the order.
-fn par_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
-    let threads = std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .min(items.len().max(1));
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let mut out: Vec<Option<R>> = (0..items.len()).map(|_| None).collect();
-    let slots = std::sync::Mutex::new(&mut out);
-    std::thread::scope(|s| {
-        for _ in 0..threads {
-            s.spawn(|| {
-                loop {
-                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    if i >= items.len() {
-                        break;
-                    }
-                    let r = f(&items[i]);
-                    if let Ok(mut g) = slots.lock() {
-                        g[i] = Some(r);
-                    }
-                }
-            });
-        }
-    });
-    out.into_iter()
-        .map(|r| r.expect("every item is computed once"))
-        .collect()
 }
 
 impl ValidationReport {
