@@ -29,11 +29,7 @@ fn problem() -> ValidationProblem {
         &CsvOptions::default(),
     )
     .expect("weld");
-    let weld = NamedProfile {
-        name: "synthetic-dip-0.15mm-1mm.csv".into(),
-        profile,
-        fraction_of_spacing: (l - 0.1) / l,
-    };
+    let weld = NamedProfile::before_sleeper("synthetic-dip-0.15mm-1mm.csv".into(), profile, l);
     ValidationProblem::pieringer2008(set.track_fit(), track_paths(), Some(weld)).expect("problem")
 }
 

@@ -759,12 +759,11 @@ mod cli {
         };
         let profile = parse_profile_csv(&csv, &CsvOptions::default())
             .map_err(|e| format!("--weld {name}: {e}"))?;
-        let fraction = a.weld_at.unwrap_or((l - 0.1) / l);
-        let weld = NamedProfile {
-            name: name.clone(),
-            profile,
-            fraction_of_spacing: fraction,
-        };
+        let mut weld = NamedProfile::before_sleeper(name.clone(), profile, l);
+        if let Some(f) = a.weld_at {
+            weld.fraction_of_spacing = f;
+        }
+        let fraction = weld.fraction_of_spacing;
         let mut problem =
             ValidationProblem::pieringer2008(set.track_fit(), track_paths(), Some(weld))
                 .map_err(|e| e.to_string())?;

@@ -36,6 +36,18 @@ pub struct NamedProfile {
     pub fraction_of_spacing: f64,
 }
 
+impl NamedProfile {
+    /// The table's weld placement: the deepest point 10 cm before a
+    /// sleeper (as the paper's weld case), on a bay of `bay_m`.
+    pub fn before_sleeper(name: String, profile: MeasuredProfile, bay_m: f64) -> Self {
+        Self {
+            name,
+            profile,
+            fraction_of_spacing: (bay_m - 0.1) / bay_m,
+        }
+    }
+}
+
 /// What to validate. Plain data.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ValidationProblem {
