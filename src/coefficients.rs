@@ -31,6 +31,31 @@ use thiserror::Error;
 /// The schema version of coefficient-set files.
 pub const COEFFICIENT_SCHEMA_VERSION: u32 = 1;
 
+/// The coefficient sets that ship in `data/fits/` (file `<name>.json`).
+pub const SHIPPED_SETS: &[&str] = &[
+    "correa2012-table1",
+    "correa2012-table1-canonical",
+    "correa2012-table1-rfp-ga",
+    "pieringer2008",
+    "pieringer2008-rfp-ga",
+];
+
+/// The JSON text of shipped set `name` (compiled into native builds; the
+/// browser fetches `data/fits/<name>.json`).
+#[cfg(not(target_arch = "wasm32"))]
+pub fn shipped_json(name: &str) -> Option<&'static str> {
+    Some(match name {
+        "correa2012-table1" => include_str!("../data/fits/correa2012-table1.json"),
+        "correa2012-table1-canonical" => {
+            include_str!("../data/fits/correa2012-table1-canonical.json")
+        }
+        "correa2012-table1-rfp-ga" => include_str!("../data/fits/correa2012-table1-rfp-ga.json"),
+        "pieringer2008" => include_str!("../data/fits/pieringer2008.json"),
+        "pieringer2008-rfp-ga" => include_str!("../data/fits/pieringer2008-rfp-ga.json"),
+        _ => return None,
+    })
+}
+
 /// The paper's section spacing, 4 cm (Sect. 2.4).
 pub const PAPER_SECTION_SPACING_M: f64 = 0.04;
 
@@ -365,5 +390,52 @@ impl CoefficientSet {
     /// True when the set was made with the paper's RFP–GA method.
     pub fn is_paper_method(&self) -> bool {
         matches!(self.options.fit.method, Method::RfpGa(_))
+    }
+}
+
+/// The worst fit errors of a coefficient set over its sections, as the page
+/// and the CLI report them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FitSummary {
+    /// Model order (states of the track ODE).
+    pub order: usize,
+    /// Sections fitted over half a bay.
+    pub sections: usize,
+    /// Frequency lines fitted.
+    pub frequency_lines: usize,
+    /// `"Converged"` or `"IterationLimit"`.
+    pub status: String,
+    /// Worst section's largest magnitude error at or above 100 Hz, dB.
+    pub worst_mag_max_db_above_100_hz: f64,
+    /// Worst section's largest magnitude error below 100 Hz, dB.
+    pub worst_mag_max_db_below_100_hz: f64,
+    /// Worst section's RMS phase error over all lines, degrees.
+    pub worst_phase_rms_deg: f64,
+}
+
+impl CoefficientSet {
+    /// The worst figures over the set's sections ([`FitSummary`]).
+    pub fn summary(&self) -> FitSummary {
+        let worst = |f: &dyn Fn(&SectionErrors) -> f64| {
+            self.errors.iter().map(f).fold(0.0_f64, f64::max)
+        };
+        let band_max = |above: bool| {
+            move |e: &SectionErrors| {
+                e.bands
+                    .iter()
+                    .filter(|b| (b.f_lo_hz >= 100.0) == above)
+                    .filter_map(|b| b.stats.as_ref().map(|s| s.mag_max_db))
+                    .fold(0.0_f64, f64::max)
+            }
+        };
+        FitSummary {
+            order: self.order,
+            sections: self.sections_x_m.len(),
+            frequency_lines: self.frequency_lines,
+            status: format!("{:?}", self.status),
+            worst_mag_max_db_above_100_hz: worst(&band_max(true)),
+            worst_mag_max_db_below_100_hz: worst(&band_max(false)),
+            worst_phase_rms_deg: worst(&|e| e.overall.as_ref().map_or(0.0, |o| o.phase_rms_deg)),
+        }
     }
 }

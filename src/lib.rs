@@ -20,9 +20,11 @@ pub mod assess;
 pub mod coefficients;
 pub mod contact;
 pub mod fit;
+pub mod input;
 pub mod irregularity;
 pub mod plot;
 pub mod reference;
+pub mod scenario;
 pub mod simulate;
 pub mod track;
 

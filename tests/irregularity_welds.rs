@@ -2,9 +2,9 @@
 //! acceptance band, and the filtered profiles at 1 mm and 5 mm spacing.
 
 use std::f64::consts::PI;
+use wheelrail::assess::{ToleranceBands, straightedge_1m};
 use wheelrail::irregularity::{
-    AcceptanceBand, CsvOptions, Irregularity, MeasuredProfile, Placement, Weld, WeldAnchor,
-    parse_profile_csv,
+    CsvOptions, Irregularity, MeasuredProfile, Placement, Weld, WeldAnchor, parse_profile_csv,
 };
 
 /// The documented shape (data/welds/README.md): r = −e·S(x) + d·D(x), mm.
@@ -52,16 +52,18 @@ fn shipped_welds_match_their_labels_and_formula() {
         for (&x, &r) in p.x_mm().iter().zip(p.r_mm()) {
             assert!((r - shape(x, d, e)).abs() <= 5e-7, "{name} at {x}");
         }
-        // Straightedge readings: dip d at 540 mm, rise e at 275 mm (for the
-        // 5 mm file 275 is a sample too).
-        let s = p.straightedge();
-        assert!((s.max_dip_mm - d).abs() < 1e-6, "{name}: {s:?}");
-        assert!((s.max_rise_mm - e).abs() < 1e-6, "{name}: {s:?}");
-        assert_eq!(
-            s.within(&AcceptanceBand::default()),
-            within,
-            "{name}: {s:?}"
-        );
+        // Straightedge readings on the 1 m base (rail low −, rail high +):
+        // dip d at 540 mm, rise e at 275 mm (for the 5 mm file 275 is a
+        // sample too).
+        let s = straightedge_1m(&p).unwrap();
+        assert!((s.dip_low_mm + d).abs() < 1e-6, "{name}: {s:?}");
+        assert!((s.peak_high_mm - e).abs() < 1e-6, "{name}: {s:?}");
+        // The shipped band below 160 km/h (−0.2 / +0.3 mm) the files are
+        // labelled against.
+        let bands = ToleranceBands::shipped().unwrap();
+        let band = bands.band_for(120.0).unwrap();
+        let inside = s.dip_low_mm >= band.dip_low_min_mm && s.peak_high_mm <= band.peak_high_max_mm;
+        assert_eq!(inside, within, "{name}: {s:?}");
     }
 }
 

@@ -1,66 +1,71 @@
 //! The folder run behind `wheelrail assess` (native only): find the
-//! profiles, assess each (geometry + bay sweep) in parallel over the cores,
-//! write one CSV row per weld and a self-contained HTML report.
+//! profiles, assess each (geometry + the scenario's bay sweep) in parallel
+//! over the cores, write one CSV row per weld and a self-contained HTML
+//! report. Each weld is run as the options' [`Scenario`] with the file's
+//! profile as its weld.
 //!
 //! A file that cannot be read or assessed becomes a row with its error; the
-//! run goes on. [`exit_status`] turns the outcome into the CLI's exit code:
-//! **0 when every file was assessed, otherwise the number of files that
-//! could not be assessed, capped at 125**; with `strict`, out-of-tolerance
-//! welds count too.
+//! run goes on. (The CLI turns the counts into its exit status and draws
+//! the progress.)
 
 use super::{
-    AssessError, Assessment, BaySweep, BaySweepOptions, Criteria, GeometryOptions, GradientLimits,
-    ToleranceBands, assess_geometry, bay_sweep, rolling_circle,
+    Assessment, Criteria, GeometryOptions, GradientLimits, ToleranceBands, assess_geometry,
+    rolling_circle,
 };
 use crate::irregularity::{CsvOptions, MeasuredProfile, SignConvention, parse_profile_csv};
 use crate::plot::{self, Line, LineChart};
+use crate::scenario::{BaySweep, BaySweepOptions, Scenario, ScenarioError, WeldInput, bay_sweep};
 use crate::simulate::moving::MovingTrack;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// File extensions read as profiles in a folder (case-insensitive).
 pub const PROFILE_EXTENSIONS: &[&str] = &["csv", "txt", "dat"];
 
-/// Largest exit status [`exit_status`] returns (126 and up mean other
-/// things to shells).
-pub const MAX_EXIT_STATUS: usize = 125;
-
 /// Everything a batch run needs besides the track and the files.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BatchOptions {
     /// Track id, for the report.
     pub track_id: String,
-    /// Line speed V, km/h: the band, the gradient limit and the sweep.
-    pub speed_kmh: f64,
+    /// The case each weld is run in: the line speed (which also selects the
+    /// band and the gradient limit), the vehicle and the contact filter.
+    /// Its weld is replaced by each file's profile.
+    pub scenario: Scenario,
     /// Tolerance bands and gradient limits.
     pub criteria: Criteria,
     /// How to read the profile files (units, sign).
     pub csv: CsvOptions,
     /// Straightedge centre and the compared filters.
     pub geometry: GeometryOptions,
-    /// The bay sweep (its `speed_kmh` is replaced by this `speed_kmh`).
+    /// The bay sweep's positions and run layout.
     pub sweep: BaySweepOptions,
 }
 
 impl BatchOptions {
     /// The defaults at `speed_kmh` on track `track_id` against `criteria`:
     /// CSV in mm with dip positive, straightedge centred on the profile, the
-    /// paper's vehicle and 25 mm filter, 9 bay positions.
+    /// scenario's default vehicle and 25 mm filter, 9 bay positions.
     pub fn new(track_id: &str, speed_kmh: f64, criteria: Criteria) -> Self {
         Self {
             track_id: track_id.to_string(),
-            speed_kmh,
+            scenario: Scenario {
+                track: track_id.to_string(),
+                speed_kmh,
+                ..Scenario::default()
+            },
             criteria,
             csv: CsvOptions::default(),
             geometry: GeometryOptions::default(),
-            sweep: BaySweepOptions {
-                speed_kmh,
-                ..BaySweepOptions::default()
-            },
+            sweep: BaySweepOptions::default(),
         }
+    }
+
+    /// Line speed V, km/h.
+    pub fn speed_kmh(&self) -> f64 {
+        self.scenario.speed_kmh
     }
 }
 
@@ -124,7 +129,8 @@ impl std::fmt::Display for RunSummary {
 }
 
 /// The whole `wheelrail assess` run: finds the profiles under `input`,
-/// assesses them ([`run`], progress bar on a terminal), writes the CSV to
+/// assesses them ([`run`], calling `progress(done, total)` after each),
+/// writes the CSV to
 /// `csv_path` and the HTML to `html_path`. The report files are created
 /// before any work so that an unwritable path fails at once. Errors here
 /// are setup errors; per-file problems are rows.
@@ -134,17 +140,19 @@ pub fn run_to_files(
     options: &BatchOptions,
     csv_path: &Path,
     html_path: Option<&Path>,
+    progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<RunSummary, String> {
     // Check the inputs that apply to every file once, up front.
+    options.scenario.check().map_err(|e| e.to_string())?;
     options
         .criteria
         .bands
-        .band_for(options.speed_kmh)
+        .band_for(options.speed_kmh())
         .map_err(|e| format!("--band: {e}"))?;
     options
         .criteria
         .gradient_limits
-        .limit_mrad(options.speed_kmh)
+        .limit_mrad(options.speed_kmh())
         .map_err(|e| format!("--speed-kmh: {e}"))?;
     let files = find_profiles(input).map_err(|e| format!("{}: {e}", input.display()))?;
     let create = |p: &Path| {
@@ -153,7 +161,7 @@ pub fn run_to_files(
     let csv_file = create(csv_path)?;
     let html_file = html_path.map(create).transpose()?;
     let t0 = std::time::Instant::now();
-    let rows = run(track, &files, options, true);
+    let rows = run(track, &files, options, progress);
     let seconds = t0.elapsed().as_secs_f64();
     write_csv(&rows, std::io::BufWriter::new(csv_file))
         .map_err(|e| format!("cannot write {}: {e}", csv_path.display()))?;
@@ -245,7 +253,7 @@ pub fn assess_file(track: &MovingTrack, file: &Path, options: &BatchOptions) -> 
         std::fs::read_to_string(file)
             .map_err(|e| format!("cannot read: {e}"))
             .and_then(|text| parse_profile_csv(&text, &options.csv).map_err(|e| e.to_string()))
-            .and_then(|profile| assess_profile(track, profile, options).map_err(|e| e.to_string()))
+            .and_then(|profile| assess_profile(track, profile, options))
     };
     let outcome =
         std::panic::catch_unwind(std::panic::AssertUnwindSafe(work)).unwrap_or_else(|p| {
@@ -269,21 +277,19 @@ pub fn assess_profile(
     track: &MovingTrack,
     profile: MeasuredProfile,
     options: &BatchOptions,
-) -> Result<WeldFigures, AssessError> {
+) -> Result<WeldFigures, String> {
     let assessment = assess_geometry(
         &profile,
-        options.speed_kmh,
+        options.speed_kmh(),
         &options.criteria,
         &options.geometry,
-    )?;
-    let sweep = bay_sweep(
-        track,
-        &profile,
-        &BaySweepOptions {
-            speed_kmh: options.speed_kmh,
-            ..options.sweep.clone()
-        },
-    )?;
+    )
+    .map_err(|e| e.to_string())?;
+    let scenario = Scenario {
+        weld: Some(WeldInput::inline(&profile)),
+        ..options.scenario.clone()
+    };
+    let sweep = bay_sweep(track, &scenario, &options.sweep).map_err(|e: ScenarioError| e.to_string())?;
     Ok(WeldFigures {
         profile,
         assessment,
@@ -292,46 +298,23 @@ pub fn assess_profile(
 }
 
 /// Assesses `files` in parallel (rayon, one task per file), keeping their
-/// order. With `progress`, draws a progress bar on stderr if stderr is a
-/// terminal.
+/// order, and calls `progress(done, total)` as each one finishes.
 pub fn run(
     track: &MovingTrack,
     files: &[PathBuf],
     options: &BatchOptions,
-    progress: bool,
+    progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Vec<WeldRow> {
-    let bar = progress && std::io::stderr().is_terminal();
     let done = AtomicUsize::new(0);
     let total = files.len();
-    let rows = files
+    files
         .par_iter()
         .map(|f| {
             let row = assess_file(track, f, options);
-            let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-            if bar {
-                draw_bar(n, total);
-            }
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
             row
         })
-        .collect();
-    if bar {
-        eprintln!();
-    }
-    rows
-}
-
-fn draw_bar(done: usize, total: usize) {
-    const WIDTH: usize = 40;
-    let filled = (done * WIDTH).checked_div(total).unwrap_or(WIDTH);
-    let mut err = std::io::stderr().lock();
-    // A lost progress line is not worth failing the run for.
-    let _ = write!(
-        err,
-        "\r[{}{}] {done}/{total} welds",
-        "#".repeat(filled),
-        " ".repeat(WIDTH - filled)
-    );
-    let _ = err.flush();
+        .collect()
 }
 
 /// Counts assessed, out-of-tolerance and failed rows.
@@ -349,14 +332,6 @@ pub fn counts(rows: &[WeldRow]) -> BatchCounts {
         }
     }
     c
-}
-
-/// The CLI's exit status: the number of files that could not be assessed
-/// (plus, when `strict`, the out-of-tolerance welds), capped at
-/// [`MAX_EXIT_STATUS`]; 0 when there are none.
-pub fn exit_status(counts: &BatchCounts, strict: bool) -> u8 {
-    let n = counts.errors + if strict { counts.out_of_tolerance } else { 0 };
-    n.min(MAX_EXIT_STATUS) as u8
 }
 
 /// Columns of the CSV report, in order.
@@ -543,14 +518,14 @@ pub fn html_report(rows: &[WeldRow], options: &BatchOptions) -> String {
 <h1>Weld assessment</h1>\n<p>wheelrail {ver} &middot; track <code>{track}</code> &middot; line speed {v} km/h &middot; {n} files: {ok} assessed, {oot} out of tolerance, {err} could not be assessed.</p>\n",
         ver = crate::VERSION,
         track = escape(&options.track_id),
-        v = options.speed_kmh,
+        v = options.speed_kmh(),
         n = rows.len(),
         ok = c.assessed,
         oot = c.out_of_tolerance,
         err = c.errors,
     ));
-    let band = b.band_for(options.speed_kmh).ok();
-    let limit = g.limit_mrad(options.speed_kmh).ok();
+    let band = b.band_for(options.speed_kmh()).ok();
+    let limit = g.limit_mrad(options.speed_kmh()).ok();
     h.push_str(&format!(
         "<h2>Criteria</h2><ul><li>Straightedge on a {base} mm base (feet at the ends of the window centred on the weld; rail high +, rail low &minus;): band {band}. Source: {bsrc}</li>\
 <li>Gradient index (5 mm resampling, 5-sample average): limit {limit} mrad at {v} km/h (table interpolated {interp}, clamped outside it). Source: {gsrc}</li>\
@@ -563,13 +538,13 @@ pub fn html_report(rows: &[WeldRow], options: &BatchOptions) -> String {
         )),
         bsrc = escape(&b.source),
         limit = limit.map_or("—".into(), |l| format!("{l:.3}")),
-        v = options.speed_kmh,
+        v = options.speed_kmh(),
         interp = g.interpolation,
         gsrc = escape(&g.source),
         pos = options.sweep.positions,
-        filter = options.sweep.filter,
-        w = options.sweep.vehicle.wheel_load_n * 1e-3,
-        m = options.sweep.vehicle.unsprung_mass_kg,
+        filter = options.scenario.contact_filter,
+        w = options.scenario.vehicle.wheel_load_kn,
+        m = options.scenario.vehicle.unsprung_mass_kg,
         xu = options.csv.x_unit,
         ru = options.csv.r_unit,
         sign = match options.csv.sign {

@@ -17,7 +17,8 @@
 //!   to draw.
 //! - [`gradient_index`] → [`GradientIndex`]: resample to 5 mm, 5-sample
 //!   moving average, max |slope| in mrad and its x.
-//! - [`rolling_circle`]: the path of a wheel of radius R rolling over the
+//! - [`rolling_circle`] (from [`crate::irregularity`], where the contact
+//!   filters live): the path of a wheel of radius R rolling over the
 //!   profile, exactly (upper envelope of circles, O(n·k)).
 //! - [`ToleranceBands`] (straightedge bands by speed range) and
 //!   [`GradientLimits`] (limit against speed, interpolated linearly in 1/V
@@ -25,11 +26,11 @@
 //!   each with a named `source`; [`Criteria::shipped`] loads the defaults.
 //! - [`assess_geometry`] → [`Assessment`]: all geometry figures and the
 //!   pass/fail verdicts at one speed.
-//! - [`bay_sweep`] → [`BaySweep`]: the dynamic figures, max contact force
-//!   over ≥ 9 weld positions in the sleeper bay at one speed, from short
-//!   runs (2 bays of run-in, the weld, a little after).
-//! - [`batch`] (native only): the `wheelrail assess` folder run, CSV and
-//!   HTML reports, exit status.
+//! - The dynamic figures (the max contact force over ≥ 9 weld positions in
+//!   the sleeper bay at one speed) are the scenario's bay sweep,
+//!   [`crate::scenario::bay_sweep`].
+//! - [`batch`] (native only): the `wheelrail assess` folder run (a scenario
+//!   per file), CSV and HTML reports.
 //!
 //! ```
 //! use wheelrail::assess::{Criteria, GeometryOptions, assess_geometry};
@@ -56,18 +57,13 @@
 //! assert!(!a.straightedge_pass); // −0.0/+0.3 mm at or above 160 km/h
 //! ```
 
-mod dynamic;
 mod error;
 mod geometry;
 mod limits;
-mod rolling;
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod batch;
 
-pub use dynamic::{
-    BaySweep, BaySweepOptions, DEFAULT_BAY_POSITIONS, DynamicFilter, MIN_BAY_POSITIONS, bay_sweep,
-};
 pub use error::AssessError;
 pub use geometry::{
     GRADIENT_AVERAGE_SAMPLES, GRADIENT_STEP_MM, GradientIndex, STRAIGHTEDGE_BASE_MM,
@@ -77,7 +73,7 @@ pub use limits::{
     DEFAULT_BANDS_JSON, DEFAULT_GRADIENT_LIMITS_JSON, GradientLimitPoint, GradientLimits,
     LIMITS_SCHEMA_VERSION, SpeedInterpolation, ToleranceBand, ToleranceBands,
 };
-pub use rolling::{DEFAULT_WHEEL_RADIUS_MM, MAX_ROLLING_CIRCLE_PAIRS, rolling_circle};
+pub use crate::irregularity::{DEFAULT_WHEEL_RADIUS_MM, MAX_ROLLING_CIRCLE_PAIRS, rolling_circle};
 
 use crate::irregularity::{
     ContactFilter, Detrend, Irregularity, MeasuredProfile, Placement, Weld, WeldAnchor,

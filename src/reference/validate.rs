@@ -10,16 +10,19 @@
 //! error is (fast − reference)/reference; a figure whose reference value is
 //! zero (no loss of contact) is compared in absolute terms only.
 //!
+//! Every case is a [`Scenario`] (the layout, units and defaults of every
+//! other run: the irregularity in the fourth bay, after the run-in), turned
+//! into the core's run by the same code as the CLI's and the page's.
+//!
 //! Native only: the reference takes seconds per run.
 
 use super::{ReferenceError, ReferenceOptions, simulate_reference};
-use crate::contact::Contact;
 use crate::fit::ResidueSide;
-use crate::irregularity::{Irregularity, MeasuredProfile, Placement, Weld, WheelFlat};
-use crate::simulate::moving::{
-    Interpolation, MovingTrack, Run, SimError, SimResult, TrackFit, TrackForm, Vehicle,
-    default_method,
+use crate::irregularity::MeasuredProfile;
+use crate::scenario::{
+    FlatInput, RunOptions, Scenario, ScenarioError, VehicleInput, WeldInput,
 };
+use crate::simulate::moving::{Interpolation, MovingTrack, SimError, SimResult, TrackFit, TrackForm};
 use crate::track::Track;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -57,8 +60,8 @@ pub struct ValidationProblem {
     pub fit: TrackFit,
     /// The fast model's track paths, each with the name it is reported under.
     pub forms: Vec<(String, TrackForm)>,
-    /// Wheel and contact.
-    pub vehicle: Vehicle,
+    /// Wheel and contact, in interface units.
+    pub vehicle: VehicleInput,
     /// Speeds, km/h.
     pub speeds_kmh: Vec<f64>,
     /// The wheel flat, Eq. (8): depth d and length l, mm.
@@ -87,10 +90,10 @@ impl ValidationProblem {
             track: Track::standard("pieringer2008")?,
             fit,
             forms,
-            vehicle: Vehicle {
-                wheel_load_n: 117.7e3,
+            vehicle: VehicleInput {
+                wheel_load_kn: 117.7,
                 unsprung_mass_kg: 592.5,
-                contact: Contact::paper(),
+                ..VehicleInput::default()
             },
             speeds_kmh: vec![36.0, 100.0, 180.0],
             flat_depth_mm: 0.9,
@@ -202,6 +205,14 @@ pub enum ValidationError {
         /// Why.
         source: SimError,
     },
+    /// A case's scenario is invalid.
+    #[error("{case}: {source}")]
+    Scenario {
+        /// The case.
+        case: String,
+        /// Why.
+        source: ScenarioError,
+    },
     /// A parameter of the problem is out of range.
     #[error("{field}: {reason}")]
     Invalid {
@@ -225,7 +236,8 @@ enum Measure {
 
 struct Case {
     name: String,
-    irregularity: Irregularity,
+    weld: Option<WeldInput>,
+    flat: Option<FlatInput>,
     bays: f64,
     measure: Measure,
 }
@@ -296,51 +308,55 @@ pub fn validate(problem: &ValidationProblem) -> Result<ValidationReport, Validat
             reason: "needs at least one track path".into(),
         });
     }
-    let flat = |fraction: f64| {
-        Irregularity::Flat(WheelFlat {
-            depth_mm: problem.flat_depth_mm,
-            length_mm: problem.flat_length_mm,
-            first_contact_m: (2.0 + fraction) * l,
-            wheel_radius_m: None,
-        })
+    let flat = |fraction: f64| FlatInput {
+        depth_mm: problem.flat_depth_mm,
+        length_mm: problem.flat_length_mm,
+        position_fraction_of_bay: fraction,
+        wheel_radius_mm: None,
     };
+    // Lengths: the irregularity sits in the fourth bay (after the run-in
+    // and one more), then a bay or two for the decay of the response.
     let mut cases = vec![
         Case {
             name: "smooth rail".into(),
-            irregularity: Irregularity::None,
+            weld: None,
+            flat: None,
             bays: 6.0,
             measure: Measure::Smooth,
         },
         Case {
             name: "flat over a sleeper".into(),
-            irregularity: flat(0.0),
-            bays: 4.0,
+            weld: None,
+            flat: Some(flat(0.0)),
+            bays: 5.0,
             measure: Measure::Impact,
         },
         Case {
             name: "flat at midspan".into(),
-            irregularity: flat(0.5),
-            bays: 4.5,
+            weld: None,
+            flat: Some(flat(0.5)),
+            bays: 5.5,
             measure: Measure::Impact,
         },
     ];
     if let Some(w) = &problem.weld {
-        let placement = Placement::new(l, 0.0, 3, w.fraction_of_spacing).map_err(|e| {
-            ValidationError::Invalid {
-                field: "weld.fraction_of_spacing",
-                reason: e.to_string(),
-            }
-        })?;
-        let weld = Weld::new(w.profile.clone(), placement);
+        let weld = WeldInput {
+            name: Some(w.name.clone()),
+            position_fraction_of_bay: Some(w.fraction_of_spacing),
+            ..WeldInput::inline(&w.profile)
+        };
         // The profile's end plus two bays for the decay of the response.
-        let end_m = Irregularity::Weld(weld.clone())
-            .prepare()
+        let s = problem.scenario(&weld_case(&weld), 100.0);
+        let end_m = s
+            .prepare(l)
             .ok()
+            .and_then(|p| p.run.irregularity.prepare().ok())
             .and_then(|p| p.support_m())
             .map_or(5.0 * l, |(_, b)| b);
         cases.push(Case {
             name: format!("weld {}", w.name),
-            irregularity: Irregularity::Weld(weld),
+            weld: Some(weld),
+            flat: None,
             bays: (end_m / l).ceil() + 2.0,
             measure: Measure::Weld,
         });
@@ -368,22 +384,49 @@ pub fn validate(problem: &ValidationProblem) -> Result<ValidationReport, Validat
     })
 }
 
+fn weld_case(weld: &WeldInput) -> Case {
+    Case {
+        name: String::new(),
+        weld: Some(weld.clone()),
+        flat: None,
+        bays: 6.0,
+        measure: Measure::Weld,
+    }
+}
+
+impl ValidationProblem {
+    /// The scenario of `case` at `speed_kmh`.
+    fn scenario(&self, case: &Case, speed_kmh: f64) -> Scenario {
+        Scenario {
+            track: self.track.id.clone(),
+            speed_kmh,
+            vehicle: self.vehicle,
+            weld: case.weld.clone(),
+            flat: case.flat,
+            run: RunOptions {
+                length_m: case.bays * self.track.sleeper_spacing_m,
+                output_step_mm: self.output_step_m * 1e3,
+                ..RunOptions::default()
+            },
+            ..Scenario::default()
+        }
+    }
+}
+
 fn run_case(
     problem: &ValidationProblem,
     case: &Case,
     speed_kmh: f64,
 ) -> Result<(Vec<FigureRow>, CaseTiming), ValidationError> {
     let l = problem.track.sleeper_spacing_m;
-    let run = Run {
-        vehicle: problem.vehicle,
-        irregularity: case.irregularity.clone(),
-        speed_m_per_s: speed_kmh / 3.6,
-        x_start_m: 0.0,
-        length_m: case.bays * l,
-        output_step_m: problem.output_step_m,
-        method: default_method(),
-        solver: Default::default(),
-    };
+    let run = problem
+        .scenario(case, speed_kmh)
+        .prepare(l)
+        .map_err(|source| ValidationError::Scenario {
+            case: case.name.clone(),
+            source,
+        })?
+        .run;
     let t0 = Instant::now();
     let reference = simulate_reference(&problem.track, &run, &problem.reference).map_err(|e| {
         ValidationError::Reference {

@@ -7,6 +7,7 @@
 
 pub mod banded;
 pub mod beam;
+pub mod custom;
 pub mod fe;
 pub mod receptance;
 

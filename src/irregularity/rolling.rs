@@ -33,8 +33,7 @@
 //! the dynamics. The surface beyond the measured ends is unknown and is
 //! not used.
 
-use super::error::{AssessError, check};
-use crate::irregularity::MeasuredProfile;
+use super::{IrregularityError, MeasuredProfile, param};
 
 /// A typical wheel radius, mm (a 920 mm diameter wheel).
 pub const DEFAULT_WHEEL_RADIUS_MM: f64 = 460.0;
@@ -49,13 +48,14 @@ pub const MAX_ROLLING_CIRCLE_PAIRS: usize = 100_000_000;
 pub fn rolling_circle(
     profile: &MeasuredProfile,
     radius_mm: f64,
-) -> Result<MeasuredProfile, AssessError> {
-    let rr = check(
+) -> Result<MeasuredProfile, IrregularityError> {
+    param(
         "wheel_radius_mm",
         radius_mm,
         radius_mm > 0.0,
         "must be finite and > 0",
     )?;
+    let rr = radius_mm;
     let x = profile.x_mm();
     let z: Vec<f64> = profile.r_mm().iter().map(|&r| -r).collect();
     let n = x.len();
@@ -80,7 +80,7 @@ pub fn rolling_circle(
         .collect();
     let pairs: usize = reach.iter().map(|(lo, hi)| hi - lo).sum();
     if pairs > MAX_ROLLING_CIRCLE_PAIRS {
-        return Err(AssessError::TooLarge {
+        return Err(IrregularityError::TooLarge {
             what: "the rolling circle",
             needed: pairs as f64,
             unit: "point pairs",
@@ -111,5 +111,5 @@ pub fn rolling_circle(
         }
         out.push(rr - c);
     }
-    Ok(MeasuredProfile::new(x.to_vec(), out)?)
+    MeasuredProfile::new(x.to_vec(), out)
 }

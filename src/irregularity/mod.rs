@@ -46,6 +46,10 @@
 
 use serde::{Deserialize, Serialize};
 
+mod rolling;
+
+pub use rolling::{DEFAULT_WHEEL_RADIUS_MM, MAX_ROLLING_CIRCLE_PAIRS, rolling_circle};
+
 /// Most grid points one prepared weld may hold (10⁷ ≈ 10 km at 1 mm).
 pub const MAX_GRID_POINTS: usize = 10_000_000;
 
@@ -92,6 +96,20 @@ pub enum IrregularityError {
     /// The precomputed grid would be too large (profile too long for the grid step).
     #[error("weld: {points} grid points needed, at most {max} allowed; increase grid_step_mm")]
     TooManyGridPoints { points: f64, max: usize },
+    /// A filter would take too much work (too many samples for its reach).
+    #[error(
+        "profile: {what} needs {needed} {unit}, at most {max} allowed; resample the profile coarser"
+    )]
+    TooLarge {
+        /// Which computation.
+        what: &'static str,
+        /// What it would need.
+        needed: f64,
+        /// Of what.
+        unit: &'static str,
+        /// The limit.
+        max: f64,
+    },
 }
 
 fn param(
@@ -131,42 +149,6 @@ impl TryFrom<ProfileRaw> for MeasuredProfile {
     type Error = IrregularityError;
     fn try_from(raw: ProfileRaw) -> Result<Self, Self::Error> {
         MeasuredProfile::new(raw.x_mm, raw.r_mm)
-    }
-}
-
-/// Deviations of a profile from the straightedge laid on its end points, mm.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Straightedge {
-    /// Largest dip below the chord (≥ 0), mm.
-    pub max_dip_mm: f64,
-    /// Largest rise above the chord (≥ 0), mm.
-    pub max_rise_mm: f64,
-}
-
-/// An acceptance band on a straightedge: dip ≤ `max_dip_mm`, rise ≤ `max_rise_mm`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct AcceptanceBand {
-    /// Largest dip allowed, mm (≥ 0).
-    pub max_dip_mm: f64,
-    /// Largest rise allowed, mm (≥ 0).
-    pub max_rise_mm: f64,
-}
-
-impl Default for AcceptanceBand {
-    /// −0.2 mm (dip) / +0.3 mm (rise) on a 1 m straightedge: the band the
-    /// shipped synthetic welds in `data/welds/` are labelled against.
-    fn default() -> Self {
-        Self {
-            max_dip_mm: 0.2,
-            max_rise_mm: 0.3,
-        }
-    }
-}
-
-impl Straightedge {
-    /// Whether both deviations lie within `band`.
-    pub fn within(&self, band: &AcceptanceBand) -> bool {
-        self.max_dip_mm <= band.max_dip_mm && self.max_rise_mm <= band.max_rise_mm
     }
 }
 
@@ -302,21 +284,6 @@ impl MeasuredProfile {
             r_mm,
         }
     }
-
-    /// Deviations from a straightedge laid on the profile's end points (for a
-    /// 1 m profile, the usual 1 m straightedge), on the raw samples.
-    pub fn straightedge(&self) -> Straightedge {
-        let d = self.chord_removed();
-        let mut s = Straightedge {
-            max_dip_mm: 0.0,
-            max_rise_mm: 0.0,
-        };
-        for &r in &d.r_mm {
-            s.max_dip_mm = s.max_dip_mm.max(r);
-            s.max_rise_mm = s.max_rise_mm.max(-r);
-        }
-        s
-    }
 }
 
 /// Removal of a linear trend from a weld profile before use.
@@ -333,26 +300,58 @@ pub enum Detrend {
     Chord,
 }
 
-/// The contact-patch filter of Section 5 ("a continuous smoothing of five
-/// points (taking a 25 mm length)").
+/// What the wheel sees of a rail profile: the contact filter. One type for
+/// every run (the CLI, the page, the bay sweep, the assessment and the FE
+/// reference).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ContactFilter {
-    /// No filtering.
+    /// No filtering: the wheel meets the profile as measured.
     None,
-    /// Moving average over `length_mm`, computed exactly as the integral of
-    /// the piecewise-linear profile over [x − L/2, x + L/2] divided by L (the
-    /// continuous form of the paper's 5-point average of 5 mm samples).
-    /// Its transfer function is sin(πL/λ)/(πL/λ) for wavelength λ.
+    /// The paper's contact-patch filter (Section 5: "a continuous smoothing
+    /// of five points (taking a 25 mm length)"): a moving average over
+    /// `length_mm`, computed exactly as the integral of the piecewise-linear
+    /// profile over [x − L/2, x + L/2] divided by L (the continuous form of
+    /// the paper's 5-point average of 5 mm samples). Its transfer function is
+    /// sin(πL/λ)/(πL/λ) for wavelength λ.
     MovingAverage {
         /// Window length L, mm (> 0).
         length_mm: f64,
+    },
+    /// The path of a wheel of radius R rolling over the profile
+    /// ([`rolling_circle`], on the chord-removed samples), then no further
+    /// filter.
+    RollingCircle {
+        /// Wheel radius R, mm (> 0).
+        radius_mm: f64,
     },
 }
 
 impl ContactFilter {
     /// The paper's window, 25 mm.
     pub const PAPER_LENGTH_MM: f64 = 25.0;
+
+    /// The profile as the wheel sees it before any moving average, and the
+    /// half-width (mm) of the moving average still to apply: the rolling
+    /// circle's path (of the chord-removed samples) with no average, or the
+    /// samples themselves.
+    fn apply(self, profile: &MeasuredProfile) -> Result<(MeasuredProfile, f64), IrregularityError> {
+        match self {
+            ContactFilter::None => Ok((profile.clone(), 0.0)),
+            ContactFilter::MovingAverage { length_mm } => {
+                param(
+                    "filter.length_mm",
+                    length_mm,
+                    length_mm > 0.0,
+                    "must be finite and > 0",
+                )?;
+                Ok((profile.clone(), 0.5 * length_mm))
+            }
+            ContactFilter::RollingCircle { radius_mm } => {
+                Ok((rolling_circle(&profile.chord_removed(), radius_mm)?, 0.0))
+            }
+        }
+    }
 }
 
 impl Default for ContactFilter {
@@ -360,6 +359,21 @@ impl Default for ContactFilter {
     fn default() -> Self {
         ContactFilter::MovingAverage {
             length_mm: Self::PAPER_LENGTH_MM,
+        }
+    }
+}
+
+impl std::fmt::Display for ContactFilter {
+    /// "25 mm moving average", "rolling circle R = 460 mm", "none".
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ContactFilter::MovingAverage { length_mm } => {
+                write!(f, "{length_mm} mm moving average")
+            }
+            ContactFilter::RollingCircle { radius_mm } => {
+                write!(f, "rolling circle R = {radius_mm} mm")
+            }
+            ContactFilter::None => f.write_str("none"),
         }
     }
 }
@@ -625,26 +639,33 @@ struct FlatPart {
     period_m: Option<f64>,
 }
 
-impl GridPart {
-    fn from_weld(w: &Weld) -> Result<Self, IrregularityError> {
+/// A weld sampled on its grid: the filtered, detrended values (mm) at
+/// u0 + j·g (profile x, mm), and the profile x of its anchor.
+struct WeldGrid {
+    u0: f64,
+    g: f64,
+    values_mm: Vec<f64>,
+    anchor_u: f64,
+}
+
+impl Weld {
+    /// The profile abscissa (mm, in the profile's own x) that the placement
+    /// puts at the anchor: the deepest point of the filtered, detrended
+    /// profile by default.
+    pub fn anchor_profile_x_mm(&self) -> Result<f64, IrregularityError> {
+        Ok(WeldGrid::of(self)?.anchor_u)
+    }
+}
+
+impl WeldGrid {
+    fn of(w: &Weld) -> Result<Self, IrregularityError> {
         w.placement.validate()?;
         let g = w.grid_step_mm;
         param("grid_step_mm", g, g > 0.0, "must be finite and > 0")?;
-        let half = match w.filter {
-            ContactFilter::None => 0.0,
-            ContactFilter::MovingAverage { length_mm } => {
-                param(
-                    "filter.length_mm",
-                    length_mm,
-                    length_mm > 0.0,
-                    "must be finite and > 0",
-                )?;
-                0.5 * length_mm
-            }
-        };
+        let (filtered, half) = w.filter.apply(&w.profile)?;
         let prof = match w.detrend {
-            Detrend::None => w.profile.clone(),
-            Detrend::Chord => w.profile.chord_removed(),
+            Detrend::None => filtered,
+            Detrend::Chord => filtered.chord_removed(),
         };
         let x = prof.x_mm();
         let (first, last) = (x[0], x[x.len() - 1]);
@@ -693,12 +714,41 @@ impl GridPart {
                 u0 + j as f64 * g
             }
         };
+        Ok(Self {
+            u0,
+            g,
+            values_mm,
+            anchor_u,
+        })
+    }
+}
+
+impl GridPart {
+    fn from_weld(w: &Weld) -> Result<Self, IrregularityError> {
+        let WeldGrid {
+            u0,
+            g,
+            values_mm,
+            anchor_u,
+        } = WeldGrid::of(w)?;
+        // Exactly-zero ends change nothing (r is zero outside the grid):
+        // keep one zero on each side of the non-zero part, so that the
+        // support is tight (shorter runs, an earlier start allowed after the
+        // run-in) and every evaluation is unchanged.
+        let (lo, hi) = match (
+            values_mm.iter().position(|&v| v != 0.0),
+            values_mm.iter().rposition(|&v| v != 0.0),
+        ) {
+            (Some(a), Some(b)) => (a.saturating_sub(1), (b + 1).min(values_mm.len() - 1)),
+            _ => (0, values_mm.len() - 1),
+        };
+        let (lo, hi) = if hi > lo { (lo, hi) } else { (0, values_mm.len() - 1) };
         let dx_m = g * 1e-3;
         Ok(Self {
-            x0_m: w.placement.anchor_m() + (u0 - anchor_u) * 1e-3,
+            x0_m: w.placement.anchor_m() + (u0 + lo as f64 * g - anchor_u) * 1e-3,
             inv_dx: 1.0 / dx_m,
             dx_m,
-            values_m: values_mm.iter().map(|v| v * 1e-3).collect(),
+            values_m: values_mm[lo..=hi].iter().map(|v| v * 1e-3).collect(),
         })
     }
 

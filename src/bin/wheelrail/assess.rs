@@ -1,0 +1,161 @@
+//! `wheelrail assess`: weld profiles (a file or a folder) against the
+//! tolerance band and the gradient limit, with the worst force over the bay.
+//!
+//! Exit status: **0 when every file was assessed, otherwise the number of
+//! files that could not be assessed, capped at 125**; with `--strict`,
+//! out-of-tolerance welds count too.
+
+use crate::common::coefficient_set;
+use clap::ValueEnum;
+use std::io::{IsTerminal, Write};
+use wheelrail::assess::batch::{self, BatchCounts};
+use wheelrail::irregularity::{ContactFilter, LengthUnit, SignConvention};
+use wheelrail::simulate::moving::{MovingTrack, TrackForm};
+
+/// Largest exit status [`exit_status`] returns (126 and up mean other
+/// things to shells).
+pub const MAX_EXIT_STATUS: usize = 125;
+
+/// The exit status: the number of files that could not be assessed (plus,
+/// when `strict`, the out-of-tolerance welds), capped at
+/// [`MAX_EXIT_STATUS`]; 0 when there are none.
+pub fn exit_status(counts: &BatchCounts, strict: bool) -> u8 {
+    let n = counts.errors + if strict { counts.out_of_tolerance } else { 0 };
+    n.min(MAX_EXIT_STATUS) as u8
+}
+
+/// A progress bar on stderr: `[#####     ] 12/40 welds`.
+fn draw_bar(done: usize, total: usize) {
+    const WIDTH: usize = 40;
+    let filled = (done * WIDTH).checked_div(total).unwrap_or(WIDTH);
+    let mut err = std::io::stderr().lock();
+    // A lost progress line is not worth failing the run for.
+    let _ = write!(
+        err,
+        "\r[{}{}] {done}/{total} welds",
+        "#".repeat(filled),
+        " ".repeat(WIDTH - filled)
+    );
+    let _ = err.flush();
+}
+
+/// The contact filter of the assessment's runs.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq)]
+pub enum AssessFilterArg {
+    /// The paper's moving average over --filter-mm.
+    MovingAverage,
+    /// The path of a wheel of --wheel-radius-mm rolling over the profile.
+    RollingCircle,
+    /// The profile as measured.
+    None,
+}
+
+/// Length unit of a profile column.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq)]
+pub enum UnitArg {
+    Mm,
+    M,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct AssessArgs {
+    /// A profile file, or a folder searched (with subfolders) for *.csv, *.txt, *.dat.
+    input: std::path::PathBuf,
+    /// A standard track id (correa2012-table1, pieringer2008): its shipped fit is used.
+    #[arg(long)]
+    track: String,
+    /// A coefficient-set file to use instead of the shipped one.
+    #[arg(long)]
+    fit: Option<std::path::PathBuf>,
+    /// Line speed (km/h): selects the band and the gradient limit, and is the sweep's speed.
+    #[arg(long)]
+    speed_kmh: f64,
+    /// Tolerance bands JSON (default: data/bands/flash-butt-1m.json, built in).
+    #[arg(long)]
+    band: Option<std::path::PathBuf>,
+    /// Gradient-limit JSON (default: data/bands/gradient-index.json, built in).
+    #[arg(long)]
+    gradient_limits: Option<std::path::PathBuf>,
+    /// CSV report to write.
+    #[arg(long)]
+    out: std::path::PathBuf,
+    /// HTML report to write (self-contained, one file).
+    #[arg(long)]
+    html: Option<std::path::PathBuf>,
+    /// The profiles' second column is the height of the running surface (up positive).
+    #[arg(long)]
+    height_up: bool,
+    /// Unit of the profiles' x column.
+    #[arg(long, value_enum, default_value = "mm")]
+    x_unit: UnitArg,
+    /// Unit of the profiles' vertical column.
+    #[arg(long, value_enum, default_value = "mm")]
+    r_unit: UnitArg,
+    /// Weld centre in profile x (mm), where the 1 m straightedge is centred (default: the middle).
+    #[arg(long, allow_negative_numbers = true)]
+    weld_x_mm: Option<f64>,
+    /// Contact filter of the runs.
+    #[arg(long, value_enum, default_value = "moving-average")]
+    filter: AssessFilterArg,
+    /// Moving-average length (mm).
+    #[arg(long, default_value_t = 25.0)]
+    filter_mm: f64,
+    /// Wheel radius of the rolling-circle filter (mm).
+    #[arg(long, default_value_t = 460.0)]
+    wheel_radius_mm: f64,
+    /// Weld positions in the sleeper bay (at least 9).
+    #[arg(long, default_value_t = 9)]
+    positions: usize,
+    /// Static wheel load W (kN).
+    #[arg(long, default_value_t = 100.0)]
+    wheel_load_kn: f64,
+    /// Also count out-of-tolerance welds in the exit status.
+    #[arg(long)]
+    strict: bool,
+}
+
+
+/// Runs the subcommand; returns the exit status.
+pub fn run(a: &AssessArgs) -> Result<u8, String> {
+    let set = coefficient_set(a.fit.as_deref(), &a.track)?;
+    let track =
+        MovingTrack::new(&set.track_fit(), TrackForm::default()).map_err(|e| e.to_string())?;
+    let unit = |u| match u {
+        UnitArg::Mm => LengthUnit::Millimetres,
+        UnitArg::M => LengthUnit::Metres,
+    };
+    let criteria = batch::load_criteria(a.band.as_deref(), a.gradient_limits.as_deref())?;
+    let mut o = batch::BatchOptions::new(&set.track.id, a.speed_kmh, criteria);
+    o.csv.x_unit = unit(a.x_unit);
+    o.csv.r_unit = unit(a.r_unit);
+    if a.height_up {
+        o.csv.sign = SignConvention::HeightUp;
+    }
+    o.geometry.weld_x_mm = a.weld_x_mm;
+    o.geometry.moving_average_mm = a.filter_mm;
+    o.geometry.wheel_radius_mm = a.wheel_radius_mm;
+    o.sweep.positions = a.positions;
+    o.scenario.vehicle.wheel_load_kn = a.wheel_load_kn;
+    o.scenario.contact_filter = match a.filter {
+        AssessFilterArg::MovingAverage => ContactFilter::MovingAverage {
+            length_mm: a.filter_mm,
+        },
+        AssessFilterArg::RollingCircle => ContactFilter::RollingCircle {
+            radius_mm: a.wheel_radius_mm,
+        },
+        AssessFilterArg::None => ContactFilter::None,
+    };
+    let bar = std::io::stderr().is_terminal();
+    let progress = |done: usize, total: usize| {
+        if bar {
+            draw_bar(done, total);
+        }
+    };
+    let summary = batch::run_to_files(&track, &a.input, &o, &a.out, a.html.as_deref(), &progress)?;
+    if bar {
+        eprintln!();
+    }
+    println!("{summary}");
+    Ok(exit_status(&summary.counts, a.strict))
+}
+

@@ -1,0 +1,364 @@
+//! `wheelrail simulate`: run one scenario — from a scenario file, from the
+//! options, or both (the options override the file's fields) — and print
+//! its summary; `--print-scenario` prints the scenario with every default
+//! filled in, which `--scenario` takes back to reproduce the run exactly.
+
+use crate::common::{coefficient_set, write_atomically};
+use clap::ValueEnum;
+use std::path::{Path, PathBuf};
+use wheelrail::coefficients::CoefficientSet;
+use wheelrail::irregularity::{ContactFilter, CsvOptions, SignConvention};
+use wheelrail::reference::ReferenceOptions;
+use wheelrail::scenario::{
+    Calculator, FlatInput, Model, Outcome, Scenario, TrackPath, WeldInput, fit_custom_track,
+    run_reference,
+};
+
+/// Which track ODE path the fast model uses.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq)]
+pub enum PathArg {
+    /// The paper's: canonical form per section (Eqs. 4a-4b), a_i and c_i interpolated linearly (on a common-pole fit).
+    Paper,
+    /// Poles common to the bay (vector fit), residues interpolated.
+    CommonPole,
+}
+
+/// Which model integrates the run.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq)]
+pub enum ModelArg {
+    /// The fitted track ODEs (fast).
+    Fast,
+    /// The full finite-element track (reference; causal tracks only).
+    Fe,
+}
+
+/// The contact filter: what the wheel sees of the weld profile.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq)]
+pub enum FilterArg {
+    /// The paper's moving average over --filter-mm (default 25 mm).
+    MovingAverage,
+    /// The path of a wheel of --wheel-radius-mm (default 460 mm) rolling over the profile.
+    RollingCircle,
+    /// The profile as measured.
+    None,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct SimulateArgs {
+    /// A scenario file (JSON, see the README); the options below override its fields.
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Print the scenario with every default filled in (JSON) instead of running it.
+    #[arg(long)]
+    print_scenario: bool,
+    /// A shipped coefficient set (correa2012-table1, pieringer2008, …) [default: correa2012-table1].
+    #[arg(long)]
+    track: Option<String>,
+    /// A coefficient-set file to use instead of the shipped one.
+    #[arg(long)]
+    fit: Option<PathBuf>,
+    /// Speed (km/h) [default: 80].
+    #[arg(long, allow_negative_numbers = true)]
+    speed_kmh: Option<f64>,
+    /// Static wheel load W (kN) [default: 100].
+    #[arg(long, allow_negative_numbers = true)]
+    wheel_load_kn: Option<f64>,
+    /// Unsprung mass m_w (kg) [default: 600].
+    #[arg(long, allow_negative_numbers = true)]
+    unsprung_kg: Option<f64>,
+    /// Hertz constant C_H (GN/m^1.5) [default: 93.7].
+    #[arg(long, allow_negative_numbers = true)]
+    hertz_gn: Option<f64>,
+    /// Weld profile CSV: x (mm), r (mm, dip positive unless --height-up).
+    #[arg(long)]
+    weld: Option<PathBuf>,
+    /// The CSV's second column is the height of the running surface (up positive).
+    #[arg(long)]
+    height_up: bool,
+    /// Where the weld's deepest point sits in the bay, as a fraction of the spacing after a sleeper [default: 10 cm before the next sleeper].
+    #[arg(long, allow_negative_numbers = true)]
+    weld_at: Option<f64>,
+    /// Contact filter [default: moving-average].
+    #[arg(long, value_enum)]
+    filter: Option<FilterArg>,
+    /// Moving-average length (mm) [default: 25].
+    #[arg(long, allow_negative_numbers = true)]
+    filter_mm: Option<f64>,
+    /// Rolling-circle wheel radius R (mm) [default: 460].
+    #[arg(long, allow_negative_numbers = true)]
+    wheel_radius_mm: Option<f64>,
+    /// Wheel flat depth d (mm), Eq. (8).
+    #[arg(long, allow_negative_numbers = true)]
+    flat_depth_mm: Option<f64>,
+    /// Wheel flat length l (mm), Eq. (8).
+    #[arg(long, allow_negative_numbers = true)]
+    flat_length_mm: Option<f64>,
+    /// Where the flat first meets the rail, as a fraction of the spacing after a sleeper [default: 0, over a sleeper].
+    #[arg(long, allow_negative_numbers = true)]
+    flat_at: Option<f64>,
+    /// Wheel radius R (mm) for the flat: it then recurs every 2πR [default: met once].
+    #[arg(long, allow_negative_numbers = true)]
+    flat_wheel_radius_mm: Option<f64>,
+    /// Distance rolled (m), from a sleeper; the irregularity sits in the fourth bay [default: 6].
+    #[arg(long, allow_negative_numbers = true)]
+    length_m: Option<f64>,
+    /// Output step (mm) [default: 1].
+    #[arg(long, allow_negative_numbers = true)]
+    output_step_mm: Option<f64>,
+    /// Track ODE path of the fast model [default: common-pole].
+    #[arg(long, value_enum)]
+    path: Option<PathArg>,
+    /// The model: fitted ODEs or the FE reference [default: fast].
+    #[arg(long, value_enum)]
+    model: Option<ModelArg>,
+    /// Write the series as CSV (x_m, t_s, force_kn, wheel_mm, rail_mm, irregularity_mm, irregularity_raw_mm).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// `path` relative to `base` (the scenario file's folder), or as given.
+fn relative_to(base: Option<&Path>, path: &str) -> PathBuf {
+    let p = Path::new(path);
+    match base {
+        Some(b) if p.is_relative() => b.join(p),
+        _ => p.to_path_buf(),
+    }
+}
+
+fn absolute(p: &Path) -> PathBuf {
+    std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf())
+}
+
+/// The scenario of the file (if any) with the options applied.
+pub fn scenario(a: &SimulateArgs) -> Result<Scenario, String> {
+    let (mut s, base) = match &a.scenario {
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| format!("--scenario {}: {e}", p.display()))?;
+            let s = Scenario::from_json(&text).map_err(|e| format!("{}: {e}", p.display()))?;
+            (s, p.parent().map(Path::to_path_buf))
+        }
+        None => (Scenario::default(), None),
+    };
+    // Files named in the scenario are relative to it; keep them absolute
+    // so the printed scenario runs from anywhere.
+    if let Some(f) = &s.fit_file {
+        s.fit_file = Some(absolute(&relative_to(base.as_deref(), f)).display().to_string());
+    }
+    s.read_files(|f| {
+        std::fs::read_to_string(relative_to(base.as_deref(), f)).map_err(|e| e.to_string())
+    })
+    .map_err(|e| e.to_string())?;
+    if let Some(t) = &a.track {
+        s.track = t.clone();
+    }
+    if let Some(f) = &a.fit {
+        s.fit_file = Some(absolute(f).display().to_string());
+    }
+    if let Some(p) = a.path {
+        s.track_path = match p {
+            PathArg::Paper => TrackPath::Paper,
+            PathArg::CommonPole => TrackPath::CommonPole,
+        };
+    }
+    if let Some(m) = a.model {
+        s.run.model = match m {
+            ModelArg::Fast => Model::Fast,
+            ModelArg::Fe => Model::Fe,
+        };
+    }
+    if let Some(v) = a.speed_kmh {
+        s.speed_kmh = v;
+    }
+    if let Some(v) = a.wheel_load_kn {
+        s.vehicle.wheel_load_kn = v;
+    }
+    if let Some(v) = a.unsprung_kg {
+        s.vehicle.unsprung_mass_kg = v;
+    }
+    if let Some(v) = a.hertz_gn {
+        s.vehicle.hertz_gn_per_m15 = v;
+    }
+    if let Some(p) = &a.weld {
+        let file = p.display().to_string();
+        let mut w = WeldInput {
+            file: Some(file.clone()),
+            csv: Some(CsvOptions {
+                sign: if a.height_up {
+                    SignConvention::HeightUp
+                } else {
+                    SignConvention::DipPositive
+                },
+                ..CsvOptions::default()
+            }),
+            ..WeldInput::default()
+        };
+        let mut one = Scenario {
+            weld: Some(w.clone()),
+            ..Scenario::default()
+        };
+        one.read_files(|f| std::fs::read_to_string(f).map_err(|e| e.to_string()))
+            .map_err(|e| format!("--weld: {e}"))?;
+        w = one.weld.take().unwrap_or_default();
+        s.weld = Some(w);
+    } else if a.height_up {
+        return Err("--height-up applies to the --weld file".into());
+    }
+    if let Some(f) = a.weld_at {
+        match &mut s.weld {
+            Some(w) => w.position_fraction_of_bay = Some(f),
+            None => return Err("--weld-at needs a weld (--weld or the scenario's)".into()),
+        }
+    }
+    match (a.flat_depth_mm, a.flat_length_mm, &mut s.flat) {
+        (None, None, _) => {}
+        (Some(d), Some(l), flat) => {
+            *flat = Some(FlatInput {
+                depth_mm: d,
+                length_mm: l,
+                ..flat.unwrap_or_default()
+            })
+        }
+        (d, l, Some(flat)) => {
+            flat.depth_mm = d.unwrap_or(flat.depth_mm);
+            flat.length_mm = l.unwrap_or(flat.length_mm);
+        }
+        _ => return Err("--flat-depth-mm and --flat-length-mm go together".into()),
+    }
+    for (value, what) in [(a.flat_at, "--flat-at"), (a.flat_wheel_radius_mm, "--flat-wheel-radius-mm")] {
+        if value.is_some() && s.flat.is_none() {
+            return Err(format!("{what} needs a flat (--flat-depth-mm and --flat-length-mm)"));
+        }
+    }
+    if let Some(flat) = &mut s.flat {
+        if let Some(f) = a.flat_at {
+            flat.position_fraction_of_bay = f;
+        }
+        if let Some(r) = a.flat_wheel_radius_mm {
+            flat.wheel_radius_mm = Some(r);
+        }
+    }
+    let kind = a.filter.or(match (a.filter_mm, a.wheel_radius_mm) {
+        (Some(_), None) => Some(FilterArg::MovingAverage),
+        (None, Some(_)) => Some(FilterArg::RollingCircle),
+        _ => None,
+    });
+    if let Some(kind) = kind {
+        s.contact_filter = match kind {
+            FilterArg::MovingAverage => ContactFilter::MovingAverage {
+                length_mm: a.filter_mm.unwrap_or(match s.contact_filter {
+                    ContactFilter::MovingAverage { length_mm } => length_mm,
+                    _ => ContactFilter::PAPER_LENGTH_MM,
+                }),
+            },
+            FilterArg::RollingCircle => ContactFilter::RollingCircle {
+                radius_mm: a.wheel_radius_mm.unwrap_or(match s.contact_filter {
+                    ContactFilter::RollingCircle { radius_mm } => radius_mm,
+                    _ => wheelrail::irregularity::DEFAULT_WHEEL_RADIUS_MM,
+                }),
+            },
+            FilterArg::None => ContactFilter::None,
+        };
+    }
+    if let Some(v) = a.length_m {
+        s.run.length_m = v;
+    }
+    if let Some(v) = a.output_step_mm {
+        s.run.output_step_mm = v;
+    }
+    Ok(s)
+}
+
+/// The coefficient set a scenario runs on: its `fit_file`, a fit of its
+/// custom track, or the shipped set.
+pub fn coefficient_set_of(s: &Scenario) -> Result<CoefficientSet, String> {
+    if let Some(f) = &s.fit_file {
+        return coefficient_set(Some(Path::new(f)), &s.track);
+    }
+    match s.coefficient_set_name().map_err(|e| e.to_string())? {
+        Some(name) => coefficient_set(None, &name),
+        None => {
+            let track = s
+                .custom_track
+                .as_ref()
+                .ok_or("track \"custom\": the custom_track parameters are missing")?;
+            eprintln!("fitting the custom track (receptance and vector fit)…");
+            fit_custom_track(track, None, None).map_err(|e| e.to_string())
+        }
+    }
+}
+
+/// Runs the scenario on its model.
+pub fn outcome(set: &CoefficientSet, s: &Scenario) -> Result<Outcome, String> {
+    match s.run.model {
+        Model::Fast => Calculator::new(set.clone()).run(s),
+        Model::Fe => run_reference(set, s, &ReferenceOptions::default()),
+    }
+    .map_err(|e| e.to_string())
+}
+
+/// Runs the subcommand.
+pub fn run(a: &SimulateArgs) -> Result<(), String> {
+    let s = scenario(a)?;
+    s.check().map_err(|e| e.to_string())?;
+    let set = coefficient_set_of(&s)?;
+    if a.print_scenario {
+        let resolved = Calculator::new(set).resolved(&s).map_err(|e| e.to_string())?;
+        println!("{}", resolved.to_json());
+        return Ok(());
+    }
+    let t0 = std::time::Instant::now();
+    let out = outcome(&set, &s)?;
+    let ms = t0.elapsed().as_secs_f64() * 1e3;
+    if let Some(p) = &a.out {
+        write_atomically(p, &out.series_csv(&s))?;
+    }
+    let sum = &out.summary;
+    if a.json {
+        let v = serde_json::json!({
+            "summary": sum,
+            "assessment": out.assessment,
+            "wall_time_ms": ms,
+        });
+        println!("{v}");
+    } else {
+        println!(
+            "{} ({} form, {} model) at {} km/h: max force {:.2} kN at x = {:.3} m, min {:.2} kN, static {:.2} kN, dynamic increment {:+.1} %, {} contact loss(es), max rail displacement {:.4} mm; {} steps, {:.1} ms",
+            sum.coefficient_set,
+            sum.track_path,
+            sum.model,
+            sum.speed_kmh,
+            sum.max_force_kn,
+            sum.max_force_x_m,
+            sum.min_force_kn,
+            sum.static_force_kn,
+            sum.dynamic_increment_percent,
+            sum.contact_losses.len(),
+            sum.max_rail_displacement_mm,
+            sum.steps,
+            ms
+        );
+        if let Some(a) = &out.assessment {
+            match a {
+                wheelrail::scenario::AssessmentOutcome::Assessed(a) => println!(
+                    "weld geometry at {} km/h: {} (straightedge {:+.3} / {:+.3} mm: {}; gradient {:.2} mrad against {:.2} mrad: {})",
+                    a.speed_kmh,
+                    if a.pass { "PASS" } else { "FAIL" },
+                    a.straightedge.peak_high_mm,
+                    a.straightedge.dip_low_mm,
+                    if a.straightedge_pass { "pass" } else { "fail" },
+                    a.gradient.max_abs_slope_mrad,
+                    a.gradient_limit_mrad,
+                    if a.gradient_pass { "pass" } else { "fail" },
+                ),
+                wheelrail::scenario::AssessmentOutcome::NotAssessed { reason, .. } => {
+                    println!("weld geometry not assessed: {reason}")
+                }
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,512 @@
+//! The calculator: a coefficient set with its track ODEs, built once per
+//! track path, and the conversion of a [`Scenario`] into the core's
+//! [`Run`] — units, placement, contact filter, nothing else.
+
+use super::outcome::Placed;
+use super::*;
+use crate::assess::{self, AssessError, GeometryOptions};
+use crate::coefficients::{CoefficientSet, GenerateOptions, generate};
+use crate::contact::Contact;
+use crate::irregularity::{Irregularity, IrregularityError, Placement, Weld, WheelFlat};
+use crate::simulate::moving::{
+    MovingTrack, Run, SimError, SimResult, TrackForm, Vehicle, default_method, kmh_to_m_per_s,
+    kn_to_n, m_to_mm, mm_to_m,
+};
+
+/// A scenario converted for the core: the run, where its irregularities
+/// sit, and the weld's raw samples with the profile x placed at its anchor.
+pub(crate) struct Prepared {
+    pub run: Run,
+    pub placed: Placed,
+    pub weld: Option<(MeasuredProfile, f64)>,
+}
+
+/// The core's form of a track path.
+fn form(path: TrackPath) -> TrackForm {
+    match path {
+        TrackPath::CommonPole => TrackForm::default(),
+        TrackPath::Paper => TrackForm::PAPER,
+    }
+}
+
+fn slot(path: TrackPath) -> usize {
+    match path {
+        TrackPath::CommonPole => 0,
+        TrackPath::Paper => 1,
+    }
+}
+
+/// The interface field of a profile error under `filter`.
+fn profile_error(filter: ContactFilter, source: IrregularityError) -> ScenarioError {
+    let field = match (&source, filter) {
+        (IrregularityError::TooLarge { .. }, ContactFilter::RollingCircle { .. }) => {
+            "contact_filter.radius_mm"
+        }
+        _ => "weld",
+    };
+    ScenarioError::Profile {
+        field: field.into(),
+        source,
+    }
+}
+
+/// The interface field of a run's error: the layout ones name the input
+/// that moves the irregularity or the run's end.
+pub(crate) fn sim_error(e: SimError) -> ScenarioError {
+    match e {
+        SimError::IrregularityInRunIn { .. } => ScenarioError::Layout {
+            field: "weld",
+            source: e,
+        },
+        SimError::LengthShorterThanRunIn { .. } => ScenarioError::Layout {
+            field: "run.length_m",
+            source: e,
+        },
+        SimError::Irregularity(source) => ScenarioError::Profile {
+            field: "weld".into(),
+            source,
+        },
+        e => ScenarioError::Simulation(e),
+    }
+}
+
+/// Validates both criteria documents; errors name the field under
+/// `assessment.criteria.`.
+pub(crate) fn check_criteria(c: &Criteria) -> Result<(), ScenarioError> {
+    let field_of = |doc: &str, e: AssessError| {
+        use AssessError as E;
+        let inner = match &e {
+            E::InvalidParameter { field, .. }
+            | E::Empty { field, .. }
+            | E::SpeedRangeNotContiguous { field, .. }
+            | E::SpeedsNotIncreasing { field, .. }
+            | E::OpenRangeNotLast { field } => Some(field.clone()),
+            _ => None,
+        };
+        ScenarioError::Criteria {
+            field: match inner {
+                Some(f) => format!("assessment.criteria.{doc}.{f}"),
+                None => format!("assessment.criteria.{doc}"),
+            },
+            source: e,
+        }
+    };
+    c.bands.validate().map_err(|e| field_of("bands", e))?;
+    c.gradient_limits
+        .validate()
+        .map_err(|e| field_of("gradient_limits", e))
+}
+
+impl Scenario {
+    /// The contact filter as applied, with a zero-length moving average
+    /// read as none.
+    fn filter(&self) -> ContactFilter {
+        match self.contact_filter {
+            ContactFilter::MovingAverage { length_mm } if length_mm == 0.0 => ContactFilter::None,
+            f => f,
+        }
+    }
+
+    /// The core's run on a track of sleeper spacing `bay_m` (see the module
+    /// docs for the layout). Checks the scenario first.
+    pub(crate) fn prepare(&self, bay_m: f64) -> Result<Prepared, ScenarioError> {
+        self.check()?;
+        let contact = Contact::from_gn_per_m15(self.vehicle.hertz_gn_per_m15)
+            .map_err(|_| HERTZ.out_of_range(self.vehicle.hertz_gn_per_m15, "must be > 0"))?;
+        let filter = self.filter();
+        let mut placed = Placed::default();
+        let mut parts = Vec::new();
+        let mut raw = None;
+        if let Some(w) = &self.weld {
+            let profile = w.profile()?;
+            let fraction = w.fraction_of_bay(bay_m);
+            let placement = Placement::new(bay_m, 0.0, IRREGULARITY_BAY, fraction)
+                .map_err(|_| WELD_POSITION.out_of_range(fraction, "must be in [0, 1)"))?;
+            let weld = Weld {
+                filter,
+                ..Weld::new(profile.clone(), placement)
+            };
+            let deepest = weld
+                .anchor_profile_x_mm()
+                .map_err(|e| profile_error(filter, e))?;
+            placed.weld_anchor_m = Some(placement.anchor_m());
+            raw = Some((profile, deepest));
+            parts.push(Irregularity::Weld(weld));
+        }
+        if let Some(f) = &self.flat {
+            let first = (f64::from(IRREGULARITY_BAY) + f.position_fraction_of_bay) * bay_m;
+            placed.flat_first_contact_m = Some(first);
+            parts.push(Irregularity::Flat(WheelFlat {
+                depth_mm: f.depth_mm,
+                length_mm: f.length_mm,
+                first_contact_m: first,
+                wheel_radius_m: f.wheel_radius_mm.map(mm_to_m),
+            }));
+        }
+        let irregularity = match parts.len() {
+            0 => Irregularity::None,
+            1 => parts.remove(0),
+            _ => Irregularity::Sum { parts },
+        };
+        irregularity
+            .prepare()
+            .map_err(|e| profile_error(filter, e))?;
+        Ok(Prepared {
+            run: Run {
+                vehicle: Vehicle {
+                    wheel_load_n: kn_to_n(self.vehicle.wheel_load_kn),
+                    unsprung_mass_kg: self.vehicle.unsprung_mass_kg,
+                    contact,
+                },
+                irregularity,
+                speed_m_per_s: kmh_to_m_per_s(self.speed_kmh),
+                x_start_m: 0.0,
+                length_m: self.run.length_m,
+                output_step_m: mm_to_m(self.run.output_step_mm),
+                method: default_method(),
+                solver: Default::default(),
+            },
+            placed,
+            weld: raw,
+        })
+    }
+
+    /// The geometry options of the assessment under this scenario's filter.
+    fn geometry_options(&self) -> GeometryOptions {
+        let d = GeometryOptions::default();
+        GeometryOptions {
+            weld_x_mm: self.assessment.weld_x_mm,
+            moving_average_mm: match self.contact_filter {
+                ContactFilter::MovingAverage { length_mm } if length_mm > 0.0 => length_mm,
+                _ => d.moving_average_mm,
+            },
+            wheel_radius_mm: match self.contact_filter {
+                ContactFilter::RollingCircle { radius_mm } => radius_mm,
+                _ => d.wheel_radius_mm,
+            },
+        }
+    }
+
+    /// The geometry assessment of `profile` at this scenario's speed
+    /// against its criteria (the shipped ones by default).
+    pub fn assess(&self, profile: &MeasuredProfile) -> Result<assess::Assessment, ScenarioError> {
+        let criteria = match &self.assessment.criteria {
+            Some(c) => {
+                check_criteria(c)?;
+                c.clone()
+            }
+            None => Criteria::shipped().map_err(|source| ScenarioError::Criteria {
+                field: "assessment.criteria".into(),
+                source,
+            })?,
+        };
+        let speed = SPEED.positive(self.speed_kmh)?;
+        assess::assess_geometry(profile, speed, &criteria, &self.geometry_options()).map_err(
+            |e| {
+                let field = match &e {
+                    AssessError::SpeedNotCovered { .. } => "speed_kmh",
+                    AssessError::StraightedgeOutsideProfile { .. } => "assessment.weld_x_mm",
+                    AssessError::InvalidParameter { field, .. } if field == "wheel_radius_mm" => {
+                        "contact_filter.radius_mm"
+                    }
+                    AssessError::InvalidParameter { field, .. }
+                        if field == "moving_average_mm" =>
+                    {
+                        "contact_filter.length_mm"
+                    }
+                    _ => "weld",
+                };
+                ScenarioError::Criteria {
+                    field: field.into(),
+                    source: e,
+                }
+            },
+        )
+    }
+}
+
+/// The wheel-over-weld calculator for one coefficient set. Builds each
+/// track path's ODEs on first use and reuses them for every run.
+#[derive(Debug)]
+pub struct Calculator {
+    set: CoefficientSet,
+    tracks: [Option<Result<MovingTrack, ScenarioError>>; 2],
+}
+
+impl Calculator {
+    /// A calculator on `set`.
+    pub fn new(set: CoefficientSet) -> Self {
+        Self {
+            set,
+            tracks: [None, None],
+        }
+    }
+
+    /// A calculator on the set of JSON text `json` (`data/fits/*.json`).
+    pub fn from_json(json: &str) -> Result<Self, ScenarioError> {
+        CoefficientSet::from_json(json)
+            .map(Self::new)
+            .map_err(ScenarioError::coefficients)
+    }
+
+    /// The coefficient set.
+    pub fn set(&self) -> &CoefficientSet {
+        &self.set
+    }
+
+    /// Sleeper spacing L, m.
+    pub fn bay_m(&self) -> f64 {
+        self.set.track.sleeper_spacing_m
+    }
+
+    /// Whether the `"common-pole"` path applies (one pole set for the bay).
+    pub fn supports_common_pole(&self) -> bool {
+        matches!(self.set.model, crate::fit::BayModel::SharedPoles(_))
+    }
+
+    /// The track ODEs of `path`, built on first use.
+    pub fn track(&mut self, path: TrackPath) -> Result<&MovingTrack, ScenarioError> {
+        let set = &self.set;
+        self.tracks[slot(path)]
+            .get_or_insert_with(|| {
+                MovingTrack::new(&set.track_fit(), form(path)).map_err(|source| {
+                    ScenarioError::TrackPath {
+                        path: path.name(),
+                        source,
+                    }
+                })
+            })
+            .as_ref()
+            .map_err(Clone::clone)
+    }
+
+    /// The scenario with every default filled in for this set: the weld's
+    /// position in the bay, and the coefficient set's name. What
+    /// `wheelrail simulate --print-scenario` prints.
+    pub fn resolved(&self, s: &Scenario) -> Result<Scenario, ScenarioError> {
+        let mut r = s.clone();
+        if let Some(w) = &mut r.weld {
+            w.position_fraction_of_bay = Some(w.fraction_of_bay(self.bay_m()));
+        }
+        if r.fit_file.is_none() {
+            if let Some(name) = s.coefficient_set_name()? {
+                r.track = name;
+            }
+        }
+        Ok(r)
+    }
+
+    fn labels(&self, s: &Scenario) -> [String; 4] {
+        let set = match (&s.fit_file, s.coefficient_set_name()) {
+            (Some(f), _) => f.clone(),
+            (None, Ok(Some(n))) => n,
+            _ => s.track.clone(),
+        };
+        [
+            self.set.track.id.clone(),
+            set,
+            s.track_path.name().into(),
+            match s.run.model {
+                Model::Fast => "fast".into(),
+                Model::Fe => "fe".into(),
+            },
+        ]
+    }
+
+    /// One fast run of `s`: the core's result and the layout.
+    pub(crate) fn simulate(&mut self, s: &Scenario) -> Result<(SimResult, Prepared), ScenarioError> {
+        let prepared = s.prepare(self.bay_m())?;
+        let result = self
+            .track(s.track_path)?
+            .simulate(&prepared.run)
+            .map_err(sim_error)?;
+        Ok((result, prepared))
+    }
+
+    /// Runs the scenario on the fast model and returns the [`Outcome`]:
+    /// the summary, the series and the weld's geometry assessment.
+    /// `s.run.model` must be [`Model::Fast`] (the FE reference is
+    /// [`run_reference`]).
+    pub fn run(&mut self, s: &Scenario) -> Result<Outcome, ScenarioError> {
+        if s.run.model == Model::Fe {
+            return Err(ScenarioError::Unsupported {
+                field: "run.model",
+                reason: "the FE reference runs with run_reference (wheelrail simulate --model fe)",
+            });
+        }
+        let (result, prepared) = self.simulate(s)?;
+        Ok(self.outcome(s, &result, &prepared))
+    }
+
+    fn outcome(&self, s: &Scenario, result: &SimResult, prepared: &Prepared) -> Outcome {
+        let labels = self.labels(s);
+        let labels = [
+            labels[0].as_str(),
+            labels[1].as_str(),
+            labels[2].as_str(),
+            labels[3].as_str(),
+        ];
+        outcome(s, result, prepared, labels)
+    }
+
+    /// Largest contact force (kN) at each speed of `speeds_kmh`, the rest
+    /// of `s` as given. An error names the speed (`speeds_kmh[3]`).
+    pub fn sweep_speeds(
+        &mut self,
+        s: &Scenario,
+        speeds_kmh: &[f64],
+    ) -> Result<Vec<f64>, ScenarioError> {
+        let mut s = s.clone();
+        speeds_kmh
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| {
+                s.speed_kmh = v;
+                self.max_force_kn(&s).map_err(|e| ScenarioError::Sweep {
+                    field: format!("speeds_kmh[{i}]"),
+                    source: Box::new(e),
+                })
+            })
+            .collect()
+    }
+
+    /// Largest contact force (kN) with the weld's deepest point at each
+    /// fraction of the bay in `fractions` (with no weld, the flat's first
+    /// contact moves instead), the rest of `s` as given.
+    pub fn sweep_positions(
+        &mut self,
+        s: &Scenario,
+        fractions: &[f64],
+    ) -> Result<Vec<f64>, ScenarioError> {
+        let mut s = s.clone();
+        fractions
+            .iter()
+            .enumerate()
+            .map(|(i, &f)| {
+                match (&mut s.weld, &mut s.flat) {
+                    (Some(w), _) => w.position_fraction_of_bay = Some(f),
+                    (None, Some(flat)) => flat.position_fraction_of_bay = f,
+                    (None, None) => {}
+                }
+                self.max_force_kn(&s).map_err(|e| ScenarioError::Sweep {
+                    field: format!("fractions[{i}]"),
+                    source: Box::new(e),
+                })
+            })
+            .collect()
+    }
+
+    fn max_force_kn(&mut self, s: &Scenario) -> Result<f64, ScenarioError> {
+        Ok(crate::simulate::moving::n_to_kn(
+            self.simulate(s)?.0.summary.max_force_n,
+        ))
+    }
+
+    /// The worst case over the bay ([`super::bay_sweep`]) with `positions`
+    /// weld positions.
+    pub fn bay_sweep(
+        &mut self,
+        s: &Scenario,
+        positions: usize,
+    ) -> Result<super::BaySweep, ScenarioError> {
+        let options = super::BaySweepOptions {
+            positions,
+            ..Default::default()
+        };
+        let track = self.track(s.track_path)?;
+        super::bay_sweep(track, s, &options)
+    }
+}
+
+/// The outcome of a run (fast or reference) in interface units.
+fn outcome(s: &Scenario, result: &SimResult, prepared: &Prepared, labels: [&str; 4]) -> Outcome {
+    let series = &result.series;
+    let irregularity_raw_mm = match &prepared.weld {
+        Some((p, deepest_mm)) => {
+            let anchor_m = prepared.placed.weld_anchor_m.unwrap_or(0.0);
+            series
+                .x_m
+                .iter()
+                .map(|&x| p.r_at_mm(deepest_mm + m_to_mm(x - anchor_m)))
+                .collect()
+        }
+        None => vec![0.0; series.len()],
+    };
+    let assessment = prepared.weld.as_ref().map(|(p, _)| match s.assess(p) {
+        Ok(a) => AssessmentOutcome::Assessed(Box::new(a)),
+        Err(e) => AssessmentOutcome::NotAssessed {
+            field: e.field(),
+            reason: e.to_string(),
+        },
+    });
+    Outcome {
+        summary: Summary::new(result, labels, s.speed_kmh, prepared.placed),
+        series: Series {
+            x_m: series.x_m.clone(),
+            t_s: series.t_s.clone(),
+            force_kn: series.force_kn(),
+            wheel_mm: series.wheel_mm(),
+            rail_mm: series.rail_mm(),
+            irregularity_mm: series.irregularity_mm(),
+            irregularity_raw_mm,
+        },
+        assessment,
+    }
+}
+
+/// Runs the scenario on the FE reference ([`crate::reference`]) over the
+/// track of `set` (causal tracks only; a hysteretic one is refused with the
+/// reason), with the same layout, vehicle and filter as the fast model.
+pub fn run_reference(
+    set: &CoefficientSet,
+    s: &Scenario,
+    options: &crate::reference::ReferenceOptions,
+) -> Result<Outcome, ScenarioError> {
+    let prepared = s.prepare(set.track.sleeper_spacing_m)?;
+    let result = crate::reference::simulate_reference(&set.track, &prepared.run, options).map_err(
+        |e| match e {
+            crate::reference::ReferenceError::Run(e) => sim_error(e),
+            e => ScenarioError::Reference {
+                message: e.to_string(),
+            },
+        },
+    )?;
+    let calc = Calculator::new(set.clone());
+    let fe = Scenario {
+        run: RunOptions {
+            model: Model::Fe,
+            ..s.run
+        },
+        ..s.clone()
+    };
+    let labels = calc.labels(&fe);
+    Ok(outcome(
+        &fe,
+        &result,
+        &prepared,
+        [&labels[0], &labels[1], &labels[2], &labels[3]],
+    ))
+}
+
+/// Computes the receptances of a custom track at the shipped sets' sections
+/// and lines and fits them with the core's default options (vector fitting,
+/// automatic order), as `wheelrail fit` does. Takes about a second natively;
+/// the page runs it in a Web Worker. `sections` and `fmax_hz` override the
+/// defaults (every 4 cm, 2.5 kHz).
+pub fn fit_custom_track(
+    track: &CustomTrack,
+    sections: Option<usize>,
+    fmax_hz: Option<f64>,
+) -> Result<CoefficientSet, ScenarioError> {
+    let track = track.to_track()?;
+    let defaults = GenerateOptions::default();
+    if let Some(f) = fmax_hz {
+        Field::new("fit_options.fmax_hz", "highest fitted frequency", "Hz").positive(f)?;
+    }
+    let options = GenerateOptions {
+        sections,
+        fmax_hz: fmax_hz.unwrap_or(defaults.fmax_hz),
+        ..defaults
+    };
+    generate(&track, &options).map_err(ScenarioError::coefficients)
+}

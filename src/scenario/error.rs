@@ -1,0 +1,174 @@
+//! The scenario's error type: every variant names the interface field it
+//! concerns ([`ScenarioError::field`], the JSON path in a scenario file) and
+//! speaks in the interface's units.
+
+use crate::assess::AssessError;
+use crate::coefficients::CoefficientError;
+use crate::input::InputError;
+use crate::irregularity::{CsvError, IrregularityError};
+use crate::simulate::moving::SimError;
+use crate::track::custom::CustomTrackError;
+
+/// Why a scenario cannot be run as given.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ScenarioError {
+    /// A number out of range or missing, in its interface unit
+    /// (`speed 0 km/h: must be > 0`).
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// The scenario document could not be read.
+    #[error("scenario: at {path}: {message}")]
+    Json {
+        /// JSON path of the problem (`.` for the whole document).
+        path: String,
+        /// The parser's message.
+        message: String,
+    },
+    /// The document is of another schema version.
+    #[error("scenario: schema_version {found} is not supported (this build reads {expected})")]
+    SchemaVersion {
+        /// Found.
+        found: u32,
+        /// Read by this build.
+        expected: u32,
+    },
+    /// No shipped coefficient set of that name.
+    #[error("track {id:?}: not a shipped coefficient set; the shipped sets are {known}")]
+    UnknownTrack {
+        /// The name asked for.
+        id: String,
+        /// The shipped names.
+        known: String,
+    },
+    /// A custom track is asked for without its parameters.
+    #[error("track \"custom\": the custom_track parameters are missing")]
+    MissingCustomTrack,
+    /// The custom track's parameters are invalid.
+    #[error(transparent)]
+    CustomTrack(#[from] CustomTrackError),
+    /// The coefficient set could not be read or fitted.
+    #[error("track: {message}")]
+    CoefficientSet {
+        /// The core's message.
+        message: String,
+    },
+    /// The track ODE form cannot be built from this coefficient set.
+    #[error("track ODE form {path}: {source}")]
+    TrackPath {
+        /// `"common-pole"` or `"paper"`.
+        path: &'static str,
+        /// Why.
+        source: SimError,
+    },
+    /// The weld profile is invalid (the samples, or a filter of them).
+    #[error("weld profile: {source}")]
+    Profile {
+        /// Interface field (`"weld"`, `"contact_filter.radius_mm"`).
+        field: String,
+        /// Why.
+        source: IrregularityError,
+    },
+    /// The weld profile's file could not be read.
+    #[error("weld file {file}: {message}")]
+    ProfileFile {
+        /// The file as named in the scenario.
+        file: String,
+        /// Why.
+        message: String,
+    },
+    /// The weld profile's CSV text could not be read.
+    #[error("weld file {file}: {source}")]
+    ProfileCsv {
+        /// The file as named.
+        file: String,
+        /// Why.
+        source: CsvError,
+    },
+    /// The weld gives neither samples nor a file, or both.
+    #[error("weld: {reason}")]
+    ProfileSource {
+        /// What is wrong.
+        reason: &'static str,
+    },
+    /// The irregularity does not fit the run (it starts inside the run-in,
+    /// or the run is too short).
+    #[error("{field}: {source}")]
+    Layout {
+        /// Interface field (`"weld.position_fraction_of_bay"`, `"run.length_m"`).
+        field: &'static str,
+        /// The core's reason.
+        source: SimError,
+    },
+    /// The run itself failed (a numerical failure, an integrator limit).
+    #[error("simulation: {0}")]
+    Simulation(SimError),
+    /// The FE reference refused or failed.
+    #[error("finite-element reference: {message}")]
+    Reference {
+        /// The reference's message.
+        message: String,
+    },
+    /// The acceptance criteria are invalid.
+    #[error("acceptance criteria, {field}: {source}")]
+    Criteria {
+        /// Interface field (`"assessment.criteria.bands.bands[1].from_kmh"`).
+        field: String,
+        /// Why.
+        source: AssessError,
+    },
+    /// One run of a sweep failed.
+    #[error("{field}: {source}")]
+    Sweep {
+        /// Interface field of the swept value (`"speeds_kmh[3]"`).
+        field: String,
+        /// Why that run failed.
+        source: Box<ScenarioError>,
+    },
+    /// Not available on this front end (e.g. a file in the browser).
+    #[error("{field}: {reason}")]
+    Unsupported {
+        /// Interface field.
+        field: &'static str,
+        /// Why.
+        reason: &'static str,
+    },
+}
+
+impl ScenarioError {
+    /// The interface field this error concerns: a JSON path in the scenario
+    /// (`"speed_kmh"`, `"vehicle.wheel_load_kn"`, `"weld"`,
+    /// `"custom_track.pad_stiffness_kn_per_mm"`, …).
+    pub fn field(&self) -> String {
+        use ScenarioError as E;
+        match self {
+            E::Input(e) => e.field().to_string(),
+            E::Json { path, .. } => {
+                if path == "." || path.is_empty() {
+                    "scenario".into()
+                } else {
+                    path.clone()
+                }
+            }
+            E::SchemaVersion { .. } => "schema_version".into(),
+            E::UnknownTrack { .. } | E::CoefficientSet { .. } => "track".into(),
+            E::MissingCustomTrack => "custom_track".into(),
+            E::CustomTrack(e) => e.field(),
+            E::TrackPath { .. } => "track_path".into(),
+            E::Profile { field, .. } => field.clone(),
+            E::ProfileFile { .. } | E::ProfileCsv { .. } => "weld.file".into(),
+            E::ProfileSource { .. } => "weld".into(),
+            E::Layout { field, .. } => (*field).into(),
+            E::Simulation(_) => "run".into(),
+            E::Reference { .. } => "run.model".into(),
+            E::Criteria { field, .. } => field.clone(),
+            E::Sweep { field, .. } => field.clone(),
+            E::Unsupported { field, .. } => (*field).into(),
+        }
+    }
+
+    pub(crate) fn coefficients(e: CoefficientError) -> Self {
+        ScenarioError::CoefficientSet {
+            message: e.to_string(),
+        }
+    }
+}

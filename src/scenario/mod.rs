@@ -1,0 +1,606 @@
+//! One calculator for every front end: a [`Scenario`] (plain serde data in
+//! interface units) describes a case completely — the track or fit, the
+//! vehicle, the weld profile and its placement, a wheel flat, the contact
+//! filter, the run and the assessment criteria — and a [`Calculator`] turns
+//! it into an [`Outcome`] (summary, series, assessment). The CLI
+//! (`wheelrail simulate --scenario`), the browser page (through the thin wasm
+//! binding), the bay sweep of `wheelrail assess` and the accuracy table of
+//! `wheelrail validate` all run the same scenario through the same code, so
+//! they share one set of defaults, one output and one set of error messages.
+//!
+//! **The documented default** ([`Scenario::default`]) is the paper's weld
+//! case (Correa et al. 2012, Sect. 5): W = 100 kN, m_w = 600 kg,
+//! C_H = 93.7 GN/m^1.5, the weld's deepest point 10 cm before a sleeper, the
+//! 25 mm moving average; at 80 km/h on the Table 1 track
+//! (`correa2012-table1`), over 6 m from a sleeper. A weld profile or a flat
+//! is added to it.
+//!
+//! **Layout of a run along the track** (x = 0 over a sleeper, sleepers at
+//! k·L): the wheel starts from static equilibrium at x = 0; the weld's
+//! deepest point (after the contact filter) sits at x = (3 + f_w)·L and a
+//! flat's leading edge first meets the rail at x = (3 + f_f)·L, with f the
+//! fraction of the bay after a sleeper ([`IRREGULARITY_BAY`] = 3, after the
+//! model's 2-bay run-in).
+//!
+//! **Units.** Interface units in every field name (km/h, kN, kg, mm,
+//! GN/m^1.5, m for positions along the track), SI inside the core.
+//! Displacements positive down; r positive = dip (paper, Eq. 7).
+//!
+//! ```
+//! use wheelrail::coefficients::CoefficientSet;
+//! use wheelrail::scenario::{Calculator, FlatInput, Scenario};
+//! let set = CoefficientSet::from_json(include_str!("../../data/fits/pieringer2008.json")).unwrap();
+//! let mut calc = Calculator::new(set);
+//! // The paper's flat (Fig. 8: 0.9 mm × 100 mm) met over a sleeper at 100 km/h.
+//! let scenario = Scenario {
+//!     track: "pieringer2008".into(),
+//!     speed_kmh: 100.0,
+//!     flat: Some(FlatInput { depth_mm: 0.9, length_mm: 100.0, ..FlatInput::default() }),
+//!     ..Scenario::default()
+//! };
+//! let out = calc.run(&scenario).unwrap();
+//! assert!(out.summary.max_force_kn > 1.5 * out.summary.static_force_kn);
+//! // Errors name the field and speak in its unit.
+//! let bad = Scenario { speed_kmh: 0.0, ..scenario };
+//! let e = calc.run(&bad).unwrap_err();
+//! assert_eq!(e.field(), "speed_kmh");
+//! assert_eq!(e.to_string(), "speed 0 km/h: must be > 0");
+//! ```
+
+mod engine;
+mod error;
+pub mod legacy;
+mod outcome;
+mod sweep;
+pub mod view;
+
+pub use engine::{Calculator, fit_custom_track, run_reference};
+pub use error::ScenarioError;
+pub use outcome::{AssessmentOutcome, ContactLossOut, Outcome, SERIES_COLUMNS, Series, Summary};
+pub use sweep::{BaySweep, BaySweepOptions, DEFAULT_BAY_POSITIONS, MIN_BAY_POSITIONS, bay_sweep};
+
+use crate::assess::Criteria;
+use crate::coefficients::SHIPPED_SETS;
+use crate::contact::PAPER_C_H_GN_PER_M15;
+use crate::input::{Field, nullable_f64};
+use crate::irregularity::{ContactFilter, CsvOptions, MeasuredProfile, parse_profile_csv};
+use crate::track::custom::CustomTrack;
+use serde::{Deserialize, Serialize};
+
+/// The schema version of scenario documents (files, links, saved state).
+pub const SCENARIO_SCHEMA_VERSION: u32 = 1;
+
+/// The bay (counted from x = 0, over a sleeper) in which the irregularity
+/// sits: after the model's 2-bay run-in and one more bay for a profile's
+/// lead-in.
+pub const IRREGULARITY_BAY: u32 = 3;
+
+/// Default distance of the weld's deepest point before the next sleeper, m
+/// (the paper's weld case, Sect. 5: "10 cm before a sleeper").
+pub const DEFAULT_WELD_BEFORE_SLEEPER_M: f64 = 0.1;
+
+/// Default speed, km/h.
+pub const DEFAULT_SPEED_KMH: f64 = 80.0;
+
+/// Default track: the coefficient set of the paper's Table 1 track.
+pub const DEFAULT_TRACK: &str = "correa2012-table1";
+
+/// Default distance rolled, m (10 bays of 0.6 m).
+pub const DEFAULT_LENGTH_M: f64 = 6.0;
+
+/// Default output step, mm.
+pub const DEFAULT_OUTPUT_STEP_MM: f64 = 1.0;
+
+/// Which track ODE form the fast model uses.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TrackPath {
+    /// `"common-pole"`: common poles, residues split √r on both sides (the
+    /// exact modal moving-load model; closest to the FE reference).
+    #[default]
+    CommonPole,
+    /// `"paper"`: the paper's canonical form per section (Eqs. 4a–4b), a_i
+    /// and c_i interpolated linearly; needs a common-pole set of moderate
+    /// order (`<track>-canonical` where one ships).
+    Paper,
+}
+
+impl TrackPath {
+    /// `"common-pole"` or `"paper"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            TrackPath::CommonPole => "common-pole",
+            TrackPath::Paper => "paper",
+        }
+    }
+}
+
+/// Which model integrates the run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Model {
+    /// The fitted track ODEs (fast).
+    #[default]
+    Fast,
+    /// The finite-element track (the reference; causal tracks only, native
+    /// [`run_reference`]).
+    Fe,
+}
+
+/// The wheel (Eqs. 6–7), in interface units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct VehicleInput {
+    /// Static wheel load W, kN (default 100).
+    #[serde(deserialize_with = "nullable_f64")]
+    pub wheel_load_kn: f64,
+    /// Unsprung mass m_w, kg (default 600).
+    #[serde(deserialize_with = "nullable_f64")]
+    pub unsprung_mass_kg: f64,
+    /// Hertz constant C_H, GN/m^1.5 (default 93.7).
+    #[serde(deserialize_with = "nullable_f64")]
+    pub hertz_gn_per_m15: f64,
+}
+
+impl Default for VehicleInput {
+    /// The paper's: W = 100 kN, m_w = 600 kg, C_H = 93.7 GN/m^1.5.
+    fn default() -> Self {
+        Self {
+            wheel_load_kn: 100.0,
+            unsprung_mass_kg: 600.0,
+            hertz_gn_per_m15: PAPER_C_H_GN_PER_M15,
+        }
+    }
+}
+
+/// A weld profile and where it sits in the bay. The samples are given
+/// inline (`x_mm`, `r_mm`, r positive = dip), or, in a scenario file read by
+/// the CLI, as a CSV `file` (relative to the scenario file) read with `csv`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct WeldInput {
+    /// What the profile is (a file name, a weld ID); shown in reports.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Sample positions, mm, strictly increasing.
+    pub x_mm: Vec<f64>,
+    /// Sample values, mm, positive = dip.
+    pub r_mm: Vec<f64>,
+    /// A CSV file to read the samples from instead (CLI only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// How to read `file` (units, sign).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub csv: Option<CsvOptions>,
+    /// Where the deepest point (of the filtered profile) sits, as a fraction
+    /// of the sleeper spacing after a sleeper, in [0, 1); `null` = 10 cm
+    /// before the next sleeper ([`DEFAULT_WELD_BEFORE_SLEEPER_M`]).
+    pub position_fraction_of_bay: Option<f64>,
+}
+
+impl WeldInput {
+    /// A weld of inline samples at the default position.
+    pub fn inline(profile: &MeasuredProfile) -> Self {
+        Self {
+            x_mm: profile.x_mm().to_vec(),
+            r_mm: profile.r_mm().to_vec(),
+            ..Self::default()
+        }
+    }
+
+    /// The samples, validated (the file must have been read, see
+    /// [`Scenario::read_files`]).
+    pub fn profile(&self) -> Result<MeasuredProfile, ScenarioError> {
+        if self.file.is_some() {
+            return Err(ScenarioError::Unsupported {
+                field: "weld.file",
+                reason: "this front end takes the profile inline (x_mm, r_mm)",
+            });
+        }
+        if self.x_mm.is_empty() && self.r_mm.is_empty() {
+            return Err(ScenarioError::ProfileSource {
+                reason: "no samples: give x_mm and r_mm (mm, r positive = dip), or a file",
+            });
+        }
+        MeasuredProfile::new(self.x_mm.clone(), self.r_mm.clone()).map_err(|source| {
+            ScenarioError::Profile {
+                field: "weld".into(),
+                source,
+            }
+        })
+    }
+
+    /// The position in the bay for a spacing of `bay_m`: as given, or 10 cm
+    /// before the next sleeper.
+    pub fn fraction_of_bay(&self, bay_m: f64) -> f64 {
+        self.position_fraction_of_bay
+            .unwrap_or(1.0 - DEFAULT_WELD_BEFORE_SLEEPER_M / bay_m)
+    }
+}
+
+/// A wheel flat (Eq. 8), in interface units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FlatInput {
+    /// Depth d, mm (≥ 0).
+    #[serde(deserialize_with = "nullable_f64")]
+    pub depth_mm: f64,
+    /// Length l, mm (> 0).
+    #[serde(deserialize_with = "nullable_f64")]
+    pub length_mm: f64,
+    /// Where its leading edge first meets the rail, as a fraction of the
+    /// sleeper spacing after a sleeper, in [0, 1) (default 0: over a
+    /// sleeper).
+    #[serde(deserialize_with = "nullable_f64")]
+    pub position_fraction_of_bay: f64,
+    /// Wheel radius R, mm: the flat then recurs every 2πR; `null` = met once.
+    pub wheel_radius_mm: Option<f64>,
+}
+
+impl Default for FlatInput {
+    /// The paper's Fig. 6 flat, 2 mm × 150 mm, met once over a sleeper.
+    fn default() -> Self {
+        Self {
+            depth_mm: 2.0,
+            length_mm: 150.0,
+            position_fraction_of_bay: 0.0,
+            wheel_radius_mm: None,
+        }
+    }
+}
+
+/// The run's extent and output.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RunOptions {
+    /// Distance rolled from x = 0 (over a sleeper), m (default 6).
+    #[serde(deserialize_with = "nullable_f64")]
+    pub length_m: f64,
+    /// Output step, mm (default 1).
+    #[serde(deserialize_with = "nullable_f64")]
+    pub output_step_mm: f64,
+    /// The fast model or the FE reference.
+    pub model: Model,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self {
+            length_m: DEFAULT_LENGTH_M,
+            output_step_mm: DEFAULT_OUTPUT_STEP_MM,
+            model: Model::Fast,
+        }
+    }
+}
+
+/// What the geometry assessment of the weld uses.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AssessmentInput {
+    /// Tolerance bands and gradient limits; `null` = the shipped ones
+    /// (`data/bands/`).
+    pub criteria: Option<Criteria>,
+    /// Weld centre in profile x, mm, where the straightedge is centred;
+    /// `null` = the middle of the profile.
+    pub weld_x_mm: Option<f64>,
+}
+
+/// A complete case, in interface units. See the module docs for the
+/// defaults and the layout along the track.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Scenario {
+    /// [`SCENARIO_SCHEMA_VERSION`].
+    pub schema_version: u32,
+    /// The shipped coefficient set (`correa2012-table1`, `pieringer2008`,
+    /// …, see [`SHIPPED_SETS`]), or `"custom"` with `custom_track`.
+    pub track: String,
+    /// The parameters of a custom track (when `track` is `"custom"`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub custom_track: Option<CustomTrack>,
+    /// A coefficient-set file to use instead of a shipped set (CLI only;
+    /// relative to the scenario file).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fit_file: Option<String>,
+    /// Track ODE form of the fast model.
+    pub track_path: TrackPath,
+    /// Speed V, km/h.
+    #[serde(deserialize_with = "nullable_f64")]
+    pub speed_kmh: f64,
+    /// The wheel.
+    pub vehicle: VehicleInput,
+    /// A weld profile; `null` = smooth rail.
+    pub weld: Option<WeldInput>,
+    /// A wheel flat; `null` = none.
+    pub flat: Option<FlatInput>,
+    /// What the wheel sees of the weld profile.
+    pub contact_filter: ContactFilter,
+    /// Extent and output of the run.
+    pub run: RunOptions,
+    /// The geometry assessment's criteria.
+    pub assessment: AssessmentInput,
+}
+
+impl Default for Scenario {
+    /// The paper's weld case without a weld (see the module docs).
+    fn default() -> Self {
+        Self {
+            schema_version: SCENARIO_SCHEMA_VERSION,
+            track: DEFAULT_TRACK.into(),
+            custom_track: None,
+            fit_file: None,
+            track_path: TrackPath::CommonPole,
+            speed_kmh: DEFAULT_SPEED_KMH,
+            vehicle: VehicleInput::default(),
+            weld: None,
+            flat: None,
+            contact_filter: ContactFilter::default(),
+            run: RunOptions::default(),
+            assessment: AssessmentInput::default(),
+        }
+    }
+}
+
+pub(crate) const SPEED: Field = Field::new("speed_kmh", "speed", "km/h");
+pub(crate) const WHEEL_LOAD: Field = Field::new("vehicle.wheel_load_kn", "wheel load W", "kN");
+pub(crate) const UNSPRUNG: Field =
+    Field::new("vehicle.unsprung_mass_kg", "unsprung mass m_w", "kg");
+pub(crate) const HERTZ: Field = Field::new(
+    "vehicle.hertz_gn_per_m15",
+    "Hertz constant C_H",
+    "GN/m^1.5",
+);
+pub(crate) const WELD_POSITION: Field = Field::new(
+    "weld.position_fraction_of_bay",
+    "weld position",
+    "of the bay",
+);
+pub(crate) const FILTER_LENGTH: Field = Field::new(
+    "contact_filter.length_mm",
+    "moving-average length",
+    "mm",
+);
+pub(crate) const FILTER_RADIUS: Field = Field::new(
+    "contact_filter.radius_mm",
+    "rolling-circle wheel radius R",
+    "mm",
+);
+pub(crate) const FLAT_DEPTH: Field = Field::new("flat.depth_mm", "flat depth d", "mm");
+pub(crate) const FLAT_LENGTH: Field = Field::new("flat.length_mm", "flat length l", "mm");
+pub(crate) const FLAT_POSITION: Field = Field::new(
+    "flat.position_fraction_of_bay",
+    "flat position",
+    "of the bay",
+);
+pub(crate) const FLAT_RADIUS: Field = Field::new("flat.wheel_radius_mm", "wheel radius R", "mm");
+pub(crate) const LENGTH: Field = Field::new("run.length_m", "distance rolled", "m");
+pub(crate) const OUTPUT_STEP: Field = Field::new("run.output_step_mm", "output step", "mm");
+pub(crate) const WELD_X: Field = Field::new(
+    "assessment.weld_x_mm",
+    "straightedge centre",
+    "mm",
+);
+
+impl Scenario {
+    /// Reads a scenario document (JSON); errors give the JSON path, and a
+    /// document of another schema version is refused.
+    pub fn from_json(text: &str) -> Result<Self, ScenarioError> {
+        #[derive(Deserialize)]
+        struct Version {
+            #[serde(default = "current")]
+            schema_version: u32,
+        }
+        fn current() -> u32 {
+            SCENARIO_SCHEMA_VERSION
+        }
+        let v: Version = serde_json::from_str(text).map_err(|e| ScenarioError::Json {
+            path: ".".into(),
+            message: e.to_string(),
+        })?;
+        if v.schema_version != SCENARIO_SCHEMA_VERSION {
+            return Err(ScenarioError::SchemaVersion {
+                found: v.schema_version,
+                expected: SCENARIO_SCHEMA_VERSION,
+            });
+        }
+        let de = &mut serde_json::Deserializer::from_str(text);
+        serde_path_to_error::deserialize(de).map_err(|e| ScenarioError::Json {
+            path: e.path().to_string(),
+            message: e.into_inner().to_string(),
+        })
+    }
+
+    /// The document, pretty-printed JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// The coefficient set this scenario runs on: `track`, except on the
+    /// paper's path, which takes `<track>-canonical` where one ships (a
+    /// common-pole set of moderate order whose canonical form double
+    /// precision holds; README, "Limits found"). `None` for a custom track.
+    pub fn coefficient_set_name(&self) -> Result<Option<String>, ScenarioError> {
+        if self.track == "custom" {
+            return Ok(None);
+        }
+        let known = SHIPPED_SETS.contains(&self.track.as_str());
+        if !known && self.fit_file.is_none() {
+            return Err(ScenarioError::UnknownTrack {
+                id: self.track.clone(),
+                known: SHIPPED_SETS.join(", "),
+            });
+        }
+        let canonical = format!("{}-canonical", self.track);
+        Ok(Some(
+            if self.track_path == TrackPath::Paper && SHIPPED_SETS.contains(&canonical.as_str()) {
+                canonical
+            } else {
+                self.track.clone()
+            },
+        ))
+    }
+
+    /// Reads a weld `file` into inline samples with `read` (given the file
+    /// name as written, returns its text), keeping the file name as the
+    /// weld's `name`. The CLI passes a reader relative to the scenario file.
+    pub fn read_files(
+        &mut self,
+        read: impl Fn(&str) -> Result<String, String>,
+    ) -> Result<(), ScenarioError> {
+        let Some(weld) = &mut self.weld else {
+            return Ok(());
+        };
+        let Some(file) = weld.file.take() else {
+            return Ok(());
+        };
+        if !(weld.x_mm.is_empty() && weld.r_mm.is_empty()) {
+            return Err(ScenarioError::ProfileSource {
+                reason: "give either the samples (x_mm, r_mm) or a file, not both",
+            });
+        }
+        let text = read(&file).map_err(|message| ScenarioError::ProfileFile {
+            file: file.clone(),
+            message,
+        })?;
+        let options = weld.csv.take().unwrap_or_default();
+        let p = parse_profile_csv(&text, &options).map_err(|source| ScenarioError::ProfileCsv {
+            file: file.clone(),
+            source,
+        })?;
+        weld.x_mm = p.x_mm().to_vec();
+        weld.r_mm = p.r_mm().to_vec();
+        if weld.name.is_none() {
+            let base = std::path::Path::new(&file)
+                .file_name()
+                .map_or(file.clone(), |n| n.to_string_lossy().into_owned());
+            weld.name = Some(base);
+        }
+        Ok(())
+    }
+
+    /// Checks every number in its interface unit (see the field docs);
+    /// the first problem found is returned, naming its field.
+    pub fn check(&self) -> Result<(), ScenarioError> {
+        if self.schema_version != SCENARIO_SCHEMA_VERSION {
+            return Err(ScenarioError::SchemaVersion {
+                found: self.schema_version,
+                expected: SCENARIO_SCHEMA_VERSION,
+            });
+        }
+        SPEED.positive(self.speed_kmh)?;
+        WHEEL_LOAD.positive(self.vehicle.wheel_load_kn)?;
+        UNSPRUNG.positive(self.vehicle.unsprung_mass_kg)?;
+        HERTZ.positive(self.vehicle.hertz_gn_per_m15)?;
+        if let Some(w) = &self.weld {
+            if let Some(f) = w.position_fraction_of_bay {
+                WELD_POSITION.fraction(f)?;
+            }
+        }
+        match self.contact_filter {
+            ContactFilter::None => {}
+            ContactFilter::MovingAverage { length_mm } => {
+                FILTER_LENGTH.positive(length_mm)?;
+            }
+            ContactFilter::RollingCircle { radius_mm } => {
+                FILTER_RADIUS.positive(radius_mm)?;
+            }
+        }
+        if let Some(f) = &self.flat {
+            FLAT_DEPTH.non_negative(f.depth_mm)?;
+            FLAT_LENGTH.positive(f.length_mm)?;
+            FLAT_POSITION.fraction(f.position_fraction_of_bay)?;
+            if let Some(r) = f.wheel_radius_mm {
+                FLAT_RADIUS.positive(r)?;
+                if 2.0 * std::f64::consts::PI * r <= f.length_mm {
+                    return Err(FLAT_RADIUS
+                        .out_of_range(r, "the circumference 2πR must exceed the flat's length")
+                        .into());
+                }
+            }
+        }
+        LENGTH.positive(self.run.length_m)?;
+        OUTPUT_STEP.positive(self.run.output_step_mm)?;
+        let points = (self.run.length_m * 1e3 / self.run.output_step_mm).floor() + 1.0;
+        let max = crate::simulate::moving::MAX_OUTPUT_POINTS;
+        if points > max as f64 {
+            return Err(OUTPUT_STEP
+                .out_of_range(
+                    self.run.output_step_mm,
+                    &format!(
+                        "gives {points} output samples over {} m, at most {max}: take a longer step",
+                        self.run.length_m
+                    ),
+                )
+                .into());
+        }
+        if let Some(x) = self.assessment.weld_x_mm {
+            WELD_X.check(x, |_| true, "")?;
+        }
+        if let Some(c) = &self.assessment.criteria {
+            engine::check_criteria(c)?;
+        }
+        if self.track == "custom" {
+            self.custom_track
+                .as_ref()
+                .ok_or(ScenarioError::MissingCustomTrack)?
+                .validate()?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_is_the_papers_weld_case() {
+        let s = Scenario::default();
+        assert_eq!(s.vehicle.wheel_load_kn, 100.0);
+        assert_eq!(s.vehicle.unsprung_mass_kg, 600.0);
+        assert_eq!(s.vehicle.hertz_gn_per_m15, 93.7);
+        assert_eq!(
+            s.contact_filter,
+            ContactFilter::MovingAverage { length_mm: 25.0 }
+        );
+        // 10 cm before a sleeper: 5/6 of a 0.6 m bay, 0.55/0.65 of a 0.65 m one.
+        let w = WeldInput::default();
+        assert!((w.fraction_of_bay(0.6) - 5.0 / 6.0).abs() < 1e-15);
+        assert!((w.fraction_of_bay(0.65) - 0.55 / 0.65).abs() < 1e-15);
+    }
+
+    #[test]
+    fn an_empty_document_is_the_default_and_round_trips() {
+        assert_eq!(Scenario::from_json("{}").unwrap(), Scenario::default());
+        let s = Scenario::default();
+        assert_eq!(Scenario::from_json(&s.to_json()).unwrap(), s);
+    }
+
+    #[test]
+    fn documents_are_refused_with_their_json_path() {
+        let e = Scenario::from_json(r#"{"vehicle": {"wheel_load": 90}}"#).unwrap_err();
+        assert_eq!(e.field(), "vehicle");
+        assert!(e.to_string().contains("wheel_load"), "{e}");
+        let e = Scenario::from_json(r#"{"schema_version": 7}"#).unwrap_err();
+        assert_eq!(e.field(), "schema_version");
+        // An empty field (null) is "enter a number" in its own unit.
+        let s = Scenario::from_json(r#"{"speed_kmh": null}"#).unwrap();
+        assert_eq!(s.check().unwrap_err().to_string(), "speed (km/h): enter a number");
+    }
+
+    #[test]
+    fn the_paper_path_takes_the_canonical_set_where_one_ships() {
+        let mut s = Scenario {
+            track_path: TrackPath::Paper,
+            ..Scenario::default()
+        };
+        assert_eq!(
+            s.coefficient_set_name().unwrap().unwrap(),
+            "correa2012-table1-canonical"
+        );
+        s.track = "pieringer2008".into();
+        assert_eq!(s.coefficient_set_name().unwrap().unwrap(), "pieringer2008");
+        s.track = "nowhere".into();
+        assert_eq!(s.coefficient_set_name().unwrap_err().field(), "track");
+    }
+}

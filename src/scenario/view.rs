@@ -1,0 +1,350 @@
+//! What the page draws besides a run: the weld profile as entered and as the
+//! wheel sees it (with the assessment's marks), and the fit view of a
+//! coefficient set. Plain data with a chart builder each; the wasm binding
+//! only hands them a canvas.
+
+use super::ScenarioError;
+use crate::assess::Assessment;
+use crate::coefficients::CoefficientSet;
+use crate::irregularity::{ContactFilter, Irregularity, MeasuredProfile, Placement, Weld, WeldAnchor};
+use crate::plot;
+use crate::track::receptance::{ReceptanceProblem, logspace, periodic};
+use serde::Serialize;
+
+/// Most points of the filtered-profile curve.
+pub const PROFILE_VIEW_POINTS: usize = 2000;
+
+/// `1`, `0.25`, `460` (at most two decimals, no trailing zeros).
+pub fn short_num(x: f64) -> String {
+    let s = format!("{x:.2}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// A line drawn over the profile chart (the straightedge, its reading, the
+/// largest gradient): points in the chart's units (x mm, r mm dip positive).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProfileMark {
+    /// Legend text.
+    pub label: String,
+    /// x, mm.
+    pub x: Vec<f64>,
+    /// r, mm (dip positive).
+    pub y: Vec<f64>,
+    /// Colour.
+    pub color: plotters::style::RGBColor,
+    /// Dashed.
+    pub dashed: bool,
+}
+
+/// A weld profile ready to draw: the samples, and the profile the wheel
+/// sees (chord removed, contact filter) in the profile's own x (mm).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProfileView {
+    /// The samples, x mm.
+    pub x_mm: Vec<f64>,
+    /// The samples, r mm (dip positive).
+    pub r_mm: Vec<f64>,
+    /// x of the filtered curve, mm.
+    pub filtered_x_mm: Vec<f64>,
+    /// The filtered, detrended r, mm (dip positive).
+    pub filtered_r_mm: Vec<f64>,
+    /// Profile x of the deepest filtered point (what the weld position
+    /// places), mm.
+    pub deepest_x_mm: f64,
+    /// Legend text of the filtered curve.
+    pub filter_label: String,
+    /// Marks of the last assessment ([`ProfileView::mark`]).
+    pub marks: Vec<ProfileMark>,
+}
+
+fn filter_label(filter: ContactFilter) -> String {
+    match filter {
+        ContactFilter::MovingAverage { length_mm } if length_mm > 0.0 => {
+            format!("as the wheel sees it ({} mm filter)", short_num(length_mm))
+        }
+        ContactFilter::MovingAverage { .. } | ContactFilter::None => {
+            "as the wheel sees it (chord removed, no filter)".into()
+        }
+        ContactFilter::RollingCircle { radius_mm } => format!(
+            "as the wheel sees it (rolling circle, R = {} mm)",
+            short_num(radius_mm)
+        ),
+    }
+}
+
+impl ProfileView {
+    /// Validates the samples and filters them exactly as a run does
+    /// (the core's weld preparation, sampled on its 1 mm grid, at most
+    /// [`PROFILE_VIEW_POINTS`] points).
+    pub fn new(profile: &MeasuredProfile, filter: ContactFilter) -> Result<Self, ScenarioError> {
+        let s = super::Scenario {
+            contact_filter: filter,
+            ..Default::default()
+        };
+        s.check()?;
+        let filter = match filter {
+            ContactFilter::MovingAverage { length_mm } if length_mm == 0.0 => ContactFilter::None,
+            f => f,
+        };
+        let profile_error = |source| ScenarioError::Profile {
+            field: match filter {
+                ContactFilter::RollingCircle { .. } => "contact_filter.radius_mm".into(),
+                _ => "weld".into(),
+            },
+            source,
+        };
+        let x = profile.x_mm();
+        let (first, last) = (x[0], x[x.len() - 1]);
+        let centre = 0.5 * (first + last);
+        // Anchored at its centre at x = 0 of a unit-spaced track: track x
+        // (m) = (profile x − centre)·1e-3.
+        let weld = Weld {
+            filter,
+            anchor: WeldAnchor::Centre,
+            ..Weld::new(
+                profile.clone(),
+                Placement::new(1.0, 0.0, 0, 0.0).map_err(profile_error)?,
+            )
+        };
+        let grid = weld.grid_step_mm;
+        let deepest = Weld {
+            anchor: WeldAnchor::DeepestPoint,
+            ..weld.clone()
+        }
+        .anchor_profile_x_mm()
+        .map_err(profile_error)?;
+        let rail = Irregularity::Weld(weld).prepare().map_err(profile_error)?;
+        let half = match filter {
+            ContactFilter::MovingAverage { length_mm } => 0.5 * length_mm,
+            _ => 0.0,
+        };
+        // The core's grid: aligned on the first sample, padded by the filter.
+        let pad = (half / grid).ceil() * grid;
+        let (lo, hi) = (first - pad, last + pad);
+        let n = (((hi - lo) / grid).round() as usize + 1).clamp(2, PROFILE_VIEW_POINTS);
+        let step = (hi - lo) / (n - 1) as f64;
+        let xs: Vec<f64> = (0..n).map(|i| lo + i as f64 * step).collect();
+        let rs: Vec<f64> = xs
+            .iter()
+            .map(|&u| rail.r_m((u - centre) * 1e-3) * 1e3)
+            .collect();
+        Ok(Self {
+            x_mm: x.to_vec(),
+            r_mm: profile.r_mm().to_vec(),
+            filtered_x_mm: xs,
+            filtered_r_mm: rs,
+            deepest_x_mm: deepest,
+            filter_label: filter_label(filter),
+            marks: Vec::new(),
+        })
+    }
+
+    /// Keeps the marks of assessment `a` (of this profile) to draw: the
+    /// straightedge between its feet, its reading, the largest gradient.
+    pub fn mark(&mut self, a: &Assessment) -> Result<(), ScenarioError> {
+        let profile = MeasuredProfile::new(self.x_mm.clone(), self.r_mm.clone()).map_err(
+            |source| ScenarioError::Profile {
+                field: "weld".into(),
+                source,
+            },
+        )?;
+        let se = &a.straightedge;
+        let [(x0, r0), (x1, r1)] = se.feet_mm(&profile);
+        // The straightedge in r (dip positive): the chord between its feet.
+        let chord = |x: f64| r0 + (x - x0) / (x1 - x0) * (r1 - r0);
+        let r_lo = self.r_mm.iter().copied().fold(f64::INFINITY, f64::min);
+        let r_hi = self.r_mm.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let xd = se.dip_low_x_mm;
+        self.marks = vec![
+            ProfileMark {
+                label: format!(
+                    "{} m straightedge (feet at x = {x0:.0}, {x1:.0} mm)",
+                    short_num(se.base_mm / 1000.0)
+                ),
+                x: vec![x0, x1],
+                y: vec![r0, r1],
+                color: plotters::style::RGBColor(60, 60, 60),
+                dashed: true,
+            },
+            ProfileMark {
+                label: format!(
+                    "straightedge reading {:+.3} mm (rail low) at x = {:.0} mm",
+                    se.dip_low_mm, xd
+                ),
+                x: vec![xd, xd],
+                y: vec![chord(xd), profile.r_at_mm(xd)],
+                color: plot::colors::RED,
+                dashed: false,
+            },
+            ProfileMark {
+                label: format!(
+                    "max gradient {:.2} mrad at x = {:.0} mm",
+                    a.gradient.max_abs_slope_mrad, a.gradient.x_mm
+                ),
+                x: vec![a.gradient.x_mm, a.gradient.x_mm],
+                y: vec![r_lo, r_hi],
+                color: plot::colors::GREEN,
+                dashed: true,
+            },
+        ];
+        Ok(())
+    }
+
+    /// The profile chart; `highlight` rings a sample (the one dragged),
+    /// `r_range_mm` fixes the r axis (held during a drag).
+    pub fn chart(
+        &self,
+        highlight: Option<usize>,
+        r_range_mm: Option<(f64, f64)>,
+    ) -> plot::LineChart<'_> {
+        let mut chart = plot::profile_chart(
+            &self.x_mm,
+            &self.r_mm,
+            &self.filtered_x_mm,
+            &self.filtered_r_mm,
+            &self.filter_label,
+            highlight,
+            r_range_mm,
+        );
+        chart.lines.extend(self.marks.iter().map(|m| plot::Line {
+            label: &m.label,
+            x: &m.x,
+            y: &m.y,
+            color: m.color,
+            width_css: 1.6,
+            dashed: m.dashed,
+        }));
+        chart
+    }
+}
+
+/// The fit view's data: exact and fitted |α| at the sleeper and at midspan
+/// on a log grid, and the set's stored errors there.
+#[derive(Debug, Clone, Serialize)]
+pub struct FitView {
+    /// The chart's title.
+    pub caption: String,
+    /// Frequencies, Hz (5 Hz to the top of the fit band, log-spaced).
+    pub freq_hz: Vec<f64>,
+    /// The curves: exact then fit, per section.
+    pub lines: Vec<FitViewLine>,
+    /// The sections drawn with their stored errors.
+    pub sections: Vec<FitViewSection>,
+}
+
+/// One curve of the [`FitView`].
+#[derive(Debug, Clone, Serialize)]
+pub struct FitViewLine {
+    /// Legend text.
+    pub label: String,
+    /// |α| at each frequency, m/N.
+    pub magnitude_m_per_n: Vec<f64>,
+    /// Drawn dashed (the fit) or solid (the exact receptance).
+    pub dashed: bool,
+    #[serde(skip)]
+    color: plotters::style::RGBColor,
+}
+
+/// A section of the [`FitView`] with the set's stored fit errors.
+#[derive(Debug, Clone, Serialize)]
+pub struct FitViewSection {
+    /// Position from the sleeper, m.
+    pub x_m: f64,
+    /// Weighted complex relative RMS error, %.
+    pub rms_relative_percent: Option<f64>,
+    /// RMS magnitude error, dB.
+    pub magnitude_rms_db: Option<f64>,
+    /// RMS phase error, degrees.
+    pub phase_rms_deg: Option<f64>,
+}
+
+impl FitView {
+    /// Evaluates the exact periodic receptance of the set's track and the
+    /// fitted model at the first and the last section.
+    pub fn of(set: &CoefficientSet) -> Result<Self, ScenarioError> {
+        let n = set.sections_x_m.len();
+        let picks = [0, n - 1];
+        let f_hi = set.band_hz[1].max(100.0);
+        let freq = logspace(5.0, f_hi, 240);
+        let exact = periodic(&ReceptanceProblem {
+            track: set.track.clone(),
+            positions_m: picks.iter().map(|&j| set.sections_x_m[j]).collect(),
+            freq_hz: freq.clone(),
+        })
+        .map_err(|e| ScenarioError::CoefficientSet {
+            message: e.to_string(),
+        })?;
+        let mut lines = Vec::new();
+        let mut sections = Vec::new();
+        for (k, &j) in picks.iter().enumerate() {
+            let x = set.sections_x_m[j];
+            let what = if j == 0 { "sleeper" } else { "midspan" };
+            let color = if k == 0 {
+                plot::colors::BLUE
+            } else {
+                plot::colors::ORANGE
+            };
+            let fit: Vec<f64> = freq
+                .iter()
+                .map(|&f| set.eval(j, f).map(|a| a.norm()))
+                .collect::<Result<_, _>>()
+                .map_err(ScenarioError::coefficients)?;
+            let errors = set.errors.get(j);
+            let overall = errors.and_then(|e| e.overall.as_ref());
+            let (mag_db, phase_deg) = (
+                overall.map(|o| o.mag_rms_db),
+                overall.map(|o| o.phase_rms_deg),
+            );
+            lines.push(FitViewLine {
+                label: format!("exact, {what} (x = {} m)", short_num(x)),
+                magnitude_m_per_n: exact.alpha[k].iter().map(|a| a.norm()).collect(),
+                dashed: false,
+                color,
+            });
+            lines.push(FitViewLine {
+                label: match (mag_db, phase_deg) {
+                    (Some(m), Some(p)) => {
+                        format!("fit, {what} (RMS |α| {m:.2} dB, phase {p:.1}°)")
+                    }
+                    _ => format!("fit, {what}"),
+                },
+                magnitude_m_per_n: fit,
+                dashed: true,
+                color,
+            });
+            sections.push(FitViewSection {
+                x_m: x,
+                rms_relative_percent: errors.map(|e| 100.0 * e.rms_relative),
+                magnitude_rms_db: mag_db,
+                phase_rms_deg: phase_deg,
+            });
+        }
+        Ok(Self {
+            caption: format!(
+                "Fit view: {} ({:?}, order {}, {} sections)",
+                set.track.id, set.method, set.order, n
+            ),
+            freq_hz: freq,
+            lines,
+            sections,
+        })
+    }
+
+    /// The chart to draw.
+    pub fn chart(&self) -> plot::ReceptanceChart<'_> {
+        plot::ReceptanceChart {
+            caption: self.caption.clone(),
+            freq_hz: &self.freq_hz,
+            lines: self
+                .lines
+                .iter()
+                .map(|l| plot::MagnitudeLine {
+                    label: l.label.clone(),
+                    magnitude_m_per_n: &l.magnitude_m_per_n,
+                    color: l.color,
+                    dashed: l.dashed,
+                })
+                .collect(),
+        }
+    }
+}
