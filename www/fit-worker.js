@@ -1,10 +1,11 @@
 // Fits a custom track off the main thread (issue #7): its own instance of the
 // wasm module computes the receptances and the vector fit, which take about a
 // second, while the page stays responsive. The page terminates this worker to
-// cancel a fit that an edit has made stale.
-import init, { fitCustomTrack } from '../pkg/wheelrail.js';
+// cancel a fit that an edit has made stale. Like the page, it calls the wasm
+// module only through calc.js.
+import { load, fitCustomTrack } from './calc.js';
 
-const ready = init();
+const ready = load();
 
 self.onmessage = async ({ data }) => {
   await ready;

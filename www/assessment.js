@@ -1,0 +1,179 @@
+// The assessment panel (issue #8): the weld's geometry against the acceptance
+// criteria (straightedge band, gradient limit), the run's dynamic figures, the
+// worst case over the bay (the core's bay sweep), the criteria editor, and the
+// printable one-page report.
+import { $, el, fmt, bump } from './util.js';
+import { state, set, subscribe } from './state.js';
+import { readSpeedKmh } from './inputs.js';
+import { version, shippedCriteria } from './calc.js';
+
+/** Delay of the bay sweep after a run, ms: it runs once the edits settle. */
+const BAY_DELAY_MS = 250;
+let bayTimer = 0;
+
+/** Assesses the profile of `view` (calc.js: profileChart) at the form's speed (the view then marks the figures). */
+export function assessOn(view) {
+  try {
+    set({ assessment: view.assess(readSpeedKmh(), state.criteria), assessmentError: null });
+  } catch (err) {
+    if (err instanceof WebAssembly.RuntimeError) throw err;
+    set({ assessment: null, assessmentError: { field: err.field, message: err.message } });
+  }
+}
+
+function setCell(id, text, ok) {
+  const cell = $(id);
+  cell.textContent = text;
+  if (ok !== undefined) {
+    cell.className = ok ? 'pass' : 'fail';
+  }
+}
+
+/** Fills the assessment panel from the last geometry assessment and the run's summary. */
+export function showAssessment(summary) {
+  const a = state.assessment;
+  $('err-assessment').textContent = '';
+  $('err-criteria').textContent = '';
+  const verdict = $('assess-verdict');
+  if (!a) {
+    for (const id of ['as-dip', 'as-peak', 'as-band', 'as-grad', 'as-grad-limit']) setCell(id, '—');
+    for (const id of ['as-dip-ok', 'as-peak-ok', 'as-grad-ok']) setCell(id, '');
+    verdict.textContent = '';
+    verdict.className = 'verdict';
+    const e = state.assessmentError;
+    if (e) {
+      const slot = String(e.field ?? '').startsWith('criteria') ? 'err-criteria' : 'err-assessment';
+      $(slot).textContent = e.message ?? String(e);
+      if (slot === 'err-criteria') {
+        $('criteria-details').open = true;
+        // "criteria.bands.bands[1].from_kmh" → the field with data-path "bands.bands.1.from_kmh".
+        const path = String(e.field).replace(/^criteria\./, '').replace(/\[(\d+)\]/g, '.$1');
+        for (const input of $('criteria-editor').querySelectorAll('[data-path]')) {
+          if (input.dataset.path === path) input.classList.add('invalid');
+        }
+      }
+    }
+  } else {
+    const se = a.straightedge;
+    const b = a.band;
+    const range = `${fmt(b.from_kmh, 0)}–${b.to_kmh == null ? '' : `${fmt(b.to_kmh, 0)} `}km/h`;
+    setCell('as-dip', `${se.dip_low_mm >= 0 ? '' : '−'}${fmt(Math.abs(se.dip_low_mm), 3)} mm`);
+    setCell('as-dip-ok', se.dip_low_mm >= b.dip_low_min_mm ? 'pass' : 'fail', se.dip_low_mm >= b.dip_low_min_mm);
+    setCell('as-peak', `+${fmt(se.peak_high_mm, 3)} mm`);
+    setCell('as-peak-ok', se.peak_high_mm <= b.peak_high_max_mm ? 'pass' : 'fail', se.peak_high_mm <= b.peak_high_max_mm);
+    setCell('as-band', `${b.dip_low_min_mm < 0 ? '−' : ''}${fmt(Math.abs(b.dip_low_min_mm), 2)} / +${fmt(b.peak_high_max_mm, 2)} mm (${range})`);
+    setCell('as-grad', `${fmt(a.gradient.max_abs_slope_mrad, 2)} mrad at x = ${fmt(a.gradient.x_mm, 0)} mm`);
+    setCell('as-grad-ok', a.gradient_pass ? 'pass' : 'fail', a.gradient_pass);
+    setCell('as-grad-limit', `${fmt(a.gradient_limit_mrad, 2)} mrad at ${fmt(a.speed_kmh, 0)} km/h`);
+    verdict.textContent = a.pass ? 'PASS' : 'FAIL';
+    verdict.className = `verdict ${a.pass ? 'pass' : 'fail'}`;
+    $('as-sources').textContent = `Band: ${a.band_source}. Gradient limit: ${a.gradient_source}.`;
+  }
+  document.body.dataset.verdict = a ? (a.pass ? 'pass' : 'fail') : 'none';
+  if (summary) {
+    setCell('as-force', `${fmt(summary.max_force_kn, 1)} kN at x = ${fmt(summary.max_force_x_m, 2)} m`);
+    const inc = summary.dynamic_increment_percent;
+    setCell('as-inc', `${inc >= 0 ? '+' : ''}${fmt(inc, 1)} % over W = ${fmt(summary.static_force_kn, 1)} kN`);
+    setCell('as-loss', summary.contact_lost ? `yes (${summary.contact_losses.length}×)` : 'no', !summary.contact_lost);
+  }
+}
+
+/** The worst case over the bay (9 weld positions at this speed), after the edits settle. */
+export function scheduleBaySweep(inputs) {
+  clearTimeout(bayTimer);
+  setCell('as-bay', inputs.weld ? 'computing…' : '— (smooth rail)');
+  if (!inputs.weld) return;
+  const calc = state.calc;
+  bayTimer = setTimeout(() => {
+    const t0 = performance.now();
+    try {
+      const b = calc.baySweep(inputs, 9);
+      const ms = performance.now() - t0;
+      setCell('as-bay', `${fmt(b.worst_max_force_kn, 1)} kN (+${fmt(100 * b.dynamic_increment, 1)} %) with the deepest point at ` +
+        `${fmt(b.worst_fraction, 2)} of the bay`);
+      $('as-bay').title = `9 positions at ${fmt(b.speed_kmh, 0)} km/h in ${fmt(ms, 0)} ms: ` +
+        b.max_force_kn.map((f, k) => `${fmt(b.fractions[k], 2)}: ${fmt(f, 1)} kN`).join(', ');
+      set({ lastBay: { ...b, ms } });
+      bump('bays');
+    } catch (err) {
+      if (err instanceof WebAssembly.RuntimeError) throw err;
+      setCell('as-bay', '—');
+      $('err-assessment').textContent = err.message;
+    }
+  }, BAY_DELAY_MS);
+}
+
+// ---------------------------------------------------------------- criteria editor
+/** A number field of the criteria editor, bound to the criteria at `path`. */
+function numberField(path, value, label) {
+  return el('input', { type: 'number', step: 'any', value: String(value ?? ''), 'data-path': path, 'aria-label': label });
+}
+
+const cell = (...children) => el('td', {}, ...children);
+
+/** A table with a caption, a header row of `heads` and the body `rows`. */
+function table(caption, heads, rows) {
+  return el('table', {},
+    el('caption', { textContent: caption }),
+    el('thead', {}, el('tr', {}, ...heads.map((h) => el('th', { textContent: h })))),
+    el('tbody', {}, ...rows));
+}
+
+/** The criteria editor: bands and gradient-limit points as number fields, sources as text. */
+function renderCriteria() {
+  const c = state.criteria;
+  const bands = c.bands.bands.map((b, k) => el('tr', {},
+    cell(numberField(`bands.bands.${k}.from_kmh`, b.from_kmh, `band ${k + 1} from (km/h)`)),
+    cell(numberField(`bands.bands.${k}.to_kmh`, b.to_kmh, `band ${k + 1} to (km/h, empty = no upper limit)`)),
+    cell(numberField(`bands.bands.${k}.dip_low_min_mm`, b.dip_low_min_mm, `band ${k + 1} rail low limit (mm, negative)`)),
+    cell(numberField(`bands.bands.${k}.peak_high_max_mm`, b.peak_high_max_mm, `band ${k + 1} rail high limit (mm)`))));
+  const points = c.gradient_limits.points.map((p, k) => el('tr', {},
+    cell(numberField(`gradient_limits.points.${k}.speed_kmh`, p.speed_kmh, `gradient point ${k + 1} speed (km/h)`)),
+    cell(numberField(`gradient_limits.points.${k}.limit_mrad`, p.limit_mrad, `gradient point ${k + 1} limit (mrad)`))));
+  // The sources are user-edited text: set as the textareas' values, never parsed.
+  const source = (id, path, text) => el('textarea', { id, rows: 3, value: String(text ?? ''), 'data-path': path });
+  $('criteria-editor').replaceChildren(
+    table(`Straightedge bands on a ${fmt(c.bands.base_mm, 0)} mm base`,
+      ['from (km/h)', 'to (km/h)', 'rail low ≥ (mm)', 'rail high ≤ (mm)'], bands),
+    el('label', { htmlFor: 'criteria-band-source', textContent: 'Source of the bands' }),
+    source('criteria-band-source', 'bands.source', c.bands.source),
+    table('Gradient-index limit against speed', ['speed (km/h)', 'limit (mrad)'], points),
+    el('label', { htmlFor: 'criteria-grad-source', textContent: 'Source of the gradient limits' }),
+    source('criteria-grad-source', 'gradient_limits.source', c.gradient_limits.source));
+}
+
+/** An edit in the criteria editor: a copy of the criteria with it (null for an empty "to"), a live change. */
+function onCriteriaInput(e) {
+  const path = e.target.dataset.path;
+  if (!path) return;
+  const next = structuredClone(state.criteria);
+  const keys = path.split('.');
+  let o = next;
+  for (const k of keys.slice(0, -1)) o = o[k];
+  const last = keys.at(-1);
+  if (e.target.type === 'number') {
+    const v = e.target.valueAsNumber;
+    o[last] = Number.isFinite(v) ? v : (last === 'to_kmh' ? null : NaN);
+  } else {
+    o[last] = e.target.value;
+  }
+  set({ criteria: next }, { live: true });
+}
+
+export function init() {
+  // Rebuilt when the criteria are replaced (start, reset), not while they are edited in it.
+  subscribe((changed, meta) => {
+    if (changed.has('criteria') && !meta.live) renderCriteria();
+  });
+  $('criteria-editor').addEventListener('input', onCriteriaInput);
+  $('criteria-reset').addEventListener('click', () => set({ criteria: shippedCriteria() }));
+  $('print-report').addEventListener('click', () => window.print());
+  window.addEventListener('beforeprint', () => {
+    const p = state.profile;
+    $('print-meta').textContent = `wheelrail v${version()} (model of Correa et al., J. Sound Vib. 331 (2012)), ` +
+      `${state.calc?.trackName ?? ''}; printed ${new Date().toISOString().slice(0, 16).replace('T', ' ')} UTC. ` +
+      `Weld profile: ${p.x_mm.length} samples from x = ${fmt(p.x_mm[0], 0)} to ` +
+      `${fmt(p.x_mm.at(-1), 0)} mm (as edited; the example list names only where it started). ` +
+      'Displacements positive down; irregularity r positive = dip; straightedge rail high +, rail low −.';
+  });
+}

@@ -1,0 +1,229 @@
+// The charts: canvas backing stores sized for the screen, the force,
+// displacement, profile, sweep and fit-view charts (drawn by the wasm module
+// through calc.js), their tables for screen readers, the speed and position
+// sweeps, and each chart's PNG/SVG download.
+import { $, el, fmt, bump } from './util.js';
+import { state, set, subscribe } from './state.js';
+import { clearErrors, readContactFilter, readInputs, report, showError } from './inputs.js';
+import { drawSweep, profileChart, sweepSvg } from './calc.js';
+import { assessOn } from './assessment.js';
+import { download } from './exports.js';
+
+export const charts = { force: $('force-chart'), displacement: $('displacement-chart'), profile: $('profile-chart'), sweep: $('sweep-chart'),
+  fit: $('fit-chart') };
+
+/** Sizes a canvas's backing store to its CSS box × devicePixelRatio (only on change: it clears). */
+export function fitBackingStore(canvas) {
+  const ratio = window.devicePixelRatio || 1;
+  const rect = canvas.getBoundingClientRect();
+  const width = Math.max(1, Math.round(rect.width * ratio));
+  const height = Math.max(1, Math.round(rect.height * ratio));
+  if (canvas.width !== width || canvas.height !== height) {
+    canvas.width = width;
+    canvas.height = height;
+  }
+  return ratio;
+}
+
+const td = (text) => el('td', { textContent: text });
+
+// ---------------------------------------------------------------- profile
+/**
+ * Draws the profile as the wheel sees it (and assesses it: the chart marks the
+ * figures). Returns false if the profile is refused (the reason shown next to it).
+ */
+export function drawProfile() {
+  const canvas = charts.profile;
+  const ratio = fitBackingStore(canvas);
+  const { x_mm, r_mm } = state.profile;
+  if (!x_mm.length) {
+    const ctx = canvas.getContext('2d');
+    ctx.fillStyle = '#fff';
+    ctx.fillRect(0, 0, canvas.width, canvas.height);
+    ctx.fillStyle = '#555';
+    ctx.font = `${14 * ratio}px sans-serif`;
+    ctx.fillText('Smooth rail: no weld profile (choose an example or paste a CSV)', 20 * ratio, 30 * ratio);
+    set({ profileMapping: null, assessment: null, assessmentError: 'no weld profile: nothing to assess' });
+    return true;
+  }
+  let view;
+  try {
+    view = profileChart(state.profile, readContactFilter());
+  } catch (err) {
+    report(err, 'weld');
+    return false;
+  }
+  try {
+    const d = state.drag;
+    let lo, hi;
+    if (d) {
+      // Hold the r axis while dragging (widened only if the point leaves it),
+      // so the pixel mapping stays put under the pointer.
+      const span = d.hi - d.lo;
+      lo = Math.min(d.lo, Math.min(...r_mm) - 0.05 * span);
+      hi = Math.max(d.hi, Math.max(...r_mm) + 0.05 * span);
+      set({ drag: { ...d, lo, hi } });
+    }
+    assessOn(view);
+    set({ profileMapping: view.draw(canvas, ratio, d?.index ?? state.selected ?? undefined, lo, hi) });
+  } finally {
+    view.free();
+  }
+  return true;
+}
+
+// ---------------------------------------------------------------- force and displacements
+/** Draws a run's force and displacement charts (calc.js: RunOutput). */
+export function drawRun(out) {
+  out.drawForce(charts.force, fitBackingStore(charts.force));
+  out.drawDisplacements(charts.displacement, fitBackingStore(charts.displacement));
+}
+
+/** A text alternative to the charts: every 100 mm (every 100th sample at the 1 mm step). */
+export function fillSeriesTable(s) {
+  const rows = [];
+  for (let k = 0; k < s.x_m.length; k += 100) {
+    rows.push(el('tr', {}, td(fmt(s.x_m[k], 2)), td(fmt(s.force_kn[k], 2)), td(fmt(s.wheel_mm[k], 4)),
+      td(fmt(s.rail_mm[k], 4)), td(fmt(s.irregularity_mm[k], 4))));
+  }
+  $('series-table').tBodies[0].replaceChildren(...rows);
+}
+
+// ---------------------------------------------------------------- sweeps
+function fillSweepTable(s) {
+  $('sweep-details').hidden = false;
+  $('sweep-col').textContent = s.kind === 'speed' ? 'speed (km/h)' : 'deepest point in the bay (fraction)';
+  $('sweep-table').tBodies[0].replaceChildren(...s.xs.map((x, k) =>
+    el('tr', {}, td(fmt(x, s.kind === 'speed' ? 1 : 3)), td(fmt(s.f[k], 2)))));
+}
+
+/** Runs a sweep of `kind` ("speed" | "position") with the form's inputs and draws it. */
+export function runSweep(kind) {
+  clearErrors();
+  const inputs = readInputs();
+  if (!inputs || !state.calc) return;
+  const xs = kind === 'speed'
+    ? Array.from({ length: 20 }, (_, k) => 20 + (140 * k) / 19)
+    : Array.from({ length: 20 }, (_, k) => k / 20);
+  const t0 = performance.now();
+  let f;
+  try {
+    f = kind === 'speed' ? state.calc.sweepSpeeds(inputs, xs) : state.calc.sweepPositions(inputs, xs);
+  } catch (err) {
+    report(err, 'sweep');
+    return;
+  }
+  const ms = performance.now() - t0;
+  $('sweep-figure').hidden = false; // shown from the first sweep on (no blank box before)
+  try {
+    drawSweep(charts.sweep, fitBackingStore(charts.sweep), kind, xs, f, inputs.wheel_load_kn);
+  } catch (err) {
+    report(err, 'sweep');
+    return;
+  }
+  set({ lastSweep: { kind, xs, f: Array.from(f), staticKn: inputs.wheel_load_kn } });
+  fillSweepTable(state.lastSweep);
+  const k = f.indexOf(Math.max(...f));
+  const at = kind === 'speed' ? `${fmt(xs[k], 0)} km/h` : `${fmt(xs[k], 2)} of the bay`;
+  $('sweep-status').textContent = `${xs.length} runs in ${fmt(ms, 0)} ms; largest ${fmt(f[k], 1)} kN at ${at}. ` +
+    'Press again after changing the inputs.';
+  bump('sweeps');
+}
+
+// ---------------------------------------------------------------- fit view
+function fillFitTable(view) {
+  const t = $('fit-table');
+  t.tHead.replaceChildren(el('tr', {}, el('th', { scope: 'col', textContent: 'f (Hz)' }),
+    ...view.lines.map((l) => el('th', { scope: 'col', textContent: l.label }))));
+  const rows = [];
+  for (let k = 0; k < view.freq_hz.length; k += 12) {
+    rows.push(el('tr', {}, td(fmt(view.freq_hz[k], 1)), ...view.lines.map((l) => td(fmt(l.magnitude_m_per_n[k] * 1e9, 3)))));
+  }
+  t.tBodies[0].replaceChildren(...rows);
+}
+
+/** Draws the fit view of the current track, if its panel is open. */
+export function drawFit() {
+  if (!$('fit-details').open || !state.calc) return;
+  $('err-fit').textContent = '';
+  const t0 = performance.now();
+  try {
+    const out = state.calc.drawFitView(charts.fit, fitBackingStore(charts.fit));
+    fillFitTable(out);
+    const parts = out.sections.map((s) => `x = ${fmt(s.x_m, 2)} m: RMS |α| error ${fmt(s.magnitude_rms_db, 2)} dB, ` +
+      `phase ${fmt(s.phase_rms_deg, 1)}°, complex ${fmt(s.rms_relative_percent, 1)} %`);
+    $('fit-status').textContent = `${state.calc.trackId}: ${parts.join('; ')} (drawn in ${fmt(performance.now() - t0, 0)} ms). ` +
+      'Solid: the exact periodic receptance of the track; dashed: the fitted rational model the simulation uses.';
+    bump('fits');
+  } catch (err) {
+    report(err, 'fit');
+  }
+}
+
+// ---------------------------------------------------------------- exports
+/** The CSS size of a chart's canvas, rounded: the SVG's size. */
+function cssSize(canvas) {
+  const r = canvas.getBoundingClientRect();
+  return [Math.round(r.width), Math.round(r.height)];
+}
+
+/** SVG text of chart `name` at its on-page size (plotters' SVG backend, in wasm). */
+function chartSvg(name) {
+  const [w, h] = cssSize(charts[name]);
+  switch (name) {
+    case 'force': return state.lastOut?.forceSvg(w, h);
+    case 'displacement': return state.lastOut?.displacementsSvg(w, h);
+    case 'profile': {
+      if (!state.profile.x_mm.length) return null;
+      const view = profileChart(state.profile, readContactFilter());
+      try {
+        assessOn(view);
+        return view.svg(w, h);
+      } finally {
+        view.free();
+      }
+    }
+    case 'sweep': {
+      const s = state.lastSweep;
+      return s && sweepSvg(w, h, s.kind, Float64Array.from(s.xs), Float64Array.from(s.f), s.staticKn);
+    }
+    case 'fit': return state.calc?.fitViewSvg(w, h);
+    default: return null;
+  }
+}
+
+/** Downloads chart `name` as PNG (the canvas at devicePixelRatio) or SVG. */
+function exportChart(name, format) {
+  $('err-general').textContent = '';
+  const file = `wheelrail-${name}.${format}`;
+  if (format === 'png') {
+    charts[name].toBlob((blob) => {
+      if (blob) download(file, blob);
+      else showError('general', `chart: the ${name} chart could not be encoded as PNG`);
+    }, 'image/png');
+    return;
+  }
+  try {
+    const svg = chartSvg(name);
+    if (!svg) {
+      showError('general', `chart: nothing to export yet in the ${name} chart`);
+      return;
+    }
+    download(file, svg, 'image/svg+xml');
+  } catch (err) {
+    report(err, 'general');
+  }
+}
+
+export function init() {
+  // A new track's fit view (if open).
+  subscribe((changed) => {
+    if (changed.has('calc') && state.calc) drawFit();
+  });
+  $('fit-details').addEventListener('toggle', drawFit);
+  $('sweep-speed').addEventListener('click', () => runSweep('speed'));
+  $('sweep-position').addEventListener('click', () => runSweep('position'));
+  for (const b of document.querySelectorAll('button[data-export]')) {
+    b.addEventListener('click', () => exportChart(b.dataset.export, b.dataset.format));
+  }
+}

@@ -1,0 +1,116 @@
+// The re-simulation: on every change of the inputs, the profile, the criteria
+// or the track, one run of the wasm model and a redraw of everything (the
+// charts, the summary tiles, the assessment panel, the status line).
+import { $, fmt } from './util.js';
+import { state, set, subscribe } from './state.js';
+import { clearErrors, readInputs, report, showPositionHint } from './inputs.js';
+import { charts, drawProfile, drawRun, fillSeriesTable } from './charts.js';
+import { scheduleBaySweep, showAssessment } from './assessment.js';
+import { save } from './storage.js';
+
+/** Debounce of a full re-simulation after an input change, ms. */
+const DEBOUNCE_MS = 40;
+const NOT_RECOMPUTED = 'Not recomputed: fix the input marked in red (the charts show the last result).';
+
+export function showStatus(text, isError = false) {
+  const status = $('status');
+  status.textContent = text;
+  status.classList.toggle('error', isError);
+}
+
+function showSummary(s) {
+  const tile = (id, main, sub) => {
+    const el = $(id);
+    el.textContent = main;
+    const small = document.createElement('small');
+    small.textContent = sub;
+    el.append(' ', small);
+    el.title = `${main} ${sub}`; // the tile may cut a long text
+  };
+  tile('sum-max-force', `${fmt(s.max_force_kn, 1)} kN`, `at x = ${fmt(s.max_force_x_m, 2)} m`);
+  const inc = s.dynamic_increment_percent;
+  tile('sum-increment', `${inc >= 0 ? '+' : ''}${fmt(inc, 1)} %`, `over W = ${fmt(s.static_force_kn, 1)} kN`);
+  if (s.contact_lost) {
+    const lengths = s.contact_losses.map((l) => (l.length_mm == null ? 'to the end' : `${fmt(l.length_mm, 1)} mm`));
+    tile('sum-loss', `yes, ${s.contact_losses.length}×`, `in flight ${lengths.join(', ')}`);
+  } else {
+    tile('sum-loss', 'no', `min force ${fmt(s.min_force_kn, 1)} kN`);
+  }
+  $('sum-loss').classList.toggle('alert', s.contact_lost);
+  tile('sum-rail', `${fmt(s.max_rail_displacement_mm, 3)} mm`, `at x = ${fmt(s.max_rail_displacement_x_m, 2)} m`);
+}
+
+/**
+ * Re-simulates and redraws everything, synchronously. Keeps the last good
+ * charts on bad input and shows why next to the field. Returns the time taken, ms.
+ */
+export function render() {
+  const t0 = performance.now();
+  clearErrors();
+  const calc = state.calc;
+  showPositionHint(calc?.bayM);
+  const profileOk = drawProfile();
+  const inputs = readInputs();
+  save();
+  if (!calc || !inputs || !profileOk) {
+    showStatus(NOT_RECOMPUTED, true);
+    return NaN;
+  }
+  let out;
+  try {
+    out = calc.simulate(inputs);
+  } catch (err) {
+    report(err, 'general');
+    showStatus(NOT_RECOMPUTED, true);
+    return NaN;
+  }
+  // Kept (copied out of wasm) for the CSV export.
+  set({ series: out.series, seriesInputs: inputs });
+  $('export-series').disabled = false;
+  fillSeriesTable(state.series);
+  try {
+    drawRun(out);
+    const summary = out.summary;
+    showSummary(summary);
+    showAssessment(summary);
+    scheduleBaySweep(inputs);
+  } catch (err) {
+    report(err, 'general');
+  } finally {
+    // Kept for the SVG export until the next run replaces it.
+    state.lastOut?.free();
+    set({ lastOut: out });
+  }
+  const ms = performance.now() - t0;
+  set({ runs: state.runs + 1, lastMs: ms });
+  const at = `x = ${fmt((3 + inputs.weld_position_fraction_of_bay) * calc.bayM, 3)} m`;
+  const where = [inputs.weld ? `the weld's deepest point at ${at}` : 'smooth rail',
+    inputs.flat ? `the flat met at ${at}` : ''].filter(Boolean).join(', ');
+  showStatus(`Computed and drawn in ${fmt(ms, 0)} ms (${calc.trackId}, ${inputs.track_path} form, ` +
+    `6 m from x = 0 over a sleeper; ${where}).`);
+  document.body.dataset.runs = String(state.runs);
+  document.body.dataset.ready = '1';
+  return ms;
+}
+
+let timer = 0;
+/** A re-simulation after `delay` ms (a later call restarts the wait). */
+export function schedule(delay = DEBOUNCE_MS) {
+  clearTimeout(timer);
+  timer = setTimeout(render, delay);
+}
+
+export function init() {
+  subscribe((changed, meta) => {
+    if (meta.restore) return;
+    if (changed.has('profile') || changed.has('criteria') || (changed.has('calc') && state.calc)) {
+      schedule(meta.live ? DEBOUNCE_MS : 0);
+    }
+  });
+  // A new chart size (window, zoom, device pixel ratio): redraw at it.
+  let pending = 0;
+  new ResizeObserver(() => {
+    cancelAnimationFrame(pending);
+    pending = requestAnimationFrame(() => schedule(0));
+  }).observe(charts.force);
+}

@@ -1,0 +1,84 @@
+// The page's one state owner. It holds what the page knows besides the form
+// fields (which live in the DOM and are read by inputs.js): the weld profile
+// being edited and its undo/redo history, the selected point and a drag in
+// progress, the acceptance criteria, the track's calculator and the last
+// results. Other modules read `state` (read-only: assigning to it throws) and
+// change it only through `set`/`update`, which tell the subscribers which
+// keys changed. Values are replaced, never mutated in place.
+//
+// Who listens (each module subscribes in its own init()):
+//   run.js            profile, criteria, calc → re-simulate (debounced for a live edit)
+//   profile-editor.js profile → the (x, r) table; undo, redo → the Undo/Redo buttons
+//   assessment.js     criteria → the criteria editor
+//   charts.js         calc → the fit view
+//   inputs.js         calc → the track ODE form choices
+//
+// A change may carry `meta` for the subscribers:
+//   { live: true }    an edit in progress (a drag, typing in a field): the
+//                     re-run is debounced, and views that would disturb the
+//                     edit (the table, the criteria editor) are not rebuilt;
+//   { restore: true } a fresh start from a saved state or a link: no re-run
+//                     of its own (the track selection that follows runs).
+
+const data = {
+  /** The weld profile being edited: x mm increasing, r mm (dip positive). */
+  profile: { x_mm: [], r_mm: [] },
+  /** Earlier profiles (undo) and undone ones (redo), oldest first. */
+  undo: [],
+  redo: [],
+  /** Index of the profile point selected for keyboard moves (or null). */
+  selected: null,
+  /** A drag of a profile point in progress (or null): see profile-editor.js. */
+  drag: null,
+  /** Acceptance criteria { bands, gradient_limits } (editable; shipped by default). */
+  criteria: null,
+  /** The selected track's calculator (calc.js), or null. */
+  calc: null,
+  /** The profile chart's pixel ↔ data mapping, from its last draw. */
+  profileMapping: null,
+  /** The last geometry assessment, or the error that prevented it. */
+  assessment: null,
+  assessmentError: null,
+  /** The last run: its series (copied out of wasm), the inputs, the output (kept for the SVG export). */
+  series: null,
+  seriesInputs: null,
+  lastOut: null,
+  /** The last speed/position sweep and bay sweep. */
+  lastSweep: null,
+  lastBay: null,
+  /** Runs so far and the last one's time, ms. */
+  runs: 0,
+  lastMs: NaN,
+  /** The custom-track fit: one running, and the last one's worker time (ms) and error summary. */
+  fit: { running: false, ms: NaN, summary: null },
+};
+
+const readOnly = () => {
+  throw new TypeError('state is read-only: change it with set() or update() from state.js');
+};
+
+/** The state, read-only. */
+export const state = new Proxy(data, { set: readOnly, deleteProperty: readOnly, defineProperty: readOnly });
+
+const subscribers = new Set();
+
+/** Calls `fn(changed, meta)` after every change (`changed`: a Set of keys); returns the unsubscribe function. */
+export function subscribe(fn) {
+  subscribers.add(fn);
+  return () => subscribers.delete(fn);
+}
+
+/** Sets the keys of `patch` and notifies the subscribers (for every key given, changed in value or not). */
+export function set(patch, meta = {}) {
+  for (const k of Object.keys(patch)) {
+    if (!(k in data)) throw new TypeError(`state has no key ${k}`);
+  }
+  Object.assign(data, patch);
+  const changed = new Set(Object.keys(patch));
+  for (const fn of subscribers) fn(changed, meta);
+}
+
+/** Replaces `key` by `fn(its current value)`: `update('fit', (f) => ({ ...f, running: false }))`. */
+export function update(key, fn, meta = {}) {
+  set({ [key]: fn(data[key]) }, meta);
+}
