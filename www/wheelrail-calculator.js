@@ -39,9 +39,12 @@ class WheelrailCalculator extends HTMLElement {
   constructor() {
     super();
     const root = this.attachShadow({ mode: 'open' });
-    root.innerHTML = '<style>:host { display: block; } iframe { display: block; width: 100%; border: 0; }</style>' +
-      '<iframe title="wheelrail calculator" loading="lazy"></iframe>';
-    this.frame = root.querySelector('iframe');
+    const style = document.createElement('style');
+    style.textContent = ':host { display: block; } iframe { display: block; width: 100%; border: 0; }';
+    this.frame = document.createElement('iframe');
+    this.frame.setAttribute('title', 'wheelrail calculator');
+    this.frame.setAttribute('loading', 'lazy');
+    root.append(style, this.frame);
     this.onMessage = (e) => {
       if (e.source !== this.frame.contentWindow || e.data?.wheelrail !== 'height') return;
       if (!this.hasAttribute('height')) this.frame.style.height = `${Math.ceil(e.data.height)}px`;
