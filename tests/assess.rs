@@ -162,7 +162,10 @@ fn short_profiles_are_errors_naming_the_problem() {
     let e = straightedge(&p, f64::NAN, None).unwrap_err();
     assert!(e.to_string().starts_with("base_mm = NaN"), "{e}");
     let e = rolling_circle(&p, -1.0).unwrap_err();
-    assert!(e.to_string().starts_with("wheel_radius_mm = -1"), "{e}");
+    assert_eq!(
+        e.to_string(),
+        "irregularity: wheel_radius_mm = -1 is invalid: must be finite and > 0"
+    );
     // Absurd sizes are refused, not attempted: 1 km between two samples
     // (2·10⁸ samples of 5 mm), and 2·10⁵ samples of 1 µm all within reach.
     let p = MeasuredProfile::new(vec![0.0, 1e9], vec![0.0, 0.0]).unwrap();

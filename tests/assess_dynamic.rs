@@ -3,10 +3,27 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use approx::assert_relative_eq;
-use wheelrail::assess::{AssessError, BaySweepOptions, DynamicFilter, bay_sweep};
 use wheelrail::coefficients::CoefficientSet;
-use wheelrail::irregularity::{CsvOptions, MeasuredProfile, parse_profile_csv};
+use wheelrail::irregularity::{ContactFilter, CsvOptions, MeasuredProfile, parse_profile_csv};
+use wheelrail::scenario::{BaySweep, BaySweepOptions, Scenario, ScenarioError, WeldInput};
 use wheelrail::simulate::moving::{MovingTrack, TrackForm};
+
+/// The scenario's bay sweep of weld `p` at `speed_kmh` under `filter`.
+fn bay_sweep(
+    t: &MovingTrack,
+    p: &MeasuredProfile,
+    speed_kmh: f64,
+    filter: ContactFilter,
+    o: &BaySweepOptions,
+) -> Result<BaySweep, ScenarioError> {
+    let s = Scenario {
+        speed_kmh,
+        weld: Some(WeldInput::inline(p)),
+        contact_filter: filter,
+        ..Scenario::default()
+    };
+    wheelrail::scenario::bay_sweep(t, &s, o)
+}
 
 fn track() -> MovingTrack {
     let set =
@@ -19,8 +36,10 @@ fn fails_weld() -> MeasuredProfile {
     parse_profile_csv(text, &CsvOptions::default()).unwrap()
 }
 
-fn sweep(t: &MovingTrack, p: &MeasuredProfile, o: BaySweepOptions) -> Vec<f64> {
-    bay_sweep(t, p, &o).unwrap().max_force_kn
+fn sweep(t: &MovingTrack, p: &MeasuredProfile, v: f64, o: BaySweepOptions) -> Vec<f64> {
+    bay_sweep(t, p, v, ContactFilter::default(), &o)
+        .unwrap()
+        .max_force_kn
 }
 
 #[test]
@@ -34,16 +53,14 @@ fn two_bay_run_in_matches_a_long_run_in() {
         let short = sweep(
             &t,
             &p,
-            BaySweepOptions {
-                speed_kmh: v,
-                ..Default::default()
-            },
+            v,
+            BaySweepOptions::default(),
         );
         let long = sweep(
             &t,
             &p,
+            v,
             BaySweepOptions {
-                speed_kmh: v,
                 run_in_bays: 16.0,
                 ..Default::default()
             },
@@ -65,16 +82,14 @@ fn the_run_ends_late_enough() {
         let a = sweep(
             &t,
             &p,
-            BaySweepOptions {
-                speed_kmh: v,
-                ..Default::default()
-            },
+            v,
+            BaySweepOptions::default(),
         );
         let b = sweep(
             &t,
             &p,
+            v,
             BaySweepOptions {
-                speed_kmh: v,
                 after_weld_m: 1.5,
                 ..Default::default()
             },
@@ -91,10 +106,9 @@ fn sweep_figures_are_consistent() {
     let s = bay_sweep(
         &t,
         &p,
-        &BaySweepOptions {
-            speed_kmh: 120.0,
-            ..Default::default()
-        },
+        120.0,
+        ContactFilter::default(),
+        &BaySweepOptions::default(),
     )
     .unwrap();
     assert_eq!(s.fractions.len(), 9);
@@ -118,10 +132,9 @@ fn sweep_figures_are_consistent() {
     let s = bay_sweep(
         &t,
         &level,
-        &BaySweepOptions {
-            speed_kmh: 120.0,
-            ..Default::default()
-        },
+        120.0,
+        ContactFilter::default(),
+        &BaySweepOptions::default(),
     )
     .unwrap();
     assert!(s.dynamic_increment.abs() < 0.05, "{}", s.dynamic_increment);
@@ -143,21 +156,13 @@ fn filters_bridge_a_short_notch() {
         .collect();
     let p = MeasuredProfile::new(x, r).unwrap();
     let worst = |filter| {
-        bay_sweep(
-            &t,
-            &p,
-            &BaySweepOptions {
-                speed_kmh: 120.0,
-                filter,
-                ..Default::default()
-            },
-        )
-        .unwrap()
-        .worst_max_force_kn
+        bay_sweep(&t, &p, 120.0, filter, &BaySweepOptions::default())
+            .unwrap()
+            .worst_max_force_kn
     };
-    let none = worst(DynamicFilter::None);
-    let ma = worst(DynamicFilter::default());
-    let rc = worst(DynamicFilter::RollingCircle { radius_mm: 460.0 });
+    let none = worst(ContactFilter::None);
+    let ma = worst(ContactFilter::default());
+    let rc = worst(ContactFilter::RollingCircle { radius_mm: 460.0 });
     assert!(
         ma < 0.9 * none && rc < 0.9 * none,
         "none {none}, ma {ma}, rc {rc}"
@@ -167,34 +172,37 @@ fn filters_bridge_a_short_notch() {
 #[test]
 fn bad_options_name_the_field() {
     let (t, p) = (track(), fails_weld());
+    let f = ContactFilter::default();
     let e = bay_sweep(
         &t,
         &p,
+        120.0,
+        f,
         &BaySweepOptions {
             positions: 8,
             ..Default::default()
         },
     )
     .unwrap_err();
-    assert!(matches!(e, AssessError::InvalidParameter { ref field, .. } if field == "positions"));
+    assert_eq!(e.field(), "positions");
+    assert_eq!(e.to_string(), "bay positions 8: must be at least 9");
+    let e = bay_sweep(&t, &p, 0.0, f, &BaySweepOptions::default()).unwrap_err();
+    assert_eq!(e.field(), "speed_kmh");
+    assert_eq!(e.to_string(), "speed 0 km/h: must be > 0");
     let e = bay_sweep(
         &t,
         &p,
-        &BaySweepOptions {
-            speed_kmh: 0.0,
-            ..Default::default()
-        },
-    )
-    .unwrap_err();
-    assert!(e.to_string().starts_with("speed_kmh = 0"), "{e}");
-    let e = bay_sweep(
-        &t,
-        &p,
+        120.0,
+        f,
         &BaySweepOptions {
             run_in_bays: 1.0,
             ..Default::default()
         },
     )
     .unwrap_err();
-    assert!(e.to_string().starts_with("run_in_bays = 1"), "{e}");
+    assert_eq!(e.to_string(), "run-in 1 bays: must be at least 2");
+    // A scenario without a weld has nothing to sweep.
+    let e = wheelrail::scenario::bay_sweep(&t, &Scenario::default(), &BaySweepOptions::default())
+        .unwrap_err();
+    assert_eq!(e.field(), "weld");
 }

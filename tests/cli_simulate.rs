@@ -43,26 +43,33 @@ fn weld_summary_json_and_series_csv() {
     ]);
     assert_eq!(code, Some(0), "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    let v = &v["summary"];
     let max = v["max_force_kn"].as_f64().expect("max_force_kn");
     let stat = v["static_force_kn"].as_f64().expect("static_force_kn");
     assert_eq!(stat, 100.0);
     // A 0.15 mm weld dip at 80 km/h: a dynamic increment of some per cent,
     // no loss of contact.
     assert!(max > 105.0 && max < 200.0, "{max}");
-    assert!((v["dynamic_increment"].as_f64().expect("di") - (max / stat - 1.0)).abs() < 1e-12);
+    assert!(
+        (v["dynamic_increment_percent"].as_f64().expect("di") - 100.0 * (max / stat - 1.0)).abs()
+            < 1e-10
+    );
     assert_eq!(v["contact_losses"].as_array().map(Vec::len), Some(0));
     let text = std::fs::read_to_string(&csv).expect("series written");
-    let mut lines = text.lines();
+    // Comment lines first (program, set, units, the scenario), then the
+    // core's one column order.
+    assert!(text.starts_with("# wheelrail "), "{}", &text[..80]);
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
     assert_eq!(
         lines.next(),
-        Some("x_m,t_s,wheel_mm,rail_mm,irregularity_mm,force_kn")
+        Some("x_m,t_s,force_kn,wheel_mm,rail_mm,irregularity_mm,irregularity_raw_mm")
     );
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|c| c.parse().expect("number")).collect())
         .collect();
     // 6 m at 1 mm spacing, both ends included.
     assert_eq!(rows.len(), 6001);
-    let fmax = rows.iter().map(|r| r[5]).fold(f64::MIN, f64::max);
+    let fmax = rows.iter().map(|r| r[2]).fold(f64::MIN, f64::max);
     // The summary's max is taken at every step, the series at 1 mm: close.
     assert!(fmax <= max + 1e-9 && fmax > max - 1.0, "{fmax} vs {max}");
 }
@@ -83,7 +90,7 @@ fn flat_loses_contact() {
     ]);
     assert_eq!(code, Some(0), "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
-    let losses = v["contact_losses"].as_array().expect("losses");
+    let losses = v["summary"]["contact_losses"].as_array().expect("losses");
     assert!(!losses.is_empty(), "{out}");
     assert!(losses[0]["length_mm"].as_f64().expect("length") > 0.0);
 }
@@ -116,7 +123,8 @@ fn paper_path_runs_on_both_standard_tracks() {
             ]);
             assert_eq!(code, Some(0), "{track} --path {path}: {err}");
             let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
-            assert_eq!(v["path"], path);
+            let v = &v["summary"];
+            assert_eq!(v["track_path"], path);
             v["max_force_kn"].as_f64().expect("max_force_kn")
         };
         let (paper, common) = (peak("paper"), peak("common-pole"));
@@ -137,10 +145,20 @@ fn bad_input_exits_2() {
     std::fs::write(&unsorted, "x_mm,r_mm\n0,0\n10,0.1\n5,0.05\n20,0\n").expect("write");
     let u = unsorted.to_str().expect("utf8").to_string();
     let cases: Vec<(Vec<&str>, &str)> = vec![
-        (vec!["--speed-kmh", "-80"], "speed"),
-        (vec!["--speed-kmh", "80", "--unsprung-kg", "0"], "mass"),
-        (vec!["--speed-kmh", "80", "--wheel-load-kn", "NaN"], "load"),
+        (vec!["--speed-kmh", "-80"], "speed -80 km/h: must be > 0"),
+        (
+            vec!["--speed-kmh", "80", "--unsprung-kg", "0"],
+            "unsprung mass m_w 0 kg: must be > 0",
+        ),
+        (
+            vec!["--speed-kmh", "80", "--wheel-load-kn", "NaN"],
+            "wheel load w (kn): enter a number",
+        ),
         (vec!["--speed-kmh", "80", "--weld", &u], "line 4"),
+        (
+            vec!["--speed-kmh", "80", "--filter", "rolling-circle", "--wheel-radius-mm", "0"],
+            "rolling-circle wheel radius r 0 mm: must be > 0",
+        ),
         (
             vec!["--speed-kmh", "80", "--flat-depth-mm", "1"],
             "go together",

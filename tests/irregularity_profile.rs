@@ -235,9 +235,11 @@ fn chord_removal_and_straightedge() {
     let d = p.chord_removed();
     assert!(d.r_mm()[0].abs() < 1e-15 && d.r_mm()[1000].abs() < 1e-15);
     assert_relative_eq!(d.r_mm()[500], 0.2, max_relative = 1e-12);
-    let s = p.straightedge();
-    assert_relative_eq!(s.max_dip_mm, 0.2, max_relative = 1e-12);
-    assert!(s.max_rise_mm < 1e-12);
+    // The 1 m straightedge on this 1 m profile stands on its end points:
+    // it reads the chord-removed dip.
+    let s = wheelrail::assess::straightedge_1m(&p).unwrap();
+    assert_relative_eq!(s.dip_low_mm, -0.2, max_relative = 1e-12);
+    assert!(s.peak_high_mm < 1e-12);
 }
 
 #[test]

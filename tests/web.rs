@@ -155,14 +155,15 @@ fn bad_inputs_return_errors_with_the_core_message() {
 }
 
 // ---------------------------------------------------------------------------
-// The calculator (issue #7)
+// The calculator: scenarios through the wasm API
 // ---------------------------------------------------------------------------
 
 use js_sys::{Array, Float64Array, Object, Reflect};
 use wheelrail::coefficients::CoefficientSet;
 use wheelrail::irregularity::{
-    CsvOptions, Irregularity, MeasuredProfile, Placement, Weld, parse_profile_csv,
+    ContactFilter, CsvOptions, Irregularity, MeasuredProfile, Placement, Weld, parse_profile_csv,
 };
+use wheelrail::scenario::{Scenario, TrackPath, WeldInput};
 use wheelrail::simulate::moving::{MovingTrack, Run, SimResult, TrackForm, Vehicle};
 
 const TABLE1: &str = include_str!("../data/fits/correa2012-table1.json");
@@ -173,7 +174,7 @@ fn weld_profile() -> MeasuredProfile {
     parse_profile_csv(WELD_5MM, &CsvOptions::default()).expect("shipped weld")
 }
 
-fn set(obj: &Object, key: &str, value: impl Into<JsValue>) {
+fn set(obj: &JsValue, key: &str, value: impl Into<JsValue>) {
     Reflect::set(obj, &key.into(), &value.into()).unwrap();
 }
 
@@ -181,24 +182,20 @@ fn js_array(v: &[f64]) -> Array {
     v.iter().map(|&x| JsValue::from_f64(x)).collect()
 }
 
-/// The page's inputs as a plain JS object: the paper's vehicle at 80 km/h over
-/// the shipped 5 mm synthetic weld, its deepest point 10 cm before a sleeper.
-fn paper_inputs(track_path: &str) -> Object {
-    let p = weld_profile();
-    let weld = Object::new();
-    set(&weld, "x_mm", js_array(p.x_mm()));
-    set(&weld, "r_mm", js_array(p.r_mm()));
-    let o = Object::new();
-    set(&o, "speed_kmh", 80.0);
-    set(&o, "wheel_load_kn", 100.0);
-    set(&o, "unsprung_mass_kg", 600.0);
-    set(&o, "hertz_gn_per_m15", 93.7);
-    set(&o, "weld", weld);
-    set(&o, "weld_position_fraction_of_bay", 5.0 / 6.0);
-    set(&o, "filter_mm", 25.0);
-    set(&o, "flat", JsValue::NULL);
-    set(&o, "track_path", track_path);
-    o
+/// A core value as the plain JS object the page would pass.
+fn js<T: serde::Serialize>(v: &T) -> JsValue {
+    js_sys::JSON::parse(&serde_json::to_string(v).unwrap()).unwrap()
+}
+
+/// The page's scenario as a plain JS object: the paper's vehicle at 80 km/h
+/// over the shipped 5 mm synthetic weld, its deepest point 10 cm before a
+/// sleeper (the default position).
+fn paper_scenario(track_path: TrackPath) -> JsValue {
+    js(&Scenario {
+        track_path,
+        weld: Some(WeldInput::inline(&weld_profile())),
+        ..Scenario::default()
+    })
 }
 
 /// The same run built directly on the core, SI units: 6 m from x = 0 over a
@@ -209,7 +206,7 @@ fn core_result(json: &str, form: TrackForm, speed_kmh: f64) -> SimResult {
     let track = MovingTrack::new(&set.track_fit(), form).expect("track");
     let weld = Weld::new(
         weld_profile(),
-        Placement::new(l, 0.0, 3, 5.0 / 6.0).expect("placement"),
+        Placement::new(l, 0.0, 3, 1.0 - 0.1 / l).expect("placement"),
     );
     let run = Run {
         vehicle: Vehicle::paper(),
@@ -252,9 +249,9 @@ fn field_and_message(err: JsValue) -> (String, String) {
 
 /// The calculator against the core; `plausible`: also check the weld peak
 /// lies 5–60 % above the static load (the paper: +44 % for its weld).
-fn round_trip(json: &str, path: &str, form: TrackForm, plausible: bool) {
+fn round_trip(json: &str, path: TrackPath, form: TrackForm, plausible: bool) {
     let mut calc = wasm::Calculator::new(json).expect("calculator");
-    let out = calc.simulate(paper_inputs(path).into()).expect("simulate");
+    let out = calc.run(paper_scenario(path)).expect("run");
     let core = core_result(json, form, 80.0);
     let s = &core.series;
     // Same inputs, same core code in the same wasm instance: the only
@@ -268,10 +265,11 @@ fn round_trip(json: &str, path: &str, form: TrackForm, plausible: bool) {
     let rail_mm: Vec<f64> = s.rail_m.iter().map(|v| v * 1e3).collect();
     let irr_mm: Vec<f64> = s.irregularity_m.iter().map(|v| v * 1e3).collect();
     let d = worst_rel(&out.force_kn().to_vec(), &force_kn, 1e-3);
-    assert!(d < rel, "{path}: force differs by {d}");
+    assert!(d < rel, "{path:?}: force differs by {d}");
     assert!(worst_rel(&out.wheel_mm().to_vec(), &wheel_mm, 1e-3) < rel);
     assert!(worst_rel(&out.rail_mm().to_vec(), &rail_mm, 1e-3) < rel);
     assert!(worst_rel(&out.irregularity_mm().to_vec(), &irr_mm, 1e-3) < rel);
+    assert!(worst_rel(&out.t_s().to_vec(), &s.t_s, 1e-6) < rel);
 
     let sum: JsValue = out.summary().expect("summary");
     let c = &core.summary;
@@ -286,7 +284,7 @@ fn round_trip(json: &str, path: &str, form: TrackForm, plausible: bool) {
         let got = num(&sum, key);
         assert!(
             (got - want).abs() <= rel * want.abs().max(1e-3),
-            "{path}: {key} = {got}, core {want}"
+            "{path:?}: {key} = {got}, core {want}"
         );
     }
     assert_eq!(get(&sum, "completed").as_bool(), Some(true));
@@ -296,37 +294,45 @@ fn round_trip(json: &str, path: &str, form: TrackForm, plausible: bool) {
     if plausible {
         // A peak above the static 100 kN (paper: 144 kN for its weld).
         let max = num(&sum, "max_force_kn");
-        assert!(max > 105.0 && max < 160.0, "{path}: max {max} kN");
+        assert!(max > 105.0 && max < 160.0, "{path:?}: max {max} kN");
         assert_eq!(losses, 0);
     }
-    // The raw profile placed on the track peaks at the weld's deepest point.
+    // The raw profile placed on the track peaks at the weld's deepest point,
+    // where the summary says the weld was placed.
     let raw = out.irregularity_raw_mm().to_vec();
     let k = (0..raw.len())
         .max_by(|&i, &j| raw[i].total_cmp(&raw[j]))
         .unwrap();
     let x_deep = out.x_m().to_vec()[k];
     assert!((x_deep - 2.3).abs() < 0.01, "raw dip at {x_deep} m");
+    assert!((num(&sum, "weld_deepest_point_x_m") - 2.3).abs() < 1e-12);
     assert!(raw.iter().all(|v| v.is_finite()));
+    // The geometry assessment comes with the run.
+    let a = out.assessment().unwrap();
+    assert_eq!(get(&a, "status").as_string().as_deref(), Some("assessed"));
 }
 
 #[wasm_bindgen_test]
 fn calculator_matches_the_core_on_the_common_pole_path() {
-    round_trip(TABLE1, "common-pole", TrackForm::default(), true);
+    round_trip(TABLE1, TrackPath::CommonPole, TrackForm::default(), true);
 }
 
 /// The calculator on `path` equals the core: the same result, or the same
 /// refusal (the core may refuse a fit on a path, e.g. the canonical form of a
 /// high-order or per-section fit), thrown on the `track_path` field.
-fn same_as_core(json: &str, path: &str, form: TrackForm) {
+fn same_as_core(json: &str, path: TrackPath, form: TrackForm) {
     let set = CoefficientSet::from_json(json).unwrap();
     match MovingTrack::new(&set.track_fit(), form) {
         Ok(_) => round_trip(json, path, form, false),
         Err(e) => {
             let mut calc = wasm::Calculator::new(json).unwrap();
-            let err = calc.simulate(paper_inputs(path).into()).err().unwrap();
+            let err = calc.run(paper_scenario(path)).err().unwrap();
             assert_eq!(
                 field_and_message(err),
-                ("track_path".to_string(), format!("track_path: {e}"))
+                (
+                    "track_path".to_string(),
+                    format!("track ODE form {}: {e}", path.name())
+                )
             );
         }
     }
@@ -334,21 +340,27 @@ fn same_as_core(json: &str, path: &str, form: TrackForm) {
 
 #[wasm_bindgen_test]
 fn calculator_matches_the_core_on_the_paper_path() {
-    // At the time of writing the core refuses both shipped Table 1 sets on
-    // the canonical form (VF: ill-conditioned; RFP-GA: the interpolated
-    // static receptance leaves its sections); whatever it says, so does the
-    // calculator.
-    same_as_core(TABLE1, "paper", TrackForm::PAPER);
-    same_as_core(TABLE1_RFP, "paper", TrackForm::PAPER);
+    // At the time of writing the core refuses both these Table 1 sets on
+    // the canonical form (VF order 18: ill-conditioned; RFP-GA: the
+    // interpolated static receptance leaves its sections; the paper's path
+    // takes the shipped -canonical set instead); whatever it says, so does
+    // the calculator.
+    same_as_core(TABLE1, TrackPath::Paper, TrackForm::PAPER);
+    same_as_core(TABLE1_RFP, TrackPath::Paper, TrackForm::PAPER);
+    // Which set the paper's path runs on.
+    assert_eq!(
+        wasm::coefficient_set_name(paper_scenario(TrackPath::Paper)).unwrap(),
+        Some("correa2012-table1-canonical".into())
+    );
 }
 
 #[wasm_bindgen_test]
 fn sweeps_equal_single_runs() {
     let mut calc = wasm::Calculator::new(TABLE1).unwrap();
-    let inputs = paper_inputs("common-pole");
+    let scenario = paper_scenario(TrackPath::CommonPole);
     let speeds = vec![40.0, 80.0];
     let f = calc
-        .sweep_speeds(inputs.clone().into(), speeds.clone())
+        .sweep_speeds(scenario.clone(), speeds.clone())
         .unwrap()
         .to_vec();
     for (i, &v) in speeds.iter().enumerate() {
@@ -361,84 +373,75 @@ fn sweeps_equal_single_runs() {
     // Paper, Fig. 15: the peak grows with speed.
     assert!(f[1] > f[0]);
     let p = calc
-        .sweep_positions(inputs.into(), vec![0.0, 0.25, 0.5, 0.75])
+        .sweep_positions(scenario.clone(), vec![0.0, 0.25, 0.5, 0.75])
         .unwrap()
         .to_vec();
     assert_eq!(p.len(), 4);
     assert!(p.iter().all(|&f| f.is_finite() && f > 100.0), "{p:?}");
+    // A bad speed in the list names its index and speaks in km/h.
+    let (field, m) = field_and_message(calc.sweep_speeds(scenario, vec![80.0, -5.0]).unwrap_err());
+    assert_eq!(field, "speeds_kmh[1]");
+    assert_eq!(m, "speeds_kmh[1]: speed -5 km/h: must be > 0");
 }
 
+/// Every field of the page, refused in its interface unit and named as the
+/// scenario names it.
 #[wasm_bindgen_test]
-fn bad_inputs_throw_naming_the_field() {
+fn bad_inputs_throw_naming_the_field_in_interface_units() {
     let mut calc = wasm::Calculator::new(TABLE1).unwrap();
-    let cases: [(&str, JsValue, &str, &str); 8] = [
-        (
-            "speed_kmh",
-            (-10.0).into(),
-            "speed_kmh",
-            "speed_m_per_s = -2.7",
-        ),
-        ("speed_kmh", f64::NAN.into(), "speed_kmh", "must be finite"),
-        ("speed_kmh", "fast".into(), "speed_kmh", "invalid type"),
-        ("wheel_load_kn", 0.0.into(), "wheel_load_kn", "must be > 0"),
-        (
-            "unsprung_mass_kg",
-            (-1.0).into(),
-            "unsprung_mass_kg",
-            "must be > 0",
-        ),
-        (
-            "hertz_gn_per_m15",
-            0.0.into(),
-            "hertz_gn_per_m15",
-            "c_h_gn_per_m15",
-        ),
-        (
-            "weld_position_fraction_of_bay",
-            1.5.into(),
-            "weld_position_fraction_of_bay",
-            "fraction_of_spacing = 1.5 is invalid: must be in [0, 1)",
-        ),
-        ("filter_mm", (-5.0).into(), "filter_mm", "filter_mm = -5"),
+    // (object path, key, value, field, message)
+    let cases: [(&[&str], &str, JsValue, &str, &str); 10] = [
+        (&[], "speed_kmh", (-10.0).into(), "speed_kmh", "speed -10 km/h: must be > 0"),
+        (&[], "speed_kmh", f64::NAN.into(), "speed_kmh", "speed (km/h): enter a number"),
+        (&[], "speed_kmh", JsValue::NULL, "speed_kmh", "speed (km/h): enter a number"),
+        (&["vehicle"], "wheel_load_kn", 0.0.into(), "vehicle.wheel_load_kn", "wheel load W 0 kN: must be > 0"),
+        (&["vehicle"], "unsprung_mass_kg", (-1.0).into(), "vehicle.unsprung_mass_kg", "unsprung mass m_w -1 kg: must be > 0"),
+        (&["vehicle"], "hertz_gn_per_m15", 0.0.into(), "vehicle.hertz_gn_per_m15", "Hertz constant C_H 0 GN/m^1.5: must be > 0"),
+        (&["weld"], "position_fraction_of_bay", 1.5.into(), "weld.position_fraction_of_bay", "weld position 1.5 of the bay: must be in [0, 1) (0 = over a sleeper)"),
+        (&["contact_filter"], "length_mm", (-5.0).into(), "contact_filter.length_mm", "moving-average length -5 mm: must be ≥ 0 (0 = no filter)"),
+        (&["run"], "length_m", 0.0.into(), "run.length_m", "distance rolled 0 m: must be > 0"),
+        (&["run"], "output_step_mm", 0.0.into(), "run.output_step_mm", "output step 0 mm: must be > 0"),
     ];
-    for (key, value, field, text) in cases {
-        let o = paper_inputs("common-pole");
+    for (path, key, value, field, text) in cases {
+        let s = paper_scenario(TrackPath::CommonPole);
+        let mut o = s.clone();
+        for p in path {
+            o = get(&o, p);
+        }
         set(&o, key, value);
-        let err = calc.simulate(o.into()).err().expect("must throw");
-        let (f, m) = field_and_message(err);
-        assert_eq!(f, field, "{key}: {m}");
-        assert!(m.starts_with(&format!("{field}: ")), "{key}: {m}");
-        assert!(m.contains(text), "{key}: {m}");
+        let (f, m) = field_and_message(calc.run(s).err().expect("must throw"));
+        assert_eq!((f.as_str(), m.as_str()), (field, text), "{key}");
     }
+    // A text where a number belongs: the JSON path and the type.
+    let s = paper_scenario(TrackPath::CommonPole);
+    set(&s, "speed_kmh", "fast");
+    let (f, m) = field_and_message(calc.run(s).err().unwrap());
+    assert_eq!(f, "speed_kmh");
+    assert!(m.contains("invalid type"), "{m}");
 
     // An unsorted profile: the core's message names the sample.
-    let o = paper_inputs("common-pole");
-    let weld = Object::new();
+    let s = paper_scenario(TrackPath::CommonPole);
+    let weld = get(&s, "weld");
     set(&weld, "x_mm", js_array(&[0.0, 10.0, 5.0]));
     set(&weld, "r_mm", js_array(&[0.0, 0.1, 0.0]));
-    set(&o, "weld", weld);
-    let (f, m) = field_and_message(calc.simulate(o.into()).err().unwrap());
+    let (f, m) = field_and_message(calc.run(s).err().unwrap());
     assert_eq!(f, "weld");
-    assert_eq!(m, "weld: profile: x_mm must increase: x_mm[2] = 5 after 10");
+    assert_eq!(m, "weld profile: profile: x_mm must increase: x_mm[2] = 5 after 10");
 
-    // Unknown path, missing field.
-    let o = paper_inputs("common-pole");
-    set(&o, "track_path", "fast");
-    let (f, m) = field_and_message(calc.simulate(o.into()).err().unwrap());
+    // Unknown path, unknown field.
+    let s = paper_scenario(TrackPath::CommonPole);
+    set(&s, "track_path", "fast");
+    let (f, m) = field_and_message(calc.run(s).err().unwrap());
     assert_eq!(f, "track_path", "{m}");
-    let o = paper_inputs("common-pole");
-    Reflect::delete_property(&o, &"speed_kmh".into()).unwrap();
-    let (_, m) = field_and_message(calc.simulate(o.into()).err().unwrap());
-    assert!(m.contains("missing field `speed_kmh`"), "{m}");
+    let s = paper_scenario(TrackPath::CommonPole);
+    set(&s, "speed", 80.0);
+    let (_, m) = field_and_message(calc.run(s).err().unwrap());
+    assert!(m.contains("unknown field `speed`"), "{m}");
 
     // The common-pole path needs a common-pole fit.
     let mut rfp = wasm::Calculator::new(TABLE1_RFP).unwrap();
     assert!(!rfp.supports_common_pole());
-    let (f, m) = field_and_message(
-        rfp.simulate(paper_inputs("common-pole").into())
-            .err()
-            .unwrap(),
-    );
+    let (f, m) = field_and_message(rfp.run(paper_scenario(TrackPath::CommonPole)).err().unwrap());
     assert_eq!(f, "track_path");
     assert!(m.contains("common-pole form needs one pole set"), "{m}");
 
@@ -450,19 +453,27 @@ fn bad_inputs_throw_naming_the_field() {
     );
     assert_eq!(f, "track");
     assert!(m.starts_with("track: "), "{m}");
+
+    // The flat's fields, and the rolling circle's radius.
+    let s = paper_scenario(TrackPath::CommonPole);
+    set(&s, "flat", js(&wheelrail::scenario::FlatInput { depth_mm: 1.0, length_mm: -3.0, ..Default::default() }));
+    let (f, m) = field_and_message(calc.run(s).err().unwrap());
+    assert_eq!((f.as_str(), m.as_str()), ("flat.length_mm", "flat length l -3 mm: must be > 0"));
+    let s = paper_scenario(TrackPath::CommonPole);
+    set(&s, "contact_filter", js(&ContactFilter::RollingCircle { radius_mm: -1.0 }));
+    let (f, m) = field_and_message(calc.run(s).err().unwrap());
+    assert_eq!((f.as_str(), m.as_str()), ("contact_filter.radius_mm", "rolling-circle wheel radius R -1 mm: must be > 0"));
 }
 
 #[wasm_bindgen_test]
 fn a_flat_loses_contact_and_reports_the_flight() {
     let mut calc = wasm::Calculator::new(TABLE1).unwrap();
-    let o = paper_inputs("common-pole");
-    set(&o, "weld", JsValue::NULL);
-    set(&o, "speed_kmh", 86.4); // 24 m/s, paper Fig. 7
-    let flat = Object::new();
-    set(&flat, "depth_mm", 2.0);
-    set(&flat, "length_mm", 150.0);
-    set(&o, "flat", flat);
-    let out = calc.simulate(o.into()).unwrap();
+    let s = js(&Scenario {
+        speed_kmh: 86.4, // 24 m/s, paper Fig. 7
+        flat: Some(wheelrail::scenario::FlatInput::default()), // 2 × 150 mm
+        ..Scenario::default()
+    });
+    let out = calc.run(s).unwrap();
     let sum = out.summary().unwrap();
     assert_eq!(get(&sum, "contact_lost").as_bool(), Some(true));
     let losses = Array::from(&get(&sum, "contact_losses"));
@@ -477,6 +488,8 @@ fn a_flat_loses_contact_and_reports_the_flight() {
             .iter()
             .all(|f| f.is_finite() && *f >= 0.0)
     );
+    // No weld: no assessment.
+    assert!(out.assessment().unwrap().is_null());
 }
 
 #[wasm_bindgen_test]
@@ -495,7 +508,7 @@ fn parses_csv_with_either_sign() {
             .unwrap(),
     );
     assert_eq!(f, "csv");
-    assert_eq!(m, "csv: line 3, column 2: 'abc' is not a number");
+    assert_eq!(m, "line 3, column 2: 'abc' is not a number");
     let bad = Object::new();
     set(&bad, "sign", "up");
     let (f, _) = field_and_message(
@@ -506,11 +519,15 @@ fn parses_csv_with_either_sign() {
     assert!(f.starts_with("csv_options"), "{f}");
 }
 
+fn profile_view(p: &MeasuredProfile, filter: ContactFilter) -> wasm::ProfileView {
+    wasm::ProfileView::new(js(&WeldInput::inline(p)), js(&filter)).unwrap()
+}
+
 #[wasm_bindgen_test]
 fn draws_the_three_charts_sharp_with_a_usable_mapping() {
     let ratio = 2.0;
     let mut calc = wasm::Calculator::new(TABLE1).unwrap();
-    let out = calc.simulate(paper_inputs("common-pole").into()).unwrap();
+    let out = calc.run(paper_scenario(TrackPath::CommonPole)).unwrap();
     for which in ["force", "displacements"] {
         let c = canvas(900, 300, ratio);
         let m = if which == "force" {
@@ -536,8 +553,7 @@ fn draws_the_three_charts_sharp_with_a_usable_mapping() {
     assert!(num(&m, "y_top") > num(&m, "y_bottom"));
     let m = out.draw_displacements(&c, ratio).unwrap();
     assert!(num(&m, "y_top") < num(&m, "y_bottom"));
-    let p = weld_profile();
-    let view = wasm::ProfileView::new(p.x_mm().to_vec(), p.r_mm().to_vec(), 25.0, None).unwrap();
+    let view = profile_view(&weld_profile(), ContactFilter::default());
     let m = view.draw(&c, ratio, Some(3), None, None).unwrap();
     assert!(num(&m, "y_top") < 0.0 && num(&m, "y_bottom") > 0.15);
     // The deepest filtered point sits at the dip (540 mm in the synthetic shape).
@@ -613,9 +629,8 @@ fn draws_the_fit_view() {
 #[wasm_bindgen_test]
 fn charts_export_as_svg() {
     let mut calc = wasm::Calculator::new(TABLE1).unwrap();
-    let out = calc.simulate(paper_inputs("common-pole").into()).unwrap();
-    let p = weld_profile();
-    let view = wasm::ProfileView::new(p.x_mm().to_vec(), p.r_mm().to_vec(), 25.0, None).unwrap();
+    let out = calc.run(paper_scenario(TrackPath::CommonPole)).unwrap();
+    let view = profile_view(&weld_profile(), ContactFilter::default());
     let speeds = vec![40.0, 80.0, 120.0];
     let sweep = vec![120.0, 130.0, 140.0];
     let svgs = [
@@ -652,12 +667,26 @@ fn charts_export_as_svg() {
     }
 }
 
+/// The series CSV of the page is the core's: one column order, the
+/// scenario in its comment lines.
+#[wasm_bindgen_test]
+fn series_csv_is_the_cores() {
+    let mut calc = wasm::Calculator::new(TABLE1).unwrap();
+    let s = paper_scenario(TrackPath::CommonPole);
+    let out = calc.run(s.clone()).unwrap();
+    let csv = out.series_csv(s).unwrap();
+    let header = csv.lines().find(|l| !l.starts_with('#')).unwrap();
+    assert_eq!(header, wheelrail::scenario::SERIES_COLUMNS.join(","));
+    assert_eq!(csv.lines().filter(|l| !l.starts_with('#')).count(), 6002);
+    assert!(csv.contains("\"speed_kmh\":80.0"), "the scenario is in the comments");
+}
+
 // ---------------------------------------------------------------------------
-// Weld assessment (issue #8)
+// Weld assessment
 // ---------------------------------------------------------------------------
 
 /// A cosine dip of `depth_mm` over `length_mm` centred in 1 m, 5 mm samples.
-fn cosine_dip(depth_mm: f64, length_mm: f64) -> (Vec<f64>, Vec<f64>) {
+fn cosine_dip(depth_mm: f64, length_mm: f64) -> MeasuredProfile {
     let x: Vec<f64> = (0..=200).map(|k| 5.0 * f64::from(k)).collect();
     let r = x
         .iter()
@@ -670,22 +699,23 @@ fn cosine_dip(depth_mm: f64, length_mm: f64) -> (Vec<f64>, Vec<f64>) {
             }
         })
         .collect();
-    (x, r)
+    MeasuredProfile::new(x, r).unwrap()
 }
 
 /// The geometry figures cross the boundary as the core computes them; a
 /// deeper dip fails the shipped band; bad criteria name their field.
 #[wasm_bindgen_test]
 fn assesses_the_profile_against_the_shipped_criteria() {
-    let (x, r) = cosine_dip(0.1, 400.0);
-    let mut view = wasm::ProfileView::new(x.clone(), r.clone(), 25.0, None).unwrap();
-    let a = view.assess(80.0, JsValue::NULL).unwrap();
+    let p = cosine_dip(0.1, 400.0);
+    let mut view = profile_view(&p, ContactFilter::default());
+    let s = js(&Scenario::default()); // 80 km/h, shipped criteria
+    let a = view.assess(s.clone()).unwrap();
     let se = get(&a, "straightedge");
     // Straightedge on the level ends: rail low = −depth exactly.
     assert!((num(&se, "dip_low_mm") + 0.1).abs() < 1e-12);
     assert_eq!(get(&a, "pass").as_bool(), Some(true));
     let core = wheelrail::assess::assess_geometry(
-        &MeasuredProfile::new(x.clone(), r).unwrap(),
+        &p,
         80.0,
         &wheelrail::assess::Criteria::shipped().unwrap(),
         &Default::default(),
@@ -712,28 +742,36 @@ fn assesses_the_profile_against_the_shipped_criteria() {
         "no reading mark"
     );
 
-    let (x, r) = cosine_dip(0.3, 400.0);
-    let mut deep = wasm::ProfileView::new(x, r, 25.0, None).unwrap();
-    let a = deep.assess(80.0, JsValue::NULL).unwrap();
+    let mut deep = profile_view(&cosine_dip(0.3, 400.0), ContactFilter::default());
+    let a = deep.assess(s.clone()).unwrap();
     assert_eq!(get(&a, "straightedge_pass").as_bool(), Some(false));
     assert_eq!(get(&a, "pass").as_bool(), Some(false));
 
-    // Edited criteria: a gap between bands names the field under criteria.
+    // Edited criteria: a gap between bands names the field under the
+    // scenario's assessment.criteria.
     let c = wasm::shipped_criteria().unwrap();
     let bands = Array::from(&get(&get(&c, "bands"), "bands"));
-    set(&Object::from(bands.get(1)), "from_kmh", 150.0);
-    let (f, m) = field_and_message(deep.assess(80.0, c).unwrap_err());
-    assert_eq!(f, "criteria.bands.bands[1].from_kmh", "{m}");
+    set(&bands.get(1), "from_kmh", 150.0);
+    let edited = js(&Scenario::default());
+    set(&get(&edited, "assessment"), "criteria", c);
+    let (f, m) = field_and_message(deep.assess(edited).unwrap_err());
+    assert_eq!(f, "assessment.criteria.bands.bands[1].from_kmh", "{m}");
     assert!(m.contains("must join without gap or overlap"), "{m}");
-    // A non-object criteria and a bad speed.
-    let (f, _) = field_and_message(deep.assess(80.0, "strict".into()).unwrap_err());
-    assert!(f.starts_with("criteria"), "{f}");
-    let (f, m) = field_and_message(deep.assess(-5.0, JsValue::NULL).unwrap_err());
-    assert_eq!(f, "speed_kmh", "{m}");
+    // Non-object criteria and a bad speed.
+    let bad = js(&Scenario::default());
+    set(&get(&bad, "assessment"), "criteria", "strict");
+    let (f, _) = field_and_message(deep.assess(bad).unwrap_err());
+    assert!(f.starts_with("assessment.criteria"), "{f}");
+    let slow = js(&Scenario::default());
+    set(&slow, "speed_kmh", -5.0);
+    let (f, m) = field_and_message(deep.assess(slow).unwrap_err());
+    assert_eq!((f.as_str(), m.as_str()), ("speed_kmh", "speed -5 km/h: must be > 0"));
     // Shorter than the 1 m straightedge: the weld is at fault.
-    let mut short =
-        wasm::ProfileView::new(vec![0.0, 300.0, 600.0], vec![0.0, 0.1, 0.0], 25.0, None).unwrap();
-    let (f, m) = field_and_message(short.assess(80.0, JsValue::NULL).unwrap_err());
+    let mut short = profile_view(
+        &MeasuredProfile::new(vec![0.0, 300.0, 600.0], vec![0.0, 0.1, 0.0]).unwrap(),
+        ContactFilter::default(),
+    );
+    let (f, m) = field_and_message(short.assess(s).unwrap_err());
     assert_eq!(f, "weld", "{m}");
     assert!(m.contains("shorter than the 1000 mm straightedge"), "{m}");
 }
@@ -743,27 +781,26 @@ fn assesses_the_profile_against_the_shipped_criteria() {
 #[wasm_bindgen_test]
 fn bay_sweep_matches_the_core() {
     let mut calc = wasm::Calculator::new(TABLE1).unwrap();
-    let inputs = paper_inputs("common-pole");
-    let out = calc.bay_sweep(inputs.clone().into(), 9).unwrap();
+    let s = paper_scenario(TrackPath::CommonPole);
+    let out = calc.bay_sweep(s.clone(), 9).unwrap();
     let set_ = CoefficientSet::from_json(TABLE1).unwrap();
     let track = MovingTrack::new(&set_.track_fit(), TrackForm::default()).unwrap();
-    let core = wheelrail::assess::bay_sweep(
+    let core = wheelrail::scenario::bay_sweep(
         &track,
-        &weld_profile(),
-        &wheelrail::assess::BaySweepOptions {
-            speed_kmh: 80.0,
-            vehicle: Vehicle::paper(),
-            ..Default::default()
+        &Scenario {
+            weld: Some(WeldInput::inline(&weld_profile())),
+            ..Scenario::default()
         },
+        &Default::default(),
     )
     .unwrap();
     let worst = num(&out, "worst_max_force_kn");
     assert!((worst - core.worst_max_force_kn).abs() <= 1e-9 * core.worst_max_force_kn);
     assert_eq!(Array::from(&get(&out, "fractions")).length(), 9);
-    let (f, m) = field_and_message(calc.bay_sweep(inputs.clone().into(), 3).unwrap_err());
-    assert_eq!(f, "positions", "{m}");
-    set(&inputs, "weld", JsValue::NULL);
-    let (f, m) = field_and_message(calc.bay_sweep(inputs.into(), 9).unwrap_err());
+    let (f, m) = field_and_message(calc.bay_sweep(s.clone(), 3).unwrap_err());
+    assert_eq!((f.as_str(), m.as_str()), ("positions", "bay positions 3: must be at least 9"));
+    set(&s, "weld", JsValue::NULL);
+    let (f, m) = field_and_message(calc.bay_sweep(s, 9).unwrap_err());
     assert_eq!(f, "weld", "{m}");
 }
 
@@ -773,18 +810,20 @@ fn bay_sweep_matches_the_core() {
 #[wasm_bindgen_test]
 fn rolling_circle_filter_runs_the_core_path() {
     let mut calc = wasm::Calculator::new(TABLE1).unwrap();
-    let inputs = paper_inputs("common-pole");
-    set(&inputs, "contact_filter", "rolling_circle");
-    set(&inputs, "wheel_radius_mm", 460.0);
-    let out = calc.simulate(inputs.clone().into()).unwrap();
-    // The same run on the core: the weld replaced by its rolling-circle path, no filter.
+    let rolling = ContactFilter::RollingCircle { radius_mm: 460.0 };
+    let s = paper_scenario(TrackPath::CommonPole);
+    set(&s, "contact_filter", js(&rolling));
+    let out = calc.run(s.clone()).unwrap();
+    // The same run on the core: the weld replaced by its rolling-circle
+    // path, no further filter.
     let set_ = CoefficientSet::from_json(TABLE1).unwrap();
     let l = set_.track.sleeper_spacing_m;
     let track = MovingTrack::new(&set_.track_fit(), TrackForm::default()).unwrap();
-    let path = wheelrail::assess::rolling_circle(&weld_profile().chord_removed(), 460.0).unwrap();
+    let path =
+        wheelrail::irregularity::rolling_circle(&weld_profile().chord_removed(), 460.0).unwrap();
     let weld = Weld {
-        filter: wheelrail::irregularity::ContactFilter::None,
-        ..Weld::new(path, Placement::new(l, 0.0, 3, 5.0 / 6.0).unwrap())
+        filter: ContactFilter::None,
+        ..Weld::new(path, Placement::new(l, 0.0, 3, 1.0 - 0.1 / l).unwrap())
     };
     let run = Run {
         vehicle: Vehicle::paper(),
@@ -802,20 +841,35 @@ fn rolling_circle_filter_runs_the_core_path() {
     // Same inputs, same core code: equal within 1e-9 relative.
     assert!(worst_rel(&f, &fc, 1.0) < 1e-9);
     // It differs from the moving average run.
-    set(&inputs, "contact_filter", "moving_average");
-    let ma = calc.simulate(inputs.clone().into()).unwrap();
+    let ma = calc.run(paper_scenario(TrackPath::CommonPole)).unwrap();
     assert!(worst_rel(&ma.force_kn().to_vec(), &f, 1.0) > 1e-6);
     // The profile view labels it.
-    let p = weld_profile();
-    let view =
-        wasm::ProfileView::new(p.x_mm().to_vec(), p.r_mm().to_vec(), 25.0, Some(460.0)).unwrap();
+    let view = profile_view(&weld_profile(), rolling);
     assert!(
         view.svg(900, 330)
             .unwrap()
             .contains("rolling circle, R = 460 mm")
     );
-    set(&inputs, "contact_filter", "rolling_circle");
-    set(&inputs, "wheel_radius_mm", -1.0);
-    let (field, m) = field_and_message(calc.simulate(inputs.into()).err().unwrap());
-    assert_eq!(field, "wheel_radius_mm", "{m}");
+}
+
+/// The page's earlier links and saved records open as scenarios.
+#[wasm_bindgen_test]
+fn old_links_open_as_scenarios() {
+    let state = js_sys::JSON::parse(
+        r#"{"fields": {"track": "pieringer2008.json", "speed_kmh": "120", "flat_on": "0",
+            "weld_position_fraction_of_bay": "0.25", "filter_mm": "25"},
+            "profile_text": "0:0,500:0.1,1000:0"}"#,
+    )
+    .unwrap();
+    let s = wasm::scenario_from_legacy(state).unwrap();
+    assert_eq!(get(&s, "track").as_string().as_deref(), Some("pieringer2008"));
+    assert_eq!(num(&s, "speed_kmh"), 120.0);
+    assert_eq!(num(&get(&s, "weld"), "position_fraction_of_bay"), 0.25);
+    wasm::check_scenario(s.clone()).unwrap();
+    // A document round-trips through its JSON text.
+    let text = wasm::scenario_json(s).unwrap();
+    let back = wasm::parse_scenario(&text).unwrap();
+    assert_eq!(num(&back, "speed_kmh"), 120.0);
+    let (f, _) = field_and_message(wasm::parse_scenario(r#"{"schema_version": 9}"#).unwrap_err());
+    assert_eq!(f, "schema_version");
 }

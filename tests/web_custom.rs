@@ -1,14 +1,16 @@
-#![cfg(target_arch = "wasm32")]
+#![cfg(all(target_arch = "wasm32", feature = "fit"))]
 //! Browser tests of the custom-track fit (`fitCustomTrack`,
 //! `customTrackParameters`): the parameters of a shipped track round-trip to
 //! its definition, a fit in wasm gives a usable calculator, and bad
-//! parameters throw naming the interface field.
+//! parameters throw naming the interface field. Built with the `fit`
+//! feature (the worker's module).
 
 use js_sys::Reflect;
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
 use wheelrail::track::Track;
-use wheelrail::wasm::{self, CustomFitOptions, CustomTrackInput};
+use wheelrail::track::custom::CustomTrack;
+use wheelrail::wasm;
 
 wasm_bindgen_test_configure!(run_in_browser);
 
@@ -37,7 +39,7 @@ fn now_ms() -> f64 {
 fn parameters_of_a_shipped_track_round_trip() {
     for id in ["correa2012-table1", "pieringer2008"] {
         let js = wasm::custom_track_parameters(id).expect("parameters");
-        let input = CustomTrackInput::from_js(js).expect("read back");
+        let input: CustomTrack = serde_wasm_bindgen::from_value(js).expect("read back");
         let t = input.to_track().expect("track");
         let base = Track::standard(id).unwrap();
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs();
@@ -56,7 +58,7 @@ fn parameters_of_a_shipped_track_round_trip() {
         );
     }
     // Interface units: 60E1's EI = 210 GPa · 3038.3 cm⁴ = 6.38 MN·m², 60.2 kg/m.
-    let p = CustomTrackInput::of(&Track::standard("correa2012-table1").unwrap());
+    let p = CustomTrack::of(&Track::standard("correa2012-table1").unwrap());
     assert!((p.rail_bending_stiffness_mn_m2 - 6.380_43).abs() < 1e-4);
     assert!((p.rail_mass_kg_per_m - 60.21).abs() < 0.01);
     assert!((p.pad_stiffness_kn_per_mm - 348.6).abs() < 1e-9);
@@ -107,27 +109,32 @@ fn bad_parameters_throw_naming_the_field() {
         (
             "pad_stiffness_kn_per_mm",
             (-5.0).into(),
-            "pad_stiffness_kn_per_mm",
-            "pad.stiffness_n_per_m must be a finite number > 0",
+            "custom_track.pad_stiffness_kn_per_mm",
+            "pad stiffness -5 kN/mm: must be > 0",
         ),
         (
             "rail_bending_stiffness_mn_m2",
             f64::NAN.into(),
-            "rail_bending_stiffness_mn_m2",
-            "rail.second_moment_m4 must be a finite number > 0",
+            "custom_track.rail_bending_stiffness_mn_m2",
+            "rail bending stiffness EI (MN·m²): enter a number",
         ),
         (
             "sleeper_spacing_mm",
             0.0.into(),
-            "sleeper_spacing_mm",
-            "sleeper_spacing_m must be a finite number > 0",
+            "custom_track.sleeper_spacing_mm",
+            "sleeper spacing 0 mm: must be > 0",
         ),
-        ("base", "nowhere".into(), "base", "unknown track id"),
+        (
+            "base",
+            "nowhere".into(),
+            "custom_track.base",
+            "custom track, base \"nowhere\": unknown track id \"nowhere\"; the standard tracks are: correa2012-table1, pieringer2008",
+        ),
         (
             "sleeper_mass_kg",
             "heavy".into(),
-            "sleeper_mass_kg",
-            "invalid type",
+            "custom_track.sleeper_mass_kg",
+            "custom_track.sleeper_mass_kg: invalid type: string \"heavy\", expected f64",
         ),
     ];
     for (key, value, field, text) in cases {
@@ -135,18 +142,7 @@ fn bad_parameters_throw_naming_the_field() {
         set(&js, key, value);
         let err = wasm::fit_custom_track(js, JsValue::UNDEFINED).expect_err(key);
         let (f, m) = field_and_message(err);
-        assert_eq!(f, field, "{m}");
-        assert!(
-            m.starts_with(&format!("{field}: ")) && m.contains(text),
-            "{m}"
-        );
-        if key == "pad_stiffness_kn_per_mm" {
-            // The value as entered, in the field's unit, before the core's SI text.
-            assert!(
-                m.starts_with("pad_stiffness_kn_per_mm: -5 is invalid (pad.stiffness_n_per_m"),
-                "{m}"
-            );
-        }
+        assert_eq!((f.as_str(), m.as_str()), (field, text), "{key}");
     }
     // A damping given with a negative loss factor names the damping field.
     let js = wasm::custom_track_parameters("correa2012-table1").unwrap();
@@ -155,12 +151,23 @@ fn bad_parameters_throw_naming_the_field() {
     set(&d, "value", -0.1);
     set(&js, "ballast_damping", d);
     let (f, m) = field_and_message(wasm::fit_custom_track(js, JsValue::UNDEFINED).unwrap_err());
-    assert_eq!(f, "ballast_damping", "{m}");
+    assert_eq!(
+        (f.as_str(), m.as_str()),
+        (
+            "custom_track.ballast_damping",
+            "ballast loss factor η -0.1: must be ≥ 0"
+        )
+    );
     // Options too.
     let js = wasm::custom_track_parameters("correa2012-table1").unwrap();
     let opts = js_sys::Object::new();
     set(&opts, "sections", 1.0);
     let (f, m) = field_and_message(wasm::fit_custom_track(js, opts.into()).unwrap_err());
-    assert_eq!(f, "fit_options.sections", "{m}");
-    let _ = CustomFitOptions::default();
+    assert_eq!(
+        (f.as_str(), m.as_str()),
+        (
+            "fit_options.sections",
+            "sections over half a bay 1: must be at least 2"
+        )
+    );
 }

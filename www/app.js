@@ -5,7 +5,7 @@
 //
 //   state.js           the one state owner (profile, history, criteria, calculator, results); notifies subscribers
 //   calc.js            every call into the wasm module (../pkg/wheelrail.js)
-//   inputs.js          the form → the inputs object; field errors
+//   inputs.js          the form ↔ the core's scenario document; field errors
 //   run.js             the re-simulation and redraw after each change; summary and status
 //   profile-editor.js  dragging, keyboard editing, the (x, r) table, undo/redo, paste CSV
 //   charts.js          canvas sizing, the charts and their tables, sweeps, PNG/SVG exports
@@ -16,7 +16,7 @@
 //   util.js            small shared helpers
 import { $, EMBED, cloneProfile } from './util.js';
 import { state, set } from './state.js';
-import { load, shippedCalculator, shippedCriteria, version } from './calc.js';
+import { coefficientSetName, load, shippedCalculator, shippedCriteria, version } from './calc.js';
 import * as inputs from './inputs.js';
 import * as run from './run.js';
 import * as editor from './profile-editor.js';
@@ -27,10 +27,15 @@ import * as storage from './storage.js';
 import * as downloads from './exports.js';
 
 // ---------------------------------------------------------------- start-up helpers
-/** Applies the track list's choice: a shipped set's calculator, or the custom track's fit. */
+let selecting = 0;
+/**
+ * Applies the track list's and the form's choice: the shipped set the core
+ * runs the scenario on (the paper's path may take `<track>-canonical`), or
+ * the custom track's fit. A later choice supersedes one still loading.
+ */
 async function selectTrack() {
-  const file = $('track').value;
-  const custom = file === 'custom';
+  const token = ++selecting;
+  const custom = inputs.trackName() === 'custom';
   $('custom-track').hidden = !custom;
   if (custom) {
     customTrack.chooseCustomTrack();
@@ -38,8 +43,10 @@ async function selectTrack() {
   }
   customTrack.cancelFit();
   try {
-    set({ calc: await shippedCalculator(file) });
+    const calc = await shippedCalculator(coefficientSetName(inputs.readScenario()));
+    if (token === selecting) set({ calc });
   } catch (err) {
+    if (token !== selecting) return;
     set({ calc: null });
     inputs.clearErrors();
     inputs.report(err, 'track');
@@ -104,6 +111,7 @@ async function main() {
   });
   form.addEventListener('submit', (e) => { e.preventDefault(); run.schedule(0); });
   $('track').addEventListener('change', selectTrack);
+  $('track_path').addEventListener('change', selectTrack);
 
   if (!state.criteria) set({ criteria: shippedCriteria() }, { restore: true });
   await loadStartProfile(start);
@@ -131,16 +139,19 @@ async function main() {
     get selected() { return state.selected; },
     get assessment() { return state.assessment; },
     get bay() { return state.lastBay; },
+    /** The scenario on screen (the core's document), and the last run's summary. */
+    get scenario() { return inputs.readScenario(); },
+    get summary() { return state.lastOut?.summary ?? null; },
     /** The last custom-track fit: worker time (ms) and its error summary. */
     get fit() { return { running: state.fit.running, ms: state.fit.ms, summary: state.fit.summary }; },
     /** One synchronous re-simulation + redraw, ms. */
     renderNow: run.render,
     /** Max force (kN) at each speed (km/h), with the other inputs as in the form. */
     sweepSpeeds(speeds) {
-      return Array.from(state.calc.sweepSpeeds(inputs.readInputs(), Float64Array.from(speeds)));
+      return Array.from(state.calc.sweepSpeeds(inputs.readScenario(), Float64Array.from(speeds)));
     },
     sweepPositions(fractions) {
-      return Array.from(state.calc.sweepPositions(inputs.readInputs(), Float64Array.from(fractions)));
+      return Array.from(state.calc.sweepPositions(inputs.readScenario(), Float64Array.from(fractions)));
     },
   };
 }

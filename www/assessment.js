@@ -4,17 +4,16 @@
 // printable one-page report.
 import { $, el, fmt, bump } from './util.js';
 import { state, set, subscribe } from './state.js';
-import { readSpeedKmh } from './inputs.js';
 import { version, shippedCriteria } from './calc.js';
 
 /** Delay of the bay sweep after a run, ms: it runs once the edits settle. */
 const BAY_DELAY_MS = 250;
 let bayTimer = 0;
 
-/** Assesses the profile of `view` (calc.js: profileChart) at the form's speed (the view then marks the figures). */
-export function assessOn(view) {
+/** Assesses the profile of `view` (calc.js: profileChart) as a run of `scenario` does (the view then marks the figures). */
+export function assessOn(view, scenario) {
   try {
-    set({ assessment: view.assess(readSpeedKmh(), state.criteria), assessmentError: null });
+    set({ assessment: view.assess(scenario), assessmentError: null });
   } catch (err) {
     if (err instanceof WebAssembly.RuntimeError) throw err;
     set({ assessment: null, assessmentError: { field: err.field, message: err.message } });
@@ -42,12 +41,12 @@ export function showAssessment(summary) {
     verdict.className = 'verdict';
     const e = state.assessmentError;
     if (e) {
-      const slot = String(e.field ?? '').startsWith('criteria') ? 'err-criteria' : 'err-assessment';
+      const slot = String(e.field ?? '').startsWith('assessment.criteria') ? 'err-criteria' : 'err-assessment';
       $(slot).textContent = e.message ?? String(e);
       if (slot === 'err-criteria') {
         $('criteria-details').open = true;
-        // "criteria.bands.bands[1].from_kmh" → the field with data-path "bands.bands.1.from_kmh".
-        const path = String(e.field).replace(/^criteria\./, '').replace(/\[(\d+)\]/g, '.$1');
+        // "assessment.criteria.bands.bands[1].from_kmh" → the field with data-path "bands.bands.1.from_kmh".
+        const path = String(e.field).replace(/^assessment\.criteria\./, '').replace(/\[(\d+)\]/g, '.$1');
         for (const input of $('criteria-editor').querySelectorAll('[data-path]')) {
           if (input.dataset.path === path) input.classList.add('invalid');
         }
@@ -58,9 +57,9 @@ export function showAssessment(summary) {
     const b = a.band;
     const range = `${fmt(b.from_kmh, 0)}–${b.to_kmh == null ? '' : `${fmt(b.to_kmh, 0)} `}km/h`;
     setCell('as-dip', `${se.dip_low_mm >= 0 ? '' : '−'}${fmt(Math.abs(se.dip_low_mm), 3)} mm`);
-    setCell('as-dip-ok', se.dip_low_mm >= b.dip_low_min_mm ? 'pass' : 'fail', se.dip_low_mm >= b.dip_low_min_mm);
+    setCell('as-dip-ok', a.dip_low_pass ? 'pass' : 'fail', a.dip_low_pass);
     setCell('as-peak', `+${fmt(se.peak_high_mm, 3)} mm`);
-    setCell('as-peak-ok', se.peak_high_mm <= b.peak_high_max_mm ? 'pass' : 'fail', se.peak_high_mm <= b.peak_high_max_mm);
+    setCell('as-peak-ok', a.peak_high_pass ? 'pass' : 'fail', a.peak_high_pass);
     setCell('as-band', `${b.dip_low_min_mm < 0 ? '−' : ''}${fmt(Math.abs(b.dip_low_min_mm), 2)} / +${fmt(b.peak_high_max_mm, 2)} mm (${range})`);
     setCell('as-grad', `${fmt(a.gradient.max_abs_slope_mrad, 2)} mrad at x = ${fmt(a.gradient.x_mm, 0)} mm`);
     setCell('as-grad-ok', a.gradient_pass ? 'pass' : 'fail', a.gradient_pass);
@@ -79,15 +78,15 @@ export function showAssessment(summary) {
 }
 
 /** The worst case over the bay (9 weld positions at this speed), after the edits settle. */
-export function scheduleBaySweep(inputs) {
+export function scheduleBaySweep(scenario) {
   clearTimeout(bayTimer);
-  setCell('as-bay', inputs.weld ? 'computing…' : '— (smooth rail)');
-  if (!inputs.weld) return;
+  setCell('as-bay', scenario.weld ? 'computing…' : '— (smooth rail)');
+  if (!scenario.weld) return;
   const calc = state.calc;
   bayTimer = setTimeout(() => {
     const t0 = performance.now();
     try {
-      const b = calc.baySweep(inputs, 9);
+      const b = calc.baySweep(scenario, 9);
       const ms = performance.now() - t0;
       setCell('as-bay', `${fmt(b.worst_max_force_kn, 1)} kN (+${fmt(100 * b.dynamic_increment, 1)} %) with the deepest point at ` +
         `${fmt(b.worst_fraction, 2)} of the bay`);

@@ -1,22 +1,24 @@
 // The page's one door to the wasm module (src/wasm.rs via ../pkg/wheelrail.js):
 // every call into it goes through here, so that a change of the wasm API
-// touches this file only. The other modules speak plain JS: the page's inputs
-// object (inputs.js), profiles { x_mm, r_mm }, the contact filter
-// { contact_filter, filter_mm, wheel_radius_mm }, and the wrappers below; no
-// wasm object leaves this module. Errors thrown by the module pass through
-// unchanged (an Error with the field it concerns in `.field`; a panic is a
-// WebAssembly.RuntimeError).
+// touches this file only. The other modules speak plain JS: the scenario
+// (the core's versioned document of a case, built by inputs.js), profiles
+// { x_mm, r_mm }, and the wrappers below; no wasm object leaves this module.
+// Errors thrown by the module pass through unchanged (an Error with the
+// scenario field it concerns in `.field`, its message in the field's units;
+// a panic is a WebAssembly.RuntimeError).
 //
-// Also imported by the fit worker (fit-worker.js), so nothing here touches the
-// DOM when it loads.
+// The page's module carries no fitting code; the fit worker (fit-worker.js)
+// loads its own build with it (`pkg-worker/`) through fit.js.
 import init, {
   version as wasmVersion, Calculator, ProfileView, parseProfileCsv as wasmParseProfileCsv,
   drawSweep as wasmDrawSweep, sweepSvg as wasmSweepSvg, customTrackParameters as wasmCustomTrackParameters,
-  shippedCriteria as wasmShippedCriteria, fitCustomTrack as wasmFitCustomTrack,
+  shippedCriteria as wasmShippedCriteria, defaultScenario as wasmDefaultScenario,
+  parseScenario as wasmParseScenario, scenarioJson as wasmScenarioJson,
+  scenarioFromLegacy as wasmScenarioFromLegacy, coefficientSetName as wasmCoefficientSetName,
 } from '../pkg/wheelrail.js';
 import { fetchText } from './util.js';
 
-/** Loads and instantiates the wasm module (once per page or worker). */
+/** Loads and instantiates the wasm module (once per page). */
 export function load() {
   return init();
 }
@@ -26,13 +28,29 @@ export function version() {
   return wasmVersion();
 }
 
-/**
- * The page's inputs object (see inputs.js: readInputs) as the wasm module
- * takes it. Today they are the same; this is the one place to change when the
- * module's "scenario" object replaces it.
- */
-function toWasm(inputs) {
-  return inputs;
+/** The core's documented default scenario (the paper's weld case without a weld). */
+export function defaultScenario() {
+  return wasmDefaultScenario();
+}
+
+/** A scenario document (JSON text) read and checked for its schema version; throws naming the field. */
+export function parseScenario(text) {
+  return wasmParseScenario(text);
+}
+
+/** A scenario as its JSON document. */
+export function scenarioJson(scenario) {
+  return wasmScenarioJson(scenario);
+}
+
+/** The scenario of the page's earlier saved state ({ fields, profile, profile_text, criteria }: old links, old storage). */
+export function scenarioFromLegacy(saved) {
+  return wasmScenarioFromLegacy(saved);
+}
+
+/** The shipped coefficient set a scenario runs on (the paper's path may take `<track>-canonical`), or null for a custom track. */
+export function coefficientSetName(scenario) {
+  return wasmCoefficientSetName(scenario) ?? null;
 }
 
 /** The shipped acceptance criteria { bands, gradient_limits } (data/bands/). */
@@ -49,11 +67,6 @@ export function customTrackParameters(id) {
 export function parseProfileCsv(text, sign) {
   const p = wasmParseProfileCsv(text, { sign });
   return { x_mm: Array.from(p.x_mm), r_mm: Array.from(p.r_mm) };
-}
-
-/** Fits a custom track (receptance + vector fit; the fit worker's work): { coefficient_set_json, summary }. */
-export function fitCustomTrack(parameters, options) {
-  return wasmFitCustomTrack(parameters, options);
 }
 
 /** Draws a sweep (`kind` "speed" | "position") of max force `f` (kN) against `xs`, the static load marked. */
@@ -83,23 +96,28 @@ class TrackCalculator {
   /** Whether the "common-pole" track ODE form applies (not for the paper's per-section fits). */
   get supportsCommonPole() { return this.#calc.supportsCommonPole; }
 
-  /** One run with `inputs`: a RunOutput (free it when replaced). */
-  simulate(inputs) {
-    return new RunOutput(this.#calc.simulate(toWasm(inputs)));
+  /** The scenario with every default filled in for this set (e.g. the weld's position in the bay). */
+  resolved(scenario) {
+    return this.#calc.resolved(scenario);
+  }
+
+  /** One run of `scenario`: a RunOutput (free it when replaced). */
+  run(scenario) {
+    return new RunOutput(this.#calc.run(scenario));
   }
 
   /** Largest contact force (kN, a Float64Array) at each speed (km/h) / weld position (fraction of the bay). */
-  sweepSpeeds(inputs, speeds) {
-    return this.#calc.sweepSpeeds(toWasm(inputs), speeds);
+  sweepSpeeds(scenario, speeds) {
+    return this.#calc.sweepSpeeds(scenario, speeds);
   }
 
-  sweepPositions(inputs, fractions) {
-    return this.#calc.sweepPositions(toWasm(inputs), fractions);
+  sweepPositions(scenario, fractions) {
+    return this.#calc.sweepPositions(scenario, fractions);
   }
 
   /** The worst case over the bay at `positions` weld positions: the core's BaySweep as a plain object (kN). */
-  baySweep(inputs, positions) {
-    return this.#calc.baySweep(toWasm(inputs), positions);
+  baySweep(scenario, positions) {
+    return this.#calc.baySweep(scenario, positions);
   }
 
   /** Draws the fit view; returns { sections, freq_hz, lines } (for the status line and the table). */
@@ -119,13 +137,15 @@ class RunOutput {
   constructor(out) {
     this.#out = out;
     this.series = {
-      x_m: out.xM, force_kn: out.forceKn, wheel_mm: out.wheelMm, rail_mm: out.railMm,
+      x_m: out.xM, t_s: out.tS, force_kn: out.forceKn, wheel_mm: out.wheelMm, rail_mm: out.railMm,
       irregularity_mm: out.irregularityMm, irregularity_raw_mm: out.irregularityRawMm,
     };
+    this.summary = out.summary;
+    this.assessment = out.assessment;
   }
 
-  /** The run's summary (max force, dynamic increment, contact losses, …) as a plain object. */
-  get summary() { return this.#out.summary; }
+  /** The series as the CSV every front end writes (the core's column order, the scenario in its comments). */
+  seriesCsv(scenario) { return this.#out.seriesCsv(scenario); }
   drawForce(canvas, ratio) { return this.#out.drawForce(canvas, ratio); }
   drawDisplacements(canvas, ratio) { return this.#out.drawDisplacements(canvas, ratio); }
   forceSvg(w, h) { return this.#out.forceSvg(w, h); }
@@ -134,15 +154,15 @@ class RunOutput {
   free() { this.#out.free(); }
 }
 
-const shipped = new Map(); // file → TrackCalculator
+const shipped = new Map(); // set name → TrackCalculator
 const custom = new Map(); // custom-track parameters (JSON text) → { calculator, fit }
 
-/** The calculator of the shipped coefficient set `file` (data/fits/), loaded once. */
-export async function shippedCalculator(file) {
-  if (!shipped.has(file)) {
-    shipped.set(file, new TrackCalculator(await fetchText(`../data/fits/${file}`)));
+/** The calculator of the shipped coefficient set `name` (data/fits/<name>.json), loaded once. */
+export async function shippedCalculator(name) {
+  if (!shipped.has(name)) {
+    shipped.set(name, new TrackCalculator(await fetchText(`../data/fits/${name}.json`)));
   }
-  return shipped.get(file);
+  return shipped.get(name);
 }
 
 /** A custom track already fitted with `parameters`: { calculator, fit }, or undefined. */
@@ -162,21 +182,19 @@ export function addCustomCalculator(parameters, coefficientSetJson, fit) {
 class ProfileChart {
   #view;
 
-  constructor(profile, filter) {
-    const rolling = filter.contact_filter === 'rolling_circle';
-    this.#view = new ProfileView(profile.x_mm, profile.r_mm, filter.filter_mm,
-      rolling ? filter.wheel_radius_mm : undefined);
+  constructor(profile, contactFilter) {
+    this.#view = new ProfileView({ x_mm: profile.x_mm, r_mm: profile.r_mm }, contactFilter);
   }
 
-  /** The geometry assessment at `speedKmh` against `criteria` (later draws mark its figures). */
-  assess(speedKmh, criteria) { return this.#view.assess(speedKmh, criteria); }
+  /** The geometry assessment as a run of `scenario` makes it (its speed, criteria); later draws mark its figures. */
+  assess(scenario) { return this.#view.assess(scenario); }
   /** Draws the chart (`highlight`: a sample to ring; `rLo`, `rHi`: a held r axis); returns the pixel mapping. */
   draw(canvas, ratio, highlight, rLo, rHi) { return this.#view.draw(canvas, ratio, highlight, rLo, rHi); }
   svg(w, h) { return this.#view.svg(w, h); }
   free() { this.#view.free(); }
 }
 
-/** A view of `profile` with the contact `filter` { contact_filter, filter_mm, wheel_radius_mm }; free it after use. */
-export function profileChart(profile, filter) {
-  return new ProfileChart(profile, filter);
+/** A view of `profile` through a scenario's `contact_filter` ({ kind, length_mm | radius_mm }); free it after use. */
+export function profileChart(profile, contactFilter) {
+  return new ProfileChart(profile, contactFilter);
 }

@@ -4,7 +4,7 @@
 // sweeps, and each chart's PNG/SVG download.
 import { $, el, fmt, bump } from './util.js';
 import { state, set, subscribe } from './state.js';
-import { clearErrors, readContactFilter, readInputs, report, showError } from './inputs.js';
+import { clearErrors, readScenario, report, showError } from './inputs.js';
 import { drawSweep, profileChart, sweepSvg } from './calc.js';
 import { assessOn } from './assessment.js';
 import { download } from './exports.js';
@@ -32,7 +32,7 @@ const td = (text) => el('td', { textContent: text });
  * Draws the profile as the wheel sees it (and assesses it: the chart marks the
  * figures). Returns false if the profile is refused (the reason shown next to it).
  */
-export function drawProfile() {
+export function drawProfile(scenario = readScenario()) {
   const canvas = charts.profile;
   const ratio = fitBackingStore(canvas);
   const { x_mm, r_mm } = state.profile;
@@ -48,7 +48,7 @@ export function drawProfile() {
   }
   let view;
   try {
-    view = profileChart(state.profile, readContactFilter());
+    view = profileChart(state.profile, scenario.contact_filter);
   } catch (err) {
     report(err, 'weld');
     return false;
@@ -64,7 +64,7 @@ export function drawProfile() {
       hi = Math.max(d.hi, Math.max(...r_mm) + 0.05 * span);
       set({ drag: { ...d, lo, hi } });
     }
-    assessOn(view);
+    assessOn(view, scenario);
     set({ profileMapping: view.draw(canvas, ratio, d?.index ?? state.selected ?? undefined, lo, hi) });
   } finally {
     view.free();
@@ -100,15 +100,15 @@ function fillSweepTable(s) {
 /** Runs a sweep of `kind` ("speed" | "position") with the form's inputs and draws it. */
 export function runSweep(kind) {
   clearErrors();
-  const inputs = readInputs();
-  if (!inputs || !state.calc) return;
+  const scenario = readScenario();
+  if (!state.calc) return;
   const xs = kind === 'speed'
     ? Array.from({ length: 20 }, (_, k) => 20 + (140 * k) / 19)
     : Array.from({ length: 20 }, (_, k) => k / 20);
   const t0 = performance.now();
   let f;
   try {
-    f = kind === 'speed' ? state.calc.sweepSpeeds(inputs, xs) : state.calc.sweepPositions(inputs, xs);
+    f = kind === 'speed' ? state.calc.sweepSpeeds(scenario, xs) : state.calc.sweepPositions(scenario, xs);
   } catch (err) {
     report(err, 'sweep');
     return;
@@ -116,12 +116,12 @@ export function runSweep(kind) {
   const ms = performance.now() - t0;
   $('sweep-figure').hidden = false; // shown from the first sweep on (no blank box before)
   try {
-    drawSweep(charts.sweep, fitBackingStore(charts.sweep), kind, xs, f, inputs.wheel_load_kn);
+    drawSweep(charts.sweep, fitBackingStore(charts.sweep), kind, xs, f, scenario.vehicle.wheel_load_kn);
   } catch (err) {
     report(err, 'sweep');
     return;
   }
-  set({ lastSweep: { kind, xs, f: Array.from(f), staticKn: inputs.wheel_load_kn } });
+  set({ lastSweep: { kind, xs, f: Array.from(f), staticKn: scenario.vehicle.wheel_load_kn } });
   fillSweepTable(state.lastSweep);
   const k = f.indexOf(Math.max(...f));
   const at = kind === 'speed' ? `${fmt(xs[k], 0)} km/h` : `${fmt(xs[k], 2)} of the bay`;
@@ -175,9 +175,10 @@ function chartSvg(name) {
     case 'displacement': return state.lastOut?.displacementsSvg(w, h);
     case 'profile': {
       if (!state.profile.x_mm.length) return null;
-      const view = profileChart(state.profile, readContactFilter());
+      const scenario = readScenario();
+      const view = profileChart(state.profile, scenario.contact_filter);
       try {
-        assessOn(view);
+        assessOn(view, scenario);
         return view.svg(w, h);
       } finally {
         view.free();

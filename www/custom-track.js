@@ -4,16 +4,11 @@
 // A finished fit becomes the page's calculator (state.js: calc).
 import { $, fmt, bump } from './util.js';
 import { state, set, update } from './state.js';
-import { report, showError } from './inputs.js';
+import { CUSTOM_NUMBERS, DAMPING_FIELDS, readCustomTrack, report, showError } from './inputs.js';
 import { addCustomCalculator, customCalculator, customTrackParameters } from './calc.js';
 
 /** Debounce of a custom-track fit after an edit of its parameters, ms. */
 const FIT_DEBOUNCE_MS = 300;
-/** The custom track's parameter fields (ids = the wasm module's field names) and their units. */
-const CUSTOM_NUMBERS = { rail_bending_stiffness_mn_m2: 'MN·m²', rail_mass_kg_per_m: 'kg/m', rail_damping: '',
-  pad_stiffness_kn_per_mm: 'kN/mm', pad_damping: '', sleeper_mass_kg: 'kg', ballast_stiffness_kn_per_mm: 'kN/mm',
-  ballast_damping: '', sleeper_spacing_mm: 'mm' };
-const DAMPING_FIELDS = ['rail_damping', 'pad_damping', 'ballast_damping'];
 
 // The worker and its bookkeeping (state.js has what others read: fit.running, ms, summary).
 let worker = null;
@@ -37,21 +32,6 @@ function fillCustomFields(id) {
       $(k).value = String(+v.toPrecision(6));
     }
   }
-}
-
-/** The custom-track fields as the wasm module's parameters, or null (errors shown) if one is empty. */
-function readCustomTrack() {
-  const p = { base: $('custom_base').value };
-  let ok = true;
-  for (const [id, unit] of Object.entries(CUSTOM_NUMBERS)) {
-    const v = $(id).valueAsNumber;
-    if (!Number.isFinite(v)) {
-      showError(id, `${id}: enter a number${unit ? ` (${unit})` : ''}`);
-      ok = false;
-    }
-    p[id] = DAMPING_FIELDS.includes(id) ? { kind: $(`${id}_kind`).value, value: v } : v;
-  }
-  return ok ? p : null;
 }
 
 function fitStatus(text, busy = false) {
@@ -89,13 +69,13 @@ function scheduleFit(delay = FIT_DEBOUNCE_MS) {
 
 /** Fits the custom track in a Web Worker; a later edit cancels it and starts again. */
 function startFit() {
-  for (const id of Object.keys(CUSTOM_NUMBERS).concat(['custom_base', 'custom_track'])) {
+  for (const id of CUSTOM_NUMBERS.concat(['custom_base', 'custom_track'])) {
     const slot = $(`err-${id}`);
     if (slot) slot.textContent = '';
     $(id)?.classList.remove('invalid');
   }
+  // The core checks every parameter in its unit (the worker reports the first problem).
   const params = readCustomTrack();
-  if (!params) return;
   const cached = customCalculator(params);
   if (cached) {
     cancelFit();
@@ -127,9 +107,7 @@ function startFit() {
     delete document.body.dataset.fitting;
     if (!data.ok) {
       fitStatus('Not fitted: fix the parameter marked in red (the charts show the last result).');
-      const alias = { base: 'custom_base' };
-      const field = String(data.field ?? 'custom_track').replace(/^fit_options.*/, 'custom_track');
-      showError(alias[field] ?? field, data.message);
+      showError(String(data.field ?? 'custom_track').replace(/^fit_options.*/, 'custom_track'), data.message);
       return;
     }
     let fitted;

@@ -1,11 +1,11 @@
-// Fits a custom track off the main thread (issue #7): its own instance of the
-// wasm module computes the receptances and the vector fit, which take about a
-// second, while the page stays responsive. The page terminates this worker to
-// cancel a fit that an edit has made stale. Like the page, it calls the wasm
-// module only through calc.js.
-import { load, fitCustomTrack } from './calc.js';
+// Fits a custom track off the main thread: its own wasm module — the
+// worker's build, `pkg-worker/`, the only one that carries the receptance
+// and fitting code — computes the receptances and the vector fit, which
+// take about a second, while the page stays responsive. The page terminates
+// this worker to cancel a fit that an edit has made stale.
+import init, { fitCustomTrack } from '../pkg-worker/wheelrail.js';
 
-const ready = load();
+const ready = init();
 
 self.onmessage = async ({ data }) => {
   await ready;
@@ -18,6 +18,6 @@ self.onmessage = async ({ data }) => {
     // A panic (RuntimeError) is a bug: say so rather than blame a field.
     const bug = err instanceof WebAssembly.RuntimeError;
     self.postMessage({ id: data.id, ok: false, field: bug ? 'custom_track' : err.field,
-      message: bug ? `custom_track: internal error (please report): ${err.message}` : err.message });
+      message: bug ? `internal error in the custom-track fit (please report): ${err.message}` : err.message });
   }
 };

@@ -1,29 +1,69 @@
-// The form: read into the page's inputs object (which calc.js hands to the
-// wasm module), and field errors shown next to the fields they concern.
+// The form and the scenario: the fields read into the core's scenario document
+// (readScenario, handed to the wasm module through calc.js) and filled from
+// one (applyScenario: a saved state, a link, an old link). Every check of a
+// value is the core's: an empty field is sent as null and the core answers
+// "speed (km/h): enter a number". An error names the scenario field it
+// concerns (e.g. "vehicle.wheel_load_kn"); showError puts it next to the
+// form field that holds it.
 import { $, fmt } from './util.js';
 import { state, subscribe } from './state.js';
 
-const NUMBER_FIELDS = ['speed_kmh', 'wheel_load_kn', 'unsprung_mass_kg', 'hertz_gn_per_m15',
-  'weld_position_fraction_of_bay', 'filter_mm', 'wheel_radius_mm', 'flat_depth_mm', 'flat_length_mm'];
-const FIELD_UNITS = { speed_kmh: 'km/h', wheel_load_kn: 'kN', unsprung_mass_kg: 'kg',
-  hertz_gn_per_m15: 'GN/m^1.5', weld_position_fraction_of_bay: 'fraction of the bay',
-  filter_mm: 'mm', wheel_radius_mm: 'mm', flat_depth_mm: 'mm', flat_length_mm: 'mm' };
+/** Scenario field (its first segments) → the form field that holds it. */
+const FIELD_OF = {
+  speed_kmh: 'speed_kmh',
+  'vehicle.wheel_load_kn': 'wheel_load_kn',
+  'vehicle.unsprung_mass_kg': 'unsprung_mass_kg',
+  'vehicle.hertz_gn_per_m15': 'hertz_gn_per_m15',
+  'weld.position_fraction_of_bay': 'weld_position_fraction_of_bay',
+  'contact_filter.length_mm': 'filter_mm',
+  'contact_filter.radius_mm': 'wheel_radius_mm',
+  'flat.depth_mm': 'flat_depth_mm',
+  'flat.length_mm': 'flat_length_mm',
+  'flat.position_fraction_of_bay': 'flat_position_fraction_of_bay',
+  'custom_track.base': 'custom_base',
+  track: 'track',
+  track_path: 'track_path',
+  weld: 'weld',
+  custom_track: 'custom_track',
+};
+/** Where a field's message goes when it has no slot of its own. */
+const SLOT_OF = {
+  flat_depth_mm: 'flat', flat_length_mm: 'flat', flat_position_fraction_of_bay: 'flat', csv_options: 'csv',
+  chart: 'general', scenario: 'general', run: 'general', general: 'general', speeds_kmh: 'sweep', fractions: 'sweep',
+  kind: 'sweep', positions: 'assessment',
+};
+/** The custom track's number fields (ids = the core's CustomTrack fields). */
+export const CUSTOM_NUMBERS = ['rail_bending_stiffness_mn_m2', 'rail_mass_kg_per_m', 'rail_damping',
+  'pad_stiffness_kn_per_mm', 'pad_damping', 'sleeper_mass_kg', 'ballast_stiffness_kn_per_mm', 'ballast_damping',
+  'sleeper_spacing_mm'];
+export const DAMPING_FIELDS = ['rail_damping', 'pad_damping', 'ballast_damping'];
 
 // ---------------------------------------------------------------- errors
 export function clearErrors() {
-  for (const el of document.querySelectorAll('.field-error')) el.textContent = '';
-  for (const el of document.querySelectorAll('.invalid')) el.classList.remove('invalid');
+  for (const e of document.querySelectorAll('.field-error')) e.textContent = '';
+  for (const e of document.querySelectorAll('.invalid')) e.classList.remove('invalid');
 }
 
-/** Shows `message` next to the field it concerns (`field` as named by the wasm module). */
+/** The form field id of scenario field `field` ("vehicle.wheel_load_kn" → "wheel_load_kn"). */
+export function formField(field) {
+  const f = String(field ?? '');
+  const custom = /^custom_track\.([a-z_0-9]+)/.exec(f);
+  if (custom && custom[1] !== 'base') return custom[1];
+  const sweep = /^(speeds_kmh|fractions)\[/.exec(f);
+  if (sweep) return sweep[1];
+  for (const [path, id] of Object.entries(FIELD_OF)) {
+    if (f === path || f.startsWith(`${path}.`) || f.startsWith(`${path}[`)) return id;
+  }
+  return f.split(/[.[]/)[0];
+}
+
+/** Shows `message` next to the form field of scenario field `field`. */
 export function showError(field, message) {
-  const base = String(field ?? '').split(/[.[]/)[0];
-  const alias = { flat_depth_mm: 'flat', flat_length_mm: 'flat', csv_options: 'csv', chart: 'general', inputs: 'general',
-    speeds_kmh: 'sweep', fractions: 'sweep', kind: 'sweep' };
-  const key = alias[base] ?? base;
+  const id = formField(field);
+  const key = SLOT_OF[id] ?? id;
   const slot = $(`err-${key}`) ?? $('err-general');
   slot.textContent = slot.textContent ? `${slot.textContent}\n${message}` : message;
-  const input = $(base) ?? $(key);
+  const input = $(id);
   if (input && input !== slot) input.classList.add('invalid');
 }
 
@@ -34,62 +74,117 @@ export function report(err, fallbackField) {
 }
 
 // ---------------------------------------------------------------- reading
+/** A number field's value, or null when it is empty (the core then asks for a number). */
+function num(id) {
+  const v = $(id).valueAsNumber;
+  return Number.isFinite(v) ? v : ($(id).value.trim() === '' ? null : NaN);
+}
+
+/** The coefficient set chosen in the track list ("correa2012-table1.json" → "correa2012-table1"; "custom"). */
+export function trackName() {
+  return $('track').value.replace(/\.json$/, '');
+}
+
+/** The custom track's parameters from its fields (the core's CustomTrack). */
+export function readCustomTrack() {
+  const p = { base: $('custom_base').value };
+  for (const id of CUSTOM_NUMBERS) {
+    p[id] = DAMPING_FIELDS.includes(id) ? { kind: $(`${id}_kind`).value, value: num(id) } : num(id);
+  }
+  return p;
+}
+
+/** The form's contact filter, as the scenario's `contact_filter`. */
+export function readContactFilter() {
+  return $('contact_filter').value === 'rolling_circle'
+    ? { kind: 'rolling_circle', radius_mm: num('wheel_radius_mm') }
+    : { kind: 'moving_average', length_mm: num('filter_mm') };
+}
+
 /**
- * Reads the form into the page's inputs object (the weld is the profile being
- * edited); an empty field that is needed is reported here, and then null is
- * returned.
+ * The case on screen as the core's scenario document: the form's fields, the
+ * profile being edited (its name kept), the criteria as edited.
  */
-export function readInputs() {
-  const v = {};
-  let ok = true;
-  for (const id of NUMBER_FIELDS) {
-    const el = $(id);
-    v[id] = el.valueAsNumber;
-    const rolling = $('contact_filter').value === 'rolling_circle';
-    const needed = id.startsWith('flat_') ? $('flat_on').checked
-      : id === 'wheel_radius_mm' ? rolling : id === 'filter_mm' ? !rolling : true;
-    if (needed && !Number.isFinite(v[id])) {
-      showError(id === 'flat_depth_mm' || id === 'flat_length_mm' ? 'flat' : id,
-        `${id}: enter a number (${FIELD_UNITS[id]})`);
-      el.classList.add('invalid');
-      ok = false;
+export function readScenario() {
+  const { x_mm, r_mm } = state.profile;
+  const custom = trackName() === 'custom';
+  return {
+    schema_version: 1,
+    track: trackName(),
+    ...(custom ? { custom_track: readCustomTrack() } : {}),
+    track_path: $('track_path').value,
+    speed_kmh: num('speed_kmh'),
+    vehicle: {
+      wheel_load_kn: num('wheel_load_kn'),
+      unsprung_mass_kg: num('unsprung_mass_kg'),
+      hertz_gn_per_m15: num('hertz_gn_per_m15'),
+    },
+    weld: x_mm.length
+      ? { ...(state.profileName ? { name: state.profileName } : {}), x_mm, r_mm,
+        position_fraction_of_bay: num('weld_position_fraction_of_bay') }
+      : null,
+    flat: $('flat_on').checked
+      ? { depth_mm: num('flat_depth_mm'), length_mm: num('flat_length_mm'),
+        position_fraction_of_bay: num('flat_position_fraction_of_bay'), wheel_radius_mm: null }
+      : null,
+    contact_filter: readContactFilter(),
+    run: { length_m: 6, output_step_mm: 1, model: 'fast' },
+    assessment: { criteria: state.criteria, weld_x_mm: null },
+  };
+}
+
+// ---------------------------------------------------------------- filling
+const text = (v) => (v == null || Number.isNaN(v) ? '' : String(v));
+
+/**
+ * Fills the form from a scenario (the profile, its name and the criteria are
+ * the caller's to put in the state). Unknown track names leave the list as is.
+ */
+export function applyScenario(s) {
+  const track = $('track');
+  const wanted = s.track === 'custom' ? 'custom' : `${s.track}.json`;
+  if ([...track.options].some((o) => o.value === wanted)) track.value = wanted;
+  $('track_path').value = s.track_path === 'paper' ? 'paper' : 'common-pole';
+  $('speed_kmh').value = text(s.speed_kmh);
+  $('wheel_load_kn').value = text(s.vehicle?.wheel_load_kn);
+  $('unsprung_mass_kg').value = text(s.vehicle?.unsprung_mass_kg);
+  $('hertz_gn_per_m15').value = text(s.vehicle?.hertz_gn_per_m15);
+  $('weld_position_fraction_of_bay').value = text(s.weld?.position_fraction_of_bay);
+  const f = s.contact_filter ?? {};
+  if (f.kind === 'rolling_circle') {
+    $('contact_filter').value = 'rolling_circle';
+    $('wheel_radius_mm').value = text(f.radius_mm);
+  } else {
+    $('contact_filter').value = 'moving_average';
+    $('filter_mm').value = f.kind === 'none' ? '0' : text(f.length_mm);
+  }
+  $('flat_on').checked = Boolean(s.flat);
+  if (s.flat) {
+    $('flat_depth_mm').value = text(s.flat.depth_mm);
+    $('flat_length_mm').value = text(s.flat.length_mm);
+    $('flat_position_fraction_of_bay').value = text(s.flat.position_fraction_of_bay);
+  }
+  const c = s.custom_track;
+  if (c) {
+    $('custom_base').value = c.base;
+    for (const id of CUSTOM_NUMBERS) {
+      if (DAMPING_FIELDS.includes(id)) {
+        $(`${id}_kind`).value = c[id]?.kind ?? $(`${id}_kind`).value;
+        $(id).value = text(c[id]?.value);
+      } else {
+        $(id).value = text(c[id]);
+      }
     }
   }
-  const inputs = {
-    speed_kmh: v.speed_kmh,
-    wheel_load_kn: v.wheel_load_kn,
-    unsprung_mass_kg: v.unsprung_mass_kg,
-    hertz_gn_per_m15: v.hertz_gn_per_m15,
-    weld: state.profile.x_mm.length ? state.profile : null,
-    weld_position_fraction_of_bay: v.weld_position_fraction_of_bay,
-    filter_mm: v.filter_mm,
-    contact_filter: $('contact_filter').value,
-    wheel_radius_mm: v.wheel_radius_mm,
-    flat: $('flat_on').checked ? { depth_mm: v.flat_depth_mm, length_mm: v.flat_length_mm } : null,
-    track_path: $('track_path').value,
-  };
-  return ok ? inputs : null;
 }
 
-/** The form's contact filter, for the profile view (an empty length = none; the radius only for the rolling circle). */
-export function readContactFilter() {
-  return {
-    contact_filter: $('contact_filter').value,
-    filter_mm: $('filter_mm').valueAsNumber || 0,
-    wheel_radius_mm: $('wheel_radius_mm').valueAsNumber,
-  };
-}
-
-/** The form's speed, km/h (NaN if empty). */
-export function readSpeedKmh() {
-  return $('speed_kmh').valueAsNumber;
-}
-
-/** The hint under the weld position: where that is in mm, in a bay of `bayM` m. */
-export function showPositionHint(bayM) {
-  const f = $('weld_position_fraction_of_bay').valueAsNumber;
-  $('position-hint').textContent = Number.isFinite(f) && bayM
-    ? `= ${fmt(f * bayM * 1000, 0)} mm after a sleeper, ${fmt((1 - f) * bayM * 1000, 0)} mm before the next (bay ${fmt(bayM * 1000, 0)} mm)`
+/** The hint under the weld position: where the deepest point is, in mm, for `fraction` of a bay of `bayM` m. */
+export function showPositionHint(bayM, fraction) {
+  const typed = $('weld_position_fraction_of_bay').value.trim() !== '';
+  $('position-hint').textContent = Number.isFinite(fraction) && bayM
+    ? `${typed ? '' : 'default, 10 cm before a sleeper: '}${fmt(fraction, 4)} of the bay = ` +
+      `${fmt(fraction * bayM * 1000, 0)} mm after a sleeper, ${fmt((1 - fraction) * bayM * 1000, 0)} mm before the next ` +
+      `(bay ${fmt(bayM * 1000, 0)} mm)`
     : '';
 }
 

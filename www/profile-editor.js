@@ -240,13 +240,17 @@ function loadCsv() {
     $('csv-text').classList.add('invalid');
     return;
   }
+  set({ profileName: 'pasted profile' }, { restore: true });
   commitProfile(p);
 }
 
 /** The selected example as the new profile (also "Reset to example"). */
 async function loadExample() {
   try {
-    commitProfile(await exampleProfile($('example').value));
+    const file = $('example').value;
+    const p = await exampleProfile(file);
+    set({ profileName: file || null }, { restore: true });
+    commitProfile(p);
   } catch (err) {
     report(err, 'weld');
   }

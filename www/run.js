@@ -3,7 +3,7 @@
 // charts, the summary tiles, the assessment panel, the status line).
 import { $, fmt } from './util.js';
 import { state, set, subscribe } from './state.js';
-import { clearErrors, readInputs, report, showPositionHint } from './inputs.js';
+import { clearErrors, readScenario, report, showPositionHint } from './inputs.js';
 import { charts, drawProfile, drawRun, fillSeriesTable } from './charts.js';
 import { scheduleBaySweep, showAssessment } from './assessment.js';
 import { save } from './storage.js';
@@ -48,24 +48,30 @@ export function render() {
   const t0 = performance.now();
   clearErrors();
   const calc = state.calc;
-  showPositionHint(calc?.bayM);
-  const profileOk = drawProfile();
-  const inputs = readInputs();
-  save();
-  if (!calc || !inputs || !profileOk) {
+  const scenario = readScenario();
+  save(scenario);
+  let fraction = NaN;
+  try {
+    fraction = calc?.resolved(scenario).weld?.position_fraction_of_bay ?? NaN;
+  } catch {
+    // The run below reports what is wrong with the scenario.
+  }
+  showPositionHint(calc?.bayM, fraction);
+  const profileOk = drawProfile(scenario);
+  if (!calc || !profileOk) {
     showStatus(NOT_RECOMPUTED, true);
     return NaN;
   }
   let out;
   try {
-    out = calc.simulate(inputs);
+    out = calc.run(scenario);
   } catch (err) {
     report(err, 'general');
     showStatus(NOT_RECOMPUTED, true);
     return NaN;
   }
   // Kept (copied out of wasm) for the CSV export.
-  set({ series: out.series, seriesInputs: inputs });
+  set({ series: out.series, seriesScenario: scenario });
   $('export-series').disabled = false;
   fillSeriesTable(state.series);
   try {
@@ -73,7 +79,7 @@ export function render() {
     const summary = out.summary;
     showSummary(summary);
     showAssessment(summary);
-    scheduleBaySweep(inputs);
+    scheduleBaySweep(scenario);
   } catch (err) {
     report(err, 'general');
   } finally {
@@ -83,10 +89,12 @@ export function render() {
   }
   const ms = performance.now() - t0;
   set({ runs: state.runs + 1, lastMs: ms });
-  const at = `x = ${fmt((3 + inputs.weld_position_fraction_of_bay) * calc.bayM, 3)} m`;
-  const where = [inputs.weld ? `the weld's deepest point at ${at}` : 'smooth rail',
-    inputs.flat ? `the flat met at ${at}` : ''].filter(Boolean).join(', ');
-  showStatus(`Computed and drawn in ${fmt(ms, 0)} ms (${calc.trackId}, ${inputs.track_path} form, ` +
+  const s = out.summary;
+  const where = [s.weld_deepest_point_x_m != null ? `the weld's deepest point at x = ${fmt(s.weld_deepest_point_x_m, 3)} m`
+    : 'smooth rail',
+  s.flat_first_contact_x_m != null ? `the flat met at x = ${fmt(s.flat_first_contact_x_m, 3)} m` : '']
+    .filter(Boolean).join(', ');
+  showStatus(`Computed and drawn in ${fmt(ms, 0)} ms (${calc.trackId}, ${s.track_path} form, ` +
     `6 m from x = 0 over a sleeper; ${where}).`);
   document.body.dataset.runs = String(state.runs);
   document.body.dataset.ready = '1';

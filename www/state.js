@@ -23,6 +23,8 @@
 const data = {
   /** The weld profile being edited: x mm increasing, r mm (dip positive). */
   profile: { x_mm: [], r_mm: [] },
+  /** What the profile is (an example's file name, "pasted profile", …): the scenario's weld name. */
+  profileName: null,
   /** Earlier profiles (undo) and undone ones (redo), oldest first. */
   undo: [],
   redo: [],
@@ -39,9 +41,9 @@ const data = {
   /** The last geometry assessment, or the error that prevented it. */
   assessment: null,
   assessmentError: null,
-  /** The last run: its series (copied out of wasm), the inputs, the output (kept for the SVG export). */
+  /** The last run: its series (copied out of wasm), its scenario, the output (kept for the SVG export). */
   series: null,
-  seriesInputs: null,
+  seriesScenario: null,
   lastOut: null,
   /** The last speed/position sweep and bay sweep. */
   lastSweep: null,

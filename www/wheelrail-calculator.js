@@ -27,7 +27,7 @@ const PAGE = new URL('index.html', import.meta.url);
 const FIELDS = {
   'track': 'track', 'track-path': 'track_path', 'speed-kmh': 'speed_kmh', 'wheel-load-kn': 'wheel_load_kn',
   'unsprung-mass-kg': 'unsprung_mass_kg', 'hertz-gn-per-m15': 'hertz_gn_per_m15',
-  'weld-position': 'weld_position_fraction_of_bay', 'filter-mm': 'filter_mm', 'example': 'example',
+  'weld-position': 'weld_position_fraction_of_bay', 'flat-position': 'flat_position_fraction_of_bay', 'filter-mm': 'filter_mm', 'example': 'example',
   'flat-depth-mm': 'flat_depth_mm', 'flat-length-mm': 'flat_length_mm',
 };
 

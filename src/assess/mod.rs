@@ -195,7 +195,11 @@ pub struct Assessment {
     pub band: ToleranceBand,
     /// The bands' source.
     pub band_source: String,
-    /// dip_low_min_mm ≤ dip_low_mm and peak_high_mm ≤ peak_high_max_mm.
+    /// dip_low_min_mm ≤ dip_low_mm: the rail-low side is within the band.
+    pub dip_low_pass: bool,
+    /// peak_high_mm ≤ peak_high_max_mm: the rail-high side is within the band.
+    pub peak_high_pass: bool,
+    /// Both sides within the band.
     pub straightedge_pass: bool,
     /// Smallest margin to the band, mm: min(peak_high_max − peak_high,
     /// dip_low − dip_low_min); negative = out of tolerance by that much.
@@ -229,13 +233,17 @@ pub fn assess_geometry(
     let gradient = gradient_index(profile)?;
     let straightedge_margin_mm =
         (band.peak_high_max_mm - se.peak_high_mm).min(se.dip_low_mm - band.dip_low_min_mm);
-    let straightedge_pass = straightedge_margin_mm >= 0.0;
+    let dip_low_pass = se.dip_low_mm >= band.dip_low_min_mm;
+    let peak_high_pass = se.peak_high_mm <= band.peak_high_max_mm;
+    let straightedge_pass = dip_low_pass && peak_high_pass;
     let gradient_pass = gradient.max_abs_slope_mrad <= gradient_limit_mrad;
     Ok(Assessment {
         speed_kmh,
         straightedge: se,
         band,
         band_source: criteria.bands.source.clone(),
+        dip_low_pass,
+        peak_high_pass,
         straightedge_pass,
         straightedge_margin_mm,
         gradient,

@@ -331,6 +331,15 @@ impl ContactFilter {
     /// The paper's window, 25 mm.
     pub const PAPER_LENGTH_MM: f64 = 25.0;
 
+    /// The filter as applied: a moving average of zero length is none (the
+    /// page's "0 = no filter").
+    pub fn effective(self) -> Self {
+        match self {
+            ContactFilter::MovingAverage { length_mm: 0.0 } => ContactFilter::None,
+            f => f,
+        }
+    }
+
     /// The profile as the wheel sees it before any moving average, and the
     /// half-width (mm) of the moving average still to apply: the rolling
     /// circle's path (of the chord-removed samples) with no average, or the

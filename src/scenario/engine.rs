@@ -17,6 +17,7 @@ use crate::simulate::moving::{
 /// sit, and the weld's raw samples with the profile x placed at its anchor.
 pub(crate) struct Prepared {
     pub run: Run,
+    pub bay_m: f64,
     pub placed: Placed,
     pub weld: Option<(MeasuredProfile, f64)>,
 }
@@ -101,10 +102,7 @@ impl Scenario {
     /// The contact filter as applied, with a zero-length moving average
     /// read as none.
     fn filter(&self) -> ContactFilter {
-        match self.contact_filter {
-            ContactFilter::MovingAverage { length_mm } if length_mm == 0.0 => ContactFilter::None,
-            f => f,
-        }
+        self.contact_filter.effective()
     }
 
     /// The core's run on a track of sleeper spacing `bay_m` (see the module
@@ -166,6 +164,7 @@ impl Scenario {
                 method: default_method(),
                 solver: Default::default(),
             },
+            bay_m,
             placed,
             weld: raw,
         })
@@ -216,7 +215,7 @@ impl Scenario {
                     }
                     _ => "weld",
                 };
-                ScenarioError::Criteria {
+                ScenarioError::Assessment {
                     field: field.into(),
                     source: e,
                 }
@@ -288,10 +287,10 @@ impl Calculator {
         if let Some(w) = &mut r.weld {
             w.position_fraction_of_bay = Some(w.fraction_of_bay(self.bay_m()));
         }
-        if r.fit_file.is_none() {
-            if let Some(name) = s.coefficient_set_name()? {
-                r.track = name;
-            }
+        if r.fit_file.is_none()
+            && let Some(name) = s.coefficient_set_name()?
+        {
+            r.track = name;
         }
         Ok(r)
     }
@@ -440,7 +439,13 @@ fn outcome(s: &Scenario, result: &SimResult, prepared: &Prepared, labels: [&str;
         },
     });
     Outcome {
-        summary: Summary::new(result, labels, s.speed_kmh, prepared.placed),
+        summary: Summary::new(
+            result,
+            labels,
+            s.speed_kmh,
+            prepared.bay_m,
+            prepared.placed,
+        ),
         series: Series {
             x_m: series.x_m.clone(),
             t_s: series.t_s.clone(),
@@ -500,6 +505,13 @@ pub fn fit_custom_track(
 ) -> Result<CoefficientSet, ScenarioError> {
     let track = track.to_track()?;
     let defaults = GenerateOptions::default();
+    if let Some(n) = sections {
+        Field::new("fit_options.sections", "sections over half a bay", "").check(
+            n as f64,
+            |v| v >= 2.0,
+            "must be at least 2",
+        )?;
+    }
     if let Some(f) = fmax_hz {
         Field::new("fit_options.fmax_hz", "highest fitted frequency", "Hz").positive(f)?;
     }

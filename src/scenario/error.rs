@@ -109,9 +109,18 @@ pub enum ScenarioError {
         message: String,
     },
     /// The acceptance criteria are invalid.
-    #[error("acceptance criteria, {field}: {source}")]
+    #[error("acceptance criteria: {source}")]
     Criteria {
         /// Interface field (`"assessment.criteria.bands.bands[1].from_kmh"`).
+        field: String,
+        /// Why.
+        source: AssessError,
+    },
+    /// The weld's geometry cannot be assessed (too short for the
+    /// straightedge, a speed the criteria do not cover).
+    #[error("weld geometry: {source}")]
+    Assessment {
+        /// Interface field (`"weld"`, `"speed_kmh"`, `"assessment.weld_x_mm"`).
         field: String,
         /// Why.
         source: AssessError,
@@ -160,7 +169,7 @@ impl ScenarioError {
             E::Layout { field, .. } => (*field).into(),
             E::Simulation(_) => "run".into(),
             E::Reference { .. } => "run.model".into(),
-            E::Criteria { field, .. } => field.clone(),
+            E::Criteria { field, .. } | E::Assessment { field, .. } => field.clone(),
             E::Sweep { field, .. } => field.clone(),
             E::Unsupported { field, .. } => (*field).into(),
         }

@@ -100,10 +100,10 @@ pub fn from_legacy(state: &LegacyState) -> Result<Scenario, ScenarioError> {
             radius_mm: num("wheel_radius_mm", crate::irregularity::DEFAULT_WHEEL_RADIUS_MM),
         }
     } else {
-        match num("filter_mm", ContactFilter::PAPER_LENGTH_MM) {
-            l if l == 0.0 => ContactFilter::None,
-            l => ContactFilter::MovingAverage { length_mm: l },
+        ContactFilter::MovingAverage {
+            length_mm: num("filter_mm", ContactFilter::PAPER_LENGTH_MM),
         }
+        .effective()
     };
     let fraction = f
         .get("weld_position_fraction_of_bay")
@@ -135,8 +135,9 @@ pub fn from_legacy(state: &LegacyState) -> Result<Scenario, ScenarioError> {
         s.flat = Some(FlatInput {
             depth_mm: num("flat_depth_mm", f64::NAN),
             length_mm: num("flat_length_mm", f64::NAN),
-            // Those pages met the flat at the weld's position.
-            position_fraction_of_bay: fraction.unwrap_or(0.0),
+            // Those pages met the flat at the weld's position (the embedding
+            // element may give its own).
+            position_fraction_of_bay: num("flat_position_fraction_of_bay", fraction.unwrap_or(0.0)),
             wheel_radius_mm: None,
         });
     }

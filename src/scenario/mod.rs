@@ -491,15 +491,13 @@ impl Scenario {
         WHEEL_LOAD.positive(self.vehicle.wheel_load_kn)?;
         UNSPRUNG.positive(self.vehicle.unsprung_mass_kg)?;
         HERTZ.positive(self.vehicle.hertz_gn_per_m15)?;
-        if let Some(w) = &self.weld {
-            if let Some(f) = w.position_fraction_of_bay {
-                WELD_POSITION.fraction(f)?;
-            }
+        if let Some(f) = self.weld.as_ref().and_then(|w| w.position_fraction_of_bay) {
+            WELD_POSITION.fraction(f)?;
         }
         match self.contact_filter {
             ContactFilter::None => {}
             ContactFilter::MovingAverage { length_mm } => {
-                FILTER_LENGTH.positive(length_mm)?;
+                FILTER_LENGTH.check(length_mm, |v| v >= 0.0, "must be ≥ 0 (0 = no filter)")?;
             }
             ContactFilter::RollingCircle { radius_mm } => {
                 FILTER_RADIUS.positive(radius_mm)?;
@@ -579,7 +577,7 @@ mod tests {
     #[test]
     fn documents_are_refused_with_their_json_path() {
         let e = Scenario::from_json(r#"{"vehicle": {"wheel_load": 90}}"#).unwrap_err();
-        assert_eq!(e.field(), "vehicle");
+        assert_eq!(e.field(), "vehicle.wheel_load");
         assert!(e.to_string().contains("wheel_load"), "{e}");
         let e = Scenario::from_json(r#"{"schema_version": 7}"#).unwrap_err();
         assert_eq!(e.field(), "schema_version");

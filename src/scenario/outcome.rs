@@ -29,6 +29,8 @@ pub struct Summary {
     pub model: String,
     /// Speed V, km/h.
     pub speed_kmh: f64,
+    /// Sleeper spacing L, m (sleepers at x = k·L).
+    pub sleeper_spacing_m: f64,
     /// Largest contact force, kN.
     pub max_force_kn: f64,
     /// Where, m.
@@ -77,6 +79,7 @@ impl Summary {
         r: &SimResult,
         labels: [&str; 4],
         speed_kmh: f64,
+        sleeper_spacing_m: f64,
         placed: Placed,
     ) -> Self {
         let s = &r.summary;
@@ -87,6 +90,7 @@ impl Summary {
             track_path: path.into(),
             model: model.into(),
             speed_kmh,
+            sleeper_spacing_m,
             max_force_kn: n_to_kn(s.max_force_n),
             max_force_x_m: s.max_force_x_m,
             min_force_kn: n_to_kn(s.min_force_n),

@@ -82,10 +82,7 @@ impl ProfileView {
             ..Default::default()
         };
         s.check()?;
-        let filter = match filter {
-            ContactFilter::MovingAverage { length_mm } if length_mm == 0.0 => ContactFilter::None,
-            f => f,
-        };
+        let filter = filter.effective();
         let profile_error = |source| ScenarioError::Profile {
             field: match filter {
                 ContactFilter::RollingCircle { .. } => "contact_filter.radius_mm".into(),
@@ -347,4 +344,112 @@ impl FitView {
                 .collect(),
         }
     }
+}
+
+/// An [`Outcome`](super::Outcome) ready to draw: the force chart (static
+/// load, sleepers and the largest force marked) and the displacement chart
+/// (wheel, rail, rail surface y + r).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutcomeView {
+    /// The run.
+    pub outcome: super::Outcome,
+    max_force_label: String,
+    mark_x: Vec<f64>,
+    mark_y: Vec<f64>,
+    rail_surface_mm: Vec<f64>,
+}
+
+impl OutcomeView {
+    /// The views of `outcome`.
+    pub fn new(outcome: super::Outcome) -> Self {
+        let s = &outcome.summary;
+        let (fx, fmax, w) = (s.max_force_x_m, s.max_force_kn, s.static_force_kn);
+        Self {
+            max_force_label: format!("max force {fmax:.1} kN at x = {fx:.3} m"),
+            mark_x: vec![fx, fx],
+            mark_y: vec![w, fmax],
+            rail_surface_mm: outcome.series.rail_surface_mm(),
+            outcome,
+        }
+    }
+
+    fn sleepers(&self) -> Vec<f64> {
+        let x = &self.outcome.series.x_m;
+        let (lo, hi) = (
+            x.first().copied().unwrap_or(0.0),
+            x.last().copied().unwrap_or(0.0),
+        );
+        plot::sleepers_m(self.outcome.summary.sleeper_spacing_m, lo, hi)
+    }
+
+    /// The contact force chart, the largest force marked.
+    pub fn force_chart(&self) -> plot::LineChart<'_> {
+        let (s, series) = (&self.outcome.summary, &self.outcome.series);
+        let mut chart = plot::force_chart(
+            &series.x_m,
+            &series.force_kn,
+            s.static_force_kn,
+            self.sleepers(),
+            format!(
+                "Contact force at {} km/h: max {:.1} kN",
+                short_num(s.speed_kmh),
+                s.max_force_kn
+            ),
+        );
+        chart.lines.push(plot::Line {
+            label: &self.max_force_label,
+            x: &self.mark_x,
+            y: &self.mark_y,
+            color: plot::colors::RED,
+            width_css: 1.6,
+            dashed: false,
+        });
+        chart
+    }
+
+    /// The displacement chart (wheel, rail, rail surface y + r).
+    pub fn displacement_chart(&self) -> plot::LineChart<'_> {
+        let series = &self.outcome.series;
+        plot::displacement_chart(
+            &series.x_m,
+            &series.wheel_mm,
+            &series.rail_mm,
+            &self.rail_surface_mm,
+            self.sleepers(),
+        )
+    }
+}
+
+/// What a sweep varied.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SweepKind {
+    /// The speed, km/h.
+    Speed,
+    /// The weld's deepest point in the bay, fraction of the spacing.
+    Position,
+}
+
+/// A sweep chart: the largest force (kN) against what was swept, the static
+/// load marked.
+pub fn sweep_chart<'a>(
+    kind: SweepKind,
+    x: &'a [f64],
+    max_force_kn: &'a [f64],
+    static_kn: f64,
+) -> plot::LineChart<'a> {
+    let (x_desc, what) = match kind {
+        SweepKind::Speed => ("Speed V (km/h)", "speed"),
+        SweepKind::Position => (
+            "Deepest point of the weld in the bay (fraction of the sleeper spacing; 0 = over a sleeper)",
+            "weld position",
+        ),
+    };
+    plot::sweep_chart(
+        x,
+        max_force_kn,
+        x_desc,
+        static_kn,
+        format!("Largest contact force against {what}"),
+    )
 }
