@@ -900,9 +900,14 @@ fn rfp_to_model(
     })
 }
 
-/// Maps `f` over 0..n, on up to [`std::thread::available_parallelism`]
-/// threads natively (sequentially on wasm32). Results keep their order and
-/// do not depend on the number of threads: each item is computed alone.
+/// Maps `f` over 0..n, on rayon's global thread pool natively (the one the
+/// rest of the crate runs on, so a fit called from parallel work shares its
+/// threads rather than starting more) and sequentially on wasm32. Results keep their order
+/// and do not depend on the number of threads: each item is computed alone.
+/// Every item is computed, and a panic in `f` reaches the caller; callers
+/// collect the `Result`s themselves, so the error returned is the first by
+/// index (rayon's own `collect` into a `Result` would stop at whichever
+/// error it meets first).
 fn par_map<T, F>(n: usize, f: F) -> Vec<T>
 where
     T: Send,
@@ -910,40 +915,13 @@ where
 {
     #[cfg(not(target_arch = "wasm32"))]
     {
-        let threads = std::thread::available_parallelism()
-            .map(|t| t.get())
-            .unwrap_or(1)
-            .min(n);
-        if threads > 1 {
-            let next = std::sync::atomic::AtomicUsize::new(0);
-            let mut out: Vec<(usize, T)> = std::thread::scope(|sc| {
-                let handles: Vec<_> = (0..threads)
-                    .map(|_| {
-                        sc.spawn(|| {
-                            let mut mine = Vec::new();
-                            loop {
-                                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                                if i >= n {
-                                    break mine;
-                                }
-                                mine.push((i, f(i)));
-                            }
-                        })
-                    })
-                    .collect();
-                handles
-                    .into_iter()
-                    .flat_map(|h| match h.join() {
-                        Ok(v) => v,
-                        Err(e) => std::panic::resume_unwind(e),
-                    })
-                    .collect()
-            });
-            out.sort_by_key(|(i, _)| *i);
-            return out.into_iter().map(|(_, t)| t).collect();
-        }
+        use rayon::prelude::*;
+        (0..n).into_par_iter().map(&f).collect()
     }
-    (0..n).map(f).collect()
+    #[cfg(target_arch = "wasm32")]
+    {
+        (0..n).map(f).collect()
+    }
 }
 
 /// The GA's first objective of a fit `g` (normalised values) of section j.
