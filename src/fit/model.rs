@@ -1,8 +1,11 @@
 //! The fitted model in pole–residue form, and its real state-space forms.
 //!
 //! Pole–residue is the stored, stable form (STYLE.md); polynomials
-//! ([`RationalPolynomial`]) and the paper's canonical ODE
-//! ([`CanonicalForm`](super::CanonicalForm)) are derived from it.
+//! ([`RationalPolynomial`](super::RationalPolynomial)) and the paper's
+//! canonical ODE ([`CanonicalForm`](super::CanonicalForm)) are derived from
+//! it, in `polynomial.rs`, which also holds the conversion to them
+//! ([`PoleResidueModel::to_polynomial`]) so that this module does not depend
+//! on its derived forms.
 //!
 //! For one section j the model is
 //!
@@ -15,8 +18,7 @@
 //! (vector fitting); the paper's method gives each section its own model
 //! ([`BayModel::PerSection`]). Time convention e^{iωt}.
 
-use super::FitError;
-use super::polynomial::{RationalPolynomial, poly_mul};
+use super::error::FitError;
 use crate::C64;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
@@ -169,7 +171,8 @@ impl PoleResidueModel {
             .fold(f64::NEG_INFINITY, f64::max)
     }
 
-    fn section(&self, section: usize) -> Result<&SectionResidues, FitError> {
+    /// The residues of section j (for the conversions in `polynomial.rs`).
+    pub(super) fn section(&self, section: usize) -> Result<&SectionResidues, FitError> {
         self.sections
             .get(section)
             .ok_or(FitError::SectionOutOfRange {
@@ -279,66 +282,6 @@ impl PoleResidueModel {
             varying,
             d: self.sections.iter().map(|s| s.direct).collect(),
         })
-    }
-
-    /// The paper's polynomial form B(s)/A(s) of Eq. (1) for one section, in
-    /// the scaled Laplace variable σ = s / `s_scale` (`s_scale` in rad/s;
-    /// pass 1.0 for the paper's physical coefficients, or a reference
-    /// frequency such as 2π·f_max to keep coefficients of order one).
-    ///
-    /// A(σ) = Π (σ − p/s_scale) is monic; B = D·A + Σ (r/s_scale)·Π_{other}.
-    pub fn to_polynomial(
-        &self,
-        section: usize,
-        s_scale: f64,
-    ) -> Result<RationalPolynomial, FitError> {
-        if !(s_scale.is_finite() && s_scale > 0.0) {
-            return Err(FitError::InvalidOption {
-                field: "s_scale",
-                reason: format!("must be finite and > 0, got {s_scale}"),
-            });
-        }
-        self.check_shape()?;
-        let sec = self.section(section)?;
-        // Factors of A and the numerators of each partial fraction, in σ.
-        let mut factors: Vec<Vec<f64>> = Vec::new();
-        let mut nums: Vec<Vec<f64>> = Vec::new();
-        for (&p, &r) in self.real_poles.iter().zip(&sec.real) {
-            factors.push(vec![1.0, -p / s_scale]);
-            nums.push(vec![r / s_scale]);
-        }
-        for (&[sig, w0], &[rho, eta]) in self.pair_poles.iter().zip(&sec.pairs) {
-            let (sig, w0) = (sig / s_scale, w0 / s_scale);
-            let (rho, eta) = (rho / s_scale, eta / s_scale);
-            factors.push(vec![1.0, -2.0 * sig, sig * sig + w0 * w0]);
-            // r/(σ−p) + r̄/(σ−p̄) = (2ρ(σ − σ₀) − 2ηω₀) / |σ − p|²
-            nums.push(vec![2.0 * rho, -2.0 * rho * sig - 2.0 * eta * w0]);
-        }
-        let n = self.order();
-        let mut a = vec![1.0];
-        for f in &factors {
-            a = poly_mul(&a, f);
-        }
-        let mut b = vec![0.0; n + 1];
-        for (k, num) in nums.iter().enumerate() {
-            let mut term = num.clone();
-            for (j, f) in factors.iter().enumerate() {
-                if j != k {
-                    term = poly_mul(&term, f);
-                }
-            }
-            let off = b.len() - term.len();
-            for (i, t) in term.iter().enumerate() {
-                b[off + i] += t;
-            }
-        }
-        for (bi, ai) in b.iter_mut().zip(&a) {
-            *bi += sec.direct * ai;
-        }
-        if sec.direct == 0.0 && n > 0 {
-            b.remove(0);
-        }
-        Ok(RationalPolynomial { s_scale, b, a })
     }
 }
 

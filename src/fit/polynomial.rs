@@ -7,8 +7,12 @@
 //! like ω^k (a 20th-order track model at ~10⁴ rad/s has a_n ~ 10⁸⁰); with
 //! `s_scale` = a reference frequency they stay of order one. The frequency
 //! response is the same either way.
+//!
+//! The conversions both ways live here, [`PoleResidueModel::to_polynomial`]
+//! included (an `impl` block of a type from `model.rs`): the derived forms
+//! depend on the stored one, never the reverse.
 
-use super::FitError;
+use super::error::FitError;
 use super::linalg;
 use super::model::{PoleResidueModel, SectionResidues, StateSpace};
 use crate::C64;
@@ -110,6 +114,68 @@ pub(crate) fn poly_from_roots(roots: &[C64]) -> Vec<f64> {
         }
     }
     a
+}
+
+impl PoleResidueModel {
+    /// The paper's polynomial form B(s)/A(s) of Eq. (1) for one section, in
+    /// the scaled Laplace variable σ = s / `s_scale` (`s_scale` in rad/s;
+    /// pass 1.0 for the paper's physical coefficients, or a reference
+    /// frequency such as 2π·f_max to keep coefficients of order one).
+    ///
+    /// A(σ) = Π (σ − p/s_scale) is monic; B = D·A + Σ (r/s_scale)·Π_{other}.
+    pub fn to_polynomial(
+        &self,
+        section: usize,
+        s_scale: f64,
+    ) -> Result<RationalPolynomial, FitError> {
+        if !(s_scale.is_finite() && s_scale > 0.0) {
+            return Err(FitError::InvalidOption {
+                field: "s_scale",
+                reason: format!("must be finite and > 0, got {s_scale}"),
+            });
+        }
+        self.check_shape()?;
+        let sec = self.section(section)?;
+        // Factors of A and the numerators of each partial fraction, in σ.
+        let mut factors: Vec<Vec<f64>> = Vec::new();
+        let mut nums: Vec<Vec<f64>> = Vec::new();
+        for (&p, &r) in self.real_poles.iter().zip(&sec.real) {
+            factors.push(vec![1.0, -p / s_scale]);
+            nums.push(vec![r / s_scale]);
+        }
+        for (&[sig, w0], &[rho, eta]) in self.pair_poles.iter().zip(&sec.pairs) {
+            let (sig, w0) = (sig / s_scale, w0 / s_scale);
+            let (rho, eta) = (rho / s_scale, eta / s_scale);
+            factors.push(vec![1.0, -2.0 * sig, sig * sig + w0 * w0]);
+            // r/(σ−p) + r̄/(σ−p̄) = (2ρ(σ − σ₀) − 2ηω₀) / |σ − p|²
+            nums.push(vec![2.0 * rho, -2.0 * rho * sig - 2.0 * eta * w0]);
+        }
+        let n = self.order();
+        let mut a = vec![1.0];
+        for f in &factors {
+            a = poly_mul(&a, f);
+        }
+        let mut b = vec![0.0; n + 1];
+        for (k, num) in nums.iter().enumerate() {
+            let mut term = num.clone();
+            for (j, f) in factors.iter().enumerate() {
+                if j != k {
+                    term = poly_mul(&term, f);
+                }
+            }
+            let off = b.len() - term.len();
+            for (i, t) in term.iter().enumerate() {
+                b[off + i] += t;
+            }
+        }
+        for (bi, ai) in b.iter_mut().zip(&a) {
+            *bi += sec.direct * ai;
+        }
+        if sec.direct == 0.0 && n > 0 {
+            b.remove(0);
+        }
+        Ok(RationalPolynomial { s_scale, b, a })
+    }
 }
 
 impl RationalPolynomial {
