@@ -1,4 +1,5 @@
-//! Validation and normalisation of the fit data.
+//! The fit data: the problem as given ([`FitProblem`]), its validation and
+//! its normalisation.
 //!
 //! Internally every method works on
 //! * the normalised Laplace variable s̃ = s/ω_ref = i ω/ω_ref, with
@@ -9,10 +10,28 @@
 //! so that poles, residues and polynomial coefficients are of order one
 //! (STYLE.md: "avoid fitting on unnormalised frequencies").
 
-use super::vector_fit::Margin;
-use super::{FitError, FitProblem};
+use super::error::FitError;
+use super::stability::Margin;
 use crate::C64;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
+
+/// The data to fit: receptances of several sections on shared frequency
+/// lines.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FitProblem {
+    /// Frequency lines, Hz: finite, strictly increasing, ≥ 0; only the first
+    /// may be 0 Hz (the static line, fitted as |α(0)| with phase 0).
+    pub freqs_hz: Vec<f64>,
+    /// α_j(f_k), m/N, one vector per section (`responses[j][k]`). In JSON each
+    /// value is `[re, im]`.
+    #[serde(with = "c64_nested")]
+    pub responses: Vec<Vec<C64>>,
+    /// Optional amplitude weights `weights[j][k]` ≥ 0 multiplying the residual
+    /// α − G (so Eq. 2's wt(k) = weight²). `None`: relative weights 1/|α|.
+    #[serde(default)]
+    pub weights: Option<Vec<Vec<f64>>>,
+}
 
 /// Floor on |α| used to form relative weights 1/|α|, relative to α_ref
 /// (protects against an exact zero in the data).
@@ -308,4 +327,26 @@ pub(crate) fn prepare(
         w,
         dc,
     })
+}
+
+/// Serde adapter: `Vec<Vec<C64>>` as nested lists of `[re, im]`.
+mod c64_nested {
+    use crate::C64;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &[Vec<C64>], s: S) -> Result<S::Ok, S::Error> {
+        let pairs: Vec<Vec<[f64; 2]>> = v
+            .iter()
+            .map(|r| r.iter().map(|z| [z.re, z.im]).collect())
+            .collect();
+        pairs.serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Vec<C64>>, D::Error> {
+        let pairs: Vec<Vec<[f64; 2]>> = Vec::deserialize(d)?;
+        Ok(pairs
+            .into_iter()
+            .map(|r| r.into_iter().map(|[a, b]| C64::new(a, b)).collect())
+            .collect())
+    }
 }

@@ -66,36 +66,23 @@ mod data;
 mod linalg;
 mod nsga2;
 mod rfp;
+mod stability;
+mod status;
 mod vector_fit;
 
+pub use data::FitProblem;
 pub use error::FitError;
 pub use metrics::{BandErrors, ErrorStats, REPORT_BANDS_HZ, SectionErrors, StaticFit};
 pub use model::{
     BayModel, ModalStateSpace, PoleResidueModel, ResidueSide, SectionResidues, StateSpace,
 };
 pub use polynomial::{CanonicalForm, RationalPolynomial};
+pub use status::FitStatus;
 
 use crate::C64;
 use data::Prepared;
 use serde::{Deserialize, Serialize};
 use vector_fit::Poles;
-
-/// The data to fit: receptances of several sections on shared frequency
-/// lines.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct FitProblem {
-    /// Frequency lines, Hz: finite, strictly increasing, ≥ 0; only the first
-    /// may be 0 Hz (the static line, fitted as |α(0)| with phase 0).
-    pub freqs_hz: Vec<f64>,
-    /// α_j(f_k), m/N, one vector per section (`responses[j][k]`). In JSON each
-    /// value is `[re, im]`.
-    #[serde(with = "c64_nested")]
-    pub responses: Vec<Vec<C64>>,
-    /// Optional amplitude weights `weights[j][k]` ≥ 0 multiplying the residual
-    /// α − G (so Eq. 2's wt(k) = weight²). `None`: relative weights 1/|α|.
-    #[serde(default)]
-    pub weights: Option<Vec<Vec<f64>>>,
-}
 
 /// How the model order n (number of poles) is chosen.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -360,15 +347,6 @@ impl Default for FitOptions {
             min_decay_rad_s: None,
         }
     }
-}
-
-/// Whether the iterations of a fit met their tolerance.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum FitStatus {
-    /// The tolerance was met (for RFP–GA: by every section's final fit).
-    Converged,
-    /// The iteration limit was reached first; the model is still usable.
-    IterationLimit,
 }
 
 /// Which method produced a report.
@@ -1111,28 +1089,6 @@ fn fit_rfp(prep: &Prepared, opts: &FitOptions, ro: &RfpGaOptions) -> Result<FitR
         ga,
         notes: dc_notes(prep),
     })
-}
-
-/// Serde adapter: `Vec<Vec<C64>>` as nested lists of `[re, im]`.
-mod c64_nested {
-    use crate::C64;
-    use serde::{Deserialize, Deserializer, Serialize, Serializer};
-
-    pub fn serialize<S: Serializer>(v: &[Vec<C64>], s: S) -> Result<S::Ok, S::Error> {
-        let pairs: Vec<Vec<[f64; 2]>> = v
-            .iter()
-            .map(|r| r.iter().map(|z| [z.re, z.im]).collect())
-            .collect();
-        pairs.serialize(s)
-    }
-
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Vec<C64>>, D::Error> {
-        let pairs: Vec<Vec<[f64; 2]>> = Vec::deserialize(d)?;
-        Ok(pairs
-            .into_iter()
-            .map(|r| r.into_iter().map(|[a, b]| C64::new(a, b)).collect())
-            .collect())
-    }
 }
 
 #[cfg(test)]

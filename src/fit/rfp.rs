@@ -17,11 +17,11 @@
 //! The static value is imposed exactly through b_m = h̃(0)·a_n (so
 //! B(0)/A(0) = h̃(0)); with `direct` the numerator has degree n, otherwise n − 1.
 
-use super::FitStatus;
 use super::data::Prepared;
 use super::linalg::{lstsq, put_complex};
 use super::polynomial::{horner, monic_roots, poly_from_roots};
-use super::vector_fit::{Margin, is_decayed};
+use super::stability::{self, Margin, is_decayed};
+use super::status::FitStatus;
 use crate::C64;
 use nalgebra::{DMatrix, DVector};
 
@@ -157,10 +157,7 @@ fn is_stable(a: &[f64], m: Margin) -> Option<(bool, Vec<C64>)> {
 /// The paper's stabilisation: the real parts of unstable roots of A change
 /// sign (at least to the margin), and A is rebuilt from the roots.
 fn reflect(roots: &[C64], m: Margin) -> Vec<f64> {
-    let r: Vec<C64> = roots
-        .iter()
-        .map(|&z| super::vector_fit::reflect(z, m))
-        .collect();
+    let r: Vec<C64> = roots.iter().map(|&z| stability::reflect(z, m)).collect();
     poly_from_roots(&r)
 }
 

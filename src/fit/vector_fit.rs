@@ -20,8 +20,10 @@
 //! equality constraint.
 
 use super::data::Prepared;
+use super::error::FitError;
 use super::linalg::{self, lstsq, put_complex, qr_compress};
-use super::{FitError, FitStatus};
+use super::stability::{Margin, reflect};
+use super::status::FitStatus;
 use crate::C64;
 use nalgebra::{DMatrix, DVector};
 
@@ -29,47 +31,6 @@ use nalgebra::{DMatrix, DVector};
 /// TOLlow/TOLhigh, loosened because our data are normalised to O(1)).
 const D_TILDE_LOW: f64 = 1e-8;
 const D_TILDE_HIGH: f64 = 1e8;
-
-/// Relative part of the stability margin: a reflected pole gets
-/// Re p̃ ≤ −STABILITY_FLOOR·max(|p̃|, 1e-3) at least, so "strictly stable" is
-/// robust to rounding even with a zero absolute margin.
-pub(crate) const STABILITY_FLOOR: f64 = 1e-9;
-
-/// Stability margins (normalised): the smallest decay −Re p̃ of a reflected
-/// complex pair, and of a reflected real pole.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Margin {
-    pub pair: f64,
-    pub real: f64,
-}
-
-/// Decay a pole of modulus |p̃| must reach when it is reflected:
-/// max(margin, STABILITY_FLOOR·max(|p̃|, 1e-3)).
-#[inline]
-fn decay_margin(modulus: f64, margin: f64) -> f64 {
-    margin.max(STABILITY_FLOOR * modulus.max(1e-3))
-}
-
-/// Whether a pole (real if `im == 0`) counts as stable: Re p̃ ≤ −½·margin.
-/// The factor ½ lets a pole placed exactly at the margin survive a round
-/// trip through polynomial coefficients and root finding.
-#[inline]
-pub(crate) fn is_decayed(p: C64, m: Margin) -> bool {
-    let margin = if p.im == 0.0 { m.real } else { m.pair };
-    p.re <= -0.5 * decay_margin(p.norm(), margin)
-}
-
-/// Reflects a pole into the left half-plane with the margin (Re → −|Re|, at
-/// least the margin), leaving poles that already count as stable alone.
-#[inline]
-pub(crate) fn reflect(p: C64, m: Margin) -> C64 {
-    if is_decayed(p, m) {
-        p
-    } else {
-        let margin = if p.im == 0.0 { m.real } else { m.pair };
-        C64::new(-(p.re.abs().max(decay_margin(p.norm(), margin))), p.im)
-    }
-}
 
 /// A pole set in normalised units (p̃ = p/ω_ref).
 #[derive(Debug, Clone, PartialEq)]
@@ -478,18 +439,5 @@ mod tests {
             // A 3×3 problem with O(1) entries: rounding only.
             assert!((xi - yi).abs() < 1e-14);
         }
-    }
-
-    #[test]
-    fn reflection_respects_the_margin() {
-        let m = Margin {
-            pair: 0.1,
-            real: 0.2,
-        };
-        // Unstable pair → mirrored; stable but too slow real pole → margin.
-        assert_eq!(reflect(C64::new(0.3, 1.0), m), C64::new(-0.3, 1.0));
-        assert_eq!(reflect(C64::new(-0.05, 0.0), m), C64::new(-0.2, 0.0));
-        // Already stable enough: untouched (≤ −½ margin counts).
-        assert_eq!(reflect(C64::new(-0.06, 1.0), m), C64::new(-0.06, 1.0));
     }
 }
