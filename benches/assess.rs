@@ -7,8 +7,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use wheelrail::assess::{BaySweepOptions, Criteria, GeometryOptions, assess_geometry, bay_sweep};
-use wheelrail::coefficients::CoefficientSet;
-use wheelrail::irregularity::{CsvOptions, parse_profile_csv};
+use wheelrail::fixtures::{shipped_set, weld_profile};
 use wheelrail::simulate::moving::{MovingTrack, TrackForm};
 
 /// CPU time of this thread, s (Linux: utime + stime of
@@ -36,14 +35,9 @@ fn cpu_rate(mut one: impl FnMut()) -> Option<f64> {
 }
 
 fn bench(c: &mut Criterion) {
-    let set = CoefficientSet::from_json(include_str!("../data/fits/correa2012-table1.json"))
-        .expect("shipped fit");
+    let set = shipped_set("correa2012-table1");
     let track = MovingTrack::new(&set.track_fit(), TrackForm::default()).expect("track");
-    let profile = parse_profile_csv(
-        include_str!("../data/welds/synthetic-dip-0.15mm-1mm.csv"),
-        &CsvOptions::default(),
-    )
-    .expect("weld");
+    let profile = weld_profile("synthetic-dip-0.15mm-1mm.csv");
     let criteria = Criteria::shipped().expect("criteria");
     let geometry = GeometryOptions::default();
     let mut g = c.benchmark_group("assess one weld (1 thread)");

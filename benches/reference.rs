@@ -8,46 +8,18 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use wheelrail::coefficients::CoefficientSet;
-use wheelrail::contact::Contact;
-use wheelrail::irregularity::{Irregularity, WheelFlat};
+use wheelrail::fixtures::{pieringer_flat, pieringer_run, shipped_set};
 use wheelrail::reference::{ReferenceOptions, simulate_reference};
-use wheelrail::simulate::moving::{
-    MovingTrack, Run, TrackFit, TrackForm, Vehicle, default_method, kmh_to_m_per_s,
-};
+use wheelrail::simulate::moving::{MovingTrack, Run, TrackForm, kmh_to_m_per_s};
 
 fn bench(c: &mut Criterion) {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/data/fits/pieringer2008.json"
-    ))
-    .expect("shipped fit");
-    let set = CoefficientSet::from_json(&text).expect("coefficient set");
+    let set = shipped_set("pieringer2008");
     let track = set.track.clone();
     let l = track.sleeper_spacing_m;
-    let fit = TrackFit {
-        bay_m: l,
-        sections_m: set.sections_x_m.clone(),
-        model: set.model,
-    };
+    let fit = set.track_fit();
     let run = Run {
-        vehicle: Vehicle {
-            wheel_load_n: 117.7e3,
-            unsprung_mass_kg: 592.5,
-            contact: Contact::paper(),
-        },
-        irregularity: Irregularity::Flat(WheelFlat {
-            depth_mm: 0.9,
-            length_mm: 100.0,
-            first_contact_m: 2.0 * l,
-            wheel_radius_m: None,
-        }),
-        speed_m_per_s: kmh_to_m_per_s(100.0),
-        x_start_m: 0.0,
-        length_m: 4.0 * l,
         output_step_m: 1e-3,
-        method: default_method(),
-        solver: Default::default(),
+        ..pieringer_run(kmh_to_m_per_s(100.0), 4.0 * l, pieringer_flat(2.0 * l))
     };
     let mut g = c.benchmark_group("flat 0.9 x 100 mm, 4 bays at 100 km/h, pieringer2008");
     g.sample_size(10);

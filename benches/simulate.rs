@@ -2,97 +2,44 @@
 //! weld (issue #5: goal < 5 ms natively in release), on each track path,
 //! with the default method (Dopri5, rtol 1e-7, atol 1e-10 m) and RK4.
 //!
-//! The fit is built in the setup as in the tests: `correa2012-table1`, 5
-//! sections over half a bay, a static line + 249 log-spaced lines
-//! 5 Hz … 2.5 kHz from the periodic receptance, vector fitting of order 14
-//! (as `tests/simulate_common`: the automatic order adds a fast real pole
-//! that the canonical form cannot represent).
+//! The fit is built in the setup by the tests' own fixture,
+//! `wheelrail::fixtures::table1_fit`: `correa2012-table1`, 5 sections over
+//! half a bay, a static line + 249 log-spaced lines 5 Hz … 2.5 kHz from the
+//! periodic receptance, vector fitting of order 14 (the automatic order
+//! adds a fast real pole that the canonical form cannot represent).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use wheelrail::coefficients::CoefficientSet;
-use wheelrail::fit::{FitOptions, FitProblem, OrderSelection, ResidueSide, fit};
-use wheelrail::irregularity::{CsvOptions, Irregularity, Placement, Weld, parse_profile_csv};
+use wheelrail::fit::BayModel;
+use wheelrail::fixtures::{FORMS, paper_run, shipped_set, table1_fit, table1_weld};
+use wheelrail::irregularity::Irregularity;
 use wheelrail::simulate::integrate::Method;
-use wheelrail::simulate::moving::{
-    Interpolation, MovingTrack, Run, TrackFit, TrackForm, Vehicle, default_method, kmh_to_m_per_s,
-};
-use wheelrail::track::Track;
-use wheelrail::track::receptance::{ReceptanceProblem, logspace, periodic};
+use wheelrail::simulate::moving::{MovingTrack, Run, TrackForm, default_method, kmh_to_m_per_s};
 
-fn table1_fit() -> TrackFit {
-    let track = Track::standard("correa2012-table1").expect("standard track");
-    let l = track.sleeper_spacing_m;
-    let sections: Vec<f64> = (0..5).map(|i| 0.5 * l * i as f64 / 4.0).collect();
-    let mut f = vec![1e-3];
-    f.extend(logspace(5.0, 2500.0, 249));
-    let rec = periodic(&ReceptanceProblem {
-        track,
-        positions_m: sections.clone(),
-        freq_hz: f.clone(),
-    })
-    .expect("receptance");
-    f[0] = 0.0;
-    let problem = FitProblem {
-        freqs_hz: f,
-        responses: rec.alpha,
-        weights: None,
-    };
-    let options = FitOptions {
-        order: OrderSelection::Fixed { order: 14 },
-        ..FitOptions::default()
-    };
-    let report = fit(&problem, &options).expect("fit");
-    eprintln!("fit: order {}", report.order);
-    TrackFit::from_report(&report, l, sections)
-}
-
+/// 6 m at 80 km/h over the fixtures' weld (deepest point 0.1 m before the
+/// sleeper at 2.4 m), 1 mm output.
 fn weld_run(method: Method) -> Run {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/data/welds/synthetic-dip-0.15mm-1mm.csv"
-    );
-    let text = std::fs::read_to_string(path).expect("weld file");
-    let profile = parse_profile_csv(&text, &CsvOptions::default()).expect("csv");
-    // Deepest point 0.1 m before the sleeper at 2.4 m.
-    let weld = Weld::new(
-        profile,
-        Placement::new(0.6, 0.0, 3, 5.0 / 6.0).expect("placement"),
-    );
     Run {
-        vehicle: Vehicle::paper(),
-        irregularity: Irregularity::Weld(weld),
-        speed_m_per_s: kmh_to_m_per_s(80.0),
-        x_start_m: 0.0,
-        length_m: 6.0,
         output_step_m: 1e-3,
         method,
-        solver: Default::default(),
+        ..paper_run(kmh_to_m_per_s(80.0), 6.0, Irregularity::Weld(table1_weld()))
     }
 }
 
 fn bench(c: &mut Criterion) {
     let fit = table1_fit();
-    let forms = [
-        ("paper canonical", TrackForm::PAPER),
-        (
-            "common-pole input",
-            TrackForm::CommonPole {
-                side: ResidueSide::Input,
-                interpolation: Interpolation::CubicSpline,
-            },
-        ),
-        (
-            "common-pole output",
-            TrackForm::CommonPole {
-                side: ResidueSide::Output,
-                interpolation: Interpolation::CubicSpline,
-            },
-        ),
-        ("common-pole split (default)", TrackForm::default()),
-    ];
+    if let BayModel::SharedPoles(m) = &fit.model {
+        eprintln!("fit: order {}", m.order());
+    }
     let mut g = c.benchmark_group("moving wheel 6 m at 80 km/h over a weld");
-    for (name, form) in forms {
+    for (name, form) in FORMS {
+        // The benchmark names (and criterion's saved baselines) of before
+        // the shared fixture: the default form is marked.
+        let name = if form == TrackForm::default() {
+            format!("{name} (default)")
+        } else {
+            name.to_string()
+        };
         let track = MovingTrack::new(&fit, form).expect("track");
         for (mname, method) in [
             ("dopri5", default_method()),
@@ -114,18 +61,9 @@ fn bench(c: &mut Criterion) {
     }
     // The shipped vector-fitting set (data/fits, automatic order) on the
     // default form.
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/data/fits/correa2012-table1.json"
-    ))
-    .expect("shipped fit");
-    let set = CoefficientSet::from_json(&text).expect("coefficient set");
+    let set = shipped_set("correa2012-table1");
     eprintln!("shipped correa2012-table1: order {}", set.order);
-    let shipped = TrackFit {
-        bay_m: set.track.sleeper_spacing_m,
-        sections_m: set.sections_x_m.clone(),
-        model: set.model,
-    };
+    let shipped = set.track_fit();
     let track = MovingTrack::new(&shipped, TrackForm::default()).expect("track");
     let run = weld_run(default_method());
     let res = track.simulate(&run).expect("run");

@@ -20,6 +20,9 @@ pub mod assess;
 pub mod coefficients;
 pub mod contact;
 pub mod fit;
+// Reference cases shared by the tests and the benchmarks; not API.
+#[doc(hidden)]
+pub mod fixtures;
 pub mod irregularity;
 pub mod plot;
 pub mod reference;

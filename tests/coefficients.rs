@@ -7,6 +7,7 @@ use wheelrail::C64;
 use wheelrail::coefficients::{
     COEFFICIENT_SCHEMA_VERSION, CoefficientError, CoefficientSet, generate,
 };
+use wheelrail::fixtures::shipped_set;
 use wheelrail::track::Track;
 use wheelrail::track::receptance::{ReceptanceProblem, linspace, periodic};
 
@@ -17,12 +18,6 @@ const SHIPPED: &[&str] = &[
     "pieringer2008",
     "pieringer2008-rfp-ga",
 ];
-
-fn shipped(name: &str) -> CoefficientSet {
-    let path = format!("{}/data/fits/{name}.json", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    CoefficientSet::from_json(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
-}
 
 fn db(a: C64, b: C64) -> f64 {
     20.0 * (a.norm() / b.norm()).log10()
@@ -35,7 +30,7 @@ fn db(a: C64, b: C64) -> f64 {
 #[test]
 fn shipped_sets_regenerate_from_the_code() {
     for name in SHIPPED {
-        let set = shipped(name);
+        let set = shipped_set(name);
         assert_eq!(
             set.track,
             Track::standard(&set.track.id).expect("standard track"),
@@ -73,7 +68,7 @@ fn shipped_sets_regenerate_from_the_code() {
 #[test]
 fn shipped_sets_meet_the_fit_goals() {
     for name in SHIPPED {
-        let set = shipped(name);
+        let set = shipped_set(name);
         let l = set.track.sleeper_spacing_m;
         let freqs = linspace(100.0, 2500.0, 481);
         let exact = periodic(&ReceptanceProblem {
@@ -158,7 +153,7 @@ fn extremum(f: &[f64], m: &[f64], want_max: bool) -> Option<f64> {
 /// Files of another schema version, or with an unstable pole, are refused.
 #[test]
 fn bad_sets_are_refused() {
-    let set = shipped("pieringer2008");
+    let set = shipped_set("pieringer2008");
     let text = set.to_json();
     let other = text.replacen(
         &format!("\"schema_version\": {COEFFICIENT_SCHEMA_VERSION}"),

@@ -2,12 +2,12 @@
 //! The FE moving-wheel reference against itself (mesh and time-step
 //! convergence, track length) and against the frequency-domain receptance.
 
-use wheelrail::contact::Contact;
-use wheelrail::irregularity::{Irregularity, WheelFlat};
+use wheelrail::fixtures::{pieringer_flat, pieringer_run};
+use wheelrail::irregularity::Irregularity;
 use wheelrail::reference::{
     ReferenceError, ReferenceOptions, harmonic_receptance, simulate_reference,
 };
-use wheelrail::simulate::moving::{Run, Vehicle, default_method};
+use wheelrail::simulate::moving::Run;
 use wheelrail::track::Track;
 use wheelrail::track::receptance::{ReceptanceProblem, periodic};
 
@@ -15,26 +15,9 @@ fn pieringer() -> Track {
     Track::standard("pieringer2008").expect("track")
 }
 
-/// The accuracy-table vehicle: W = 117.7 kN, m_w = 592.5 kg, C_H = 93.7 GN/m^1.5.
-fn vehicle() -> Vehicle {
-    Vehicle {
-        wheel_load_n: 117.7e3,
-        unsprung_mass_kg: 592.5,
-        contact: Contact::paper(),
-    }
-}
-
+/// A run at `kmh` over `bays` bays of `pieringer2008` (0.65 m).
 fn run(kmh: f64, irregularity: Irregularity, bays: f64) -> Run {
-    Run {
-        vehicle: vehicle(),
-        irregularity,
-        speed_m_per_s: kmh / 3.6,
-        x_start_m: 0.0,
-        length_m: bays * 0.65,
-        output_step_m: 0.0025,
-        method: default_method(),
-        solver: Default::default(),
-    }
+    pieringer_run(kmh / 3.6, bays * 0.65, irregularity)
 }
 
 /// Max − min of the force over the last bay of the run (after run-in).
@@ -57,12 +40,7 @@ fn mesh_and_time_step_convergence() {
         dt_s: coarse.dt_s / 2.0,
         ..coarse
     };
-    let flat = Irregularity::Flat(WheelFlat {
-        depth_mm: 0.9,
-        length_mm: 100.0,
-        first_contact_m: 2.0 * 0.65,
-        wheel_radius_m: None,
-    });
+    let flat = pieringer_flat(2.0 * 0.65);
     let t = pieringer();
     let (a, b) = (
         simulate_reference(&t, &run(100.0, flat.clone(), 3.0), &coarse).expect("coarse"),

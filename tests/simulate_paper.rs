@@ -7,7 +7,8 @@
 
 mod simulate_common;
 use simulate_common::*;
-use wheelrail::irregularity::{Irregularity, Placement, Weld, WheelFlat};
+use wheelrail::fixtures::table1_weld;
+use wheelrail::irregularity::{Irregularity, WheelFlat};
 use wheelrail::simulate::moving::{SimResult, kmh_to_m_per_s, n_to_kn};
 
 /// Largest relative spread of a figure over the paths.
@@ -191,12 +192,12 @@ fn kn1(v: &[f64]) -> Vec<f64> {
 
 fn weld_run(kmh: f64) -> wheelrail::simulate::moving::Run {
     // The synthetic 0.15 mm weld, its deepest point 10 cm before the
-    // sleeper at 2.4 m (bay 3, 5/6 of the spacing).
-    let weld = Weld::new(
-        weld_profile("synthetic-dip-0.15mm-1mm.csv"),
-        Placement::new(BAY_M, 0.0, 3, 5.0 / 6.0).expect("placement"),
-    );
-    paper_run(kmh_to_m_per_s(kmh), 6.0 * BAY_M, Irregularity::Weld(weld))
+    // sleeper at 2.4 m.
+    paper_run(
+        kmh_to_m_per_s(kmh),
+        6.0 * BAY_M,
+        Irregularity::Weld(table1_weld()),
+    )
 }
 
 #[test]

@@ -8,58 +8,19 @@
 
 mod simulate_common;
 use simulate_common::*;
-use wheelrail::contact::Contact;
-use wheelrail::fit::{FitOptions, FitProblem, OrderSelection, fit};
-use wheelrail::irregularity::{Irregularity, WheelFlat};
+use wheelrail::fixtures::{pieringer_flat, pieringer_run, vector_fit};
+use wheelrail::irregularity::Irregularity;
 use wheelrail::reference::{ReferenceOptions, simulate_reference};
-use wheelrail::simulate::moving::{
-    MovingTrack, Run, SimResult, TrackFit, TrackForm, Vehicle, default_method,
-};
+use wheelrail::simulate::moving::{MovingTrack, Run, SimResult, TrackForm};
 use wheelrail::track::Track;
-use wheelrail::track::receptance::{ReceptanceProblem, logspace, periodic};
 
 const OUT_M: f64 = 0.0025;
 
-/// 9 sections over the half bay (with 5 the residue interpolation error,
-/// ~10 % on the fluctuation, hides the placement), order 14.
-fn pieringer_fit(track: &Track) -> TrackFit {
-    let l = track.sleeper_spacing_m;
-    let secs: Vec<f64> = (0..9).map(|i| 0.5 * l * i as f64 / 8.0).collect();
-    let mut f = vec![1e-3];
-    f.extend(logspace(5.0, 2500.0, 249));
-    let rec = periodic(&ReceptanceProblem {
-        track: track.clone(),
-        positions_m: secs.clone(),
-        freq_hz: f.clone(),
-    })
-    .expect("receptance");
-    f[0] = 0.0;
-    let problem = FitProblem {
-        freqs_hz: f,
-        responses: rec.alpha,
-        weights: None,
-    };
-    let options = FitOptions {
-        order: OrderSelection::Fixed { order: FIT_ORDER },
-        ..FitOptions::default()
-    };
-    TrackFit::from_report(&fit(&problem, &options).expect("fit"), l, secs)
-}
-
+/// 100 km/h over `bays` bays, 2.5 mm output.
 fn run(l: f64, irregularity: Irregularity, bays: f64) -> Run {
     Run {
-        vehicle: Vehicle {
-            wheel_load_n: 117.7e3,
-            unsprung_mass_kg: 592.5,
-            contact: Contact::paper(),
-        },
-        irregularity,
-        speed_m_per_s: 100.0 / 3.6,
-        x_start_m: 0.0,
-        length_m: bays * l,
         output_step_m: OUT_M,
-        method: default_method(),
-        solver: Default::default(),
+        ..pieringer_run(100.0 / 3.6, bays * l, irregularity)
     }
 }
 
@@ -91,13 +52,10 @@ fn compare(res: &SimResult, reference: &SimResult, l: f64) -> (f64, f64, f64) {
 fn every_path_against_the_fe_reference_and_the_split_is_the_closest() {
     let track = Track::standard("pieringer2008").expect("track");
     let l = track.sleeper_spacing_m;
-    let fit = pieringer_fit(&track);
-    let flat = Irregularity::Flat(WheelFlat {
-        depth_mm: 0.9,
-        length_mm: 100.0,
-        first_contact_m: 2.0 * l,
-        wheel_radius_m: None,
-    });
+    // 9 sections over the half bay (with 5 the residue interpolation
+    // error, ~10 % on the fluctuation, hides the placement), order 14.
+    let fit = vector_fit(&track, 9);
+    let flat = pieringer_flat(2.0 * l);
     for (case, irr, bays) in [("smooth", Irregularity::None, 6.0), ("flat", flat, 4.0)] {
         let r = run(l, irr, bays);
         let reference =

@@ -5,21 +5,14 @@
 
 mod simulate_common;
 use simulate_common::*;
-use wheelrail::coefficients::CoefficientSet;
+use wheelrail::fixtures::shipped_set;
 use wheelrail::irregularity::{Irregularity, Placement, Weld, WheelFlat};
 use wheelrail::simulate::moving::{
     MovingTrack, SimError, TrackFit, TrackForm, kmh_to_m_per_s, n_to_kn,
 };
 
 fn shipped(name: &str) -> TrackFit {
-    let path = format!("{}/data/fits/{name}.json", env!("CARGO_MANIFEST_DIR"));
-    let set = CoefficientSet::from_json(&std::fs::read_to_string(path).expect("file"))
-        .expect("coefficient set");
-    TrackFit {
-        bay_m: set.track.sleeper_spacing_m,
-        sections_m: set.sections_x_m.clone(),
-        model: set.model,
-    }
+    shipped_set(name).track_fit()
 }
 
 #[test]

@@ -5,8 +5,7 @@
 //! committed table checked against the run (figures, not times).
 //! Takes ~40 s (12 FE runs, two at a time).
 
-use wheelrail::coefficients::CoefficientSet;
-use wheelrail::irregularity::{CsvOptions, parse_profile_csv};
+use wheelrail::fixtures::{shipped_set, weld_profile};
 use wheelrail::reference::validate::{NamedProfile, ValidationProblem, track_paths, validate};
 
 const PEAK: &str = "peak force (kN)";
@@ -22,13 +21,9 @@ fn read(rel: &str) -> String {
 
 /// The problem exactly as `wheelrail validate` builds it by default.
 fn problem() -> ValidationProblem {
-    let set = CoefficientSet::from_json(&read("data/fits/pieringer2008.json")).expect("set");
+    let set = shipped_set("pieringer2008");
     let l = set.track.sleeper_spacing_m;
-    let profile = parse_profile_csv(
-        &read("data/welds/synthetic-dip-0.15mm-1mm.csv"),
-        &CsvOptions::default(),
-    )
-    .expect("weld");
+    let profile = weld_profile("synthetic-dip-0.15mm-1mm.csv");
     let weld = NamedProfile::before_sleeper("synthetic-dip-0.15mm-1mm.csv".into(), profile, l);
     ValidationProblem::pieringer2008(set.track_fit(), track_paths(), Some(weld)).expect("problem")
 }

@@ -1,51 +1,15 @@
-//! Shared helpers of the `simulate_*` integration tests: fits of the paper's
-//! track built on the fly (periodic receptances + vector fitting), the
-//! paper's runs, a synthetic one-mode track, and signal analysis.
-#![allow(dead_code)]
+//! Shared helpers of the `simulate_*` integration tests. The reference
+//! cases (the fit of the paper's track built on the fly, the paper's runs,
+//! the track paths) come from `wheelrail::fixtures`, which the benchmarks
+//! share; here are what only the tests use: the fit cached per test binary,
+//! a synthetic one-mode track, and signal analysis.
+#![allow(dead_code, unused_imports)] // not every test binary uses every helper
 
 use std::f64::consts::PI;
 use std::sync::OnceLock;
-use wheelrail::fit::{
-    BayModel, FitOptions, FitProblem, OrderSelection, PoleResidueModel, ResidueSide,
-    SectionResidues, fit,
-};
-use wheelrail::irregularity::{CsvOptions, Irregularity, MeasuredProfile, parse_profile_csv};
-use wheelrail::simulate::moving::{
-    Interpolation, MovingTrack, Run, SimResult, TrackFit, TrackForm, Vehicle, default_method,
-};
-use wheelrail::track::Track;
-use wheelrail::track::receptance::{ReceptanceProblem, logspace, periodic};
-
-/// Sleeper spacing of `correa2012-table1`, m.
-pub const BAY_M: f64 = 0.6;
-
-/// The track paths every case runs on: the paper's canonical form (linear
-/// interpolation of a_i, c_i) and the common-pole form with the residues on
-/// the input side, the output side, or split between both (periodic
-/// spline).
-pub const FORMS: [(&str, TrackForm); 4] = [
-    ("paper canonical", TrackForm::PAPER),
-    (
-        "common-pole input",
-        TrackForm::CommonPole {
-            side: ResidueSide::Input,
-            interpolation: Interpolation::CubicSpline,
-        },
-    ),
-    (
-        "common-pole output",
-        TrackForm::CommonPole {
-            side: ResidueSide::Output,
-            interpolation: Interpolation::CubicSpline,
-        },
-    ),
-    (
-        "common-pole split",
-        TrackForm::CommonPoleSymmetric {
-            interpolation: Interpolation::CubicSpline,
-        },
-    ),
-];
+use wheelrail::fit::{BayModel, PoleResidueModel, SectionResidues};
+pub use wheelrail::fixtures::{BAY_M, FORMS, paper_run, weld_profile};
+use wheelrail::simulate::moving::{MovingTrack, Run, SimResult, TrackFit, TrackForm};
 
 /// Relative round-off of the frozen track ODE against its fit: ~1e-14 for
 /// the modal forms, but the canonical form of the order-14 fit, whose
@@ -58,77 +22,10 @@ pub fn round_off(form: &TrackForm) -> f64 {
     }
 }
 
-/// Section positions: 5 over the half bay, 0 … L/2 every 75 mm.
-pub fn sections_m() -> Vec<f64> {
-    (0..5).map(|i| 0.5 * BAY_M * i as f64 / 4.0).collect()
-}
-
-/// The fit problem of `correa2012-table1`: 5 sections, a static line and
-/// 249 log-spaced lines 5 Hz … 2.5 kHz from the exact periodic receptance.
-/// The static line is the periodic receptance at 1 mHz (the track is
-/// hysteretic, so its 0 Hz value is complex anyway and the fit uses |α(0)|).
-pub fn table1_problem() -> FitProblem {
-    let track = Track::standard("correa2012-table1").expect("standard track");
-    let mut f = vec![1e-3];
-    f.extend(logspace(5.0, 2500.0, 249));
-    let rec = periodic(&ReceptanceProblem {
-        track,
-        positions_m: sections_m(),
-        freq_hz: f.clone(),
-    })
-    .expect("periodic receptance");
-    f[0] = 0.0;
-    FitProblem {
-        freqs_hz: f,
-        responses: rec.alpha,
-        weights: None,
-    }
-}
-
-/// Fit order of the test fits. Fixed rather than automatic so that these
-/// tests do not follow the fit module's order selection: order 14 fits
-/// `correa2012-table1` best among 10–16 (worst 1.8 dB above the first
-/// band) and has no fast real pole; the automatic choice (18 on
-/// 2026-12-13) adds a real pole at −66 000 rad/s, which makes the paper's
-/// canonical form unrepresentable in double precision
-/// ([`SimError::IllConditioned`](wheelrail::simulate::moving::SimError))
-/// and the modal form stiff (explicit steps ≤ 40 µs).
-pub const FIT_ORDER: usize = 14;
-
-/// Vector fit (default options, order [`FIT_ORDER`]) of [`table1_problem`],
-/// computed once per test binary.
+/// [`wheelrail::fixtures::table1_fit`], computed once per test binary.
 pub fn table1_fit() -> &'static TrackFit {
     static FIT: OnceLock<TrackFit> = OnceLock::new();
-    FIT.get_or_init(|| {
-        let options = FitOptions {
-            order: OrderSelection::Fixed { order: FIT_ORDER },
-            ..FitOptions::default()
-        };
-        let report = fit(&table1_problem(), &options).expect("vector fit");
-        TrackFit::from_report(&report, BAY_M, sections_m())
-    })
-}
-
-/// A run of the paper's vehicle (W = 100 kN, m_w = 600 kg, C_H = 93.7
-/// GN/m^1.5) from x = 0 (over a sleeper), default method, 0.5 mm output.
-pub fn paper_run(speed_m_per_s: f64, length_m: f64, irregularity: Irregularity) -> Run {
-    Run {
-        vehicle: Vehicle::paper(),
-        irregularity,
-        speed_m_per_s,
-        x_start_m: 0.0,
-        length_m,
-        output_step_m: 5e-4,
-        method: default_method(),
-        solver: Default::default(),
-    }
-}
-
-/// A shipped synthetic weld profile from `data/welds/`.
-pub fn weld_profile(file: &str) -> MeasuredProfile {
-    let path = format!("{}/data/welds/{file}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).expect("weld file");
-    parse_profile_csv(&text, &CsvOptions::default()).expect("weld csv")
+    FIT.get_or_init(wheelrail::fixtures::table1_fit)
 }
 
 /// A one-mode track G(s) = 1/(m s² + c s + k) as a fit model with one
