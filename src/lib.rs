@@ -21,6 +21,9 @@ pub mod coefficients;
 pub mod contact;
 pub mod fit;
 pub mod input;
+// Reference cases shared by the tests and the benchmarks; not API.
+#[doc(hidden)]
+pub mod fixtures;
 pub mod irregularity;
 pub mod plot;
 pub mod reference;

@@ -66,36 +66,23 @@ mod data;
 mod linalg;
 mod nsga2;
 mod rfp;
+mod stability;
+mod status;
 mod vector_fit;
 
+pub use data::FitProblem;
 pub use error::FitError;
 pub use metrics::{BandErrors, ErrorStats, REPORT_BANDS_HZ, SectionErrors, StaticFit};
 pub use model::{
     BayModel, ModalStateSpace, PoleResidueModel, ResidueSide, SectionResidues, StateSpace,
 };
 pub use polynomial::{CanonicalForm, RationalPolynomial};
+pub use status::FitStatus;
 
 use crate::C64;
 use data::Prepared;
 use serde::{Deserialize, Serialize};
 use vector_fit::Poles;
-
-/// The data to fit: receptances of several sections on shared frequency
-/// lines.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct FitProblem {
-    /// Frequency lines, Hz: finite, strictly increasing, ≥ 0; only the first
-    /// may be 0 Hz (the static line, fitted as |α(0)| with phase 0).
-    pub freqs_hz: Vec<f64>,
-    /// α_j(f_k), m/N, one vector per section (`responses[j][k]`). In JSON each
-    /// value is `[re, im]`.
-    #[serde(with = "c64_nested")]
-    pub responses: Vec<Vec<C64>>,
-    /// Optional amplitude weights `weights[j][k]` ≥ 0 multiplying the residual
-    /// α − G (so Eq. 2's wt(k) = weight²). `None`: relative weights 1/|α|.
-    #[serde(default)]
-    pub weights: Option<Vec<Vec<f64>>>,
-}
 
 /// How the model order n (number of poles) is chosen.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -360,15 +347,6 @@ impl Default for FitOptions {
             min_decay_rad_s: None,
         }
     }
-}
-
-/// Whether the iterations of a fit met their tolerance.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum FitStatus {
-    /// The tolerance was met (for RFP–GA: by every section's final fit).
-    Converged,
-    /// The iteration limit was reached first; the model is still usable.
-    IterationLimit,
 }
 
 /// Which method produced a report.
@@ -900,9 +878,14 @@ fn rfp_to_model(
     })
 }
 
-/// Maps `f` over 0..n, on up to [`std::thread::available_parallelism`]
-/// threads natively (sequentially on wasm32). Results keep their order and
-/// do not depend on the number of threads: each item is computed alone.
+/// Maps `f` over 0..n, on rayon's global thread pool natively (the one the
+/// rest of the crate runs on, so a fit called from parallel work shares its
+/// threads rather than starting more) and sequentially on wasm32. Results keep their order
+/// and do not depend on the number of threads: each item is computed alone.
+/// Every item is computed, and a panic in `f` reaches the caller; callers
+/// collect the `Result`s themselves, so the error returned is the first by
+/// index (rayon's own `collect` into a `Result` would stop at whichever
+/// error it meets first).
 fn par_map<T, F>(n: usize, f: F) -> Vec<T>
 where
     T: Send,
@@ -910,40 +893,13 @@ where
 {
     #[cfg(not(target_arch = "wasm32"))]
     {
-        let threads = std::thread::available_parallelism()
-            .map(|t| t.get())
-            .unwrap_or(1)
-            .min(n);
-        if threads > 1 {
-            let next = std::sync::atomic::AtomicUsize::new(0);
-            let mut out: Vec<(usize, T)> = std::thread::scope(|sc| {
-                let handles: Vec<_> = (0..threads)
-                    .map(|_| {
-                        sc.spawn(|| {
-                            let mut mine = Vec::new();
-                            loop {
-                                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                                if i >= n {
-                                    break mine;
-                                }
-                                mine.push((i, f(i)));
-                            }
-                        })
-                    })
-                    .collect();
-                handles
-                    .into_iter()
-                    .flat_map(|h| match h.join() {
-                        Ok(v) => v,
-                        Err(e) => std::panic::resume_unwind(e),
-                    })
-                    .collect()
-            });
-            out.sort_by_key(|(i, _)| *i);
-            return out.into_iter().map(|(_, t)| t).collect();
-        }
+        use rayon::prelude::*;
+        (0..n).into_par_iter().map(&f).collect()
     }
-    (0..n).map(f).collect()
+    #[cfg(target_arch = "wasm32")]
+    {
+        (0..n).map(f).collect()
+    }
 }
 
 /// The GA's first objective of a fit `g` (normalised values) of section j.
@@ -1133,28 +1089,6 @@ fn fit_rfp(prep: &Prepared, opts: &FitOptions, ro: &RfpGaOptions) -> Result<FitR
         ga,
         notes: dc_notes(prep),
     })
-}
-
-/// Serde adapter: `Vec<Vec<C64>>` as nested lists of `[re, im]`.
-mod c64_nested {
-    use crate::C64;
-    use serde::{Deserialize, Deserializer, Serialize, Serializer};
-
-    pub fn serialize<S: Serializer>(v: &[Vec<C64>], s: S) -> Result<S::Ok, S::Error> {
-        let pairs: Vec<Vec<[f64; 2]>> = v
-            .iter()
-            .map(|r| r.iter().map(|z| [z.re, z.im]).collect())
-            .collect();
-        pairs.serialize(s)
-    }
-
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Vec<C64>>, D::Error> {
-        let pairs: Vec<Vec<[f64; 2]>> = Vec::deserialize(d)?;
-        Ok(pairs
-            .into_iter()
-            .map(|r| r.into_iter().map(|[a, b]| C64::new(a, b)).collect())
-            .collect())
-    }
 }
 
 #[cfg(test)]
