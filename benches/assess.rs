@@ -6,8 +6,9 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use wheelrail::assess::{BaySweepOptions, Criteria, GeometryOptions, assess_geometry, bay_sweep};
+use wheelrail::assess::{Criteria, GeometryOptions, assess_geometry};
 use wheelrail::fixtures::{shipped_set, weld_profile};
+use wheelrail::scenario::{BaySweepOptions, Scenario, WeldInput, bay_sweep};
 use wheelrail::simulate::moving::{MovingTrack, TrackForm};
 
 /// CPU time of this thread, s (Linux: utime + stime of
@@ -47,15 +48,17 @@ fn bench(c: &mut Criterion) {
         })
     });
     for v in [40.0, 80.0, 120.0, 300.0] {
-        let sweep = BaySweepOptions {
+        let sweep = BaySweepOptions::default();
+        let scenario = Scenario {
             speed_kmh: v,
-            ..BaySweepOptions::default()
+            weld: Some(WeldInput::inline(&profile)),
+            ..Scenario::default()
         };
-        let s = bay_sweep(&track, &profile, &sweep).expect("sweep");
+        let s = bay_sweep(&track, &scenario, &sweep).expect("sweep");
         let rate = cpu_rate(|| {
             let a =
                 assess_geometry(black_box(&profile), v, &criteria, &geometry).expect("geometry");
-            let s = bay_sweep(&track, black_box(&profile), &sweep).expect("sweep");
+            let s = bay_sweep(&track, black_box(&scenario), &sweep).expect("sweep");
             black_box((a, s));
         });
         eprintln!(
@@ -69,7 +72,7 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 let a = assess_geometry(black_box(&profile), v, &criteria, &geometry)
                     .expect("geometry");
-                let s = bay_sweep(&track, black_box(&profile), &sweep).expect("sweep");
+                let s = bay_sweep(&track, black_box(&scenario), &sweep).expect("sweep");
                 (a, s)
             })
         });

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Builds the release wasm package into pkg/ (wheelrail.js + wheelrail_bg.wasm),
-# as loaded by www/index.html. Run scripts/setup.sh first (serve.sh and test.sh do).
+# Builds the two release wasm packages: pkg/ (wheelrail.js + wheelrail_bg.wasm),
+# the page's module, without the fitting code; and pkg-worker/, the custom-track
+# worker's module, with it (cargo feature `fit`). Run scripts/setup.sh first
+# (serve.sh and test.sh do).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
@@ -17,11 +19,19 @@ fi
 # --mode no-install: use the wasm-bindgen installed by setup.sh, or fail fast
 # instead of downloading or compiling another one.
 wasm-pack --log-level warn build --mode no-install --target web --release --out-dir pkg
+wasm-pack --log-level warn build --mode no-install --target web --release --out-dir pkg-worker -- --features fit
 
-wasm=pkg/wheelrail_bg.wasm
-raw=$(stat -c %s "$wasm")
-gz=$(gzip -9 -c "$wasm" | wc -c)
-echo "[build-wasm] $wasm: $((raw / 1024)) KiB raw, $((gz / 1024)) KiB gzip -9 ($raw / $gz bytes)"
+for wasm in pkg/wheelrail_bg.wasm pkg-worker/wheelrail_bg.wasm; do
+  raw=$(stat -c %s "$wasm")
+  gz=$(gzip -9 -c "$wasm" | wc -c)
+  echo "[build-wasm] $wasm: $((raw / 1024)) KiB raw, $((gz / 1024)) KiB gzip -9 ($raw / $gz bytes)"
+done
+# The page's own module stays small: the fitting code lives in the worker's.
+page_gz=$(gzip -9 -c pkg/wheelrail_bg.wasm | wc -c)
+if [ "$page_gz" -gt $((250 * 1024)) ]; then
+  echo "[build-wasm] pkg/wheelrail_bg.wasm is $((page_gz / 1024)) KiB gzip, over the page's 250 KiB budget" >&2
+  exit 1
+fi
 
 # The service worker's precache list and build id (www/sw.js imports it): the
 # page's own files, and a hash of their contents, so that a new build gets a
@@ -30,7 +40,8 @@ echo "[build-wasm] $wasm: $((raw / 1024)) KiB raw, $((gz / 1024)) KiB gzip -9 ($
 files=(www/index.html www/app.js www/state.js www/calc.js www/inputs.js www/run.js www/profile-editor.js
   www/charts.js www/assessment.js www/custom-track.js www/storage.js www/exports.js www/util.js
   www/style.css www/fit-worker.js www/wheelrail-calculator.js
-  www/embed-example.html pkg/wheelrail.js pkg/wheelrail_bg.wasm data/fits/*.json data/welds/*.csv)
+  www/embed-example.html pkg/wheelrail.js pkg/wheelrail_bg.wasm pkg-worker/wheelrail.js
+  pkg-worker/wheelrail_bg.wasm data/fits/*.json data/welds/*.csv)
 for f in www/*.js; do
   [[ $f == www/sw.js || " ${files[*]} " == *" $f "* ]] && continue
   echo "[build-wasm] $f is not in the service worker's precache list (files=(...) here)" >&2

@@ -416,9 +416,8 @@ pub struct FitSummary {
 impl CoefficientSet {
     /// The worst figures over the set's sections ([`FitSummary`]).
     pub fn summary(&self) -> FitSummary {
-        let worst = |f: &dyn Fn(&SectionErrors) -> f64| {
-            self.errors.iter().map(f).fold(0.0_f64, f64::max)
-        };
+        let worst =
+            |f: &dyn Fn(&SectionErrors) -> f64| self.errors.iter().map(f).fold(0.0_f64, f64::max);
         let band_max = |above: bool| {
             move |e: &SectionErrors| {
                 e.bands

@@ -172,7 +172,7 @@ impl Contact {
                 value: load_n,
             });
         }
-        Ok((load_n / self.c_h_n_per_m15).powf(2.0 / 3.0))
+        Ok(crate::math::pow(load_n / self.c_h_n_per_m15, 2.0 / 3.0))
     }
 
     /// Linearised contact stiffness at the static load W (N), in N/m:

@@ -167,7 +167,7 @@ pub fn table1_weld() -> Weld {
     )
 }
 
-/// The vehicle of the FE-reference case (the accuracy table of issue #6):
+/// The vehicle of the FE-reference case (the accuracy table):
 /// W = 117.7 kN, m_w = 592.5 kg, C_H = 93.7 GN/m^1.5.
 pub fn pieringer_vehicle() -> Vehicle {
     Vehicle {

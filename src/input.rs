@@ -70,11 +70,9 @@ impl InputError {
     /// The same error under another field path (e.g. a prefix added).
     pub fn at(self, field: String) -> Self {
         match self {
-            InputError::NotANumber { label, unit, .. } => InputError::NotANumber {
-                field,
-                label,
-                unit,
-            },
+            InputError::NotANumber { label, unit, .. } => {
+                InputError::NotANumber { field, label, unit }
+            }
             InputError::OutOfRange {
                 label,
                 value,
@@ -190,6 +188,9 @@ mod tests {
             eta.non_negative(-0.5).unwrap_err().to_string(),
             "pad loss factor -0.5: must be ≥ 0"
         );
-        assert_eq!(eta.non_negative(-0.5).unwrap_err().field(), "custom_track.pad_damping");
+        assert_eq!(
+            eta.non_negative(-0.5).unwrap_err().field(),
+            "custom_track.pad_damping"
+        );
     }
 }

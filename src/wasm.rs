@@ -55,9 +55,17 @@ fn scenario_error(e: ScenarioError) -> JsValue {
     error(&e.field(), &e.to_string())
 }
 
-/// Reads a JS value as `T`; an error gives the path under `root`.
+/// Reads a JS value as `T` through its JSON text (`JSON.stringify`: NaN and
+/// empty fields become `null`, which the core reports as "enter a number"),
+/// the same reader as for files, so unknown fields are refused; an error
+/// gives the JSON path under `root`.
 fn from_js<T: DeserializeOwned>(value: JsValue, root: &str) -> Result<T, JsValue> {
-    serde_path_to_error::deserialize(serde_wasm_bindgen::Deserializer::from(value)).map_err(|e| {
+    let text: String = js_sys::JSON::stringify(&value)
+        .ok()
+        .and_then(|t| t.as_string())
+        .ok_or_else(|| error(root, &format!("{root}: expected an object")))?;
+    let de = &mut serde_json::Deserializer::from_str(&text);
+    serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();
         let field = if path == "." || path.is_empty() {
             root.to_string()
@@ -66,12 +74,27 @@ fn from_js<T: DeserializeOwned>(value: JsValue, root: &str) -> Result<T, JsValue
         } else {
             format!("{root}.{path}")
         };
-        error(&field, &format!("{field}: {}", e.into_inner()))
+        // serde_json ends its message with a position in the text, which
+        // means nothing to the page: the field path says where.
+        let message = e.into_inner().to_string();
+        let message = message
+            .rfind(" at line ")
+            .map_or(message.as_str(), |i| &message[..i]);
+        error(&field, &format!("{field}: {message}"))
     })
 }
 
+/// Reads a scenario object (see [`Scenario::from_json`]: its schema version
+/// is checked too).
 fn scenario_from_js(value: JsValue) -> Result<Scenario, JsValue> {
-    from_js(value, "")
+    let s: Scenario = from_js(value, "")?;
+    if s.schema_version != scenario::SCENARIO_SCHEMA_VERSION {
+        return Err(scenario_error(ScenarioError::SchemaVersion {
+            found: s.schema_version,
+            expected: scenario::SCENARIO_SCHEMA_VERSION,
+        }));
+    }
+    Ok(s)
 }
 
 fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsValue> {

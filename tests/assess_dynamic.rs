@@ -50,12 +50,7 @@ fn two_bay_run_in_matches_a_long_run_in() {
     // (measured) 8.8e-4 at 120 km/h and 3.7e-3 at 300 km/h; bound 5e-3.
     let (t, p) = (track(), fails_weld());
     for v in [40.0, 120.0, 300.0] {
-        let short = sweep(
-            &t,
-            &p,
-            v,
-            BaySweepOptions::default(),
-        );
+        let short = sweep(&t, &p, v, BaySweepOptions::default());
         let long = sweep(
             &t,
             &p,
@@ -79,12 +74,7 @@ fn the_run_ends_late_enough() {
     // relative at 40 km/h, bound 2e-4.
     let (t, p) = (track(), fails_weld());
     for v in [40.0, 300.0] {
-        let a = sweep(
-            &t,
-            &p,
-            v,
-            BaySweepOptions::default(),
-        );
+        let a = sweep(&t, &p, v, BaySweepOptions::default());
         let b = sweep(
             &t,
             &p,

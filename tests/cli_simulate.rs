@@ -156,7 +156,14 @@ fn bad_input_exits_2() {
         ),
         (vec!["--speed-kmh", "80", "--weld", &u], "line 4"),
         (
-            vec!["--speed-kmh", "80", "--filter", "rolling-circle", "--wheel-radius-mm", "0"],
+            vec![
+                "--speed-kmh",
+                "80",
+                "--filter",
+                "rolling-circle",
+                "--wheel-radius-mm",
+                "0",
+            ],
             "rolling-circle wheel radius r 0 mm: must be > 0",
         ),
         (

@@ -117,7 +117,14 @@ fn printed_scenarios_round_trip_exactly() {
         let printed = cli(&["simulate", "--scenario", f, "--print-scenario"]);
         // Every default is filled in: the printed document names them all.
         let v: serde_json::Value = serde_json::from_str(&printed).expect("JSON");
-        for key in ["track", "track_path", "speed_kmh", "vehicle", "contact_filter", "run"] {
+        for key in [
+            "track",
+            "track_path",
+            "speed_kmh",
+            "vehicle",
+            "contact_filter",
+            "run",
+        ] {
             assert!(v.get(key).is_some(), "{name}: {key} missing");
         }
         if let Some(w) = v.get("weld").filter(|w| !w.is_null()) {
@@ -129,7 +136,10 @@ fn printed_scenarios_round_trip_exactly() {
         let c = copy.to_str().expect("utf8");
         // Printing the printed scenario changes nothing, and it runs to the
         // very same summary (byte for byte: same inputs, same binary).
-        assert_eq!(cli(&["simulate", "--scenario", c, "--print-scenario"]), printed);
+        assert_eq!(
+            cli(&["simulate", "--scenario", c, "--print-scenario"]),
+            printed
+        );
         assert_eq!(
             summary(&["--scenario", c]).to_string(),
             summary(&["--scenario", f]).to_string(),

@@ -391,16 +391,76 @@ fn bad_inputs_throw_naming_the_field_in_interface_units() {
     let mut calc = wasm::Calculator::new(TABLE1).unwrap();
     // (object path, key, value, field, message)
     let cases: [(&[&str], &str, JsValue, &str, &str); 10] = [
-        (&[], "speed_kmh", (-10.0).into(), "speed_kmh", "speed -10 km/h: must be > 0"),
-        (&[], "speed_kmh", f64::NAN.into(), "speed_kmh", "speed (km/h): enter a number"),
-        (&[], "speed_kmh", JsValue::NULL, "speed_kmh", "speed (km/h): enter a number"),
-        (&["vehicle"], "wheel_load_kn", 0.0.into(), "vehicle.wheel_load_kn", "wheel load W 0 kN: must be > 0"),
-        (&["vehicle"], "unsprung_mass_kg", (-1.0).into(), "vehicle.unsprung_mass_kg", "unsprung mass m_w -1 kg: must be > 0"),
-        (&["vehicle"], "hertz_gn_per_m15", 0.0.into(), "vehicle.hertz_gn_per_m15", "Hertz constant C_H 0 GN/m^1.5: must be > 0"),
-        (&["weld"], "position_fraction_of_bay", 1.5.into(), "weld.position_fraction_of_bay", "weld position 1.5 of the bay: must be in [0, 1) (0 = over a sleeper)"),
-        (&["contact_filter"], "length_mm", (-5.0).into(), "contact_filter.length_mm", "moving-average length -5 mm: must be ≥ 0 (0 = no filter)"),
-        (&["run"], "length_m", 0.0.into(), "run.length_m", "distance rolled 0 m: must be > 0"),
-        (&["run"], "output_step_mm", 0.0.into(), "run.output_step_mm", "output step 0 mm: must be > 0"),
+        (
+            &[],
+            "speed_kmh",
+            (-10.0).into(),
+            "speed_kmh",
+            "speed -10 km/h: must be > 0",
+        ),
+        (
+            &[],
+            "speed_kmh",
+            f64::NAN.into(),
+            "speed_kmh",
+            "speed (km/h): enter a number",
+        ),
+        (
+            &[],
+            "speed_kmh",
+            JsValue::NULL,
+            "speed_kmh",
+            "speed (km/h): enter a number",
+        ),
+        (
+            &["vehicle"],
+            "wheel_load_kn",
+            0.0.into(),
+            "vehicle.wheel_load_kn",
+            "wheel load W 0 kN: must be > 0",
+        ),
+        (
+            &["vehicle"],
+            "unsprung_mass_kg",
+            (-1.0).into(),
+            "vehicle.unsprung_mass_kg",
+            "unsprung mass m_w -1 kg: must be > 0",
+        ),
+        (
+            &["vehicle"],
+            "hertz_gn_per_m15",
+            0.0.into(),
+            "vehicle.hertz_gn_per_m15",
+            "Hertz constant C_H 0 GN/m^1.5: must be > 0",
+        ),
+        (
+            &["weld"],
+            "position_fraction_of_bay",
+            1.5.into(),
+            "weld.position_fraction_of_bay",
+            "weld position 1.5 of the bay: must be in [0, 1) (0 = over a sleeper)",
+        ),
+        (
+            &["contact_filter"],
+            "length_mm",
+            (-5.0).into(),
+            "contact_filter.length_mm",
+            "moving-average length -5 mm: must be ≥ 0 (0 = no filter)",
+        ),
+        (
+            &["run"],
+            "length_m",
+            0.0.into(),
+            "run.length_m",
+            "distance rolled 0 m: must be > 0",
+        ),
+        (
+            &["run"],
+            "output_step_mm",
+            0.0.into(),
+            "run.output_step_mm",
+            "output step 0 mm: must be > 0",
+        ),
     ];
     for (path, key, value, field, text) in cases {
         let s = paper_scenario(TrackPath::CommonPole);
@@ -426,7 +486,10 @@ fn bad_inputs_throw_naming_the_field_in_interface_units() {
     set(&weld, "r_mm", js_array(&[0.0, 0.1, 0.0]));
     let (f, m) = field_and_message(calc.run(s).err().unwrap());
     assert_eq!(f, "weld");
-    assert_eq!(m, "weld profile: profile: x_mm must increase: x_mm[2] = 5 after 10");
+    assert_eq!(
+        m,
+        "weld profile: profile: x_mm must increase: x_mm[2] = 5 after 10"
+    );
 
     // Unknown path, unknown field.
     let s = paper_scenario(TrackPath::CommonPole);
@@ -441,7 +504,11 @@ fn bad_inputs_throw_naming_the_field_in_interface_units() {
     // The common-pole path needs a common-pole fit.
     let mut rfp = wasm::Calculator::new(TABLE1_RFP).unwrap();
     assert!(!rfp.supports_common_pole());
-    let (f, m) = field_and_message(rfp.run(paper_scenario(TrackPath::CommonPole)).err().unwrap());
+    let (f, m) = field_and_message(
+        rfp.run(paper_scenario(TrackPath::CommonPole))
+            .err()
+            .unwrap(),
+    );
     assert_eq!(f, "track_path");
     assert!(m.contains("common-pole form needs one pole set"), "{m}");
 
@@ -456,20 +523,41 @@ fn bad_inputs_throw_naming_the_field_in_interface_units() {
 
     // The flat's fields, and the rolling circle's radius.
     let s = paper_scenario(TrackPath::CommonPole);
-    set(&s, "flat", js(&wheelrail::scenario::FlatInput { depth_mm: 1.0, length_mm: -3.0, ..Default::default() }));
+    set(
+        &s,
+        "flat",
+        js(&wheelrail::scenario::FlatInput {
+            depth_mm: 1.0,
+            length_mm: -3.0,
+            ..Default::default()
+        }),
+    );
     let (f, m) = field_and_message(calc.run(s).err().unwrap());
-    assert_eq!((f.as_str(), m.as_str()), ("flat.length_mm", "flat length l -3 mm: must be > 0"));
+    assert_eq!(
+        (f.as_str(), m.as_str()),
+        ("flat.length_mm", "flat length l -3 mm: must be > 0")
+    );
     let s = paper_scenario(TrackPath::CommonPole);
-    set(&s, "contact_filter", js(&ContactFilter::RollingCircle { radius_mm: -1.0 }));
+    set(
+        &s,
+        "contact_filter",
+        js(&ContactFilter::RollingCircle { radius_mm: -1.0 }),
+    );
     let (f, m) = field_and_message(calc.run(s).err().unwrap());
-    assert_eq!((f.as_str(), m.as_str()), ("contact_filter.radius_mm", "rolling-circle wheel radius R -1 mm: must be > 0"));
+    assert_eq!(
+        (f.as_str(), m.as_str()),
+        (
+            "contact_filter.radius_mm",
+            "rolling-circle wheel radius R -1 mm: must be > 0"
+        )
+    );
 }
 
 #[wasm_bindgen_test]
 fn a_flat_loses_contact_and_reports_the_flight() {
     let mut calc = wasm::Calculator::new(TABLE1).unwrap();
     let s = js(&Scenario {
-        speed_kmh: 86.4, // 24 m/s, paper Fig. 7
+        speed_kmh: 86.4,                                       // 24 m/s, paper Fig. 7
         flat: Some(wheelrail::scenario::FlatInput::default()), // 2 × 150 mm
         ..Scenario::default()
     });
@@ -678,7 +766,10 @@ fn series_csv_is_the_cores() {
     let header = csv.lines().find(|l| !l.starts_with('#')).unwrap();
     assert_eq!(header, wheelrail::scenario::SERIES_COLUMNS.join(","));
     assert_eq!(csv.lines().filter(|l| !l.starts_with('#')).count(), 6002);
-    assert!(csv.contains("\"speed_kmh\":80.0"), "the scenario is in the comments");
+    assert!(
+        csv.contains("\"speed_kmh\":80.0"),
+        "the scenario is in the comments"
+    );
 }
 
 // ---------------------------------------------------------------------------
@@ -765,7 +856,10 @@ fn assesses_the_profile_against_the_shipped_criteria() {
     let slow = js(&Scenario::default());
     set(&slow, "speed_kmh", -5.0);
     let (f, m) = field_and_message(deep.assess(slow).unwrap_err());
-    assert_eq!((f.as_str(), m.as_str()), ("speed_kmh", "speed -5 km/h: must be > 0"));
+    assert_eq!(
+        (f.as_str(), m.as_str()),
+        ("speed_kmh", "speed -5 km/h: must be > 0")
+    );
     // Shorter than the 1 m straightedge: the weld is at fault.
     let mut short = profile_view(
         &MeasuredProfile::new(vec![0.0, 300.0, 600.0], vec![0.0, 0.1, 0.0]).unwrap(),
@@ -798,7 +892,10 @@ fn bay_sweep_matches_the_core() {
     assert!((worst - core.worst_max_force_kn).abs() <= 1e-9 * core.worst_max_force_kn);
     assert_eq!(Array::from(&get(&out, "fractions")).length(), 9);
     let (f, m) = field_and_message(calc.bay_sweep(s.clone(), 3).unwrap_err());
-    assert_eq!((f.as_str(), m.as_str()), ("positions", "bay positions 3: must be at least 9"));
+    assert_eq!(
+        (f.as_str(), m.as_str()),
+        ("positions", "bay positions 3: must be at least 9")
+    );
     set(&s, "weld", JsValue::NULL);
     let (f, m) = field_and_message(calc.bay_sweep(s, 9).unwrap_err());
     assert_eq!(f, "weld", "{m}");
@@ -862,7 +959,10 @@ fn old_links_open_as_scenarios() {
     )
     .unwrap();
     let s = wasm::scenario_from_legacy(state).unwrap();
-    assert_eq!(get(&s, "track").as_string().as_deref(), Some("pieringer2008"));
+    assert_eq!(
+        get(&s, "track").as_string().as_deref(),
+        Some("pieringer2008")
+    );
     assert_eq!(num(&s, "speed_kmh"), 120.0);
     assert_eq!(num(&get(&s, "weld"), "position_fraction_of_bay"), 0.25);
     wasm::check_scenario(s.clone()).unwrap();

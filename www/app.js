@@ -1,4 +1,4 @@
-// The browser calculator (issue #7): edit a weld profile and the inputs, see the
+// The browser calculator: edit a weld profile and the inputs, see the
 // contact force and the displacements at once. All physics runs in the wasm
 // module (src/wasm.rs). This entry module only starts the page and wires the
 // others together; each has one concern:

@@ -1,4 +1,4 @@
-// The assessment panel (issue #8): the weld's geometry against the acceptance
+// The assessment panel: the weld's geometry against the acceptance
 // criteria (straightedge band, gradient limit), the run's dynamic figures, the
 // worst case over the bay (the core's bay sweep), the criteria editor, and the
 // printable one-page report.

@@ -1,4 +1,4 @@
-// <wheelrail-calculator>: the calculator embedded in any page (issue #7).
+// <wheelrail-calculator>: the calculator embedded in any page.
 //
 //   <script type="module" src="https://…/www/wheelrail-calculator.js"></script>
 //   <wheelrail-calculator track="correa2012-table1" speed-kmh="120" example="synthetic-dip-0.15mm-1mm.csv">

@@ -289,7 +289,8 @@ pub fn assess_profile(
         weld: Some(WeldInput::inline(&profile)),
         ..options.scenario.clone()
     };
-    let sweep = bay_sweep(track, &scenario, &options.sweep).map_err(|e: ScenarioError| e.to_string())?;
+    let sweep =
+        bay_sweep(track, &scenario, &options.sweep).map_err(|e: ScenarioError| e.to_string())?;
     Ok(WeldFigures {
         profile,
         assessment,

@@ -48,7 +48,7 @@ impl ToleranceBand {
 /// `dip_low_min_mm` ≤ 0 ≤ `peak_high_max_mm` (the straightedge reads 0 at
 /// its feet, so a band excluding 0 could pass nothing).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "BandsRaw")]
+#[serde(try_from = "ToleranceBandsDocument")]
 pub struct ToleranceBands {
     /// Document version, [`LIMITS_SCHEMA_VERSION`].
     pub schema_version: u32,
@@ -60,18 +60,36 @@ pub struct ToleranceBands {
     pub bands: Vec<ToleranceBand>,
 }
 
-#[derive(Deserialize)]
+/// A tolerance-bands document as written (in a file, a scenario, an edit on
+/// the page), not yet validated: [`ToleranceBands::try_from`] checks it and
+/// names the field at fault.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct BandsRaw {
-    schema_version: u32,
-    source: String,
-    base_mm: f64,
-    bands: Vec<ToleranceBand>,
+pub struct ToleranceBandsDocument {
+    /// Document version.
+    pub schema_version: u32,
+    /// Where the values come from.
+    pub source: String,
+    /// Straightedge base, mm.
+    pub base_mm: f64,
+    /// The ranges.
+    pub bands: Vec<ToleranceBand>,
 }
 
-impl TryFrom<BandsRaw> for ToleranceBands {
+impl From<&ToleranceBands> for ToleranceBandsDocument {
+    fn from(b: &ToleranceBands) -> Self {
+        Self {
+            schema_version: b.schema_version,
+            source: b.source.clone(),
+            base_mm: b.base_mm,
+            bands: b.bands.clone(),
+        }
+    }
+}
+
+impl TryFrom<ToleranceBandsDocument> for ToleranceBands {
     type Error = AssessError;
-    fn try_from(raw: BandsRaw) -> Result<Self, AssessError> {
+    fn try_from(raw: ToleranceBandsDocument) -> Result<Self, AssessError> {
         let b = ToleranceBands {
             schema_version: raw.schema_version,
             source: raw.source,
@@ -253,7 +271,7 @@ pub struct GradientLimitPoint {
 /// `interpolation` and **clamped** outside the table (the first point's
 /// limit below it, the last's above it).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "GradientRaw")]
+#[serde(try_from = "GradientLimitsDocument")]
 pub struct GradientLimits {
     /// Document version, [`LIMITS_SCHEMA_VERSION`].
     pub schema_version: u32,
@@ -265,19 +283,36 @@ pub struct GradientLimits {
     pub points: Vec<GradientLimitPoint>,
 }
 
-#[derive(Deserialize)]
+/// A gradient-limits document as written, not yet validated:
+/// [`GradientLimits::try_from`] checks it and names the field at fault.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct GradientRaw {
-    schema_version: u32,
-    source: String,
+pub struct GradientLimitsDocument {
+    /// Document version.
+    pub schema_version: u32,
+    /// Where the values come from.
+    pub source: String,
+    /// Interpolation between points.
     #[serde(default)]
-    interpolation: SpeedInterpolation,
-    points: Vec<GradientLimitPoint>,
+    pub interpolation: SpeedInterpolation,
+    /// The table.
+    pub points: Vec<GradientLimitPoint>,
 }
 
-impl TryFrom<GradientRaw> for GradientLimits {
+impl From<&GradientLimits> for GradientLimitsDocument {
+    fn from(g: &GradientLimits) -> Self {
+        Self {
+            schema_version: g.schema_version,
+            source: g.source.clone(),
+            interpolation: g.interpolation,
+            points: g.points.clone(),
+        }
+    }
+}
+
+impl TryFrom<GradientLimitsDocument> for GradientLimits {
     type Error = AssessError;
-    fn try_from(raw: GradientRaw) -> Result<Self, AssessError> {
+    fn try_from(raw: GradientLimitsDocument) -> Result<Self, AssessError> {
         let g = GradientLimits {
             schema_version: raw.schema_version,
             source: raw.source,

@@ -1,4 +1,4 @@
-//! Weld assessment (issue #8): the geometry criteria an engineer accepting a
+//! Weld assessment: the geometry criteria an engineer accepting a
 //! weld works with, beside the force the weld causes.
 //!
 //! **Sign conventions.** Profiles are the crate's [`MeasuredProfile`] (x in
@@ -64,6 +64,7 @@ mod limits;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod batch;
 
+pub use crate::irregularity::{DEFAULT_WHEEL_RADIUS_MM, MAX_ROLLING_CIRCLE_PAIRS, rolling_circle};
 pub use error::AssessError;
 pub use geometry::{
     GRADIENT_AVERAGE_SAMPLES, GRADIENT_STEP_MM, GradientIndex, STRAIGHTEDGE_BASE_MM,
@@ -71,9 +72,9 @@ pub use geometry::{
 };
 pub use limits::{
     DEFAULT_BANDS_JSON, DEFAULT_GRADIENT_LIMITS_JSON, GradientLimitPoint, GradientLimits,
-    LIMITS_SCHEMA_VERSION, SpeedInterpolation, ToleranceBand, ToleranceBands,
+    GradientLimitsDocument, LIMITS_SCHEMA_VERSION, SpeedInterpolation, ToleranceBand,
+    ToleranceBands, ToleranceBandsDocument,
 };
-pub use crate::irregularity::{DEFAULT_WHEEL_RADIUS_MM, MAX_ROLLING_CIRCLE_PAIRS, rolling_circle};
 
 use crate::irregularity::{
     ContactFilter, Detrend, Irregularity, MeasuredProfile, Placement, Weld, WeldAnchor,
@@ -88,6 +89,39 @@ pub struct Criteria {
     pub bands: ToleranceBands,
     /// Gradient-index limit against speed.
     pub gradient_limits: GradientLimits,
+}
+
+/// The acceptance criteria as written (a scenario, an edit on the page), not
+/// yet validated: [`CriteriaDocument::validated`] checks both documents and
+/// names the field at fault.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CriteriaDocument {
+    /// Straightedge bands by speed range.
+    pub bands: ToleranceBandsDocument,
+    /// Gradient-index limit against speed.
+    pub gradient_limits: GradientLimitsDocument,
+}
+
+impl From<&Criteria> for CriteriaDocument {
+    fn from(c: &Criteria) -> Self {
+        Self {
+            bands: (&c.bands).into(),
+            gradient_limits: (&c.gradient_limits).into(),
+        }
+    }
+}
+
+impl CriteriaDocument {
+    /// The validated criteria, or the document (`"bands"`,
+    /// `"gradient_limits"`) and the error naming the field inside it.
+    pub fn validated(&self) -> Result<Criteria, (&'static str, AssessError)> {
+        Ok(Criteria {
+            bands: ToleranceBands::try_from(self.bands.clone()).map_err(|e| ("bands", e))?,
+            gradient_limits: GradientLimits::try_from(self.gradient_limits.clone())
+                .map_err(|e| ("gradient_limits", e))?,
+        })
+    }
 }
 
 impl Criteria {

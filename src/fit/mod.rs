@@ -1,4 +1,4 @@
-//! Rational fits of track receptances (issue #4).
+//! Rational fits of track receptances.
 //!
 //! Input: the point receptance α_j(ω) (m/N, complex, e^{iωt}) of sections
 //! j = 0 … J−1 along a sleeper bay, on one list of frequencies in Hz

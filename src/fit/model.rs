@@ -151,13 +151,17 @@ impl PoleResidueModel {
         if n == 0 {
             return 1.0;
         }
-        let log_sum: f64 = self.real_poles.iter().map(|p| p.abs().ln()).sum::<f64>()
+        let log_sum: f64 = self
+            .real_poles
+            .iter()
+            .map(|p| crate::math::ln(p.abs()))
+            .sum::<f64>()
             + self
                 .pair_poles
                 .iter()
-                .map(|p| 2.0 * p[0].hypot(p[1]).ln())
+                .map(|p| 2.0 * crate::math::ln(crate::math::hypot(p[0], p[1])))
                 .sum::<f64>();
-        let g = (log_sum / n as f64).exp();
+        let g = crate::math::exp(log_sum / n as f64);
         if g.is_finite() && g > 0.0 { g } else { 1.0 }
     }
 

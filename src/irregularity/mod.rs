@@ -560,7 +560,8 @@ impl WheelFlat {
     /// Eq. (8) at distance z (mm) from the leading edge, mm; 0 outside [0, l].
     pub fn r_of_z_mm(&self, z_mm: f64) -> f64 {
         if (0.0..=self.length_mm).contains(&z_mm) {
-            0.5 * self.depth_mm * (1.0 - (2.0 * std::f64::consts::PI * z_mm / self.length_mm).cos())
+            0.5 * self.depth_mm
+                * (1.0 - crate::math::cos(2.0 * std::f64::consts::PI * z_mm / self.length_mm))
         } else {
             0.0
         }
@@ -751,7 +752,11 @@ impl GridPart {
             (Some(a), Some(b)) => (a.saturating_sub(1), (b + 1).min(values_mm.len() - 1)),
             _ => (0, values_mm.len() - 1),
         };
-        let (lo, hi) = if hi > lo { (lo, hi) } else { (0, values_mm.len() - 1) };
+        let (lo, hi) = if hi > lo {
+            (lo, hi)
+        } else {
+            (0, values_mm.len() - 1)
+        };
         let dx_m = g * 1e-3;
         Ok(Self {
             x0_m: w.placement.anchor_m() + (u0 + lo as f64 * g - anchor_u) * 1e-3,
@@ -785,7 +790,7 @@ impl FlatPart {
             z -= (z / p).floor() * p;
         }
         if z <= self.length_m {
-            self.depth_half_m * (1.0 - (self.k * z).cos())
+            self.depth_half_m * (1.0 - crate::math::cos(self.k * z))
         } else {
             0.0
         }

@@ -1,6 +1,6 @@
 //! The accuracy table: the fast model, on every track path, against the FE
 //! moving-wheel reference ([`simulate_reference`]) on the same cases, with
-//! each model's wall time (issue #6; regenerate with `wheelrail validate`).
+//! each model's wall time (regenerate with `wheelrail validate`).
 //!
 //! Cases, for each speed: the smooth rail (sleeper-passing force
 //! fluctuation max − min and rail displacement range over the bays after
@@ -19,10 +19,10 @@
 use super::{ReferenceError, ReferenceOptions, simulate_reference};
 use crate::fit::ResidueSide;
 use crate::irregularity::MeasuredProfile;
-use crate::scenario::{
-    FlatInput, RunOptions, Scenario, ScenarioError, VehicleInput, WeldInput,
+use crate::scenario::{FlatInput, RunOptions, Scenario, ScenarioError, VehicleInput, WeldInput};
+use crate::simulate::moving::{
+    Interpolation, MovingTrack, SimError, SimResult, TrackFit, TrackForm,
 };
-use crate::simulate::moving::{Interpolation, MovingTrack, SimError, SimResult, TrackFit, TrackForm};
 use crate::track::Track;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -77,7 +77,7 @@ pub struct ValidationProblem {
 }
 
 impl ValidationProblem {
-    /// The table of issue #6: `pieringer2008` with the given fit, W = 117.7
+    /// The accuracy table: `pieringer2008` with the given fit, W = 117.7
     /// kN, m_w = 592.5 kg, C_H = 93.7 GN/m^1.5, 36 / 100 / 180 km/h, the
     /// paper's flat d = 0.9 mm, l = 100 mm, the default reference options
     /// and 1 mm output.

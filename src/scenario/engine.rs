@@ -73,8 +73,8 @@ pub(crate) fn sim_error(e: SimError) -> ScenarioError {
 
 /// Validates both criteria documents; errors name the field under
 /// `assessment.criteria.`.
-pub(crate) fn check_criteria(c: &Criteria) -> Result<(), ScenarioError> {
-    let field_of = |doc: &str, e: AssessError| {
+pub(crate) fn check_criteria(c: &CriteriaDocument) -> Result<Criteria, ScenarioError> {
+    c.validated().map_err(|(doc, e)| {
         use AssessError as E;
         let inner = match &e {
             E::InvalidParameter { field, .. }
@@ -91,11 +91,7 @@ pub(crate) fn check_criteria(c: &Criteria) -> Result<(), ScenarioError> {
             },
             source: e,
         }
-    };
-    c.bands.validate().map_err(|e| field_of("bands", e))?;
-    c.gradient_limits
-        .validate()
-        .map_err(|e| field_of("gradient_limits", e))
+    })
 }
 
 impl Scenario {
@@ -190,37 +186,30 @@ impl Scenario {
     /// against its criteria (the shipped ones by default).
     pub fn assess(&self, profile: &MeasuredProfile) -> Result<assess::Assessment, ScenarioError> {
         let criteria = match &self.assessment.criteria {
-            Some(c) => {
-                check_criteria(c)?;
-                c.clone()
-            }
+            Some(c) => check_criteria(c)?,
             None => Criteria::shipped().map_err(|source| ScenarioError::Criteria {
                 field: "assessment.criteria".into(),
                 source,
             })?,
         };
         let speed = SPEED.positive(self.speed_kmh)?;
-        assess::assess_geometry(profile, speed, &criteria, &self.geometry_options()).map_err(
-            |e| {
-                let field = match &e {
-                    AssessError::SpeedNotCovered { .. } => "speed_kmh",
-                    AssessError::StraightedgeOutsideProfile { .. } => "assessment.weld_x_mm",
-                    AssessError::InvalidParameter { field, .. } if field == "wheel_radius_mm" => {
-                        "contact_filter.radius_mm"
-                    }
-                    AssessError::InvalidParameter { field, .. }
-                        if field == "moving_average_mm" =>
-                    {
-                        "contact_filter.length_mm"
-                    }
-                    _ => "weld",
-                };
-                ScenarioError::Assessment {
-                    field: field.into(),
-                    source: e,
+        assess::assess_geometry(profile, speed, &criteria, &self.geometry_options()).map_err(|e| {
+            let field = match &e {
+                AssessError::SpeedNotCovered { .. } => "speed_kmh",
+                AssessError::StraightedgeOutsideProfile { .. } => "assessment.weld_x_mm",
+                AssessError::InvalidParameter { field, .. } if field == "wheel_radius_mm" => {
+                    "contact_filter.radius_mm"
                 }
-            },
-        )
+                AssessError::InvalidParameter { field, .. } if field == "moving_average_mm" => {
+                    "contact_filter.length_mm"
+                }
+                _ => "weld",
+            };
+            ScenarioError::Assessment {
+                field: field.into(),
+                source: e,
+            }
+        })
     }
 }
 
@@ -313,7 +302,10 @@ impl Calculator {
     }
 
     /// One fast run of `s`: the core's result and the layout.
-    pub(crate) fn simulate(&mut self, s: &Scenario) -> Result<(SimResult, Prepared), ScenarioError> {
+    pub(crate) fn simulate(
+        &mut self,
+        s: &Scenario,
+    ) -> Result<(SimResult, Prepared), ScenarioError> {
         let prepared = s.prepare(self.bay_m())?;
         let result = self
             .track(s.track_path)?
@@ -439,13 +431,7 @@ fn outcome(s: &Scenario, result: &SimResult, prepared: &Prepared, labels: [&str;
         },
     });
     Outcome {
-        summary: Summary::new(
-            result,
-            labels,
-            s.speed_kmh,
-            prepared.bay_m,
-            prepared.placed,
-        ),
+        summary: Summary::new(result, labels, s.speed_kmh, prepared.bay_m, prepared.placed),
         series: Series {
             x_m: series.x_m.clone(),
             t_s: series.t_s.clone(),
@@ -468,14 +454,15 @@ pub fn run_reference(
     options: &crate::reference::ReferenceOptions,
 ) -> Result<Outcome, ScenarioError> {
     let prepared = s.prepare(set.track.sleeper_spacing_m)?;
-    let result = crate::reference::simulate_reference(&set.track, &prepared.run, options).map_err(
-        |e| match e {
-            crate::reference::ReferenceError::Run(e) => sim_error(e),
-            e => ScenarioError::Reference {
-                message: e.to_string(),
-            },
-        },
-    )?;
+    let result =
+        crate::reference::simulate_reference(&set.track, &prepared.run, options).map_err(|e| {
+            match e {
+                crate::reference::ReferenceError::Run(e) => sim_error(e),
+                e => ScenarioError::Reference {
+                    message: e.to_string(),
+                },
+            }
+        })?;
     let calc = Calculator::new(set.clone());
     let fe = Scenario {
         run: RunOptions {

@@ -67,7 +67,7 @@ pub struct LegacyState {
     /// The profile of a link, `x:r,x:r,…` (mm, dip positive).
     pub profile_text: Option<String>,
     /// Edited acceptance criteria.
-    pub criteria: Option<Criteria>,
+    pub criteria: Option<CriteriaDocument>,
 }
 
 /// The scenario an earlier link or saved record describes. Numbers that do
@@ -97,7 +97,10 @@ pub fn from_legacy(state: &LegacyState) -> Result<Scenario, ScenarioError> {
     }
     s.contact_filter = if text("contact_filter").as_deref() == Some("rolling_circle") {
         ContactFilter::RollingCircle {
-            radius_mm: num("wheel_radius_mm", crate::irregularity::DEFAULT_WHEEL_RADIUS_MM),
+            radius_mm: num(
+                "wheel_radius_mm",
+                crate::irregularity::DEFAULT_WHEEL_RADIUS_MM,
+            ),
         }
     } else {
         ContactFilter::MovingAverage {
@@ -241,7 +244,10 @@ mod tests {
             s.contact_filter,
             ContactFilter::RollingCircle { radius_mm: 460.0 }
         );
-        assert_eq!(s.check().unwrap_err().to_string(), "speed (km/h): enter a number");
+        assert_eq!(
+            s.check().unwrap_err().to_string(),
+            "speed (km/h): enter a number"
+        );
     }
 
     #[test]
@@ -263,7 +269,10 @@ mod tests {
         let c = s.custom_track.unwrap();
         assert_eq!(c.pad_stiffness_kn_per_mm, 120.0);
         assert_eq!(c.pad_damping, SpringDampingInput::ViscousKnSPerM(10.0));
-        assert_eq!(c.rail_damping, RailDampingInput::StiffnessProportionalUs(5.0));
+        assert_eq!(
+            c.rail_damping,
+            RailDampingInput::StiffnessProportionalUs(5.0)
+        );
         assert_eq!(c.ballast_damping, SpringDampingInput::LossFactor(1.0));
         c.to_track().unwrap();
     }

@@ -59,7 +59,7 @@ pub use error::ScenarioError;
 pub use outcome::{AssessmentOutcome, ContactLossOut, Outcome, SERIES_COLUMNS, Series, Summary};
 pub use sweep::{BaySweep, BaySweepOptions, DEFAULT_BAY_POSITIONS, MIN_BAY_POSITIONS, bay_sweep};
 
-use crate::assess::Criteria;
+use crate::assess::{Criteria, CriteriaDocument};
 use crate::coefficients::SHIPPED_SETS;
 use crate::contact::PAPER_C_H_GN_PER_M15;
 use crate::input::{Field, nullable_f64};
@@ -278,8 +278,8 @@ impl Default for RunOptions {
 #[serde(default, deny_unknown_fields)]
 pub struct AssessmentInput {
     /// Tolerance bands and gradient limits; `null` = the shipped ones
-    /// (`data/bands/`).
-    pub criteria: Option<Criteria>,
+    /// (`data/bands/`). Checked by the assessment.
+    pub criteria: Option<CriteriaDocument>,
     /// Weld centre in profile x, mm, where the straightedge is centred;
     /// `null` = the middle of the profile.
     pub weld_x_mm: Option<f64>,
@@ -345,21 +345,15 @@ pub(crate) const SPEED: Field = Field::new("speed_kmh", "speed", "km/h");
 pub(crate) const WHEEL_LOAD: Field = Field::new("vehicle.wheel_load_kn", "wheel load W", "kN");
 pub(crate) const UNSPRUNG: Field =
     Field::new("vehicle.unsprung_mass_kg", "unsprung mass m_w", "kg");
-pub(crate) const HERTZ: Field = Field::new(
-    "vehicle.hertz_gn_per_m15",
-    "Hertz constant C_H",
-    "GN/m^1.5",
-);
+pub(crate) const HERTZ: Field =
+    Field::new("vehicle.hertz_gn_per_m15", "Hertz constant C_H", "GN/m^1.5");
 pub(crate) const WELD_POSITION: Field = Field::new(
     "weld.position_fraction_of_bay",
     "weld position",
     "of the bay",
 );
-pub(crate) const FILTER_LENGTH: Field = Field::new(
-    "contact_filter.length_mm",
-    "moving-average length",
-    "mm",
-);
+pub(crate) const FILTER_LENGTH: Field =
+    Field::new("contact_filter.length_mm", "moving-average length", "mm");
 pub(crate) const FILTER_RADIUS: Field = Field::new(
     "contact_filter.radius_mm",
     "rolling-circle wheel radius R",
@@ -375,11 +369,7 @@ pub(crate) const FLAT_POSITION: Field = Field::new(
 pub(crate) const FLAT_RADIUS: Field = Field::new("flat.wheel_radius_mm", "wheel radius R", "mm");
 pub(crate) const LENGTH: Field = Field::new("run.length_m", "distance rolled", "m");
 pub(crate) const OUTPUT_STEP: Field = Field::new("run.output_step_mm", "output step", "mm");
-pub(crate) const WELD_X: Field = Field::new(
-    "assessment.weld_x_mm",
-    "straightedge centre",
-    "mm",
-);
+pub(crate) const WELD_X: Field = Field::new("assessment.weld_x_mm", "straightedge centre", "mm");
 
 impl Scenario {
     /// Reads a scenario document (JSON); errors give the JSON path, and a
@@ -478,8 +468,10 @@ impl Scenario {
         Ok(())
     }
 
-    /// Checks every number in its interface unit (see the field docs);
-    /// the first problem found is returned, naming its field.
+    /// Checks every number of the run in its interface unit (see the field
+    /// docs); the first problem found is returned, naming its field. (The
+    /// acceptance criteria are checked by the assessment, which a bad table
+    /// stops without stopping the run.)
     pub fn check(&self) -> Result<(), ScenarioError> {
         if self.schema_version != SCENARIO_SCHEMA_VERSION {
             return Err(ScenarioError::SchemaVersion {
@@ -534,9 +526,6 @@ impl Scenario {
         if let Some(x) = self.assessment.weld_x_mm {
             WELD_X.check(x, |_| true, "")?;
         }
-        if let Some(c) = &self.assessment.criteria {
-            engine::check_criteria(c)?;
-        }
         if self.track == "custom" {
             self.custom_track
                 .as_ref()
@@ -583,7 +572,10 @@ mod tests {
         assert_eq!(e.field(), "schema_version");
         // An empty field (null) is "enter a number" in its own unit.
         let s = Scenario::from_json(r#"{"speed_kmh": null}"#).unwrap();
-        assert_eq!(s.check().unwrap_err().to_string(), "speed (km/h): enter a number");
+        assert_eq!(
+            s.check().unwrap_err().to_string(),
+            "speed (km/h): enter a number"
+        );
     }
 
     #[test]

@@ -260,10 +260,7 @@ impl Outcome {
         let mut brief = scenario.clone();
         let mut samples = String::new();
         if let Some(w) = &mut brief.weld {
-            samples = format!(
-                "; the weld profile ({} samples) is left out",
-                w.x_mm.len()
-            );
+            samples = format!("; the weld profile ({} samples) is left out", w.x_mm.len());
             w.x_mm.clear();
             w.r_mm.clear();
         }

@@ -6,7 +6,9 @@
 use super::ScenarioError;
 use crate::assess::Assessment;
 use crate::coefficients::CoefficientSet;
-use crate::irregularity::{ContactFilter, Irregularity, MeasuredProfile, Placement, Weld, WeldAnchor};
+use crate::irregularity::{
+    ContactFilter, Irregularity, MeasuredProfile, Placement, Weld, WeldAnchor,
+};
 use crate::plot;
 use crate::track::receptance::{ReceptanceProblem, logspace, periodic};
 use serde::Serialize;
@@ -139,12 +141,13 @@ impl ProfileView {
     /// Keeps the marks of assessment `a` (of this profile) to draw: the
     /// straightedge between its feet, its reading, the largest gradient.
     pub fn mark(&mut self, a: &Assessment) -> Result<(), ScenarioError> {
-        let profile = MeasuredProfile::new(self.x_mm.clone(), self.r_mm.clone()).map_err(
-            |source| ScenarioError::Profile {
-                field: "weld".into(),
-                source,
-            },
-        )?;
+        let profile =
+            MeasuredProfile::new(self.x_mm.clone(), self.r_mm.clone()).map_err(|source| {
+                ScenarioError::Profile {
+                    field: "weld".into(),
+                    source,
+                }
+            })?;
         let se = &a.straightedge;
         let [(x0, r0), (x1, r1)] = se.feet_mm(&profile);
         // The straightedge in r (dip positive): the chord between its feet.

@@ -845,7 +845,7 @@ impl Solver {
         } else if der12 <= 1e-15 {
             (h * 1e-3).max(1e-6)
         } else {
-            (0.01 / der12).powf(0.2)
+            crate::math::pow(0.01 / der12, 0.2)
         };
         (100.0 * h).min(h1).min(h_max)
     }
@@ -923,10 +923,11 @@ impl Solver {
                 last_rejected = true;
                 continue;
             }
-            let fac11 = err.powf(EXPO1);
+            let fac11 = crate::math::pow(err, EXPO1);
             if err <= 1.0 {
                 // PI controller: h_new = h · (1/err)^{0.17} · facold^{0.04} / safety, clamped.
-                let fac = (fac11 / self.facold.powf(BETA) / SAFETY).clamp(FAC_MIN, FAC_MAX);
+                let fac =
+                    (fac11 / crate::math::pow(self.facold, BETA) / SAFETY).clamp(FAC_MIN, FAC_MAX);
                 let mut h_new = h / fac;
                 if last_rejected {
                     h_new = h_new.min(h);

@@ -1,4 +1,4 @@
-//! Time-domain moving-wheel simulation (issue #5).
+//! Time-domain moving-wheel simulation.
 //!
 //! The wheel (Eq. 6, a mass m_w under its static load W) rides on the rail
 //! through the Hertzian spring of Eq. (7) ([`crate::contact`]) over an

@@ -116,11 +116,7 @@ const BALLAST: Field = Field::new(
     "ballast stiffness",
     "kN/mm",
 );
-const SPACING: Field = Field::new(
-    "custom_track.sleeper_spacing_mm",
-    "sleeper spacing",
-    "mm",
-);
+const SPACING: Field = Field::new("custom_track.sleeper_spacing_mm", "sleeper spacing", "mm");
 
 fn spring_damping_field(path: &'static str, what: &'static str, d: SpringDampingInput) -> Field {
     match (d, what) {
@@ -185,11 +181,9 @@ impl CustomTrack {
         EI.positive(self.rail_bending_stiffness_mn_m2)?;
         RAIL_MASS.positive(self.rail_mass_kg_per_m)?;
         let rail = match self.rail_damping {
-            RailDampingInput::LossFactor(_) => Field::new(
-                "custom_track.rail_damping",
-                "rail loss factor η",
-                "",
-            ),
+            RailDampingInput::LossFactor(_) => {
+                Field::new("custom_track.rail_damping", "rail loss factor η", "")
+            }
             RailDampingInput::StiffnessProportionalUs(_) => Field::new(
                 "custom_track.rail_damping",
                 "rail stiffness-proportional damping β",
@@ -204,8 +198,12 @@ impl CustomTrack {
             .non_negative(spring_value(self.pad_damping))?;
         SLEEPER.positive(self.sleeper_mass_kg)?;
         BALLAST.positive(self.ballast_stiffness_kn_per_mm)?;
-        spring_damping_field("custom_track.ballast_damping", "ballast", self.ballast_damping)
-            .non_negative(spring_value(self.ballast_damping))?;
+        spring_damping_field(
+            "custom_track.ballast_damping",
+            "ballast",
+            self.ballast_damping,
+        )
+        .non_negative(spring_value(self.ballast_damping))?;
         SPACING.positive(self.sleeper_spacing_mm)?;
         Ok(())
     }

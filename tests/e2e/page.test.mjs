@@ -176,6 +176,24 @@ test('page loads the wasm module, simulates and draws all three charts', async (
   // The charts' text alternative: 6 m every 100 mm.
   assert.equal(await page.locator('#series-table tbody tr').count(), 61);
   assert.match(await page.textContent('#series-table tbody tr:first-child'), /^0\.0099\.\d\d|^0\.00100\.\d\d/);
+  // One set of defaults: the page's first result is the CLI's
+  // `wheelrail simulate --track correa2012-table1 --speed-kmh 80 --weld
+  // data/welds/synthetic-dip-0.15mm-5mm.csv` (tests/scenarios.rs checks the
+  // CLI against the same committed summary), to 1e-9 relative.
+  const want = JSON.parse(readFileSync(join(root, 'tests', 'scenarios', 'expected', 'page-default.json'), 'utf8'));
+  const got = await page.evaluate(() => window.wheelrail.summary);
+  for (const [k, v] of Object.entries(want)) {
+    if (typeof v === 'number') {
+      assert.ok(Math.abs(got[k] - v) <= 1e-9 * Math.abs(v) + 1e-12, `${k}: page ${got[k]}, CLI ${v}`);
+    } else {
+      assert.deepEqual(got[k], v, k);
+    }
+  }
+  const scenario = await page.evaluate(() => window.wheelrail.scenario);
+  assert.equal(scenario.schema_version, 1);
+  assert.equal(scenario.weld.name, 'synthetic-dip-0.15mm-5mm.csv');
+  assert.equal(scenario.weld.position_fraction_of_bay, null, 'the default position: 10 cm before a sleeper');
+  assert.match(await page.textContent('#position-hint'), /^default, 10 cm before a sleeper: 0\.8333 of the bay = 500 mm after a sleeper, 100 mm before the next/);
   assert.deepEqual(problems, []);
 });
 
@@ -281,7 +299,7 @@ test('pasting a height-up CSV loads it as a dip; a bad CSV shows the parser erro
   await page.fill('#csv-text', 'x,r\n0,0\n10,abc\n');
   await page.click('#csv-load');
   await page.waitForFunction(() => document.getElementById('err-csv').textContent !== '');
-  assert.match(await page.textContent('#err-csv'), /^csv: line 3, column 2: 'abc' is not a number$/);
+  assert.equal(await page.textContent('#err-csv'), "line 3, column 2: 'abc' is not a number");
   assert.deepEqual(await page.evaluate(() => window.wheelrail.profile), p);
   assert.deepEqual(problems, []);
 });
@@ -291,7 +309,7 @@ test('bad input shows the core message next to the field and keeps the profile',
   const force = await canvasStats('force-chart');
   await page.fill('#speed_kmh', '-10');
   await page.waitForFunction(() => document.getElementById('err-speed_kmh').textContent !== '');
-  assert.match(await page.textContent('#err-speed_kmh'), /^speed_kmh: simulation: speed_m_per_s = -2\.7\d+ is invalid: must be > 0$/);
+  assert.equal(await page.textContent('#err-speed_kmh'), 'speed -10 km/h: must be > 0');
   assert.match(await page.textContent('#status'), /Not recomputed/);
   assert.equal((await canvasStats('force-chart')).sum, force.sum, 'the last chart stays');
   assert.deepEqual(await page.evaluate(() => window.wheelrail.profile), profile);
@@ -299,11 +317,12 @@ test('bad input shows the core message next to the field and keeps the profile',
 
   await page.fill('#speed_kmh', '');
   await page.waitForFunction(() => /enter a number/.test(document.getElementById('err-speed_kmh').textContent));
-  assert.equal(await page.textContent('#err-speed_kmh'), 'speed_kmh: enter a number (km/h)');
+  assert.equal(await page.textContent('#err-speed_kmh'), 'speed (km/h): enter a number');
   await page.fill('#speed_kmh', '80');
   await page.fill('#weld_position_fraction_of_bay', '1.5');
   await page.waitForFunction(() => document.getElementById('err-weld_position_fraction_of_bay').textContent !== '');
-  assert.match(await page.textContent('#err-weld_position_fraction_of_bay'), /fraction_of_spacing = 1\.5 is invalid: must be in \[0, 1\)/);
+  assert.equal(await page.textContent('#err-weld_position_fraction_of_bay'),
+    'weld position 1.5 of the bay: must be in [0, 1) (0 = over a sleeper)');
 
   const n = await runs();
   await page.fill('#weld_position_fraction_of_bay', '0.8333');
@@ -351,7 +370,7 @@ test('the paper track path and a flat run too; timings (printed)', async () => {
   assert.ok(await page.locator('#track_path option[value=common-pole]').isDisabled());
   const refusal = await page.textContent('#err-track_path');
   if (refusal) {
-    assert.match(refusal, /^track_path: track\.model: /);
+    assert.match(refusal, /^track ODE form paper: track\.model: /);
     assert.match(await page.textContent('#status'), /Not recomputed/);
     assert.equal(await summaryText(), text);
     console.log(`[e2e] RFP-GA set on the paper path: refused by the core: ${refusal}`);
@@ -589,11 +608,12 @@ test('a custom track is fitted in a worker without freezing the page, and change
   const text = await summaryText();
   await page.fill('#sleeper_mass_kg', '-5');
   await page.waitForFunction(() => document.getElementById('err-sleeper_mass_kg').textContent !== '', null, { timeout: 20_000 });
-  assert.match(await page.textContent('#err-sleeper_mass_kg'), /^sleeper_mass_kg: -5 is invalid \(sleeper_mass_kg must be a finite number > 0/);
+  assert.equal(await page.textContent('#err-sleeper_mass_kg'), 'sleeper mass under one rail -5 kg: must be > 0');
   assert.match(await page.textContent('#custom-fit-status'), /^Not fitted/);
   assert.equal(await summaryText(), text);
   await page.fill('#sleeper_mass_kg', '');
   await page.waitForFunction(() => /enter a number/.test(document.getElementById('err-sleeper_mass_kg').textContent), null, { timeout: 5_000 });
+  assert.equal(await page.textContent('#err-sleeper_mass_kg'), 'sleeper mass under one rail (kg): enter a number');
 
   // The fit view and its table follow the custom track.
   await page.fill('#sleeper_mass_kg', '162');
@@ -685,7 +705,7 @@ test('the rolling-circle contact filter changes what the wheel sees and the forc
   n = await runs();
   await page.fill('#wheel_radius_mm', '-1');
   await page.waitForFunction(() => document.getElementById('err-wheel_radius_mm').textContent !== '');
-  assert.match(await page.textContent('#err-wheel_radius_mm'), /^wheel_radius_mm: .*wheel_radius_mm = -1 is invalid/);
+  assert.equal(await page.textContent('#err-wheel_radius_mm'), 'rolling-circle wheel radius R -1 mm: must be > 0');
   await page.fill('#wheel_radius_mm', '460');
   await waitForRun(n, 'radius back');
   assert.equal(await maxForceKn(), f);

@@ -73,7 +73,10 @@ pub fn compare(a: &serde_json::Value, b: &serde_json::Value, path: &str) -> Resu
     use serde_json::Value as V;
     match (a, b) {
         (V::Number(x), V::Number(y)) => {
-            let (x, y) = (x.as_f64().unwrap_or(f64::NAN), y.as_f64().unwrap_or(f64::NAN));
+            let (x, y) = (
+                x.as_f64().unwrap_or(f64::NAN),
+                y.as_f64().unwrap_or(f64::NAN),
+            );
             let tol = SUMMARY_REL_TOL * x.abs().max(y.abs()) + SUMMARY_ABS_FLOOR;
             if (x - y).abs() <= tol {
                 Ok(())

@@ -114,7 +114,6 @@ pub struct AssessArgs {
     strict: bool,
 }
 
-
 /// Runs the subcommand; returns the exit status.
 pub fn run(a: &AssessArgs) -> Result<u8, String> {
     let set = coefficient_set(a.fit.as_deref(), &a.track)?;
@@ -158,4 +157,3 @@ pub fn run(a: &AssessArgs) -> Result<u8, String> {
     println!("{summary}");
     Ok(exit_status(&summary.counts, a.strict))
 }
-

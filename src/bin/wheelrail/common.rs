@@ -19,7 +19,10 @@ pub fn load_track(arg: &str) -> Result<Track, String> {
 }
 
 /// The coefficient set of `--fit FILE`, or the shipped set `name`.
-pub fn coefficient_set(fit: Option<&std::path::Path>, name: &str) -> Result<CoefficientSet, String> {
+pub fn coefficient_set(
+    fit: Option<&std::path::Path>,
+    name: &str,
+) -> Result<CoefficientSet, String> {
     if let Some(p) = fit {
         let text = std::fs::read_to_string(p).map_err(|e| format!("--fit {}: {e}", p.display()))?;
         return CoefficientSet::from_json(&text).map_err(|e| format!("{}: {e}", p.display()));

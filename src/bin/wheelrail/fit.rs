@@ -37,7 +37,6 @@ pub struct FitArgs {
     out: std::path::PathBuf,
 }
 
-
 /// Runs the subcommand.
 pub fn run(a: &FitArgs) -> Result<(), String> {
     use wheelrail::coefficients::{GenerateOptions, generate};
@@ -103,4 +102,3 @@ pub fn run(a: &FitArgs) -> Result<(), String> {
     }
     Ok(())
 }
-

@@ -40,7 +40,6 @@ pub struct ReceptanceArgs {
     json: bool,
 }
 
-
 /// Parses "a,b,c" or "lo:hi:n".
 fn parse_freq(s: &str, log: bool) -> Result<Vec<f64>, String> {
     let num = |t: &str| {
@@ -122,4 +121,3 @@ pub fn run(a: &ReceptanceArgs) -> Result<(), String> {
     }
     Ok(())
 }
-

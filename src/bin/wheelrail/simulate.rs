@@ -146,7 +146,11 @@ pub fn scenario(a: &SimulateArgs) -> Result<Scenario, String> {
     // Files named in the scenario are relative to it; keep them absolute
     // so the printed scenario runs from anywhere.
     if let Some(f) = &s.fit_file {
-        s.fit_file = Some(absolute(&relative_to(base.as_deref(), f)).display().to_string());
+        s.fit_file = Some(
+            absolute(&relative_to(base.as_deref(), f))
+                .display()
+                .to_string(),
+        );
     }
     s.read_files(|f| {
         std::fs::read_to_string(relative_to(base.as_deref(), f)).map_err(|e| e.to_string())
@@ -228,9 +232,14 @@ pub fn scenario(a: &SimulateArgs) -> Result<Scenario, String> {
         }
         _ => return Err("--flat-depth-mm and --flat-length-mm go together".into()),
     }
-    for (value, what) in [(a.flat_at, "--flat-at"), (a.flat_wheel_radius_mm, "--flat-wheel-radius-mm")] {
+    for (value, what) in [
+        (a.flat_at, "--flat-at"),
+        (a.flat_wheel_radius_mm, "--flat-wheel-radius-mm"),
+    ] {
         if value.is_some() && s.flat.is_none() {
-            return Err(format!("{what} needs a flat (--flat-depth-mm and --flat-length-mm)"));
+            return Err(format!(
+                "{what} needs a flat (--flat-depth-mm and --flat-length-mm)"
+            ));
         }
     }
     if let Some(flat) = &mut s.flat {
@@ -306,7 +315,9 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
     s.check().map_err(|e| e.to_string())?;
     let set = coefficient_set_of(&s)?;
     if a.print_scenario {
-        let resolved = Calculator::new(set).resolved(&s).map_err(|e| e.to_string())?;
+        let resolved = Calculator::new(set)
+            .resolved(&s)
+            .map_err(|e| e.to_string())?;
         println!("{}", resolved.to_json());
         return Ok(());
     }

@@ -31,7 +31,6 @@ pub struct ValidateArgs {
     json: bool,
 }
 
-
 /// The shipped weld the accuracy table uses by default.
 const VALIDATION_WELD: (&str, &str) = (
     "synthetic-dip-0.15mm-1mm.csv",
@@ -42,9 +41,7 @@ const VALIDATION_WELD: (&str, &str) = (
 pub fn run(a: &ValidateArgs) -> Result<(), String> {
     use wheelrail::irregularity::{CsvOptions, parse_profile_csv};
     use wheelrail::reference::ReferenceOptions;
-    use wheelrail::reference::validate::{
-        NamedProfile, ValidationProblem, track_paths, validate,
-    };
+    use wheelrail::reference::validate::{NamedProfile, ValidationProblem, track_paths, validate};
     let set = coefficient_set(a.fit.as_deref(), "pieringer2008")?;
     if set.track.id != "pieringer2008" {
         return Err(format!(
@@ -68,9 +65,8 @@ pub fn run(a: &ValidateArgs) -> Result<(), String> {
         weld.fraction_of_spacing = f;
     }
     let fraction = weld.fraction_of_spacing;
-    let mut problem =
-        ValidationProblem::pieringer2008(set.track_fit(), track_paths(), Some(weld))
-            .map_err(|e| e.to_string())?;
+    let mut problem = ValidationProblem::pieringer2008(set.track_fit(), track_paths(), Some(weld))
+        .map_err(|e| e.to_string())?;
     problem.speeds_kmh = a.speeds_kmh.clone();
     problem.reference = ReferenceOptions {
         elements_per_bay: a.elements_per_bay,
@@ -124,4 +120,3 @@ pub fn run(a: &ValidateArgs) -> Result<(), String> {
     }
     Ok(())
 }
-

@@ -1,4 +1,4 @@
-//! The coupled moving-wheel model (issue #5): a wheel mass rolling at
+//! The coupled moving-wheel model: a wheel mass rolling at
 //! constant speed over a track whose receptance varies along the sleeper
 //! bay, coupled through the non-linear Hertzian contact of Eq. (7).
 //!

@@ -348,7 +348,7 @@ impl MovingTrack {
                 let w = p[1];
                 let g = model.eval(0, w)?;
                 let h = ss.eval(w).unwrap_or(C64::new(f64::NAN, 0.0));
-                worst = worst.max((h - g).norm() / g.norm());
+                worst = worst.max(crate::math::norm(h - g) / crate::math::norm(g));
             }
             if worst.is_nan() || worst > CONDITIONING_TOL {
                 return Err(SimError::IllConditioned {
@@ -372,7 +372,13 @@ impl MovingTrack {
         // One s_scale for all sections (coefficients in different scaled
         // variables cannot be interpolated): the geometric mean of the
         // sections' pole scales.
-        let s = (models.iter().map(|m| m.pole_scale().ln()).sum::<f64>() / ns as f64).exp();
+        let s = crate::math::exp(
+            models
+                .iter()
+                .map(|m| crate::math::ln(m.pole_scale()))
+                .sum::<f64>()
+                / ns as f64,
+        );
         let mut forms = Vec::with_capacity(ns);
         for (j, m) in models.iter().enumerate() {
             let c = m.to_polynomial(0, s)?.to_canonical()?;
@@ -481,14 +487,14 @@ impl MovingTrack {
         let mut roots: Vec<Vec<C64>> = vec![Vec::new(); np];
         for (q, rq) in roots.iter_mut().enumerate() {
             for sec in &shared.sections {
-                let mut root = C64::new(sec.pairs[q][0], sec.pairs[q][1]).sqrt();
+                let mut root = crate::math::csqrt(C64::new(sec.pairs[q][0], sec.pairs[q][1]));
                 let guess = match rq.len() {
                     0 => None,
                     1 => Some(rq[0]),
                     k => Some(rq[k - 1] * 2.0 - rq[k - 2]),
                 };
                 if let Some(g) = guess
-                    && (root + g).norm() < (root - g).norm()
+                    && crate::math::norm(root + g) < crate::math::norm(root - g)
                 {
                     root = -root;
                 }
