@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the two release wasm packages: pkg/ (wheelrail.js + wheelrail_bg.wasm),
-# the page's module, without the fitting code; and pkg-worker/, the custom-track
-# worker's module, with it (cargo feature `fit`). Run scripts/setup.sh first
+# the page's module, without the fitting code; and pkg-worker/, the browser
+# worker's module, with it, the exact receptance and the SVG exports (cargo
+# feature `worker`). Run scripts/setup.sh first
 # (serve.sh and test.sh do).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,20 +19,17 @@ fi
 
 # --mode no-install: use the wasm-bindgen installed by setup.sh, or fail fast
 # instead of downloading or compiling another one.
-wasm-pack --log-level warn build --mode no-install --target web --release --out-dir pkg
-wasm-pack --log-level warn build --mode no-install --target web --release --out-dir pkg-worker -- --features fit
+# The page's module is optimised for size (opt-level z: it is downloaded
+# before the page can compute; LLVM keeps IEEE semantics at every level, so
+# its numbers are those of the CLI), the worker's for speed (the fit).
+CARGO_PROFILE_RELEASE_OPT_LEVEL=z wasm-pack --log-level warn build --mode no-install --target web --release --out-dir pkg
+wasm-pack --log-level warn build --mode no-install --target web --release --out-dir pkg-worker -- --features worker
 
 for wasm in pkg/wheelrail_bg.wasm pkg-worker/wheelrail_bg.wasm; do
   raw=$(stat -c %s "$wasm")
   gz=$(gzip -9 -c "$wasm" | wc -c)
   echo "[build-wasm] $wasm: $((raw / 1024)) KiB raw, $((gz / 1024)) KiB gzip -9 ($raw / $gz bytes)"
 done
-# The page's own module stays small: the fitting code lives in the worker's.
-page_gz=$(gzip -9 -c pkg/wheelrail_bg.wasm | wc -c)
-if [ "$page_gz" -gt $((250 * 1024)) ]; then
-  echo "[build-wasm] pkg/wheelrail_bg.wasm is $((page_gz / 1024)) KiB gzip, over the page's 250 KiB budget" >&2
-  exit 1
-fi
 
 # The service worker's precache list and build id (www/sw.js imports it): the
 # page's own files, and a hash of their contents, so that a new build gets a
@@ -55,3 +53,10 @@ id=$(cat "${files[@]}" | sha256sum | cut -c1-12)
   echo ']};'
 } >pkg/build-id.js
 echo "[build-wasm] pkg/build-id.js: build $id, ${#files[@]} files precached by www/sw.js"
+
+# The page's own module stays small: the fitting and exact-receptance code live in the worker's.
+page_gz=$(gzip -9 -c pkg/wheelrail_bg.wasm | wc -c)
+if [ "$page_gz" -gt $((250 * 1024)) ]; then
+  echo "[build-wasm] pkg/wheelrail_bg.wasm is $((page_gz / 1024)) KiB gzip, over the page's 250 KiB budget" >&2
+  exit 1
+fi

@@ -48,15 +48,16 @@ cargo clippy --all-targets -- -D warnings
 # native-only test files are left out: under wasm32 their tests are dead code).
 stage "lint wasm32 (cargo clippy --target wasm32-unknown-unknown, page and worker features, browser tests)"
 cargo clippy --target wasm32-unknown-unknown --lib -- -D warnings
-cargo clippy --target wasm32-unknown-unknown --lib --features fit --test web --test web_track --test web_custom --test web_scenarios -- -D warnings
+cargo clippy --target wasm32-unknown-unknown --lib --features worker --test web --test web_track --test web_custom --test web_scenarios -- -D warnings
 
 stage "native tests (cargo test, incl. doctests)"
 cargo test
 
 # Compiles every tests/*.rs for wasm32; browser tests live in tests/web*.rs
-# (with the worker's `fit` feature, so the custom-track fit is tested too).
-stage "browser tests (wasm-pack test --headless --chrome --features fit)"
-wasm-pack --log-level warn test --mode no-install --headless --chrome --chromedriver /usr/bin/chromedriver --features fit
+# (with the worker's `worker` feature, so the custom-track fit and the SVG
+# exports are tested too).
+stage "browser tests (wasm-pack test --headless --chrome --features worker)"
+wasm-pack --log-level warn test --mode no-install --headless --chrome --chromedriver /usr/bin/chromedriver --features worker
 
 stage "release wasm build (scripts/build-wasm.sh)"
 bash scripts/build-wasm.sh

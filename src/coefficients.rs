@@ -18,7 +18,7 @@
 
 use crate::C64;
 use crate::fit::{
-    BayModel, FitError, FitOptions, FitProblem, FitStatus, Method, MethodKind, RationalPolynomial,
+    BayModel, FitError, FitOptions, FitProblem, FitStatus, MethodKind, RationalPolynomial,
     SectionErrors, fit,
 };
 use crate::track::receptance::{
@@ -123,8 +123,16 @@ pub struct SectionPolynomial {
 }
 
 /// A fitted coefficient set, as stored in `data/fits/<id>.json`.
+///
+/// The browser's page module reads only what a run needs (the track, the
+/// sections and the model): the fit's options, its polynomial form, its
+/// error statistics and notes are left at their defaults there, which keeps
+/// their readers out of the page's code (the worker reads them all).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[cfg_attr(
+    not(all(target_arch = "wasm32", not(feature = "worker"))),
+    serde(deny_unknown_fields)
+)]
 pub struct CoefficientSet {
     /// [`COEFFICIENT_SCHEMA_VERSION`].
     pub schema_version: u32,
@@ -136,6 +144,10 @@ pub struct CoefficientSet {
     /// tell at a glance whether two sets share a track.
     pub track_hash: String,
     /// The options used.
+    #[cfg_attr(
+        all(target_arch = "wasm32", not(feature = "worker")),
+        serde(skip_deserializing)
+    )]
     pub options: GenerateOptions,
     /// Fit method that produced the model.
     pub method: MethodKind,
@@ -154,12 +166,24 @@ pub struct CoefficientSet {
     /// The fitted model, pole–residue form (poles rad/s, residues m/(N·s)).
     pub model: BayModel,
     /// The same model per section as the paper's polynomials (Eq. 1).
+    #[cfg_attr(
+        all(target_arch = "wasm32", not(feature = "worker")),
+        serde(skip_deserializing)
+    )]
     pub polynomials: Vec<SectionPolynomial>,
     /// Fit status.
     pub status: FitStatus,
     /// Fit errors per section (magnitude dB, phase degrees, per band).
+    #[cfg_attr(
+        all(target_arch = "wasm32", not(feature = "worker")),
+        serde(skip_deserializing)
+    )]
     pub errors: Vec<SectionErrors>,
     /// Notes of the fit (e.g. the 0 Hz phase forced to 0).
+    #[cfg_attr(
+        all(target_arch = "wasm32", not(feature = "worker")),
+        serde(skip_deserializing)
+    )]
     pub notes: Vec<String>,
 }
 
@@ -295,9 +319,8 @@ impl CoefficientSet {
                 expected: COEFFICIENT_SCHEMA_VERSION,
             });
         }
-        let de = &mut serde_json::Deserializer::from_str(text);
-        let set: CoefficientSet = serde_path_to_error::deserialize(de)
-            .map_err(|e| CoefficientError::Parse(format!("at {}: {}", e.path(), e.inner())))?;
+        let set: CoefficientSet = crate::json::document(text)
+            .map_err(|e| CoefficientError::Parse(format!("at {}: {}", e.path, e.message)))?;
         set.validate()?;
         Ok(set)
     }
@@ -389,7 +412,7 @@ impl CoefficientSet {
 
     /// True when the set was made with the paper's RFP–GA method.
     pub fn is_paper_method(&self) -> bool {
-        matches!(self.options.fit.method, Method::RfpGa(_))
+        self.method == MethodKind::RfpGa
     }
 }
 

@@ -25,6 +25,7 @@ pub mod input;
 #[doc(hidden)]
 pub mod fixtures;
 pub mod irregularity;
+pub mod json;
 pub mod math;
 pub mod plot;
 pub mod reference;

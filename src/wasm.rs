@@ -19,8 +19,13 @@
 //! `"vehicle.wheel_load_kn"`, `"weld"`, …), so that a page can show it next
 //! to that field.
 //!
-//! Built twice: the page's module without the fitting code, and the custom
-//! track worker's with the cargo feature `fit` (adds [`fit_custom_track`]).
+//! Built twice: the page's module, and the browser worker's with the cargo
+//! feature `worker`, which adds what the page need not carry: the
+//! custom-track fit (`fitCustomTrack`), the exact receptance of the fit view
+//! (`fitView`), the CSV reader (`parseProfileCsv`), the standard tracks'
+//! parameters (`customTrackParameters`) and the reader of earlier links
+//! (`scenarioFromLegacy`). (Charts stay in the page: plotters measures its
+//! text through the page's DOM, which a worker has not.)
 
 use js_sys::Float64Array;
 use plotters_canvas::CanvasBackend;
@@ -30,14 +35,22 @@ use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
 use crate::assess::Criteria;
-use crate::contact::{Contact, PAPER_C_H_GN_PER_M15};
-use crate::irregularity::{ContactFilter, CsvOptions, MeasuredProfile, parse_profile_csv};
-use crate::plot::{self, ChartMapping, HertzCurve};
+#[cfg(feature = "worker")]
+use crate::contact::Contact;
+use crate::contact::PAPER_C_H_GN_PER_M15;
+use crate::irregularity::{ContactFilter, MeasuredProfile};
+#[cfg(feature = "worker")]
+use crate::irregularity::{CsvOptions, parse_profile_csv};
+#[cfg(feature = "worker")]
+use crate::plot::HertzCurve;
+use crate::plot::{self, ChartMapping};
 use crate::scenario::view::{FitView, OutcomeView, ProfileView as CoreProfileView, SweepKind};
 use crate::scenario::{self, Scenario, ScenarioError};
+#[cfg(feature = "worker")]
 use crate::track::custom::CustomTrack;
 
 /// Samples drawn for a chart's curve: smooth at any canvas width.
+#[cfg(feature = "worker")]
 const CHART_SAMPLES: usize = 400;
 
 /// Largest SVG export side, CSS px.
@@ -64,9 +77,8 @@ fn from_js<T: DeserializeOwned>(value: JsValue, root: &str) -> Result<T, JsValue
         .ok()
         .and_then(|t| t.as_string())
         .ok_or_else(|| error(root, &format!("{root}: expected an object")))?;
-    let de = &mut serde_json::Deserializer::from_str(&text);
-    serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
+    crate::json::tracked(&text).map_err(|e| {
+        let path = e.path;
         let field = if path == "." || path.is_empty() {
             root.to_string()
         } else if root.is_empty() {
@@ -76,7 +88,7 @@ fn from_js<T: DeserializeOwned>(value: JsValue, root: &str) -> Result<T, JsValue
         };
         // serde_json ends its message with a position in the text, which
         // means nothing to the page: the field path says where.
-        let message = e.into_inner().to_string();
+        let message = e.message;
         let message = message
             .rfind(" at line ")
             .map_or(message.as_str(), |i| &message[..i]);
@@ -97,14 +109,19 @@ fn scenario_from_js(value: JsValue) -> Result<Scenario, JsValue> {
     Ok(s)
 }
 
+/// A core value as a plain JS object, through its JSON text (one
+/// serializer for the CLI's JSON and the page: the same field names, and
+/// less code in the module).
 fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsValue> {
-    value
-        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .map_err(|e| error("general", &e.to_string()))
+    let text = serde_json::to_string(value).map_err(|e| error("general", &e.to_string()))?;
+    js_sys::JSON::parse(&text).map_err(|_| error("general", "the result is not JSON"))
 }
 
-fn backend(canvas: &HtmlCanvasElement) -> Result<CanvasBackend, JsValue> {
+/// The canvas as the one backend type every chart is drawn on
+/// ([`plot::AnyBackend`]: plotters' code compiled once for canvas and SVG).
+fn backend(canvas: &HtmlCanvasElement) -> Result<plot::AnyBackend<'static>, JsValue> {
     CanvasBackend::with_canvas_object(canvas.clone())
+        .map(plot::AnyBackend::Canvas)
         .ok_or_else(|| error("chart", "canvas has no 2D rendering context"))
 }
 
@@ -127,7 +144,9 @@ fn mapping_js(m: &ChartMapping) -> Result<JsValue, JsValue> {
         y_top: f64,
         y_bottom: f64,
     }
-    to_js(&M {
+    // Drawn every frame of a drag: straight into a JS object
+    // (serde-wasm-bindgen), no JSON text.
+    M {
         left_px: m.left_px,
         right_px: m.right_px,
         top_px: m.top_px,
@@ -136,7 +155,9 @@ fn mapping_js(m: &ChartMapping) -> Result<JsValue, JsValue> {
         x_right: m.x_right,
         y_top: m.y_top,
         y_bottom: m.y_bottom,
-    })
+    }
+    .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+    .map_err(|e| error("chart", &e.to_string()))
 }
 
 /// Renders `draw` onto an SVG document of `width`×`height` px (CSS px,
@@ -145,7 +166,7 @@ fn mapping_js(m: &ChartMapping) -> Result<JsValue, JsValue> {
 fn svg_string(
     width: u32,
     height: u32,
-    draw: impl FnOnce(plotters::prelude::SVGBackend<'_>) -> Result<(), plot::PlotError>,
+    draw: impl FnOnce(plot::AnyBackend<'_>) -> Result<(), plot::PlotError>,
 ) -> Result<String, JsValue> {
     let ok = plot::MIN_CHART_PX..=MAX_SVG_PX;
     if !(ok.contains(&width) && ok.contains(&height)) {
@@ -158,9 +179,8 @@ fn svg_string(
         ));
     }
     let mut text = String::new();
-    draw(plotters::prelude::SVGBackend::with_string(
-        &mut text,
-        (width, height),
+    draw(plot::AnyBackend::Svg(
+        plotters::prelude::SVGBackend::with_string(&mut text, (width, height)),
     ))
     .map_err(plot_err)?;
     Ok(text)
@@ -203,12 +223,14 @@ pub fn paper_hertz_constant() -> f64 {
 }
 
 /// Sampled curve f(δ), copied out of wasm memory into `Float64Array`s.
+#[cfg(feature = "worker")]
 #[wasm_bindgen]
 pub struct Curve {
     x: Vec<f64>,
     y: Vec<f64>,
 }
 
+#[cfg(feature = "worker")]
 #[wasm_bindgen]
 impl Curve {
     /// Compression δ in mm.
@@ -230,6 +252,7 @@ impl Curve {
     }
 }
 
+#[cfg(feature = "worker")]
 impl From<HertzCurve> for Curve {
     fn from(c: HertzCurve) -> Self {
         Self {
@@ -239,6 +262,7 @@ impl From<HertzCurve> for Curve {
     }
 }
 
+#[cfg(feature = "worker")]
 /// Samples the Hertzian law f = C_H·δ^{3/2} (paper, Eq. 7) with C_H in GN/m^1.5
 /// at `samples` compressions from 0 to `deltaMaxMm` (mm); forces in kN.
 #[wasm_bindgen(js_name = hertzCurve)]
@@ -247,6 +271,7 @@ pub fn hertz_curve(c_h_gn: f64, delta_max_mm: f64, samples: u32) -> Result<Curve
     Ok(HertzCurve::new(&contact, delta_max_mm, samples as usize)?.into())
 }
 
+#[cfg(feature = "worker")]
 /// Draws the Hertzian contact law with the paper's C_H for δ from 0 to
 /// `deltaMaxMm` (mm) on `canvas` (backing store in device px; `pixelRatio`
 /// = devicePixelRatio). Returns the curve drawn.
@@ -281,12 +306,6 @@ pub fn parse_scenario(json: &str) -> Result<JsValue, JsValue> {
     to_js(&Scenario::from_json(json).map_err(scenario_error)?)
 }
 
-/// A scenario object as a JSON document (what a link and a saved file hold).
-#[wasm_bindgen(js_name = scenarioJson)]
-pub fn scenario_json(scenario: JsValue) -> Result<String, JsValue> {
-    Ok(scenario_from_js(scenario)?.to_json())
-}
-
 /// Checks every field of a scenario in its interface unit; throws the first
 /// problem, naming its field.
 #[wasm_bindgen(js_name = checkScenario)]
@@ -296,7 +315,9 @@ pub fn check_scenario(scenario: JsValue) -> Result<(), JsValue> {
 
 /// The scenario of the page's earlier saved state: `{ fields, profile,
 /// profile_text, criteria }` (form ids as in the old links and
-/// localStorage records).
+/// localStorage records). In the worker's module: the page asks for it only
+/// when it meets such a link or record.
+#[cfg(feature = "worker")]
 #[wasm_bindgen(js_name = scenarioFromLegacy)]
 pub fn scenario_from_legacy(state: JsValue) -> Result<JsValue, JsValue> {
     let state: scenario::legacy::LegacyState = from_js(state, "legacy")?;
@@ -351,23 +372,10 @@ impl Calculator {
         self.core.bay_m()
     }
 
-    /// True for the paper's RFP–GA fits (one model per section).
-    #[wasm_bindgen(getter, js_name = isPaperMethod)]
-    pub fn is_paper_method(&self) -> bool {
-        self.core.set().is_paper_method()
-    }
-
     /// Whether the `"common-pole"` path applies (one pole set for the bay).
     #[wasm_bindgen(getter, js_name = supportsCommonPole)]
     pub fn supports_common_pole(&self) -> bool {
         self.core.supports_common_pole()
-    }
-
-    /// The set's worst fit errors (`{ order, sections, frequency_lines,
-    /// status, worst_mag_max_db_above_100_hz, … }`).
-    #[wasm_bindgen(getter, js_name = fitSummary)]
-    pub fn fit_summary(&self) -> Result<JsValue, JsValue> {
-        to_js(&self.core.set().summary())
     }
 
     /// The scenario with every default filled in for this set.
@@ -433,30 +441,6 @@ impl Calculator {
                 .bay_sweep(&s, positions as usize)
                 .map_err(scenario_error)?,
         )
-    }
-
-    /// Draws the fit view: the fitted receptance magnitude (dashed) against
-    /// the exact periodic one (solid) at the sleeper and at midspan; returns
-    /// `{ sections, freq_hz, lines }` (for a table).
-    #[wasm_bindgen(js_name = drawFitView)]
-    pub fn draw_fit_view(
-        &self,
-        canvas: &HtmlCanvasElement,
-        pixel_ratio: f64,
-    ) -> Result<JsValue, JsValue> {
-        let view = FitView::of(self.core.set()).map_err(scenario_error)?;
-        plot::draw_receptance_chart(backend(canvas)?, &view.chart(), pixel_ratio)
-            .map_err(plot_err)?;
-        to_js(&view)
-    }
-
-    /// The fit view as an SVG document of `widthCss`×`heightCss` px.
-    #[wasm_bindgen(js_name = fitViewSvg)]
-    pub fn fit_view_svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
-        let view = FitView::of(self.core.set()).map_err(scenario_error)?;
-        svg_string(width_css, height_css, |b| {
-            plot::draw_receptance_chart(b, &view.chart(), 1.0)
-        })
     }
 }
 
@@ -561,12 +545,6 @@ impl Outcome {
         line_chart_canvas(&self.view.force_chart(), canvas, pixel_ratio)
     }
 
-    /// The contact force chart as an SVG document of `widthCss`×`heightCss` px.
-    #[wasm_bindgen(js_name = forceSvg)]
-    pub fn force_svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
-        line_chart_svg(&self.view.force_chart(), width_css, height_css)
-    }
-
     /// Draws wheel and rail displacements (mm, positive down, drawn
     /// downward as in the paper) and the rail surface y + r.
     #[wasm_bindgen(js_name = drawDisplacements)]
@@ -576,12 +554,6 @@ impl Outcome {
         pixel_ratio: f64,
     ) -> Result<JsValue, JsValue> {
         line_chart_canvas(&self.view.displacement_chart(), canvas, pixel_ratio)
-    }
-
-    /// The displacement chart as an SVG document of `widthCss`×`heightCss` px.
-    #[wasm_bindgen(js_name = displacementsSvg)]
-    pub fn displacements_svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
-        line_chart_svg(&self.view.displacement_chart(), width_css, height_css)
     }
 }
 
@@ -678,13 +650,9 @@ impl ProfileView {
             .chart(highlight.map(|i| i as usize), r_min_mm.zip(r_max_mm));
         line_chart_canvas(&chart, canvas, pixel_ratio)
     }
-
-    /// The profile chart as an SVG document of `widthCss`×`heightCss` px.
-    pub fn svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
-        line_chart_svg(&self.view.chart(None, None), width_css, height_css)
-    }
 }
 
+#[cfg(feature = "worker")]
 /// Parses pasted profile text (two columns x, r; header and `#` lines
 /// skipped) with `options` (`{ sign: "dip_positive" | "height_up", x_unit,
 /// r_unit }`, all optional) into `{ x_mm, r_mm }` (mm, dip positive);
@@ -728,24 +696,6 @@ pub fn draw_sweep(
     )
 }
 
-/// A sweep chart (see [`draw_sweep`]) as an SVG document.
-#[wasm_bindgen(js_name = sweepSvg)]
-pub fn sweep_svg(
-    width_css: u32,
-    height_css: u32,
-    kind: JsValue,
-    x: Vec<f64>,
-    max_force_kn: Vec<f64>,
-    static_kn: f64,
-) -> Result<String, JsValue> {
-    let kind: SweepKind = from_js(kind, "kind")?;
-    line_chart_svg(
-        &scenario::view::sweep_chart(kind, &x, &max_force_kn, static_kn),
-        width_css,
-        height_css,
-    )
-}
-
 // ---------------------------------------------------------------------------
 // Criteria and custom tracks
 // ---------------------------------------------------------------------------
@@ -758,6 +708,7 @@ pub fn shipped_criteria() -> Result<JsValue, JsValue> {
     to_js(&c)
 }
 
+#[cfg(feature = "worker")]
 /// The parameters of the standard track `id` in interface units (see
 /// [`CustomTrack`]), to start editing from.
 #[wasm_bindgen(js_name = customTrackParameters)]
@@ -770,8 +721,8 @@ pub fn custom_track_parameters(id: &str) -> Result<JsValue, JsValue> {
 /// summary }`: the set's JSON text (for `new Calculator(...)`) and its worst
 /// fit errors. Throws naming the field (e.g.
 /// `"custom_track.pad_stiffness_kn_per_mm"`). Takes seconds: call it from a
-/// Web Worker (the worker's module is built with the `fit` feature).
-#[cfg(feature = "fit")]
+/// Web Worker.
+#[cfg(feature = "worker")]
 #[wasm_bindgen(js_name = fitCustomTrack)]
 pub fn fit_custom_track(parameters: JsValue, options: JsValue) -> Result<JsValue, JsValue> {
     #[derive(Default, serde::Deserialize)]
@@ -797,4 +748,89 @@ pub fn fit_custom_track(parameters: JsValue, options: JsValue) -> Result<JsValue
         summary: set.summary(),
         coefficient_set_json: set.to_json(),
     })
+}
+
+// ---------------------------------------------------------------------------
+// Charts of the worker's data: the fit view (the worker computes the exact
+// receptance; drawing needs the page, where plotters measures its text).
+// ---------------------------------------------------------------------------
+
+/// The fit view's data of the coefficient set `coefficientSetJson`: `{
+/// caption, freq_hz, lines: [{ label, magnitude_m_per_n, dashed, section }],
+/// sections: [{ x_m, rms_relative_percent, magnitude_rms_db, phase_rms_deg
+/// }] }`, the exact periodic receptance at the sleeper and at midspan
+/// against the fit, for [`draw_fit_view`] and a table. In the worker's
+/// module.
+#[cfg(feature = "worker")]
+#[wasm_bindgen(js_name = fitView)]
+pub fn fit_view(coefficient_set_json: &str) -> Result<JsValue, JsValue> {
+    let set = crate::coefficients::CoefficientSet::from_json(coefficient_set_json)
+        .map_err(|e| scenario_error(ScenarioError::coefficients(e)))?;
+    to_js(&FitView::of(&set).map_err(scenario_error)?)
+}
+
+/// Draws the fit view from the data of the worker's [`fit_view`]: the
+/// fitted receptance magnitude (dashed) against the exact periodic one
+/// (solid) at the sleeper and at midspan, log–log.
+#[wasm_bindgen(js_name = drawFitView)]
+pub fn draw_fit_view(
+    canvas: &HtmlCanvasElement,
+    pixel_ratio: f64,
+    view: JsValue,
+) -> Result<(), JsValue> {
+    let view: FitView = from_js(view, "fit_view")?;
+    plot::draw_receptance_chart(backend(canvas)?, &view.chart(), pixel_ratio)
+        .map(|_| ())
+        .map_err(plot_err)
+}
+
+/// The fit view (data of [`fit_view`]) as an SVG document of
+/// `widthCss`×`heightCss` px.
+#[wasm_bindgen(js_name = fitViewSvg)]
+pub fn fit_view_svg(view: JsValue, width_css: u32, height_css: u32) -> Result<String, JsValue> {
+    let view: FitView = from_js(view, "fit_view")?;
+    svg_string(width_css, height_css, |b| {
+        plot::draw_receptance_chart(b, &view.chart(), 1.0)
+    })
+}
+
+#[wasm_bindgen]
+impl Outcome {
+    /// The contact force chart as an SVG document of `widthCss`×`heightCss` px.
+    #[wasm_bindgen(js_name = forceSvg)]
+    pub fn force_svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
+        line_chart_svg(&self.view.force_chart(), width_css, height_css)
+    }
+
+    /// The displacement chart as an SVG document of `widthCss`×`heightCss` px.
+    #[wasm_bindgen(js_name = displacementsSvg)]
+    pub fn displacements_svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
+        line_chart_svg(&self.view.displacement_chart(), width_css, height_css)
+    }
+}
+
+#[wasm_bindgen]
+impl ProfileView {
+    /// The profile chart as an SVG document of `widthCss`×`heightCss` px.
+    pub fn svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
+        line_chart_svg(&self.view.chart(None, None), width_css, height_css)
+    }
+}
+
+/// A sweep chart (see [`draw_sweep`]) as an SVG document.
+#[wasm_bindgen(js_name = sweepSvg)]
+pub fn sweep_svg(
+    width_css: u32,
+    height_css: u32,
+    kind: JsValue,
+    x: Vec<f64>,
+    max_force_kn: Vec<f64>,
+    static_kn: f64,
+) -> Result<String, JsValue> {
+    let kind: SweepKind = from_js(kind, "kind")?;
+    line_chart_svg(
+        &scenario::view::sweep_chart(kind, &x, &max_force_kn, static_kn),
+        width_css,
+        height_css,
+    )
 }

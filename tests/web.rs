@@ -693,10 +693,10 @@ fn draws_a_sweep_and_refuses_bad_ones() {
 }
 
 #[wasm_bindgen_test]
-fn draws_the_fit_view() {
-    let calc = wasm::Calculator::new(TABLE1).unwrap();
-    let c = canvas(900, 300, 2.0);
-    let out = calc.draw_fit_view(&c, 2.0).unwrap();
+fn draws_the_fit_view_from_the_workers_data() {
+    // The worker computes the view (the exact receptance against the fit)
+    // and draws it as SVG, which the page shows.
+    let out = wasm::fit_view(TABLE1).unwrap();
     let sections = Array::from(&get(&out, "sections"));
     assert_eq!(sections.length(), 2);
     assert_eq!(num(&sections.get(0), "x_m"), 0.0);
@@ -707,9 +707,16 @@ fn draws_the_fit_view() {
         let db = num(&sections.get(k), "magnitude_rms_db");
         assert!((0.0..3.0).contains(&db), "{db} dB");
     }
+    // Drawn on the page's canvas.
+    let c = canvas(900, 300, 2.0);
+    wasm::draw_fit_view(&c, 2.0, out.clone()).unwrap();
     let px = pixels(&c);
     assert!(count(&px, c.width(), (0, c.width()), (0, c.height()), curve_blue) > 1000);
     c.remove();
+    // And as SVG: four curves (exact and fit at two sections) and the axes.
+    let svg = wasm::fit_view_svg(out, 900, 300).unwrap();
+    assert!(svg.matches("<polyline").count() >= 4, "fit view curves");
+    assert!(svg.contains("Receptance"), "no axis title");
 }
 
 /// Each chart exports as an SVG document with its axis titles and curves;
@@ -736,7 +743,7 @@ fn charts_export_as_svg() {
             "Speed V (km/h)",
         ),
         (
-            calc.fit_view_svg(900, 300).unwrap(),
+            wasm::fit_view_svg(wasm::fit_view(TABLE1).unwrap(), 900, 300).unwrap(),
             "Fit view: correa2012-table1",
         ),
     ];
@@ -967,7 +974,7 @@ fn old_links_open_as_scenarios() {
     assert_eq!(num(&get(&s, "weld"), "position_fraction_of_bay"), 0.25);
     wasm::check_scenario(s.clone()).unwrap();
     // A document round-trips through its JSON text.
-    let text = wasm::scenario_json(s).unwrap();
+    let text: String = js_sys::JSON::stringify(&s).unwrap().into();
     let back = wasm::parse_scenario(&text).unwrap();
     assert_eq!(num(&back, "speed_kmh"), 120.0);
     let (f, _) = field_and_message(wasm::parse_scenario(r#"{"schema_version": 9}"#).unwrap_err());

@@ -1,9 +1,9 @@
-#![cfg(all(target_arch = "wasm32", feature = "fit"))]
+#![cfg(all(target_arch = "wasm32", feature = "worker"))]
 //! Browser tests of the custom-track fit (`fitCustomTrack`,
 //! `customTrackParameters`): the parameters of a shipped track round-trip to
 //! its definition, a fit in wasm gives a usable calculator, and bad
-//! parameters throw naming the interface field. Built with the `fit`
-//! feature (the worker's module).
+//! parameters throw naming the interface field. Built with the
+//! `worker` feature (the worker's module).
 
 use js_sys::Reflect;
 use wasm_bindgen::{JsCast, JsValue};

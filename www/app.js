@@ -43,7 +43,7 @@ async function selectTrack() {
   }
   customTrack.cancelFit();
   try {
-    const calc = await shippedCalculator(coefficientSetName(inputs.readScenario()));
+    const calc = await shippedCalculator(coefficientSetName(inputs.readScenario({ fromForm: true })));
     if (token === selecting) set({ calc });
   } catch (err) {
     if (token !== selecting) return;
@@ -60,7 +60,8 @@ async function loadStartProfile(start) {
       set({ profile: await editor.profileFrom(new URL(start.profileUrl, location.href).href,
         start.profileSign ?? 'dip_positive') }, { restore: true });
     } else if (!start.hadProfile) {
-      set({ profile: await editor.exampleProfile($('example').value) }, { restore: true });
+      const example = $('example').value;
+      set({ profile: await editor.exampleProfile(example), profileName: example || null }, { restore: true });
     }
   } catch (err) {
     inputs.report(err, 'weld');
@@ -100,7 +101,7 @@ async function main() {
   $('version').textContent = `v${version()}`;
   document.body.classList.toggle('embed', EMBED);
   for (const m of [inputs, run, editor, charts, assessment, customTrack, storage, downloads]) m.init();
-  const start = storage.restore();
+  const start = await storage.restore();
 
   // The form's fields are read when a run starts (inputs.js); the track and
   // example lists and the custom track's fields have their own handlers.
@@ -120,7 +121,7 @@ async function main() {
   if (EMBED) {
     // A new fragment from the embedding element: apply it as a fresh start.
     window.addEventListener('hashchange', async () => {
-      const again = storage.restore();
+      const again = await storage.restore();
       await loadStartProfile(again);
       set({ undo: [], redo: [] }, { restore: true });
       editor.renderTable();

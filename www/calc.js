@@ -7,14 +7,18 @@
 // scenario field it concerns in `.field`, its message in the field's units;
 // a panic is a WebAssembly.RuntimeError).
 //
-// The page's module carries no fitting code; the fit worker (fit-worker.js)
-// loads its own build with it (`pkg-worker/`) through fit.js.
+// The page's module carries no fitting or exact-receptance code, nor the CSV
+// and old-link readers: the page's worker (fit-worker.js, with its own build
+// `pkg-worker/`) does that work, asked through `inWorker` below
+// (custom-track.js keeps a worker of its own for the fit, which it
+// terminates to cancel). Charts are drawn here: plotters measures its text
+// through the page's DOM.
 import init, {
-  version as wasmVersion, Calculator, ProfileView, parseProfileCsv as wasmParseProfileCsv,
-  drawSweep as wasmDrawSweep, sweepSvg as wasmSweepSvg, customTrackParameters as wasmCustomTrackParameters,
+  version as wasmVersion, Calculator, ProfileView,
+  drawSweep as wasmDrawSweep, sweepSvg as wasmSweepSvg, drawFitView as wasmDrawFitView,
+  fitViewSvg as wasmFitViewSvg,
   shippedCriteria as wasmShippedCriteria, defaultScenario as wasmDefaultScenario,
-  parseScenario as wasmParseScenario, scenarioJson as wasmScenarioJson,
-  scenarioFromLegacy as wasmScenarioFromLegacy, coefficientSetName as wasmCoefficientSetName,
+  parseScenario as wasmParseScenario, coefficientSetName as wasmCoefficientSetName,
 } from '../pkg/wheelrail.js';
 import { fetchText } from './util.js';
 
@@ -40,12 +44,12 @@ export function parseScenario(text) {
 
 /** A scenario as its JSON document. */
 export function scenarioJson(scenario) {
-  return wasmScenarioJson(scenario);
+  return JSON.stringify(scenario);
 }
 
-/** The scenario of the page's earlier saved state ({ fields, profile, profile_text, criteria }: old links, old storage). */
-export function scenarioFromLegacy(saved) {
-  return wasmScenarioFromLegacy(saved);
+/** The scenario of the page's earlier saved state ({ fields, profile, profile_text, criteria }: old links, old storage), read in the worker. */
+export async function scenarioFromLegacy(saved) {
+  return (await inWorker({ op: 'legacy', saved })).scenario;
 }
 
 /** The shipped coefficient set a scenario runs on (the paper's path may take `<track>-canonical`), or null for a custom track. */
@@ -58,20 +62,15 @@ export function shippedCriteria() {
   return wasmShippedCriteria();
 }
 
-/** The custom-track parameters of the standard track `id`, in the page's units. */
-export function customTrackParameters(id) {
-  return wasmCustomTrackParameters(id);
+/** The custom-track parameters of the standard track `id`, in the page's units (from the worker). */
+export async function customTrackParameters(id) {
+  return (await inWorker({ op: 'customTrackParameters', base: id })).parameters;
 }
 
-/** Parses a profile CSV (x mm, r mm; `sign` "dip_positive" | "height_up") into plain arrays. */
-export function parseProfileCsv(text, sign) {
-  const p = wasmParseProfileCsv(text, { sign });
+/** Parses a profile CSV (x mm, r mm; `sign` "dip_positive" | "height_up") into plain arrays, in the worker. */
+export async function parseProfileCsv(text, sign) {
+  const p = (await inWorker({ op: 'csv', text, sign })).profile;
   return { x_mm: Array.from(p.x_mm), r_mm: Array.from(p.r_mm) };
-}
-
-/** Draws a sweep (`kind` "speed" | "position") of max force `f` (kN) against `xs`, the static load marked. */
-export function drawSweep(canvas, ratio, kind, xs, f, staticKn) {
-  return wasmDrawSweep(canvas, ratio, kind, xs, f, staticKn);
 }
 
 /** The same sweep chart as SVG text of `w`×`h` CSS px. */
@@ -79,13 +78,74 @@ export function sweepSvg(w, h, kind, xs, f, staticKn) {
   return wasmSweepSvg(w, h, kind, xs, f, staticKn);
 }
 
+/** Draws the fit view from its data (fitViewOf). */
+export function drawFitView(canvas, ratio, view) {
+  return wasmDrawFitView(canvas, ratio, view);
+}
+
+/** The fit view (its data) as SVG text of `w`×`h` CSS px. */
+export function fitViewSvg(view, w, h) {
+  return wasmFitViewSvg(view, w, h);
+}
+
+/** Draws a sweep (`kind` "speed" | "position") of max force `f` (kN) against `xs`, the static load marked. */
+export function drawSweep(canvas, ratio, kind, xs, f, staticKn) {
+  return wasmDrawSweep(canvas, ratio, kind, xs, f, staticKn);
+}
+
+// ---------------------------------------------------------------- the worker
+let tools = null;
+let toolsId = 0;
+const pending = new Map(); // id → { resolve, reject }
+
+/** Asks the page's worker (fit-worker.js) for `request`; resolves with its answer, rejects with an Error carrying `.field`. */
+export function inWorker(request) {
+  if (!tools) {
+    tools = new Worker(new URL('fit-worker.js', import.meta.url), { type: 'module' });
+    tools.onmessage = ({ data }) => {
+      const p = pending.get(data.id);
+      if (!p) return;
+      pending.delete(data.id);
+      if (data.ok) p.resolve(data);
+      else p.reject(Object.assign(new Error(data.message), { field: data.field }));
+    };
+    tools.onerror = (e) => {
+      for (const p of pending.values()) p.reject(new Error(`the page's worker failed: ${e.message ?? 'could not start'}`));
+      pending.clear();
+      tools = null;
+    };
+  }
+  const id = ++toolsId;
+  return new Promise((resolve, reject) => {
+    pending.set(id, { resolve, reject });
+    tools.postMessage({ ...request, id });
+  });
+}
+
+/** The fit view's data of a calculator's coefficient set (the exact receptance, computed in the worker; cached per set). */
+export function fitViewOf(calc) {
+  if (!calc.fitView) {
+    calc.fitView = inWorker({ op: 'fitView', set: calc.set }).then((d) => d.view);
+    calc.fitView.catch(() => { calc.fitView = null; }); // asked again next time
+  }
+  return calc.fitView;
+}
+
 // ---------------------------------------------------------------- calculators
 /** One fitted track's calculator (it builds the track's ODEs once and reuses them). */
 class TrackCalculator {
   #calc;
 
-  constructor(coefficientSetJson) {
+  /**
+   * `set`: how the worker finds the same coefficient set, { name } (shipped)
+   * or { json }; `customTrack`: the parameters a custom set was fitted with.
+   */
+  constructor(coefficientSetJson, set, customTrack = null) {
     this.#calc = new Calculator(coefficientSetJson);
+    this.set = set;
+    this.customTrack = customTrack;
+    /** The fit view's data, once asked for (a promise). */
+    this.fitView = null;
   }
 
   /** The track's id (e.g. "correa2012-table1") and name. */
@@ -120,14 +180,6 @@ class TrackCalculator {
     return this.#calc.baySweep(scenario, positions);
   }
 
-  /** Draws the fit view; returns { sections, freq_hz, lines } (for the status line and the table). */
-  drawFitView(canvas, ratio) {
-    return this.#calc.drawFitView(canvas, ratio);
-  }
-
-  fitViewSvg(w, h) {
-    return this.#calc.fitViewSvg(w, h);
-  }
 }
 
 /** One run's output: the series (plain copies), the summary, the force and displacement charts. */
@@ -146,10 +198,10 @@ class RunOutput {
 
   /** The series as the CSV every front end writes (the core's column order, the scenario in its comments). */
   seriesCsv(scenario) { return this.#out.seriesCsv(scenario); }
-  drawForce(canvas, ratio) { return this.#out.drawForce(canvas, ratio); }
-  drawDisplacements(canvas, ratio) { return this.#out.drawDisplacements(canvas, ratio); }
   forceSvg(w, h) { return this.#out.forceSvg(w, h); }
   displacementsSvg(w, h) { return this.#out.displacementsSvg(w, h); }
+  drawForce(canvas, ratio) { return this.#out.drawForce(canvas, ratio); }
+  drawDisplacements(canvas, ratio) { return this.#out.drawDisplacements(canvas, ratio); }
   /** Releases the wasm memory of the output. */
   free() { this.#out.free(); }
 }
@@ -160,7 +212,7 @@ const custom = new Map(); // custom-track parameters (JSON text) → { calculato
 /** The calculator of the shipped coefficient set `name` (data/fits/<name>.json), loaded once. */
 export async function shippedCalculator(name) {
   if (!shipped.has(name)) {
-    shipped.set(name, new TrackCalculator(await fetchText(`../data/fits/${name}.json`)));
+    shipped.set(name, new TrackCalculator(await fetchText(`../data/fits/${name}.json`), { name }));
   }
   return shipped.get(name);
 }
@@ -172,7 +224,7 @@ export function customCalculator(parameters) {
 
 /** The calculator of a custom track fitted with `parameters` (the fit's `fit` info kept with it). */
 export function addCustomCalculator(parameters, coefficientSetJson, fit) {
-  const entry = { calculator: new TrackCalculator(coefficientSetJson), fit };
+  const entry = { calculator: new TrackCalculator(coefficientSetJson, { json: coefficientSetJson }, parameters), fit };
   custom.set(JSON.stringify(parameters), entry);
   return entry;
 }

@@ -5,7 +5,7 @@
 import { $, el, fmt, bump } from './util.js';
 import { state, set, subscribe } from './state.js';
 import { clearErrors, readScenario, report, showError } from './inputs.js';
-import { drawSweep, profileChart, sweepSvg } from './calc.js';
+import { drawFitView, drawSweep, fitViewOf, fitViewSvg, profileChart, sweepSvg } from './calc.js';
 import { assessOn } from './assessment.js';
 import { download } from './exports.js';
 
@@ -142,13 +142,16 @@ function fillFitTable(view) {
   t.tBodies[0].replaceChildren(...rows);
 }
 
-/** Draws the fit view of the current track, if its panel is open. */
-export function drawFit() {
+/** Draws the fit view of the current track, if its panel is open (its data from the page's worker). */
+export async function drawFit() {
   if (!$('fit-details').open || !state.calc) return;
   $('err-fit').textContent = '';
+  const calc = state.calc;
   const t0 = performance.now();
   try {
-    const out = state.calc.drawFitView(charts.fit, fitBackingStore(charts.fit));
+    const out = await fitViewOf(calc);
+    if (calc !== state.calc || !$('fit-details').open) return; // another track meanwhile
+    drawFitView(charts.fit, fitBackingStore(charts.fit), out);
     fillFitTable(out);
     const parts = out.sections.map((s) => `x = ${fmt(s.x_m, 2)} m: RMS |α| error ${fmt(s.magnitude_rms_db, 2)} dB, ` +
       `phase ${fmt(s.phase_rms_deg, 1)}°, complex ${fmt(s.rms_relative_percent, 1)} %`);
@@ -167,12 +170,12 @@ function cssSize(canvas) {
   return [Math.round(r.width), Math.round(r.height)];
 }
 
-/** SVG text of chart `name` at its on-page size (plotters' SVG backend, in wasm). */
-function chartSvg(name) {
+/** SVG text of chart `name` at its on-page size (plotters' SVG backend, in wasm), or null when there is nothing yet. */
+async function chartSvg(name) {
   const [w, h] = cssSize(charts[name]);
   switch (name) {
-    case 'force': return state.lastOut?.forceSvg(w, h);
-    case 'displacement': return state.lastOut?.displacementsSvg(w, h);
+    case 'force': return state.lastOut?.forceSvg(w, h) ?? null;
+    case 'displacement': return state.lastOut?.displacementsSvg(w, h) ?? null;
     case 'profile': {
       if (!state.profile.x_mm.length) return null;
       const scenario = readScenario();
@@ -186,9 +189,9 @@ function chartSvg(name) {
     }
     case 'sweep': {
       const s = state.lastSweep;
-      return s && sweepSvg(w, h, s.kind, Float64Array.from(s.xs), Float64Array.from(s.f), s.staticKn);
+      return s ? sweepSvg(w, h, s.kind, Float64Array.from(s.xs), Float64Array.from(s.f), s.staticKn) : null;
     }
-    case 'fit': return state.calc?.fitViewSvg(w, h);
+    case 'fit': return state.calc ? fitViewSvg(await fitViewOf(state.calc), w, h) : null;
     default: return null;
   }
 }
@@ -204,16 +207,13 @@ function exportChart(name, format) {
     }, 'image/png');
     return;
   }
-  try {
-    const svg = chartSvg(name);
+  chartSvg(name).then((svg) => {
     if (!svg) {
       showError('general', `chart: nothing to export yet in the ${name} chart`);
       return;
     }
     download(file, svg, 'image/svg+xml');
-  } catch (err) {
-    report(err, 'general');
-  }
+  }, (err) => report(err, 'general'));
 }
 
 export function init() {

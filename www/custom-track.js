@@ -21,8 +21,8 @@ let t0 = 0;
 const setFit = (patch) => update('fit', (f) => ({ ...f, ...patch }));
 
 /** Fills the custom-track fields with the parameters of the standard track `id`. */
-function fillCustomFields(id) {
-  const p = customTrackParameters(id);
+async function fillCustomFields(id) {
+  const p = await customTrackParameters(id);
   for (const [k, v] of Object.entries(p)) {
     if (k === 'base') continue;
     if (DAMPING_FIELDS.includes(k)) {
@@ -127,15 +127,14 @@ function startFit() {
 
 /** "Custom track" chosen in the track list: its parameters shown (prefilled once) and fitted. */
 export function chooseCustomTrack() {
-  if (!$('rail_bending_stiffness_mn_m2').value) fillCustomFields($('custom_base').value);
-  scheduleFit(0);
+  const fill = $('rail_bending_stiffness_mn_m2').value ? Promise.resolve() : fillCustomFields($('custom_base').value);
+  fill.then(() => scheduleFit(0), (err) => report(err, 'custom_base'));
 }
 
 export function init() {
   $('custom-track').addEventListener('input', (e) => {
     if (e.target.id === 'custom_base') {
-      fillCustomFields(e.target.value);
-      scheduleFit(0);
+      fillCustomFields(e.target.value).then(() => scheduleFit(0), (err) => report(err, 'custom_base'));
       return;
     }
     scheduleFit();

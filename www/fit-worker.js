@@ -1,23 +1,59 @@
-// Fits a custom track off the main thread: its own wasm module — the
-// worker's build, `pkg-worker/`, the only one that carries the receptance
-// and fitting code — computes the receptances and the vector fit, which
-// take about a second, while the page stays responsive. The page terminates
-// this worker to cancel a fit that an edit has made stale.
-import init, { fitCustomTrack } from '../pkg-worker/wheelrail.js';
+// The page's worker: its own wasm module — the worker's build, `pkg-worker/`,
+// the only one that carries the receptance and fitting code — does the work
+// the page's module leaves out, off the main thread:
+//   { op: 'fit', parameters, options }   a custom track's receptance and vector fit (about a second)
+//   { op: 'fitView', set }                the fit view's data (the exact receptance against the fit)
+//   { op: 'csv', text, sign }             a profile CSV read into { x_mm, r_mm }
+//   { op: 'customTrackParameters', base } a standard track's parameters, to edit
+//   { op: 'legacy', saved }               the scenario of an earlier page's link or saved record
+// `set` is { name } (a shipped set, fetched here) or { json } (a custom track's fit).
+// The page terminates a worker to cancel a fit that an edit has made stale.
+import init, {
+  customTrackParameters, fitCustomTrack, fitView, parseProfileCsv, scenarioFromLegacy,
+} from '../pkg-worker/wheelrail.js';
 
 const ready = init();
+const sets = new Map(); // name → JSON text
+
+async function setJson(set) {
+  if (set.json) return set.json;
+  if (!sets.has(set.name)) {
+    const res = await fetch(`../data/fits/${set.name}.json`);
+    if (!res.ok) throw Object.assign(new Error(`${set.name}: HTTP ${res.status}`), { field: 'track' });
+    sets.set(set.name, await res.text());
+  }
+  return sets.get(set.name);
+}
+
+async function work(d) {
+  switch (d.op ?? 'fit') {
+    case 'fit': {
+      const out = fitCustomTrack(d.parameters, d.options);
+      return { json: out.coefficient_set_json, summary: out.summary };
+    }
+    case 'fitView':
+      return { view: fitView(await setJson(d.set)) };
+    case 'csv':
+      return { profile: parseProfileCsv(d.text, { sign: d.sign }) };
+    case 'customTrackParameters':
+      return { parameters: customTrackParameters(d.base) };
+    case 'legacy':
+      return { scenario: scenarioFromLegacy(d.saved) };
+    default:
+      throw new Error(`unknown request ${d.op}`);
+  }
+}
 
 self.onmessage = async ({ data }) => {
   await ready;
   const t0 = performance.now();
   try {
-    const out = fitCustomTrack(data.parameters, data.options);
-    self.postMessage({ id: data.id, ok: true, json: out.coefficient_set_json, summary: out.summary,
-      ms: performance.now() - t0 });
+    const out = await work(data);
+    self.postMessage({ id: data.id, ok: true, ...out, ms: performance.now() - t0 });
   } catch (err) {
     // A panic (RuntimeError) is a bug: say so rather than blame a field.
     const bug = err instanceof WebAssembly.RuntimeError;
-    self.postMessage({ id: data.id, ok: false, field: bug ? 'custom_track' : err.field,
-      message: bug ? `internal error in the custom-track fit (please report): ${err.message}` : err.message });
+    self.postMessage({ id: data.id, ok: false, field: bug ? (data.op === 'fit' ? 'custom_track' : 'general') : err.field,
+      message: bug ? `internal error in the page's worker (please report): ${err.message}` : err.message });
   }
 };

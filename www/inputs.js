@@ -102,16 +102,29 @@ export function readContactFilter() {
 }
 
 /**
- * The case on screen as the core's scenario document: the form's fields, the
- * profile being edited (its name kept), the criteria as edited.
+ * The track part of the scenario: the track the calculator in use was made
+ * for (a custom track's parameters as fitted, not as being edited; the
+ * shipped set while a first custom fit runs), or, with `fromForm`, the
+ * form's choice.
  */
-export function readScenario() {
-  const { x_mm, r_mm } = state.profile;
+function trackPart(fromForm) {
+  const calc = state.calc;
   const custom = trackName() === 'custom';
+  if (!fromForm && calc?.customTrack) return { track: 'custom', custom_track: calc.customTrack };
+  if (!fromForm && custom && calc?.set?.name) return { track: calc.set.name };
+  return custom ? { track: 'custom', custom_track: readCustomTrack() } : { track: trackName() };
+}
+
+/**
+ * The case on screen as the core's scenario document: the track of the
+ * calculator in use (or, with `fromForm`, the form's choice), the form's
+ * fields, the profile being edited (its name kept), the criteria as edited.
+ */
+export function readScenario({ fromForm = false } = {}) {
+  const { x_mm, r_mm } = state.profile;
   return {
     schema_version: 1,
-    track: trackName(),
-    ...(custom ? { custom_track: readCustomTrack() } : {}),
+    ...trackPart(fromForm),
     track_path: $('track_path').value,
     speed_kmh: num('speed_kmh'),
     vehicle: {

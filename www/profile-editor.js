@@ -229,12 +229,12 @@ function addRow() {
   commitProfile(p);
 }
 
-function loadCsv() {
+async function loadCsv() {
   clearErrors();
   const sign = document.querySelector('input[name=csv-sign]:checked').value;
   let p;
   try {
-    p = parseProfileCsv($('csv-text').value, sign);
+    p = await parseProfileCsv($('csv-text').value, sign);
   } catch (err) {
     report(err, 'csv');
     $('csv-text').classList.add('invalid');

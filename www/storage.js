@@ -50,7 +50,7 @@ export function permalink(scenario) {
  * an earlier link or the embedding element, the scenario its fields describe
  * and a profile_url to fetch.
  */
-function fromHash() {
+async function fromHash() {
   if (!location.hash.startsWith('#')) return null;
   const q = new URLSearchParams(location.hash.slice(1));
   if (q.has('scenario')) return { scenario: parseScenario(fromBase64Url(q.get('scenario'))) };
@@ -60,7 +60,7 @@ function fromHash() {
     if (!['v', 'profile', 'profile_url', 'sign'].includes(k)) fields[k] = v;
   }
   return {
-    scenario: scenarioFromLegacy({ fields, profile_text: q.get('profile') }),
+    scenario: await scenarioFromLegacy({ fields, profile_text: q.get('profile') }),
     example: q.get('example'),
     // A CSV (x mm, r mm) to fetch, e.g. from <wheelrail-calculator profile-src>.
     profileUrl: q.get('profile_url'),
@@ -69,7 +69,7 @@ function fromHash() {
 }
 
 /** What localStorage holds, or null: this page's record, or an earlier page's read by the core. */
-function fromStorage() {
+async function fromStorage() {
   try {
     const saved = JSON.parse(localStorage.getItem(STORAGE_KEY) ?? 'null');
     if (saved?.scenario) {
@@ -78,7 +78,7 @@ function fromStorage() {
     const old = JSON.parse(localStorage.getItem(LEGACY_STORAGE_KEY) ?? 'null');
     if (old && typeof old === 'object') {
       return {
-        scenario: scenarioFromLegacy({ fields: old.fields ?? {}, profile: old.profile ?? null, criteria: old.criteria ?? null }),
+        scenario: await scenarioFromLegacy({ fields: old.fields ?? {}, profile: old.profile ?? null, criteria: old.criteria ?? null }),
         example: old.fields?.example,
         sign: old.sign,
       };
@@ -95,11 +95,11 @@ function fromStorage() {
  * no re-run of its own). Returns { hadProfile, profileUrl, profileSign }:
  * whether a profile came with it, or the URL of a CSV profile to load.
  */
-export function restore() {
+export async function restore() {
   const none = { hadProfile: false, profileUrl: null, profileSign: null };
   let saved = null;
   try {
-    saved = fromHash();
+    saved = await fromHash();
   } catch (err) {
     if (err instanceof WebAssembly.RuntimeError) throw err;
     $('err-general').textContent = `The link could not be read: ${err.message}`;
@@ -110,7 +110,7 @@ export function restore() {
     // embedded page keeps it: its inputs are the element's attributes.)
     history.replaceState(null, '', `${location.pathname}${location.search}`);
   } else if (!saved && !EMBED) {
-    saved = fromStorage();
+    saved = await fromStorage();
   }
   if (!saved) return none;
   const s = saved.scenario;

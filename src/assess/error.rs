@@ -169,10 +169,9 @@ pub(crate) fn from_json<T: serde::de::DeserializeOwned>(
     document: &'static str,
     text: &str,
 ) -> Result<T, AssessError> {
-    let de = &mut serde_json::Deserializer::from_str(text);
-    serde_path_to_error::deserialize(de).map_err(|e| AssessError::Json {
+    crate::json::document(text).map_err(|e| AssessError::Json {
         document,
-        path: e.path().to_string(),
-        message: e.inner().to_string(),
+        path: e.path,
+        message: e.message,
     })
 }

@@ -393,10 +393,9 @@ impl Scenario {
                 expected: SCENARIO_SCHEMA_VERSION,
             });
         }
-        let de = &mut serde_json::Deserializer::from_str(text);
-        serde_path_to_error::deserialize(de).map_err(|e| ScenarioError::Json {
-            path: e.path().to_string(),
-            message: e.into_inner().to_string(),
+        crate::json::tracked(text).map_err(|e| ScenarioError::Json {
+            path: e.path,
+            message: e.message,
         })
     }
 

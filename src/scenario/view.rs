@@ -11,7 +11,7 @@ use crate::irregularity::{
 };
 use crate::plot;
 use crate::track::receptance::{ReceptanceProblem, logspace, periodic};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Most points of the filtered-profile curve.
 pub const PROFILE_VIEW_POINTS: usize = 2000;
@@ -219,8 +219,9 @@ impl ProfileView {
 }
 
 /// The fit view's data: exact and fitted |α| at the sleeper and at midspan
-/// on a log grid, and the set's stored errors there.
-#[derive(Debug, Clone, Serialize)]
+/// on a log grid, and the set's stored errors there. Computed where the
+/// exact receptance is (the browser's worker), drawn anywhere.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FitView {
     /// The chart's title.
     pub caption: String,
@@ -233,7 +234,7 @@ pub struct FitView {
 }
 
 /// One curve of the [`FitView`].
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FitViewLine {
     /// Legend text.
     pub label: String,
@@ -241,12 +242,12 @@ pub struct FitViewLine {
     pub magnitude_m_per_n: Vec<f64>,
     /// Drawn dashed (the fit) or solid (the exact receptance).
     pub dashed: bool,
-    #[serde(skip)]
-    color: plotters::style::RGBColor,
+    /// Which section drawn (0: at the sleeper, 1: at midspan): its colour.
+    pub section: usize,
 }
 
 /// A section of the [`FitView`] with the set's stored fit errors.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FitViewSection {
     /// Position from the sleeper, m.
     pub x_m: f64,
@@ -279,11 +280,6 @@ impl FitView {
         for (k, &j) in picks.iter().enumerate() {
             let x = set.sections_x_m[j];
             let what = if j == 0 { "sleeper" } else { "midspan" };
-            let color = if k == 0 {
-                plot::colors::BLUE
-            } else {
-                plot::colors::ORANGE
-            };
             let fit: Vec<f64> = freq
                 .iter()
                 .map(|&f| set.eval(j, f).map(|a| a.norm()))
@@ -299,7 +295,7 @@ impl FitView {
                 label: format!("exact, {what} (x = {} m)", short_num(x)),
                 magnitude_m_per_n: exact.alpha[k].iter().map(|a| a.norm()).collect(),
                 dashed: false,
-                color,
+                section: k,
             });
             lines.push(FitViewLine {
                 label: match (mag_db, phase_deg) {
@@ -310,7 +306,7 @@ impl FitView {
                 },
                 magnitude_m_per_n: fit,
                 dashed: true,
-                color,
+                section: k,
             });
             sections.push(FitViewSection {
                 x_m: x,
@@ -341,7 +337,11 @@ impl FitView {
                 .map(|l| plot::MagnitudeLine {
                     label: l.label.clone(),
                     magnitude_m_per_n: &l.magnitude_m_per_n,
-                    color: l.color,
+                    color: if l.section == 0 {
+                        plot::colors::BLUE
+                    } else {
+                        plot::colors::ORANGE
+                    },
                     dashed: l.dashed,
                 })
                 .collect(),
@@ -455,4 +455,25 @@ pub fn sweep_chart<'a>(
         static_kn,
         format!("Largest contact force against {what}"),
     )
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_fit_view_draws_as_svg() {
+        let set = crate::fixtures::shipped_set("correa2012-table1");
+        let view = FitView::of(&set).unwrap();
+        // Two sections, exact and fit each.
+        assert_eq!(view.lines.len(), 4);
+        let mut svg = String::new();
+        plot::draw_receptance_chart(
+            plotters::prelude::SVGBackend::with_string(&mut svg, (900, 300)),
+            &view.chart(),
+            1.0,
+        )
+        .unwrap();
+        assert!(svg.matches("<polyline").count() >= 4);
+    }
 }

@@ -183,9 +183,8 @@ impl Track {
                 expected: TRACK_SCHEMA_VERSION,
             });
         }
-        let de = &mut serde_json::Deserializer::from_str(text);
-        let t: Track = serde_path_to_error::deserialize(de)
-            .map_err(|e| TrackError::Parse(format!("at {}: {}", e.path(), e.inner())))?;
+        let t: Track = crate::json::document(text)
+            .map_err(|e| TrackError::Parse(format!("at {}: {}", e.path, e.message)))?;
         t.validate()?;
         Ok(t)
     }

@@ -455,15 +455,19 @@ test('the series and the profile download as CSV', async () => {
   assert.equal(series.suggestedFilename(), 'wheelrail-series.csv');
   const text = readFileSync(await series.path(), 'utf8');
   const lines = text.trim().split('\n');
-  assert.match(lines[0], /^# wheelrail v\d+\.\d+\.\d+ browser calculator: correa2012-table1/);
-  assert.equal(lines[3], 'x_m,force_kn,wheel_mm,rail_mm,irregularity_mm,irregularity_raw_mm');
+  // The core's CSV, as `wheelrail simulate --out` writes it: the program,
+  // the set and form, the units and the scenario as comments, then one
+  // column order.
+  assert.match(lines[0], /^# wheelrail \d+\.\d+\.\d+ series: coefficient set correa2012-table1 \(track correa2012-table1\), common-pole form, fast model, 80 km\/h$/);
+  assert.match(lines[2], /^# scenario; the weld profile \(201 samples\) is left out: \{"schema_version":1,/);
+  assert.equal(lines[3], 'x_m,t_s,force_kn,wheel_mm,rail_mm,irregularity_mm,irregularity_raw_mm');
   // 6 m every 1 mm: 6001 samples, all finite; forces near the static 100 kN.
   const rows = lines.slice(4).map((l) => l.split(',').map(Number));
   assert.equal(rows.length, 6001);
-  assert.ok(rows.every((r) => r.length === 6 && r.every(Number.isFinite)));
+  assert.ok(rows.every((r) => r.length === 7 && r.every(Number.isFinite)));
   assert.equal(rows[0][0], 0);
-  assert.ok(Math.abs(rows[0][1] - 100) < 1, `force at x = 0: ${rows[0][1]} kN`);
-  const max = Math.max(...rows.map((r) => r[1]));
+  assert.ok(Math.abs(rows[0][2] - 100) < 1, `force at x = 0: ${rows[0][2]} kN`);
+  const max = Math.max(...rows.map((r) => r[2]));
   assert.ok(Math.abs(max - await maxForceKn()) < 1, `series max ${max} kN`);
 
   const [profile] = await Promise.all([page.waitForEvent('download'), page.click('#export-profile')]);
@@ -481,7 +485,11 @@ test('a link carries the inputs and the profile', async () => {
   const profile = await page.evaluate(() => window.wheelrail.profile);
   await page.click('#make-link');
   const link = await page.inputValue('#permalink');
-  assert.match(link, /#v=1&/);
+  // The versioned scenario document, base64url in the fragment.
+  assert.match(link, /#scenario=[A-Za-z0-9_-]+$/);
+  const doc = JSON.parse(Buffer.from(link.split('#scenario=')[1], 'base64url').toString('utf8'));
+  assert.equal(doc.schema_version, 1);
+  assert.equal(doc.speed_kmh, 55);
   // Change the page (and so localStorage), then open the link: the link wins.
   const m = await runs();
   await page.fill('#speed_kmh', '120');
@@ -549,7 +557,9 @@ test('a custom track is fitted in a worker without freezing the page, and change
   await startHeartbeat(page);
   n = await runs();
   await page.selectOption('#track', 'custom');
-  // Prefilled from the shipped track: its parameters in interface units.
+  // Prefilled from the shipped track (the page's worker reads its
+  // definition): its parameters in interface units.
+  await page.waitForFunction(() => document.getElementById('pad_stiffness_kn_per_mm').value !== '', null, { timeout: 5_000 });
   assert.equal(await page.inputValue('#pad_stiffness_kn_per_mm'), '348.6');
   assert.equal(await page.inputValue('#sleeper_spacing_mm'), '600');
   await page.waitForFunction(() => document.body.dataset.fitting === '1', null, { timeout: 5_000 }).catch(() => {});
@@ -909,16 +919,25 @@ test('after the first load the page works offline (service worker)', async () =>
   assert.deepEqual(problems, []);
 });
 
-test('page sizes (gzip -9, reported)', () => {
-  const files = ['www/index.html', 'www/app.js', 'www/style.css', 'www/fit-worker.js', 'www/sw.js',
-    'www/wheelrail-calculator.js', 'pkg/wheelrail.js', 'pkg/wheelrail_bg.wasm', 'pkg/build-id.js'];
+test('page sizes (gzip -9, reported; the page\'s wasm within 250 KiB)', () => {
+  // Every file the page loads before its first result (all its modules),
+  // then the worker's, which only a custom track, a CSV, the fit view or an
+  // old link loads.
+  const modules = readdirSync(join(root, 'www')).filter((f) => f.endsWith('.js') && f !== 'fit-worker.js')
+    .map((f) => `www/${f}`);
+  const files = ['www/index.html', 'www/style.css', ...modules, 'pkg/wheelrail.js', 'pkg/wheelrail_bg.wasm', 'pkg/build-id.js'];
+  const workerFiles = ['www/fit-worker.js', 'pkg-worker/wheelrail.js', 'pkg-worker/wheelrail_bg.wasm'];
   const gz = (f) => gzipSync(readFileSync(join(root, f)), { level: 9 }).length;
   const parts = files.map((f) => [f, gz(f)]);
+  const worker = workerFiles.map((f) => [f, gz(f)]);
   const fits = readdirSync(join(root, 'data', 'fits')).map((f) => gz(join('data', 'fits', f)));
-  const total = parts.reduce((a, [, b]) => a + b, 0);
-  console.log(`[e2e] gzip -9: ${parts.map(([f, b]) => `${f} ${(b / 1024).toFixed(1)} KiB`).join(', ')}; ` +
-    `page total ${(total / 1024).toFixed(0)} KiB + one coefficient set ${(Math.min(...fits) / 1024).toFixed(1)}–${(Math.max(...fits) / 1024).toFixed(1)} KiB`);
-  assert.ok(total > 0);
+  const sum = (p) => p.reduce((a, [, b]) => a + b, 0);
+  const kib = (b) => `${(b / 1024).toFixed(1)} KiB`;
+  console.log(`[e2e] gzip -9: ${parts.map(([f, b]) => `${f} ${kib(b)}`).join(', ')}; ` +
+    `page total ${kib(sum(parts))} + one coefficient set ${kib(Math.min(...fits))}–${kib(Math.max(...fits))}; ` +
+    `worker ${worker.map(([f, b]) => `${f} ${kib(b)}`).join(', ')}`);
+  const wasm = parts.find(([f]) => f === 'pkg/wheelrail_bg.wasm')[1];
+  assert.ok(wasm <= 250 * 1024, `the page's wasm is ${kib(wasm)} gzip, over 250 KiB`);
 });
 
 test('no console errors, uncaught exceptions or failed requests', () => {

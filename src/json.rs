@@ -1,0 +1,197 @@
+//! Reading JSON documents, with the path of the first problem
+//! (`assessment.criteria.bands.bands[1].from_kmh`): what a user needs to fix
+//! a file, a link or a field.
+//!
+//! Natively (and in the browser's worker) the path comes from
+//! `serde_path_to_error`, which wraps every deserializer and so doubles the
+//! code of every document type. The browser's page module cannot carry that
+//! much code, so there [`tracked`] finds the path another way, and only when
+//! a document is refused: it pretty-prints the document (one value per line)
+//! and reads the path off the line the parser stopped at. The two give the
+//! same path (tested natively against each other).
+
+use serde::de::DeserializeOwned;
+
+/// A JSON problem: where (`.` for the whole document) and what.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JsonError {
+    /// JSON path of the problem.
+    pub path: String,
+    /// The parser's message.
+    pub message: String,
+}
+
+/// Reads `text`, naming the path of the first problem.
+pub fn tracked<T: DeserializeOwned>(text: &str) -> Result<T, JsonError> {
+    #[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
+    {
+        by_lines(text)
+    }
+    #[cfg(not(all(target_arch = "wasm32", not(feature = "worker"))))]
+    {
+        let de = &mut serde_json::Deserializer::from_str(text);
+        serde_path_to_error::deserialize(de).map_err(|e| JsonError {
+            path: e.path().to_string(),
+            message: e.into_inner().to_string(),
+        })
+    }
+}
+
+/// Reads a document wheelrail writes itself (a shipped coefficient set,
+/// track or criteria document, a fit made in the worker): as [`tracked`].
+pub fn document<T: DeserializeOwned>(text: &str) -> Result<T, JsonError> {
+    tracked(text)
+}
+
+/// [`tracked`] without `serde_path_to_error`: on a refusal, the document is
+/// pretty-printed and read again, and the path is the line's (see
+/// [`path_at_line`]).
+pub fn by_lines<T: DeserializeOwned>(text: &str) -> Result<T, JsonError> {
+    let message = |e: &serde_json::Error| {
+        let m = e.to_string();
+        m.rfind(" at line ")
+            .map_or(m.clone(), |i| m[..i].to_string())
+    };
+    match serde_json::from_str(text) {
+        Ok(v) => Ok(v),
+        Err(e) => {
+            let whole = JsonError {
+                path: ".".into(),
+                message: message(&e),
+            };
+            // Not JSON at all: no path to give.
+            let Ok(value) = serde_json::from_str::<serde_json::Value>(text) else {
+                return Err(whole);
+            };
+            let Ok(pretty) = serde_json::to_string_pretty(&value) else {
+                return Err(whole);
+            };
+            match serde_json::from_str::<T>(&pretty) {
+                Ok(v) => Ok(v),
+                Err(e) => Err(JsonError {
+                    path: path_at_line(&pretty, e.line()),
+                    message: message(&e),
+                }),
+            }
+        }
+    }
+}
+
+/// The JSON path of the value on (1-based) line `line` of `pretty`, a
+/// document as `serde_json::to_string_pretty` writes it: one member or
+/// element per line, containers opened at the end of a line and closed on a
+/// line of their own. A line that closes a container gives the container's
+/// path; `.` for the whole document.
+pub fn path_at_line(pretty: &str, line: usize) -> String {
+    // Each open container: its path, and for an array the next index.
+    let mut stack: Vec<(String, Option<usize>)> = Vec::new();
+    for (i, raw) in pretty.lines().enumerate() {
+        let t = raw.trim();
+        let here = i + 1 == line;
+        if t.starts_with('}') || t.starts_with(']') {
+            let closed = stack.pop();
+            if here {
+                return closed.map_or(".".into(), |(p, _)| display(&p));
+            }
+            continue;
+        }
+        let parent = stack.last().map(|(p, _)| p.clone());
+        // This line's member name or element index.
+        let (name, rest) = match stack.last_mut() {
+            None => (String::new(), t),
+            Some((_, Some(next))) => {
+                let n = format!("[{next}]");
+                *next += 1;
+                (n, t)
+            }
+            Some((_, None)) => match member_key(t) {
+                Some((k, rest)) => (k, rest),
+                None => (String::new(), t),
+            },
+        };
+        let path = match (&parent, name.starts_with('[')) {
+            (None, _) => name,
+            (Some(p), true) => format!("{p}{name}"),
+            (Some(p), false) if p.is_empty() => name,
+            (Some(p), false) => format!("{p}.{name}"),
+        };
+        if here {
+            return display(&path);
+        }
+        let rest = rest.trim_end_matches(',');
+        if rest.ends_with('{') {
+            stack.push((path, None));
+        } else if rest.ends_with('[') {
+            stack.push((path, Some(0)));
+        }
+    }
+    ".".into()
+}
+
+fn display(path: &str) -> String {
+    if path.is_empty() {
+        ".".into()
+    } else {
+        path.to_string()
+    }
+}
+
+/// `"key": rest` → (key, rest); the key unescaped as serde_json wrote it.
+fn member_key(t: &str) -> Option<(String, &str)> {
+    let body = t.strip_prefix('"')?;
+    let mut escaped = false;
+    for (i, c) in body.char_indices() {
+        match c {
+            '\\' if !escaped => escaped = true,
+            '"' if !escaped => {
+                let key: String = serde_json::from_str(&t[..i + 2]).ok()?;
+                let rest = body[i + 1..].trim_start().strip_prefix(':')?.trim_start();
+                return Some((key, rest));
+            }
+            _ => escaped = false,
+        }
+    }
+    None
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::*;
+    use crate::scenario::Scenario;
+
+    /// The page's reader names the same path as `serde_path_to_error`.
+    #[test]
+    fn the_line_reader_names_the_same_path_as_the_tracking_reader() {
+        let docs = [
+            r#"{"speed_kmh": "fast"}"#,
+            r#"{"vehicle": {"wheel_load_kn": 100, "unsprung": 3}}"#,
+            r#"{"weld": {"x_mm": [0, 1, "two"], "r_mm": [0, 0, 0]}}"#,
+            r#"{"flat": {"depth_mm": 1, "length_mm": 2, "position_fraction_of_bay": true}}"#,
+            r#"{"contact_filter": {"kind": "sideways"}}"#,
+            r#"{"assessment": {"criteria": {"bands": {"schema_version": 1, "source": "x", "base_mm": 1000,
+                "bands": [{"from_kmh": 0, "to_kmh": 160, "dip_low_min_mm": -0.2, "peak_high_max_mm": 0.3},
+                          {"from_kmh": "160", "to_kmh": null, "dip_low_min_mm": 0, "peak_high_max_mm": 0.3}]},
+                "gradient_limits": {"schema_version": 1, "source": "y", "points": []}}}}"#,
+            r#"{"run": {"length_m": 6, "model": "slow"}}"#,
+            r#"{"track_path": 3}"#,
+        ];
+        for d in docs {
+            let a = tracked::<Scenario>(d).unwrap_err();
+            let b = by_lines::<Scenario>(d).unwrap_err();
+            assert_eq!(a.path, b.path, "{d}");
+            assert!(
+                b.message
+                    .starts_with(a.message.split(" at line ").next().unwrap()),
+                "{d}"
+            );
+        }
+        // Not JSON: the whole document.
+        assert_eq!(by_lines::<Scenario>("{speed").unwrap_err().path, ".");
+        // Accepted documents read the same.
+        let ok = r#"{"speed_kmh": 120, "weld": {"x_mm": [0, 1], "r_mm": [0, 0.1]}}"#;
+        assert_eq!(
+            by_lines::<Scenario>(ok).unwrap(),
+            tracked::<Scenario>(ok).unwrap()
+        );
+    }
+}
