@@ -514,6 +514,58 @@ test('a link carries the inputs and the profile', async () => {
   assert.deepEqual(problems, []);
 });
 
+test('an earlier page\'s link and saved record still open', async () => {
+  // A link as the page wrote it before scenarios were versioned documents.
+  const old = `${url}#v=1&track=pieringer2008.json&track_path=common-pole&speed_kmh=120&wheel_load_kn=90` +
+    '&unsprung_mass_kg=600&hertz_gn_per_m15=93.7&example=synthetic-dip-0.15mm-5mm.csv' +
+    '&weld_position_fraction_of_bay=0.25&contact_filter=moving_average&filter_mm=25&wheel_radius_mm=460' +
+    '&flat_on=0&flat_depth_mm=0.9&flat_length_mm=100&profile=0:0,400:0,500:0.12,600:0,1000:0';
+  const other = await context.newPage();
+  other.on('pageerror', (e) => problems.push(`uncaught exception (old link page): ${e.message}`));
+  await other.goto(old, { waitUntil: 'load' });
+  await other.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 30_000 });
+  assert.equal(await other.inputValue('#track'), 'pieringer2008.json');
+  assert.equal(await other.inputValue('#speed_kmh'), '120');
+  assert.equal(await other.inputValue('#wheel_load_kn'), '90');
+  assert.equal(await other.inputValue('#weld_position_fraction_of_bay'), '0.25');
+  assert.deepEqual(await other.evaluate(() => window.wheelrail.profile),
+    { x_mm: [0, 400, 500, 600, 1000], r_mm: [0, 0, 0.12, 0, 0] });
+  assert.match(await other.textContent('#status'), /^Computed and drawn in \d+ ms \(pieringer2008, common-pole form/);
+  await other.close();
+
+  // A saved record of an earlier page (localStorage 'wheelrail.calculator.v1'),
+  // in a fresh context: the inputs come back through the core's reader.
+  const second = await chromium.launch({ executablePath, args: ARGS });
+  const fresh = await second.newContext({ viewport: { width: 1400, height: 1000 }, deviceScaleFactor: DEVICE_SCALE });
+  const p = await fresh.newPage();
+  p.on('pageerror', (e) => problems.push(`uncaught exception (old record page): ${e.message}`));
+  await p.addInitScript(() => {
+    if (!localStorage.getItem('wheelrail.calculator.v2')) {
+      localStorage.setItem('wheelrail.calculator.v1', JSON.stringify({
+        fields: { track: 'correa2012-table1.json', speed_kmh: '66', wheel_load_kn: '100', unsprung_mass_kg: '600',
+          hertz_gn_per_m15: '93.7', weld_position_fraction_of_bay: '0.5', contact_filter: 'moving_average',
+          filter_mm: '25', flat_on: false, example: 'synthetic-dip-0.10mm-1mm.csv' },
+        sign: 'dip_positive',
+        profile: { x_mm: [0, 250, 500, 750, 1000], r_mm: [0, 0.05, 0.1, 0.05, 0] },
+      }));
+    }
+  });
+  await p.goto(url, { waitUntil: 'load' });
+  await p.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 30_000 });
+  assert.equal(await p.inputValue('#speed_kmh'), '66');
+  assert.equal(await p.inputValue('#weld_position_fraction_of_bay'), '0.5');
+  assert.equal(await p.inputValue('#example'), 'synthetic-dip-0.10mm-1mm.csv');
+  assert.deepEqual(await p.evaluate(() => window.wheelrail.profile).then((q) => q.r_mm), [0, 0.05, 0.1, 0.05, 0]);
+  // From now on it saves the versioned scenario.
+  await p.waitForFunction(() => localStorage.getItem('wheelrail.calculator.v2') !== null);
+  const saved = await p.evaluate(() => JSON.parse(localStorage.getItem('wheelrail.calculator.v2')));
+  assert.equal(saved.scenario.schema_version, 1);
+  assert.equal(saved.scenario.speed_kmh, 66);
+  await fresh.close();
+  await second.close();
+  assert.deepEqual(problems, []);
+});
+
 test('the fit view draws the fitted against the exact receptance', async () => {
   await page.click('#fit-details summary');
   await page.waitForFunction(() => Number(document.body.dataset.fits ?? 0) > 0, null, { timeout: 20_000 });
