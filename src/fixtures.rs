@@ -163,7 +163,8 @@ pub fn shipped_set(name: &str) -> CoefficientSet {
 pub fn table1_weld() -> Weld {
     Weld::new(
         weld_profile("synthetic-dip-0.15mm-1mm.csv"),
-        Placement::new(BAY_M, 0.0, 3, 5.0 / 6.0).expect("placement"),
+        Placement::new(BAY_M, 0.0, crate::scenario::IRREGULARITY_BAY, 5.0 / 6.0)
+            .expect("placement"),
     )
 }
 

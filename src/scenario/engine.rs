@@ -347,18 +347,7 @@ impl Calculator {
         s: &Scenario,
         speeds_kmh: &[f64],
     ) -> Result<Vec<f64>, ScenarioError> {
-        let mut s = s.clone();
-        speeds_kmh
-            .iter()
-            .enumerate()
-            .map(|(i, &v)| {
-                s.speed_kmh = v;
-                self.max_force_kn(&s).map_err(|e| ScenarioError::Sweep {
-                    field: format!("speeds_kmh[{i}]"),
-                    source: Box::new(e),
-                })
-            })
-            .collect()
+        self.sweep(s, speeds_kmh, "speeds_kmh", |s, v| s.speed_kmh = v)
     }
 
     /// Largest contact force (kN) with the weld's deepest point at each
@@ -369,18 +358,32 @@ impl Calculator {
         s: &Scenario,
         fractions: &[f64],
     ) -> Result<Vec<f64>, ScenarioError> {
+        self.sweep(s, fractions, "fractions", |s, f| {
+            match (&mut s.weld, &mut s.flat) {
+                (Some(w), _) => w.position_fraction_of_bay = Some(f),
+                (None, Some(flat)) => flat.position_fraction_of_bay = f,
+                (None, None) => {}
+            }
+        })
+    }
+
+    /// The largest force of `s` with each of `values` put in by `put`; an
+    /// error names `name[i]`.
+    fn sweep(
+        &mut self,
+        s: &Scenario,
+        values: &[f64],
+        name: &str,
+        put: impl Fn(&mut Scenario, f64),
+    ) -> Result<Vec<f64>, ScenarioError> {
         let mut s = s.clone();
-        fractions
+        values
             .iter()
             .enumerate()
-            .map(|(i, &f)| {
-                match (&mut s.weld, &mut s.flat) {
-                    (Some(w), _) => w.position_fraction_of_bay = Some(f),
-                    (None, Some(flat)) => flat.position_fraction_of_bay = f,
-                    (None, None) => {}
-                }
+            .map(|(i, &v)| {
+                put(&mut s, v);
                 self.max_force_kn(&s).map_err(|e| ScenarioError::Sweep {
-                    field: format!("fractions[{i}]"),
+                    field: format!("{name}[{i}]"),
                     source: Box::new(e),
                 })
             })
