@@ -219,9 +219,9 @@ impl ToleranceBands {
     }
 
     /// The shipped bands ([`DEFAULT_BANDS_JSON`]): −0.2/+0.3 mm below
-    /// 160 km/h and −0.0/+0.3 mm at or above, on a 1 m base; source: a
-    /// national rail administration's acceptance values for new flash-butt
-    /// welds, as quoted in wheelrail issue #8 (not an EN standard).
+    /// 160 km/h and −0.0/+0.3 mm at or above, on a 1 m base: example
+    /// acceptance values for new flash-butt welds, to be replaced by an
+    /// administration's table (not an EN standard).
     pub fn shipped() -> Result<Self, AssessError> {
         Self::from_json(DEFAULT_BANDS_JSON)
     }
@@ -401,7 +401,8 @@ impl GradientLimits {
 
     /// The shipped limits ([`DEFAULT_GRADIENT_LIMITS_JSON`]): 3.2 mrad at
     /// 40 km/h and 1.0 mrad at 300 km/h, linear in 1/V; source: published
-    /// Dutch values, as quoted in wheelrail issue #8.
+    /// limits of Steenbergen & Esveld, Proc. IMechE Part F 220 (2006), as
+    /// introduced by ProRail (2005).
     pub fn shipped() -> Result<Self, AssessError> {
         Self::from_json(DEFAULT_GRADIENT_LIMITS_JSON)
     }
