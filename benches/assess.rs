@@ -8,7 +8,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use wheelrail::assess::{Criteria, GeometryOptions, assess_geometry};
 use wheelrail::fixtures::{shipped_set, weld_profile};
-use wheelrail::scenario::{BaySweepOptions, Scenario, WeldInput, bay_sweep};
+use wheelrail::scenario::{BaySweepOptions, Scenario, TrackFacts, WeldInput, bay_sweep};
 use wheelrail::simulate::moving::{MovingTrack, TrackForm};
 
 /// CPU time of this thread, s (Linux: utime + stime of
@@ -38,6 +38,7 @@ fn cpu_rate(mut one: impl FnMut()) -> Option<f64> {
 fn bench(c: &mut Criterion) {
     let set = shipped_set("correa2012-table1");
     let track = MovingTrack::new(&set.track_fit(), TrackForm::default()).expect("track");
+    let facts = TrackFacts::of(&set);
     let profile = weld_profile("synthetic-dip-0.15mm-1mm.csv");
     let criteria = Criteria::shipped().expect("criteria");
     let geometry = GeometryOptions::default();
@@ -54,11 +55,11 @@ fn bench(c: &mut Criterion) {
             weld: Some(WeldInput::inline(&profile)),
             ..Scenario::default()
         };
-        let s = bay_sweep(&track, &scenario, &sweep).expect("sweep");
+        let s = bay_sweep(&track, &facts, &scenario, &sweep).expect("sweep");
         let rate = cpu_rate(|| {
             let a =
                 assess_geometry(black_box(&profile), v, &criteria, &geometry).expect("geometry");
-            let s = bay_sweep(&track, black_box(&scenario), &sweep).expect("sweep");
+            let s = bay_sweep(&track, &facts, black_box(&scenario), &sweep).expect("sweep");
             black_box((a, s));
         });
         eprintln!(
@@ -72,7 +73,7 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 let a = assess_geometry(black_box(&profile), v, &criteria, &geometry)
                     .expect("geometry");
-                let s = bay_sweep(&track, black_box(&scenario), &sweep).expect("sweep");
+                let s = bay_sweep(&track, &facts, black_box(&scenario), &sweep).expect("sweep");
                 (a, s)
             })
         });

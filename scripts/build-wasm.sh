@@ -34,17 +34,11 @@ done
 # The service worker's precache list and build id (www/sw.js imports it): the
 # page's own files, and a hash of their contents, so that a new build gets a
 # new cache and the old one is dropped.
-# Every ES module of the page is listed: a missing one breaks the offline page.
-files=(www/index.html www/app.js www/state.js www/calc.js www/inputs.js www/run.js www/profile-editor.js
-  www/charts.js www/assessment.js www/custom-track.js www/storage.js www/exports.js www/util.js
-  www/style.css www/fit-worker.js www/wheelrail-calculator.js
-  www/embed-example.html pkg/wheelrail.js pkg/wheelrail_bg.wasm pkg-worker/wheelrail.js
-  pkg-worker/wheelrail_bg.wasm data/fits/*.json data/welds/*.csv)
-for f in www/*.js; do
-  [[ $f == www/sw.js || " ${files[*]} " == *" $f "* ]] && continue
-  echo "[build-wasm] $f is not in the service worker's precache list (files=(...) here)" >&2
-  exit 1
-done
+# Every ES module of the page is listed (all of www/ but the worker itself).
+files=(www/*.html www/*.css)
+for f in www/*.js; do [[ $f == www/sw.js ]] || files+=("$f"); done
+files+=(pkg/wheelrail.js pkg/wheelrail_bg.wasm pkg-worker/wheelrail.js pkg-worker/wheelrail_bg.wasm
+  data/fits/*.json data/welds/*.csv)
 id=$(cat "${files[@]}" | sha256sum | cut -c1-12)
 {
   echo "// Written by scripts/build-wasm.sh: the service worker's build id and precache list."

@@ -528,6 +528,13 @@ impl Outcome {
         to_js(&self.view.outcome.assessment)
     }
 
+    /// Where the answer may not hold: `[{ code, message }]` (see
+    /// [`crate::scenario::Warning`]); empty for the documented default.
+    #[wasm_bindgen(getter)]
+    pub fn warnings(&self) -> Result<JsValue, JsValue> {
+        to_js(&self.view.outcome.warnings)
+    }
+
     /// The series as the CSV every front end writes (the scenario in its
     /// comment lines).
     #[wasm_bindgen(js_name = seriesCsv)]

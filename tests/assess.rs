@@ -350,7 +350,13 @@ fn gradient_limit_table_hits_the_published_points_and_is_monotone() {
 #[test]
 fn band_selection_by_speed() {
     let b = ToleranceBands::shipped().unwrap();
-    assert!(b.source.contains("issue #8") && !b.source.to_lowercase().contains("en 1"));
+    // Labelled as example values, not claimed from a standard.
+    assert!(
+        b.source.contains("example acceptance values"),
+        "{}",
+        b.source
+    );
+    assert!(!b.source.to_lowercase().contains("issue"), "{}", b.source);
     let low = b.band_for(159.0).unwrap();
     assert_eq!((low.dip_low_min_mm, low.peak_high_max_mm), (-0.2, 0.3));
     let high = b.band_for(160.0).unwrap();

@@ -5,7 +5,9 @@
 use approx::assert_relative_eq;
 use wheelrail::coefficients::CoefficientSet;
 use wheelrail::irregularity::{ContactFilter, CsvOptions, MeasuredProfile, parse_profile_csv};
-use wheelrail::scenario::{BaySweep, BaySweepOptions, Scenario, ScenarioError, WeldInput};
+use wheelrail::scenario::{
+    BaySweep, BaySweepOptions, Scenario, ScenarioError, TrackFacts, WeldInput,
+};
 use wheelrail::simulate::moving::{MovingTrack, TrackForm};
 
 /// The scenario's bay sweep of weld `p` at `speed_kmh` under `filter`.
@@ -22,13 +24,19 @@ fn bay_sweep(
         contact_filter: filter,
         ..Scenario::default()
     };
-    wheelrail::scenario::bay_sweep(t, &s, o)
+    wheelrail::scenario::bay_sweep(t, &facts(), &s, o)
+}
+
+fn set() -> CoefficientSet {
+    CoefficientSet::from_json(include_str!("../data/fits/correa2012-table1.json")).unwrap()
 }
 
 fn track() -> MovingTrack {
-    let set =
-        CoefficientSet::from_json(include_str!("../data/fits/correa2012-table1.json")).unwrap();
-    MovingTrack::new(&set.track_fit(), TrackForm::default()).unwrap()
+    MovingTrack::new(&set().track_fit(), TrackForm::default()).unwrap()
+}
+
+fn facts() -> TrackFacts {
+    TrackFacts::of(&set())
 }
 
 fn fails_weld() -> MeasuredProfile {
@@ -192,7 +200,12 @@ fn bad_options_name_the_field() {
     .unwrap_err();
     assert_eq!(e.to_string(), "run-in 1 bays: must be at least 2");
     // A scenario without a weld has nothing to sweep.
-    let e = wheelrail::scenario::bay_sweep(&t, &Scenario::default(), &BaySweepOptions::default())
-        .unwrap_err();
+    let e = wheelrail::scenario::bay_sweep(
+        &t,
+        &facts(),
+        &Scenario::default(),
+        &BaySweepOptions::default(),
+    )
+    .unwrap_err();
     assert_eq!(e.field(), "weld");
 }

@@ -42,7 +42,10 @@ fn the_reference_finder_finds_what_it_should() {
     assert!(internal_reference("as quoted in wheelrail issue #8 (not").is_some());
     assert!(internal_reference("see Issue 12").is_some());
     assert!(internal_reference("an issue with the fit").is_none());
-    assert!(internal_reference("tissue #3").is_some(), "a false alarm is fine");
+    assert!(
+        internal_reference("tissue #3").is_some(),
+        "a false alarm is fine"
+    );
 }
 
 #[test]
@@ -69,7 +72,7 @@ fn the_reports_cite_no_internal_references() {
     // criteria's sources, as written for the shipped welds.
     let set = wheelrail::fixtures::shipped_set("correa2012-table1");
     let track = MovingTrack::new(&set.track_fit(), TrackForm::default()).unwrap();
-    let options = BatchOptions::new("correa2012-table1", 120.0, Criteria::shipped().unwrap());
+    let options = BatchOptions::new(&set, 120.0, Criteria::shipped().unwrap());
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/welds");
     let files = batch::find_profiles(&dir).unwrap();
     let rows = batch::run(&track, &files, &options, &|_, _| {});
@@ -94,7 +97,11 @@ fn the_reports_cite_no_internal_references() {
         assert_eq!(internal_reference(&text), None, "{what}");
     }
     // The gradient limits name their publication.
-    assert!(c.gradient_limits.source.contains("Steenbergen and C. Esveld"));
+    assert!(
+        c.gradient_limits
+            .source
+            .contains("Steenbergen and C. Esveld")
+    );
     assert!(c.gradient_limits.source.contains("Proc. IMechE Part F"));
     assert!(c.bands.source.starts_with("example acceptance values"));
 }

@@ -888,6 +888,7 @@ fn bay_sweep_matches_the_core() {
     let track = MovingTrack::new(&set_.track_fit(), TrackForm::default()).unwrap();
     let core = wheelrail::scenario::bay_sweep(
         &track,
+        &wheelrail::scenario::TrackFacts::of(&set_),
         &Scenario {
             weld: Some(WeldInput::inline(&weld_profile())),
             ..Scenario::default()

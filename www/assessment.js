@@ -5,6 +5,7 @@
 import { $, el, fmt, bump } from './util.js';
 import { state, set, subscribe } from './state.js';
 import { version, shippedCriteria } from './calc.js';
+import { showBayWarnings } from './warnings.js';
 
 /** Delay of the bay sweep after a run, ms: it runs once the edits settle. */
 const BAY_DELAY_MS = 250;
@@ -92,6 +93,7 @@ export function scheduleBaySweep(scenario) {
         `${fmt(b.worst_fraction, 2)} of the bay`);
       $('as-bay').title = `9 positions at ${fmt(b.speed_kmh, 0)} km/h in ${fmt(ms, 0)} ms: ` +
         b.max_force_kn.map((f, k) => `${fmt(b.fractions[k], 2)}: ${fmt(f, 1)} kN`).join(', ');
+      showBayWarnings(b.warnings);
       set({ lastBay: { ...b, ms } });
       bump('bays');
     } catch (err) {

@@ -182,7 +182,7 @@ class TrackCalculator {
 
 }
 
-/** One run's output: the series (plain copies), the summary, the force and displacement charts. */
+/** One run's output: the series (plain copies), the summary, the warnings, the force and displacement charts. */
 class RunOutput {
   #out;
 
@@ -194,6 +194,7 @@ class RunOutput {
     };
     this.summary = out.summary;
     this.assessment = out.assessment;
+    this.warnings = out.warnings;
   }
 
   /** The series as the CSV every front end writes (the core's column order, the scenario in its comments). */

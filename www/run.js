@@ -7,6 +7,7 @@ import { clearErrors, readScenario, report, showPositionHint } from './inputs.js
 import { charts, drawProfile, drawRun, fillSeriesTable } from './charts.js';
 import { scheduleBaySweep, showAssessment } from './assessment.js';
 import { save } from './storage.js';
+import { showRunWarnings } from './warnings.js';
 
 /** Debounce of a full re-simulation after an input change, ms. */
 const DEBOUNCE_MS = 40;
@@ -78,6 +79,7 @@ export function render() {
     drawRun(out);
     const summary = out.summary;
     showSummary(summary);
+    showRunWarnings(out.warnings);
     showAssessment(summary);
     scheduleBaySweep(scenario);
   } catch (err) {

@@ -12,9 +12,12 @@ use super::{
     Assessment, Criteria, GeometryOptions, GradientLimits, ToleranceBands, assess_geometry,
     rolling_circle,
 };
+use crate::coefficients::CoefficientSet;
 use crate::irregularity::{CsvOptions, MeasuredProfile, SignConvention, parse_profile_csv};
 use crate::plot::{self, Line, LineChart};
-use crate::scenario::{BaySweep, BaySweepOptions, Scenario, ScenarioError, WeldInput, bay_sweep};
+use crate::scenario::{
+    BaySweep, BaySweepOptions, Scenario, ScenarioError, TrackFacts, WeldInput, bay_sweep,
+};
 use crate::simulate::moving::MovingTrack;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -30,6 +33,9 @@ pub const PROFILE_EXTENSIONS: &[&str] = &["csv", "txt", "dat"];
 pub struct BatchOptions {
     /// Track id, for the report.
     pub track_id: String,
+    /// What the validity warnings need to know of the track (its fitted
+    /// band, spacing, damping).
+    pub track_facts: TrackFacts,
     /// The case each weld is run in: the line speed (which also selects the
     /// band and the gradient limit), the vehicle and the contact filter.
     /// Its weld is replaced by each file's profile.
@@ -45,12 +51,15 @@ pub struct BatchOptions {
 }
 
 impl BatchOptions {
-    /// The defaults at `speed_kmh` on track `track_id` against `criteria`:
-    /// CSV in mm with dip positive, straightedge centred on the profile, the
-    /// scenario's default vehicle and 25 mm filter, 9 bay positions.
-    pub fn new(track_id: &str, speed_kmh: f64, criteria: Criteria) -> Self {
+    /// The defaults at `speed_kmh` on the track of coefficient set `set`
+    /// against `criteria`: CSV in mm with dip positive, straightedge centred
+    /// on the profile, the scenario's default vehicle and 25 mm filter, 9
+    /// bay positions.
+    pub fn new(set: &CoefficientSet, speed_kmh: f64, criteria: Criteria) -> Self {
+        let track_id = set.track.id.as_str();
         Self {
             track_id: track_id.to_string(),
+            track_facts: TrackFacts::of(set),
             scenario: Scenario {
                 track: track_id.to_string(),
                 speed_kmh,
@@ -289,8 +298,8 @@ pub fn assess_profile(
         weld: Some(WeldInput::inline(&profile)),
         ..options.scenario.clone()
     };
-    let sweep =
-        bay_sweep(track, &scenario, &options.sweep).map_err(|e: ScenarioError| e.to_string())?;
+    let sweep = bay_sweep(track, &options.track_facts, &scenario, &options.sweep)
+        .map_err(|e: ScenarioError| e.to_string())?;
     Ok(WeldFigures {
         profile,
         assessment,
@@ -359,6 +368,7 @@ pub const CSV_COLUMNS: &[&str] = &[
     "dynamic_increment",
     "min_force_kn",
     "contact_loss",
+    "warnings",
     "error",
 ];
 
@@ -402,6 +412,11 @@ pub fn write_csv<W: Write>(rows: &[WeldRow], out: W) -> Result<(), csv::Error> {
                     num(s.dynamic_increment),
                     num(s.min_force_kn),
                     s.contact_loss.to_string(),
+                    s.warnings
+                        .iter()
+                        .map(|w| format!("{}: {}", w.code.name(), w.message))
+                        .collect::<Vec<_>>()
+                        .join(" | "),
                     String::new(),
                 ]
             }
@@ -502,7 +517,7 @@ const CSS: &str = "body{font:14px/1.4 sans-serif;margin:2em;color:#222}\
 table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}\
 th{background:#f4f4f4}td.l,th.l{text-align:left}.fail{color:#b00;font-weight:bold}.pass{color:#070}\
 .weld{border-top:1px solid #ccc;margin-top:1.5em;padding-top:.5em;page-break-inside:avoid}\
-.weld svg{display:block}code{background:#f4f4f4;padding:0 3px}";
+.weld svg{display:block}code{background:#f4f4f4;padding:0 3px}.warn{color:#7a4d00}";
 
 /// The HTML report: one self-contained file (inline CSS and SVG, no
 /// scripts, no external resources) with the inputs, the criteria and their
@@ -618,6 +633,17 @@ Worst force over the bay {wf:.1} kN at {wp:.3}·L (dynamic increment {di:.3}{los
             di = s.dynamic_increment,
             loss = if s.contact_loss { ", contact lost" } else { "" },
         ));
+        if !s.warnings.is_empty() {
+            h.push_str("<ul class=\"warn\">");
+            for w in &s.warnings {
+                h.push_str(&format!(
+                    "<li><b>Warning</b> ({}): {}</li>",
+                    escape(w.code.name()),
+                    escape(&w.message)
+                ));
+            }
+            h.push_str("</ul>");
+        }
         match weld_svg(f) {
             Ok(svg) => h.push_str(&svg),
             Err(e) => h.push_str(&format!("<p>(no chart: {})</p>", escape(&e))),

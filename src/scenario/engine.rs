@@ -166,6 +166,12 @@ impl Scenario {
         })
     }
 
+    /// The core's run of this scenario on a track of sleeper spacing
+    /// `bay_m` (SI units, the layout of the module docs), checked.
+    pub fn to_run(&self, bay_m: f64) -> Result<Run, ScenarioError> {
+        Ok(self.prepare(bay_m)?.run)
+    }
+
     /// The geometry options of the assessment under this scenario's filter.
     fn geometry_options(&self) -> GeometryOptions {
         let d = GeometryOptions::default();
@@ -337,7 +343,7 @@ impl Calculator {
             labels[2].as_str(),
             labels[3].as_str(),
         ];
-        outcome(s, result, prepared, labels)
+        outcome(s, result, prepared, labels, TrackFacts::of(&self.set))
     }
 
     /// Largest contact force (kN) at each speed of `speeds_kmh`, the rest
@@ -407,13 +413,20 @@ impl Calculator {
             positions,
             ..Default::default()
         };
+        let facts = TrackFacts::of(&self.set);
         let track = self.track(s.track_path)?;
-        super::bay_sweep(track, s, &options)
+        super::bay_sweep(track, &facts, s, &options)
     }
 }
 
 /// The outcome of a run (fast or reference) in interface units.
-fn outcome(s: &Scenario, result: &SimResult, prepared: &Prepared, labels: [&str; 4]) -> Outcome {
+fn outcome(
+    s: &Scenario,
+    result: &SimResult,
+    prepared: &Prepared,
+    labels: [&str; 4],
+    facts: TrackFacts,
+) -> Outcome {
     let series = &result.series;
     let irregularity_raw_mm = match &prepared.weld {
         Some((p, deepest_mm)) => {
@@ -433,8 +446,23 @@ fn outcome(s: &Scenario, result: &SimResult, prepared: &Prepared, labels: [&str;
             reason: e.to_string(),
         },
     });
+    let summary = Summary::new(
+        &result.summary,
+        labels,
+        s.speed_kmh,
+        prepared.bay_m,
+        prepared.placed,
+    );
+    let weld = prepared.weld.as_ref().map(|(profile, _)| {
+        let depth_mm = series
+            .irregularity_mm()
+            .iter()
+            .fold(0.0_f64, |a, r| a.max(r.abs()));
+        super::warning::WeldFacts::new(profile, depth_mm)
+    });
+    let warnings = super::warning::warnings(s, facts, weld, Some(&summary));
     Outcome {
-        summary: Summary::new(result, labels, s.speed_kmh, prepared.bay_m, prepared.placed),
+        summary,
         series: Series {
             x_m: series.x_m.clone(),
             t_s: series.t_s.clone(),
@@ -445,6 +473,7 @@ fn outcome(s: &Scenario, result: &SimResult, prepared: &Prepared, labels: [&str;
             irregularity_raw_mm,
         },
         assessment,
+        warnings,
     }
 }
 
@@ -480,6 +509,7 @@ pub fn run_reference(
         &result,
         &prepared,
         [&labels[0], &labels[1], &labels[2], &labels[3]],
+        TrackFacts::of(set),
     ))
 }
 

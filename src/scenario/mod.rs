@@ -53,11 +53,13 @@ pub mod legacy;
 mod outcome;
 mod sweep;
 pub mod view;
+pub mod warning;
 
 pub use engine::{Calculator, fit_custom_track, run_reference};
 pub use error::ScenarioError;
 pub use outcome::{AssessmentOutcome, ContactLossOut, Outcome, SERIES_COLUMNS, Series, Summary};
 pub use sweep::{BaySweep, BaySweepOptions, DEFAULT_BAY_POSITIONS, MIN_BAY_POSITIONS, bay_sweep};
+pub use warning::{TrackFacts, Warning, WarningCode};
 
 use crate::assess::{Criteria, CriteriaDocument};
 use crate::coefficients::SHIPPED_SETS;

@@ -2,7 +2,7 @@
 //! names for the CLI's JSON, the wasm API and the series CSV.
 
 use crate::assess::Assessment;
-use crate::simulate::moving::{SimResult, SimStatus, m_to_mm, n_to_kn};
+use crate::simulate::moving::{SimStatus, Summary as CoreSummary, m_to_mm, n_to_kn};
 use serde::{Deserialize, Serialize};
 
 /// A contact loss, in interface units.
@@ -76,13 +76,12 @@ pub(crate) struct Placed {
 
 impl Summary {
     pub(crate) fn new(
-        r: &SimResult,
+        s: &CoreSummary,
         labels: [&str; 4],
         speed_kmh: f64,
         sleeper_spacing_m: f64,
         placed: Placed,
     ) -> Self {
-        let s = &r.summary;
         let [track, set, path, model] = labels;
         Self {
             track: track.into(),
@@ -249,6 +248,8 @@ pub struct Outcome {
     pub series: Series,
     /// The weld's geometry assessment (`null`: no weld).
     pub assessment: Option<AssessmentOutcome>,
+    /// Where the answer may not hold (none for the documented default).
+    pub warnings: Vec<super::Warning>,
 }
 
 impl Outcome {

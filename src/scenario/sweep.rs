@@ -63,6 +63,8 @@ pub struct BaySweep {
     pub contact_loss: bool,
     /// Integrator steps over all runs.
     pub steps: u64,
+    /// Where the answer may not hold, over all runs (each code once).
+    pub warnings: Vec<super::Warning>,
 }
 
 const POSITIONS: Field = Field::new("positions", "bay positions", "");
@@ -81,6 +83,7 @@ const AFTER: Field = Field::new("after_weld_m", "run after the weld", "m");
 /// one.
 pub fn bay_sweep(
     track: &MovingTrack,
+    facts: &super::TrackFacts,
     scenario: &Scenario,
     options: &BaySweepOptions,
 ) -> Result<BaySweep, ScenarioError> {
@@ -142,6 +145,18 @@ pub fn bay_sweep(
     let mut max_force_kn = Vec::with_capacity(n);
     let (mut min_force_n, mut contact_loss, mut steps) = (f64::INFINITY, false, 0u64);
     let mut static_n = prepared.run.vehicle.wheel_load_n;
+    let mut warnings = Vec::new();
+    // The weld's depth as the wheel sees it (for the rolling circle's
+    // shortest wavelength).
+    let rail = Irregularity::Weld(weld.clone())
+        .prepare()
+        .map_err(|source| ScenarioError::Profile {
+            field: "weld".into(),
+            source,
+        })?;
+    let weld_depth_mm = (0..=((trail - lead) * 1e3) as usize)
+        .map(|k| rail.r_m(lead + k as f64 * 1e-3).abs() * 1e3)
+        .fold(0.0, f64::max);
     for &f in &fractions {
         weld.placement =
             Placement::new(l, 0.0, bay, f).map_err(|source| ScenarioError::Profile {
@@ -157,6 +172,25 @@ pub fn bay_sweep(
             ..prepared.run.clone()
         };
         let r = track.simulate(&run).map_err(sim_error)?.summary;
+        let placed = super::outcome::Placed {
+            weld_anchor_m: Some(anchor),
+            flat_first_contact_m: None,
+        };
+        let labels = ["", "", s.track_path.name(), "fast"];
+        let sum = super::Summary::new(&r, labels, s.speed_kmh, l, placed);
+        let depth = Some(super::warning::WeldFacts::new(&weld.profile, weld_depth_mm));
+        let at = Scenario {
+            weld: Some(WeldInput {
+                position_fraction_of_bay: Some(f),
+                ..weld_input.clone()
+            }),
+            ..s.clone()
+        };
+        for w in super::warning::warnings(&at, *facts, depth, Some(&sum)) {
+            if !warnings.iter().any(|x: &super::Warning| x.code == w.code) {
+                warnings.push(w);
+            }
+        }
         max_force_kn.push(n_to_kn(r.max_force_n));
         min_force_n = min_force_n.min(r.min_force_n);
         contact_loss |= !r.contact_losses.is_empty();
@@ -181,5 +215,6 @@ pub fn bay_sweep(
         min_force_kn: n_to_kn(min_force_n),
         contact_loss,
         steps,
+        warnings,
     })
 }

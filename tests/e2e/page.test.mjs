@@ -218,6 +218,24 @@ test('changing the speed re-simulates: summary and force plot change', async () 
   assert.deepEqual(problems, []);
 });
 
+test('validity warnings: none by default; a speed beyond the fit and the checked range is flagged beside the figures', async () => {
+  assert.equal(await page.evaluate(() => document.body.dataset.warnings), '');
+  assert.ok(await page.locator('#warnings').isHidden());
+  const n = await runs();
+  await page.fill('#speed_kmh', '400');
+  await waitForRun(n, 'speed 400 km/h');
+  const codes = (await page.evaluate(() => document.body.dataset.warnings)).split(' ');
+  assert.ok(codes.includes('excitation_beyond_fit') && codes.includes('speed_outside_checked_range'), codes.join(' '));
+  const items = await page.locator('#warnings li').allTextContents();
+  assert.ok(items.some((t) => /^Warning: At 400 km\/h the weld profile, seen through its 25 mm moving average, .* 2682 Hz, beyond the 2500 Hz/.test(t)), items.join('\n'));
+  await page.screenshot({ path: join(shots, 'page-warnings.png'), fullPage: true });
+  const m = await runs();
+  await page.fill('#speed_kmh', '80');
+  await waitForRun(m, 'speed back to 80 km/h');
+  assert.ok(await page.locator('#warnings').isHidden());
+  assert.deepEqual(problems, []);
+});
+
 test('dragging the deepest profile point deepens the dip; undo and redo', async () => {
   // Let the last run's bay sweep finish first: the test measures the chart's
   // position and mapping once, then drags.

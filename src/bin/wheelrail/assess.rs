@@ -124,7 +124,7 @@ pub fn run(a: &AssessArgs) -> Result<u8, String> {
         UnitArg::M => LengthUnit::Metres,
     };
     let criteria = batch::load_criteria(a.band.as_deref(), a.gradient_limits.as_deref())?;
-    let mut o = batch::BatchOptions::new(&set.track.id, a.speed_kmh, criteria);
+    let mut o = batch::BatchOptions::new(&set, a.speed_kmh, criteria);
     o.csv.x_unit = unit(a.x_unit);
     o.csv.r_unit = unit(a.r_unit);
     if a.height_up {

@@ -309,6 +309,7 @@ pub fn outcome(set: &CoefficientSet, s: &Scenario) -> Result<Outcome, String> {
     .map_err(|e| e.to_string())
 }
 
+/// A warning's stable code, as in the JSON.
 /// Runs the subcommand.
 pub fn run(a: &SimulateArgs) -> Result<(), String> {
     let s = scenario(a)?;
@@ -332,6 +333,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
         let v = serde_json::json!({
             "summary": sum,
             "assessment": out.assessment,
+            "warnings": out.warnings,
             "wall_time_ms": ms,
         });
         println!("{v}");
@@ -369,6 +371,9 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
                     println!("weld geometry not assessed: {reason}")
                 }
             }
+        }
+        for w in &out.warnings {
+            println!("warning ({}): {}", w.code.name(), w.message);
         }
     }
     Ok(())

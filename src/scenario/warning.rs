@@ -1,0 +1,328 @@
+//! Where the answer does not hold: validity warnings of a run, as typed
+//! values with a stable code and a sentence a user understands. They come
+//! with every [`Outcome`](super::Outcome) and bay sweep; the documented
+//! default case gives none.
+
+use super::Scenario;
+use super::outcome::Summary;
+use crate::irregularity::{ContactFilter, DEFAULT_WHEEL_RADIUS_MM};
+use serde::{Deserialize, Serialize};
+
+/// The speeds at which the fast model was checked against the FE reference
+/// (`docs/accuracy.md`, `wheelrail validate`), km/h.
+pub const CHECKED_SPEEDS_KMH: [f64; 3] = [36.0, 100.0, 180.0];
+
+/// A contact loss longer than this is a long flight, mm.
+pub const LONG_FLIGHT_MM: f64 = 100.0;
+
+/// The highest sleeper-passing harmonic a run must resolve inside the fit's
+/// band (the sleeper-passing excitation is smooth; its harmonics above the
+/// tenth carry little).
+pub const SLEEPER_HARMONICS: f64 = 10.0;
+
+/// The moving average's gain falls to one half at λ = L·π/1.8955 = 1.657 L:
+/// the shortest wavelength it passes (sin z / z = 1/2 at z = 1.8955).
+pub const MOVING_AVERAGE_HALF_GAIN: f64 = std::f64::consts::PI / 1.895_494_267_033_981;
+
+/// On a hysteretic track, a run with a dynamic increment above this (%) or
+/// a loss of contact is an impact, whose peak depends on how the fit treats
+/// the receptance's low frequencies.
+pub const HYSTERETIC_IMPACT_PERCENT: f64 = 30.0;
+
+/// What a warning is about; stable, for programs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WarningCode {
+    /// The profile, a flat or the sleeper passing excite frequencies above
+    /// the band the track's receptance was fitted over.
+    ExcitationBeyondFit,
+    /// A flat deeper than its length allows on the wheel's radius.
+    FlatTooDeep,
+    /// A speed outside the range the fast model was checked at.
+    SpeedOutsideCheckedRange,
+    /// The wheel left the rail over a long stretch.
+    LongContactLoss,
+    /// The integrator stopped at its limit before the end of the run.
+    IntegratorLimit,
+    /// A hysteretic track in the time domain, on an impact.
+    HystereticTrack,
+}
+
+impl WarningCode {
+    /// The code as it is written in JSON and CSV (`excitation_beyond_fit`).
+    pub fn name(self) -> &'static str {
+        match self {
+            WarningCode::ExcitationBeyondFit => "excitation_beyond_fit",
+            WarningCode::FlatTooDeep => "flat_too_deep",
+            WarningCode::SpeedOutsideCheckedRange => "speed_outside_checked_range",
+            WarningCode::LongContactLoss => "long_contact_loss",
+            WarningCode::IntegratorLimit => "integrator_limit",
+            WarningCode::HystereticTrack => "hysteretic_track",
+        }
+    }
+}
+
+/// One validity warning.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Warning {
+    /// What it is about.
+    pub code: WarningCode,
+    /// What it means, in a sentence.
+    pub message: String,
+}
+
+impl Warning {
+    fn new(code: WarningCode, message: String) -> Self {
+        Self { code, message }
+    }
+}
+
+/// What the warnings need to know of the track.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TrackFacts {
+    /// Top of the fitted band, Hz.
+    pub f_max_hz: f64,
+    /// Sleeper spacing, m.
+    pub bay_m: f64,
+    /// Whether the damping is causal (viscous), not hysteretic.
+    pub causal: bool,
+}
+
+impl TrackFacts {
+    /// The facts of coefficient set `set`.
+    pub fn of(set: &crate::coefficients::CoefficientSet) -> Self {
+        Self {
+            f_max_hz: set.band_hz[1],
+            bay_m: set.track.sleeper_spacing_m,
+            causal: set.track.is_causal(),
+        }
+    }
+}
+
+/// What the warnings need to know of the weld's profile.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WeldFacts {
+    /// Depth of the dip as the wheel sees it (largest |r| after the contact
+    /// filter), mm: the rolling circle's shortest wavelength depends on it.
+    pub depth_mm: f64,
+    /// Smallest spacing of the measured samples, mm.
+    pub min_spacing_mm: f64,
+}
+
+impl WeldFacts {
+    /// The facts of `profile` (as measured), seen `depth_mm` deep.
+    pub fn new(profile: &crate::irregularity::MeasuredProfile, depth_mm: f64) -> Self {
+        let min_spacing_mm = profile
+            .x_mm()
+            .windows(2)
+            .map(|p| p[1] - p[0])
+            .fold(f64::INFINITY, f64::min);
+        Self {
+            depth_mm,
+            min_spacing_mm,
+        }
+    }
+}
+
+fn km_h(v: f64) -> String {
+    super::view::short_num(v)
+}
+
+/// The warnings of scenario `s` on a track with `track`'s facts; `summary`
+/// is the run's (None before a run: only the input warnings); `weld` the
+/// facts of the weld's profile (None: none known yet, or no weld).
+pub fn warnings(
+    s: &Scenario,
+    track: TrackFacts,
+    weld: Option<WeldFacts>,
+    summary: Option<&Summary>,
+) -> Vec<Warning> {
+    let mut out = Vec::new();
+    let v_m_s = s.speed_kmh / 3.6;
+    let f_max = track.f_max_hz;
+    // 1. What the weld's profile excites.
+    if let (Some(_), Some(w)) = (&s.weld, weld) {
+        let (lambda_mm, what) = match s.contact_filter.effective() {
+            ContactFilter::MovingAverage { length_mm } => (
+                MOVING_AVERAGE_HALF_GAIN * length_mm,
+                format!("seen through its {} mm moving average", km_h(length_mm)),
+            ),
+            ContactFilter::RollingCircle { radius_mm } => {
+                // A wheel of radius R follows a sinusoid of amplitude a and
+                // wavelength λ while its curvature a(2π/λ)² stays below 1/R.
+                let a = 0.5 * w.depth_mm.abs();
+                (
+                    2.0 * std::f64::consts::PI * (a * radius_mm).sqrt(),
+                    format!(
+                        "seen through the rolling circle of R = {} mm",
+                        km_h(radius_mm)
+                    ),
+                )
+            }
+            ContactFilter::None => (
+                2.0 * w.min_spacing_mm,
+                format!("unfiltered, sampled every {} mm", km_h(w.min_spacing_mm)),
+            ),
+        };
+        if lambda_mm > 0.0 && lambda_mm.is_finite() {
+            let f = v_m_s / (lambda_mm * 1e-3);
+            if f > f_max {
+                out.push(Warning::new(
+                    WarningCode::ExcitationBeyondFit,
+                    format!(
+                        "At {} km/h the weld profile, {what}, holds wavelengths down to \
+                         {:.0} mm, which excite up to {:.0} Hz, beyond the {:.0} Hz to which the \
+                         track's receptance was fitted: the model does not know the track there, \
+                         and the force it gives may be too low.",
+                        km_h(s.speed_kmh),
+                        lambda_mm,
+                        f,
+                        f_max
+                    ),
+                ));
+            }
+        }
+    }
+    // A flat's main lobe: wavelengths down to l/2 (Eq. 8's raised cosine).
+    if let Some(fl) = &s.flat {
+        let f = v_m_s / (0.5 * fl.length_mm * 1e-3);
+        if f > f_max {
+            out.push(Warning::new(
+                WarningCode::ExcitationBeyondFit,
+                format!(
+                    "At {} km/h a flat {} mm long excites up to {:.0} Hz (wavelengths down to \
+                     half its length), beyond the {:.0} Hz to which the track's receptance was \
+                     fitted: the impact it gives is not reliable.",
+                    km_h(s.speed_kmh),
+                    km_h(fl.length_mm),
+                    f,
+                    f_max
+                ),
+            ));
+        }
+    }
+    let sleeper_hz = v_m_s / track.bay_m;
+    if SLEEPER_HARMONICS * sleeper_hz > f_max {
+        out.push(Warning::new(
+            WarningCode::ExcitationBeyondFit,
+            format!(
+                "At {} km/h the wheel passes {:.0} sleepers a second: the sleeper-passing \
+                 excitation's harmonics reach beyond the {:.0} Hz to which the track's receptance \
+                 was fitted.",
+                km_h(s.speed_kmh),
+                sleeper_hz,
+                f_max
+            ),
+        ));
+    }
+    // 2. A flat no wheel can have.
+    if let Some(fl) = &s.flat {
+        let (r, assumed) = match fl.wheel_radius_mm {
+            Some(r) => (r, String::new()),
+            None => (
+                DEFAULT_WHEEL_RADIUS_MM,
+                format!(
+                    " (assumed: {} mm, a 920 mm wheel; give the flat's wheel radius)",
+                    km_h(DEFAULT_WHEEL_RADIUS_MM)
+                ),
+            ),
+        };
+        let d_max = fl.length_mm * fl.length_mm / (16.0 * r);
+        if fl.depth_mm > d_max {
+            out.push(Warning::new(
+                WarningCode::FlatTooDeep,
+                format!(
+                    "A flat {} mm long on a wheel of radius {} mm{assumed} is l²/(16R) = {} mm \
+                     deep once rounded (the depth Eq. 8's flat takes for its length): a flat {} mm \
+                     deep is deeper than this wheel's geometry gives, and the impact computed for \
+                     it is not one a real wheel would make.",
+                    km_h(fl.length_mm),
+                    km_h(r),
+                    short3(d_max),
+                    km_h(fl.depth_mm)
+                ),
+            ));
+        }
+    }
+    // 3. Outside the checked speeds.
+    let (lo, hi) = (CHECKED_SPEEDS_KMH[0], CHECKED_SPEEDS_KMH[2]);
+    if !(lo..=hi).contains(&s.speed_kmh) {
+        out.push(Warning::new(
+            WarningCode::SpeedOutsideCheckedRange,
+            format!(
+                "{} km/h is outside {}–{} km/h, the speeds at which the fast model was checked \
+                 against the full finite-element model (docs/accuracy.md): verify this case with \
+                 the finite-element model.",
+                km_h(s.speed_kmh),
+                km_h(lo),
+                km_h(hi)
+            ),
+        ));
+    }
+    let Some(sum) = summary else {
+        return out;
+    };
+    // 4. A long flight.
+    let longest = sum
+        .contact_losses
+        .iter()
+        .map(|l| l.length_mm.unwrap_or(f64::INFINITY))
+        .fold(0.0, f64::max);
+    if longest > LONG_FLIGHT_MM {
+        let at = sum
+            .contact_losses
+            .iter()
+            .find(|l| l.length_mm.unwrap_or(f64::INFINITY) == longest)
+            .map_or(0.0, |l| l.start_x_m);
+        out.push(Warning::new(
+            WarningCode::LongContactLoss,
+            if longest.is_finite() {
+                format!(
+                    "The wheel left the rail over {longest:.0} mm from x = {at:.2} m: the model's \
+                     wheel is a mass on a Hertzian spring, and over such a flight the suspension \
+                     and the axle's other wheel, which it leaves out, steer the wheel."
+                )
+            } else {
+                format!(
+                    "The wheel left the rail at x = {at:.2} m and had not landed at the end of the \
+                     run: roll further, and read the figures as those of a wheel in flight."
+                )
+            },
+        ));
+    }
+    // 5. The integrator's limit.
+    if !sum.completed {
+        out.push(Warning::new(
+            WarningCode::IntegratorLimit,
+            format!(
+                "The integrator stopped at its step limit after {} steps, before the end of the \
+                 run: the figures cover only the stretch it reached.",
+                sum.steps
+            ),
+        ));
+    }
+    // 6. A hysteretic track on an impact.
+    let impact = sum.contact_lost || sum.dynamic_increment_percent > HYSTERETIC_IMPACT_PERCENT;
+    if !track.causal && impact {
+        out.push(Warning::new(
+            WarningCode::HystereticTrack,
+            format!(
+                "This track's damping is hysteretic (a loss factor), which no time-domain model \
+                 follows exactly: its fit matches the receptance from 0 Hz up, but how it treats \
+                 the lowest frequencies moves an impact like this one ({:+.0} % over the static \
+                 load) by up to 10 % between fits of the same track.",
+                sum.dynamic_increment_percent
+            ),
+        ));
+    }
+    out
+}
+
+/// `0.014`, `1.36`, `3.06` (three significant digits).
+fn short3(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let digits = (2 - x.abs().log10().floor() as i32).max(0) as usize;
+    format!("{x:.digits$}")
+}
