@@ -155,7 +155,7 @@ pub fn draw_hertz_chart<DB: DrawingBackend>(
     }
     // CSS px → device px, for margins and strokes (integers in plotters) and fonts.
     let px = |css: f64| (css * pr).round().max(1.0) as u32;
-    let font = |css: f64| ("sans-serif", css * pr);
+    let font = |css: f64| (FontFamily::SansSerif, css * pr);
 
     let x_max = curve.delta_mm.iter().copied().fold(0.0, f64::max);
     let y_max = curve.force_kn.iter().copied().fold(0.0, f64::max);
@@ -409,7 +409,7 @@ pub fn draw_line_chart<DB: DrawingBackend>(
         });
     }
     let px = |css: f64| (css * pr).round().max(1.0) as u32;
-    let font = |css: f64| ("sans-serif", css * pr);
+    let font = |css: f64| (FontFamily::SansSerif, css * pr);
     let sign = if chart.y_down { -1.0 } else { 1.0 };
 
     let marker_parts = chart.markers.iter().flat_map(|m| [("markers", m.x)]);
@@ -824,7 +824,7 @@ pub fn draw_receptance_chart<DB: DrawingBackend>(
         return Err(PlotError::InvalidRange { lo: f_lo, hi: f_hi });
     }
     let px = |css: f64| (css * pr).round().max(1.0) as u32;
-    let font = |css: f64| ("sans-serif", css * pr);
+    let font = |css: f64| (FontFamily::SansSerif, css * pr);
     let root = backend.into_drawing_area();
     root.fill(&WHITE).map_err(draw_err)?;
     let mut ctx = ChartBuilder::on(&root)

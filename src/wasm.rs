@@ -528,6 +528,15 @@ impl Outcome {
         to_js(&self.view.outcome.assessment)
     }
 
+    /// The P2 force of Jenkins et al. (1974) beside the run's force split
+    /// (`{ status: "computed", p2_kn, …, inputs_text, split_text }` or
+    /// `{ status: "not_computed", field, reason }`), or `null` with no weld
+    /// and no dip angle given.
+    #[wasm_bindgen(getter)]
+    pub fn p2(&self) -> Result<JsValue, JsValue> {
+        to_js(&self.view.outcome.p2)
+    }
+
     /// Where the answer may not hold: `[{ code, message }]` (see
     /// [`crate::scenario::Warning`]); empty for the documented default.
     #[wasm_bindgen(getter)]

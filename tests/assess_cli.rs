@@ -138,7 +138,11 @@ fn folder_of_52_files_reports_and_exits_as_documented() {
         assert!(!html.contains(banned), "HTML not self-contained: {banned}");
     }
     assert!(html.contains(&format!("wheelrail {}", env!("CARGO_PKG_VERSION"))));
-    assert!(html.contains("national rail administration"));
+    assert!(html.contains("to be replaced by your administration"));
+    assert!(html.contains("Steenbergen and C. Esveld"));
+    // P2 of each weld, with the formula and its source.
+    assert!(html.contains("P2 (Jenkins et al. 1974): <b>"));
+    assert!(html.contains("Railway Engineering Journal 3 (1974)"));
     assert!(html.contains("bad-text.csv") && html.contains("bad-short.csv"));
     // Most severe first: the first weld section is out of tolerance and the
     // deepest weld (k = 24) comes before the shallowest (k = 00).

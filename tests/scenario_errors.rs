@@ -223,7 +223,7 @@ fn bad_criteria_stop_the_assessment_not_the_run() {
         weld: Some(weld()),
         assessment: wheelrail::scenario::AssessmentInput {
             criteria: Some(doc),
-            weld_x_mm: None,
+            ..Default::default()
         },
         ..Scenario::default()
     };

@@ -77,7 +77,7 @@ fn the_reports_cite_no_internal_references() {
     let files = batch::find_profiles(&dir).unwrap();
     let rows = batch::run(&track, &files, &options, &|_, _| {});
     let mut csv = Vec::new();
-    batch::write_csv(&rows, &mut csv).unwrap();
+    batch::write_csv(&rows, &options, &mut csv).unwrap();
     let html = batch::html_report(&rows, &options);
     let s = Scenario {
         weld: Some(WeldInput::inline(&wheelrail::fixtures::weld_profile(

@@ -29,8 +29,28 @@ function setCell(id, text, ok) {
   }
 }
 
-/** Fills the assessment panel from the last geometry assessment and the run's summary. */
-export function showAssessment(summary) {
+/** The P2 rows: the formula's force and its inputs beside the run's force split (or why there is none). */
+function showP2(p2) {
+  const rows = ['as-p2', 'as-p2-low', 'as-p2-full', 'as-p2-inputs'];
+  if (!p2) {
+    for (const id of rows) setCell(id, id === 'as-p2-inputs' ? '' : '— (no weld, no dip angle given)');
+    return;
+  }
+  if (p2.status !== 'computed') {
+    for (const id of rows) setCell(id, id === 'as-p2' ? p2.reason : '—');
+    return;
+  }
+  setCell('as-p2', `${fmt(p2.p2_kn, 1)} kN (${p2.increment_kn >= 0 ? '+' : ''}${fmt(p2.increment_kn, 1)} kN over P0)`);
+  const s = p2.simulated;
+  setCell('as-p2-low', s ? `${fmt(s.low_frequency_peak_kn, 1)} kN at x = ${fmt(s.low_frequency_peak_x_m, 2)} m ` +
+    `(below ${fmt(s.low_pass_hz, 0)} Hz, zero-phase 2nd-order Butterworth)` : '—');
+  setCell('as-p2-full', s ? `${fmt(s.full_peak_kn, 1)} kN` : '—');
+  setCell('as-p2-inputs', `P2: ${p2.inputs_text}. Formula: ${p2.formula}.`);
+  $('as-p2-inputs').title = p2.formula;
+}
+
+/** Fills the assessment panel from the last geometry assessment, the run's summary and its P2 figures. */
+export function showAssessment(summary, p2) {
   const a = state.assessment;
   $('err-assessment').textContent = '';
   $('err-criteria').textContent = '';
@@ -75,6 +95,7 @@ export function showAssessment(summary) {
     const inc = summary.dynamic_increment_percent;
     setCell('as-inc', `${inc >= 0 ? '+' : ''}${fmt(inc, 1)} % over W = ${fmt(summary.static_force_kn, 1)} kN`);
     setCell('as-loss', summary.contact_lost ? `yes (${summary.contact_losses.length}×)` : 'no', !summary.contact_lost);
+    showP2(p2);
   }
 }
 

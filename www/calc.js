@@ -182,7 +182,7 @@ class TrackCalculator {
 
 }
 
-/** One run's output: the series (plain copies), the summary, the warnings, the force and displacement charts. */
+/** One run's output: the series (plain copies), the summary, the warnings, P2, the force and displacement charts. */
 class RunOutput {
   #out;
 
@@ -195,6 +195,7 @@ class RunOutput {
     this.summary = out.summary;
     this.assessment = out.assessment;
     this.warnings = out.warnings;
+    this.p2 = out.p2;
   }
 
   /** The series as the CSV every front end writes (the core's column order, the scenario in its comments). */

@@ -21,6 +21,12 @@ const FIELD_OF = {
   'flat.length_mm': 'flat_length_mm',
   'flat.position_fraction_of_bay': 'flat_position_fraction_of_bay',
   'custom_track.base': 'custom_base',
+  'assessment.p2.dip_angle_mrad': 'p2_dip_angle_mrad',
+  'assessment.p2.dip_base_mm': 'p2_dip_base_mm',
+  'assessment.p2.track_stiffness_mn_per_m': 'p2_track_stiffness_mn_per_m',
+  'assessment.p2.track_damping_kns_per_m': 'p2_track_damping_kns_per_m',
+  'assessment.p2.track_mass_kg': 'p2_track_mass_kg',
+  'assessment.p2': 'p2',
   track: 'track',
   track_path: 'track_path',
   weld: 'weld',
@@ -31,6 +37,8 @@ const SLOT_OF = {
   flat_depth_mm: 'flat', flat_length_mm: 'flat', flat_position_fraction_of_bay: 'flat', csv_options: 'csv',
   chart: 'general', scenario: 'general', run: 'general', general: 'general', speeds_kmh: 'sweep', fractions: 'sweep',
   kind: 'sweep', positions: 'assessment',
+  p2_dip_angle_mrad: 'p2', p2_dip_base_mm: 'p2', p2_track_stiffness_mn_per_m: 'p2', p2_track_damping_kns_per_m: 'p2',
+  p2_track_mass_kg: 'p2',
 };
 /** The custom track's number fields (ids = the core's CustomTrack fields). */
 export const CUSTOM_NUMBERS = ['rail_bending_stiffness_mn_m2', 'rail_mass_kg_per_m', 'rail_damping',
@@ -142,7 +150,18 @@ export function readScenario({ fromForm = false } = {}) {
       : null,
     contact_filter: readContactFilter(),
     run: { length_m: 6, output_step_mm: 1, model: 'fast' },
-    assessment: { criteria: state.criteria, weld_x_mm: null },
+    assessment: {
+      criteria: state.criteria,
+      weld_x_mm: null,
+      p2: {
+        // Empty: read from the profile (null); anything typed is checked by the core.
+        dip_angle_mrad: $('p2_dip_angle_mrad').value.trim() === '' ? null : num('p2_dip_angle_mrad'),
+        dip_base_mm: num('p2_dip_base_mm'),
+        track_stiffness_mn_per_m: num('p2_track_stiffness_mn_per_m'),
+        track_damping_kns_per_m: num('p2_track_damping_kns_per_m'),
+        track_mass_kg: num('p2_track_mass_kg'),
+      },
+    },
   };
 }
 
@@ -176,6 +195,14 @@ export function applyScenario(s) {
     $('flat_depth_mm').value = text(s.flat.depth_mm);
     $('flat_length_mm').value = text(s.flat.length_mm);
     $('flat_position_fraction_of_bay').value = text(s.flat.position_fraction_of_bay);
+  }
+  const p2 = s.assessment?.p2;
+  if (p2) {
+    $('p2_dip_angle_mrad').value = text(p2.dip_angle_mrad);
+    $('p2_dip_base_mm').value = text(p2.dip_base_mm);
+    $('p2_track_stiffness_mn_per_m').value = text(p2.track_stiffness_mn_per_m);
+    $('p2_track_damping_kns_per_m').value = text(p2.track_damping_kns_per_m);
+    $('p2_track_mass_kg').value = text(p2.track_mass_kg);
   }
   const c = s.custom_track;
   if (c) {

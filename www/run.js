@@ -80,7 +80,7 @@ export function render() {
     const summary = out.summary;
     showSummary(summary);
     showRunWarnings(out.warnings);
-    showAssessment(summary);
+    showAssessment(summary, out.p2);
     scheduleBaySweep(scenario);
   } catch (err) {
     report(err, 'general');

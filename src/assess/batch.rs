@@ -15,6 +15,7 @@ use super::{
 use crate::coefficients::CoefficientSet;
 use crate::irregularity::{CsvOptions, MeasuredProfile, SignConvention, parse_profile_csv};
 use crate::plot::{self, Line, LineChart};
+use crate::scenario::p2::{DipAngleSource, P2Outcome};
 use crate::scenario::{
     BaySweep, BaySweepOptions, Scenario, ScenarioError, TrackFacts, WeldInput, bay_sweep,
 };
@@ -172,7 +173,7 @@ pub fn run_to_files(
     let t0 = std::time::Instant::now();
     let rows = run(track, &files, options, progress);
     let seconds = t0.elapsed().as_secs_f64();
-    write_csv(&rows, std::io::BufWriter::new(csv_file))
+    write_csv(&rows, options, std::io::BufWriter::new(csv_file))
         .map_err(|e| format!("cannot write {}: {e}", csv_path.display()))?;
     if let (Some(mut f), Some(p)) = (html_file, html_path) {
         f.write_all(html_report(&rows, options).as_bytes())
@@ -205,6 +206,8 @@ pub struct WeldFigures {
     pub assessment: Assessment,
     /// Dynamic figures.
     pub sweep: BaySweep,
+    /// The P2 force of Jenkins et al. (1974), or why there is none.
+    pub p2: P2Outcome,
 }
 
 /// Counts of a run.
@@ -300,10 +303,16 @@ pub fn assess_profile(
     };
     let sweep = bay_sweep(track, &options.track_facts, &scenario, &options.sweep)
         .map_err(|e: ScenarioError| e.to_string())?;
+    let p2 = P2Outcome::from_result(
+        scenario
+            .p2(None)
+            .unwrap_or_else(|| unreachable!("the scenario has a weld, so P2 is asked for")),
+    );
     Ok(WeldFigures {
         profile,
         assessment,
         sweep,
+        p2,
     })
 }
 
@@ -368,6 +377,15 @@ pub const CSV_COLUMNS: &[&str] = &[
     "dynamic_increment",
     "min_force_kn",
     "contact_loss",
+    "p2_kn",
+    "p2_dip_angle_mrad",
+    "p2_dip_base_mm",
+    "p2_track_stiffness_mn_per_m",
+    "p2_track_damping_kns_per_m",
+    "p2_track_mass_kg",
+    "p2_unsprung_mass_kg",
+    "p2_wheel_load_kn",
+    "p2_note",
     "warnings",
     "error",
 ];
@@ -379,7 +397,11 @@ fn verdict(pass: bool) -> &'static str {
 /// Writes the CSV report: a header ([`CSV_COLUMNS`]) and one row per weld,
 /// in the order given. Straightedge readings: rail high +, rail low −;
 /// dips: dip positive. Failed files have only `file` and `error`.
-pub fn write_csv<W: Write>(rows: &[WeldRow], out: W) -> Result<(), csv::Error> {
+pub fn write_csv<W: Write>(
+    rows: &[WeldRow],
+    options: &BatchOptions,
+    out: W,
+) -> Result<(), csv::Error> {
     let mut w = csv::Writer::from_writer(out);
     w.write_record(CSV_COLUMNS)?;
     for row in rows {
@@ -389,7 +411,7 @@ pub fn write_csv<W: Write>(rows: &[WeldRow], out: W) -> Result<(), csv::Error> {
                 let (a, s) = (&f.assessment, &f.sweep);
                 let se = &a.straightedge;
                 let num = |v: f64| format!("{v:.6}");
-                vec![
+                let mut record = vec![
                     file,
                     num(a.speed_kmh),
                     num(a.band.dip_low_min_mm),
@@ -412,13 +434,45 @@ pub fn write_csv<W: Write>(rows: &[WeldRow], out: W) -> Result<(), csv::Error> {
                     num(s.dynamic_increment),
                     num(s.min_force_kn),
                     s.contact_loss.to_string(),
+                ];
+                let p2 = &options.scenario.assessment.p2;
+                let v = &options.scenario.vehicle;
+                match &f.p2 {
+                    P2Outcome::Computed(p) => record.extend([
+                        num(p.p2_kn),
+                        num(p.dip_angle_mrad),
+                        match p.dip_angle {
+                            DipAngleSource::Profile { base_mm, .. } => num(base_mm),
+                            DipAngleSource::Given => String::new(),
+                        },
+                        num(p.track_stiffness_mn_per_m),
+                        num(p.track_damping_kns_per_m),
+                        num(p.track_mass_kg),
+                        num(p.unsprung_mass_kg),
+                        num(p.wheel_load_kn),
+                        String::new(),
+                    ]),
+                    P2Outcome::NotComputed { reason, .. } => record.extend([
+                        String::new(),
+                        p2.dip_angle_mrad.map(num).unwrap_or_default(),
+                        num(p2.dip_base_mm),
+                        num(p2.track_stiffness_mn_per_m),
+                        num(p2.track_damping_kns_per_m),
+                        num(p2.track_mass_kg),
+                        num(v.unsprung_mass_kg),
+                        num(v.wheel_load_kn),
+                        reason.clone(),
+                    ]),
+                }
+                record.extend([
                     s.warnings
                         .iter()
                         .map(|w| format!("{}: {}", w.code.name(), w.message))
                         .collect::<Vec<_>>()
                         .join(" | "),
                     String::new(),
-                ]
+                ]);
+                record
             }
             Err(e) => {
                 let mut v = vec![String::new(); CSV_COLUMNS.len()];
@@ -546,7 +600,19 @@ pub fn html_report(rows: &[WeldRow], options: &BatchOptions) -> String {
         "<h2>Criteria</h2><ul><li>Straightedge on a {base} mm base (feet at the ends of the window centred on the weld; rail high +, rail low &minus;): band {band}. Source: {bsrc}</li>\
 <li>Gradient index (5 mm resampling, 5-sample average): limit {limit} mrad at {v} km/h (table interpolated {interp}, clamped outside it). Source: {gsrc}</li>\
 <li>Dynamic: max contact force over {pos} weld positions in the bay, contact filter: {filter}, wheel load {w} kN, unsprung mass {m} kg.</li>\
+<li>P2 force: {p2formula}; dip angle {p2angle}, track Kt {kt} MN/m, Ct {ct} kN&middot;s/m, Mt {mt} kg, Mu {m} kg, P0 {w} kN.</li>\
 <li>Profiles read as x in {xu:?}, vertical in {ru:?}, {sign}; straightedge centred on {centre}.</li></ul>\n",
+        p2formula = escape(crate::scenario::p2::P2_FORMULA),
+        p2angle = match options.scenario.assessment.p2.dip_angle_mrad {
+            Some(a) => format!("{a} mrad (given)"),
+            None => format!(
+                "from each profile as the wheel sees it: the ramps over {} mm each side of its deepest point",
+                options.scenario.assessment.p2.dip_base_mm
+            ),
+        },
+        kt = options.scenario.assessment.p2.track_stiffness_mn_per_m,
+        ct = options.scenario.assessment.p2.track_damping_kns_per_m,
+        mt = options.scenario.assessment.p2.track_mass_kg,
         base = b.base_mm,
         band = band.map_or("none covers this speed".into(), |x| format!(
             "{:+} / {:+} mm",
@@ -573,18 +639,20 @@ pub fn html_report(rows: &[WeldRow], options: &BatchOptions) -> String {
             .map_or("the middle of each profile".into(), |x| format!("x = {x} mm")),
     ));
     let sorted = severity_order(rows);
-    h.push_str("<h2>Welds, most severe first</h2><table><tr><th class=\"l\">file</th><th>verdict</th><th>peak high (mm)</th><th>dip low (mm)</th><th>gradient (mrad)</th><th>worst force (kN)</th><th>dyn. increment</th></tr>\n");
+    h.push_str("<h2>Welds, most severe first</h2><table><tr><th class=\"l\">file</th><th>verdict</th><th>peak high (mm)</th><th>dip low (mm)</th><th>gradient (mrad)</th><th>worst force (kN)</th><th>dyn. increment</th><th>2&alpha; (mrad)</th><th>P2 (kN)</th></tr>\n");
     for r in &sorted {
         if let Ok(f) = &r.outcome {
             let a = &f.assessment;
             h.push_str(&format!(
-                "<tr><td class=\"l\">{}</td><td class=\"{v}\">{v}</td><td>{:+.3}</td><td>{:+.3}</td><td>{:.2}</td><td>{:.1}</td><td>{:.3}</td></tr>\n",
+                "<tr><td class=\"l\">{}</td><td class=\"{v}\">{v}</td><td>{:+.3}</td><td>{:+.3}</td><td>{:.2}</td><td>{:.1}</td><td>{:.3}</td><td>{}</td><td>{}</td></tr>\n",
                 escape(&r.file.display().to_string()),
                 a.straightedge.peak_high_mm,
                 a.straightedge.dip_low_mm,
                 a.gradient.max_abs_slope_mrad,
                 f.sweep.worst_max_force_kn,
                 f.sweep.dynamic_increment,
+                f.p2.computed().map_or("&mdash;".into(), |p| format!("{:.2}", p.dip_angle_mrad)),
+                f.p2.computed().map_or("&mdash;".into(), |p| format!("{:.1}", p.p2_kn)),
                 v = verdict(a.pass),
             ));
         }
@@ -633,6 +701,17 @@ Worst force over the bay {wf:.1} kN at {wp:.3}·L (dynamic increment {di:.3}{los
             di = s.dynamic_increment,
             loss = if s.contact_loss { ", contact lost" } else { "" },
         ));
+        h.push_str(&match &f.p2 {
+            P2Outcome::Computed(p) => format!(
+                "<p>P2 (Jenkins et al. 1974): <b>{:.1} kN</b> ({:+.1} kN over P0); {}.</p>",
+                p.p2_kn,
+                p.increment_kn,
+                escape(&p.inputs_text())
+            ),
+            P2Outcome::NotComputed { reason, .. } => {
+                format!("<p>P2 not computed: {}</p>", escape(reason))
+            }
+        });
         if !s.warnings.is_empty() {
             h.push_str("<ul class=\"warn\">");
             for w in &s.warnings {

@@ -461,18 +461,21 @@ fn outcome(
         super::warning::WeldFacts::new(profile, depth_mm)
     });
     let warnings = super::warning::warnings(s, facts, weld, Some(&summary));
+    let series = Series {
+        x_m: series.x_m.clone(),
+        t_s: series.t_s.clone(),
+        force_kn: series.force_kn(),
+        wheel_mm: series.wheel_mm(),
+        rail_mm: series.rail_mm(),
+        irregularity_mm: series.irregularity_mm(),
+        irregularity_raw_mm,
+    };
+    let p2 = s.p2(Some(&series)).map(super::p2::P2Outcome::from_result);
     Outcome {
         summary,
-        series: Series {
-            x_m: series.x_m.clone(),
-            t_s: series.t_s.clone(),
-            force_kn: series.force_kn(),
-            wheel_mm: series.wheel_mm(),
-            rail_mm: series.rail_mm(),
-            irregularity_mm: series.irregularity_mm(),
-            irregularity_raw_mm,
-        },
+        series,
         assessment,
+        p2,
         warnings,
     }
 }

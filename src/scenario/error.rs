@@ -125,6 +125,15 @@ pub enum ScenarioError {
         /// Why.
         source: AssessError,
     },
+    /// The P2 force cannot be given (a ramp base beyond the profile, an
+    /// overdamped track, a cut-off the samples do not resolve).
+    #[error("P2 force: {message}")]
+    P2 {
+        /// Interface field (`"assessment.p2.dip_base_mm"`).
+        field: String,
+        /// Why.
+        message: String,
+    },
     /// One run of a sweep failed.
     #[error("{field}: {source}")]
     Sweep {
@@ -170,7 +179,7 @@ impl ScenarioError {
             E::Simulation(_) => "run".into(),
             E::Reference { .. } => "run.model".into(),
             E::Criteria { field, .. } | E::Assessment { field, .. } => field.clone(),
-            E::Sweep { field, .. } => field.clone(),
+            E::Sweep { field, .. } | E::P2 { field, .. } => field.clone(),
             E::Unsupported { field, .. } => (*field).into(),
         }
     }

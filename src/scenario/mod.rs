@@ -51,6 +51,7 @@ mod engine;
 mod error;
 pub mod legacy;
 mod outcome;
+pub mod p2;
 mod sweep;
 pub mod view;
 pub mod warning;
@@ -285,6 +286,9 @@ pub struct AssessmentInput {
     /// Weld centre in profile x, mm, where the straightedge is centred;
     /// `null` = the middle of the profile.
     pub weld_x_mm: Option<f64>,
+    /// The P2 force of Jenkins et al. (1974): the track values, the dip
+    /// angle (or how to read it from the profile), the low-pass filter.
+    pub p2: p2::P2Input,
 }
 
 /// A complete case, in interface units. See the module docs for the
@@ -527,6 +531,7 @@ impl Scenario {
         if let Some(x) = self.assessment.weld_x_mm {
             WELD_X.check(x, |_| true, "")?;
         }
+        self.assessment.p2.check()?;
         if self.track == "custom" {
             self.custom_track
                 .as_ref()

@@ -248,6 +248,9 @@ pub struct Outcome {
     pub series: Series,
     /// The weld's geometry assessment (`null`: no weld).
     pub assessment: Option<AssessmentOutcome>,
+    /// The P2 force of Jenkins et al. (1974) beside the run's force split
+    /// (`null`: no weld and no dip angle given).
+    pub p2: Option<super::p2::P2Outcome>,
     /// Where the answer may not hold (none for the documented default).
     pub warnings: Vec<super::Warning>,
 }

@@ -942,6 +942,35 @@ test('assessment panel: a dragged point takes the weld from pass to fail; bands 
   assert.deepEqual(problems, []);
 });
 
+test('the P2 force of Jenkins et al. beside the simulated force split, with its inputs', async () => {
+  assert.match(await page.textContent('#as-p2'), /^\d+\.\d kN \(\+\d+\.\d kN over P0\)$/);
+  assert.match(await page.textContent('#as-p2-low'), /^\d+\.\d kN at x = \d\.\d\d m \(below 200 Hz, zero-phase 2nd-order Butterworth\)$/);
+  assert.match(await page.textContent('#as-p2-full'), /^\d+\.\d kN$/);
+  const inputs = await page.textContent('#as-p2-inputs');
+  assert.match(inputs, /over 200 mm each side of the deepest point/);
+  assert.match(inputs, /Kt = 150 MN\/m, Ct = 55\.4 kN·s\/m, Mt = 245 kg/);
+  assert.match(inputs, /Jenkins, Stephenson, Clayton, Morland, Lyon/);
+  // The hand computation of tests/assess_p2.rs: 2α = 10 mrad at 100 km/h, Mu 600 kg, P0 100 kN: 161.64 kN.
+  let n = await runs();
+  await page.fill('#p2_dip_angle_mrad', '10');
+  await page.fill('#speed_kmh', '100');
+  await waitForRun(n, 'P2 with a given dip angle');
+  assert.equal(await page.textContent('#as-p2'), '161.6 kN (+61.6 kN over P0)');
+  assert.match(await page.textContent('#as-p2-inputs'), /^P2: 2α = 10\.00 mrad \(given\), V = 100 km\/h/);
+  // A bad track value: the core's message beside the field, in its unit.
+  await page.fill('#p2_track_stiffness_mn_per_m', '-1');
+  await page.waitForFunction(() => document.getElementById('err-p2').textContent !== '');
+  assert.equal(await page.textContent('#err-p2'), 'track stiffness Kt -1 MN/m: must be > 0');
+  assert.ok(await page.locator('#p2_track_stiffness_mn_per_m.invalid').count() === 1);
+  n = await runs();
+  await page.fill('#p2_track_stiffness_mn_per_m', '150');
+  await page.fill('#p2_dip_angle_mrad', '');
+  await page.fill('#speed_kmh', '80');
+  await waitForRun(n, 'P2 back to the profile');
+  assert.equal(await page.textContent('#err-p2'), '');
+  assert.deepEqual(problems, []);
+});
+
 test('every request is for the page\'s own files (same origin)', () => {
   const origin = new URL(url).origin;
   const foreign = requests.filter((u) => !(u.startsWith(`${origin}/`) || u.startsWith('blob:') || u.startsWith('data:')));

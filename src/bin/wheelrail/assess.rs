@@ -109,6 +109,12 @@ pub struct AssessArgs {
     /// Static wheel load W (kN).
     #[arg(long, default_value_t = 100.0)]
     wheel_load_kn: f64,
+    /// Unsprung mass m_w (kg).
+    #[arg(long, default_value_t = 600.0)]
+    unsprung_kg: f64,
+    /// The P2 force of each weld (Jenkins et al. 1974).
+    #[command(flatten, next_help_heading = "P2 force (Jenkins et al. 1974)")]
+    p2: crate::common::P2Args,
     /// Also count out-of-tolerance welds in the exit status.
     #[arg(long)]
     strict: bool,
@@ -135,6 +141,8 @@ pub fn run(a: &AssessArgs) -> Result<u8, String> {
     o.geometry.wheel_radius_mm = a.wheel_radius_mm;
     o.sweep.positions = a.positions;
     o.scenario.vehicle.wheel_load_kn = a.wheel_load_kn;
+    o.scenario.vehicle.unsprung_mass_kg = a.unsprung_kg;
+    a.p2.apply(&mut o.scenario.assessment.p2);
     o.scenario.contact_filter = match a.filter {
         AssessFilterArg::MovingAverage => ContactFilter::MovingAverage {
             length_mm: a.filter_mm,

@@ -46,3 +46,79 @@ pub fn write_atomically(path: &std::path::Path, text: &str) -> Result<(), String
         .and_then(|_| std::fs::rename(&tmp, path))
         .map_err(|e| format!("--out {}: {e}", path.display()))
 }
+
+/// The P2 calculation's options (Jenkins et al. 1974), shared by
+/// `wheelrail p2` and `wheelrail simulate`; unset options keep the
+/// scenario's values (by default the British Rail track values).
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct P2Args {
+    /// Total dip angle 2α (mrad) [default: from the weld profile's ramps].
+    #[arg(long, allow_negative_numbers = true)]
+    pub dip_angle_mrad: Option<f64>,
+    /// Ramp base each side of the deepest point, for the dip angle from a profile (mm) [default: 200].
+    #[arg(long, allow_negative_numbers = true)]
+    pub dip_base_mm: Option<f64>,
+    /// Equivalent track stiffness per wheel Kt (MN/m) [default: 150].
+    #[arg(long, allow_negative_numbers = true)]
+    pub track_stiffness_mn_per_m: Option<f64>,
+    /// Equivalent track damping per wheel Ct (kN·s/m) [default: 55.4].
+    #[arg(long, allow_negative_numbers = true)]
+    pub track_damping_kns_per_m: Option<f64>,
+    /// Equivalent track mass per wheel Mt (kg) [default: 245].
+    #[arg(long, allow_negative_numbers = true)]
+    pub track_mass_kg: Option<f64>,
+    /// Cut-off of the low-pass filter giving the simulated force's P2-like part (Hz) [default: 200].
+    #[arg(long, allow_negative_numbers = true)]
+    pub low_pass_hz: Option<f64>,
+}
+
+impl P2Args {
+    /// Sets the given options on `p`.
+    pub fn apply(&self, p: &mut wheelrail::scenario::p2::P2Input) {
+        if self.dip_angle_mrad.is_some() {
+            p.dip_angle_mrad = self.dip_angle_mrad;
+        }
+        let set = |v: Option<f64>, f: &mut f64| {
+            if let Some(v) = v {
+                *f = v;
+            }
+        };
+        set(self.dip_base_mm, &mut p.dip_base_mm);
+        set(
+            self.track_stiffness_mn_per_m,
+            &mut p.track_stiffness_mn_per_m,
+        );
+        set(self.track_damping_kns_per_m, &mut p.track_damping_kns_per_m);
+        set(self.track_mass_kg, &mut p.track_mass_kg);
+        set(self.low_pass_hz, &mut p.low_pass_hz);
+    }
+}
+
+/// The weld of profile file `path` (CSV: x mm, r mm dip positive, or the
+/// surface height up positive with `height_up`), read.
+pub fn weld_from_file(
+    path: &std::path::Path,
+    height_up: bool,
+) -> Result<wheelrail::scenario::WeldInput, String> {
+    use wheelrail::irregularity::{CsvOptions, SignConvention};
+    use wheelrail::scenario::{Scenario, WeldInput};
+    let w = WeldInput {
+        file: Some(path.display().to_string()),
+        csv: Some(CsvOptions {
+            sign: if height_up {
+                SignConvention::HeightUp
+            } else {
+                SignConvention::DipPositive
+            },
+            ..CsvOptions::default()
+        }),
+        ..WeldInput::default()
+    };
+    let mut one = Scenario {
+        weld: Some(w),
+        ..Scenario::default()
+    };
+    one.read_files(|f| std::fs::read_to_string(f).map_err(|e| e.to_string()))
+        .map_err(|e| format!("--weld: {e}"))?;
+    Ok(one.weld.take().unwrap_or_default())
+}

@@ -14,6 +14,8 @@ mod common;
 #[cfg(not(target_arch = "wasm32"))]
 mod fit;
 #[cfg(not(target_arch = "wasm32"))]
+mod p2;
+#[cfg(not(target_arch = "wasm32"))]
 mod receptance;
 #[cfg(not(target_arch = "wasm32"))]
 mod simulate;
@@ -57,6 +59,9 @@ mod cli {
         /// "error:" line. Runs on all cores (RAYON_NUM_THREADS=n to change); a progress bar
         /// is drawn when stderr is a terminal.
         Assess(crate::assess::AssessArgs),
+        /// The P2 force of Jenkins et al. (1974) for a dip angle (given, or read from a weld
+        /// profile's ramps), a speed, a vehicle and the equivalent track (kN).
+        P2(crate::p2::P2CliArgs),
     }
 
     /// Restores the default SIGPIPE action, so that `wheelrail … | head`
@@ -87,6 +92,7 @@ mod cli {
             Some(Command::Simulate(a)) => crate::simulate::run(a).map(|()| 0),
             Some(Command::Validate(a)) => crate::validate::run(a).map(|()| 0),
             Some(Command::Assess(a)) => crate::assess::run(a),
+            Some(Command::P2(a)) => crate::p2::run(a).map(|()| 0),
         };
         match result {
             Ok(code) => ExitCode::from(code),

@@ -7,11 +7,10 @@ use crate::common::{coefficient_set, write_atomically};
 use clap::ValueEnum;
 use std::path::{Path, PathBuf};
 use wheelrail::coefficients::CoefficientSet;
-use wheelrail::irregularity::{ContactFilter, CsvOptions, SignConvention};
+use wheelrail::irregularity::ContactFilter;
 use wheelrail::reference::ReferenceOptions;
 use wheelrail::scenario::{
-    Calculator, FlatInput, Model, Outcome, Scenario, TrackPath, WeldInput, fit_custom_track,
-    run_reference,
+    Calculator, FlatInput, Model, Outcome, Scenario, TrackPath, fit_custom_track, run_reference,
 };
 
 /// Which track ODE path the fast model uses.
@@ -117,6 +116,9 @@ pub struct SimulateArgs {
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
+    /// The P2 force beside the run (Jenkins et al. 1974).
+    #[command(flatten, next_help_heading = "P2 force (Jenkins et al. 1974)")]
+    p2: crate::common::P2Args,
 }
 
 /// `path` relative to `base` (the scenario file's folder), or as given.
@@ -187,30 +189,11 @@ pub fn scenario(a: &SimulateArgs) -> Result<Scenario, String> {
         s.vehicle.hertz_gn_per_m15 = v;
     }
     if let Some(p) = &a.weld {
-        let file = p.display().to_string();
-        let mut w = WeldInput {
-            file: Some(file.clone()),
-            csv: Some(CsvOptions {
-                sign: if a.height_up {
-                    SignConvention::HeightUp
-                } else {
-                    SignConvention::DipPositive
-                },
-                ..CsvOptions::default()
-            }),
-            ..WeldInput::default()
-        };
-        let mut one = Scenario {
-            weld: Some(w.clone()),
-            ..Scenario::default()
-        };
-        one.read_files(|f| std::fs::read_to_string(f).map_err(|e| e.to_string()))
-            .map_err(|e| format!("--weld: {e}"))?;
-        w = one.weld.take().unwrap_or_default();
-        s.weld = Some(w);
+        s.weld = Some(crate::common::weld_from_file(p, a.height_up)?);
     } else if a.height_up {
         return Err("--height-up applies to the --weld file".into());
     }
+    a.p2.apply(&mut s.assessment.p2);
     if let Some(f) = a.weld_at {
         match &mut s.weld {
             Some(w) => w.position_fraction_of_bay = Some(f),
@@ -333,6 +316,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
         let v = serde_json::json!({
             "summary": sum,
             "assessment": out.assessment,
+            "p2": out.p2,
             "warnings": out.warnings,
             "wall_time_ms": ms,
         });
@@ -371,6 +355,21 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
                     println!("weld geometry not assessed: {reason}")
                 }
             }
+        }
+        match &out.p2 {
+            Some(wheelrail::scenario::p2::P2Outcome::Computed(p)) => {
+                println!(
+                    "P2 (Jenkins et al. 1974): {:.1} kN ({:+.1} kN over P0); {}; {}",
+                    p.p2_kn,
+                    p.increment_kn,
+                    p.inputs_text(),
+                    p.split_text()
+                )
+            }
+            Some(wheelrail::scenario::p2::P2Outcome::NotComputed { reason, .. }) => {
+                println!("P2 not computed: {reason}")
+            }
+            None => {}
         }
         for w in &out.warnings {
             println!("warning ({}): {}", w.code.name(), w.message);

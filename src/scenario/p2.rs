@@ -1,0 +1,396 @@
+//! The P2 force of Jenkins et al. (1974) for a scenario, in interface units,
+//! beside the run's force split into its low-frequency (P2-like) part and
+//! its full (P1-like) peak. The formula and the dip-angle method are those
+//! of [`crate::assess::p2`].
+
+use super::{Scenario, ScenarioError, Series};
+use crate::assess::p2::{self, P2Problem, P2Track};
+use crate::input::Field;
+use crate::simulate::moving::{kmh_to_m_per_s, kn_to_n, n_to_kn};
+use serde::{Deserialize, Serialize};
+
+/// Default ramp base each side of the dip for the dip angle, mm.
+pub const DEFAULT_DIP_BASE_MM: f64 = 200.0;
+
+/// Default cut-off of the low-pass filter that gives the simulated force's
+/// P2-like part, Hz: well above the P2 resonance of the unsprung mass on
+/// the track (about 70 Hz for the British Rail values), well below the
+/// P1 contact resonance (several hundred Hz).
+pub const DEFAULT_LOW_PASS_HZ: f64 = 200.0;
+
+/// The formula as printed with every figure.
+pub const P2_FORMULA: &str = "P2 = P0 + 2α V √(Mu/(Mu+Mt)) · [1 − Ct π / (4 √(Kt (Mu+Mt)))] · √(Kt Mu) \
+     (Jenkins, Stephenson, Clayton, Morland, Lyon, The effect of track and vehicle parameters on \
+     wheel/rail vertical dynamic forces, Railway Engineering Journal 3 (1974) 2–16)";
+
+/// The P2 calculation's inputs besides the vehicle and the speed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct P2Input {
+    /// The total dip angle 2α, mrad; `null` = from the weld profile.
+    pub dip_angle_mrad: Option<f64>,
+    /// Ramp base each side of the deepest point, for a dip angle from the
+    /// profile, mm.
+    pub dip_base_mm: f64,
+    /// Equivalent track stiffness per wheel Kt, MN/m.
+    pub track_stiffness_mn_per_m: f64,
+    /// Equivalent track damping per wheel Ct, kN·s/m.
+    pub track_damping_kns_per_m: f64,
+    /// Equivalent track mass per wheel Mt, kg.
+    pub track_mass_kg: f64,
+    /// Cut-off of the low-pass filter giving the simulated P2-like force, Hz.
+    pub low_pass_hz: f64,
+}
+
+impl Default for P2Input {
+    /// The British Rail track values usually quoted with the formula, the
+    /// dip angle from the profile over 200 mm ramps, a 200 Hz low-pass.
+    fn default() -> Self {
+        let t = p2::BRITISH_RAIL_TRACK;
+        Self {
+            dip_angle_mrad: None,
+            dip_base_mm: DEFAULT_DIP_BASE_MM,
+            track_stiffness_mn_per_m: t.stiffness_n_per_m * 1e-6,
+            track_damping_kns_per_m: t.damping_ns_per_m * 1e-3,
+            track_mass_kg: t.mass_kg,
+            low_pass_hz: DEFAULT_LOW_PASS_HZ,
+        }
+    }
+}
+
+pub(crate) const DIP_ANGLE: Field =
+    Field::new("assessment.p2.dip_angle_mrad", "dip angle 2α", "mrad");
+pub(crate) const DIP_BASE: Field =
+    Field::new("assessment.p2.dip_base_mm", "dip-angle ramp base", "mm");
+pub(crate) const KT: Field = Field::new(
+    "assessment.p2.track_stiffness_mn_per_m",
+    "track stiffness Kt",
+    "MN/m",
+);
+pub(crate) const CT: Field = Field::new(
+    "assessment.p2.track_damping_kns_per_m",
+    "track damping Ct",
+    "kN·s/m",
+);
+pub(crate) const MT: Field = Field::new("assessment.p2.track_mass_kg", "track mass Mt", "kg");
+pub(crate) const LOW_PASS: Field =
+    Field::new("assessment.p2.low_pass_hz", "low-pass cut-off", "Hz");
+
+impl P2Input {
+    /// Checks every number in its interface unit.
+    pub fn check(&self) -> Result<(), ScenarioError> {
+        if let Some(a) = self.dip_angle_mrad {
+            DIP_ANGLE.non_negative(a)?;
+        }
+        DIP_BASE.positive(self.dip_base_mm)?;
+        KT.positive(self.track_stiffness_mn_per_m)?;
+        CT.non_negative(self.track_damping_kns_per_m)?;
+        MT.non_negative(self.track_mass_kg)?;
+        LOW_PASS.positive(self.low_pass_hz)?;
+        Ok(())
+    }
+}
+
+/// How the dip angle was found.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "from", rename_all = "snake_case")]
+pub enum DipAngleSource {
+    /// Given directly.
+    Given,
+    /// Read from the weld profile as the wheel sees it (the contact filter
+    /// applied, the chord removed): the ramps over `base_mm` each side of
+    /// its deepest point.
+    Profile {
+        /// The ramp before the deepest point, mrad.
+        before_mrad: f64,
+        /// The ramp after it, mrad.
+        after_mrad: f64,
+        /// Profile x of the deepest point, mm.
+        deepest_x_mm: f64,
+        /// Its depth, mm (dip positive).
+        depth_mm: f64,
+        /// The ramp base, mm.
+        base_mm: f64,
+    },
+}
+
+/// The run's force split: its low-frequency part against its full peak.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ForceSplit {
+    /// Cut-off of the zero-phase 2nd-order Butterworth low-pass, Hz.
+    pub low_pass_hz: f64,
+    /// Peak of the low-passed force (P2-like), kN.
+    pub low_frequency_peak_kn: f64,
+    /// Where, m.
+    pub low_frequency_peak_x_m: f64,
+    /// Peak of the full force (P1-like), kN.
+    pub full_peak_kn: f64,
+}
+
+/// The P2 figures, in interface units, with every input they used.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct P2Figures {
+    /// P2, kN.
+    pub p2_kn: f64,
+    /// P2 − P0, kN.
+    pub increment_kn: f64,
+    /// Total dip angle 2α, mrad.
+    pub dip_angle_mrad: f64,
+    /// How 2α was found.
+    pub dip_angle: DipAngleSource,
+    /// Speed V, km/h.
+    pub speed_kmh: f64,
+    /// Static wheel load P0, kN.
+    pub wheel_load_kn: f64,
+    /// Unsprung mass per wheel Mu, kg.
+    pub unsprung_mass_kg: f64,
+    /// Kt, MN/m.
+    pub track_stiffness_mn_per_m: f64,
+    /// Ct, kN·s/m.
+    pub track_damping_kns_per_m: f64,
+    /// Mt, kg.
+    pub track_mass_kg: f64,
+    /// √(Mu/(Mu+Mt)).
+    pub mass_factor: f64,
+    /// 1 − Ct π / (4 √(Kt (Mu+Mt))).
+    pub damping_factor: f64,
+    /// The run's force split (`null` without a run).
+    pub simulated: Option<ForceSplit>,
+    /// The formula and its source.
+    pub formula: String,
+    /// How 2α was found and what the formula took, one line
+    /// ([`P2Figures::inputs_text`]).
+    pub inputs_text: String,
+    /// The run's force split, one line ([`P2Figures::split_text`]; empty
+    /// without a run).
+    pub split_text: String,
+}
+
+impl P2Figures {
+    /// How 2α was found and what the formula took, one line (the page, the
+    /// CLI and the reports print it).
+    pub fn inputs_text(&self) -> String {
+        let n = super::view::short_num;
+        let angle = match self.dip_angle {
+            DipAngleSource::Given => format!("2α = {:.2} mrad (given)", self.dip_angle_mrad),
+            DipAngleSource::Profile {
+                before_mrad,
+                after_mrad,
+                deepest_x_mm,
+                base_mm,
+                ..
+            } => format!(
+                "2α = {:.2} mrad (ramps {before_mrad:.2} + {after_mrad:.2} mrad over {} mm each \
+                 side of the deepest point at x = {} mm, profile as the wheel sees it)",
+                self.dip_angle_mrad,
+                n(base_mm),
+                n((deepest_x_mm * 10.0).round() / 10.0)
+            ),
+        };
+        format!(
+            "{angle}, V = {} km/h, P0 = {} kN, Mu = {} kg; track Kt = {} MN/m, Ct = {} kN·s/m, \
+             Mt = {} kg",
+            n(self.speed_kmh),
+            n(self.wheel_load_kn),
+            n(self.unsprung_mass_kg),
+            n(self.track_stiffness_mn_per_m),
+            n(self.track_damping_kns_per_m),
+            n(self.track_mass_kg)
+        )
+    }
+
+    /// The run's force split, one line (empty without a run).
+    pub fn split_text(&self) -> String {
+        match self.simulated {
+            Some(f) => format!(
+                "simulated: low-frequency part (P2-like, below {} Hz) {:.1} kN at x = {:.2} m, \
+                 full peak (P1-like) {:.1} kN",
+                super::view::short_num(f.low_pass_hz),
+                f.low_frequency_peak_kn,
+                f.low_frequency_peak_x_m,
+                f.full_peak_kn
+            ),
+            None => String::new(),
+        }
+    }
+}
+
+/// The P2 figures of a run, or why there are none (the run is unaffected).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+pub enum P2Outcome {
+    /// Computed.
+    Computed(Box<P2Figures>),
+    /// Not computed.
+    NotComputed {
+        /// Interface field at fault.
+        field: String,
+        /// Why.
+        reason: String,
+    },
+}
+
+impl P2Outcome {
+    /// The figures, if computed.
+    pub fn computed(&self) -> Option<&P2Figures> {
+        match self {
+            P2Outcome::Computed(f) => Some(f),
+            P2Outcome::NotComputed { .. } => None,
+        }
+    }
+
+    pub(crate) fn from_result(r: Result<P2Figures, ScenarioError>) -> Self {
+        match r {
+            Ok(f) => P2Outcome::Computed(Box::new(f)),
+            Err(e) => P2Outcome::NotComputed {
+                field: e.field(),
+                reason: e.to_string(),
+            },
+        }
+    }
+}
+
+/// The force split of a run's series (`low_pass_hz` cut-off).
+pub fn force_split(series: &Series, low_pass_hz: f64) -> Result<ForceSplit, ScenarioError> {
+    let n = series.force_kn.len();
+    let t = &series.t_s;
+    let dt = if n > 1 {
+        (t[n - 1] - t[0]) / (n - 1) as f64
+    } else {
+        f64::NAN
+    };
+    if dt.is_nan() || dt <= 0.0 {
+        return Err(ScenarioError::P2 {
+            field: "run.output_step_mm".into(),
+            message: "the run has fewer than two samples to filter".into(),
+        });
+    }
+    let low = p2::low_pass(&series.force_kn, dt, low_pass_hz).map_err(|e| ScenarioError::P2 {
+        field: match e {
+            p2::P2Error::CutoffAboveNyquist { .. } => LOW_PASS.path.into(),
+            _ => "run".into(),
+        },
+        message: e.to_string(),
+    })?;
+    let peak = |y: &[f64]| {
+        y.iter()
+            .copied()
+            .enumerate()
+            .fold(
+                (0, f64::NEG_INFINITY),
+                |(kb, b), (k, v)| {
+                    if v > b { (k, v) } else { (kb, b) }
+                },
+            )
+    };
+    let (k, low_peak) = peak(&low);
+    let (_, full) = peak(&series.force_kn);
+    Ok(ForceSplit {
+        low_pass_hz,
+        low_frequency_peak_kn: low_peak,
+        low_frequency_peak_x_m: series.x_m[k],
+        full_peak_kn: full,
+    })
+}
+
+impl Scenario {
+    /// The P2 figures: the dip angle given, or read from the weld profile
+    /// as the wheel sees it (the contact filter applied, the chord removed);
+    /// `series` the run's (for the force split), if there is one. `None`
+    /// when there is neither a given angle nor a weld.
+    pub fn p2(&self, series: Option<&Series>) -> Option<Result<P2Figures, ScenarioError>> {
+        let input = self.assessment.p2;
+        if input.dip_angle_mrad.is_none() && self.weld.is_none() {
+            return None;
+        }
+        let seen = match (&self.weld, input.dip_angle_mrad) {
+            (Some(w), None) => match w
+                .profile()
+                .and_then(|p| super::view::ProfileView::new(&p, self.contact_filter))
+            {
+                Ok(v) => Some(v),
+                Err(e) => return Some(Err(e)),
+            },
+            _ => None,
+        };
+        let seen = seen
+            .as_ref()
+            .map(|v| (v.filtered_x_mm.as_slice(), v.filtered_r_mm.as_slice()));
+        Some(self.p2_figures(input, seen, series))
+    }
+
+    fn p2_figures(
+        &self,
+        input: P2Input,
+        seen: Option<(&[f64], &[f64])>,
+        series: Option<&Series>,
+    ) -> Result<P2Figures, ScenarioError> {
+        input.check()?;
+        let speed_kmh = super::SPEED.positive(self.speed_kmh)?;
+        let p0 = super::WHEEL_LOAD.positive(self.vehicle.wheel_load_kn)?;
+        let mu = super::UNSPRUNG.positive(self.vehicle.unsprung_mass_kg)?;
+        let error = |field: &str, e: p2::P2Error| ScenarioError::P2 {
+            field: field.into(),
+            message: e.to_string(),
+        };
+        let (dip_angle_mrad, dip_angle) = match (input.dip_angle_mrad, seen) {
+            (Some(a), _) => (a, DipAngleSource::Given),
+            (None, Some((x, r))) => {
+                let d =
+                    p2::dip_angle(x, r, input.dip_base_mm).map_err(|e| error(DIP_BASE.path, e))?;
+                (
+                    d.total_rad * 1e3,
+                    DipAngleSource::Profile {
+                        before_mrad: d.before_rad * 1e3,
+                        after_mrad: d.after_rad * 1e3,
+                        deepest_x_mm: d.deepest_x_mm,
+                        depth_mm: d.depth_mm,
+                        base_mm: d.base_mm,
+                    },
+                )
+            }
+            (None, None) => {
+                return Err(ScenarioError::P2 {
+                    field: DIP_ANGLE.path.into(),
+                    message: "no dip angle given and no weld profile to read it from".into(),
+                });
+            }
+        };
+        let f = p2::p2_force(&P2Problem {
+            dip_angle_rad: dip_angle_mrad * 1e-3,
+            speed_m_s: kmh_to_m_per_s(speed_kmh),
+            unsprung_mass_kg: mu,
+            wheel_load_n: kn_to_n(p0),
+            track: P2Track {
+                stiffness_n_per_m: input.track_stiffness_mn_per_m * 1e6,
+                damping_ns_per_m: input.track_damping_kns_per_m * 1e3,
+                mass_kg: input.track_mass_kg,
+            },
+        })
+        .map_err(|e| error(CT.path, e))?;
+        let simulated = series
+            .map(|s| force_split(s, input.low_pass_hz))
+            .transpose()?;
+        let mut figures = P2Figures {
+            p2_kn: n_to_kn(f.p2_n),
+            increment_kn: n_to_kn(f.increment_n),
+            dip_angle_mrad,
+            dip_angle,
+            speed_kmh,
+            wheel_load_kn: p0,
+            unsprung_mass_kg: mu,
+            track_stiffness_mn_per_m: input.track_stiffness_mn_per_m,
+            track_damping_kns_per_m: input.track_damping_kns_per_m,
+            track_mass_kg: input.track_mass_kg,
+            mass_factor: f.mass_factor,
+            damping_factor: f.damping_factor,
+            simulated,
+            formula: P2_FORMULA.into(),
+            inputs_text: String::new(),
+            split_text: String::new(),
+        };
+        figures.inputs_text = figures.inputs_text();
+        figures.split_text = figures.split_text();
+        Ok(figures)
+    }
+}
