@@ -6,6 +6,7 @@ import { $, el, fmt, bump } from './util.js';
 import { state, set, subscribe } from './state.js';
 import { version, shippedCriteria } from './calc.js';
 import { showBayWarnings } from './warnings.js';
+import { printRefusal } from './stale.js';
 
 /** Delay of the bay sweep after a run, ms: it runs once the edits settle. */
 const BAY_DELAY_MS = 250;
@@ -56,7 +57,8 @@ export function showAssessment(summary, p2) {
   $('err-criteria').textContent = '';
   const verdict = $('assess-verdict');
   if (!a) {
-    for (const id of ['as-dip', 'as-peak', 'as-band', 'as-grad', 'as-grad-limit']) setCell(id, '—');
+    const none = state.profile.x_mm.length ? '—' : '— (smooth rail: no weld geometry)';
+    for (const id of ['as-dip', 'as-peak', 'as-band', 'as-grad', 'as-grad-limit']) setCell(id, none);
     for (const id of ['as-dip-ok', 'as-peak-ok', 'as-grad-ok']) setCell(id, '');
     verdict.textContent = '';
     verdict.className = 'verdict';
@@ -99,20 +101,22 @@ export function showAssessment(summary, p2) {
   }
 }
 
-/** The worst case over the bay (9 weld positions at this speed), after the edits settle. */
+/** The worst case over the bay (the run's weld, flat or both at 9 places in the bay at this speed), after the edits settle. */
 export function scheduleBaySweep(scenario) {
   clearTimeout(bayTimer);
-  setCell('as-bay', scenario.weld ? 'computing…' : '— (smooth rail)');
-  if (!scenario.weld) return;
+  const any = scenario.weld || scenario.flat;
+  setCell('as-bay', any ? 'computing…' : '— (smooth rail, no flat)');
+  $('as-bay').title = '';
+  if (!any) return;
   const calc = state.calc;
   bayTimer = setTimeout(() => {
     const t0 = performance.now();
     try {
       const b = calc.baySweep(scenario, 9);
       const ms = performance.now() - t0;
-      setCell('as-bay', `${fmt(b.worst_max_force_kn, 1)} kN (+${fmt(100 * b.dynamic_increment, 1)} %) with the deepest point at ` +
-        `${fmt(b.worst_fraction, 2)} of the bay`);
-      $('as-bay').title = `9 positions at ${fmt(b.speed_kmh, 0)} km/h in ${fmt(ms, 0)} ms: ` +
+      setCell('as-bay', `${fmt(b.worst_max_force_kn, 1)} kN (+${fmt(100 * b.dynamic_increment, 1)} %) at ` +
+        `${fmt(b.worst_fraction, 2)} of the bay; swept: ${b.covers}`);
+      $('as-bay').title = `${fmt(b.speed_kmh, 0)} km/h, ${fmt(ms, 0)} ms: ` +
         b.max_force_kn.map((f, k) => `${fmt(b.fractions[k], 2)}: ${fmt(f, 1)} kN`).join(', ');
       showBayWarnings(b.warnings);
       set({ lastBay: { ...b, ms } });
@@ -189,10 +193,16 @@ export function init() {
   });
   $('criteria-editor').addEventListener('input', onCriteriaInput);
   $('criteria-reset').addEventListener('click', () => set({ criteria: shippedCriteria() }));
-  $('print-report').addEventListener('click', () => window.print());
+  $('print-report').addEventListener('click', () => {
+    const refusal = printRefusal();
+    $('err-print').textContent = refusal;
+    if (!refusal) window.print();
+  });
   window.addEventListener('beforeprint', () => {
     const p = state.profile;
-    $('print-meta').textContent = `wheelrail v${version()} (model of Correa et al., J. Sound Vib. 331 (2012)), ` +
+    // Printed anyway (the browser's own Print): say so at the top.
+    const refusal = printRefusal();
+    $('print-meta').textContent = (refusal ? `OUT OF DATE. ${refusal} ` : '') + `wheelrail v${version()} (model of Correa et al., J. Sound Vib. 331 (2012)), ` +
       `${state.calc?.trackName ?? ''}; printed ${new Date().toISOString().slice(0, 16).replace('T', ' ')} UTC. ` +
       `Weld profile: ${p.x_mm.length} samples from x = ${fmt(p.x_mm[0], 0)} to ` +
       `${fmt(p.x_mm.at(-1), 0)} mm (as edited; the example list names only where it started). ` +

@@ -6,6 +6,7 @@ import { $, el, fmt, bump } from './util.js';
 import { state, set, subscribe } from './state.js';
 import { clearErrors, readScenario, report, showError } from './inputs.js';
 import { drawFitView, drawSweep, fitViewOf, fitViewSvg, profileChart, sweepSvg } from './calc.js';
+import { setSweepStale, sweepKey } from './stale.js';
 import { assessOn } from './assessment.js';
 import { download } from './exports.js';
 
@@ -43,7 +44,8 @@ export function drawProfile(scenario = readScenario()) {
     ctx.fillStyle = '#555';
     ctx.font = `${14 * ratio}px sans-serif`;
     ctx.fillText('Smooth rail: no weld profile (choose an example or paste a CSV)', 20 * ratio, 30 * ratio);
-    set({ profileMapping: null, assessment: null, assessmentError: 'no weld profile: nothing to assess' });
+    // A flat on a smooth rail is still assessed for its dynamic figures; there is no geometry to assess.
+    set({ profileMapping: null, assessment: null, assessmentError: null });
     return true;
   }
   let view;
@@ -121,7 +123,8 @@ export function runSweep(kind) {
     report(err, 'sweep');
     return;
   }
-  set({ lastSweep: { kind, xs, f: Array.from(f), staticKn: scenario.vehicle.wheel_load_kn } });
+  set({ lastSweep: { kind, xs, f: Array.from(f), staticKn: scenario.vehicle.wheel_load_kn, key: sweepKey(kind, scenario) } });
+  setSweepStale('');
   fillSweepTable(state.lastSweep);
   const k = f.indexOf(Math.max(...f));
   const at = kind === 'speed' ? `${fmt(xs[k], 0)} km/h` : `${fmt(xs[k], 2)} of the bay`;

@@ -6,8 +6,9 @@ import { state, set, subscribe } from './state.js';
 import { clearErrors, readScenario, report, showPositionHint } from './inputs.js';
 import { charts, drawProfile, drawRun, fillSeriesTable } from './charts.js';
 import { scheduleBaySweep, showAssessment } from './assessment.js';
-import { save } from './storage.js';
+import { clearOutdatedLink, save } from './storage.js';
 import { showRunWarnings } from './warnings.js';
+import { errorsOnScreen, setRunStale, setSweepStale, sweepKey } from './stale.js';
 
 /** Debounce of a full re-simulation after an input change, ms. */
 const DEBOUNCE_MS = 40;
@@ -51,6 +52,7 @@ export function render() {
   const calc = state.calc;
   const scenario = readScenario();
   save(scenario);
+  clearOutdatedLink(scenario);
   let fraction = NaN;
   try {
     fraction = calc?.resolved(scenario).weld?.position_fraction_of_bay ?? NaN;
@@ -58,19 +60,27 @@ export function render() {
     // The run below reports what is wrong with the scenario.
   }
   showPositionHint(calc?.bayM, fraction);
-  const profileOk = drawProfile(scenario);
-  if (!calc || !profileOk) {
-    showStatus(NOT_RECOMPUTED, true);
-    return NaN;
+  const sweep = state.lastSweep;
+  if (sweep) {
+    setSweepStale(sweepKey(sweep.kind, scenario) === sweep.key ? ''
+      : 'the inputs changed since this sweep was computed; press its button again');
   }
+  const notRecomputed = () => {
+    showStatus(NOT_RECOMPUTED, true);
+    // Only once there is a result to be out of date.
+    if (state.lastOut) setRunStale(errorsOnScreen());
+    return NaN;
+  };
+  const profileOk = drawProfile(scenario);
+  if (!calc || !profileOk) return notRecomputed();
   let out;
   try {
     out = calc.run(scenario);
   } catch (err) {
     report(err, 'general');
-    showStatus(NOT_RECOMPUTED, true);
-    return NaN;
+    return notRecomputed();
   }
+  setRunStale('');
   // Kept (copied out of wasm) for the CSV export.
   set({ series: out.series, seriesScenario: scenario });
   $('export-series').disabled = false;

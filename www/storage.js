@@ -132,9 +132,21 @@ export async function restore() {
   return start;
 }
 
+let linked = null;
+
+/** After a change of the inputs: a link made for other inputs is cleared (it would not open what is on screen). */
+export function clearOutdatedLink(scenario) {
+  if (linked !== null && JSON.stringify(scenario) !== linked) {
+    linked = null;
+    $('permalink').value = '';
+  }
+}
+
 export function init() {
   $('make-link').addEventListener('click', () => {
-    const link = permalink(readScenario());
+    const scenario = readScenario();
+    const link = permalink(scenario);
+    linked = JSON.stringify(scenario);
     $('permalink').value = link;
     $('permalink').select();
   });

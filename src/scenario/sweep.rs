@@ -1,6 +1,7 @@
 //! The worst case over the bay: the largest contact force of a scenario's
-//! weld at ≥ 9 positions in the sleeper bay, at the scenario's speed, from
-//! short runs of the same scenario.
+//! irregularities (its weld, its flat, or both) at ≥ 9 places in the
+//! sleeper bay, at the scenario's speed, from short runs of the same
+//! scenario.
 
 use super::engine::sim_error;
 use super::*;
@@ -45,7 +46,12 @@ impl Default for BaySweepOptions {
 pub struct BaySweep {
     /// Speed V, km/h.
     pub speed_kmh: f64,
-    /// The weld positions swept, fractions of the spacing.
+    /// What was moved over the bay, in words ("the weld's deepest point at
+    /// 9 places in the bay").
+    pub covers: String,
+    /// The places swept: fractions of the spacing after a sleeper of the
+    /// weld's deepest point (or, without a weld, of the flat's first
+    /// contact).
     pub fractions: Vec<f64>,
     /// Largest contact force of the run at each position, kN.
     pub max_force_kn: Vec<f64>,
@@ -71,31 +77,105 @@ const POSITIONS: Field = Field::new("positions", "bay positions", "");
 const RUN_IN: Field = Field::new("run_in_bays", "run-in", "bays");
 const AFTER: Field = Field::new("after_weld_m", "run after the weld", "m");
 
-/// Runs the scenario's weld on `track` at the scenario's speed with its
-/// deepest point at each of `options.positions` fractions of the bay, and
-/// returns the largest force per position and over the bay. The vehicle and
-/// the contact filter are the scenario's; its weld position, flat and run
-/// length do not apply (each run is laid out here).
+/// What the flat's runs roll past its end before they stop, m: the wheel
+/// flies over the flat and lands on the rail beyond it, where the impact
+/// peaks (a flight of up to a few hundred mm at line speeds).
+pub const AFTER_FLAT_M: f64 = 1.0;
+
+/// Moves every irregularity of `irr` by `dx_m` along the track (welds
+/// keep their anchor's fraction of the bay moved with them).
+fn shifted(irr: &Irregularity, dx_m: f64) -> Result<Irregularity, ScenarioError> {
+    Ok(match irr {
+        Irregularity::None => Irregularity::None,
+        Irregularity::Weld(w) => {
+            let p = w.placement;
+            let l = p.sleeper_spacing_m;
+            let u = (p.anchor_m() - p.first_sleeper_m + dx_m) / l;
+            let mut bay = u.floor();
+            let mut fraction = u - bay;
+            // Rounding may land a hair below the next sleeper.
+            if fraction >= 1.0 - 1e-12 {
+                bay += 1.0;
+                fraction = 0.0;
+            }
+            let placement = Placement::new(l, p.first_sleeper_m, bay.max(0.0) as u32, fraction)
+                .map_err(|source| ScenarioError::Profile {
+                    field: "weld".into(),
+                    source,
+                })?;
+            Irregularity::Weld(Weld {
+                placement,
+                ..w.clone()
+            })
+        }
+        Irregularity::Flat(f) => Irregularity::Flat(crate::irregularity::WheelFlat {
+            first_contact_m: f.first_contact_m + dx_m,
+            ..*f
+        }),
+        Irregularity::Sum { parts } => Irregularity::Sum {
+            parts: parts
+                .iter()
+                .map(|p| shifted(p, dx_m))
+                .collect::<Result<_, _>>()?,
+        },
+    })
+}
+
+/// Where the run's irregularities lie on the track: the first non-zero r,
+/// the end of the last irregularity (a flat's end is its first meeting with
+/// the rail plus its length, repeating or not), m, and whether a flat is
+/// among them.
+fn extent(irr: &Irregularity) -> Result<Option<(f64, f64, bool)>, ScenarioError> {
+    let parts = match irr {
+        Irregularity::Sum { parts } => parts.as_slice(),
+        i => std::slice::from_ref(i),
+    };
+    let mut acc: Option<(f64, f64, bool)> = None;
+    for p in parts {
+        let (a, b, flat) = match p {
+            Irregularity::Flat(f) => (
+                f.first_contact_m,
+                f.first_contact_m + f.length_mm * 1e-3,
+                true,
+            ),
+            other => {
+                let rail = other.prepare().map_err(|source| ScenarioError::Profile {
+                    field: "weld".into(),
+                    source,
+                })?;
+                match rail.support_m() {
+                    Some((a, b)) => (a, b, false),
+                    None => continue,
+                }
+            }
+        };
+        acc = Some(match acc {
+            None => (a, b, flat),
+            Some((lo, hi, f)) => (lo.min(a), hi.max(b), f || flat),
+        });
+    }
+    Ok(acc)
+}
+
+/// The worst case over the bay: the scenario's irregularities — its weld,
+/// its flat, or both — run on `track` at the scenario's speed at each of
+/// `options.positions` places in the bay, and the largest force per place
+/// and over the bay. A weld is placed by its deepest point (after the
+/// contact filter), a flat by where it first meets the rail; with both, the
+/// two move together, their separation as the scenario gives it. The
+/// vehicle and the contact filter are the scenario's; its run length does
+/// not apply (each run is laid out here). A smooth rail is an error.
 ///
 /// **Run layout** (as short as the model allows): each run starts from
-/// static equilibrium `run_in_bays` (≥ 2) bays before the weld's first
-/// non-zero value (after filtering), and ends `after_weld_m` past its last
-/// one.
+/// static equilibrium `run_in_bays` (≥ 2) bays before the first non-zero r
+/// (after filtering), and ends `after_weld_m` past the weld's last one, or
+/// [`AFTER_FLAT_M`] past a flat's end, whichever is later.
 pub fn bay_sweep(
     track: &MovingTrack,
     facts: &super::TrackFacts,
-    scenario: &Scenario,
+    s: &Scenario,
     options: &BaySweepOptions,
 ) -> Result<BaySweep, ScenarioError> {
-    let s = Scenario {
-        flat: None,
-        ..scenario.clone()
-    };
-    let Some(weld_input) = &s.weld else {
-        return Err(ScenarioError::ProfileSource {
-            reason: "no weld profile: nothing to sweep over the bay",
-        });
-    };
     let l = track.bay_m();
     // The scenario's own checks, with its layout.
     let prepared = s.prepare(l)?;
@@ -111,82 +191,84 @@ pub fn bay_sweep(
         &format!("must be at least {RUN_IN_BAYS}"),
     )?;
     let after = AFTER.non_negative(options.after_weld_m)?;
-    let Irregularity::Weld(template) = &prepared.run.irregularity else {
+    if s.weld.is_none() && s.flat.is_none() {
         return Err(ScenarioError::ProfileSource {
-            reason: "no weld profile: nothing to sweep over the bay",
+            reason: "smooth rail and no wheel flat: nothing to sweep over the bay",
         });
+    }
+    // The reference point moved over the bay: the weld's anchor, else the
+    // flat's first contact.
+    let (x_ref, covers) = match (
+        &prepared.placed.weld_anchor_m,
+        &prepared.placed.flat_first_contact_m,
+    ) {
+        (Some(w), None) => (*w, "the weld's deepest point".to_string()),
+        (None, Some(f)) => (*f, "where the flat first meets the rail".to_string()),
+        (Some(w), Some(f)) => (
+            *w,
+            format!(
+                "the weld's deepest point, with the flat {} m {} it (moved together)",
+                super::view::short_num(((f - w).abs() * 1e3).round() / 1e3),
+                if f >= w { "after" } else { "before" }
+            ),
+        ),
+        (None, None) => unreachable!("checked above"),
     };
-    let profile = weld_input.profile()?;
-    // The weld's extent relative to its anchor, from one preparation with
-    // the anchor at 0.
-    let mut weld = Weld {
-        profile,
-        placement: Placement::new(l, 0.0, 0, 0.0).map_err(|source| ScenarioError::Profile {
-            field: "weld".into(),
-            source,
-        })?,
-        ..template.clone()
+    let f_ref = x_ref / l - (x_ref / l).floor();
+    // The weld's facts for the warnings (the profile, its depth seen).
+    let weld_facts = match (&s.weld, &prepared.weld) {
+        (Some(_), Some((profile, _))) => {
+            let rail = super::view::ProfileView::new(profile, s.contact_filter)?;
+            let depth = rail
+                .filtered_r_mm
+                .iter()
+                .fold(0.0_f64, |a, r| a.max(r.abs()));
+            Some(super::warning::WeldFacts::new(profile, depth))
+        }
+        _ => None,
     };
-    let Some((lead, trail)) = Irregularity::Weld(weld.clone())
-        .prepare()
-        .map_err(|source| ScenarioError::Profile {
-            field: "weld".into(),
-            source,
-        })?
-        .support_m()
-    else {
-        return Err(ScenarioError::ProfileSource {
-            reason: "the profile has no extent",
-        });
-    };
-    // Bays before the anchor so that the run starts at x ≥ 0.
-    let bay = (run_in.ceil() + 1.0 + (-lead / l).ceil()).max(0.0) as u32;
     let fractions: Vec<f64> = (0..n).map(|k| k as f64 / n as f64).collect();
     let mut max_force_kn = Vec::with_capacity(n);
     let (mut min_force_n, mut contact_loss, mut steps) = (f64::INFINITY, false, 0u64);
     let mut static_n = prepared.run.vehicle.wheel_load_n;
     let mut warnings = Vec::new();
-    // The weld's depth as the wheel sees it (for the rolling circle's
-    // shortest wavelength).
-    let rail = Irregularity::Weld(weld.clone())
-        .prepare()
-        .map_err(|source| ScenarioError::Profile {
-            field: "weld".into(),
-            source,
-        })?;
-    let weld_depth_mm = (0..=((trail - lead) * 1e3) as usize)
-        .map(|k| rail.r_m(lead + k as f64 * 1e-3).abs() * 1e3)
-        .fold(0.0, f64::max);
     for &f in &fractions {
-        weld.placement =
-            Placement::new(l, 0.0, bay, f).map_err(|source| ScenarioError::Profile {
-                field: "weld".into(),
-                source,
-            })?;
-        let anchor = weld.placement.anchor_m();
-        let x_start = anchor + lead - run_in * l;
+        // Forward by the fraction's distance (mod one bay), then by whole
+        // bays until the run-in fits before the first non-zero r.
+        let mut dx = (f - f_ref).rem_euclid(1.0) * l;
+        let mut irr = shifted(&prepared.run.irregularity, dx)?;
+        let Some((mut a, mut b, has_flat)) = extent(&irr)? else {
+            return Err(ScenarioError::ProfileSource {
+                reason: "the profile has no extent",
+            });
+        };
+        let short = a - run_in * l;
+        if short < 0.0 {
+            let bays = (-short / l).ceil() * l;
+            dx += bays;
+            irr = shifted(&prepared.run.irregularity, dx)?;
+            (a, b) = (a + bays, b + bays);
+        }
+        let x_start = a - run_in * l;
+        let end = b + if has_flat {
+            after.max(AFTER_FLAT_M)
+        } else {
+            after
+        };
         let run = crate::simulate::moving::Run {
-            irregularity: Irregularity::Weld(weld.clone()),
+            irregularity: irr,
             x_start_m: x_start,
-            length_m: anchor + trail + after - x_start,
+            length_m: end - x_start,
             ..prepared.run.clone()
         };
         let r = track.simulate(&run).map_err(sim_error)?.summary;
         let placed = super::outcome::Placed {
-            weld_anchor_m: Some(anchor),
-            flat_first_contact_m: None,
+            weld_anchor_m: prepared.placed.weld_anchor_m.map(|x| x + dx),
+            flat_first_contact_m: prepared.placed.flat_first_contact_m.map(|x| x + dx),
         };
         let labels = ["", "", s.track_path.name(), "fast"];
         let sum = super::Summary::new(&r, labels, s.speed_kmh, l, placed);
-        let depth = Some(super::warning::WeldFacts::new(&weld.profile, weld_depth_mm));
-        let at = Scenario {
-            weld: Some(WeldInput {
-                position_fraction_of_bay: Some(f),
-                ..weld_input.clone()
-            }),
-            ..s.clone()
-        };
-        for w in super::warning::warnings(&at, *facts, depth, Some(&sum)) {
+        for w in super::warning::warnings(s, *facts, weld_facts, Some(&sum)) {
             if !warnings.iter().any(|x: &super::Warning| x.code == w.code) {
                 warnings.push(w);
             }
@@ -206,6 +288,7 @@ pub fn bay_sweep(
         );
     Ok(BaySweep {
         speed_kmh: s.speed_kmh,
+        covers: format!("{covers} at {n} places in the bay"),
         worst_fraction: fractions[k],
         fractions,
         max_force_kn,

@@ -424,6 +424,24 @@ test('the paper track path and a flat run too; timings (printed)', async () => {
   assert.ok(await maxForceKn() > 300, 'impact after the flight');
   await assertNoNaN();
   await page.screenshot({ path: join(shots, 'page-flat.png'), fullPage: true });
+  // The worst case over the bay includes the flat (the weld and the flat moved together).
+  const bayDone = () => page.waitForFunction(() => !/computing/.test(document.getElementById('as-bay').textContent), null, { timeout: 20_000 });
+  await bayDone();
+  const withFlat = await page.textContent('#as-bay');
+  assert.match(withFlat, /swept: the weld's deepest point, with the flat \d\.\d+ m (after|before) it \(moved together\) at 9 places in the bay$/);
+  assert.ok(Number(withFlat.match(/^(\d+\.\d) kN/)[1]) > 300, withFlat);
+  // A flat on a smooth rail: its dynamic figures, no geometry error.
+  n = await runs();
+  await page.selectOption('#example', '');
+  await waitForRun(n, 'flat on a smooth rail');
+  await bayDone();
+  assert.match(await page.textContent('#as-bay'), /^\d+\.\d kN \(\+\d+\.\d %\) at 0\.\d\d of the bay; swept: where the flat first meets the rail at 9 places in the bay$/);
+  assert.equal(await page.textContent('#err-assessment'), '');
+  assert.equal(await page.textContent('#as-dip'), '— (smooth rail: no weld geometry)');
+  assert.match(await page.textContent('#as-p2'), /no weld, no dip angle given/);
+  n = await runs();
+  await page.selectOption('#example', 'synthetic-dip-0.15mm-5mm.csv');
+  await waitForRun(n, 'the example weld again');
   n = await runs();
   await page.uncheck('#flat_on');
   await waitForRun(n, 'flat off');
@@ -512,6 +530,8 @@ test('a link carries the inputs and the profile', async () => {
   const m = await runs();
   await page.fill('#speed_kmh', '120');
   await waitForRun(m, 'speed 120 km/h');
+  // The link made for 55 km/h is cleared: it would not open what is on screen.
+  assert.equal(await page.inputValue('#permalink'), '');
   const other = await context.newPage();
   other.on('pageerror', (e) => problems.push(`uncaught exception (link page): ${e.message}`));
   await other.goto(link, { waitUntil: 'load' });
@@ -883,7 +903,7 @@ test('assessment panel: a dragged point takes the weld from pass to fail; bands 
   assert.match(await page.textContent('#as-band'), /^−0\.20 \/ \+0\.30 mm \(0–160 km\/h\)$/);
   assert.match(await page.textContent('#as-sources'), /not values from an EN standard/);
   assert.match(await page.textContent('#as-force'), /^\d+\.\d kN at x = \d\.\d\d m$/);
-  assert.match(await page.textContent('#as-bay'), /^\d+\.\d kN \(\+\d+\.\d %\) with the deepest point at 0\.\d\d of the bay$/);
+  assert.match(await page.textContent('#as-bay'), /^\d+\.\d kN \(\+\d+\.\d %\) at 0\.\d\d of the bay; swept: the weld's deepest point at 9 places in the bay$/);
   const bay = await page.evaluate(() => window.wheelrail.bay);
   assert.equal(bay.fractions.length, 9);
   assert.ok(bay.worst_max_force_kn >= Math.max(...bay.max_force_kn) - 1e-9 && bay.worst_max_force_kn > 100);
@@ -939,6 +959,58 @@ test('assessment panel: a dragged point takes the weld from pass to fail; bands 
   n = await runs();
   await page.click('#reset');
   await waitForRun(n, 'reset after the assessment');
+  assert.deepEqual(problems, []);
+});
+
+test('results that no longer match the inputs are marked stale, and a stale report is not printed', async () => {
+  // A sweep, then a valid change its chart does not include: the sweep is out of date.
+  const s0 = await page.evaluate(() => Number(document.body.dataset.sweeps ?? 0));
+  await page.click('#sweep-speed');
+  await page.waitForFunction((k) => Number(document.body.dataset.sweeps ?? 0) > k, s0);
+  assert.equal(await page.evaluate(() => document.body.dataset.stale), '');
+  let n = await runs();
+  await page.fill('#speed_kmh', '200');
+  await waitForRun(n, 'speed 200 km/h');
+  assert.equal(await page.evaluate(() => document.body.dataset.stale), '', 'a speed sweep does not depend on the speed');
+  n = await runs();
+  await page.fill('#wheel_load_kn', '110');
+  await waitForRun(n, 'wheel load 110 kN');
+  assert.equal(await page.evaluate(() => document.body.dataset.stale), 'sweep');
+  assert.ok(await page.locator('#sweep-figure.stale').count() === 1);
+  assert.match(await page.textContent('#sweep-stale'), /^Out of date: the inputs changed since this sweep was computed/);
+  // The reported case: 200 km/h, an invalid unsprung mass, then 40 km/h.
+  const verdict200 = await page.textContent('#assess-verdict');
+  const tiles200 = await summaryText();
+  await page.fill('#unsprung_mass_kg', '-5');
+  await page.waitForFunction(() => /results/.test(document.body.dataset.stale));
+  await page.fill('#speed_kmh', '40');
+  await page.waitForTimeout(300);
+  assert.equal(await page.inputValue('#speed_kmh'), '40');
+  assert.equal(await summaryText(), tiles200, 'the tiles are not recomputed');
+  assert.equal(await page.textContent('#assess-verdict'), verdict200);
+  for (const id of ['summary', 'assessment', 'charts-col', 'warnings']) {
+    assert.ok(await page.locator(`#${id}.stale`).count() === 1, `#${id} is marked stale`);
+  }
+  const banner = await page.textContent('#stale-banner');
+  assert.match(banner, /^Out of date: the figures, charts and verdict below are for the last inputs that could be computed/);
+  assert.match(banner, /unsprung mass m_w -5 kg: must be > 0/);
+  await page.screenshot({ path: join(shots, 'page-stale.png'), fullPage: true });
+  // Printing is refused, with the reason.
+  await page.evaluate(() => { window.__printed = 0; window.print = () => { window.__printed += 1; }; });
+  await page.click('#print-report');
+  assert.equal(await page.evaluate(() => window.__printed), 0);
+  assert.match(await page.textContent('#err-print'), /^Not printed: the results are out of date/);
+  // Fixed: fresh again, and printing goes ahead.
+  n = await runs();
+  await page.fill('#unsprung_mass_kg', '600');
+  await page.fill('#wheel_load_kn', '100');
+  await page.fill('#speed_kmh', '80');
+  await waitForRun(n, 'inputs fixed');
+  assert.equal(await page.evaluate(() => document.body.dataset.stale), '');
+  assert.ok(await page.locator('#stale-banner').isHidden());
+  await page.click('#print-report');
+  assert.equal(await page.evaluate(() => window.__printed), 1);
+  assert.equal(await page.textContent('#err-print'), '');
   assert.deepEqual(problems, []);
 });
 
