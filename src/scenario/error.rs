@@ -125,6 +125,14 @@ pub enum ScenarioError {
         /// Why.
         source: AssessError,
     },
+    /// The FE reference cannot verify this track (hysteretic damping).
+    #[error(
+        "verification: {track} has hysteretic damping (loss factors), which no time-domain model follows exactly, so the finite-element reference cannot run it; verification needs a causal track (viscous or stiffness-proportional damping, e.g. pieringer2008 or a custom track with viscous pads and ballast)"
+    )]
+    NotVerifiable {
+        /// The track's name.
+        track: String,
+    },
     /// The P2 force cannot be given (a ramp base beyond the profile, an
     /// overdamped track, a cut-off the samples do not resolve).
     #[error("P2 force: {message}")]
@@ -172,6 +180,7 @@ impl ScenarioError {
             E::MissingCustomTrack => "custom_track".into(),
             E::CustomTrack(e) => e.field(),
             E::TrackPath { .. } => "track_path".into(),
+            E::NotVerifiable { .. } => "track".into(),
             E::Profile { field, .. } => field.clone(),
             E::ProfileFile { .. } | E::ProfileCsv { .. } => "weld.file".into(),
             E::ProfileSource { .. } => "weld".into(),

@@ -53,6 +53,7 @@ pub mod legacy;
 mod outcome;
 pub mod p2;
 mod sweep;
+pub mod verify;
 pub mod view;
 pub mod warning;
 

@@ -116,6 +116,10 @@ pub struct SimulateArgs {
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
+    /// Run the case on both the fast model and the full finite-element reference, and print both
+    /// summaries and their differences (causal tracks only).
+    #[arg(long)]
+    verify: bool,
     /// The P2 force beside the run (Jenkins et al. 1974).
     #[command(flatten, next_help_heading = "P2 force (Jenkins et al. 1974)")]
     p2: crate::common::P2Args,
@@ -292,7 +296,51 @@ pub fn outcome(set: &CoefficientSet, s: &Scenario) -> Result<Outcome, String> {
     .map_err(|e| e.to_string())
 }
 
-/// A warning's stable code, as in the JSON.
+/// `--verify`: the fast model and the FE reference on the same case, side
+/// by side.
+fn verify(set: &CoefficientSet, s: &Scenario, json: bool) -> Result<(), String> {
+    use wheelrail::scenario::verify::{check_verifiable, compare};
+    if s.run.model == Model::Fe {
+        return Err("--verify runs both models: leave out --model fe".into());
+    }
+    check_verifiable(set).map_err(|e| e.to_string())?;
+    let t0 = std::time::Instant::now();
+    let fast = Calculator::new(set.clone())
+        .run(s)
+        .map_err(|e| e.to_string())?;
+    let fast_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let t1 = std::time::Instant::now();
+    let fe = run_reference(set, s, &ReferenceOptions::default()).map_err(|e| e.to_string())?;
+    let fe_ms = t1.elapsed().as_secs_f64() * 1e3;
+    let v = compare(&fast, &fe, fast_ms, fe_ms);
+    if json {
+        let mut doc = serde_json::to_value(&v).map_err(|e| format!("JSON: {e}"))?;
+        doc["warnings"] = serde_json::to_value(&fast.warnings).unwrap_or_default();
+        println!("{doc}");
+        return Ok(());
+    }
+    println!(
+        "{} at {} km/h: fast model ({} form, {fast_ms:.1} ms) against the full finite-element model ({fe_ms:.0} ms)",
+        v.fast.coefficient_set, v.fast.speed_kmh, v.fast.track_path
+    );
+    for d in &v.differences {
+        println!(
+            "  {:<28} fast {:>9.3} {u:<2}  FE {:>9.3} {u:<2}  difference {:>+9.3} {u}{}",
+            d.figure,
+            d.fast,
+            d.fe,
+            d.difference,
+            d.relative
+                .map_or(String::new(), |r| format!(" ({:+.2} %)", 100.0 * r)),
+            u = d.unit
+        );
+    }
+    for w in &fast.warnings {
+        println!("warning ({}): {}", w.code.name(), w.message);
+    }
+    Ok(())
+}
+
 /// Runs the subcommand.
 pub fn run(a: &SimulateArgs) -> Result<(), String> {
     let s = scenario(a)?;
@@ -304,6 +352,9 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
             .map_err(|e| e.to_string())?;
         println!("{}", resolved.to_json());
         return Ok(());
+    }
+    if a.verify {
+        return verify(&set, &s, a.json);
     }
     let t0 = std::time::Instant::now();
     let out = outcome(&set, &s)?;

@@ -1,0 +1,144 @@
+//! Verification of the user's own case: the same scenario on the fast model
+//! (the fitted ODEs) and on the full finite-element reference
+//! ([`super::run_reference`]), and the figures that matter side by side with
+//! their differences. Causal tracks only (viscous or stiffness-proportional
+//! damping, custom ones included); a hysteretic track is refused with the
+//! reason. The front ends run the two models (and time them); this module
+//! compares.
+
+use super::{Outcome, ScenarioError, Summary};
+use crate::coefficients::CoefficientSet;
+use serde::{Deserialize, Serialize};
+
+/// The figures compared between the models, from one run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct VerifyFigures {
+    /// Largest contact force, kN.
+    pub max_force_kn: f64,
+    /// Smallest contact force, kN (0 = contact lost).
+    pub min_force_kn: f64,
+    /// Total length over which the wheel was off the rail, mm (a flight
+    /// still open at the end of the run counts to the end).
+    pub contact_loss_mm: f64,
+    /// Smallest rail displacement under the wheel, mm (positive down).
+    pub rail_min_mm: f64,
+    /// Largest rail displacement under the wheel, mm.
+    pub rail_max_mm: f64,
+    /// Their difference, the rail displacement range, mm.
+    pub rail_range_mm: f64,
+}
+
+impl VerifyFigures {
+    /// The figures of `out`.
+    pub fn of(out: &Outcome) -> Self {
+        let x_end = out.series.x_m.last().copied().unwrap_or(0.0);
+        let contact_loss_mm = out
+            .summary
+            .contact_losses
+            .iter()
+            .map(|l| l.length_mm.unwrap_or((x_end - l.start_x_m) * 1e3))
+            .sum();
+        let (lo, hi) = out
+            .series
+            .rail_mm
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &y| {
+                (lo.min(y), hi.max(y))
+            });
+        Self {
+            max_force_kn: out.summary.max_force_kn,
+            min_force_kn: out.summary.min_force_kn,
+            contact_loss_mm,
+            rail_min_mm: lo,
+            rail_max_mm: hi,
+            rail_range_mm: hi - lo,
+        }
+    }
+}
+
+/// One figure of both models.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Difference {
+    /// What it is ("peak contact force").
+    pub figure: String,
+    /// Its unit.
+    pub unit: String,
+    /// The fast model's value.
+    pub fast: f64,
+    /// The FE reference's value.
+    pub fe: f64,
+    /// fast − fe, in `unit`.
+    pub difference: f64,
+    /// (fast − fe)/|fe|, or `null` where the reference is 0 (no contact loss,
+    /// a force of 0).
+    pub relative: Option<f64>,
+}
+
+impl Difference {
+    fn new(figure: &str, unit: &str, fast: f64, fe: f64) -> Self {
+        let difference = fast - fe;
+        Self {
+            figure: figure.into(),
+            unit: unit.into(),
+            fast,
+            fe,
+            difference,
+            relative: (fe != 0.0).then(|| difference / fe.abs()),
+        }
+    }
+}
+
+/// The verification of a case: both summaries, the compared figures and
+/// their differences, and how long each model took.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Verification {
+    /// The fast model's summary.
+    pub fast: Summary,
+    /// The FE reference's summary.
+    pub fe: Summary,
+    /// Peak, lowest force, contact loss and rail displacement range.
+    pub differences: Vec<Difference>,
+    /// Wall time of the fast run, ms.
+    pub fast_ms: f64,
+    /// Wall time of the FE run, ms.
+    pub fe_ms: f64,
+}
+
+/// Compares the fast outcome with the FE one (timed by the caller).
+pub fn compare(fast: &Outcome, fe: &Outcome, fast_ms: f64, fe_ms: f64) -> Verification {
+    let (a, b) = (VerifyFigures::of(fast), VerifyFigures::of(fe));
+    Verification {
+        fast: fast.summary.clone(),
+        fe: fe.summary.clone(),
+        differences: vec![
+            Difference::new("peak contact force", "kN", a.max_force_kn, b.max_force_kn),
+            Difference::new("lowest contact force", "kN", a.min_force_kn, b.min_force_kn),
+            Difference::new(
+                "contact loss (total length)",
+                "mm",
+                a.contact_loss_mm,
+                b.contact_loss_mm,
+            ),
+            Difference::new(
+                "rail displacement range",
+                "mm",
+                a.rail_range_mm,
+                b.rail_range_mm,
+            ),
+        ],
+        fast_ms,
+        fe_ms,
+    }
+}
+
+/// Whether the FE reference can verify a case on `set`'s track: causal
+/// damping only. The error gives the reason in the user's terms.
+pub fn check_verifiable(set: &CoefficientSet) -> Result<(), ScenarioError> {
+    if set.track.is_causal() {
+        Ok(())
+    } else {
+        Err(ScenarioError::NotVerifiable {
+            track: set.track.id.clone(),
+        })
+    }
+}
