@@ -430,8 +430,9 @@ impl Calculator {
     }
 
     /// The worst case over the bay ([`crate::scenario::bay_sweep`]) with
-    /// `positions` (≥ 9) weld positions; the core's `BaySweep` as a plain
-    /// object (forces in kN).
+    /// `positions` (≥ 9) places; the core's `BaySweep` as a plain object
+    /// (forces in kN). In the worker's module (the page asks its worker).
+    #[cfg(feature = "worker")]
     #[wasm_bindgen(js_name = baySweep)]
     pub fn bay_sweep(&mut self, scenario: JsValue, positions: u32) -> Result<JsValue, JsValue> {
         let s = scenario_from_js(scenario)?;
@@ -783,6 +784,36 @@ pub fn fit_view(coefficient_set_json: &str) -> Result<JsValue, JsValue> {
     let set = crate::coefficients::CoefficientSet::from_json(coefficient_set_json)
         .map_err(|e| scenario_error(ScenarioError::coefficients(e)))?;
     to_js(&FitView::of(&set).map_err(scenario_error)?)
+}
+
+/// Verifies a scenario with the full FE model (see
+/// [`crate::scenario::verify::verify`]): the fast and the FE summaries, the
+/// differences of peak, lowest force, contact loss and rail displacement
+/// range, and each model's time (ms), as a plain object. `progress` is
+/// called with the FE run's fraction done. Tens of seconds: call it from a
+/// Web Worker. A hysteretic track is refused with the reason.
+#[cfg(feature = "worker")]
+#[wasm_bindgen(js_name = verifyScenario)]
+pub fn verify_scenario(
+    coefficient_set_json: &str,
+    scenario: JsValue,
+    progress: &js_sys::Function,
+) -> Result<JsValue, JsValue> {
+    let set = crate::coefficients::CoefficientSet::from_json(coefficient_set_json)
+        .map_err(|e| scenario_error(ScenarioError::coefficients(e)))?;
+    let s = scenario_from_js(scenario)?;
+    let v = crate::scenario::verify::verify(
+        &set,
+        &s,
+        &crate::reference::ReferenceOptions::default(),
+        &js_sys::Date::now,
+        &mut |f| {
+            // A failing progress callback must not stop the run.
+            let _ = progress.call1(&JsValue::NULL, &JsValue::from_f64(f));
+        },
+    )
+    .map_err(scenario_error)?;
+    to_js(&v)
 }
 
 /// Draws the fit view from the data of the worker's [`fit_view`]: the

@@ -58,7 +58,7 @@ fn parameters_of_a_shipped_track_round_trip() {
         );
     }
     // Interface units: 60E1's EI = 210 GPa · 3038.3 cm⁴ = 6.38 MN·m², 60.2 kg/m.
-    let p = CustomTrack::of(&Track::standard("correa2012-table1").unwrap());
+    let p = CustomTrack::of(&Track::standard("correa2012-table1").unwrap()).unwrap();
     assert!((p.rail_bending_stiffness_mn_m2 - 6.380_43).abs() < 1e-4);
     assert!((p.rail_mass_kg_per_m - 60.21).abs() < 0.01);
     assert!((p.pad_stiffness_kn_per_mm - 348.6).abs() < 1e-9);

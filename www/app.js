@@ -13,6 +13,9 @@
 //   custom-track.js    the custom track's parameters and the fit worker
 //   storage.js         localStorage and the permalink (URL fragment)
 //   exports.js         CSV downloads and the download helper
+//   verify.js          the check of the case on screen with the full finite-element model (in a worker)
+//   stale.js           marking results that no longer match the inputs
+//   warnings.js        the validity warnings beside the figures
 //   util.js            small shared helpers
 import { $, EMBED, cloneProfile } from './util.js';
 import { state, set } from './state.js';
@@ -25,6 +28,7 @@ import * as assessment from './assessment.js';
 import * as customTrack from './custom-track.js';
 import * as storage from './storage.js';
 import * as downloads from './exports.js';
+import * as verify from './verify.js';
 
 // ---------------------------------------------------------------- start-up helpers
 let selecting = 0;
@@ -100,7 +104,7 @@ async function main() {
   }
   $('version').textContent = `v${version()}`;
   document.body.classList.toggle('embed', EMBED);
-  for (const m of [inputs, run, editor, charts, assessment, customTrack, storage, downloads]) m.init();
+  for (const m of [inputs, run, editor, charts, assessment, customTrack, storage, downloads, verify]) m.init();
   const start = await storage.restore();
 
   // The form's fields are read when a run starts (inputs.js); the track and
@@ -150,6 +154,11 @@ async function main() {
     /** Max force (kN) at each speed (km/h), with the other inputs as in the form. */
     sweepSpeeds(speeds) {
       return Array.from(state.calc.sweepSpeeds(inputs.readScenario(), Float64Array.from(speeds)));
+    },
+    /** Verifies the case on screen (or with `changes` merged into its run options) with the FE model; resolves with the core's verification and the wall time. */
+    verifyNow(runChanges = {}) {
+      const s = inputs.readScenario();
+      return verify.start({ ...s, run: { ...s.run, ...runChanges } });
     },
     sweepPositions(fractions) {
       return Array.from(state.calc.sweepPositions(inputs.readScenario(), Float64Array.from(fractions)));

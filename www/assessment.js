@@ -11,6 +11,7 @@ import { printRefusal } from './stale.js';
 /** Delay of the bay sweep after a run, ms: it runs once the edits settle. */
 const BAY_DELAY_MS = 250;
 let bayTimer = 0;
+let bayToken = 0; // the latest sweep asked for; older answers are dropped
 
 /** Assesses the profile of `view` (calc.js: profileChart) as a run of `scenario` does (the view then marks the figures). */
 export function assessOn(view, scenario) {
@@ -104,15 +105,18 @@ export function showAssessment(summary, p2) {
 /** The worst case over the bay (the run's weld, flat or both at 9 places in the bay at this speed), after the edits settle. */
 export function scheduleBaySweep(scenario) {
   clearTimeout(bayTimer);
+  bayToken++;
   const any = scenario.weld || scenario.flat;
   setCell('as-bay', any ? 'computing…' : '— (smooth rail, no flat)');
   $('as-bay').title = '';
   if (!any) return;
   const calc = state.calc;
-  bayTimer = setTimeout(() => {
+  const token = ++bayToken;
+  bayTimer = setTimeout(async () => {
     const t0 = performance.now();
     try {
-      const b = calc.baySweep(scenario, 9);
+      const b = await calc.baySweep(scenario, 9);
+      if (token !== bayToken) return; // a later run has asked again
       const ms = performance.now() - t0;
       setCell('as-bay', `${fmt(b.worst_max_force_kn, 1)} kN (+${fmt(100 * b.dynamic_increment, 1)} %) at ` +
         `${fmt(b.worst_fraction, 2)} of the bay; swept: ${b.covers}`);
@@ -122,7 +126,7 @@ export function scheduleBaySweep(scenario) {
       set({ lastBay: { ...b, ms } });
       bump('bays');
     } catch (err) {
-      if (err instanceof WebAssembly.RuntimeError) throw err;
+      if (token !== bayToken) return;
       setCell('as-bay', '—');
       $('err-assessment').textContent = err.message;
     }

@@ -175,11 +175,10 @@ class TrackCalculator {
     return this.#calc.sweepPositions(scenario, fractions);
   }
 
-  /** The worst case over the bay at `positions` weld positions: the core's BaySweep as a plain object (kN). */
-  baySweep(scenario, positions) {
-    return this.#calc.baySweep(scenario, positions);
+  /** The worst case over the bay at `positions` places, computed in the page's worker: resolves with the core's BaySweep (kN). */
+  async baySweep(scenario, positions) {
+    return (await inWorker({ op: 'bay', set: this.set, scenario, positions })).bay;
   }
-
 }
 
 /** One run's output: the series (plain copies), the summary, the warnings, P2, the force and displacement charts. */

@@ -6,14 +6,18 @@
 //   { op: 'csv', text, sign }             a profile CSV read into { x_mm, r_mm }
 //   { op: 'customTrackParameters', base } a standard track's parameters, to edit
 //   { op: 'legacy', saved }               the scenario of an earlier page's link or saved record
+//   { op: 'bay', set, scenario, positions } the worst case over the bay (tens of ms)
+//   { op: 'verify', set, scenario }       the case on the fast model and the FE reference, side by side
+//                                         (posts { id, progress } on the way; seconds to a minute)
 // `set` is { name } (a shipped set, fetched here) or { json } (a custom track's fit).
-// The page terminates a worker to cancel a fit that an edit has made stale.
+// The page terminates a worker to cancel a fit or a verification that an edit has made stale.
 import init, {
-  customTrackParameters, fitCustomTrack, fitView, parseProfileCsv, scenarioFromLegacy,
+  Calculator, customTrackParameters, fitCustomTrack, fitView, parseProfileCsv, scenarioFromLegacy, verifyScenario,
 } from '../pkg-worker/wheelrail.js';
 
 const ready = init();
 const sets = new Map(); // name → JSON text
+const calculators = new Map(); // JSON text → Calculator (its track ODEs built once)
 
 async function setJson(set) {
   if (set.json) return set.json;
@@ -39,6 +43,16 @@ async function work(d) {
       return { parameters: customTrackParameters(d.base) };
     case 'legacy':
       return { scenario: scenarioFromLegacy(d.saved) };
+    case 'bay': {
+      const json = await setJson(d.set);
+      if (!calculators.has(json)) calculators.set(json, new Calculator(json));
+      return { bay: calculators.get(json).baySweep(d.scenario, d.positions) };
+    }
+    case 'verify':
+      return {
+        verification: verifyScenario(await setJson(d.set), d.scenario,
+          (progress) => self.postMessage({ id: d.id, progress })),
+      };
     default:
       throw new Error(`unknown request ${d.op}`);
   }

@@ -9,6 +9,7 @@ import { scheduleBaySweep, showAssessment } from './assessment.js';
 import { clearOutdatedLink, save } from './storage.js';
 import { showRunWarnings } from './warnings.js';
 import { errorsOnScreen, setRunStale, setSweepStale, sweepKey } from './stale.js';
+import { checkCurrent as checkVerification } from './verify.js';
 
 /** Debounce of a full re-simulation after an input change, ms. */
 const DEBOUNCE_MS = 40;
@@ -53,6 +54,7 @@ export function render() {
   const scenario = readScenario();
   save(scenario);
   clearOutdatedLink(scenario);
+  checkVerification(scenario);
   let fraction = NaN;
   try {
     fraction = calc?.resolved(scenario).weld?.position_fraction_of_bay ?? NaN;

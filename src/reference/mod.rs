@@ -28,15 +28,30 @@
 //! the contact law becomes one scalar equation f = C_H (D − f S)₊^{3/2},
 //! solved by a safeguarded Newton iteration (unique root in [0, D/S]).
 //!
-//! Only tracks with causal damping (stiffness-proportional rail, viscous pads
-//! and ballast) have an exact time-domain model; hysteretic ones are refused.
+//! **Viscoelastic parts.** A rail, pad or ballast with generalized Maxwell
+//! damping ([`crate::track::viscoelastic`]), stiffness k·m(ω) with
+//! m(ω) = g_∞ + Σ_j g_j iωτ_j/(1 + iωτ_j), contributes the static part g_∞K_p
+//! (K_p the part's assembled stiffness) and one history vector z_j per
+//! branch, ż_j + z_j/τ_j = g_j u̇, the branch forces being K_p z_j. The
+//! trapezoidal rule (Newmark's average acceleration on a massless internal
+//! DOF between the branch's spring and dashpot, so no DOF is added) gives
+//! z_j' = ρ_j z_j + κ_j (u' − u), κ_j = g_j/(1 + Δt/2τ_j),
+//! ρ_j = (1 − Δt/2τ_j)/(1 + Δt/2τ_j): K_eff gains (g_∞ + Σκ_j) K_p in place of
+//! K_p, and the load the history −K_p Σ_j (ρ_j z_j − κ_j u). The static
+//! start is the relaxed state (z_j = 0, stiffness g_∞K_p).
+//!
+//! Only tracks with causal damping (stiffness-proportional or generalized
+//! Maxwell rail; viscous or generalized Maxwell pads and ballast) have an
+//! exact time-domain model; hysteretic ones are refused (their causal
+//! equivalent, [`Track::causal_equivalent`], is not).
 
 use crate::contact::ContactError;
 use crate::irregularity::IrregularityError;
 use crate::simulate::moving::{ContactLoss, Run, Series, SimError, SimResult, SimStatus, Summary};
+use crate::track::banded::Banded;
 use crate::track::banded::BandedLu;
 use crate::track::fe::{FeTrack, Part, shape};
-use crate::track::{RailDamping, SpringDamping, Track, TrackError};
+use crate::track::{GeneralizedMaxwell, RailDamping, SpringDamping, Track, TrackError};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -48,7 +63,7 @@ pub mod validate;
 pub enum ReferenceError {
     /// The track has hysteretic (loss-factor) damping.
     #[error(
-        "the FE reference needs causal damping (stiffness-proportional rail, viscous pad and ballast); {field} is a loss factor"
+        "the FE reference needs causal damping (stiffness-proportional or generalized Maxwell rail, viscous or generalized Maxwell pad and ballast); {field} is a loss factor (Track::causal_equivalent gives a causal counterpart)"
     )]
     NotCausal {
         /// The hysteretic field.
@@ -123,58 +138,176 @@ pub fn bubble_flexibility(h: f64, ei: f64, kga: f64, xi: f64) -> f64 {
     (ma * a * a / 2.0 - va * a * a * a / 6.0) / ei + va * a / kga
 }
 
-/// The causal damping coefficients: (β of the rail, c_pad, c_ballast).
-fn causal_damping(track: &Track) -> Result<(f64, f64, f64), ReferenceError> {
-    let beta = match track.rail.damping {
-        RailDamping::StiffnessProportionalS(b) => b,
+/// The time-domain damping of one stiffness part of the FE track.
+#[derive(Debug, Clone)]
+enum PartDamping {
+    /// Viscous: C = (c/k) K_p, c the dashpot (N·s/m) or the rail's β·k.
+    Viscous(f64),
+    /// Generalized Maxwell (module docs).
+    Maxwell(GeneralizedMaxwell),
+}
+
+/// One stiffness part (rail, pad or ballast): its nominal coefficient k (1
+/// for the rail, whose element matrices carry EI and κGA; N/m for the
+/// springs) and its causal damping.
+#[derive(Debug, Clone)]
+struct CausalPart {
+    part: Part,
+    k: f64,
+    damping: PartDamping,
+}
+
+impl CausalPart {
+    /// The coefficient of K_p in the static stiffness: k, or g_∞k.
+    fn static_coef(&self) -> f64 {
+        match &self.damping {
+            PartDamping::Viscous(_) => self.k,
+            PartDamping::Maxwell(m) => self.k * m.relaxed_weight,
+        }
+    }
+    /// The dashpot coefficient of K_p's pattern in C.
+    fn viscous_coef(&self) -> f64 {
+        match &self.damping {
+            PartDamping::Viscous(c) => *c,
+            PartDamping::Maxwell(_) => 0.0,
+        }
+    }
+}
+
+/// The three stiffness parts with their causal damping, or the first
+/// hysteretic field.
+fn causal_parts(track: &Track) -> Result<[CausalPart; 3], ReferenceError> {
+    let rail = match &track.rail.damping {
+        RailDamping::StiffnessProportionalS(b) => PartDamping::Viscous(*b),
+        RailDamping::GeneralizedMaxwell(m) => PartDamping::Maxwell(m.clone()),
         RailDamping::LossFactor(_) => {
             return Err(ReferenceError::NotCausal {
                 field: "rail.damping",
             });
         }
     };
-    let c = |d: SpringDamping, field| match d {
-        SpringDamping::ViscousNSPerM(c) => Ok(c),
+    let spring = |d: &SpringDamping, field| match d {
+        SpringDamping::ViscousNSPerM(c) => Ok(PartDamping::Viscous(*c)),
+        SpringDamping::GeneralizedMaxwell(m) => Ok(PartDamping::Maxwell(m.clone())),
         SpringDamping::LossFactor(_) => Err(ReferenceError::NotCausal { field }),
     };
-    Ok((
-        beta,
-        c(track.pad.damping, "pad.damping")?,
-        c(track.ballast.damping, "ballast.damping")?,
-    ))
+    Ok([
+        CausalPart {
+            part: Part::RailStiffness,
+            k: 1.0,
+            damping: rail,
+        },
+        CausalPart {
+            part: Part::Pad,
+            k: track.pad.stiffness_n_per_m,
+            damping: spring(&track.pad.damping, "pad.damping")?,
+        },
+        CausalPart {
+            part: Part::Ballast,
+            k: track.ballast.stiffness_n_per_m,
+            damping: spring(&track.ballast.damping, "ballast.damping")?,
+        },
+    ])
+}
+
+/// The static stiffness K of the FE track (Maxwell parts relaxed).
+fn static_stiffness(fe: &FeTrack, parts: &[CausalPart; 3]) -> Banded<f64> {
+    fe.assemble(|p| {
+        parts
+            .iter()
+            .find(|c| c.part == p)
+            .map_or(0.0, CausalPart::static_coef)
+    })
+}
+
+/// The branch histories of the generalized Maxwell parts (module docs):
+/// for each such part its matrix k·K_p and, per branch, (κ_j, ρ_j) and z_j.
+struct Relaxation {
+    parts: Vec<RelaxingPart>,
+}
+
+struct RelaxingPart {
+    k: Banded<f64>,
+    branches: Vec<(f64, f64)>,
+    z: Vec<Vec<f64>>,
+}
+
+impl Relaxation {
+    fn new(fe: &FeTrack, parts: &[CausalPart; 3], dt: f64) -> Relaxation {
+        let parts = parts
+            .iter()
+            .filter_map(|c| match &c.damping {
+                PartDamping::Maxwell(m) if !m.branches.is_empty() => Some(RelaxingPart {
+                    k: fe.assemble(|p| if p == c.part { c.k } else { 0.0 }),
+                    branches: m.recursion(dt),
+                    z: vec![vec![0.0; fe.n_dof]; m.branches.len()],
+                }),
+                _ => None,
+            })
+            .collect();
+        Relaxation { parts }
+    }
+
+    /// Subtracts the branches' history load Σ_p K_p Σ_j (ρ_j z_j − κ_j u)
+    /// from `rhs`. `work` is scratch of the system's size.
+    fn subtract_history(&self, u: &[f64], rhs: &mut [f64], work: &mut [f64]) {
+        for p in &self.parts {
+            work.iter_mut().for_each(|w| *w = 0.0);
+            for ((kappa, rho), z) in p.branches.iter().zip(&p.z) {
+                for i in 0..u.len() {
+                    work[i] += rho * z[i] - kappa * u[i];
+                }
+            }
+            for (r, h) in rhs.iter_mut().zip(p.k.mul_vec(work)) {
+                *r -= h;
+            }
+        }
+    }
+
+    /// z_j ← ρ_j z_j + κ_j (u_new − u).
+    fn advance(&mut self, u: &[f64], u_new: &[f64]) {
+        for p in &mut self.parts {
+            for ((kappa, rho), z) in p.branches.iter().zip(p.z.iter_mut()) {
+                for i in 0..u.len() {
+                    z[i] = rho * z[i] + kappa * (u_new[i] - u[i]);
+                }
+            }
+        }
+    }
 }
 
 /// The FE track's matrices for Newmark's average-acceleration method:
 /// C and M for the effective load, and K_eff = K + (2/Δt) C + (4/Δt²) M
-/// factorised once.
+/// factorised once (for a generalized Maxwell part, K_p enters K_eff with
+/// g_∞ + Σκ_j; module docs).
 struct Newmark {
-    c: crate::track::banded::Banded<f64>,
-    m: crate::track::banded::Banded<f64>,
+    c: Banded<f64>,
+    m: Banded<f64>,
     keff: BandedLu<f64>,
     dt: f64,
 }
 
 impl Newmark {
-    fn new(fe: &FeTrack, track: &Track, dt: f64) -> Result<Newmark, ReferenceError> {
-        let (beta, c_pad, c_ballast) = causal_damping(track)?;
-        let (kp, kb) = (track.pad.stiffness_n_per_m, track.ballast.stiffness_n_per_m);
+    fn new(fe: &FeTrack, parts: &[CausalPart; 3], dt: f64) -> Result<Newmark, ReferenceError> {
         let (a0, a1) = (4.0 / (dt * dt), 2.0 / dt);
-        let c = fe.assemble(|p| match p {
-            Part::RailStiffness => beta,
-            Part::Pad => c_pad,
-            Part::Ballast => c_ballast,
-            Part::RailMass | Part::SleeperMass => 0.0,
-        });
+        let coef = |p: Part, f: &dyn Fn(&CausalPart) -> f64| {
+            parts.iter().find(|c| c.part == p).map_or(0.0, f)
+        };
+        let c = fe.assemble(|p| coef(p, &CausalPart::viscous_coef));
         let m = fe.assemble(|p| match p {
             Part::RailMass | Part::SleeperMass => 1.0,
             _ => 0.0,
         });
+        let dynamic = |c: &CausalPart| match &c.damping {
+            PartDamping::Viscous(v) => c.k + a1 * v,
+            PartDamping::Maxwell(m) => {
+                c.k * (m.relaxed_weight + m.recursion(dt).iter().map(|b| b.0).sum::<f64>())
+            }
+        };
         let keff = fe
             .assemble(|p| match p {
-                Part::RailStiffness => 1.0 + a1 * beta,
-                Part::Pad => kp + a1 * c_pad,
-                Part::Ballast => kb + a1 * c_ballast,
                 Part::RailMass | Part::SleeperMass => a0,
+                _ => coef(p, &dynamic),
             })
             .lu()
             .ok_or(ReferenceError::Singular)?;
@@ -273,8 +406,20 @@ pub fn simulate_reference(
     run: &Run,
     options: &ReferenceOptions,
 ) -> Result<SimResult, ReferenceError> {
+    simulate_reference_with_progress(track, run, options, &mut |_| {})
+}
+
+/// [`simulate_reference`], telling `progress` the fraction of the run done
+/// (0 to 1) about every per cent of the time steps: the page's worker shows
+/// it during a verification of tens of seconds.
+pub fn simulate_reference_with_progress(
+    track: &Track,
+    run: &Run,
+    options: &ReferenceOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<SimResult, ReferenceError> {
     track.validate()?;
-    causal_damping(track)?; // refuse hysteretic tracks before meshing
+    let parts = causal_parts(track)?; // refuse hysteretic tracks before meshing
     run.validate()?;
     if !(options.dt_s.is_finite() && options.dt_s > 0.0) {
         return Err(ReferenceError::Option {
@@ -292,19 +437,14 @@ pub fn simulate_reference(
     let fe = FeTrack::spanning(track, first, last, options.elements_per_bay)?;
     let mesh_x0 = fe.node_x[0];
     let h_uniform = l / options.elements_per_bay as f64;
-    let beam = track.beam(0.0);
-    let (ei, kga) = (beam.ei.re, beam.kga.re);
-    let (kp, kb) = (track.pad.stiffness_n_per_m, track.ballast.stiffness_n_per_m);
-    let k = fe.assemble(|p| match p {
-        Part::RailStiffness => 1.0,
-        Part::Pad => kp,
-        Part::Ballast => kb,
-        Part::RailMass | Part::SleeperMass => 0.0,
-    });
+    let (ei, kga) = track.nominal_beam_stiffness();
     let dt = options.dt_s;
-    let nm = Newmark::new(&fe, track, dt)?;
+    let nm = Newmark::new(&fe, &parts, dt)?;
+    let mut relax = Relaxation::new(&fe, &parts, dt);
     let keff = &nm.keff;
-    let kstat = k.lu().ok_or(ReferenceError::Singular)?;
+    let kstat = static_stiffness(&fe, &parts)
+        .lu()
+        .ok_or(ReferenceError::Singular)?;
 
     let profile = run.irregularity.prepare()?;
     let veh = &run.vehicle;
@@ -359,8 +499,13 @@ pub fn simulate_reference(
     let mut prev = (0.0, x_start, xw, y, profile.r_m(x_start), f, delta0);
     let mut ext = Extremes::new(x_start, f, y, xw);
     let mut work = vec![0.0; n];
+    let mut u_new = vec![0.0; n];
     let mut solves = 0u64;
+    let report_every = (steps / 100).max(1);
     for step in 1..=steps {
+        if step % report_every == 0 {
+            progress(step as f64 / steps as f64);
+        }
         let t = step as f64 * dt;
         let x = x_start + speed * t;
         let cp = Contact4::at(&fe, h_uniform, mesh_x0, x, ei, kga);
@@ -373,6 +518,7 @@ pub fn simulate_reference(
             None => return Err(ReferenceError::Singular),
         };
         let mut rhs = nm.history_load(&u, &v, &a, &mut work);
+        relax.subtract_history(&u, &mut rhs, &mut work);
         keff.solve_in_place(&mut rhs);
         solves += 1;
         let y0 = dot4(&cp, &rhs);
@@ -387,12 +533,16 @@ pub fn simulate_reference(
         let d = big_a - y0 - r;
         let fnew = contact_force(c_h, d, s_flex);
         // u_{n+1} = û + f g
-        for i in 0..n {
+        for (i, un) in u_new.iter_mut().enumerate() {
             let mut g = 0.0;
             for (k, nk) in cp.n.iter().enumerate() {
                 g += nk * cols[k][i];
             }
-            nm.advance(i, rhs[i] + fnew * g, &mut u, &mut v, &mut a);
+            *un = rhs[i] + fnew * g;
+        }
+        relax.advance(&u, &u_new);
+        for (i, &un) in u_new.iter().enumerate() {
+            nm.advance(i, un, &mut u, &mut v, &mut a);
         }
         let xw_new = big_a - dt * dt / (4.0 * mw) * fnew;
         let aw_new = (w_load - fnew) / mw;
@@ -489,7 +639,7 @@ pub fn harmonic_receptance(
     options: &ReferenceOptions,
 ) -> Result<crate::C64, ReferenceError> {
     track.validate()?;
-    causal_damping(track)?; // refuse hysteretic tracks before meshing
+    let parts = causal_parts(track)?; // refuse hysteretic tracks before meshing
     if !(freq_hz.is_finite() && freq_hz > 0.0)
         || measure_cycles == 0
         || total_cycles <= ramp_cycles + measure_cycles
@@ -504,10 +654,11 @@ pub fn harmonic_receptance(
     let margin = options.margin_bays as i64;
     let fe = FeTrack::spanning(track, -margin, margin, options.elements_per_bay)?;
     let h_uniform = l / options.elements_per_bay as f64;
-    let beam = track.beam(0.0);
-    let cp = Contact4::at(&fe, h_uniform, fe.node_x[0], x_m, beam.ei.re, beam.kga.re);
+    let (ei, kga) = track.nominal_beam_stiffness();
+    let cp = Contact4::at(&fe, h_uniform, fe.node_x[0], x_m, ei, kga);
     let dt = options.dt_s;
-    let nm = Newmark::new(&fe, track, dt)?;
+    let nm = Newmark::new(&fe, &parts, dt)?;
+    let mut relax = Relaxation::new(&fe, &parts, dt);
     let n = fe.n_dof;
     let omega = 2.0 * std::f64::consts::PI * freq_hz;
     let period = 1.0 / freq_hz;
@@ -527,10 +678,12 @@ pub fn harmonic_receptance(
         };
         let force = env * (omega * t).sin();
         let mut rhs = nm.history_load(&u, &v, &a, &mut work);
+        relax.subtract_history(&u, &mut rhs, &mut work);
         for (d, nv) in cp.dofs.iter().zip(cp.n) {
             rhs[*d] += nv * force;
         }
         nm.keff.solve_in_place(&mut rhs);
+        relax.advance(&u, &rhs);
         for (i, &un) in rhs.iter().enumerate() {
             nm.advance(i, un, &mut u, &mut v, &mut a);
         }

@@ -488,16 +488,30 @@ pub fn run_reference(
     s: &Scenario,
     options: &crate::reference::ReferenceOptions,
 ) -> Result<Outcome, ScenarioError> {
+    run_reference_with_progress(set, s, options, &mut |_| {})
+}
+
+/// [`run_reference`], telling `progress` the fraction of the run done (0 to
+/// 1) as it goes.
+pub fn run_reference_with_progress(
+    set: &CoefficientSet,
+    s: &Scenario,
+    options: &crate::reference::ReferenceOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Outcome, ScenarioError> {
     let prepared = s.prepare(set.track.sleeper_spacing_m)?;
-    let result =
-        crate::reference::simulate_reference(&set.track, &prepared.run, options).map_err(|e| {
-            match e {
-                crate::reference::ReferenceError::Run(e) => sim_error(e),
-                e => ScenarioError::Reference {
-                    message: e.to_string(),
-                },
-            }
-        })?;
+    let result = crate::reference::simulate_reference_with_progress(
+        &set.track,
+        &prepared.run,
+        options,
+        progress,
+    )
+    .map_err(|e| match e {
+        crate::reference::ReferenceError::Run(e) => sim_error(e),
+        e => ScenarioError::Reference {
+            message: e.to_string(),
+        },
+    })?;
     let calc = Calculator::new(set.clone());
     let fe = Scenario {
         run: RunOptions {

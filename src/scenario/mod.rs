@@ -57,7 +57,7 @@ pub mod verify;
 pub mod view;
 pub mod warning;
 
-pub use engine::{Calculator, fit_custom_track, run_reference};
+pub use engine::{Calculator, fit_custom_track, run_reference, run_reference_with_progress};
 pub use error::ScenarioError;
 pub use outcome::{AssessmentOutcome, ContactLossOut, Outcome, SERIES_COLUMNS, Series, Summary};
 pub use sweep::{BaySweep, BaySweepOptions, DEFAULT_BAY_POSITIONS, MIN_BAY_POSITIONS, bay_sweep};

@@ -6,8 +6,9 @@
 //! reason. The front ends run the two models (and time them); this module
 //! compares.
 
-use super::{Outcome, ScenarioError, Summary};
+use super::{Calculator, Model, Outcome, Scenario, ScenarioError, Summary, Warning};
 use crate::coefficients::CoefficientSet;
+use crate::reference::ReferenceOptions;
 use serde::{Deserialize, Serialize};
 
 /// The figures compared between the models, from one run.
@@ -102,6 +103,8 @@ pub struct Verification {
     pub fast_ms: f64,
     /// Wall time of the FE run, ms.
     pub fe_ms: f64,
+    /// The fast run's validity warnings.
+    pub warnings: Vec<Warning>,
 }
 
 /// Compares the fast outcome with the FE one (timed by the caller).
@@ -128,7 +131,36 @@ pub fn compare(fast: &Outcome, fe: &Outcome, fast_ms: f64, fe_ms: f64) -> Verifi
         ],
         fast_ms,
         fe_ms,
+        warnings: fast.warnings.clone(),
     }
+}
+
+/// Verifies scenario `s` on `set`: refuses a hysteretic track, runs the fast
+/// model and the FE reference (with `options`; `progress` hears the FE
+/// run's fraction done), each timed with `now_ms` (a clock in ms: the CLI's
+/// `Instant`, the worker's `Date.now`), and compares them. `s.run.model`
+/// must be the fast one: both models run.
+pub fn verify(
+    set: &CoefficientSet,
+    s: &Scenario,
+    options: &ReferenceOptions,
+    now_ms: &dyn Fn() -> f64,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Verification, ScenarioError> {
+    if s.run.model == Model::Fe {
+        return Err(ScenarioError::Unsupported {
+            field: "run.model",
+            reason: "a verification runs both models: leave the model at \"fast\"",
+        });
+    }
+    check_verifiable(set)?;
+    s.check()?;
+    let t0 = now_ms();
+    let fast = Calculator::new(set.clone()).run(s)?;
+    let t1 = now_ms();
+    let fe = super::run_reference_with_progress(set, s, options, progress)?;
+    let t2 = now_ms();
+    Ok(compare(&fast, &fe, t1 - t0, t2 - t1))
 }
 
 /// Whether the FE reference can verify a case on `set`'s track: causal

@@ -82,6 +82,15 @@ pub enum CustomTrackError {
     /// interface checks do not cover).
     #[error("custom track: {0}")]
     Track(TrackError),
+    /// The definition's damping has no interface form (a generalized
+    /// Maxwell model, as a causal equivalent has).
+    #[error(
+        "custom track: {field} is a generalized Maxwell model, which has no custom-track field"
+    )]
+    NotEditable {
+        /// The track field.
+        field: &'static str,
+    },
 }
 
 impl CustomTrackError {
@@ -90,7 +99,9 @@ impl CustomTrackError {
         match self {
             CustomTrackError::Input(e) => e.field().to_string(),
             CustomTrackError::Base { .. } => "custom_track.base".into(),
-            CustomTrackError::Track(_) => "custom_track".into(),
+            CustomTrackError::Track(_) | CustomTrackError::NotEditable { .. } => {
+                "custom_track".into()
+            }
         }
     }
 }
@@ -138,41 +149,46 @@ fn spring_value(d: SpringDampingInput) -> f64 {
 }
 
 impl CustomTrack {
-    /// The parameters of a track definition, in interface units.
-    pub fn of(track: &Track) -> Self {
+    /// The parameters of a track definition, in interface units. A
+    /// generalized Maxwell damping (a causal equivalent,
+    /// [`Track::causal_equivalent`]) has no interface field: refused with
+    /// [`CustomTrackError::NotEditable`] naming the field.
+    pub fn of(track: &Track) -> Result<Self, CustomTrackError> {
         let r = &track.rail;
-        let spring = |s: &Spring| match s.damping {
-            SpringDamping::LossFactor(eta) => SpringDampingInput::LossFactor(eta),
-            SpringDamping::ViscousNSPerM(c) => SpringDampingInput::ViscousKnSPerM(c * 1e-3),
+        let not_editable = |field: &'static str| CustomTrackError::NotEditable { field };
+        let spring = |s: &Spring, field| match &s.damping {
+            SpringDamping::LossFactor(eta) => Ok(SpringDampingInput::LossFactor(*eta)),
+            SpringDamping::ViscousNSPerM(c) => Ok(SpringDampingInput::ViscousKnSPerM(c * 1e-3)),
+            SpringDamping::GeneralizedMaxwell(_) => Err(not_editable(field)),
         };
-        Self {
+        Ok(Self {
             base: track.id.clone(),
             rail_bending_stiffness_mn_m2: r.youngs_modulus_pa * r.second_moment_m4 * 1e-6,
             rail_mass_kg_per_m: r.density_kg_per_m3 * r.area_m2,
-            rail_damping: match r.damping {
-                RailDamping::LossFactor(eta) => RailDampingInput::LossFactor(eta),
+            rail_damping: match &r.damping {
+                RailDamping::LossFactor(eta) => RailDampingInput::LossFactor(*eta),
                 RailDamping::StiffnessProportionalS(b) => {
                     RailDampingInput::StiffnessProportionalUs(b * 1e6)
                 }
+                RailDamping::GeneralizedMaxwell(_) => return Err(not_editable("rail.damping")),
             },
             // kN/mm = 1e6 N/m.
             pad_stiffness_kn_per_mm: track.pad.stiffness_n_per_m * 1e-6,
-            pad_damping: spring(&track.pad),
+            pad_damping: spring(&track.pad, "pad.damping")?,
             sleeper_mass_kg: track.sleeper_mass_kg,
             ballast_stiffness_kn_per_mm: track.ballast.stiffness_n_per_m * 1e-6,
-            ballast_damping: spring(&track.ballast),
+            ballast_damping: spring(&track.ballast, "ballast.damping")?,
             sleeper_spacing_mm: track.sleeper_spacing_m * 1e3,
-        }
+        })
     }
 
     /// The parameters of standard track `id`, to start editing from.
     pub fn standard(id: &str) -> Result<Self, CustomTrackError> {
-        Track::standard(id)
-            .map(|t| Self::of(&t))
-            .map_err(|source| CustomTrackError::Base {
-                base: id.to_string(),
-                source,
-            })
+        let track = Track::standard(id).map_err(|source| CustomTrackError::Base {
+            base: id.to_string(),
+            source,
+        })?;
+        Self::of(&track)
     }
 
     /// Checks every parameter in its interface unit: stiffnesses, masses and
@@ -268,7 +284,7 @@ mod tests {
     fn shipped_tracks_round_trip_through_interface_units() {
         for id in Track::standard_ids() {
             let t = Track::standard(id).unwrap();
-            let back = CustomTrack::of(&t).to_track().unwrap();
+            let back = CustomTrack::of(&t).unwrap().to_track().unwrap();
             // Unit conversions by powers of ten and EI/E, m/ρ: a few ulps.
             let rel = |a: f64, b: f64| ((a - b) / b).abs();
             assert!(rel(back.rail.second_moment_m4, t.rail.second_moment_m4) < 1e-14);

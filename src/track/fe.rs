@@ -17,9 +17,10 @@
 //! M_e = ∫ ρA N_wᵀN_w + ρI N_ψᵀN_ψ dx, both by 4-point Gauss quadrature (exact
 //! for these polynomials).
 //!
-//! **Damping.** The rail's complex modulus factor (1 + iη or 1 + iωβ) scales
-//! K_e (E and G alike, so φ is unchanged); pads and ballast are k(1 + iη) or
-//! k + iωc, as in the analytic model.
+//! **Damping.** The rail's complex modulus factor (1 + iη, 1 + iωβ or the
+//! generalized Maxwell m(ω)) scales K_e (E and G alike, so φ is unchanged);
+//! pads and ballast are k(1 + iη), k + iωc or k·m(ω), as in the analytic
+//! model ([`super::spring_complex`]).
 
 use super::banded::{Banded, BandedLu, Scalar};
 use super::receptance::{Receptance, ReceptanceProblem};
@@ -264,8 +265,10 @@ impl FeTrack {
         node_x.push(last as f64 * l);
         is_sleeper.push(true);
 
+        // The undamped stiffnesses: the damping factor scales K_e later
+        // (D(ω) below, the reference's K, C and branch histories).
         let beam = track.beam(0.0);
-        let (ei, kga) = (beam.ei.re, beam.kga.re);
+        let (ei, kga) = track.nominal_beam_stiffness();
         let mut w_dof = Vec::with_capacity(node_x.len());
         let mut sleepers = Vec::new();
         let mut dof = 0usize;

@@ -10,10 +10,15 @@ pub mod beam;
 pub mod custom;
 pub mod fe;
 pub mod receptance;
+pub mod viscoelastic;
 
 use crate::C64;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
+pub use viscoelastic::{
+    CausalEquivalent, CausalMethod, CausalOptions, GeneralizedMaxwell, MaxwellBranch, MaxwellFit,
+    MaxwellFitOptions, SupportMatch,
+};
 
 /// The schema version of track definition files (`data/tracks/*.json`).
 pub const TRACK_SCHEMA_VERSION: u32 = 1;
@@ -63,7 +68,7 @@ pub enum TrackError {
 }
 
 /// Damping of the rail material.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum RailDamping {
     /// Hysteretic: E* = E(1 + iη), G* = G(1 + iη). Not causal in the time domain.
@@ -72,16 +77,27 @@ pub enum RailDamping {
     /// in seconds (Rayleigh damping C = βK). Causal, so a time-domain FE model
     /// of it is exact. This is also the rail's "viscous coefficient" form.
     StiffnessProportionalS(f64),
+    /// Viscoelastic, generalized Maxwell: E* = E·m(ω), G* = G·m(ω),
+    /// m(ω) = g_∞ + Σ_j g_j iωτ_j/(1 + iωτ_j) ([`viscoelastic`]). Causal:
+    /// the FE reference integrates it exactly (one internal history per
+    /// branch). Written by [`Track::causal_equivalent`].
+    GeneralizedMaxwell(GeneralizedMaxwell),
 }
 
 /// Damping of a discrete spring (rail pad or ballast under one rail seat).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SpringDamping {
     /// Hysteretic: k* = k(1 + iη). Not causal in the time domain.
     LossFactor(f64),
     /// Viscous dashpot in parallel: k* = k + iωc, c in N·s/m.
     ViscousNSPerM(f64),
+    /// Viscoelastic, generalized Maxwell: a static spring g_∞k in parallel
+    /// with Maxwell branches (spring g_j k in series with a dashpot of
+    /// relaxation time τ_j), k* = k·m(ω), m(ω) = g_∞ + Σ_j g_j
+    /// iωτ_j/(1 + iωτ_j) ([`viscoelastic`]). Causal. Written by
+    /// [`Track::causal_equivalent`].
+    GeneralizedMaxwell(GeneralizedMaxwell),
 }
 
 /// The rail section and material (one rail).
@@ -107,7 +123,7 @@ pub struct Rail {
 }
 
 /// A discrete spring with damping (pad or ballast, per rail seat).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Spring {
     /// Stiffness k (N/m).
@@ -206,7 +222,8 @@ impl Track {
     }
 
     /// Checks every field: stiffnesses, masses, section values and spacing
-    /// finite and > 0, damping finite and ≥ 0, Poisson's ratio in (−1, 0.5).
+    /// finite and > 0, damping finite and ≥ 0 (a generalized Maxwell model:
+    /// g_∞ > 0, every g_j ≥ 0 and τ_j > 0), Poisson's ratio in (−1, 0.5).
     pub fn validate(&self) -> Result<(), TrackError> {
         if self.schema_version != TRACK_SCHEMA_VERSION {
             return Err(TrackError::SchemaVersion {
@@ -227,20 +244,24 @@ impl Track {
                 expected: "a number between -1 and 0.5".into(),
             });
         }
-        match r.damping {
-            RailDamping::LossFactor(v) => non_negative("rail.damping.loss_factor", v)?,
+        match &r.damping {
+            RailDamping::LossFactor(v) => non_negative("rail.damping.loss_factor", *v)?,
             RailDamping::StiffnessProportionalS(v) => {
-                non_negative("rail.damping.stiffness_proportional_s", v)?
+                non_negative("rail.damping.stiffness_proportional_s", *v)?
             }
+            RailDamping::GeneralizedMaxwell(m) => m.validate("rail.damping.generalized_maxwell")?,
         }
         for (name, s) in [("pad", &self.pad), ("ballast", &self.ballast)] {
             positive(&format!("{name}.stiffness_n_per_m"), s.stiffness_n_per_m)?;
-            match s.damping {
+            match &s.damping {
                 SpringDamping::LossFactor(v) => {
-                    non_negative(&format!("{name}.damping.loss_factor"), v)?
+                    non_negative(&format!("{name}.damping.loss_factor"), *v)?
                 }
                 SpringDamping::ViscousNSPerM(v) => {
-                    non_negative(&format!("{name}.damping.viscous_n_s_per_m"), v)?
+                    non_negative(&format!("{name}.damping.viscous_n_s_per_m"), *v)?
+                }
+                SpringDamping::GeneralizedMaxwell(m) => {
+                    m.validate(&format!("{name}.damping.generalized_maxwell"))?
                 }
             }
         }
@@ -249,13 +270,25 @@ impl Track {
         Ok(())
     }
 
-    /// True when every damping term is viscous (stiffness-proportional rail,
-    /// viscous pad and ballast), so that the track is causal and has an exact
+    /// True when no damping term is hysteretic (the rail stiffness-
+    /// proportional or generalized Maxwell, pad and ballast viscous or
+    /// generalized Maxwell), so that the track is causal and has an exact
     /// time-domain counterpart.
     pub fn is_causal(&self) -> bool {
-        matches!(self.rail.damping, RailDamping::StiffnessProportionalS(_))
-            && matches!(self.pad.damping, SpringDamping::ViscousNSPerM(_))
-            && matches!(self.ballast.damping, SpringDamping::ViscousNSPerM(_))
+        !matches!(self.rail.damping, RailDamping::LossFactor(_))
+            && !matches!(self.pad.damping, SpringDamping::LossFactor(_))
+            && !matches!(self.ballast.damping, SpringDamping::LossFactor(_))
+    }
+
+    /// The causal equivalent of a hysteretic track: every loss-factor
+    /// damping (rail, pad, ballast) replaced by a generalized Maxwell model
+    /// fitted by the method of `options` ([`viscoelastic::causal_equivalent`]);
+    /// viscous terms are kept. The id gets the suffix `-causal`.
+    pub fn causal_equivalent(
+        &self,
+        options: &CausalOptions,
+    ) -> Result<CausalEquivalent, TrackError> {
+        viscoelastic::causal_equivalent(self, options)
     }
 
     /// Shear modulus G = E / (2(1 + ν)) (Pa).
@@ -263,12 +296,25 @@ impl Track {
         self.rail.youngs_modulus_pa / (2.0 * (1.0 + self.rail.poisson_ratio))
     }
 
-    /// The rail's complex modulus factor at ω (rad/s): 1 + iη or 1 + iωβ.
+    /// The rail's complex modulus factor at ω (rad/s): 1 + iη, 1 + iωβ or
+    /// the generalized Maxwell m(ω).
     pub fn rail_damping_factor(&self, omega: f64) -> C64 {
-        match self.rail.damping {
-            RailDamping::LossFactor(eta) => C64::new(1.0, eta),
+        match &self.rail.damping {
+            RailDamping::LossFactor(eta) => C64::new(1.0, *eta),
             RailDamping::StiffnessProportionalS(beta) => C64::new(1.0, omega * beta),
+            RailDamping::GeneralizedMaxwell(m) => m.factor(omega),
         }
+    }
+
+    /// The undamped (nominal) bending and shear stiffnesses (EI, κGA) of
+    /// the rail, N·m² and N: what the FE element matrices are built from,
+    /// [`Track::rail_damping_factor`] scaling them.
+    pub fn nominal_beam_stiffness(&self) -> (f64, f64) {
+        let r = &self.rail;
+        (
+            r.youngs_modulus_pa * r.second_moment_m4,
+            r.shear_coefficient * self.shear_modulus_pa() * r.area_m2,
+        )
     }
 
     /// Rail beam properties at ω (rad/s), damping included.
@@ -296,11 +342,12 @@ impl Track {
     }
 }
 
-/// Complex stiffness of a spring at ω: k(1 + iη) or k + iωc (N/m).
+/// Complex stiffness of a spring at ω: k(1 + iη), k + iωc or k·m(ω) (N/m).
 pub fn spring_complex(s: &Spring, omega: f64) -> C64 {
-    match s.damping {
+    match &s.damping {
         SpringDamping::LossFactor(eta) => C64::new(s.stiffness_n_per_m, s.stiffness_n_per_m * eta),
         SpringDamping::ViscousNSPerM(c) => C64::new(s.stiffness_n_per_m, omega * c),
+        SpringDamping::GeneralizedMaxwell(m) => s.stiffness_n_per_m * m.factor(omega),
     }
 }
 

@@ -907,7 +907,7 @@ test('assessment panel: a dragged point takes the weld from pass to fail; bands 
   const bay = await page.evaluate(() => window.wheelrail.bay);
   assert.equal(bay.fractions.length, 9);
   assert.ok(bay.worst_max_force_kn >= Math.max(...bay.max_force_kn) - 1e-9 && bay.worst_max_force_kn > 100);
-  console.log(`[e2e] worst case over the bay (9 positions at 80 km/h, core bay_sweep in wasm): ${bay.worst_max_force_kn.toFixed(1)} kN ` +
+  console.log(`[e2e] worst case over the bay (9 positions at 80 km/h, the core's bay_sweep in the page's worker): ${bay.worst_max_force_kn.toFixed(1)} kN ` +
     `at ${bay.worst_fraction.toFixed(2)} of the bay, ${bay.ms.toFixed(0)} ms`);
   await page.locator('.force-row').screenshot({ path: join(shots, 'assessment-pass.png') });
 
@@ -1040,6 +1040,65 @@ test('the P2 force of Jenkins et al. beside the simulated force split, with its 
   await page.fill('#speed_kmh', '80');
   await waitForRun(n, 'P2 back to the profile');
   assert.equal(await page.textContent('#err-p2'), '');
+  assert.deepEqual(problems, []);
+});
+
+test('the page verifies its own case with the full finite-element model in a worker: progress, cancel, figures side by side', async () => {
+  // The paper's flat (Fig. 8: 0.9 × 100 mm) at 100 km/h on pieringer2008, on a smooth rail.
+  let n = await runs();
+  await page.selectOption('#track', 'pieringer2008.json');
+  await waitForRun(n, 'pieringer2008');
+  n = await runs();
+  await page.selectOption('#example', '');
+  await page.fill('#speed_kmh', '100');
+  await page.fill('#flat_depth_mm', '0.9');
+  await page.fill('#flat_length_mm', '100');
+  await page.fill('#flat_position_fraction_of_bay', '0');
+  await page.check('#flat_on');
+  await waitForRun(n, 'the paper flat at 100 km/h');
+  // Started, with progress; cancelled; started again and finished.
+  await page.click('#verify-run');
+  await page.waitForFunction(() => document.getElementById('verify-progress').value > 0, null, { timeout: 30_000 });
+  assert.ok(await page.locator('#verify-cancel').isVisible());
+  await page.click('#verify-cancel');
+  assert.equal(await page.textContent('#verify-status'), 'Cancelled.');
+  assert.ok(await page.locator('#verify-progress').isHidden());
+  const v0 = await page.evaluate(() => Number(document.body.dataset.verifications ?? 0));
+  await page.click('#verify-run');
+  await page.waitForFunction((k) => Number(document.body.dataset.verifications ?? 0) > k, v0, { timeout: 180_000 });
+  const status = await page.textContent('#verify-status');
+  const wall = Number(status.match(/^Verified in (\d+\.\d) s/)[1]);
+  const cells = await page.locator('#verify-table tbody tr').evaluateAll((rows) =>
+    rows.map((r) => [...r.cells].map((c) => c.textContent)));
+  assert.deepEqual(cells.map((r) => r[0]), ['peak contact force', 'lowest contact force', 'contact loss (total length)',
+    'rail displacement range', 'time']);
+  const peak = cells[0];
+  const rel = Number(peak[3].match(/\(([+−]\d+\.\d\d) %\)$/)[1].replace('−', '-'));
+  assert.ok(Math.abs(rel) <= 2, `peak: fast ${peak[1]}, FE ${peak[2]}, ${peak[3]}`);
+  console.log(`[e2e] verification of the paper's flat (pieringer2008, 100 km/h, 6 m) in the worker: ${wall} s; ` +
+    `peak fast ${peak[1]}, FE ${peak[2]} (${peak[3]})`);
+  await page.locator('#verify').screenshot({ path: join(shots, 'verify.png') });
+  // The goal's case, 4 m at 100 km/h (timed, reported).
+  const four = await page.evaluate(() => window.wheelrail.verifyNow({ length_m: 4 }));
+  console.log(`[e2e] verification, 4 m at 100 km/h: ${(four.wall_ms / 1000).toFixed(1)} s (FE ${(four.fe_ms / 1000).toFixed(1)} s, fast ${four.fast_ms.toFixed(0)} ms)`);
+  // A changed input marks the result out of date.
+  n = await runs();
+  await page.fill('#speed_kmh', '90');
+  await waitForRun(n, 'speed 90 km/h');
+  assert.ok(await page.locator('#verify-table.stale').count() === 1);
+  assert.match(await page.textContent('#verify-status'), /^Out of date/);
+  // A hysteretic track is refused with the reason.
+  n = await runs();
+  await page.selectOption('#track', 'correa2012-table1.json');
+  await waitForRun(n, 'correa2012-table1');
+  await page.click('#verify-run');
+  await page.waitForFunction(() => document.getElementById('err-verify').textContent !== '', null, { timeout: 30_000 });
+  assert.match(await page.textContent('#err-verify'), /^verification: correa2012-table1 has hysteretic damping \(loss factors\)/);
+  n = await runs();
+  await page.uncheck('#flat_on');
+  await page.selectOption('#example', 'synthetic-dip-0.15mm-5mm.csv');
+  await page.fill('#speed_kmh', '80');
+  await waitForRun(n, 'back to the example');
   assert.deepEqual(problems, []);
 });
 

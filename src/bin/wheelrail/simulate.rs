@@ -299,24 +299,24 @@ pub fn outcome(set: &CoefficientSet, s: &Scenario) -> Result<Outcome, String> {
 /// `--verify`: the fast model and the FE reference on the same case, side
 /// by side.
 fn verify(set: &CoefficientSet, s: &Scenario, json: bool) -> Result<(), String> {
-    use wheelrail::scenario::verify::{check_verifiable, compare};
     if s.run.model == Model::Fe {
         return Err("--verify runs both models: leave out --model fe".into());
     }
-    check_verifiable(set).map_err(|e| e.to_string())?;
-    let t0 = std::time::Instant::now();
-    let fast = Calculator::new(set.clone())
-        .run(s)
-        .map_err(|e| e.to_string())?;
-    let fast_ms = t0.elapsed().as_secs_f64() * 1e3;
-    let t1 = std::time::Instant::now();
-    let fe = run_reference(set, s, &ReferenceOptions::default()).map_err(|e| e.to_string())?;
-    let fe_ms = t1.elapsed().as_secs_f64() * 1e3;
-    let v = compare(&fast, &fe, fast_ms, fe_ms);
+    let start = std::time::Instant::now();
+    let v = wheelrail::scenario::verify::verify(
+        set,
+        s,
+        &ReferenceOptions::default(),
+        &|| start.elapsed().as_secs_f64() * 1e3,
+        &mut |_| {},
+    )
+    .map_err(|e| e.to_string())?;
+    let (fast_ms, fe_ms) = (v.fast_ms, v.fe_ms);
     if json {
-        let mut doc = serde_json::to_value(&v).map_err(|e| format!("JSON: {e}"))?;
-        doc["warnings"] = serde_json::to_value(&fast.warnings).unwrap_or_default();
-        println!("{doc}");
+        println!(
+            "{}",
+            serde_json::to_string(&v).map_err(|e| format!("JSON: {e}"))?
+        );
         return Ok(());
     }
     println!(
@@ -335,7 +335,7 @@ fn verify(set: &CoefficientSet, s: &Scenario, json: bool) -> Result<(), String> 
             u = d.unit
         );
     }
-    for w in &fast.warnings {
+    for w in &v.warnings {
         println!("warning ({}): {}", w.code.name(), w.message);
     }
     Ok(())
