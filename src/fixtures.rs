@@ -188,6 +188,17 @@ pub fn pieringer_run(speed_m_per_s: f64, length_m: f64, irregularity: Irregulari
     }
 }
 
+/// The paper's wheel flat of Fig. 7 (Eq. 8): d = 2 mm, l = 150 mm, first
+/// met at `first_contact_m`.
+pub fn paper_flat(first_contact_m: f64) -> Irregularity {
+    Irregularity::Flat(WheelFlat {
+        depth_mm: 2.0,
+        length_mm: 150.0,
+        first_contact_m,
+        wheel_radius_m: None,
+    })
+}
+
 /// The accuracy table's wheel flat (Eq. 8): d = 0.9 mm, l = 100 mm, first
 /// met at `first_contact_m`.
 pub fn pieringer_flat(first_contact_m: f64) -> Irregularity {

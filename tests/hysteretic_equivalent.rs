@@ -24,8 +24,10 @@ use std::f64::consts::PI;
 use std::sync::OnceLock;
 use wheelrail::C64;
 use wheelrail::coefficients::{GenerateOptions, generate};
-use wheelrail::fixtures::{BAY_M, paper_run, shipped_set, table1_fit, table1_track, table1_weld};
-use wheelrail::irregularity::{Irregularity, WheelFlat};
+use wheelrail::fixtures::{
+    BAY_M, paper_flat, paper_run, shipped_set, table1_fit, table1_track, table1_weld,
+};
+use wheelrail::irregularity::Irregularity;
 use wheelrail::reference::{ReferenceOptions, harmonic_receptance, simulate_reference};
 use wheelrail::simulate::moving::{MovingTrack, Run, SimResult, TrackFit, TrackForm};
 use wheelrail::track::fe::{FeOptions, fe_receptance};
@@ -259,16 +261,7 @@ fn flat_run(x0: f64, length_m: f64) -> Run {
     Run {
         x_start_m: x0,
         length_m,
-        ..paper_run(
-            24.0,
-            5.0 * BAY_M,
-            Irregularity::Flat(WheelFlat {
-                depth_mm: 2.0,
-                length_mm: 150.0,
-                first_contact_m: 3.0 * BAY_M,
-                wheel_radius_m: None,
-            }),
-        )
+        ..paper_run(24.0, 5.0 * BAY_M, paper_flat(3.0 * BAY_M))
     }
 }
 

@@ -4,23 +4,14 @@
 
 mod simulate_common;
 use simulate_common::*;
-use wheelrail::irregularity::{Irregularity, WheelFlat};
+use wheelrail::irregularity::Irregularity;
 use wheelrail::simulate::integrate::Method;
 use wheelrail::simulate::moving::{MovingTrack, Run, SimResult, default_method};
 
 /// The 2 mm × 150 mm flat over the sleeper at 1.8 m, 24 m/s, 3 m run:
 /// two losses of contact and a 550 kN impact, the hardest case here.
 fn flat_case(method: Method) -> Run {
-    let mut run = paper_run(
-        24.0,
-        5.0 * BAY_M,
-        Irregularity::Flat(WheelFlat {
-            depth_mm: 2.0,
-            length_mm: 150.0,
-            first_contact_m: 3.0 * BAY_M,
-            wheel_radius_m: None,
-        }),
-    );
+    let mut run = paper_run(24.0, 5.0 * BAY_M, paper_flat(3.0 * BAY_M));
     run.method = method;
     run
 }

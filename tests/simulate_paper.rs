@@ -8,7 +8,7 @@
 mod simulate_common;
 use simulate_common::*;
 use wheelrail::fixtures::table1_weld;
-use wheelrail::irregularity::{Irregularity, WheelFlat};
+use wheelrail::irregularity::Irregularity;
 use wheelrail::simulate::moving::{SimResult, kmh_to_m_per_s, n_to_kn};
 
 /// Largest relative spread of a figure over the paths.
@@ -96,16 +96,7 @@ fn smooth_rail_at_36_m_per_s_oscillates_at_the_sleeper_passing_frequency() {
 }
 
 fn flat_run(first_contact_m: f64) -> wheelrail::simulate::moving::Run {
-    paper_run(
-        24.0,
-        5.0 * BAY_M,
-        Irregularity::Flat(WheelFlat {
-            depth_mm: 2.0,
-            length_mm: 150.0,
-            first_contact_m,
-            wheel_radius_m: None,
-        }),
-    )
+    paper_run(24.0, 5.0 * BAY_M, paper_flat(first_contact_m))
 }
 
 #[test]

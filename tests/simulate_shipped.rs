@@ -6,7 +6,7 @@
 mod simulate_common;
 use simulate_common::*;
 use wheelrail::fixtures::shipped_set;
-use wheelrail::irregularity::{Irregularity, Placement, Weld, WheelFlat};
+use wheelrail::irregularity::{Irregularity, Placement, Weld};
 use wheelrail::simulate::moving::{
     MovingTrack, SimError, TrackFit, TrackForm, kmh_to_m_per_s, n_to_kn,
 };
@@ -55,12 +55,7 @@ fn shipped_sets_on_every_path() {
                     continue;
                 }
             };
-            let flat = Irregularity::Flat(WheelFlat {
-                depth_mm: 2.0,
-                length_mm: 150.0,
-                first_contact_m: 3.0 * l,
-                wheel_radius_m: None,
-            });
+            let flat = paper_flat(3.0 * l);
             let f = track
                 .simulate(&paper_run(24.0, 5.0 * l, flat))
                 .expect("flat");

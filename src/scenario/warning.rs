@@ -308,9 +308,10 @@ pub fn warnings(
             WarningCode::HystereticTrack,
             format!(
                 "This track's damping is hysteretic (a loss factor), which no time-domain model \
-                 follows exactly: its fit matches the receptance from 0 Hz up, but how it treats \
-                 the lowest frequencies moves an impact like this one ({:+.0} % over the static \
-                 load) by up to 10 % between fits of the same track.",
+                 follows exactly, so this impact ({:+.0} % over the static load) is uncertain: \
+                 against a causal equivalent in the full finite-element model the shipped fits \
+                 come out 2 to 5 % high on a wheel flat and about 3 % high on a weld, and fits \
+                 of the same track on other frequency lines differ by up to 12 %.",
                 sum.dynamic_increment_percent
             ),
         ));

@@ -8,7 +8,7 @@
 use std::f64::consts::PI;
 use std::sync::OnceLock;
 use wheelrail::fit::{BayModel, PoleResidueModel, SectionResidues};
-pub use wheelrail::fixtures::{BAY_M, FORMS, paper_run, weld_profile};
+pub use wheelrail::fixtures::{BAY_M, FORMS, paper_flat, paper_run, weld_profile};
 use wheelrail::simulate::moving::{MovingTrack, Run, SimResult, TrackFit, TrackForm};
 
 /// Relative round-off of the frozen track ODE against its fit: ~1e-14 for
