@@ -210,6 +210,39 @@ pub fn pieringer_flat(first_contact_m: f64) -> Irregularity {
     })
 }
 
+/// The welds of [`survey_profile`] in each 100 m: centre (mm from the
+/// start of the 100 m) and depth (mm), 25 m apart.
+pub const SURVEY_WELDS: [(f64, f64); 4] = [
+    (12_500.0, 0.15),
+    (37_500.0, 0.30),
+    (62_500.0, 0.10),
+    (87_500.0, 0.22),
+];
+
+/// A synthetic rail survey: samples every `dx_mm` over `length_mm` from
+/// `from_mm`; in each 100 m the four cosine dips of [`SURVEY_WELDS`], each
+/// 200 mm long, on a 5 µm roughness of 317 mm wavelength; r positive = dip.
+pub fn survey_profile(length_mm: f64, dx_mm: f64, from_mm: f64) -> MeasuredProfile {
+    let n = (length_mm / dx_mm).round() as usize + 1;
+    let x: Vec<f64> = (0..n).map(|k| from_mm + k as f64 * dx_mm).collect();
+    let r = x.iter().map(|&x| survey_r_mm(x)).collect();
+    MeasuredProfile::new(x, r).expect("a valid profile")
+}
+
+/// r of [`survey_profile`] at `x_mm`, mm.
+pub fn survey_r_mm(x_mm: f64) -> f64 {
+    use std::f64::consts::PI;
+    let mut r = 0.005 * (2.0 * PI * x_mm / 317.0).sin();
+    let u0 = x_mm.rem_euclid(100_000.0);
+    for (c, d) in SURVEY_WELDS {
+        let u: f64 = u0 - c;
+        if u.abs() < 100.0 {
+            r += d * 0.5 * (1.0 + (PI * u / 100.0).cos());
+        }
+    }
+    r
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -545,6 +545,35 @@ impl Outcome {
         to_js(&self.view.outcome.warnings)
     }
 
+    /// The largest force events, largest first: `[{ x_m, force_kn,
+    /// dynamic_increment_percent, sleeper_x_m }]`.
+    #[wasm_bindgen(getter)]
+    pub fn events(&self) -> Result<JsValue, JsValue> {
+        to_js(&self.view.outcome.events)
+    }
+
+    /// The run's layout: `{ coordinates: "run" | "profile", start_x_m,
+    /// length_m, sleeper_x_m, output_samples, series_samples,
+    /// series_decimated }`.
+    #[wasm_bindgen(getter)]
+    pub fn layout(&self) -> Result<JsValue, JsValue> {
+        to_js(&self.view.outcome.layout)
+    }
+
+    /// The welds of a long profile, each assessed on its stretch: `[{ x_mm,
+    /// x_m, marked, local_dip_mm, peak_force_kn, peak_force_x_m, assessment,
+    /// p2 }]` (empty for a single weld).
+    #[wasm_bindgen(getter, js_name = weldSites)]
+    pub fn weld_sites(&self) -> Result<JsValue, JsValue> {
+        to_js(&self.view.outcome.weld_sites)
+    }
+
+    /// The events as the CSV every front end writes.
+    #[wasm_bindgen(js_name = eventsCsv)]
+    pub fn events_csv(&self) -> String {
+        self.view.outcome.events_csv()
+    }
+
     /// The series as the CSV every front end writes (the scenario in its
     /// comment lines).
     #[wasm_bindgen(js_name = seriesCsv)]

@@ -138,7 +138,7 @@ fn cases() -> Vec<(&'static str, Scenario, &'static str, &'static str)> {
         ),
         (
             "distance rolled",
-            with(&|s| s.run.length_m = 0.0),
+            with(&|s| s.run.length_m = Some(0.0)),
             "run.length_m",
             "distance rolled 0 m: must be > 0",
         ),
@@ -146,7 +146,7 @@ fn cases() -> Vec<(&'static str, Scenario, &'static str, &'static str)> {
             "output step",
             with(&|s| s.run.output_step_mm = 1e-4),
             "run.output_step_mm",
-            "output step 0.0001 mm: gives 60000001 output samples over 6 m, at most 1000000: take a longer step",
+            "output step 0.0001 mm: gives 60000001 output samples over 6 m, at most 20000000: take a longer step",
         ),
         (
             "custom pad",

@@ -29,6 +29,7 @@ import * as customTrack from './custom-track.js';
 import * as storage from './storage.js';
 import * as downloads from './exports.js';
 import * as verify from './verify.js';
+import * as events from './events.js';
 
 // ---------------------------------------------------------------- start-up helpers
 let selecting = 0;
@@ -104,7 +105,7 @@ async function main() {
   }
   $('version').textContent = `v${version()}`;
   document.body.classList.toggle('embed', EMBED);
-  for (const m of [inputs, run, editor, charts, assessment, customTrack, storage, downloads, verify]) m.init();
+  for (const m of [inputs, run, editor, charts, assessment, customTrack, storage, downloads, verify, events]) m.init();
   const start = await storage.restore();
 
   // The form's fields are read when a run starts (inputs.js); the track and
@@ -147,10 +148,14 @@ async function main() {
     /** The scenario on screen (the core's document), and the last run's summary. */
     get scenario() { return inputs.readScenario(); },
     get summary() { return state.lastOut?.summary ?? null; },
+    /** The last run's layout (coordinates, extent, samples kept). */
+    get layout() { return state.lastOut?.layout ?? null; },
     /** The last custom-track fit: worker time (ms) and its error summary. */
     get fit() { return { running: state.fit.running, ms: state.fit.ms, summary: state.fit.summary }; },
     /** One synchronous re-simulation + redraw, ms. */
     renderNow: run.render,
+    /** The last drag moves' edit-and-redraw times, ms. */
+    get dragMs() { return editor.dragMs.slice(); },
     /** Max force (kN) at each speed (km/h), with the other inputs as in the form. */
     sweepSpeeds(speeds) {
       return Array.from(state.calc.sweepSpeeds(inputs.readScenario(), Float64Array.from(speeds)));

@@ -195,10 +195,15 @@ class RunOutput {
     this.assessment = out.assessment;
     this.warnings = out.warnings;
     this.p2 = out.p2;
+    this.events = out.events;
+    this.layout = out.layout;
+    this.weldSites = out.weldSites;
   }
 
   /** The series as the CSV every front end writes (the core's column order, the scenario in its comments). */
   seriesCsv(scenario) { return this.#out.seriesCsv(scenario); }
+  /** The force events as the CSV every front end writes. */
+  eventsCsv() { return this.#out.eventsCsv(); }
   forceSvg(w, h) { return this.#out.forceSvg(w, h); }
   displacementsSvg(w, h) { return this.#out.displacementsSvg(w, h); }
   drawForce(canvas, ratio) { return this.#out.drawForce(canvas, ratio); }

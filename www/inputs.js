@@ -15,6 +15,8 @@ const FIELD_OF = {
   'vehicle.unsprung_mass_kg': 'unsprung_mass_kg',
   'vehicle.hertz_gn_per_m15': 'hertz_gn_per_m15',
   'weld.position_fraction_of_bay': 'weld_position_fraction_of_bay',
+  'weld.sleeper_at_mm': 'weld_sleeper_at_mm',
+  'assessment.welds_x_mm': 'assessment_welds_x_mm',
   'contact_filter.length_mm': 'filter_mm',
   'contact_filter.radius_mm': 'wheel_radius_mm',
   'flat.depth_mm': 'flat_depth_mm',
@@ -142,17 +144,23 @@ export function readScenario({ fromForm = false } = {}) {
     },
     weld: x_mm.length
       ? { ...(state.profileName ? { name: state.profileName } : {}), x_mm, r_mm,
-        position_fraction_of_bay: num('weld_position_fraction_of_bay') }
+        position_fraction_of_bay: num('weld_position_fraction_of_bay'),
+        // Empty: the weld is placed in the bay (null); a number places the sleepers in the profile.
+        ...($('weld_sleeper_at_mm').value.trim() === '' ? {} : { sleeper_at_mm: num('weld_sleeper_at_mm') }) }
       : null,
     flat: $('flat_on').checked
       ? { depth_mm: num('flat_depth_mm'), length_mm: num('flat_length_mm'),
         position_fraction_of_bay: num('flat_position_fraction_of_bay'), wheel_radius_mm: null }
       : null,
     contact_filter: readContactFilter(),
-    run: { length_m: 6, output_step_mm: 1, model: 'fast' },
+    // The whole profile: 6 m, or to a bay past a longer profile's end.
+    run: { length_m: null, output_step_mm: 1, model: 'fast' },
     assessment: {
       criteria: state.criteria,
       weld_x_mm: null,
+      // "12500, 37500" → [12500, 37500]; anything not a number goes as null, for the core to name.
+      welds_x_mm: $('assessment_welds_x_mm').value.split(/[,;\s]+/).filter(Boolean)
+        .map((t) => (Number.isFinite(Number(t)) ? Number(t) : null)),
       p2: {
         // Empty: read from the profile (null); anything typed is checked by the core.
         dip_angle_mrad: $('p2_dip_angle_mrad').value.trim() === '' ? null : num('p2_dip_angle_mrad'),
@@ -182,6 +190,8 @@ export function applyScenario(s) {
   $('unsprung_mass_kg').value = text(s.vehicle?.unsprung_mass_kg);
   $('hertz_gn_per_m15').value = text(s.vehicle?.hertz_gn_per_m15);
   $('weld_position_fraction_of_bay').value = text(s.weld?.position_fraction_of_bay);
+  $('weld_sleeper_at_mm').value = text(s.weld?.sleeper_at_mm);
+  $('assessment_welds_x_mm').value = (s.assessment?.welds_x_mm ?? []).map(text).join(', ');
   const f = s.contact_filter ?? {};
   if (f.kind === 'rolling_circle') {
     $('contact_filter').value = 'rolling_circle';

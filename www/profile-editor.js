@@ -1,6 +1,6 @@
 // The weld profile editor: drag points on the profile chart (neighbours follow),
-// move them with the keyboard, edit the (x, r) table, paste a CSV, load an
-// example, undo and redo. Every edit is a change of `profile` in state.js
+// move them with the keyboard, edit the (x, r) table a page at a time, paste a
+// CSV, open or drop a file, load an example, undo and redo. Every edit is a change of `profile` in state.js
 // (live while a drag or a typed number is in progress); the re-run follows
 // from there (run.js).
 import { $, el, fmt, fetchText, cloneProfile } from './util.js';
@@ -18,12 +18,20 @@ const BRUSH_MM = 20;
 const PICK_CSS_PX = 12;
 /** Undo steps kept. */
 const UNDO_DEPTH = 200;
+/** Samples kept in the undo history at most (a 100 000-point profile: 40 steps). */
+const UNDO_SAMPLES = 4_000_000;
+/** Rows of the sample table shown at a time. */
+const PAGE_ROWS = 100;
+/** On a dense profile the brush is at least this wide on screen, CSS px. */
+const BRUSH_MIN_CSS_PX = 6;
 
 // The editor's own gesture bookkeeping (not page state: nothing else reads it).
 /** A keyboard move in progress: one undo step per run of moves of one point. */
 let keyEdit = null;
 /** The profile before a live edit in the table (committed to the history on "change"). */
 let editBefore = null;
+/** The table's page (0-based), PAGE_ROWS rows each. */
+let page = 0;
 
 // ---------------------------------------------------------------- loading
 /** The profile in the CSV at `url` (x mm, r mm; `sign` of r in the file). */
@@ -38,11 +46,19 @@ export async function exampleProfile(file) {
 }
 
 // ---------------------------------------------------------------- history
+/** The history with `entry` added, within UNDO_DEPTH steps and UNDO_SAMPLES samples. */
+function pushed(history, entry) {
+  const out = [...history, entry].slice(-UNDO_DEPTH);
+  let samples = out.reduce((n, p) => n + p.x_mm.length, 0);
+  while (out.length > 1 && samples > UNDO_SAMPLES) samples -= out.shift().x_mm.length;
+  return out;
+}
+
 /** Replaces the profile, remembering `before` (by default the current one) for undo. */
 function commitProfile(next, before = state.profile) {
   keyEdit = null;
   const selected = state.selected != null && state.selected >= next.x_mm.length ? null : state.selected;
-  set({ selected, undo: [...state.undo, cloneProfile(before)].slice(-UNDO_DEPTH), redo: [], profile: next });
+  set({ selected, undo: pushed(state.undo, cloneProfile(before)), redo: [], profile: next });
 }
 
 function undo() {
@@ -62,20 +78,40 @@ function updateUndoButtons() {
   $('redo').disabled = state.redo.length === 0;
 }
 
-/** The (x, r) table of the profile, and the Undo/Redo buttons. */
+/** Shows the table's page that holds point `i` (0-based). */
+function showRow(i) {
+  const p = Math.floor(i / PAGE_ROWS);
+  if (p !== page) { page = p; renderTable(); }
+}
+
+/**
+ * The (x, r) table of the profile, one page of PAGE_ROWS rows (numbered from 1),
+ * its pager, and the Undo/Redo buttons.
+ */
 export function renderTable() {
   const { x_mm: x, r_mm: r } = state.profile;
+  const pages = Math.max(1, Math.ceil(x.length / PAGE_ROWS));
+  page = Math.min(Math.max(0, page), pages - 1);
   const number = (i, k, value, label) => el('input', { type: 'number', step: 'any', value: String(value),
     'data-i': i, 'data-k': k, 'aria-label': label });
   const rows = [];
-  for (let i = 0; i < x.length; i++) {
-    rows.push(el('tr', {},
-      el('td', { textContent: String(i) }),
-      el('td', {}, number(i, 'x_mm', x[i], `x of point ${i} (mm)`)),
-      el('td', {}, number(i, 'r_mm', +r[i].toFixed(6), `r of point ${i} (mm, dip positive)`)),
-      el('td', {}, el('button', { type: 'button', textContent: '×', 'data-del': i, 'aria-label': `delete point ${i}` }))));
+  const first = page * PAGE_ROWS;
+  for (let i = first; i < Math.min(x.length, first + PAGE_ROWS); i++) {
+    const n = i + 1;
+    rows.push(el('tr', { className: i === state.selected ? 'selected' : '' },
+      el('td', { textContent: String(n) }),
+      el('td', {}, number(i, 'x_mm', x[i], `x of point ${n} (mm)`)),
+      el('td', {}, number(i, 'r_mm', +r[i].toFixed(6), `r of point ${n} (mm, dip positive)`)),
+      el('td', {}, el('button', { type: 'button', textContent: '×', 'data-del': i, 'aria-label': `delete point ${n}` }))));
   }
   $('profile-table').tBodies[0].replaceChildren(...rows);
+  const last = Math.min(x.length, first + PAGE_ROWS);
+  $('table-range').textContent = x.length
+    ? `points ${first + 1}–${last} of ${x.length.toLocaleString('en')}` : 'no points';
+  $('table-prev').disabled = page === 0;
+  $('table-next').disabled = page >= pages - 1;
+  const go = $('table-go');
+  go.max = String(Math.max(1, x.length));
   updateUndoButtons();
 }
 
@@ -108,17 +144,27 @@ function onPointerDown(e) {
   keyEdit = null;
   charts.profile.setPointerCapture(e.pointerId);
   charts.profile.classList.add('dragging');
+  // On a dense profile (many samples a pixel) the brush covers a few pixels.
+  const mmPerPx = Math.abs(m.x_right - m.x_left) / Math.max(1, Math.abs(m.right_px - m.left_px));
+  const brush = Math.max(BRUSH_MM, BRUSH_MIN_CSS_PX * (window.devicePixelRatio || 1) * mmPerPx);
   set({ selected: best, drag: { index: best, before: cloneProfile(state.profile), mapping: m, y0: yOfPx(m, py),
-    lo: Math.min(m.y_top, m.y_bottom), hi: Math.max(m.y_top, m.y_bottom) } });
+    brush, lo: Math.min(m.y_top, m.y_bottom), hi: Math.max(m.y_top, m.y_bottom) } });
+  showRow(best);
 }
+
+/** How long each drag move took to edit and redraw the profile, ms (the last 200; for the e2e's timing). */
+export const dragMs = [];
 
 function onPointerMove(e) {
   const d = state.drag;
   if (!d) return;
+  const t0 = performance.now();
   const [, py] = pointerPx(e);
   // The pointer's travel in r, in the mapping of the drag's start.
-  set({ profile: brushed(d.before, d.index, yOfPx(d.mapping, py) - d.y0) }, { live: true });
+  set({ profile: brushed(d.before, d.index, yOfPx(d.mapping, py) - d.y0, d.brush) }, { live: true });
   drawProfile();
+  dragMs.push(performance.now() - t0);
+  if (dragMs.length > 200) dragMs.shift();
 }
 
 function onPointerUp(e) {
@@ -132,16 +178,31 @@ function onPointerUp(e) {
 }
 
 // ---------------------------------------------------------------- keyboard editing
-/** Moves point `index` (and its neighbours, as a drag does) by `delta` mm. */
-function brushed(before, index, delta) {
+/** The first index whose x is ≥ `v` (x increasing). */
+function lowerBound(x, v) {
+  let lo = 0;
+  let hi = x.length;
+  while (lo < hi) {
+    const mid = (lo + hi) >> 1;
+    if (x[mid] < v) lo = mid + 1; else hi = mid;
+  }
+  return lo;
+}
+
+/**
+ * Moves point `index` and its neighbours within `brush` mm by `delta` mm, tapered
+ * by a raised cosine (a drag and the arrow keys alike). Only the samples within
+ * the brush are visited; x is shared with `before` (it does not change).
+ */
+function brushed(before, index, delta, brush = BRUSH_MM) {
   const x = before.x_mm;
   const xi = x[index];
   const r = before.r_mm.slice();
-  for (let j = 0; j < x.length; j++) {
+  for (let j = lowerBound(x, xi - brush); j < x.length && x[j] < xi + brush; j++) {
     const dist = Math.abs(x[j] - xi);
-    if (dist < BRUSH_MM) r[j] += delta * 0.5 * (1 + Math.cos(Math.PI * dist / BRUSH_MM));
+    if (dist < brush) r[j] += delta * 0.5 * (1 + Math.cos(Math.PI * dist / brush));
   }
-  return { x_mm: x.slice(), r_mm: r };
+  return { x_mm: x, r_mm: r };
 }
 
 function announcePoint() {
@@ -176,7 +237,7 @@ function onProfileKey(e) {
     const history = {};
     if (!keyEdit) {
       // One undo step per run of moves of one point.
-      Object.assign(history, { undo: [...state.undo, cloneProfile(state.profile)], redo: [] });
+      Object.assign(history, { undo: pushed(state.undo, cloneProfile(state.profile)), redo: [] });
       keyEdit = { index: i };
     }
     set({ ...history, selected: i, profile: brushed(state.profile, i, delta) });
@@ -184,6 +245,7 @@ function onProfileKey(e) {
     set({ selected: i });
     drawProfile();
   }
+  showRow(i);
   announcePoint();
 }
 
@@ -194,8 +256,9 @@ function onTableInput(e) {
   const v = input.valueAsNumber;
   if (!Number.isFinite(v)) {
     clearErrors();
-    showError('weld', `weld: point ${input.dataset.i}: enter a number (mm)`);
+    showError('weld', `weld: point ${Number(input.dataset.i) + 1}: enter a number (mm)`);
     input.classList.add('invalid');
+    input.scrollIntoView({ block: 'nearest' });
     return;
   }
   // Live edit; committed to the undo history on "change".
@@ -207,7 +270,7 @@ function onTableInput(e) {
 
 function onTableChange() {
   if (!editBefore) return;
-  set({ undo: [...state.undo, editBefore], redo: [] });
+  set({ undo: pushed(state.undo, editBefore), redo: [] });
   editBefore = null;
 }
 
@@ -229,19 +292,42 @@ function addRow() {
   commitProfile(p);
 }
 
-async function loadCsv() {
+/**
+ * Reads profile `text` (a paste or a file called `name`) as the new profile. A text
+ * the core cannot read changes nothing: the profile on screen stays, and the
+ * message names the line and the column.
+ */
+async function loadCsvText(text, name) {
   clearErrors();
+  $('csv-text').classList.remove('invalid');
   const sign = document.querySelector('input[name=csv-sign]:checked').value;
   let p;
   try {
-    p = await parseProfileCsv($('csv-text').value, sign);
+    p = await parseProfileCsv(text, sign);
   } catch (err) {
     report(err, 'csv');
     $('csv-text').classList.add('invalid');
-    return;
+    return false;
   }
-  set({ profileName: 'pasted profile' }, { restore: true });
+  page = 0;
+  set({ profileName: name }, { restore: true });
   commitProfile(p);
+  $('csv-source').textContent = `${name}: ${p.x_mm.length.toLocaleString('en')} points, ` +
+    `x from ${fmt(p.x_mm[0], 1)} to ${fmt(p.x_mm.at(-1), 1)} mm; r read as ` +
+    (sign === 'height_up' ? 'height, up positive (negated: dip positive)' : 'dip positive');
+  return true;
+}
+
+function loadCsv() {
+  return loadCsvText($('csv-text').value, 'pasted profile');
+}
+
+/** A profile file (the file button, or dropped on the editor). Large files are not copied into the paste box. */
+async function loadFile(file) {
+  if (!file) return;
+  const text = await file.text();
+  if (text.length <= 200_000) $('csv-text').value = text;
+  await loadCsvText(text, file.name);
 }
 
 /** The selected example as the new profile (also "Reset to example"). */
@@ -277,7 +363,22 @@ export function init() {
   table.addEventListener('change', onTableChange);
   table.addEventListener('click', onTableClick);
   $('add-row').addEventListener('click', addRow);
+  $('table-prev').addEventListener('click', () => { page -= 1; renderTable(); });
+  $('table-next').addEventListener('click', () => { page += 1; renderTable(); });
+  $('table-go').addEventListener('change', (e) => {
+    const n = e.target.valueAsNumber;
+    if (Number.isFinite(n)) showRow(Math.min(Math.max(1, Math.round(n)), state.profile.x_mm.length) - 1);
+  });
   $('csv-load').addEventListener('click', loadCsv);
+  $('csv-file').addEventListener('change', (e) => { loadFile(e.target.files[0]); e.target.value = ''; });
+  const drop = $('csv-drop');
+  drop.addEventListener('dragover', (e) => { e.preventDefault(); drop.classList.add('dropping'); });
+  drop.addEventListener('dragleave', () => drop.classList.remove('dropping'));
+  drop.addEventListener('drop', (e) => {
+    e.preventDefault();
+    drop.classList.remove('dropping');
+    loadFile(e.dataTransfer?.files?.[0]);
+  });
 
   const canvas = charts.profile;
   canvas.addEventListener('keydown', onProfileKey);

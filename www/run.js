@@ -8,6 +8,7 @@ import { charts, drawProfile, drawRun, fillSeriesTable } from './charts.js';
 import { scheduleBaySweep, showAssessment } from './assessment.js';
 import { clearOutdatedLink, save } from './storage.js';
 import { showRunWarnings } from './warnings.js';
+import { showLongRun } from './events.js';
 import { errorsOnScreen, setRunStale, setSweepStale, sweepKey } from './stale.js';
 import { checkCurrent as checkVerification } from './verify.js';
 
@@ -92,6 +93,7 @@ export function render() {
     const summary = out.summary;
     showSummary(summary);
     showRunWarnings(out.warnings);
+    showLongRun(out);
     showAssessment(summary, out.p2);
     scheduleBaySweep(scenario);
   } catch (err) {
@@ -108,8 +110,12 @@ export function render() {
     : 'smooth rail',
   s.flat_first_contact_x_m != null ? `the flat met at x = ${fmt(s.flat_first_contact_x_m, 3)} m` : '']
     .filter(Boolean).join(', ');
+  const l = out.layout;
+  const extent = l.coordinates === 'profile'
+    ? `${fmt(l.length_m, 1)} m in the profile's own x`
+    : `${fmt(l.length_m, 1)} m from x = 0 over a sleeper`;
   showStatus(`Computed and drawn in ${fmt(ms, 0)} ms (${calc.trackId}, ${s.track_path} form, ` +
-    `6 m from x = 0 over a sleeper; ${where}).`);
+    `${extent}; ${where}).`);
   document.body.dataset.runs = String(state.runs);
   document.body.dataset.ready = '1';
   return ms;

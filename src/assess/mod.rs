@@ -64,6 +64,7 @@ mod limits;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod batch;
 pub mod p2;
+pub mod sites;
 
 pub use crate::irregularity::{DEFAULT_WHEEL_RADIUS_MM, MAX_ROLLING_CIRCLE_PAIRS, rolling_circle};
 pub use error::AssessError;

@@ -197,6 +197,22 @@ impl MeasuredProfile {
         Ok(Self { x_mm, r_mm })
     }
 
+    /// The samples with x in [`lo_mm`, `hi_mm`]: a stretch of a long
+    /// profile. An error when fewer than two samples lie there.
+    pub fn window_mm(&self, lo_mm: f64, hi_mm: f64) -> Result<MeasuredProfile, IrregularityError> {
+        let a = self.x_mm.partition_point(|&x| x < lo_mm);
+        let b = self.x_mm.partition_point(|&x| x <= hi_mm);
+        if b < a + 2 {
+            return Err(IrregularityError::TooFewPoints {
+                found: b.saturating_sub(a),
+            });
+        }
+        Ok(Self {
+            x_mm: self.x_mm[a..b].to_vec(),
+            r_mm: self.r_mm[a..b].to_vec(),
+        })
+    }
+
     /// Sample positions, mm.
     pub fn x_mm(&self) -> &[f64] {
         &self.x_mm

@@ -47,7 +47,8 @@
 
 use crate::contact::ContactError;
 use crate::irregularity::IrregularityError;
-use crate::simulate::moving::{ContactLoss, Run, Series, SimError, SimResult, SimStatus, Summary};
+use crate::simulate::moving::output::{OutputOptions, Recorder, Sample};
+use crate::simulate::moving::{ContactLoss, Run, SimError, SimResult, SimStatus, Summary};
 use crate::track::banded::Banded;
 use crate::track::banded::BandedLu;
 use crate::track::fe::{FeTrack, Part, shape};
@@ -112,6 +113,9 @@ pub struct ReferenceOptions {
     pub margin_bays: usize,
     /// Time step Δt, s.
     pub dt_s: f64,
+    /// What the run keeps of its output samples (as the fast model).
+    #[serde(default)]
+    pub output: OutputOptions,
 }
 
 impl Default for ReferenceOptions {
@@ -122,6 +126,7 @@ impl Default for ReferenceOptions {
             elements_per_bay: 24,
             margin_bays: 40,
             dt_s: 1e-5,
+            output: OutputOptions::default(),
         }
     }
 }
@@ -420,7 +425,7 @@ pub fn simulate_reference_with_progress(
 ) -> Result<SimResult, ReferenceError> {
     track.validate()?;
     let parts = causal_parts(track)?; // refuse hysteretic tracks before meshing
-    run.validate()?;
+    run.validate_output(&options.output)?;
     if !(options.dt_s.is_finite() && options.dt_s > 0.0) {
         return Err(ReferenceError::Option {
             field: "dt_s",
@@ -484,16 +489,8 @@ pub fn simulate_reference_with_progress(
     let t_end = run.length_m / speed;
     let steps = (t_end / dt).ceil() as u64;
     let dx_out = run.output_step_m;
-    let mut series = Series::default();
+    let mut rec = Recorder::new(&options.output, run.output_points() as usize, l)?;
     let mut next_out = 0usize;
-    let push = |s: &mut Series, t: f64, x: f64, xw: f64, y: f64, r: f64, f: f64| {
-        s.t_s.push(t);
-        s.x_m.push(x);
-        s.wheel_m.push(xw);
-        s.rail_m.push(y);
-        s.irregularity_m.push(r);
-        s.force_n.push(f);
-    };
     let mut losses: Vec<ContactLoss> = Vec::new();
     let mut in_contact = true;
     let mut prev = (0.0, x_start, xw, y, profile.r_m(x_start), f, delta0);
@@ -591,17 +588,17 @@ pub fn simulate_reference_with_progress(
                 1.0
             };
             let lerp = |p: f64, q: f64| p + s * (q - p);
-            push(
-                &mut series,
-                lerp(prev.0, t),
-                xo,
-                lerp(prev.2, xw),
-                lerp(prev.3, y),
-                lerp(prev.4, r),
-                lerp(prev.5, f),
-            );
+            rec.sample(Sample {
+                t_s: lerp(prev.0, t),
+                x_m: xo,
+                wheel_m: lerp(prev.2, xw),
+                rail_m: lerp(prev.3, y),
+                r_m: lerp(prev.4, r),
+                force_n: lerp(prev.5, f),
+            });
             next_out += 1;
         }
+        rec.point(x, f);
         prev = (t, x, xw, y, r, f, delta);
     }
     let summary = Summary {
@@ -621,7 +618,12 @@ pub fn simulate_reference_with_progress(
         rhs_evals: solves,
         status: SimStatus::Completed,
     };
-    Ok(SimResult { series, summary })
+    let (series, bay_peaks) = rec.finish()?;
+    Ok(SimResult {
+        series,
+        summary,
+        bay_peaks,
+    })
 }
 
 /// The FE track's steady response to a small harmonic force at a fixed

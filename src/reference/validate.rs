@@ -404,7 +404,7 @@ impl ValidationProblem {
             weld: case.weld.clone(),
             flat: case.flat,
             run: RunOptions {
-                length_m: case.bays * self.track.sleeper_spacing_m,
+                length_m: Some(case.bays * self.track.sleeper_spacing_m),
                 output_step_mm: self.output_step_m * 1e3,
                 ..RunOptions::default()
             },

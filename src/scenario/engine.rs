@@ -2,15 +2,17 @@
 //! track path, and the conversion of a [`Scenario`] into the core's
 //! [`Run`] — units, placement, contact filter, nothing else.
 
-use super::outcome::Placed;
+use super::outcome::{Coordinates, ForceEventOut, Placed, RunLayout};
 use super::*;
 use crate::assess::{self, AssessError, GeometryOptions};
 use crate::coefficients::{CoefficientSet, GenerateOptions, generate};
 use crate::contact::Contact;
-use crate::irregularity::{Irregularity, IrregularityError, Placement, Weld, WheelFlat};
+use crate::irregularity::{
+    Irregularity, IrregularityError, Placement, Weld, WeldAnchor, WheelFlat,
+};
 use crate::simulate::moving::{
-    MovingTrack, Run, SimError, SimResult, TrackForm, Vehicle, default_method, kmh_to_m_per_s,
-    kn_to_n, m_to_mm, mm_to_m,
+    MovingTrack, OutputOptions, RUN_IN_BAYS, Run, SimError, SimResult, TrackForm, Vehicle,
+    default_method, kmh_to_m_per_s, kn_to_n, m_to_mm, mm_to_m, n_to_kn,
 };
 
 /// A scenario converted for the core: the run, where its irregularities
@@ -19,7 +21,32 @@ pub(crate) struct Prepared {
     pub run: Run,
     pub bay_m: f64,
     pub placed: Placed,
-    pub weld: Option<(MeasuredProfile, f64)>,
+    pub weld: Option<PlacedProfile>,
+    /// What the run keeps of its samples.
+    pub output: OutputOptions,
+    /// Reported positions are the run's plus this, m: 0, or in the
+    /// profile's own x when the scenario places the sleepers in it.
+    pub offset_m: f64,
+}
+
+/// A weld profile as placed along the run: its profile x `anchor_mm` sits
+/// at the run's `anchor_m`.
+pub(crate) struct PlacedProfile {
+    pub profile: MeasuredProfile,
+    pub anchor_mm: f64,
+    pub anchor_m: f64,
+}
+
+impl PlacedProfile {
+    /// The run's x (m) of profile x `x_mm`.
+    pub fn run_x_m(&self, x_mm: f64) -> f64 {
+        self.anchor_m + mm_to_m(x_mm - self.anchor_mm)
+    }
+
+    /// The profile's x (mm) at run x `x_m`.
+    pub fn profile_x_mm(&self, x_m: f64) -> f64 {
+        self.anchor_mm + m_to_mm(x_m - self.anchor_m)
+    }
 }
 
 /// The core's form of a track path.
@@ -103,6 +130,12 @@ impl Scenario {
 
     /// The core's run on a track of sleeper spacing `bay_m` (see the module
     /// docs for the layout). Checks the scenario first.
+    ///
+    /// A weld whose profile is long enough to reach back into the run-in is
+    /// moved on by whole bays (its place in the bay unchanged), so that any
+    /// length of profile runs whole; with `sleeper_at_mm`, the profile's
+    /// first sample is placed in its bay by that sleeper, and the reported
+    /// positions are the profile's own x.
     pub(crate) fn prepare(&self, bay_m: f64) -> Result<Prepared, ScenarioError> {
         self.check()?;
         let contact = Contact::from_gn_per_m15(self.vehicle.hertz_gn_per_m15)
@@ -111,20 +144,65 @@ impl Scenario {
         let mut placed = Placed::default();
         let mut parts = Vec::new();
         let mut raw = None;
+        let mut offset_m = 0.0;
+        let mut weld_end_m = None;
         if let Some(w) = &self.weld {
             let profile = w.profile()?;
-            let fraction = w.fraction_of_bay(bay_m);
+            let first_mm = profile.x_mm()[0];
+            let (anchor, fraction) = match w.sleeper_at_mm {
+                // The first sample sits this far after a sleeper.
+                Some(at_mm) => (
+                    WeldAnchor::ProfileX { x_mm: first_mm },
+                    ((first_mm - at_mm) / (bay_m * 1e3)).rem_euclid(1.0) % 1.0,
+                ),
+                None => (WeldAnchor::DeepestPoint, w.fraction_of_bay(bay_m)),
+            };
             let placement = Placement::new(bay_m, 0.0, IRREGULARITY_BAY, fraction)
                 .map_err(|_| WELD_POSITION.out_of_range(fraction, "must be in [0, 1)"))?;
-            let weld = Weld {
+            let mut weld = Weld {
                 filter,
+                anchor,
                 ..Weld::new(profile.clone(), placement)
             };
-            let deepest = weld
+            let anchor_mm = weld
                 .anchor_profile_x_mm()
                 .map_err(|e| profile_error(filter, e))?;
-            placed.weld_anchor_m = Some(placement.anchor_m());
-            raw = Some((profile, deepest));
+            // Where the filtered profile starts and ends along the run.
+            let support = Irregularity::Weld(weld.clone())
+                .prepare()
+                .map_err(|e| profile_error(filter, e))?
+                .support_m();
+            if let Some((start, end)) = support {
+                let run_in_end = RUN_IN_BAYS * bay_m;
+                let behind = ((run_in_end - start) / bay_m).ceil().max(0.0);
+                if behind > 0.0 {
+                    if behind > f64::from(u32::MAX - IRREGULARITY_BAY) {
+                        return Err(ScenarioError::ProfileSource {
+                            reason: "the profile is too long for the run",
+                        });
+                    }
+                    weld.placement.bay += behind as u32;
+                }
+                weld_end_m = Some(end + behind * bay_m);
+            }
+            let anchor_m = weld.placement.anchor_m();
+            placed.weld_anchor_m = Some(anchor_m);
+            if w.sleeper_at_mm.is_some() {
+                offset_m = anchor_mm * 1e-3 - anchor_m;
+                // The summary's deepest point, wherever the sleepers put it.
+                let deepest_mm = Weld {
+                    anchor: WeldAnchor::DeepestPoint,
+                    ..weld.clone()
+                }
+                .anchor_profile_x_mm()
+                .map_err(|e| profile_error(filter, e))?;
+                placed.weld_anchor_m = Some(anchor_m + (deepest_mm - anchor_mm) * 1e-3);
+            }
+            raw = Some(PlacedProfile {
+                profile,
+                anchor_mm,
+                anchor_m,
+            });
             parts.push(Irregularity::Weld(weld));
         }
         if let Some(f) = &self.flat {
@@ -145,6 +223,11 @@ impl Scenario {
         irregularity
             .prepare()
             .map_err(|e| profile_error(filter, e))?;
+        // The whole profile by default: to one bay past its end.
+        let length_m = self.run.length_m.unwrap_or_else(|| {
+            weld_end_m.map_or(DEFAULT_LENGTH_M, |end| DEFAULT_LENGTH_M.max(end + bay_m))
+        });
+        self.check_samples(length_m)?;
         Ok(Prepared {
             run: Run {
                 vehicle: Vehicle {
@@ -155,7 +238,7 @@ impl Scenario {
                 irregularity,
                 speed_m_per_s: kmh_to_m_per_s(self.speed_kmh),
                 x_start_m: 0.0,
-                length_m: self.run.length_m,
+                length_m,
                 output_step_m: mm_to_m(self.run.output_step_mm),
                 method: default_method(),
                 solver: Default::default(),
@@ -163,6 +246,10 @@ impl Scenario {
             bay_m,
             placed,
             weld: raw,
+            output: OutputOptions {
+                max_points: Some(self.run.max_output_points),
+            },
+            offset_m,
         })
     }
 
@@ -315,7 +402,7 @@ impl Calculator {
         let prepared = s.prepare(self.bay_m())?;
         let result = self
             .track(s.track_path)?
-            .simulate(&prepared.run)
+            .simulate_with(&prepared.run, &prepared.output)
             .map_err(sim_error)?;
         Ok((result, prepared))
     }
@@ -429,17 +516,26 @@ fn outcome(
 ) -> Outcome {
     let series = &result.series;
     let irregularity_raw_mm = match &prepared.weld {
-        Some((p, deepest_mm)) => {
-            let anchor_m = prepared.placed.weld_anchor_m.unwrap_or(0.0);
-            series
-                .x_m
-                .iter()
-                .map(|&x| p.r_at_mm(deepest_mm + m_to_mm(x - anchor_m)))
-                .collect()
-        }
+        Some(w) => series
+            .x_m
+            .iter()
+            .map(|&x| w.profile.r_at_mm(w.profile_x_mm(x)))
+            .collect(),
         None => vec![0.0; series.len()],
     };
-    let assessment = prepared.weld.as_ref().map(|(p, _)| match s.assess(p) {
+    let site_mode = prepared
+        .weld
+        .as_ref()
+        .is_some_and(|w| super::sites::by_site(s, w));
+    let mut weld_sites = Vec::new();
+    let mut site_error = None;
+    if let Some(w) = prepared.weld.as_ref().filter(|_| site_mode) {
+        match super::sites::weld_sites(s, w, &result.bay_peaks, prepared.bay_m, prepared.offset_m) {
+            Ok(v) => weld_sites = v,
+            Err(e) => site_error = Some(e),
+        }
+    }
+    let assessment = prepared.weld.as_ref().map(|w| match s.assess(&w.profile) {
         Ok(a) => AssessmentOutcome::Assessed(Box::new(a)),
         Err(e) => AssessmentOutcome::NotAssessed {
             field: e.field(),
@@ -453,7 +549,7 @@ fn outcome(
         prepared.bay_m,
         prepared.placed,
     );
-    let weld = prepared.weld.as_ref().map(|(profile, _)| {
+    let weld = prepared.weld.as_ref().map(|PlacedProfile { profile, .. }| {
         let depth_mm = series
             .irregularity_mm()
             .iter()
@@ -461,6 +557,26 @@ fn outcome(
         super::warning::WeldFacts::new(profile, depth_mm)
     });
     let warnings = super::warning::warnings(s, facts, weld, Some(&summary));
+    let output_samples = prepared.run.output_points() as usize;
+    let decimated = series.len() < output_samples;
+    // Not the run-in's: the wheel starts at rest there.
+    let run_in_end = prepared.run.x_start_m + RUN_IN_BAYS * prepared.bay_m;
+    let first_bay = result
+        .bay_peaks
+        .partition_point(|p| p.x_m < run_in_end - 1e-9);
+    let events = crate::simulate::moving::force_events(
+        &result.bay_peaks[first_bay..],
+        prepared.bay_m,
+        s.run.events,
+    )
+    .into_iter()
+    .map(|e| ForceEventOut {
+        x_m: e.x_m,
+        force_kn: n_to_kn(e.force_n),
+        dynamic_increment_percent: 100.0 * (e.force_n / result.summary.static_force_n - 1.0),
+        sleeper_x_m: e.sleeper_x_m,
+    })
+    .collect();
     let series = Series {
         x_m: series.x_m.clone(),
         t_s: series.t_s.clone(),
@@ -470,14 +586,54 @@ fn outcome(
         irregularity_mm: series.irregularity_mm(),
         irregularity_raw_mm,
     };
-    let p2 = s.p2(Some(&series)).map(super::p2::P2Outcome::from_result);
-    Outcome {
+    // The force split low-passes the whole series: not a decimated one.
+    let mut p2 = s
+        .p2((!decimated).then_some(&series))
+        .map(super::p2::P2Outcome::from_result);
+    // A stretch of rail: the verdict and P2 of its most critical weld.
+    let mut assessment = assessment;
+    if site_mode {
+        let critical = super::sites::critical(&weld_sites);
+        assessment = Some(match (critical, site_error) {
+            (_, Some(e)) => AssessmentOutcome::NotAssessed {
+                field: e.field(),
+                reason: e.to_string(),
+            },
+            (Some(c), None) => c.assessment.clone(),
+            (None, None) => AssessmentOutcome::NotAssessed {
+                field: "assessment.welds_x_mm".into(),
+                reason: "no weld found on the profile: mark the welds to assess".into(),
+            },
+        });
+        if let Some(c) = critical {
+            p2 = c.p2.clone();
+        }
+    }
+    let layout = RunLayout {
+        coordinates: if s.weld.as_ref().is_some_and(|w| w.sleeper_at_mm.is_some()) {
+            Coordinates::Profile
+        } else {
+            Coordinates::Run
+        },
+        start_x_m: prepared.run.x_start_m,
+        length_m: prepared.run.length_m,
+        sleeper_x_m: 0.0,
+        output_samples,
+        series_samples: series.len(),
+        series_decimated: decimated,
+    };
+    let mut out = Outcome {
         summary,
         series,
         assessment,
         p2,
         warnings,
-    }
+        events,
+        layout,
+        weld_sites,
+    };
+    out.shift_x(prepared.offset_m);
+    out
 }
 
 /// Runs the scenario on the FE reference ([`crate::reference`]) over the
@@ -500,10 +656,14 @@ pub fn run_reference_with_progress(
     progress: &mut dyn FnMut(f64),
 ) -> Result<Outcome, ScenarioError> {
     let prepared = s.prepare(set.track.sleeper_spacing_m)?;
+    let options = crate::reference::ReferenceOptions {
+        output: prepared.output,
+        ..*options
+    };
     let result = crate::reference::simulate_reference_with_progress(
         &set.track,
         &prepared.run,
-        options,
+        &options,
         progress,
     )
     .map_err(|e| match e {

@@ -52,6 +52,7 @@ mod error;
 pub mod legacy;
 mod outcome;
 pub mod p2;
+pub mod sites;
 mod sweep;
 pub mod verify;
 pub mod view;
@@ -59,7 +60,10 @@ pub mod warning;
 
 pub use engine::{Calculator, fit_custom_track, run_reference, run_reference_with_progress};
 pub use error::ScenarioError;
-pub use outcome::{AssessmentOutcome, ContactLossOut, Outcome, SERIES_COLUMNS, Series, Summary};
+pub use outcome::{
+    AssessmentOutcome, ContactLossOut, Coordinates, ForceEventOut, Outcome, RunLayout,
+    SERIES_COLUMNS, Series, Summary,
+};
 pub use sweep::{BaySweep, BaySweepOptions, DEFAULT_BAY_POSITIONS, MIN_BAY_POSITIONS, bay_sweep};
 pub use warning::{TrackFacts, Warning, WarningCode};
 
@@ -178,8 +182,16 @@ pub struct WeldInput {
     pub csv: Option<CsvOptions>,
     /// Where the deepest point (of the filtered profile) sits, as a fraction
     /// of the sleeper spacing after a sleeper, in [0, 1); `null` = 10 cm
-    /// before the next sleeper ([`DEFAULT_WELD_BEFORE_SLEEPER_M`]).
+    /// before the next sleeper ([`DEFAULT_WELD_BEFORE_SLEEPER_M`]). Not used
+    /// when `sleeper_at_mm` places the sleepers.
     pub position_fraction_of_bay: Option<f64>,
+    /// A sleeper's position in the profile's own x, mm: the other sleepers
+    /// follow at the spacing, and every position the run reports (series,
+    /// summary, events, contact losses) is then in the profile's x, in m.
+    /// For a measured stretch of rail that crosses several welds.
+    /// `null` = the weld is placed by `position_fraction_of_bay`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sleeper_at_mm: Option<f64>,
 }
 
 impl WeldInput {
@@ -257,28 +269,55 @@ impl Default for FlatInput {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RunOptions {
-    /// Distance rolled from x = 0 (over a sleeper), m (default 6).
-    #[serde(deserialize_with = "nullable_f64")]
-    pub length_m: f64,
+    /// Distance rolled from the start (over a sleeper, two bays of run-in
+    /// before the irregularity), m. `null` (default) = the whole profile:
+    /// 6 m ([`DEFAULT_LENGTH_M`]), or to one bay past the profile's end when
+    /// it reaches further.
+    pub length_m: Option<f64>,
     /// Output step, mm (default 1).
     #[serde(deserialize_with = "nullable_f64")]
     pub output_step_mm: f64,
     /// The fast model or the FE reference.
     pub model: Model,
+    /// At most this many samples in the series (default 100 000): a longer
+    /// run keeps, of each stretch of samples, those of the smallest and the
+    /// largest force, so no peak is lost; the summary and the events come
+    /// from the full-resolution run either way.
+    pub max_output_points: usize,
+    /// How many of the largest force events to list (default 10).
+    pub events: usize,
 }
+
+/// `6`, `6.35`: a length as typed.
+fn short(v: f64) -> String {
+    format!("{}", (v * 1e6).round() / 1e6)
+}
+
+/// The most output samples a run computes (1 km at 0.05 mm): the series
+/// keeps at most [`RunOptions::max_output_points`] of them, but each is
+/// computed.
+pub const MAX_RUN_SAMPLES: f64 = 2e7;
+
+/// Default [`RunOptions::max_output_points`].
+pub const DEFAULT_MAX_OUTPUT_POINTS: usize = 100_000;
+
+/// Default [`RunOptions::events`].
+pub const DEFAULT_EVENTS: usize = 10;
 
 impl Default for RunOptions {
     fn default() -> Self {
         Self {
-            length_m: DEFAULT_LENGTH_M,
+            length_m: None,
             output_step_mm: DEFAULT_OUTPUT_STEP_MM,
             model: Model::Fast,
+            max_output_points: DEFAULT_MAX_OUTPUT_POINTS,
+            events: DEFAULT_EVENTS,
         }
     }
 }
 
 /// What the geometry assessment of the weld uses.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct AssessmentInput {
     /// Tolerance bands and gradient limits; `null` = the shipped ones
@@ -290,7 +329,34 @@ pub struct AssessmentInput {
     /// The P2 force of Jenkins et al. (1974): the track values, the dip
     /// angle (or how to read it from the profile), the low-pass filter.
     pub p2: p2::P2Input,
+    /// The welds of a long profile, profile x in mm, each assessed on its
+    /// own stretch ([`sites`]); empty = the deepest local dips are
+    /// proposed on a profile longer than [`LONG_PROFILE_MM`].
+    #[serde(deserialize_with = "crate::input::nullable_f64_vec")]
+    pub welds_x_mm: Vec<f64>,
+    /// How many welds to propose on a long profile with none marked
+    /// (default 5; 0 = none).
+    pub propose_welds: usize,
 }
+
+impl Default for AssessmentInput {
+    fn default() -> Self {
+        Self {
+            criteria: None,
+            weld_x_mm: None,
+            p2: p2::P2Input::default(),
+            welds_x_mm: Vec::new(),
+            propose_welds: DEFAULT_PROPOSED_WELDS,
+        }
+    }
+}
+
+/// A profile longer than this (mm) is a stretch of rail: its welds are
+/// assessed one by one ([`sites`]), not the profile as one weld.
+pub const LONG_PROFILE_MM: f64 = 3000.0;
+
+/// Default [`AssessmentInput::propose_welds`].
+pub const DEFAULT_PROPOSED_WELDS: usize = 5;
 
 /// A complete case, in interface units. See the module docs for the
 /// defaults and the layout along the track.
@@ -375,10 +441,31 @@ pub(crate) const FLAT_POSITION: Field = Field::new(
 );
 pub(crate) const FLAT_RADIUS: Field = Field::new("flat.wheel_radius_mm", "wheel radius R", "mm");
 pub(crate) const LENGTH: Field = Field::new("run.length_m", "distance rolled", "m");
+pub(crate) const SLEEPER_AT: Field = Field::new("weld.sleeper_at_mm", "sleeper position", "mm");
+pub(crate) const MAX_POINTS: Field =
+    Field::new("run.max_output_points", "output samples at most", "samples");
 pub(crate) const OUTPUT_STEP: Field = Field::new("run.output_step_mm", "output step", "mm");
 pub(crate) const WELD_X: Field = Field::new("assessment.weld_x_mm", "straightedge centre", "mm");
 
 impl Scenario {
+    /// The output samples of a run of `length_m` at this output step, at
+    /// most [`MAX_RUN_SAMPLES`].
+    pub(crate) fn check_samples(&self, length_m: f64) -> Result<(), ScenarioError> {
+        let points = (length_m * 1e3 / self.run.output_step_mm).floor() + 1.0;
+        if points > MAX_RUN_SAMPLES {
+            return Err(OUTPUT_STEP
+                .out_of_range(
+                    self.run.output_step_mm,
+                    &format!(
+                        "gives {points} output samples over {} m, at most {MAX_RUN_SAMPLES}: take a longer step",
+                        short(length_m)
+                    ),
+                )
+                .into());
+        }
+        Ok(())
+    }
+
     /// Reads a scenario document (JSON); errors give the JSON path, and a
     /// document of another schema version is refused.
     pub fn from_json(text: &str) -> Result<Self, ScenarioError> {
@@ -514,23 +601,31 @@ impl Scenario {
                 }
             }
         }
-        LENGTH.positive(self.run.length_m)?;
+        if let Some(l) = self.run.length_m {
+            LENGTH.positive(l)?;
+        }
+        if let Some(x) = self.weld.as_ref().and_then(|w| w.sleeper_at_mm) {
+            SLEEPER_AT.check(x, |_| true, "")?;
+        }
         OUTPUT_STEP.positive(self.run.output_step_mm)?;
-        let points = (self.run.length_m * 1e3 / self.run.output_step_mm).floor() + 1.0;
+        self.check_samples(self.run.length_m.unwrap_or(DEFAULT_LENGTH_M))?;
         let max = crate::simulate::moving::MAX_OUTPUT_POINTS;
-        if points > max as f64 {
-            return Err(OUTPUT_STEP
-                .out_of_range(
-                    self.run.output_step_mm,
-                    &format!(
-                        "gives {points} output samples over {} m, at most {max}: take a longer step",
-                        self.run.length_m
-                    ),
-                )
+        let m = self.run.max_output_points;
+        if !(crate::simulate::moving::output::MIN_OUTPUT_POINTS..=max).contains(&m) {
+            return Err(MAX_POINTS
+                .out_of_range(m as f64, &format!("must be from 4 to {max}"))
                 .into());
         }
         if let Some(x) = self.assessment.weld_x_mm {
             WELD_X.check(x, |_| true, "")?;
+        }
+        for (i, &x) in self.assessment.welds_x_mm.iter().enumerate() {
+            Field::new("assessment.welds_x_mm", "weld position", "mm")
+                .check(x, |_| true, "")
+                .map_err(|e| ScenarioError::Sweep {
+                    field: format!("assessment.welds_x_mm[{i}]"),
+                    source: Box::new(e.into()),
+                })?;
         }
         self.assessment.p2.check()?;
         if self.track == "custom" {

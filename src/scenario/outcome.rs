@@ -253,9 +253,118 @@ pub struct Outcome {
     pub p2: Option<super::p2::P2Outcome>,
     /// Where the answer may not hold (none for the documented default).
     pub warnings: Vec<super::Warning>,
+    /// The largest force events of the run, largest first (at full
+    /// resolution; one per impact).
+    pub events: Vec<ForceEventOut>,
+    /// How the run was laid out and what its series keeps.
+    pub layout: RunLayout,
+    /// The welds of a long profile, each assessed on its stretch (empty
+    /// for a single weld; [`super::sites`]).
+    pub weld_sites: Vec<super::sites::WeldSite>,
+}
+
+/// A force event: where the force peaks in a bay, higher than in both
+/// neighbouring bays.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ForceEventOut {
+    /// Where, m (the positions of the summary).
+    pub x_m: f64,
+    /// The peak force, kN.
+    pub force_kn: f64,
+    /// (force / W − 1)·100, %.
+    pub dynamic_increment_percent: f64,
+    /// The nearest sleeper, m.
+    pub sleeper_x_m: f64,
+}
+
+/// What a run's positions are measured in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Coordinates {
+    /// `"run"`: x = 0 over the sleeper where the run starts.
+    Run,
+    /// `"profile"`: the weld profile's own x, in m (its sleepers placed in
+    /// it by `weld.sleeper_at_mm`).
+    Profile,
+}
+
+/// The run's layout along the track and what its series keeps.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RunLayout {
+    /// What the reported positions are measured in.
+    pub coordinates: Coordinates,
+    /// Where the run starts, m (the wheel at rest, two bays of run-in).
+    pub start_x_m: f64,
+    /// Distance rolled, m.
+    pub length_m: f64,
+    /// A sleeper's position, m (the others at multiples of the spacing).
+    pub sleeper_x_m: f64,
+    /// Output samples of the full-resolution run.
+    pub output_samples: usize,
+    /// Samples kept in the series (fewer when decimated).
+    pub series_samples: usize,
+    /// Whether the series keeps only each stretch's smallest and largest
+    /// force (the summary and events are at full resolution regardless).
+    pub series_decimated: bool,
 }
 
 impl Outcome {
+    /// The force events as CSV, as every front end writes it: comment
+    /// lines (what the positions are measured in), then
+    /// `x_m,force_kn,dynamic_increment_percent,sleeper_x_m`, largest first.
+    pub fn events_csv(&self) -> String {
+        let mut out = format!(
+            "# wheelrail {}: the largest contact forces of the run, one per impact, largest first\n\
+             # positions in m, {}; forces in kN\n\
+             x_m,force_kn,dynamic_increment_percent,sleeper_x_m\n",
+            env!("CARGO_PKG_VERSION"),
+            match self.layout.coordinates {
+                Coordinates::Run => "from the sleeper where the run starts",
+                Coordinates::Profile => "in the weld profile's own x",
+            }
+        );
+        for e in &self.events {
+            out.push_str(&format!(
+                "{},{},{},{}\n",
+                e.x_m, e.force_kn, e.dynamic_increment_percent, e.sleeper_x_m
+            ));
+        }
+        out
+    }
+
+    /// Adds `offset_m` to every position it reports (series, summary,
+    /// contact losses, events, layout): from the run's x to the profile's.
+    pub(crate) fn shift_x(&mut self, offset_m: f64) {
+        if offset_m == 0.0 {
+            return;
+        }
+        let shift = |x: &mut f64| *x += offset_m;
+        self.series.x_m.iter_mut().for_each(shift);
+        let s = &mut self.summary;
+        for x in [&mut s.max_force_x_m, &mut s.max_rail_displacement_x_m] {
+            shift(x);
+        }
+        for x in [&mut s.weld_deepest_point_x_m, &mut s.flat_first_contact_x_m]
+            .into_iter()
+            .flatten()
+        {
+            shift(x);
+        }
+        for l in &mut s.contact_losses {
+            shift(&mut l.start_x_m);
+            if let Some(e) = &mut l.end_x_m {
+                shift(e);
+            }
+        }
+        for e in &mut self.events {
+            shift(&mut e.x_m);
+            // k·L + offset, to the micrometre: no 12.299999999999999 m.
+            e.sleeper_x_m = ((e.sleeper_x_m + offset_m) * 1e6).round() * 1e-6;
+        }
+        shift(&mut self.layout.start_x_m);
+        shift(&mut self.layout.sleeper_x_m);
+    }
+
     /// The series as CSV, as every front end writes it: comment lines with
     /// the program, the coefficient set, form and model, the units and sign
     /// conventions, and the scenario (its weld samples left out), then

@@ -319,6 +319,21 @@ impl Scenario {
         Some(self.p2_figures(input, seen, series))
     }
 
+    /// The P2 force of the weld on `window`, a stretch of the profile, its
+    /// dip angle read as the wheel sees it (no run: no force split).
+    pub(crate) fn p2_at(
+        &self,
+        window: &crate::irregularity::MeasuredProfile,
+    ) -> Result<P2Figures, ScenarioError> {
+        let input = self.assessment.p2;
+        let view = super::view::ProfileView::new(window, self.contact_filter)?;
+        self.p2_figures(
+            input,
+            Some((view.filtered_x_mm.as_slice(), view.filtered_r_mm.as_slice())),
+            None,
+        )
+    }
+
     fn p2_figures(
         &self,
         input: P2Input,

@@ -217,7 +217,7 @@ pub fn bay_sweep(
     let f_ref = x_ref / l - (x_ref / l).floor();
     // The weld's facts for the warnings (the profile, its depth seen).
     let weld_facts = match (&s.weld, &prepared.weld) {
-        (Some(_), Some((profile, _))) => {
+        (Some(_), Some(super::engine::PlacedProfile { profile, .. })) => {
             let rail = super::view::ProfileView::new(profile, s.contact_filter)?;
             let depth = rail
                 .filtered_r_mm
@@ -261,7 +261,10 @@ pub fn bay_sweep(
             length_m: end - x_start,
             ..prepared.run.clone()
         };
-        let r = track.simulate(&run).map_err(sim_error)?.summary;
+        let r = track
+            .simulate_with(&run, &prepared.output)
+            .map_err(sim_error)?
+            .summary;
         let placed = super::outcome::Placed {
             weld_anchor_m: prepared.placed.weld_anchor_m.map(|x| x + dx),
             flat_first_contact_m: prepared.placed.flat_first_contact_m.map(|x| x + dx),

@@ -45,7 +45,7 @@ mod cli {
         Fit(crate::fit::FitArgs),
         /// Roll a wheel over a weld or with a wheel flat (a scenario file, options, or both);
         /// print the summary (kN, mm).
-        Simulate(crate::simulate::SimulateArgs),
+        Simulate(Box<crate::simulate::SimulateArgs>),
         /// The accuracy table: every fast-model path against the FE reference (pieringer2008).
         Validate(crate::validate::ValidateArgs),
         /// Assess weld profiles (a file or a folder): 1 m straightedge and gradient index

@@ -98,12 +98,30 @@ pub struct SimulateArgs {
     /// Wheel radius R (mm) for the flat: it then recurs every 2πR [default: met once].
     #[arg(long, allow_negative_numbers = true)]
     flat_wheel_radius_mm: Option<f64>,
-    /// Distance rolled (m), from a sleeper; the irregularity sits in the fourth bay [default: 6].
+    /// Distance rolled (m), from a sleeper; the irregularity sits in the fourth bay [default: 6 m, or to one bay past a longer profile's end].
     #[arg(long, allow_negative_numbers = true)]
     length_m: Option<f64>,
     /// Output step (mm) [default: 1].
     #[arg(long, allow_negative_numbers = true)]
     output_step_mm: Option<f64>,
+    /// A sleeper's position in the profile's own x (mm), the others following at the spacing: for a measured stretch of rail; every position is then reported in the profile's x (m).
+    #[arg(long, allow_negative_numbers = true)]
+    sleeper_at_mm: Option<f64>,
+    /// A weld's position in the profile's x (mm), assessed on its own stretch; repeat for each weld [default on a profile longer than 3 m: the deepest local dips].
+    #[arg(long = "weld-x-mm", allow_negative_numbers = true)]
+    welds_x_mm: Vec<f64>,
+    /// How many welds to propose on a long profile when none is marked [default: 5].
+    #[arg(long)]
+    propose_welds: Option<usize>,
+    /// How many of the largest force events to list [default: 10].
+    #[arg(long)]
+    events: Option<usize>,
+    /// At most this many samples in the series; a longer run keeps each stretch's smallest and largest force [default: 100000].
+    #[arg(long)]
+    max_output_points: Option<usize>,
+    /// Write the force events (x, force, nearest sleeper) as CSV to this file.
+    #[arg(long)]
+    events_out: Option<PathBuf>,
     /// Track ODE path of the fast model [default: common-pole].
     #[arg(long, value_enum)]
     path: Option<PathArg>,
@@ -260,10 +278,32 @@ pub fn scenario(a: &SimulateArgs) -> Result<Scenario, String> {
         };
     }
     if let Some(v) = a.length_m {
-        s.run.length_m = v;
+        s.run.length_m = Some(v);
     }
     if let Some(v) = a.output_step_mm {
         s.run.output_step_mm = v;
+    }
+    if let Some(v) = a.sleeper_at_mm {
+        match &mut s.weld {
+            Some(w) => w.sleeper_at_mm = Some(v),
+            None => {
+                return Err(
+                    "--sleeper-at-mm needs a weld profile (--weld or the scenario's)".into(),
+                );
+            }
+        }
+    }
+    if !a.welds_x_mm.is_empty() {
+        s.assessment.welds_x_mm = a.welds_x_mm.clone();
+    }
+    if let Some(v) = a.propose_welds {
+        s.assessment.propose_welds = v;
+    }
+    if let Some(v) = a.events {
+        s.run.events = v;
+    }
+    if let Some(v) = a.max_output_points {
+        s.run.max_output_points = v;
     }
     Ok(s)
 }
@@ -362,6 +402,9 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
     if let Some(p) = &a.out {
         write_atomically(p, &out.series_csv(&s))?;
     }
+    if let Some(p) = &a.events_out {
+        write_atomically(p, &out.events_csv())?;
+    }
     let sum = &out.summary;
     if a.json {
         let v = serde_json::json!({
@@ -369,6 +412,9 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
             "assessment": out.assessment,
             "p2": out.p2,
             "warnings": out.warnings,
+            "events": out.events,
+            "layout": out.layout,
+            "weld_sites": out.weld_sites,
             "wall_time_ms": ms,
         });
         println!("{v}");
@@ -390,6 +436,9 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
             ms
         );
         if let Some(a) = &out.assessment {
+            if !out.weld_sites.is_empty() {
+                print!("the most critical of the welds below: ");
+            }
             match a {
                 wheelrail::scenario::AssessmentOutcome::Assessed(a) => println!(
                     "weld geometry at {} km/h: {} (straightedge {:+.3} / {:+.3} mm: {}; gradient {:.2} mrad against {:.2} mrad: {})",
@@ -409,12 +458,13 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
         }
         match &out.p2 {
             Some(wheelrail::scenario::p2::P2Outcome::Computed(p)) => {
+                let split = p.split_text();
                 println!(
-                    "P2 (Jenkins et al. 1974): {:.1} kN ({:+.1} kN over P0); {}; {}",
+                    "P2 (Jenkins et al. 1974): {:.1} kN ({:+.1} kN over P0); {}{}{split}",
                     p.p2_kn,
                     p.increment_kn,
                     p.inputs_text(),
-                    p.split_text()
+                    if split.is_empty() { "" } else { "; " },
                 )
             }
             Some(wheelrail::scenario::p2::P2Outcome::NotComputed { reason, .. }) => {
@@ -422,9 +472,63 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
             }
             None => {}
         }
+        print_long_run(&out);
         for w in &out.warnings {
             println!("warning ({}): {}", w.code.name(), w.message);
         }
     }
     Ok(())
+}
+
+/// The parts of a long run's text output: the welds one by one, the force
+/// events, a decimated series.
+fn print_long_run(out: &Outcome) {
+    use wheelrail::scenario::AssessmentOutcome;
+    let l = &out.layout;
+    if l.series_decimated {
+        println!(
+            "series: {} of the run's {} samples kept (each stretch's smallest and largest force); the figures are at full resolution",
+            l.series_samples, l.output_samples
+        );
+    }
+    if !out.weld_sites.is_empty() {
+        println!("welds ({}):", out.weld_sites.len());
+    }
+    for w in &out.weld_sites {
+        let how = match w.local_dip_mm {
+            Some(d) if !w.marked => format!("proposed, local dip {d:.3} mm"),
+            _ => "marked".into(),
+        };
+        let geometry = match &w.assessment {
+            AssessmentOutcome::Assessed(a) => format!(
+                "{} (straightedge {:+.3} / {:+.3} mm, gradient {:.2} mrad against {:.2})",
+                if a.pass { "PASS" } else { "FAIL" },
+                a.straightedge.peak_high_mm,
+                a.straightedge.dip_low_mm,
+                a.gradient.max_abs_slope_mrad,
+                a.gradient_limit_mrad
+            ),
+            AssessmentOutcome::NotAssessed { reason, .. } => format!("not assessed: {reason}"),
+        };
+        let force = match (w.peak_force_kn, w.peak_force_x_m) {
+            (Some(f), Some(x)) => format!("; peak force {f:.1} kN at x = {x:.3} m"),
+            _ => String::new(),
+        };
+        let p2 = match &w.p2 {
+            Some(wheelrail::scenario::p2::P2Outcome::Computed(p)) => {
+                format!("; P2 {:.1} kN", p.p2_kn)
+            }
+            _ => String::new(),
+        };
+        println!("  x = {:.0} mm ({how}): {geometry}{force}{p2}", w.x_mm);
+    }
+    if !out.events.is_empty() {
+        println!("largest forces (one per impact):");
+    }
+    for e in &out.events {
+        println!(
+            "  {:.2} kN ({:+.1} %) at x = {:.3} m, nearest sleeper at {:.3} m",
+            e.force_kn, e.dynamic_increment_percent, e.x_m, e.sleeper_x_m
+        );
+    }
 }

@@ -72,9 +72,11 @@
 //! ```
 
 mod bay;
+pub mod output;
 mod track;
 
 pub use bay::{BayInterpolator, Interpolation};
+pub use output::{BayPeak, ForceEvent, OutputOptions, force_events};
 pub use track::{
     CONDITIONING_TOL, MAX_STATIC_DEVIATION, MAX_TRACK_ORDER, MovingTrack, TrackFit, TrackForm,
 };
@@ -520,10 +522,13 @@ pub struct Summary {
 /// The result of a run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SimResult {
-    /// Sampled series.
+    /// Sampled series (decimated when [`OutputOptions::max_points`] asks).
     pub series: Series,
-    /// Figures.
+    /// Figures (at full resolution).
     pub summary: Summary,
+    /// The largest force in each bay the run crossed, at full resolution.
+    #[serde(default)]
+    pub bay_peaks: Vec<BayPeak>,
 }
 
 /// Builds the track of `sim` and runs it: [`MovingTrack::new`] then
@@ -672,8 +677,20 @@ impl Run {
         Contact::new(self.vehicle.contact.c_h_n_per_m15())?;
         self.method.validate()?;
         self.solver.validate()?;
-        let points = (self.length_m / self.output_step_m).floor() + 1.0;
-        if points > MAX_OUTPUT_POINTS as f64 {
+        Ok(())
+    }
+
+    /// Output samples on the grid, length / output step + 1.
+    pub fn output_points(&self) -> f64 {
+        (self.length_m / self.output_step_m).floor() + 1.0
+    }
+
+    /// Checks the run for output kept as `output` asks: every sample kept
+    /// must fit in [`MAX_OUTPUT_POINTS`] (a decimated series always does).
+    pub fn validate_output(&self, output: &OutputOptions) -> Result<(), SimError> {
+        self.validate()?;
+        let points = self.output_points();
+        if output.max_points.is_none() && points > MAX_OUTPUT_POINTS as f64 {
             return Err(SimError::TooManyOutputPoints {
                 points,
                 max: MAX_OUTPUT_POINTS,
@@ -688,7 +705,14 @@ impl MovingTrack {
     /// at `run.x_start_m`, run-in of 2 bays, integration to
     /// x_start + length, outputs every `output_step_m`.
     pub fn simulate(&self, run: &Run) -> Result<SimResult, SimError> {
-        run.validate()?;
+        self.simulate_with(run, &OutputOptions::default())
+    }
+
+    /// [`MovingTrack::simulate`], keeping of the output what `output` asks
+    /// (every sample, or a bounded series decimated min/max of the force);
+    /// the summary and the bay peaks are at full resolution either way.
+    pub fn simulate_with(&self, run: &Run, output: &OutputOptions) -> Result<SimResult, SimError> {
+        run.validate_output(output)?;
         let l = self.bay_m();
         let rail = run.irregularity.prepare()?;
         let run_in_m = RUN_IN_BAYS * l;
@@ -739,15 +763,8 @@ impl MovingTrack {
 
         let t_end = run.length_m / v;
         let dt_out = run.output_step_m / v;
-        let n_out = (run.length_m / run.output_step_m).floor() as usize + 1;
-        let mut series = Series {
-            x_m: Vec::with_capacity(n_out),
-            t_s: Vec::with_capacity(n_out),
-            wheel_m: Vec::with_capacity(n_out),
-            rail_m: Vec::with_capacity(n_out),
-            irregularity_m: Vec::with_capacity(n_out),
-            force_n: Vec::with_capacity(n_out),
-        };
+        let n_out = run.output_points() as usize;
+        let mut rec = output::Recorder::new(output, n_out, l)?;
         let mut ext = Extremes::new();
         let max_steps = run.solver.max_steps;
         let opts = SolverOptions {
@@ -766,17 +783,20 @@ impl MovingTrack {
         let status = loop {
             let stop = solver.advance(&mut sys, t_end, |sys, t, y| {
                 let p = sys.point(t, y);
-                series.x_m.push(p.x);
-                series.t_s.push(t);
-                series.wheel_m.push(p.wheel);
-                series.rail_m.push(p.rail);
-                series.irregularity_m.push(p.r);
-                series.force_n.push(p.force);
+                rec.sample(output::Sample {
+                    t_s: t,
+                    x_m: p.x,
+                    wheel_m: p.wheel,
+                    rail_m: p.rail,
+                    r_m: p.r,
+                    force_n: p.force,
+                });
                 ext.add(&p);
             })?;
             let t = solver.t();
             let p = sys.point(t, solver.y());
             ext.add(&p);
+            rec.point(p.x, p.force);
             match stop {
                 Stop::Reached => break SimStatus::Completed,
                 Stop::Event(e) => match e.direction {
@@ -802,21 +822,7 @@ impl MovingTrack {
         };
         let stats = solver.stats();
         // No NaN in a result.
-        let checks: [(&'static str, &Vec<f64>); 5] = [
-            ("wheel_m", &series.wheel_m),
-            ("rail_m", &series.rail_m),
-            ("irregularity_m", &series.irregularity_m),
-            ("force_n", &series.force_n),
-            ("x_m", &series.x_m),
-        ];
-        for (field, v) in checks {
-            if let Some(k) = v.iter().position(|x| !x.is_finite()) {
-                return Err(SimError::NonFiniteResult {
-                    field,
-                    t_s: series.t_s[k],
-                });
-            }
-        }
+        let (series, bay_peaks) = rec.finish()?;
         let summary = Summary {
             max_force_n: ext.max_f,
             max_force_x_m: ext.max_f_x,
@@ -845,6 +851,10 @@ impl MovingTrack {
                 return Err(SimError::NonFiniteResult { field, t_s: t_end });
             }
         }
-        Ok(SimResult { series, summary })
+        Ok(SimResult {
+            series,
+            summary,
+            bay_peaks,
+        })
     }
 }
