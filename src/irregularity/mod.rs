@@ -268,6 +268,27 @@ impl MeasuredProfile {
         cum[j - 1] + 0.5 * (u - x0) * (self.r_mm[j - 1] + self.r_at_mm(u))
     }
 
+    /// [`Self::integral_to`] for increasing `u`: `j` carries the search
+    /// from one call to the next (start it at 0), so that a sweep over a
+    /// long profile costs O(1) a call, with the same arithmetic.
+    fn integral_to_sweep(&self, cum: &[f64], u: f64, j: &mut usize) -> f64 {
+        let n = self.x_mm.len();
+        if u <= self.x_mm[0] {
+            return 0.0;
+        }
+        if u >= self.x_mm[n - 1] {
+            return cum[n - 1];
+        }
+        // The first index with x > u, as partition_point(|v| v <= u).
+        while *j < n && self.x_mm[*j] <= u {
+            *j += 1;
+        }
+        let k = (*j).clamp(1, n - 1);
+        let (x0, x1) = (self.x_mm[k - 1], self.x_mm[k]);
+        let (r0, r1) = (self.r_mm[k - 1], self.r_mm[k]);
+        cum[k - 1] + 0.5 * (u - x0) * (r0 + (r0 + (r1 - r0) * (u - x0) / (x1 - x0)))
+    }
+
     /// The contact-patch filter at `x_mm`, exactly: the mean of the
     /// (zero-extended, piecewise-linear) profile over [x − L/2, x + L/2],
     /// r_f(x) = (1/L)∫ r ds, mm. `length_mm` = L > 0.
@@ -681,6 +702,58 @@ impl Weld {
     pub fn anchor_profile_x_mm(&self) -> Result<f64, IrregularityError> {
         Ok(WeldGrid::of(self)?.anchor_u)
     }
+
+    /// What placing this weld takes, from one sampling of its grid (a long
+    /// profile is sampled once, not once a question).
+    pub fn placement_facts(&self) -> Result<WeldPlacementFacts, IrregularityError> {
+        let grid = WeldGrid::of(self)?;
+        let deepest = grid
+            .values_mm
+            .iter()
+            .enumerate()
+            .fold((0, f64::NEG_INFINITY), |(bj, bv), (j, &v)| {
+                if v > bv { (j, v) } else { (bj, bv) }
+            })
+            .0;
+        let (lo, hi) = nonzero_span(&grid.values_mm);
+        let at = |j: usize| {
+            self.placement.anchor_m() + (grid.u0 + j as f64 * grid.g - grid.anchor_u) * 1e-3
+        };
+        Ok(WeldPlacementFacts {
+            anchor_mm: grid.anchor_u,
+            deepest_mm: grid.u0 + deepest as f64 * grid.g,
+            support_m: (at(lo), at(hi)),
+        })
+    }
+}
+
+/// See [`Weld::placement_facts`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WeldPlacementFacts {
+    /// Profile x of the anchor, mm.
+    pub anchor_mm: f64,
+    /// Profile x of the deepest filtered point, mm.
+    pub deepest_mm: f64,
+    /// Where along the track the filtered profile is non-zero, m (as
+    /// [`RailProfile::support_m`] of this weld alone).
+    pub support_m: (f64, f64),
+}
+
+/// The grid indices that keep one zero on each side of the non-zero part
+/// of `values` (all of them when it is zero throughout).
+fn nonzero_span(values: &[f64]) -> (usize, usize) {
+    let (lo, hi) = match (
+        values.iter().position(|&v| v != 0.0),
+        values.iter().rposition(|&v| v != 0.0),
+    ) {
+        (Some(a), Some(b)) => (a.saturating_sub(1), (b + 1).min(values.len() - 1)),
+        _ => (0, values.len() - 1),
+    };
+    if hi > lo {
+        (lo, hi)
+    } else {
+        (0, values.len() - 1)
+    }
 }
 
 impl WeldGrid {
@@ -707,11 +780,13 @@ impl WeldGrid {
         let points = points as usize;
         let u0 = first - pad * g;
         let cum = prof.cumulative();
+        let (mut hi, mut lo) = (0usize, 0usize);
         let values_mm: Vec<f64> = (0..points)
             .map(|j| {
                 let u = u0 + j as f64 * g;
                 if half > 0.0 {
-                    (prof.integral_to(&cum, u + half) - prof.integral_to(&cum, u - half))
+                    (prof.integral_to_sweep(&cum, u + half, &mut hi)
+                        - prof.integral_to_sweep(&cum, u - half, &mut lo))
                         / (2.0 * half)
                 } else {
                     prof.r_at_mm(u)
@@ -761,18 +836,7 @@ impl GridPart {
         // keep one zero on each side of the non-zero part, so that the
         // support is tight (shorter runs, an earlier start allowed after the
         // run-in) and every evaluation is unchanged.
-        let (lo, hi) = match (
-            values_mm.iter().position(|&v| v != 0.0),
-            values_mm.iter().rposition(|&v| v != 0.0),
-        ) {
-            (Some(a), Some(b)) => (a.saturating_sub(1), (b + 1).min(values_mm.len() - 1)),
-            _ => (0, values_mm.len() - 1),
-        };
-        let (lo, hi) = if hi > lo {
-            (lo, hi)
-        } else {
-            (0, values_mm.len() - 1)
-        };
+        let (lo, hi) = nonzero_span(&values_mm);
         let dx_m = g * 1e-3;
         Ok(Self {
             x0_m: w.placement.anchor_m() + (u0 + lo as f64 * g - anchor_u) * 1e-3,

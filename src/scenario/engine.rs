@@ -164,39 +164,29 @@ impl Scenario {
                 anchor,
                 ..Weld::new(profile.clone(), placement)
             };
-            let anchor_mm = weld
-                .anchor_profile_x_mm()
+            // One sampling of the (long) profile: its anchor, deepest point
+            // and extent along the run.
+            let facts = weld
+                .placement_facts()
                 .map_err(|e| profile_error(filter, e))?;
-            // Where the filtered profile starts and ends along the run.
-            let support = Irregularity::Weld(weld.clone())
-                .prepare()
-                .map_err(|e| profile_error(filter, e))?
-                .support_m();
-            if let Some((start, end)) = support {
-                let run_in_end = RUN_IN_BAYS * bay_m;
-                let behind = ((run_in_end - start) / bay_m).ceil().max(0.0);
-                if behind > 0.0 {
-                    if behind > f64::from(u32::MAX - IRREGULARITY_BAY) {
-                        return Err(ScenarioError::ProfileSource {
-                            reason: "the profile is too long for the run",
-                        });
-                    }
-                    weld.placement.bay += behind as u32;
+            let anchor_mm = facts.anchor_mm;
+            let (start, end) = facts.support_m;
+            let run_in_end = RUN_IN_BAYS * bay_m;
+            let behind = ((run_in_end - start) / bay_m).ceil().max(0.0);
+            if behind > 0.0 {
+                if behind > f64::from(u32::MAX - IRREGULARITY_BAY) {
+                    return Err(ScenarioError::ProfileSource {
+                        reason: "the profile is too long for the run",
+                    });
                 }
-                weld_end_m = Some(end + behind * bay_m);
+                weld.placement.bay += behind as u32;
             }
+            weld_end_m = Some(end + behind * bay_m);
             let anchor_m = weld.placement.anchor_m();
-            placed.weld_anchor_m = Some(anchor_m);
+            // The summary's deepest point, wherever the sleepers put it.
+            placed.weld_anchor_m = Some(anchor_m + (facts.deepest_mm - anchor_mm) * 1e-3);
             if w.sleeper_at_mm.is_some() {
                 offset_m = anchor_mm * 1e-3 - anchor_m;
-                // The summary's deepest point, wherever the sleepers put it.
-                let deepest_mm = Weld {
-                    anchor: WeldAnchor::DeepestPoint,
-                    ..weld.clone()
-                }
-                .anchor_profile_x_mm()
-                .map_err(|e| profile_error(filter, e))?;
-                placed.weld_anchor_m = Some(anchor_m + (deepest_mm - anchor_mm) * 1e-3);
             }
             raw = Some(PlacedProfile {
                 profile,
@@ -220,9 +210,12 @@ impl Scenario {
             1 => parts.remove(0),
             _ => Irregularity::Sum { parts },
         };
-        irregularity
-            .prepare()
-            .map_err(|e| profile_error(filter, e))?;
+        // A weld was checked as it was sampled; a flat alone is checked here.
+        if self.weld.is_none() {
+            irregularity
+                .prepare()
+                .map_err(|e| profile_error(filter, e))?;
+        }
         // The whole profile by default: to one bay past its end.
         let length_m = self.run.length_m.unwrap_or_else(|| {
             weld_end_m.map_or(DEFAULT_LENGTH_M, |end| DEFAULT_LENGTH_M.max(end + bay_m))
@@ -535,13 +528,19 @@ fn outcome(
             Err(e) => site_error = Some(e),
         }
     }
-    let assessment = prepared.weld.as_ref().map(|w| match s.assess(&w.profile) {
-        Ok(a) => AssessmentOutcome::Assessed(Box::new(a)),
-        Err(e) => AssessmentOutcome::NotAssessed {
-            field: e.field(),
-            reason: e.to_string(),
-        },
-    });
+    // A stretch of rail is assessed weld by weld below, not as one weld.
+    let assessment =
+        prepared
+            .weld
+            .as_ref()
+            .filter(|_| !site_mode)
+            .map(|w| match s.assess(&w.profile) {
+                Ok(a) => AssessmentOutcome::Assessed(Box::new(a)),
+                Err(e) => AssessmentOutcome::NotAssessed {
+                    field: e.field(),
+                    reason: e.to_string(),
+                },
+            });
     let summary = Summary::new(
         &result.summary,
         labels,
@@ -587,9 +586,12 @@ fn outcome(
         irregularity_raw_mm,
     };
     // The force split low-passes the whole series: not a decimated one.
-    let mut p2 = s
-        .p2((!decimated).then_some(&series))
-        .map(super::p2::P2Outcome::from_result);
+    let mut p2 = if site_mode {
+        None
+    } else {
+        s.p2((!decimated).then_some(&series))
+            .map(super::p2::P2Outcome::from_result)
+    };
     // A stretch of rail: the verdict and P2 of its most critical weld.
     let mut assessment = assessment;
     if site_mode {
