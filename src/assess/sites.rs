@@ -92,12 +92,19 @@ pub fn propose_welds(
                 && (k + 1 == n || d[k] > d[k + 1])
         })
         .collect();
-    candidates.sort_by(|&a, &b| d[b].total_cmp(&d[a]).then(a.cmp(&b)));
+    // Deepest first, greedily: the deepest candidate left is taken when it
+    // is far enough from those taken, else dropped (no general sort: a few
+    // welds of many candidates, and a smaller page module).
     let mut out: Vec<ProposedWeld> = Vec::new();
-    for k in candidates {
-        if out.len() == count {
+    while out.len() < count {
+        let Some((slot, &k)) = candidates
+            .iter()
+            .enumerate()
+            .reduce(|a, b| if d[*b.1] > d[*a.1] { b } else { a })
+        else {
             break;
-        }
+        };
+        candidates.swap_remove(slot);
         let xk = first + k as f64 * h;
         if out.iter().all(|w| (w.x_mm - xk).abs() >= min_separation_mm) {
             out.push(ProposedWeld {

@@ -226,28 +226,31 @@ pub struct ForceEvent {
 /// next bay's (a plateau counts once); the first and last bays of the run
 /// compare with their one neighbour.
 pub fn force_events(peaks: &[BayPeak], bay_m: f64, count: usize) -> Vec<ForceEvent> {
-    let mut events: Vec<ForceEvent> = (0..peaks.len())
-        .filter(|&k| {
-            let f = peaks[k].force_n;
-            let before = k == 0 || f >= peaks[k - 1].force_n;
-            let after = k + 1 == peaks.len() || f > peaks[k + 1].force_n;
-            before && after
-        })
-        .map(|k| {
+    // The `count` largest kept in order as they come (no general sort: a
+    // few events of many bays, and a smaller page module).
+    let mut events: Vec<ForceEvent> = Vec::with_capacity(count + 1);
+    for k in 0..peaks.len() {
+        let f = peaks[k].force_n;
+        let before = k == 0 || f >= peaks[k - 1].force_n;
+        let after = k + 1 == peaks.len() || f > peaks[k + 1].force_n;
+        if !(before && after) || count == 0 {
+            continue;
+        }
+        // After every event of at least this force (earlier ones first).
+        let at = events.partition_point(|e| e.force_n >= f);
+        if at < count {
             let p = peaks[k];
-            ForceEvent {
-                x_m: p.x_m,
-                force_n: p.force_n,
-                sleeper_x_m: (p.x_m / bay_m).round() * bay_m,
-            }
-        })
-        .collect();
-    events.sort_by(|a, b| {
-        b.force_n
-            .total_cmp(&a.force_n)
-            .then(a.x_m.total_cmp(&b.x_m))
-    });
-    events.truncate(count);
+            events.insert(
+                at,
+                ForceEvent {
+                    x_m: p.x_m,
+                    force_n: p.force_n,
+                    sleeper_x_m: (p.x_m / bay_m).round() * bay_m,
+                },
+            );
+            events.truncate(count);
+        }
+    }
     events
 }
 
