@@ -22,7 +22,8 @@
 //! Built twice: the page's module, and the browser worker's with the cargo
 //! feature `worker`, which adds what the page need not carry: the
 //! custom-track fit (`fitCustomTrack`), the exact receptance of the fit view
-//! (`fitView`), the CSV reader (`parseProfileCsv`), the standard tracks'
+//! (`fitView`), the profile table reader (`parseProfileCsv`,
+//! `readProfileTable`, `previewProfileTable`), the standard tracks'
 //! parameters (`customTrackParameters`) and the reader of earlier links
 //! (`scenarioFromLegacy`). (Charts stay in the page: plotters measures its
 //! text through the page's DOM, which a worker has not.)
@@ -40,7 +41,7 @@ use crate::contact::Contact;
 use crate::contact::PAPER_C_H_GN_PER_M15;
 use crate::irregularity::{ContactFilter, MeasuredProfile};
 #[cfg(feature = "worker")]
-use crate::irregularity::{CsvOptions, parse_profile_csv};
+use crate::irregularity::{CsvOptions, parse_profile_csv, preview_profile_table, read_profile};
 #[cfg(feature = "worker")]
 use crate::plot::HertzCurve;
 use crate::plot::{self, ChartMapping};
@@ -669,23 +670,72 @@ impl ProfileView {
     }
 }
 
+/// The reader's options from JS (`undefined`/`null`: all detected).
 #[cfg(feature = "worker")]
-/// Parses pasted profile text (two columns x, r; header and `#` lines
-/// skipped) with `options` (`{ sign: "dip_positive" | "height_up", x_unit,
-/// r_unit }`, all optional) into `{ x_mm, r_mm }` (mm, dip positive);
-/// throws the core's message naming the line (field `"csv"`).
+fn csv_options_from_js(options: JsValue) -> Result<CsvOptions, JsValue> {
+    if options.is_undefined() || options.is_null() {
+        Ok(CsvOptions::default())
+    } else {
+        from_js(options, "csv_options")
+    }
+}
+
+#[cfg(feature = "worker")]
+/// Parses pasted profile text (any layout [`read_profile`] reads) with
+/// `options` (see [`readProfileTable`](read_profile_table_js)) into
+/// `{ x_mm, r_mm }` (mm, dip positive); throws the core's message naming
+/// the line (field `"csv"`).
 #[wasm_bindgen(js_name = parseProfileCsv)]
 pub fn parse_profile_csv_js(text: &str, options: JsValue) -> Result<JsValue, JsValue> {
-    let opts: CsvOptions = if options.is_undefined() || options.is_null() {
-        CsvOptions::default()
-    } else {
-        from_js(options, "csv_options")?
-    };
+    let opts = csv_options_from_js(options)?;
     let profile = parse_profile_csv(text, &opts).map_err(|e| error("csv", &e.to_string()))?;
     let obj = js_sys::Object::new();
     js_sys::Reflect::set(&obj, &"x_mm".into(), &f64_array(profile.x_mm()))?;
     js_sys::Reflect::set(&obj, &"r_mm".into(), &f64_array(profile.r_mm()))?;
     Ok(obj.into())
+}
+
+#[cfg(feature = "worker")]
+/// `readProfileTable(text, options?)`: reads a profile table (CSV, a
+/// spreadsheet's export, text; see the README's "Profile files") with
+/// `options` (`{ x_column?: 2 | "height_mm", r_column?, x_unit?:
+/// "millimetres" | "metres" | "micrometres", r_unit?, sign?: "dip_positive" |
+/// "height_up", delimiter?: "comma" | "semicolon" | "tab" | "whitespace",
+/// decimal?: "point" | "comma" }`, all optional) into `{ x_mm: Float64Array,
+/// r_mm: Float64Array, report }` (mm, r positive = dip; `report` as the
+/// CLI's `profile_read`: columns, units, sign, each with its source, and
+/// `warnings: [{ code, message }]`). Throws the core's message naming the
+/// line and column (field `"csv"`; a bad option: `"csv_options…"`).
+#[wasm_bindgen(js_name = readProfileTable)]
+pub fn read_profile_table_js(text: &str, options: JsValue) -> Result<JsValue, JsValue> {
+    let opts = csv_options_from_js(options)?;
+    let read = read_profile(text, &opts).map_err(|e| error("csv", &e.to_string()))?;
+    let obj = js_sys::Object::new();
+    js_sys::Reflect::set(&obj, &"x_mm".into(), &f64_array(read.profile.x_mm()))?;
+    js_sys::Reflect::set(&obj, &"r_mm".into(), &f64_array(read.profile.r_mm()))?;
+    js_sys::Reflect::set(&obj, &"report".into(), &to_js(&read.report)?)?;
+    Ok(obj.into())
+}
+
+#[cfg(feature = "worker")]
+/// `previewProfileTable(text, maxLines, options?)`: the start of a table for
+/// a column picker: `{ delimiter, decimal, header_line, header: [names] |
+/// null, first_rows: [[fields]], columns, data_lines, x_column: { index
+/// (1-based), name, source } | null, r_column, columns_note: string | null,
+/// x_unit, x_unit_source, r_unit, r_unit_source, sign, sign_source }` (what
+/// `readProfileTable` would use with `options`; a null column with the note
+/// saying what to choose). Throws for a layout it cannot read (field
+/// `"csv"`).
+#[wasm_bindgen(js_name = previewProfileTable)]
+pub fn preview_profile_table_js(
+    text: &str,
+    max_lines: u32,
+    options: JsValue,
+) -> Result<JsValue, JsValue> {
+    let opts = csv_options_from_js(options)?;
+    let p = preview_profile_table(text, &opts, max_lines as usize)
+        .map_err(|e| error("csv", &e.to_string()))?;
+    to_js(&p)
 }
 
 // ---------------------------------------------------------------------------

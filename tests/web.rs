@@ -596,7 +596,7 @@ fn parses_csv_with_either_sign() {
             .unwrap(),
     );
     assert_eq!(f, "csv");
-    assert_eq!(m, "line 3, column 2: 'abc' is not a number");
+    assert_eq!(m, "line 3, column 2 (\"r\"): 'abc' is not a number");
     let bad = Object::new();
     set(&bad, "sign", "up");
     let (f, _) = field_and_message(
@@ -605,6 +605,50 @@ fn parses_csv_with_either_sign() {
             .unwrap(),
     );
     assert!(f.starts_with("csv_options"), "{f}");
+}
+
+#[wasm_bindgen_test]
+fn reads_profile_tables_with_a_report_and_previews_them() {
+    // A European export: semicolons, decimal commas, a height column.
+    let text = "idx;x_mm;height_mm\n0;0;0\n1;10;-0,2\n2;20;0\n";
+    let p = wasm::read_profile_table_js(text, JsValue::UNDEFINED).unwrap();
+    assert_eq!(
+        Float64Array::from(get(&p, "x_mm")).to_vec(),
+        vec![0.0, 10.0, 20.0]
+    );
+    assert_eq!(
+        Float64Array::from(get(&p, "r_mm")).to_vec(),
+        vec![-0.0, 0.2, -0.0]
+    );
+    let report = get(&p, "report");
+    assert_eq!(get(&report, "sign").as_string().unwrap(), "height_up");
+    assert_eq!(get(&report, "sign_source").as_string().unwrap(), "header");
+    assert_eq!(num(&get(&report, "x_column"), "index"), 2.0);
+    assert_eq!(get(&report, "decimal").as_string().unwrap(), "comma");
+    // Options: a column by name and by number (JSON string or number).
+    let opts = Object::new();
+    set(&opts, "x_column", 2.0);
+    set(&opts, "r_column", "height");
+    set(&opts, "sign", "dip_positive");
+    let p = wasm::read_profile_table_js(text, opts.into()).unwrap();
+    assert_eq!(
+        Float64Array::from(get(&p, "r_mm")).to_vec(),
+        vec![0.0, -0.2, 0.0]
+    );
+    // Three columns without a header: refused, naming the options.
+    let (f, m) = field_and_message(
+        wasm::read_profile_table_js("0,1,2\n1,2,3\n", JsValue::UNDEFINED)
+            .err()
+            .unwrap(),
+    );
+    assert_eq!(f, "csv");
+    assert!(m.contains("x_column"), "{m}");
+    // The preview for a column picker.
+    let v = wasm::preview_profile_table_js(text, 2, JsValue::UNDEFINED).unwrap();
+    assert_eq!(num(&v, "columns"), 3.0);
+    assert_eq!(Array::from(&get(&v, "first_rows")).length(), 2);
+    assert_eq!(num(&get(&v, "r_column"), "index"), 3.0);
+    assert_eq!(get(&v, "sign").as_string().unwrap(), "height_up");
 }
 
 fn profile_view(p: &MeasuredProfile, filter: ContactFilter) -> wasm::ProfileView {

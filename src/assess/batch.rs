@@ -13,7 +13,7 @@ use super::{
     rolling_circle,
 };
 use crate::coefficients::CoefficientSet;
-use crate::irregularity::{CsvOptions, MeasuredProfile, SignConvention, parse_profile_csv};
+use crate::irregularity::{CsvOptions, MeasuredProfile, ReadWarning, SignConvention, read_profile};
 use crate::plot::{self, Line, LineChart};
 use crate::scenario::p2::{DipAngleSource, P2Outcome};
 use crate::scenario::{
@@ -208,6 +208,10 @@ pub struct WeldFigures {
     pub sweep: BaySweep,
     /// The P2 force of Jenkins et al. (1974), or why there is none.
     pub p2: P2Outcome,
+    /// The profile reader's warnings (implausible units, options over the
+    /// header), if the profile was read from a file.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub read_warnings: Vec<ReadWarning>,
 }
 
 /// Counts of a run.
@@ -264,8 +268,12 @@ pub fn assess_file(track: &MovingTrack, file: &Path, options: &BatchOptions) -> 
     let work = || {
         std::fs::read_to_string(file)
             .map_err(|e| format!("cannot read: {e}"))
-            .and_then(|text| parse_profile_csv(&text, &options.csv).map_err(|e| e.to_string()))
-            .and_then(|profile| assess_profile(track, profile, options))
+            .and_then(|text| read_profile(&text, &options.csv).map_err(|e| e.to_string()))
+            .and_then(|read| {
+                let mut f = assess_profile(track, read.profile, options)?;
+                f.read_warnings = read.report.warnings;
+                Ok(f)
+            })
     };
     let outcome =
         std::panic::catch_unwind(std::panic::AssertUnwindSafe(work)).unwrap_or_else(|p| {
@@ -313,6 +321,7 @@ pub fn assess_profile(
         assessment,
         sweep,
         p2,
+        read_warnings: Vec::new(),
     })
 }
 
@@ -465,9 +474,14 @@ pub fn write_csv<W: Write>(
                     ]),
                 }
                 record.extend([
-                    s.warnings
+                    f.read_warnings
                         .iter()
                         .map(|w| format!("{}: {}", w.code.name(), w.message))
+                        .chain(
+                            s.warnings
+                                .iter()
+                                .map(|w| format!("{}: {}", w.code.name(), w.message)),
+                        )
                         .collect::<Vec<_>>()
                         .join(" | "),
                     String::new(),
@@ -601,7 +615,7 @@ pub fn html_report(rows: &[WeldRow], options: &BatchOptions) -> String {
 <li>Gradient index (5 mm resampling, 5-sample average): limit {limit} mrad at {v} km/h (table interpolated {interp}, clamped outside it). Source: {gsrc}</li>\
 <li>Dynamic: max contact force over {pos} weld positions in the bay, contact filter: {filter}, wheel load {w} kN, unsprung mass {m} kg.</li>\
 <li>P2 force: {p2formula}; dip angle {p2angle}, track Kt {kt} MN/m, Ct {ct} kN&middot;s/m, Mt {mt} kg, Mu {m} kg, P0 {w} kN.</li>\
-<li>Profiles read as x in {xu:?}, vertical in {ru:?}, {sign}; straightedge centred on {centre}.</li></ul>\n",
+<li>Profiles read as x in {xu}, vertical in {ru}, {sign}; straightedge centred on {centre}.</li></ul>\n",
         p2formula = escape(crate::scenario::p2::P2_FORMULA),
         p2angle = match options.scenario.assessment.p2.dip_angle_mrad {
             Some(a) => format!("{a} mrad (given)"),
@@ -627,11 +641,18 @@ pub fn html_report(rows: &[WeldRow], options: &BatchOptions) -> String {
         filter = options.scenario.contact_filter,
         w = options.scenario.vehicle.wheel_load_kn,
         m = options.scenario.vehicle.unsprung_mass_kg,
-        xu = options.csv.x_unit,
-        ru = options.csv.r_unit,
+        xu = options
+            .csv
+            .x_unit
+            .map_or("the header's unit (mm if none)".into(), |u| u.to_string()),
+        ru = options
+            .csv
+            .r_unit
+            .map_or("the header's unit (mm if none)".into(), |u| u.to_string()),
         sign = match options.csv.sign {
-            SignConvention::DipPositive => "dip positive",
-            SignConvention::HeightUp => "height up (negated on reading)",
+            Some(SignConvention::DipPositive) => "dip positive",
+            Some(SignConvention::HeightUp) => "height up (negated on reading)",
+            None => "the sign the header's words give (dip positive if none)",
         },
         centre = options
             .geometry
@@ -712,13 +733,16 @@ Worst force over the bay {wf:.1} kN at {wp:.3}·L (dynamic increment {di:.3}{los
                 format!("<p>P2 not computed: {}</p>", escape(reason))
             }
         });
-        if !s.warnings.is_empty() {
+        if !s.warnings.is_empty() || !f.read_warnings.is_empty() {
             h.push_str("<ul class=\"warn\">");
-            for w in &s.warnings {
+            let read = f.read_warnings.iter().map(|w| (w.code.name(), &w.message));
+            for (code, message) in
+                read.chain(s.warnings.iter().map(|w| (w.code.name(), &w.message)))
+            {
                 h.push_str(&format!(
                     "<li><b>Warning</b> ({}): {}</li>",
-                    escape(w.code.name()),
-                    escape(&w.message)
+                    escape(code),
+                    escape(message)
                 ));
             }
             h.push_str("</ul>");

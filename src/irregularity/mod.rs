@@ -19,8 +19,11 @@
 //! - [`WheelFlat`]: Eq. (8), r = d/2·(1 − cos(2π z/l)) for 0 ≤ z ≤ l, once per
 //!   wheel revolution.
 //! - [`Irregularity`]: none, a weld, a flat, or a sum of these.
-//! - [`parse_profile_csv`]: two-column CSV text → [`MeasuredProfile`]
-//!   (no I/O; the browser passes pasted text).
+//! - [`read_profile`] (and [`parse_profile_csv`], without the report):
+//!   profile tables (CSV, a spreadsheet's export, text; any delimiter,
+//!   decimal mark, columns, units and sign, detected and reported) →
+//!   [`MeasuredProfile`] (no I/O; the browser passes pasted text). See the
+//!   `csv` module's rules in [`read_profile`]'s docs and the README.
 //!
 //! [`Irregularity::prepare`] turns the description into a [`RailProfile`]
 //! whose `r_m(x)` is O(1) per call: each weld is precomputed (detrended and
@@ -46,8 +49,16 @@
 
 use serde::{Deserialize, Serialize};
 
+mod csv;
 mod rolling;
 
+pub use csv::{
+    ColumnChoice, ColumnRef, CsvError, CsvOptions, DecimalMark, Delimiter, LengthUnit,
+    MAX_DATA_LINES, MAX_PLAUSIBLE_R_RANGE_MM, MAX_PLAUSIBLE_X_SPAN_MM, MAX_TEXT_BYTES,
+    MIN_PLAUSIBLE_R_RANGE_MM, MIN_PLAUSIBLE_X_SPAN_MM, ProfileRead, ReadReport, ReadWarning,
+    SignConvention, Source, TablePreview, WarningCode, parse_profile_csv, preview_profile_table,
+    read_profile,
+};
 pub use rolling::{DEFAULT_WHEEL_RADIUS_MM, MAX_ROLLING_CIRCLE_PAIRS, rolling_circle};
 
 /// Most grid points one prepared weld may hold (10⁷ ≈ 10 km at 1 mm).
@@ -838,207 +849,4 @@ impl RailProfile {
         }
         acc
     }
-}
-
-/// Length unit of a CSV column.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum LengthUnit {
-    /// Millimetres (default).
-    #[default]
-    Millimetres,
-    /// Metres.
-    Metres,
-}
-
-impl LengthUnit {
-    fn to_mm(self) -> f64 {
-        match self {
-            LengthUnit::Millimetres => 1.0,
-            LengthUnit::Metres => 1e3,
-        }
-    }
-}
-
-/// Sign convention of the r column in a CSV file.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum SignConvention {
-    /// r positive = dip (the paper's and the core's convention; default).
-    #[default]
-    DipPositive,
-    /// Surface height, positive up (a dip is negative): negated on reading.
-    HeightUp,
-}
-
-/// How to read a profile CSV.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct CsvOptions {
-    /// Unit of the x column (default mm).
-    pub x_unit: LengthUnit,
-    /// Unit of the r column (default mm).
-    pub r_unit: LengthUnit,
-    /// Sign of the r column (default dip positive).
-    pub sign: SignConvention,
-}
-
-/// Profile CSV errors; `line` is 1-based.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum CsvError {
-    /// A data line has fewer than two fields.
-    #[error("line {line}: expected two columns (x, r), found {found}")]
-    TooFewColumns { line: usize, found: usize },
-    /// A data line has more than two fields.
-    #[error("line {line}: expected two columns (x, r), found {found}")]
-    TooManyColumns { line: usize, found: usize },
-    /// A field is not a number (decimal point, not comma).
-    #[error("line {line}, column {column}: '{text}' is not a number")]
-    NotANumber {
-        line: usize,
-        column: usize,
-        text: String,
-    },
-    /// A field is NaN or infinite (also after unit conversion).
-    #[error("line {line}, column {column}: '{text}' is not a finite number")]
-    NonFinite {
-        line: usize,
-        column: usize,
-        text: String,
-    },
-    /// Same x as the previous data line.
-    #[error("line {line}: duplicate x = {x_mm} mm (same as line {previous_line})")]
-    DuplicateX {
-        line: usize,
-        previous_line: usize,
-        x_mm: f64,
-    },
-    /// x smaller than on the previous data line.
-    #[error(
-        "line {line}: x = {x_mm} mm is smaller than {previous_x_mm} mm on line {previous_line}; x must increase"
-    )]
-    UnsortedX {
-        line: usize,
-        previous_line: usize,
-        x_mm: f64,
-        previous_x_mm: f64,
-    },
-    /// Fewer than two data lines.
-    #[error("need at least 2 data lines, found {found}")]
-    TooFewPoints { found: usize },
-}
-
-fn is_separator(c: char) -> bool {
-    c == ',' || c == ';' || c.is_whitespace()
-}
-
-/// Parses profile text with two numeric columns (x, r) into a
-/// [`MeasuredProfile`] (mm, r positive = dip).
-///
-/// - Separators: comma, semicolon, tab or other whitespace (runs count once);
-///   numbers use a decimal point.
-/// - Blank lines and lines starting with `#` are skipped anywhere. Before the
-///   first data line, lines whose first field is not a number are headers and
-///   skipped; after it, such a line is an error.
-/// - Units per [`CsvOptions`] (mm by default); the sign switch negates r for
-///   height-up data.
-/// - x must increase strictly; errors name the 1-based line.
-///
-/// Never panics, whatever the text.
-pub fn parse_profile_csv(text: &str, options: &CsvOptions) -> Result<MeasuredProfile, CsvError> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let (sx, sr) = (
-        options.x_unit.to_mm(),
-        options.r_unit.to_mm()
-            * match options.sign {
-                SignConvention::DipPositive => 1.0,
-                SignConvention::HeightUp => -1.0,
-            },
-    );
-    let mut x_mm = Vec::new();
-    let mut r_mm = Vec::new();
-    let mut prev_line = 0;
-    for (i, raw) in text.lines().enumerate() {
-        let line = i + 1;
-        let s = raw.trim();
-        if s.is_empty() || s.starts_with('#') {
-            continue;
-        }
-        let mut fields = s.split(is_separator).filter(|f| !f.is_empty());
-        let mut vals = [0.0f64; 2];
-        let mut found = 0usize;
-        for (col, f) in fields.by_ref().take(2).enumerate() {
-            found += 1;
-            match f.parse::<f64>() {
-                Ok(v) if v.is_finite() => {
-                    let v = v * if col == 0 { sx } else { sr };
-                    if !v.is_finite() {
-                        return Err(CsvError::NonFinite {
-                            line,
-                            column: col + 1,
-                            text: f.to_string(),
-                        });
-                    }
-                    vals[col] = v;
-                }
-                Ok(_) => {
-                    return Err(CsvError::NonFinite {
-                        line,
-                        column: col + 1,
-                        text: f.to_string(),
-                    });
-                }
-                Err(_) => {
-                    if col == 0 && x_mm.is_empty() {
-                        // Header line before the data.
-                        found = usize::MAX;
-                        break;
-                    }
-                    return Err(CsvError::NotANumber {
-                        line,
-                        column: col + 1,
-                        text: f.to_string(),
-                    });
-                }
-            }
-        }
-        if found == usize::MAX {
-            continue;
-        }
-        let extra = fields.count();
-        if extra > 0 {
-            return Err(CsvError::TooManyColumns {
-                line,
-                found: 2 + extra,
-            });
-        }
-        if found < 2 {
-            return Err(CsvError::TooFewColumns { line, found });
-        }
-        if let Some(&p) = x_mm.last() {
-            if vals[0] == p {
-                return Err(CsvError::DuplicateX {
-                    line,
-                    previous_line: prev_line,
-                    x_mm: vals[0],
-                });
-            }
-            if vals[0] < p {
-                return Err(CsvError::UnsortedX {
-                    line,
-                    previous_line: prev_line,
-                    x_mm: vals[0],
-                    previous_x_mm: p,
-                });
-            }
-        }
-        x_mm.push(vals[0]);
-        r_mm.push(vals[1]);
-        prev_line = line;
-    }
-    if x_mm.len() < 2 {
-        return Err(CsvError::TooFewPoints { found: x_mm.len() });
-    }
-    // Already validated line by line.
-    Ok(MeasuredProfile { x_mm, r_mm })
 }

@@ -81,8 +81,8 @@ pub enum ScenarioError {
     ProfileCsv {
         /// The file as named.
         file: String,
-        /// Why.
-        source: CsvError,
+        /// Why (boxed: the reader's errors carry the line's text).
+        source: Box<CsvError>,
     },
     /// The weld gives neither samples nor a file, or both.
     #[error("weld: {reason}")]

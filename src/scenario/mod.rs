@@ -67,7 +67,7 @@ use crate::assess::{Criteria, CriteriaDocument};
 use crate::coefficients::SHIPPED_SETS;
 use crate::contact::PAPER_C_H_GN_PER_M15;
 use crate::input::{Field, nullable_f64};
-use crate::irregularity::{ContactFilter, CsvOptions, MeasuredProfile, parse_profile_csv};
+use crate::irregularity::{ContactFilter, CsvOptions, MeasuredProfile, ReadReport, read_profile};
 use crate::track::custom::CustomTrack;
 use serde::{Deserialize, Serialize};
 
@@ -173,7 +173,8 @@ pub struct WeldInput {
     /// A CSV file to read the samples from instead (CLI only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub file: Option<String>,
-    /// How to read `file` (units, sign).
+    /// How to read `file` (columns, units, sign, delimiter, decimal mark;
+    /// each detected when absent).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub csv: Option<CsvOptions>,
     /// Where the deepest point (of the filtered profile) sits, as a fraction
@@ -443,11 +444,20 @@ impl Scenario {
         &mut self,
         read: impl Fn(&str) -> Result<String, String>,
     ) -> Result<(), ScenarioError> {
+        self.read_files_reported(read).map(|_| ())
+    }
+
+    /// [`Scenario::read_files`], returning the profile reader's report
+    /// (columns, units, sign and why, warnings) when a file was read.
+    pub fn read_files_reported(
+        &mut self,
+        read: impl Fn(&str) -> Result<String, String>,
+    ) -> Result<Option<ReadReport>, ScenarioError> {
         let Some(weld) = &mut self.weld else {
-            return Ok(());
+            return Ok(None);
         };
         let Some(file) = weld.file.take() else {
-            return Ok(());
+            return Ok(None);
         };
         if !(weld.x_mm.is_empty() && weld.r_mm.is_empty()) {
             return Err(ScenarioError::ProfileSource {
@@ -459,10 +469,11 @@ impl Scenario {
             message,
         })?;
         let options = weld.csv.take().unwrap_or_default();
-        let p = parse_profile_csv(&text, &options).map_err(|source| ScenarioError::ProfileCsv {
+        let read = read_profile(&text, &options).map_err(|source| ScenarioError::ProfileCsv {
             file: file.clone(),
-            source,
+            source: Box::new(source),
         })?;
+        let p = read.profile;
         weld.x_mm = p.x_mm().to_vec();
         weld.r_mm = p.r_mm().to_vec();
         if weld.name.is_none() {
@@ -471,7 +482,7 @@ impl Scenario {
                 .map_or(file.clone(), |n| n.to_string_lossy().into_owned());
             weld.name = Some(base);
         }
-        Ok(())
+        Ok(Some(read.report))
     }
 
     /// Checks every number of the run in its interface unit (see the field

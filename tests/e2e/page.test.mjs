@@ -317,7 +317,7 @@ test('pasting a height-up CSV loads it as a dip; a bad CSV shows the parser erro
   await page.fill('#csv-text', 'x,r\n0,0\n10,abc\n');
   await page.click('#csv-load');
   await page.waitForFunction(() => document.getElementById('err-csv').textContent !== '');
-  assert.equal(await page.textContent('#err-csv'), "line 3, column 2: 'abc' is not a number");
+  assert.equal(await page.textContent('#err-csv'), 'line 3, column 2 ("r"): \'abc\' is not a number');
   assert.deepEqual(await page.evaluate(() => window.wheelrail.profile), p);
   assert.deepEqual(problems, []);
 });

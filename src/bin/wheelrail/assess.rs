@@ -9,7 +9,7 @@ use crate::common::coefficient_set;
 use clap::ValueEnum;
 use std::io::{IsTerminal, Write};
 use wheelrail::assess::batch::{self, BatchCounts};
-use wheelrail::irregularity::{ContactFilter, LengthUnit, SignConvention};
+use wheelrail::irregularity::ContactFilter;
 use wheelrail::simulate::moving::{MovingTrack, TrackForm};
 
 /// Largest exit status [`exit_status`] returns (126 and up mean other
@@ -50,13 +50,6 @@ pub enum AssessFilterArg {
     None,
 }
 
-/// Length unit of a profile column.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq)]
-pub enum UnitArg {
-    Mm,
-    M,
-}
-
 #[derive(clap::Args, Debug)]
 pub struct AssessArgs {
     /// A profile file, or a folder searched (with subfolders) for *.csv, *.txt, *.dat.
@@ -82,15 +75,9 @@ pub struct AssessArgs {
     /// HTML report to write (self-contained, one file).
     #[arg(long)]
     html: Option<std::path::PathBuf>,
-    /// The profiles' second column is the height of the running surface (up positive).
-    #[arg(long)]
-    height_up: bool,
-    /// Unit of the profiles' x column.
-    #[arg(long, value_enum, default_value = "mm")]
-    x_unit: UnitArg,
-    /// Unit of the profiles' vertical column.
-    #[arg(long, value_enum, default_value = "mm")]
-    r_unit: UnitArg,
+    /// How to read the profile files (each file's header is read for what is not given).
+    #[command(flatten, next_help_heading = "Profile files")]
+    read: crate::common::ProfileReadArgs,
     /// Weld centre in profile x (mm), where the 1 m straightedge is centred (default: the middle).
     #[arg(long, allow_negative_numbers = true)]
     weld_x_mm: Option<f64>,
@@ -125,17 +112,9 @@ pub fn run(a: &AssessArgs) -> Result<u8, String> {
     let set = coefficient_set(a.fit.as_deref(), &a.track)?;
     let track =
         MovingTrack::new(&set.track_fit(), TrackForm::default()).map_err(|e| e.to_string())?;
-    let unit = |u| match u {
-        UnitArg::Mm => LengthUnit::Millimetres,
-        UnitArg::M => LengthUnit::Metres,
-    };
     let criteria = batch::load_criteria(a.band.as_deref(), a.gradient_limits.as_deref())?;
     let mut o = batch::BatchOptions::new(&set, a.speed_kmh, criteria);
-    o.csv.x_unit = unit(a.x_unit);
-    o.csv.r_unit = unit(a.r_unit);
-    if a.height_up {
-        o.csv.sign = SignConvention::HeightUp;
-    }
+    o.csv = a.read.options();
     o.geometry.weld_x_mm = a.weld_x_mm;
     o.geometry.moving_average_mm = a.filter_mm;
     o.geometry.wheel_radius_mm = a.wheel_radius_mm;

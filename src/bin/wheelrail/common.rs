@@ -2,6 +2,9 @@
 //! writing files atomically.
 
 use wheelrail::coefficients::{CoefficientSet, shipped_json};
+use wheelrail::irregularity::{
+    ColumnRef, CsvOptions, DecimalMark, Delimiter, LengthUnit, ReadReport, SignConvention,
+};
 use wheelrail::track::Track;
 
 /// Loads a standard track by id, or a track definition file.
@@ -94,31 +97,142 @@ impl P2Args {
     }
 }
 
-/// The weld of profile file `path` (CSV: x mm, r mm dip positive, or the
-/// surface height up positive with `height_up`), read.
+/// Length unit of a profile column.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq)]
+pub enum UnitArg {
+    /// Millimetres.
+    Mm,
+    /// Metres.
+    M,
+    /// Micrometres.
+    Um,
+}
+
+/// Sign of the profile's r column.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq)]
+pub enum SignArg {
+    /// r positive = dip (the paper's convention).
+    DipPositive,
+    /// The height of the running surface, up positive (negated on reading).
+    HeightUp,
+}
+
+/// Decimal mark of the profile's numbers.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq)]
+pub enum DecimalArg {
+    /// 0.25
+    Point,
+    /// 0,25
+    Comma,
+}
+
+/// Field delimiter of the profile file.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq)]
+pub enum DelimiterArg {
+    /// ,
+    Comma,
+    /// ;
+    Semicolon,
+    /// A tab.
+    Tab,
+    /// Spaces or tabs.
+    Whitespace,
+}
+
+/// How to read weld profile files, shared by `simulate`, `assess` and `p2`;
+/// every option is detected from the file (header, data) when not given.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct ProfileReadArgs {
+    /// The profile's x column: a header name (or unique prefix) or a 1-based number [default: from the header, or column 1 of two].
+    #[arg(long = "x-col", value_name = "NAME|N")]
+    pub x_col: Option<ColumnRef>,
+    /// The profile's r column: a header name (or unique prefix) or a 1-based number [default: from the header, or column 2 of two].
+    #[arg(long = "r-col", value_name = "NAME|N")]
+    pub r_col: Option<ColumnRef>,
+    /// Unit of the profile's x column [default: the header's, else mm].
+    #[arg(long, value_enum)]
+    pub x_unit: Option<UnitArg>,
+    /// Unit of the profile's r column [default: the header's, else mm].
+    #[arg(long, value_enum)]
+    pub r_unit: Option<UnitArg>,
+    /// Sign of the profile's r column [default: from the header's words (height, elevation, level: height-up), else dip-positive].
+    #[arg(long, value_enum, conflicts_with = "height_up")]
+    pub sign: Option<SignArg>,
+    /// The profile's r column is the height of the running surface (up positive): --sign height-up.
+    #[arg(long)]
+    pub height_up: bool,
+    /// Decimal mark of the profile's numbers [default: detected].
+    #[arg(long, value_enum)]
+    pub decimal: Option<DecimalArg>,
+    /// Field delimiter of the profile file [default: detected].
+    #[arg(long, value_enum)]
+    pub delimiter: Option<DelimiterArg>,
+}
+
+impl ProfileReadArgs {
+    /// The reader's options.
+    pub fn options(&self) -> CsvOptions {
+        let unit = |u: UnitArg| match u {
+            UnitArg::Mm => LengthUnit::Millimetres,
+            UnitArg::M => LengthUnit::Metres,
+            UnitArg::Um => LengthUnit::Micrometres,
+        };
+        CsvOptions {
+            x_unit: self.x_unit.map(unit),
+            r_unit: self.r_unit.map(unit),
+            sign: match (self.sign, self.height_up) {
+                (Some(SignArg::HeightUp), _) | (None, true) => Some(SignConvention::HeightUp),
+                (Some(SignArg::DipPositive), _) => Some(SignConvention::DipPositive),
+                (None, false) => None,
+            },
+            x_column: self.x_col.clone(),
+            r_column: self.r_col.clone(),
+            delimiter: self.delimiter.map(|d| match d {
+                DelimiterArg::Comma => Delimiter::Comma,
+                DelimiterArg::Semicolon => Delimiter::Semicolon,
+                DelimiterArg::Tab => Delimiter::Tab,
+                DelimiterArg::Whitespace => Delimiter::Whitespace,
+            }),
+            decimal: self.decimal.map(|d| match d {
+                DecimalArg::Point => DecimalMark::Point,
+                DecimalArg::Comma => DecimalMark::Comma,
+            }),
+        }
+    }
+
+    /// Whether any option is given.
+    pub fn any(&self) -> bool {
+        self.options() != CsvOptions::default()
+    }
+}
+
+/// Prints the reader's one-line summary (`read: columns …, units …, sign
+/// … (from …)`) and its warnings, for the text output.
+pub fn print_read_report(report: &ReadReport) {
+    println!("read: {}", report.summary());
+    for w in &report.warnings {
+        println!("warning ({}): {}", w.code.name(), w.message);
+    }
+}
+
+/// The weld of profile file `path`, read with `args` (see
+/// [`ProfileReadArgs`]), and the reader's report.
 pub fn weld_from_file(
     path: &std::path::Path,
-    height_up: bool,
-) -> Result<wheelrail::scenario::WeldInput, String> {
-    use wheelrail::irregularity::{CsvOptions, SignConvention};
+    args: &ProfileReadArgs,
+) -> Result<(wheelrail::scenario::WeldInput, Option<ReadReport>), String> {
     use wheelrail::scenario::{Scenario, WeldInput};
     let w = WeldInput {
         file: Some(path.display().to_string()),
-        csv: Some(CsvOptions {
-            sign: if height_up {
-                SignConvention::HeightUp
-            } else {
-                SignConvention::DipPositive
-            },
-            ..CsvOptions::default()
-        }),
+        csv: Some(args.options()),
         ..WeldInput::default()
     };
     let mut one = Scenario {
         weld: Some(w),
         ..Scenario::default()
     };
-    one.read_files(|f| std::fs::read_to_string(f).map_err(|e| e.to_string()))
+    let report = one
+        .read_files_reported(|f| std::fs::read_to_string(f).map_err(|e| e.to_string()))
         .map_err(|e| format!("--weld: {e}"))?;
-    Ok(one.weld.take().unwrap_or_default())
+    Ok((one.weld.take().unwrap_or_default(), report))
 }

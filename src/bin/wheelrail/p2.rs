@@ -20,13 +20,13 @@ pub struct P2CliArgs {
     /// Static wheel load P0 (kN) [default: 100].
     #[arg(long, allow_negative_numbers = true)]
     wheel_load_kn: Option<f64>,
-    /// A weld profile CSV (x mm, r mm dip positive unless --height-up) to read the dip angle from,
-    /// instead of --dip-angle-mrad.
+    /// A weld profile file (x, r columns, units and sign from its header or the options below
+    /// [default: x mm, r mm dip positive]) to read the dip angle from, instead of --dip-angle-mrad.
     #[arg(long)]
     weld: Option<PathBuf>,
-    /// The CSV's second column is the height of the running surface (up positive).
-    #[arg(long)]
-    height_up: bool,
+    /// How to read the --weld file.
+    #[command(flatten, next_help_heading = "Weld profile file")]
+    read: crate::common::ProfileReadArgs,
     /// Moving-average length the wheel sees the profile through (mm, 0 = none) [default: 25].
     #[arg(long, allow_negative_numbers = true)]
     filter_mm: Option<f64>,
@@ -53,11 +53,19 @@ pub fn run(a: &P2CliArgs) -> Result<(), String> {
         s.contact_filter = ContactFilter::MovingAverage { length_mm: l };
     }
     a.p2.apply(&mut s.assessment.p2);
+    if a.weld.is_none() && a.read.any() {
+        return Err("the profile reading options (--x-col, --r-col, --x-unit, --r-unit, --sign, --height-up, --decimal, --delimiter) apply to the --weld file".into());
+    }
+    let mut read = None;
     match (&a.weld, a.p2.dip_angle_mrad) {
         (Some(_), Some(_)) => {
             return Err("give either --dip-angle-mrad or --weld, not both".into());
         }
-        (Some(p), None) => s.weld = Some(weld_from_file(p, a.height_up)?),
+        (Some(p), None) => {
+            let (w, r) = weld_from_file(p, &a.read)?;
+            s.weld = Some(w);
+            read = r;
+        }
         (None, None) => {
             return Err(
                 "give the dip angle: --dip-angle-mrad, or --weld with a profile to read it from"
@@ -72,10 +80,16 @@ pub fn run(a: &P2CliArgs) -> Result<(), String> {
         .expect("a dip angle or a weld is given")
         .map_err(|e| e.to_string())?;
     if a.json {
-        println!(
-            "{}",
-            serde_json::to_string(&f).map_err(|e| format!("JSON: {e}"))?
-        );
+        let mut text = serde_json::to_string(&f).map_err(|e| format!("JSON: {e}"))?;
+        if let Some(r) = &read
+            && text.ends_with('}')
+        {
+            // The figures' fields in their order, then the reader's report.
+            text.pop();
+            let r = serde_json::to_string(r).map_err(|e| format!("JSON: {e}"))?;
+            text.push_str(&format!(",\"profile_read\":{r}}}"));
+        }
+        println!("{text}");
     } else {
         println!(
             "P2 = {:.2} kN ({:+.2} kN over P0); {}",
@@ -84,6 +98,9 @@ pub fn run(a: &P2CliArgs) -> Result<(), String> {
             f.inputs_text()
         );
         println!("{P2_FORMULA}");
+        if let Some(r) = &read {
+            crate::common::print_read_report(r);
+        }
     }
     Ok(())
 }

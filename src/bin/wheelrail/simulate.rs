@@ -7,7 +7,7 @@ use crate::common::{coefficient_set, write_atomically};
 use clap::ValueEnum;
 use std::path::{Path, PathBuf};
 use wheelrail::coefficients::CoefficientSet;
-use wheelrail::irregularity::ContactFilter;
+use wheelrail::irregularity::{ContactFilter, ReadReport};
 use wheelrail::reference::ReferenceOptions;
 use wheelrail::scenario::{
     Calculator, FlatInput, Model, Outcome, Scenario, TrackPath, fit_custom_track, run_reference,
@@ -68,12 +68,10 @@ pub struct SimulateArgs {
     /// Hertz constant C_H (GN/m^1.5) [default: 93.7].
     #[arg(long, allow_negative_numbers = true)]
     hertz_gn: Option<f64>,
-    /// Weld profile CSV: x (mm), r (mm, dip positive unless --height-up).
+    /// Weld profile file (CSV, a spreadsheet's export, text): x and r columns, units and sign from
+    /// its header or the options below [default: x mm, r mm dip positive].
     #[arg(long)]
     weld: Option<PathBuf>,
-    /// The CSV's second column is the height of the running surface (up positive).
-    #[arg(long)]
-    height_up: bool,
     /// Where the weld's deepest point sits in the bay, as a fraction of the spacing after a sleeper [default: 10 cm before the next sleeper].
     #[arg(long, allow_negative_numbers = true)]
     weld_at: Option<f64>,
@@ -120,6 +118,9 @@ pub struct SimulateArgs {
     /// summaries and their differences (causal tracks only).
     #[arg(long)]
     verify: bool,
+    /// How to read the --weld file (or the scenario's weld file).
+    #[command(flatten, next_help_heading = "Weld profile file")]
+    read: crate::common::ProfileReadArgs,
     /// The P2 force beside the run (Jenkins et al. 1974).
     #[command(flatten, next_help_heading = "P2 force (Jenkins et al. 1974)")]
     p2: crate::common::P2Args,
@@ -138,8 +139,9 @@ fn absolute(p: &Path) -> PathBuf {
     std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf())
 }
 
-/// The scenario of the file (if any) with the options applied.
-pub fn scenario(a: &SimulateArgs) -> Result<Scenario, String> {
+/// The scenario of the file (if any) with the options applied, and the
+/// profile reader's report when a weld file was read.
+pub fn scenario(a: &SimulateArgs) -> Result<(Scenario, Option<ReadReport>), String> {
     let (mut s, base) = match &a.scenario {
         Some(p) => {
             let text = std::fs::read_to_string(p)
@@ -158,10 +160,19 @@ pub fn scenario(a: &SimulateArgs) -> Result<Scenario, String> {
                 .to_string(),
         );
     }
-    s.read_files(|f| {
-        std::fs::read_to_string(relative_to(base.as_deref(), f)).map_err(|e| e.to_string())
-    })
-    .map_err(|e| e.to_string())?;
+    if a.read.any()
+        && a.weld.is_none()
+        && let Some(w) = &mut s.weld
+        && w.file.is_some()
+    {
+        // The options read the scenario's weld file, over its own `csv`.
+        w.csv = Some(a.read.options());
+    }
+    let mut report = s
+        .read_files_reported(|f| {
+            std::fs::read_to_string(relative_to(base.as_deref(), f)).map_err(|e| e.to_string())
+        })
+        .map_err(|e| e.to_string())?;
     if let Some(t) = &a.track {
         s.track = t.clone();
     }
@@ -193,9 +204,14 @@ pub fn scenario(a: &SimulateArgs) -> Result<Scenario, String> {
         s.vehicle.hertz_gn_per_m15 = v;
     }
     if let Some(p) = &a.weld {
-        s.weld = Some(crate::common::weld_from_file(p, a.height_up)?);
-    } else if a.height_up {
-        return Err("--height-up applies to the --weld file".into());
+        let (w, r) = crate::common::weld_from_file(p, &a.read)?;
+        s.weld = Some(w);
+        report = r;
+    } else if a.read.any() && report.is_none() {
+        return Err(
+            "the profile reading options (--x-col, --r-col, --x-unit, --r-unit, --sign, --height-up, --decimal, --delimiter) apply to a weld file: --weld, or the scenario's weld file"
+                .into(),
+        );
     }
     a.p2.apply(&mut s.assessment.p2);
     if let Some(f) = a.weld_at {
@@ -265,7 +281,7 @@ pub fn scenario(a: &SimulateArgs) -> Result<Scenario, String> {
     if let Some(v) = a.output_step_mm {
         s.run.output_step_mm = v;
     }
-    Ok(s)
+    Ok((s, report))
 }
 
 /// The coefficient set a scenario runs on: its `fit_file`, a fit of its
@@ -343,7 +359,7 @@ fn verify(set: &CoefficientSet, s: &Scenario, json: bool) -> Result<(), String> 
 
 /// Runs the subcommand.
 pub fn run(a: &SimulateArgs) -> Result<(), String> {
-    let s = scenario(a)?;
+    let (s, read) = scenario(a)?;
     s.check().map_err(|e| e.to_string())?;
     let set = coefficient_set_of(&s)?;
     if a.print_scenario {
@@ -370,6 +386,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
             "p2": out.p2,
             "warnings": out.warnings,
             "wall_time_ms": ms,
+            "profile_read": read,
         });
         println!("{v}");
     } else {
@@ -424,6 +441,9 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
         }
         for w in &out.warnings {
             println!("warning ({}): {}", w.code.name(), w.message);
+        }
+        if let Some(r) = &read {
+            crate::common::print_read_report(r);
         }
     }
     Ok(())
