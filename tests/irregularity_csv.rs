@@ -113,11 +113,13 @@ fn semicolon_and_decimal_comma() {
 
 #[test]
 fn tab_and_decimal_comma() {
-    let r = read("Position\tHöhe\n0\t0,125\n2,5\t0,25\n5\t0\n");
+    // A German export: the height (Höhe) is up positive, so negated.
+    let r = read("Position\tHöhe\n0\t-0,125\n2,5\t-0,25\n5\t0\n");
     assert_eq!(r.report.delimiter, Delimiter::Tab);
     assert_eq!(r.report.decimal, DecimalMark::Comma);
+    assert_eq!(r.report.sign, SignConvention::HeightUp);
     assert_eq!(r.profile.x_mm(), &[0.0, 2.5, 5.0]);
-    assert_eq!(r.profile.r_mm(), &[0.125, 0.25, 0.0]);
+    assert_eq!(r.profile.r_mm(), &[0.125, 0.25, -0.0]);
     // Whitespace with decimal commas.
     let r = read("0,0 0,5\n1,5 0,25\n");
     assert_eq!(r.report.delimiter, Delimiter::Whitespace);

@@ -25,7 +25,7 @@
 //!   `decimal` and `delimiter` options.
 //! - **Columns** ([`ColumnRef`], 1-based or a header name, case-insensitive,
 //!   exact or a unique prefix): by default a header column named like a
-//!   position (x, pos, position, distance, chainage, s, km, …) is x and one
+//!   position (x, pos, position, distance, chainage, s, km, Abstand, …) is x and one
 //!   named like a level (r, dip, depression, height, elevation, level, z, y,
 //!   irregularity, rail, left, right, …) is r; columns named like a row index
 //!   (index, i, n, no, id, point, sample, …) are never taken as x, nor a column
@@ -39,8 +39,8 @@
 //!   unless the option is given.
 //! - **Sign** ([`SignConvention`]): a header r name with dip, depression,
 //!   irregularity or r is dip positive; with height, elevation, level, top,
-//!   surface or altitude (and none of the former) it is up positive, negated
-//!   on reading; else dip positive.
+//!   surface or altitude (or Höhe, hauteur, altezza, altura, hoogte; and none
+//!   of the former) it is up positive, negated on reading; else dip positive.
 //!
 //! Options always win over the header (a disagreement is warned about).
 //! Plausibility warnings ([`WarningCode`]) name the likely unit when the x
@@ -1118,12 +1118,33 @@ const LEVEL_WORDS: &[&str] = &[
     "top",
     "surface",
     "altitude",
+    "höhe",
+    "hoehe",
+    "tiefe",
+    "hauteur",
+    "profondeur",
+    "altezza",
+    "altura",
+    "hoogte",
 ];
 const INDEX_WORDS: &[&str] = &[
     "index", "idx", "i", "n", "no", "nr", "num", "number", "point", "pt", "sample", "id", "row",
 ];
 const DIP_WORDS: &[&str] = &["dip", "depression", "irregularity", "r"];
-const UP_WORDS: &[&str] = &["height", "elevation", "level", "top", "surface", "altitude"];
+const UP_WORDS: &[&str] = &[
+    "height",
+    "elevation",
+    "level",
+    "top",
+    "surface",
+    "altitude",
+    "höhe",
+    "hoehe",
+    "hauteur",
+    "altezza",
+    "altura",
+    "hoogte",
+];
 
 fn has_word(info: &NameInfo, set: &[&str]) -> Option<String> {
     info.words
