@@ -680,6 +680,15 @@ fn csv_options_from_js(options: JsValue) -> Result<CsvOptions, JsValue> {
     }
 }
 
+/// `{ x_mm: Float64Array, r_mm: Float64Array }` of a profile.
+#[cfg(feature = "worker")]
+fn profile_object(p: &MeasuredProfile) -> Result<js_sys::Object, JsValue> {
+    let obj = js_sys::Object::new();
+    js_sys::Reflect::set(&obj, &"x_mm".into(), &f64_array(p.x_mm()))?;
+    js_sys::Reflect::set(&obj, &"r_mm".into(), &f64_array(p.r_mm()))?;
+    Ok(obj)
+}
+
 #[cfg(feature = "worker")]
 /// Parses pasted profile text (any layout [`read_profile`] reads) with
 /// `options` (see [`readProfileTable`](read_profile_table_js)) into
@@ -689,10 +698,7 @@ fn csv_options_from_js(options: JsValue) -> Result<CsvOptions, JsValue> {
 pub fn parse_profile_csv_js(text: &str, options: JsValue) -> Result<JsValue, JsValue> {
     let opts = csv_options_from_js(options)?;
     let profile = parse_profile_csv(text, &opts).map_err(|e| error("csv", &e.to_string()))?;
-    let obj = js_sys::Object::new();
-    js_sys::Reflect::set(&obj, &"x_mm".into(), &f64_array(profile.x_mm()))?;
-    js_sys::Reflect::set(&obj, &"r_mm".into(), &f64_array(profile.r_mm()))?;
-    Ok(obj.into())
+    Ok(profile_object(&profile)?.into())
 }
 
 #[cfg(feature = "worker")]
@@ -710,9 +716,7 @@ pub fn parse_profile_csv_js(text: &str, options: JsValue) -> Result<JsValue, JsV
 pub fn read_profile_table_js(text: &str, options: JsValue) -> Result<JsValue, JsValue> {
     let opts = csv_options_from_js(options)?;
     let read = read_profile(text, &opts).map_err(|e| error("csv", &e.to_string()))?;
-    let obj = js_sys::Object::new();
-    js_sys::Reflect::set(&obj, &"x_mm".into(), &f64_array(read.profile.x_mm()))?;
-    js_sys::Reflect::set(&obj, &"r_mm".into(), &f64_array(read.profile.r_mm()))?;
+    let obj = profile_object(&read.profile)?;
     js_sys::Reflect::set(&obj, &"report".into(), &to_js(&read.report)?)?;
     Ok(obj.into())
 }

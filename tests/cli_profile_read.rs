@@ -7,20 +7,9 @@
 //! refused naming the flags.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
+mod cli_common;
+use cli_common::run;
 use wheelrail::irregularity::{CsvOptions, MeasuredProfile, parse_profile_csv};
-
-fn run(args: &[&str]) -> (Option<i32>, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_wheelrail"))
-        .args(args)
-        .output()
-        .expect("the wheelrail binary runs");
-    (
-        out.status.code(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 fn shipped() -> String {
     format!(
@@ -56,7 +45,8 @@ fn write_european(path: &Path, header: bool) {
     std::fs::write(path, t).expect("write");
 }
 
-fn simulate_json(weld: &str, extra: &[&str]) -> serde_json::Value {
+/// `wheelrail simulate` at 80 km/h on correa2012-table1 over `weld`, with `extra` options.
+fn simulate(weld: &str, extra: &[&str]) -> (Option<i32>, String, String) {
     let mut args = vec![
         "simulate",
         "--track",
@@ -65,10 +55,15 @@ fn simulate_json(weld: &str, extra: &[&str]) -> serde_json::Value {
         "80",
         "--weld",
         weld,
-        "--json",
     ];
     args.extend_from_slice(extra);
-    let (code, out, err) = run(&args);
+    run(&args)
+}
+
+fn simulate_json(weld: &str, extra: &[&str]) -> serde_json::Value {
+    let mut extra = extra.to_vec();
+    extra.push("--json");
+    let (code, out, err) = simulate(weld, &extra);
     assert_eq!(code, Some(0), "{err}");
     serde_json::from_str(&out).expect("JSON")
 }
@@ -104,15 +99,7 @@ fn a_european_export_runs_like_the_shipped_file_and_is_reported() {
         assert!(base.get(key).is_some(), "{key}");
     }
     // Text mode: the one-line read report.
-    let (code, out, err) = run(&[
-        "simulate",
-        "--track",
-        "correa2012-table1",
-        "--speed-kmh",
-        "80",
-        "--weld",
-        f.to_str().expect("utf8"),
-    ]);
+    let (code, out, err) = simulate(f.to_str().expect("utf8"), &[]);
     assert_eq!(code, Some(0), "{err}");
     let line = out
         .lines()
@@ -134,36 +121,14 @@ fn headerless_columns_and_units_from_the_flags() {
     write_european(&f, false);
     let w = f.to_str().expect("utf8");
     // Three columns, no header: refused, naming the flags.
-    let (code, _, err) = run(&[
-        "simulate",
-        "--track",
-        "correa2012-table1",
-        "--speed-kmh",
-        "80",
-        "--weld",
-        w,
-    ]);
+    let (code, _, err) = simulate(w, &[]);
     assert_eq!(code, Some(2));
     assert!(
         err.contains("3 columns and no header") && err.contains("--x-col"),
         "{err}"
     );
     // Columns given; x in m unannounced: read as mm, warned (0.995 mm long).
-    let (code, out, err) = run(&[
-        "simulate",
-        "--track",
-        "correa2012-table1",
-        "--speed-kmh",
-        "80",
-        "--weld",
-        w,
-        "--x-col",
-        "2",
-        "--r-col",
-        "3",
-        "--sign",
-        "height-up",
-    ]);
+    let (code, out, err) = simulate(w, &["--x-col", "2", "--r-col", "3", "--sign", "height-up"]);
     // A 1 mm "weld" is still a valid run; the warning says why it is odd.
     assert_eq!(code, Some(0), "{err}");
     assert!(
@@ -203,17 +168,7 @@ fn headerless_columns_and_units_from_the_flags() {
     assert_eq!(code, Some(2));
     assert!(err.contains("apply to a weld file"), "{err}");
     // A bad column number names the range.
-    let (code, _, err) = run(&[
-        "simulate",
-        "--speed-kmh",
-        "80",
-        "--weld",
-        w,
-        "--x-col",
-        "9",
-        "--r-col",
-        "3",
-    ]);
+    let (code, _, err) = simulate(w, &["--x-col", "9", "--r-col", "3"]);
     assert_eq!(code, Some(2));
     assert!(err.contains("x_column 9: the table has 3 columns"), "{err}");
     let _ = std::fs::remove_dir_all(d);

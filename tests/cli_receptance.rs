@@ -2,21 +2,10 @@
 //! `wheelrail receptance` prints the core's receptance as JSON or a table, and
 //! refuses bad input with a clear message and exit status 2.
 
-use std::process::Command;
+mod cli_common;
+use cli_common::run;
 use wheelrail::track::Track;
 use wheelrail::track::receptance::{ReceptanceProblem, periodic};
-
-fn run(args: &[&str]) -> (Option<i32>, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_wheelrail"))
-        .args(args)
-        .output()
-        .expect("the wheelrail binary runs");
-    (
-        out.status.code(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 #[test]
 fn json_matches_the_library() {

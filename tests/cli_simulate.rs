@@ -2,19 +2,8 @@
 //! `wheelrail simulate`: summary JSON in interface units, series CSV, and
 //! clear refusals of bad input (exit status 2, nothing half-done).
 
-use std::process::Command;
-
-fn run(args: &[&str]) -> (Option<i32>, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_wheelrail"))
-        .args(args)
-        .output()
-        .expect("the wheelrail binary runs");
-    (
-        out.status.code(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod cli_common;
+use cli_common::run;
 
 fn weld() -> String {
     format!(
