@@ -254,3 +254,60 @@ fn p2_and_scenario_files_read_the_same_layouts() {
     }
     let _ = std::fs::remove_dir_all(d);
 }
+
+/// `wheelrail assess` over a folder holding the shipped weld and its
+/// European export: the two rows carry the same figures; a sign option
+/// against the export's "Height" header is warned about in its row.
+#[test]
+fn assess_reads_the_same_layouts_and_reports_reader_warnings() {
+    let d = dir("assess");
+    let input = d.join("in");
+    std::fs::create_dir_all(&input).expect("dir");
+    std::fs::copy(shipped(), input.join("a-shipped.csv")).expect("copy");
+    write_european(&input.join("b-export.csv"), true);
+    let report = d.join("report.csv");
+    let rows = |extra: &[&str]| {
+        let mut args = vec![
+            "assess",
+            input.to_str().expect("utf8"),
+            "--track",
+            "correa2012-table1",
+            "--speed-kmh",
+            "120",
+            "--positions",
+            "9",
+            "--out",
+            report.to_str().expect("utf8"),
+        ];
+        args.extend_from_slice(extra);
+        let (code, out, err) = run(&args);
+        assert_eq!(code, Some(0), "{out}\n{err}");
+        let mut rd = csv::Reader::from_path(&report).expect("report");
+        let head = rd.headers().expect("header").clone();
+        let rows: Vec<csv::StringRecord> = rd.records().map(|r| r.expect("row")).collect();
+        (head, rows)
+    };
+    let (head, r) = rows(&[]);
+    let col = |name: &str| head.iter().position(|h| h == name).expect(name);
+    assert_eq!(r.len(), 2);
+    for name in ["straightedge_dip_low_mm", "gradient_index_mrad"] {
+        let (a, b): (f64, f64) = (
+            r[0][col(name)].parse().expect(name),
+            r[1][col(name)].parse().expect(name),
+        );
+        // x through m and back (last bits), printed with few digits.
+        assert!(
+            (a - b).abs() <= 1e-9 * a.abs().max(1.0),
+            "{name}: {a} vs {b}"
+        );
+    }
+    assert!(!r[1][col("warnings")].contains("option_overrides_header"));
+    // The sign forced against the header: read as told, and said.
+    let (head, r) = rows(&["--sign", "dip-positive"]);
+    let w = &r[1][head.iter().position(|h| h == "warnings").expect("warnings")];
+    assert!(
+        w.contains("option_overrides_header") && w.contains("Height [mm]"),
+        "{w}"
+    );
+    let _ = std::fs::remove_dir_all(d);
+}
