@@ -727,8 +727,9 @@ pub fn read_profile_table_js(text: &str, options: JsValue) -> Result<JsValue, Js
 /// null, first_rows: [[fields]], columns, data_lines, x_column: { index
 /// (1-based), name, source } | null, r_column, columns_note: string | null,
 /// x_unit, x_unit_source, r_unit, r_unit_source, sign, sign_source }` (what
-/// `readProfileTable` would use with `options`; a null column with the note
-/// saying what to choose). Throws for a layout it cannot read (field
+/// `readProfileTable` would use with `options`; when it would refuse the
+/// columns, `columns_note` says what to choose and `x_column`/`r_column` are
+/// what it could tell, or null). Throws for a layout it cannot read (field
 /// `"csv"`).
 #[wasm_bindgen(js_name = previewProfileTable)]
 pub fn preview_profile_table_js(

@@ -688,7 +688,9 @@ fn report_summary_and_preview() {
         p.first_rows,
         vec![vec!["0", "0", "0", "0"], vec!["1", "5", "-0,1", "0"]]
     );
-    assert!(p.x_column.is_none() && p.r_column.is_none());
+    // x is told by its name; r is not (height or right?).
+    assert_eq!(p.x_column.as_ref().map(|c| c.index), Some(2));
+    assert!(p.r_column.is_none());
     assert!(
         p.columns_note
             .as_ref()

@@ -449,11 +449,14 @@ pub struct TablePreview {
     pub columns: usize,
     /// Number of data lines in the whole text.
     pub data_lines: usize,
-    /// The x column the reader would use, if it can tell.
+    /// The x column the reader would use, if it can tell (also when it
+    /// cannot tell r).
     pub x_column: Option<ColumnChoice>,
-    /// The r column the reader would use, if it can tell.
+    /// The r column the reader would use, if it can tell (also when it
+    /// cannot tell x).
     pub r_column: Option<ColumnChoice>,
-    /// Why the columns cannot be told (what to choose), if so.
+    /// Why the reader would refuse the columns (what to choose), if it
+    /// would; then `x_column` and `r_column` are only what it could tell.
     pub columns_note: Option<String>,
     /// Unit of x the reader would use (mm when the columns are not told).
     pub x_unit: LengthUnit,
@@ -1368,6 +1371,7 @@ fn choose_columns(
     infos: &[NameInfo],
     columns: usize,
     opts: &CsvOptions,
+    partial: Option<&mut [Option<ColumnChoice>; 2]>,
 ) -> Result<(ColumnChoice, ColumnChoice), CsvError> {
     let xo = opts
         .x_column
@@ -1432,6 +1436,22 @@ fn choose_columns(
         _ => None,
     };
     let r = ro.or(r_named);
+    if let Some(p) = partial {
+        // What is known even if the pair cannot be told (for a picker).
+        let choice = |i: usize, given: bool| ColumnChoice {
+            index: i + 1,
+            name: names.get(i).cloned(),
+            source: if given {
+                Source::Option
+            } else {
+                Source::Header
+            },
+        };
+        *p = [
+            x.map(|i| choice(i, xo.is_some())),
+            r.map(|i| choice(i, ro.is_some())),
+        ];
+    }
     let other = |i: usize| 1 - i;
     let indexish = |i: usize| roles.get(i) == Some(&Role::Index);
     let (x, r) = match (x, r) {
@@ -1683,7 +1703,15 @@ pub fn read_profile(text: &str, options: &CsvOptions) -> Result<ProfileRead, Csv
         infos,
         mut warnings,
     } = analyse(text, options)?;
-    let (xc, rc) = choose_columns(&lines, &fmt, header.as_ref(), &infos, columns, options)?;
+    let (xc, rc) = choose_columns(
+        &lines,
+        &fmt,
+        header.as_ref(),
+        &infos,
+        columns,
+        options,
+        None,
+    )?;
     let us = units_and_sign(header.as_ref(), &infos, &xc, &rc, options, &mut warnings)?;
     let (xi, ri) = (xc.index - 1, rc.index - 1);
     let needed = xi.max(ri) + 1;
@@ -1902,6 +1930,7 @@ pub fn preview_profile_table(
                 .collect()
         })
         .collect();
+    let mut partial = [None, None];
     let chosen = choose_columns(
         &t.lines,
         &t.fmt,
@@ -1909,6 +1938,7 @@ pub fn preview_profile_table(
         &t.infos,
         t.columns,
         options,
+        Some(&mut partial),
     );
     let mut sink = Vec::new();
     let (x_column, r_column, columns_note, us) = match chosen {
@@ -1919,7 +1949,10 @@ pub fn preview_profile_table(
                 Err(e) => (Some(x), Some(r), Some(e.to_string()), None),
             }
         }
-        Err(e) => (None, None, Some(e.to_string()), None),
+        Err(e) => {
+            let [x, r] = partial;
+            (x, r, Some(e.to_string()), None)
+        }
     };
     let us = us.unwrap_or(UnitsAndSign {
         x_unit: options.x_unit.unwrap_or_default(),
