@@ -838,16 +838,23 @@ fn split_lines(text: &str) -> Result<Lines<'_>, CsvError> {
 /// The fields of a line: trimmed, quotes stripped, trailing empty fields
 /// dropped.
 fn split_fields(line: &str, d: Delimiter) -> Vec<&str> {
-    let mut v: Vec<&str> = match d {
-        Delimiter::Comma => line.split(',').map(strip_quotes).collect(),
-        Delimiter::Semicolon => line.split(';').map(strip_quotes).collect(),
-        Delimiter::Tab => line.split('\t').map(strip_quotes).collect(),
-        Delimiter::Whitespace => line.split_whitespace().map(strip_quotes).collect(),
-    };
+    let mut v = Vec::new();
+    split_into(line, d, &mut v);
+    v
+}
+
+/// [`split_fields`] into a reused buffer (no allocation per line).
+fn split_into<'a>(line: &'a str, d: Delimiter, v: &mut Vec<&'a str>) {
+    v.clear();
+    match d {
+        Delimiter::Comma => v.extend(line.split(',').map(strip_quotes)),
+        Delimiter::Semicolon => v.extend(line.split(';').map(strip_quotes)),
+        Delimiter::Tab => v.extend(line.split('\t').map(strip_quotes)),
+        Delimiter::Whitespace => v.extend(line.split_whitespace().map(strip_quotes)),
+    }
     while v.last().is_some_and(|f| f.is_empty()) {
         v.pop();
     }
-    v
 }
 
 // ---------------------------------------------------------------------------
@@ -913,8 +920,10 @@ fn detect_decimal(data: &[(usize, &str)], d: Delimiter) -> Result<(DecimalMark, 
     }
     let mut point: Option<(usize, &str)> = None;
     let mut comma: Option<(usize, &str)> = None;
+    let mut fields = Vec::new();
     for &(line, l) in data {
-        for (i, f) in split_fields(l, d).into_iter().enumerate() {
+        split_into(l, d, &mut fields);
+        for (i, &f) in fields.iter().enumerate() {
             let (p, c) = (f.contains('.'), f.contains(','));
             if p && c {
                 return Err(CsvError::ThousandsSeparator {
@@ -1607,6 +1616,15 @@ fn units_and_sign(
 // Numbers
 // ---------------------------------------------------------------------------
 
+/// `t` with its (one) decimal comma made a point; borrowed when it has none.
+fn with_point(t: &str) -> std::borrow::Cow<'_, str> {
+    if t.contains(',') {
+        std::borrow::Cow::Owned(t.replacen(',', ".", 1))
+    } else {
+        std::borrow::Cow::Borrowed(t)
+    }
+}
+
 #[derive(Debug, PartialEq)]
 enum NumError {
     NotANumber,
@@ -1638,7 +1656,7 @@ fn parse_number(t: &str, decimal: DecimalMark) -> Result<f64, NumError> {
                     NumError::NotANumber
                 });
             }
-            t.replacen(',', ".", 1).parse::<f64>()
+            with_point(t).parse::<f64>()
         }
     };
     match v {
@@ -1726,8 +1744,9 @@ pub fn read_profile(text: &str, options: &CsvOptions) -> Result<ProfileRead, Csv
     let mut x_mm = Vec::with_capacity(n);
     let mut r_mm = Vec::with_capacity(n);
     let mut prev: Option<(usize, &str)> = None;
+    let mut f = Vec::new();
     for &(line, l) in &lines.data {
-        let f = split_fields(l, fmt.delimiter);
+        split_into(l, fmt.delimiter, &mut f);
         if f.len() > columns {
             return Err(CsvError::TooManyColumns {
                 line,
@@ -1749,30 +1768,35 @@ pub fn read_profile(text: &str, options: &CsvOptions) -> Result<ProfileRead, Csv
                     needed,
                 });
             };
+            let err = match parse_number(t, fmt.decimal).map(|v| v * scale) {
+                Ok(v) if v.is_finite() => return Ok(v),
+                Ok(_) | Err(NumError::NonFinite) => NumError::NonFinite,
+                Err(e) => e,
+            };
+            // Only on error: the column's name and the text, owned.
             let (column, name, text) = (c.index, c.name.clone(), t.to_string());
-            match parse_number(t, fmt.decimal).map(|v| v * scale) {
-                Ok(v) if v.is_finite() => Ok(v),
-                Ok(_) | Err(NumError::NonFinite) => Err(CsvError::NonFinite {
+            Err(match err {
+                NumError::NonFinite => CsvError::NonFinite {
                     line,
                     column,
                     name,
                     text,
-                }),
-                Err(NumError::Thousands) => Err(CsvError::ThousandsSeparator {
-                    line,
-                    column,
-                    name,
-                    text,
-                    decimal: fmt.decimal,
-                }),
-                Err(NumError::NotANumber) => Err(CsvError::NotANumber {
+                },
+                NumError::Thousands => CsvError::ThousandsSeparator {
                     line,
                     column,
                     name,
                     text,
                     decimal: fmt.decimal,
-                }),
-            }
+                },
+                NumError::NotANumber => CsvError::NotANumber {
+                    line,
+                    column,
+                    name,
+                    text,
+                    decimal: fmt.decimal,
+                },
+            })
         };
         // A text line in the data reports its first field, not its length.
         let x = value(&xc, sx)?;
