@@ -739,7 +739,7 @@ pub fn parse_profile_csv_js(text: &str, options: JsValue) -> Result<JsValue, JsV
 /// decimal?: "point" | "comma" }`, all optional) into `{ x_mm: Float64Array,
 /// r_mm: Float64Array, report }` (mm, r positive = dip; `report` as the
 /// CLI's `profile_read`: columns, units, sign, each with its source, and
-/// `warnings: [{ code, message }]`). Throws the core's message naming the
+/// `warnings: [{ code, message }]`; `summary`, its one line). Throws the core's message naming the
 /// line and column (field `"csv"`; a bad option: `"csv_options…"`).
 #[wasm_bindgen(js_name = readProfileTable)]
 pub fn read_profile_table_js(text: &str, options: JsValue) -> Result<JsValue, JsValue> {
@@ -747,6 +747,7 @@ pub fn read_profile_table_js(text: &str, options: JsValue) -> Result<JsValue, Js
     let read = read_profile(text, &opts).map_err(|e| error("csv", &e.to_string()))?;
     let obj = profile_object(&read.profile)?;
     js_sys::Reflect::set(&obj, &"report".into(), &to_js(&read.report)?)?;
+    js_sys::Reflect::set(&obj, &"summary".into(), &read.report.summary().into())?;
     Ok(obj.into())
 }
 

@@ -68,6 +68,17 @@ export async function customTrackParameters(id) {
 }
 
 /** Parses a profile CSV (x mm, r mm; `sign` "dip_positive" | "height_up") into plain arrays, in the worker. */
+/** The first lines of a profile table and the columns, units and sign the reader would take with `options`. */
+export async function previewProfileTable(text, options) {
+  return (await inWorker({ op: 'preview', text, options })).preview;
+}
+
+/** A profile table read with `options`: { profile: { x_mm, r_mm }, report, summary }. */
+export async function readProfileTable(text, options) {
+  const t = (await inWorker({ op: 'read', text, options })).table;
+  return { profile: { x_mm: Array.from(t.x_mm), r_mm: Array.from(t.r_mm) }, report: t.report, summary: t.summary };
+}
+
 export async function parseProfileCsv(text, sign) {
   const p = (await inWorker({ op: 'csv', text, sign })).profile;
   return { x_mm: Array.from(p.x_mm), r_mm: Array.from(p.r_mm) };

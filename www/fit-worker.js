@@ -4,6 +4,8 @@
 //   { op: 'fit', parameters, options }   a custom track's receptance and vector fit (about a second)
 //   { op: 'fitView', set }                the fit view's data (the exact receptance against the fit)
 //   { op: 'csv', text, sign }             a profile CSV read into { x_mm, r_mm }
+//   { op: 'preview', text, options }      a profile table's first lines and what the reader makes of them
+//   { op: 'read', text, options }         a profile table read into { x_mm, r_mm, report, summary }
 //   { op: 'customTrackParameters', base } a standard track's parameters, to edit
 //   { op: 'legacy', saved }               the scenario of an earlier page's link or saved record
 //   { op: 'bay', set, scenario, positions } the worst case over the bay (tens of ms)
@@ -12,7 +14,8 @@
 // `set` is { name } (a shipped set, fetched here) or { json } (a custom track's fit).
 // The page terminates a worker to cancel a fit or a verification that an edit has made stale.
 import init, {
-  Calculator, customTrackParameters, fitCustomTrack, fitView, parseProfileCsv, scenarioFromLegacy, verifyScenario,
+  Calculator, customTrackParameters, fitCustomTrack, fitView, parseProfileCsv, previewProfileTable, readProfileTable,
+  scenarioFromLegacy, verifyScenario,
 } from '../pkg-worker/wheelrail.js';
 
 const ready = init();
@@ -39,6 +42,10 @@ async function work(d) {
       return { view: fitView(await setJson(d.set)) };
     case 'csv':
       return { profile: parseProfileCsv(d.text, { sign: d.sign }) };
+    case 'preview':
+      return { preview: previewProfileTable(d.text, 6, d.options) };
+    case 'read':
+      return { table: readProfileTable(d.text, d.options) };
     case 'customTrackParameters':
       return { parameters: customTrackParameters(d.base) };
     case 'legacy':

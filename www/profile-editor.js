@@ -6,7 +6,7 @@
 import { $, el, fmt, fetchText, cloneProfile } from './util.js';
 import { state, set, subscribe } from './state.js';
 import { clearErrors, report, showError } from './inputs.js';
-import { parseProfileCsv } from './calc.js';
+import { parseProfileCsv, previewProfileTable, readProfileTable } from './calc.js';
 import { charts, drawProfile } from './charts.js';
 
 /** Keyboard steps of a selected profile point, mm (Shift: the larger). */
@@ -292,29 +292,85 @@ function addRow() {
   commitProfile(p);
 }
 
+/** The text being read and its name, while the column picker is open. */
+let pending = null;
+
+/** The reader's options from the picker and the sign radios (only what the user set). */
+function readOptions() {
+  const o = {};
+  const sign = document.querySelector('input[name=csv-sign]:checked').value;
+  if (sign) o.sign = sign;
+  for (const [id, key] of [['csv-x-unit', 'x_unit'], ['csv-r-unit', 'r_unit'], ['csv-decimal', 'decimal']]) {
+    if ($(id).value) o[key] = $(id).value;
+  }
+  for (const [id, key] of [['csv-x-col', 'x_column'], ['csv-r-col', 'r_column']]) {
+    if ($(id).value) o[key] = Number($(id).value);
+  }
+  return o;
+}
+
+/** The picker: the file's first lines, its columns to choose from, what was detected. */
+function showPicker(preview) {
+  const names = preview.header ?? [];
+  const cols = Array.from({ length: preview.columns }, (_, k) => k + 1);
+  const label = (k) => (names[k - 1] ? `${k}: ${names[k - 1]}` : `column ${k}`);
+  for (const [id, chosen] of [['csv-x-col', preview.x_column], ['csv-r-col', preview.r_column]]) {
+    const select = $(id);
+    const keep = select.value;
+    select.replaceChildren(el('option', { value: '', textContent: chosen ? `detect (${label(chosen.index)})` : 'choose…' }),
+      ...cols.map((k) => el('option', { value: String(k), textContent: label(k) })));
+    select.value = cols.includes(Number(keep)) ? keep : '';
+  }
+  const head = $('csv-preview').tHead;
+  head.replaceChildren(el('tr', {}, ...cols.map((k) => el('th', { scope: 'col', textContent: label(k) }))));
+  $('csv-preview').tBodies[0].replaceChildren(...preview.first_rows.slice(0, 5).map((row) =>
+    el('tr', {}, ...row.map((f) => el('td', { textContent: f })))));
+  const unit = (u) => ({ millimetres: 'mm', metres: 'm', micrometres: 'µm' })[u] ?? u;
+  $('csv-detected').textContent = `${preview.data_lines.toLocaleString('en')} data lines, ` +
+    `${preview.delimiter}-separated, decimal ${preview.decimal}; x in ${unit(preview.x_unit)} (${preview.x_unit_source}), ` +
+    `r in ${unit(preview.r_unit)} (${preview.r_unit_source}), ${preview.sign === 'height_up' ? 'height up' : 'dip positive'} ` +
+    `(${preview.sign_source})` + (preview.columns_note ? `. ${preview.columns_note}` : '.');
+  $('csv-picker').hidden = false;
+}
+
 /**
- * Reads profile `text` (a paste or a file called `name`) as the new profile. A text
- * the core cannot read changes nothing: the profile on screen stays, and the
- * message names the line and the column.
+ * Reads profile `text` (a paste or a file called `name`) as the new profile, with
+ * the columns, units and sign detected or chosen in the picker. A text the core
+ * cannot read changes nothing: the profile on screen stays, and the message
+ * names the line and the column.
  */
-async function loadCsvText(text, name) {
+async function loadCsvText(text, name, fresh = true) {
   clearErrors();
   $('csv-text').classList.remove('invalid');
-  const sign = document.querySelector('input[name=csv-sign]:checked').value;
-  let p;
+  if (fresh) {
+    // A new file: what the last one's picker chose does not apply.
+    for (const id of ['csv-x-col', 'csv-r-col', 'csv-x-unit', 'csv-r-unit', 'csv-decimal']) $(id).value = '';
+  }
+  pending = { text, name };
+  const options = readOptions();
+  let read;
   try {
-    p = await parseProfileCsv(text, sign);
+    const preview = await previewProfileTable(text, options);
+    showPicker(preview);
+    if (!(preview.x_column || options.x_column) || !(preview.r_column || options.r_column)) {
+      showError('csv', preview.columns_note ?? 'choose the x and r columns below');
+      return false;
+    }
+    read = await readProfileTable(text, options);
   } catch (err) {
     report(err, 'csv');
     $('csv-text').classList.add('invalid');
     return false;
   }
+  const p = read.profile;
   page = 0;
   set({ profileName: name }, { restore: true });
   commitProfile(p);
+  const warnings = read.report.warnings ?? [];
   $('csv-source').textContent = `${name}: ${p.x_mm.length.toLocaleString('en')} points, ` +
-    `x from ${fmt(p.x_mm[0], 1)} to ${fmt(p.x_mm.at(-1), 1)} mm; r read as ` +
-    (sign === 'height_up' ? 'height, up positive (negated: dip positive)' : 'dip positive');
+    `x from ${fmt(p.x_mm[0], 1)} to ${fmt(p.x_mm.at(-1), 1)} mm. ${read.summary}` +
+    (warnings.length ? ` Warning: ${warnings.map((w) => w.message).join(' ')}` : '');
+  $('csv-source').classList.toggle('alert', warnings.length > 0);
   return true;
 }
 
@@ -370,6 +426,9 @@ export function init() {
     if (Number.isFinite(n)) showRow(Math.min(Math.max(1, Math.round(n)), state.profile.x_mm.length) - 1);
   });
   $('csv-load').addEventListener('click', loadCsv);
+  for (const id of ['csv-x-col', 'csv-r-col', 'csv-x-unit', 'csv-r-unit', 'csv-decimal']) {
+    $(id).addEventListener('change', () => { if (pending) loadCsvText(pending.text, pending.name, false); });
+  }
   $('csv-file').addEventListener('change', (e) => { loadFile(e.target.files[0]); e.target.value = ''; });
   const drop = $('csv-drop');
   drop.addEventListener('dragover', (e) => { e.preventDefault(); drop.classList.add('dropping'); });

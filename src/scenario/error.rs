@@ -5,7 +5,9 @@
 use crate::assess::AssessError;
 use crate::coefficients::CoefficientError;
 use crate::input::InputError;
-use crate::irregularity::{CsvError, IrregularityError};
+#[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
+use crate::irregularity::CsvError;
+use crate::irregularity::IrregularityError;
 use crate::simulate::moving::SimError;
 use crate::track::custom::CustomTrackError;
 
@@ -76,7 +78,9 @@ pub enum ScenarioError {
         /// Why.
         message: String,
     },
-    /// The weld profile's CSV text could not be read.
+    /// The weld profile's CSV text could not be read (not in the page's
+    /// module, which reads no files).
+    #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
     #[error("weld file {file}: {source}")]
     ProfileCsv {
         /// The file as named.
@@ -182,7 +186,9 @@ impl ScenarioError {
             E::TrackPath { .. } => "track_path".into(),
             E::NotVerifiable { .. } => "track".into(),
             E::Profile { field, .. } => field.clone(),
-            E::ProfileFile { .. } | E::ProfileCsv { .. } => "weld.file".into(),
+            E::ProfileFile { .. } => "weld.file".into(),
+            #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
+            E::ProfileCsv { .. } => "weld.file".into(),
             E::ProfileSource { .. } => "weld".into(),
             E::Layout { field, .. } => (*field).into(),
             E::Simulation(_) => "run".into(),

@@ -71,7 +71,9 @@ use crate::assess::{Criteria, CriteriaDocument};
 use crate::coefficients::SHIPPED_SETS;
 use crate::contact::PAPER_C_H_GN_PER_M15;
 use crate::input::{Field, nullable_f64};
-use crate::irregularity::{ContactFilter, CsvOptions, MeasuredProfile, ReadReport, read_profile};
+use crate::irregularity::{ContactFilter, MeasuredProfile};
+#[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
+use crate::irregularity::{CsvOptions, ReadReport, read_profile};
 use crate::track::custom::CustomTrack;
 use serde::{Deserialize, Serialize};
 
@@ -180,6 +182,8 @@ pub struct WeldInput {
     /// How to read `file` (columns, units, sign, delimiter, decimal mark;
     /// each detected when absent).
     #[serde(skip_serializing_if = "Option::is_none")]
+    // Not in the page's module: the page takes the samples inline.
+    #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
     pub csv: Option<CsvOptions>,
     /// Where the deepest point (of the filtered profile) sits, as a fraction
     /// of the sleeper spacing after a sleeper, in [0, 1); `null` = 10 cm
@@ -524,9 +528,12 @@ impl Scenario {
         ))
     }
 
+    /// (Native and the worker's module only: the page takes the samples
+    /// inline.)
     /// Reads a weld `file` into inline samples with `read` (given the file
     /// name as written, returns its text), keeping the file name as the
     /// weld's `name`. The CLI passes a reader relative to the scenario file.
+    #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
     pub fn read_files(
         &mut self,
         read: impl Fn(&str) -> Result<String, String>,
@@ -536,6 +543,7 @@ impl Scenario {
 
     /// [`Scenario::read_files`], returning the profile reader's report
     /// (columns, units, sign and why, warnings) when a file was read.
+    #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
     pub fn read_files_reported(
         &mut self,
         read: impl Fn(&str) -> Result<String, String>,
