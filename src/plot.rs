@@ -25,6 +25,7 @@
 //! ```
 
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::contact::{Contact, ContactError};
 
@@ -320,6 +321,45 @@ pub struct LineChart<'a> {
     /// padded extent; e.g. held while a point is dragged, so the pixel
     /// mapping does not move under the pointer.
     pub y_range: Option<(f64, f64)>,
+    /// The largest value marked (e.g. the maximum force), or none.
+    pub peak: Option<PeakMark>,
+}
+
+/// A pinned run drawn over a chart to compare: a thin line in the pin's
+/// colour ([`OVERLAY_COLORS`], by position), listed in the legend.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Overlay {
+    /// Legend text (what differs from the run on screen).
+    pub label: String,
+    /// Abscissae (chart x units).
+    pub x: Vec<f64>,
+    /// Ordinates (chart y units).
+    pub y: Vec<f64>,
+}
+
+/// Colours of pinned runs, in order (tab10 purple, brown, pink, olive).
+pub const OVERLAY_COLORS: [RGBColor; 4] = [
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(188, 189, 34),
+];
+
+impl<'a> LineChart<'a> {
+    /// The chart with `overlays` drawn over its own curves, thin, each in
+    /// its [`OVERLAY_COLORS`] colour.
+    pub fn with_overlays(mut self, overlays: &'a [Overlay]) -> Self {
+        self.lines
+            .extend(overlays.iter().enumerate().map(|(k, o)| Line {
+                label: &o.label,
+                x: &o.x,
+                y: &o.y,
+                color: OVERLAY_COLORS[k % OVERLAY_COLORS.len()],
+                width_css: 1.3,
+                dashed: false,
+            }));
+        self
+    }
 }
 
 /// Colours of the charts (matplotlib's "tab10" blue, orange, green, red, grey).
@@ -374,13 +414,165 @@ fn padded(lo: f64, hi: f64) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Draws `chart` onto `backend` (size in device pixels; `pixel_ratio` device
-/// px per CSS px) and returns the plotting area's mapping.
-pub fn draw_line_chart<DB: DrawingBackend>(
-    backend: DB,
-    chart: &LineChart,
-    pixel_ratio: f64,
-) -> Result<ChartMapping, PlotError> {
+/// The largest mark of a [`LineChart`] (the maximum force): a downward
+/// triangle just above the point, so it points at the peak without
+/// covering it, in its own colour (not the static load's).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeakMark {
+    /// Where the peak is (chart units).
+    pub x: f64,
+    /// Its value (chart units, the displayed quantity).
+    pub y: f64,
+    /// Legend text.
+    pub label: String,
+}
+
+/// Colour of the peak mark: near-black, apart from every curve and the red static load.
+pub const PEAK_COLOR: RGBColor = RGBColor(40, 40, 40);
+
+/// How a legend entry is drawn.
+enum Swatch {
+    Line(ShapeStyle, bool),
+    Triangle,
+}
+
+/// Indices of the samples to draw so that every pixel column of a curve
+/// keeps its first, lowest, highest and last sample (in their order): the
+/// deepest point and the peak are never lost, and at most 4 points per
+/// column are drawn. `columns` pixel columns span x from `x_lo` to `x_hi`.
+pub fn decimate_indices(x: &[f64], y: &[f64], x_lo: f64, x_hi: f64, columns: usize) -> Vec<usize> {
+    let n = x.len().min(y.len());
+    let columns = columns.max(1);
+    if n <= 4 * columns || x_hi.partial_cmp(&x_lo) != Some(std::cmp::Ordering::Greater) {
+        return (0..n).collect();
+    }
+    let scale = columns as f64 / (x_hi - x_lo);
+    let column = |i: usize| ((x[i] - x_lo) * scale).floor() as i64;
+    let mut out = Vec::with_capacity(4 * columns + 4);
+    let mut start = 0;
+    while start < n {
+        let c = column(start);
+        let (mut lo, mut hi, mut end) = (start, start, start);
+        while end + 1 < n && column(end + 1) == c {
+            end += 1;
+            if y[end] < y[lo] {
+                lo = end;
+            }
+            if y[end] > y[hi] {
+                hi = end;
+            }
+        }
+        let (a, b) = if lo < hi { (lo, hi) } else { (hi, lo) };
+        for i in [start, a, b, end] {
+            if out.last() != Some(&i) {
+                out.push(i);
+            }
+        }
+        start = end + 1;
+    }
+    out
+}
+
+/// A chart's title and its legend, above the plotting area (a legend never
+/// covers data): the entries flow in rows across the width. Returns the
+/// area left for the plot.
+fn header<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    caption: &str,
+    entries: &[(&str, Swatch)],
+    pr: f64,
+    fs: f64,
+) -> Result<DrawingArea<DB, plotters::coord::Shift>, PlotError> {
+    let px = |css: f64| (css * pr).round().max(1.0) as i32;
+    let (width, _) = root.dim_in_pixel();
+    let width = width as i32;
+    let cap_font = TextStyle::from((FontFamily::SansSerif, 15.0 * fs * pr).into_font());
+    let leg_font = TextStyle::from((FontFamily::SansSerif, 12.0 * fs * pr).into_font());
+    let mut y = px(4.0);
+    if !caption.is_empty() {
+        root.draw(&Text::new(
+            caption.to_string(),
+            (width / 2, y),
+            cap_font.pos(Pos::new(HPos::Center, VPos::Top)),
+        ))
+        .map_err(draw_err)?;
+        y += px(15.0 * fs) + px(5.0);
+    }
+    let (sw, gap, row_h) = (px(22.0), px(14.0), px(12.0 * fs) + px(5.0));
+    let left = px(12.0);
+    let mut x = left;
+    let mut rows = 0;
+    for (label, swatch) in entries.iter().filter(|e| !e.0.is_empty()) {
+        let (tw, _) = root
+            .estimate_text_size(label, &leg_font)
+            .map_err(draw_err)?;
+        let w = sw + px(5.0) + tw as i32;
+        if rows == 0 || (x + w > width - left && x > left) {
+            if rows > 0 {
+                y += row_h;
+            }
+            rows += 1;
+            x = left;
+        }
+        let cy = y + row_h / 2;
+        match swatch {
+            Swatch::Line(style, dashed) => {
+                if *dashed {
+                    let dash = px(5.0);
+                    let mut s = x;
+                    while s < x + sw {
+                        root.draw(&PathElement::new(
+                            [(s, cy), ((s + dash).min(x + sw), cy)],
+                            *style,
+                        ))
+                        .map_err(draw_err)?;
+                        s += 2 * dash - dash / 3;
+                    }
+                } else {
+                    root.draw(&PathElement::new([(x, cy), (x + sw, cy)], *style))
+                        .map_err(draw_err)?;
+                }
+            }
+            Swatch::Triangle => {
+                let h = px(5.0);
+                root.draw(&Polygon::new(
+                    vec![
+                        (x + sw / 2, cy + h),
+                        (x + sw / 2 - h, cy - h),
+                        (x + sw / 2 + h, cy - h),
+                    ],
+                    PEAK_COLOR.filled(),
+                ))
+                .map_err(draw_err)?;
+            }
+        }
+        root.draw(&Text::new(
+            label.to_string(),
+            (x + sw + px(5.0), cy),
+            leg_font.clone().pos(Pos::new(HPos::Left, VPos::Center)),
+        ))
+        .map_err(draw_err)?;
+        x += w + gap;
+    }
+    if rows > 0 {
+        y += row_h;
+    }
+    Ok(root.split_vertically(y.max(1)).1)
+}
+
+/// Sizes of a chart drawn into `width`×`height` device px: a font scale
+/// (smaller on a small area) and how many ticks each axis gets (fewer on a
+/// small area, never an error).
+fn layout(width: u32, height: u32, pr: f64) -> (f64, usize, usize) {
+    let (w, h) = (f64::from(width) / pr, f64::from(height) / pr);
+    let fs = if w < 560.0 || h < 240.0 { 0.85 } else { 1.0 };
+    let x_ticks = ((w - 80.0) / 85.0).clamp(2.0, 10.0) as usize;
+    let y_ticks = ((h - 110.0) / 32.0).clamp(2.0, 6.0) as usize;
+    (fs, x_ticks, y_ticks)
+}
+
+/// Checks the pixel ratio and the backend's size; returns the ratio.
+fn check_area<DB: DrawingBackend>(backend: &DB, pixel_ratio: f64) -> Result<f64, PlotError> {
     let pr = check_pixel_ratio(pixel_ratio)?;
     let (width, height) = backend.get_size();
     if width < MIN_CHART_PX || height < MIN_CHART_PX {
@@ -390,6 +582,20 @@ pub fn draw_line_chart<DB: DrawingBackend>(
             min: MIN_CHART_PX,
         });
     }
+    Ok(pr)
+}
+
+/// Draws `chart` onto `backend` (size in device pixels; `pixel_ratio` device
+/// px per CSS px) and returns the plotting area's mapping. Curves longer
+/// than the plot is wide are drawn min/max per pixel column
+/// ([`decimate_indices`]); the title and legend sit above the plot.
+pub fn draw_line_chart<DB: DrawingBackend>(
+    backend: DB,
+    chart: &LineChart,
+    pixel_ratio: f64,
+) -> Result<ChartMapping, PlotError> {
+    let pr = check_area(&backend, pixel_ratio)?;
+    let (width, height) = backend.get_size();
     for l in &chart.lines {
         if l.x.len() != l.y.len() {
             return Err(PlotError::LengthMismatch {
@@ -408,8 +614,9 @@ pub fn draw_line_chart<DB: DrawingBackend>(
             y_len: m.y.len(),
         });
     }
+    let (fs, x_ticks, y_ticks) = layout(width, height, pr);
     let px = |css: f64| (css * pr).round().max(1.0) as u32;
-    let font = |css: f64| (FontFamily::SansSerif, css * pr);
+    let font = |css: f64| (FontFamily::SansSerif, css * fs * pr);
     let sign = if chart.y_down { -1.0 } else { 1.0 };
 
     let marker_parts = chart.markers.iter().flat_map(|m| [("markers", m.x)]);
@@ -434,7 +641,15 @@ pub fn draw_line_chart<DB: DrawingBackend>(
     let (y_lo, y_hi) = match chart.y_range {
         Some((lo, hi)) if lo.is_finite() && hi.is_finite() && lo < hi => (lo, hi),
         Some((lo, hi)) => return Err(PlotError::InvalidRange { lo, hi }),
-        None => padded(y_lo, y_hi),
+        None => {
+            let (lo, hi) = padded(y_lo, y_hi);
+            // Room above a peak for its mark.
+            if chart.peak.is_some() && !chart.y_down {
+                (lo, hi + 0.08 * (hi - lo))
+            } else {
+                (lo, hi)
+            }
+        }
     };
     let x_hi = if x_hi > x_lo { x_hi } else { x_lo + 1.0 };
     // Plotted coordinate: sign·y, so a positive-down axis is increasing upward.
@@ -443,17 +658,30 @@ pub fn draw_line_chart<DB: DrawingBackend>(
     } else {
         (y_lo, y_hi)
     };
-    let x_dec = tick_decimals(x_hi - x_lo);
-    let y_dec = tick_decimals(y_hi - y_lo);
+    let x_dec = tick_decimals((x_hi - x_lo) * 5.0 / x_ticks as f64);
+    let y_dec = tick_decimals((y_hi - y_lo) * 5.0 / y_ticks as f64);
 
     let root = backend.into_drawing_area();
     root.fill(&WHITE).map_err(draw_err)?;
-    let mut ctx = ChartBuilder::on(&root)
-        .caption(&chart.caption, font(17.0))
-        .margin(px(10.0))
-        .margin_right(px(24.0))
-        .x_label_area_size(px(48.0))
-        .y_label_area_size(px(68.0))
+    let mut entries: Vec<(&str, Swatch)> = Vec::new();
+    for (_, label) in &chart.h_refs {
+        entries.push((label, Swatch::Line(colors::RED.stroke_width(px(1.5)), true)));
+    }
+    for l in &chart.lines {
+        entries.push((
+            l.label,
+            Swatch::Line(l.color.stroke_width(px(l.width_css)), l.dashed),
+        ));
+    }
+    if let Some(p) = &chart.peak {
+        entries.push((&p.label, Swatch::Triangle));
+    }
+    let area = header(&root, &chart.caption, &entries, pr, fs)?;
+    let mut ctx = ChartBuilder::on(&area)
+        .margin(px(6.0))
+        .margin_right(px(20.0))
+        .x_label_area_size(px(44.0 * fs))
+        .y_label_area_size(px(64.0 * fs))
         .build_cartesian_2d(x_lo..x_hi, p_lo..p_hi)
         .map_err(draw_err)?;
     ctx.configure_mesh()
@@ -465,8 +693,8 @@ pub fn draw_line_chart<DB: DrawingBackend>(
         .bold_line_style(RGBColor(215, 215, 215).stroke_width(px(1.0)))
         .light_line_style(RGBColor(240, 240, 240).stroke_width(px(1.0)))
         .set_all_tick_mark_size(px(4.0))
-        .x_labels(10)
-        .y_labels(6)
+        .x_labels(x_ticks)
+        .y_labels(y_ticks)
         .x_label_formatter(&|v| format!("{v:.x_dec$}"))
         .y_label_formatter(&|v| {
             let s = format!("{:.y_dec$}", sign * v);
@@ -481,6 +709,7 @@ pub fn draw_line_chart<DB: DrawingBackend>(
         })
         .draw()
         .map_err(draw_err)?;
+    let columns = ctx.plotting_area().dim_in_pixel().0 as usize;
 
     // Sleeper marks: thin dashed verticals with their label at the top.
     for &x in chart.v_marks.iter().filter(|x| (x_lo..=x_hi).contains(*x)) {
@@ -499,39 +728,36 @@ pub fn draw_line_chart<DB: DrawingBackend>(
         ))
         .map_err(draw_err)?;
     }
-    for (y, label) in &chart.h_refs {
+    for (y, _) in &chart.h_refs {
         let p = sign * y;
-        let style = colors::RED.stroke_width(px(1.5));
         ctx.draw_series(DashedLineSeries::new(
             [(x_lo, p), (x_hi, p)],
             px(8.0),
             px(5.0),
-            style,
+            colors::RED.stroke_width(px(1.5)),
         ))
-        .map_err(draw_err)?
-        .label(label.as_str())
-        .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style));
+        .map_err(draw_err)?;
     }
     for l in &chart.lines {
         let style = l.color.stroke_width(px(l.width_css));
-        let pts = l.x.iter().zip(l.y).map(|(&x, &y)| (x, sign * y));
-        let ann = if l.dashed {
+        let keep = decimate_indices(l.x, l.y, x_lo, x_hi, columns);
+        let pts = keep.into_iter().map(|i| (l.x[i], sign * l.y[i]));
+        if l.dashed {
             ctx.draw_series(DashedLineSeries::new(pts, px(6.0), px(4.0), style))
-                .map_err(draw_err)?
+                .map_err(draw_err)?;
         } else {
             ctx.draw_series(LineSeries::new(pts, style))
-                .map_err(draw_err)?
-        };
-        ann.label(l.label)
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style));
+                .map_err(draw_err)?;
+        }
     }
     if let Some(m) = &chart.markers {
         let r = px(m.radius_css);
         let color = m.color;
+        // More samples than columns: the kept extremes only (a dot per sample would be a smear).
+        let keep = decimate_indices(m.x, m.y, x_lo, x_hi, columns / 4);
         ctx.draw_series(
-            m.x.iter()
-                .zip(m.y)
-                .map(|(&x, &y)| Circle::new((x, sign * y), r, color.filled())),
+            keep.into_iter()
+                .map(|i| Circle::new((m.x[i], sign * m.y[i]), r, color.filled())),
         )
         .map_err(draw_err)?;
         if let Some(i) = m.highlight.filter(|&i| i < m.x.len()) {
@@ -543,15 +769,22 @@ pub fn draw_line_chart<DB: DrawingBackend>(
             .map_err(draw_err)?;
         }
     }
-    ctx.configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .label_font(font(12.0))
-        .margin(px(6.0))
-        .legend_area_size(px(26.0))
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(190, 190, 190))
-        .draw()
+    if let Some(p) = &chart.peak {
+        let (bx, by) = ctx.backend_coord(&(p.x, sign * p.y));
+        let (gap, h) = (px(4.0) as i32, px(6.0) as i32);
+        // Tip just off the point, on the side away from the curve's inside.
+        let d = if chart.y_down { 1 } else { -1 };
+        let tip = by + d * gap;
+        root.draw(&Polygon::new(
+            vec![
+                (bx, tip),
+                (bx - h, tip + d * 2 * h),
+                (bx + h, tip + d * 2 * h),
+            ],
+            PEAK_COLOR.filled(),
+        ))
         .map_err(draw_err)?;
+    }
 
     let (l, t) = ctx.backend_coord(&(x_lo, p_hi));
     let (r, b) = ctx.backend_coord(&(x_hi, p_lo));
@@ -609,6 +842,7 @@ pub fn force_chart<'a>(
         v_mark_label: "S",
         include_zero: false,
         y_range: None,
+        peak: None,
     }
 }
 
@@ -661,6 +895,7 @@ pub fn displacement_chart<'a>(
         v_mark_label: "S",
         include_zero: false,
         y_range: None,
+        peak: None,
     }
 }
 
@@ -685,7 +920,7 @@ pub fn profile_chart<'a>(
         highlight,
     };
     LineChart {
-        caption: "Weld profile (drag a point to edit)".into(),
+        caption: "Weld profile and what the wheel sees of it".into(),
         x_desc: "Position along the profile (mm)",
         y_desc: "Irregularity r (mm), dip positive, drawn down",
         y_down: true,
@@ -713,6 +948,7 @@ pub fn profile_chart<'a>(
         v_mark_label: "",
         include_zero: true,
         y_range,
+        peak: None,
     }
 }
 
@@ -754,6 +990,7 @@ pub fn sweep_chart<'a>(
         v_mark_label: "",
         include_zero: false,
         y_range: None,
+        peak: None,
     }
 }
 
@@ -781,22 +1018,30 @@ pub struct ReceptanceChart<'a> {
     pub lines: Vec<MagnitudeLine<'a>>,
 }
 
-/// Draws a [`ReceptanceChart`] (log–log) onto `backend`; see
-/// [`draw_line_chart`] for sizes and the pixel ratio.
+/// A positive number with 3 significant digits, no trailing zeros and no
+/// exponent (engineers' tick labels: 0.05, 1.2, 250).
+pub fn sig3(v: f64) -> String {
+    if !(v.is_finite() && v > 0.0) {
+        return short(v);
+    }
+    let d = (2.0 - v.log10().floor()).clamp(0.0, 12.0) as usize;
+    let s = format!("{v:.d$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// Draws a [`ReceptanceChart`] (log–log, |α| in nm/N) onto `backend`; see
+/// [`draw_line_chart`] for sizes, the pixel ratio and the legend.
 pub fn draw_receptance_chart<DB: DrawingBackend>(
     backend: DB,
     chart: &ReceptanceChart,
     pixel_ratio: f64,
 ) -> Result<(), PlotError> {
-    let pr = check_pixel_ratio(pixel_ratio)?;
+    let pr = check_area(&backend, pixel_ratio)?;
     let (width, height) = backend.get_size();
-    if width < MIN_CHART_PX || height < MIN_CHART_PX {
-        return Err(PlotError::TooSmall {
-            width,
-            height,
-            min: MIN_CHART_PX,
-        });
-    }
     let f = chart.freq_hz;
     for l in &chart.lines {
         if l.magnitude_m_per_n.len() != f.len() {
@@ -823,56 +1068,58 @@ pub fn draw_receptance_chart<DB: DrawingBackend>(
     if !(f_lo > 0.0 && f_hi > f_lo) {
         return Err(PlotError::InvalidRange { lo: f_lo, hi: f_hi });
     }
+    let (fs, _, _) = layout(width, height, pr);
     let px = |css: f64| (css * pr).round().max(1.0) as u32;
-    let font = |css: f64| (FontFamily::SansSerif, css * pr);
+    let font = |css: f64| (FontFamily::SansSerif, css * fs * pr);
     let root = backend.into_drawing_area();
     root.fill(&WHITE).map_err(draw_err)?;
-    let mut ctx = ChartBuilder::on(&root)
-        .caption(&chart.caption, font(17.0))
-        .margin(px(10.0))
-        .margin_right(px(24.0))
-        .x_label_area_size(px(48.0))
-        .y_label_area_size(px(78.0))
-        .build_cartesian_2d(
-            (f_lo..f_hi).log_scale(),
-            (m_lo / 1.3..m_hi * 1.3).log_scale(),
-        )
+    let styles: Vec<ShapeStyle> = chart
+        .lines
+        .iter()
+        .map(|l| l.color.stroke_width(px(if l.dashed { 2.0 } else { 1.5 })))
+        .collect();
+    let entries: Vec<(&str, Swatch)> = chart
+        .lines
+        .iter()
+        .zip(&styles)
+        .map(|(l, s)| (l.label.as_str(), Swatch::Line(*s, l.dashed)))
+        .collect();
+    let area = header(&root, &chart.caption, &entries, pr, fs)?;
+    // m/N → nm/N: tick labels without exponents.
+    let (n_lo, n_hi) = (m_lo * 1e9 / 1.3, m_hi * 1e9 * 1.3);
+    let mut ctx = ChartBuilder::on(&area)
+        .margin(px(6.0))
+        .margin_right(px(20.0))
+        .x_label_area_size(px(44.0 * fs))
+        .y_label_area_size(px(64.0 * fs))
+        .build_cartesian_2d((f_lo..f_hi).log_scale(), (n_lo..n_hi).log_scale())
         .map_err(draw_err)?;
     ctx.configure_mesh()
         .x_desc("Frequency f (Hz)")
-        .y_desc("Receptance magnitude |α| (m/N)")
+        .y_desc("Receptance magnitude |α| (nm/N)")
         .label_style(font(13.0))
         .axis_desc_style(font(14.0))
         .axis_style(BLACK.stroke_width(px(1.0)))
         .bold_line_style(RGBColor(215, 215, 215).stroke_width(px(1.0)))
         .light_line_style(RGBColor(240, 240, 240).stroke_width(px(1.0)))
         .set_all_tick_mark_size(px(4.0))
-        .x_label_formatter(&|v| short(*v))
-        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .x_label_formatter(&|v| sig3(*v))
+        .y_label_formatter(&|v| sig3(*v))
         .draw()
         .map_err(draw_err)?;
-    for l in &chart.lines {
-        let style = l.color.stroke_width(px(if l.dashed { 2.0 } else { 1.5 }));
-        let pts = f.iter().copied().zip(l.magnitude_m_per_n.iter().copied());
-        let ann = if l.dashed {
+    for (l, style) in chart.lines.iter().zip(styles) {
+        let pts = f
+            .iter()
+            .copied()
+            .zip(l.magnitude_m_per_n.iter().map(|m| m * 1e9));
+        if l.dashed {
             ctx.draw_series(DashedLineSeries::new(pts, px(6.0), px(4.0), style))
-                .map_err(draw_err)?
+                .map_err(draw_err)?;
         } else {
             ctx.draw_series(LineSeries::new(pts, style))
-                .map_err(draw_err)?
-        };
-        ann.label(l.label.as_str())
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style));
+                .map_err(draw_err)?;
+        }
     }
-    ctx.configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .label_font(font(12.0))
-        .margin(px(6.0))
-        .legend_area_size(px(26.0))
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(190, 190, 190))
-        .draw()
-        .map_err(draw_err)?;
     root.present().map_err(draw_err)?;
     Ok(())
 }
@@ -1153,12 +1400,16 @@ mod tests {
         let texts = svg_texts(&svg);
         for want in [
             "Frequency f (Hz)",
-            "Receptance magnitude |α| (m/N)",
+            "Receptance magnitude |α| (nm/N)",
             "exact",
             "fit",
         ] {
             assert!(texts.contains(&want), "missing {want:?} in {texts:?}");
         }
+        assert!(
+            !texts.iter().any(|t| t.contains("e-")),
+            "exponent labels: {texts:?}"
+        );
         let bad = [0.0; 50];
         let chart = ReceptanceChart {
             caption: String::new(),
@@ -1173,6 +1424,162 @@ mod tests {
         let mut svg = String::new();
         let err = draw_receptance_chart(SVGBackend::with_string(&mut svg, (900, 300)), &chart, 1.0);
         assert_eq!(err, Err(PlotError::NonFinite("zero".into())));
+    }
+
+    #[test]
+    fn decimation_keeps_every_columns_extremes_in_order() {
+        // 100,000 samples of a slow wave with one deep one-sample dip and one
+        // one-sample spike: both must survive a 300-column decimation.
+        let n = 100_000;
+        let x = ramp(n, 0.0, 1.0);
+        let mut y: Vec<f64> = x.iter().map(|x| (20.0 * x).sin()).collect();
+        y[31_337] = -5.0;
+        y[77_777] = 7.0;
+        let keep = decimate_indices(&x, &y, 0.0, 1.0, 300);
+        assert!(keep.len() <= 4 * 300, "{} points", keep.len());
+        assert!(keep.windows(2).all(|w| w[0] < w[1]), "in sample order");
+        assert!(keep.contains(&31_337) && keep.contains(&77_777));
+        assert_eq!((keep[0], *keep.last().unwrap()), (0, n - 1));
+        // Each column's min and max kept: the decimated envelope equals the full one, column by column.
+        for c in 0..300 {
+            let in_col = |i: &usize| ((x[*i] * 300.0).floor() as usize).min(299) == c;
+            let full: Vec<f64> = (0..n).filter(in_col).map(|i| y[i]).collect();
+            let kept: Vec<f64> = keep.iter().filter(|i| in_col(i)).map(|&i| y[i]).collect();
+            let mm = |v: &[f64]| {
+                (
+                    v.iter().copied().fold(f64::INFINITY, f64::min),
+                    v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                )
+            };
+            assert_eq!(mm(&full), mm(&kept), "column {c}");
+        }
+        // Short series are drawn as they are.
+        assert_eq!(
+            decimate_indices(&x[..10], &y[..10], 0.0, 1.0, 300),
+            (0..10).collect::<Vec<_>>()
+        );
+    }
+
+    #[test]
+    fn a_100k_sample_profile_draws_its_deepest_point() {
+        let n = 100_000;
+        let x = ramp(n, 0.0, 100_000.0);
+        let mut r: Vec<f64> = x.iter().map(|x| 0.01 * (x / 700.0).sin()).collect();
+        r[54_321] = 0.9; // one sample deep
+        let chart = profile_chart(&x, &r, &x, &r, "filtered", None, None);
+        let t0 = std::time::Instant::now();
+        let (svg, m) = render(&chart, (1200, 400), 1.0);
+        eprintln!(
+            "100,000-sample profile chart drawn in {:?} ({} bytes of SVG)",
+            t0.elapsed(),
+            svg.len()
+        );
+        // The polyline reaches the dip's pixel row (within a pixel).
+        let deepest = m.px_of_y(0.9);
+        let ys: Vec<f64> = svg
+            .split("points=\"")
+            .skip(1)
+            .flat_map(|s| {
+                s.split('"')
+                    .next()
+                    .unwrap_or("")
+                    .split(' ')
+                    .filter_map(|p| p.split(',').nth(1)?.parse().ok())
+                    .collect::<Vec<f64>>()
+            })
+            .collect();
+        assert!(
+            ys.iter().any(|y| (y - deepest).abs() <= 1.0),
+            "no point near y = {deepest} px"
+        );
+        assert!(svg.len() < 2_000_000, "decimated: {} bytes", svg.len());
+    }
+
+    #[test]
+    fn small_areas_draw_with_fewer_ticks_and_the_legend_above_the_plot() {
+        let x = ramp(6001, 0.0, 6.0);
+        let f: Vec<f64> = x.iter().map(|x| 100.0 + 20.0 * (x * 10.0).sin()).collect();
+        let mut chart = force_chart(&x, &f, 100.0, sleepers_m(0.6, 0.0, 6.0), "Force".into());
+        chart.peak = Some(PeakMark {
+            x: 0.157,
+            y: 120.0,
+            label: "max force 120.0 kN".into(),
+        });
+        for (size, pr) in [
+            ((320, 200), 1.0),
+            ((640, 400), 2.0),
+            ((351, 160), 1.0),
+            ((1400, 420), 1.0),
+        ] {
+            let (svg, m) = render(&chart, size, pr);
+            let texts = svg_texts(&svg);
+            for want in [
+                "static load W = 100 kN",
+                "contact force f",
+                "max force 120.0 kN",
+            ] {
+                assert!(texts.contains(&want), "{size:?}: missing {want:?}");
+            }
+            // Every legend text sits above the plotting area.
+            for label in ["static load W = 100 kN", "max force 120.0 kN"] {
+                let at = svg.find(label).unwrap();
+                let tag = &svg[svg[..at].rfind("<text").unwrap()..at];
+                let y: f64 = tag
+                    .split("y=\"")
+                    .nth(1)
+                    .unwrap()
+                    .split('"')
+                    .next()
+                    .unwrap()
+                    .parse()
+                    .unwrap();
+                assert!(
+                    y < m.top_px,
+                    "{size:?}: {label} at y = {y}, plot from {}",
+                    m.top_px
+                );
+            }
+            let x_ticks = texts
+                .iter()
+                .filter(|t| t.parse::<f64>().is_ok_and(|v| (0.0..=6.0).contains(&v)))
+                .count();
+            if size.0 as f64 / pr < 400.0 {
+                assert!(x_ticks <= 10, "{size:?}: {x_ticks} numeric labels");
+            }
+        }
+    }
+
+    #[test]
+    fn overlays_are_drawn_in_their_colours_and_named_in_the_legend() {
+        let x = ramp(601, 0.0, 6.0);
+        let f: Vec<f64> = x.iter().map(|x| 100.0 + 10.0 * (x * 10.0).sin()).collect();
+        let pins = [
+            Overlay {
+                label: "pinned A: 60 km/h".into(),
+                x: x.clone(),
+                y: f.iter().map(|v| v + 5.0).collect(),
+            },
+            Overlay {
+                label: "pinned B: 120 km/h".into(),
+                x: x.clone(),
+                y: f.iter().map(|v| v - 5.0).collect(),
+            },
+        ];
+        let chart = force_chart(&x, &f, 100.0, vec![], "Force".into()).with_overlays(&pins);
+        let (svg, m) = render(&chart, (1000, 400), 1.0);
+        let texts = svg_texts(&svg);
+        assert!(texts.contains(&"pinned A: 60 km/h") && texts.contains(&"pinned B: 120 km/h"));
+        assert!(svg.contains("stroke=\"#9467BD\"") && svg.contains("stroke=\"#8C564B\""));
+        // The range covers the overlays too.
+        assert!(m.y_top > 115.0 && m.y_bottom < 85.0, "{m:?}");
+    }
+
+    #[test]
+    fn receptance_ticks_are_plain_numbers() {
+        assert_eq!(sig3(12.345), "12.3");
+        assert_eq!(sig3(0.05), "0.05");
+        assert_eq!(sig3(1000.0), "1000");
+        assert_eq!(sig3(1.2e-3), "0.0012");
     }
 
     #[test]

@@ -201,6 +201,20 @@ fn line_chart_canvas(
     mapping_js(&m)
 }
 
+/// Pinned runs from JS: an array of `{ label, x, y }` (arrays of numbers).
+fn overlays_from_js(pins: &js_sys::Array) -> Result<Vec<plot::Overlay>, JsValue> {
+    let get = |o: &JsValue, k: &str| js_sys::Reflect::get(o, &JsValue::from_str(k));
+    pins.iter()
+        .map(|p| {
+            Ok(plot::Overlay {
+                label: get(&p, "label")?.as_string().unwrap_or_default(),
+                x: Float64Array::new(&get(&p, "x")?).to_vec(),
+                y: Float64Array::new(&get(&p, "y")?).to_vec(),
+            })
+        })
+        .collect()
+}
+
 /// Copies a slice into a new `Float64Array`.
 fn f64_array(v: &[f64]) -> Float64Array {
     Float64Array::from(v)
@@ -552,6 +566,19 @@ impl Outcome {
         Ok(self.view.outcome.series_csv(&scenario_from_js(scenario)?))
     }
 
+    /// Pinned runs to draw over the charts: their forces (kN) and wheel
+    /// displacements (mm), each an array of `{ label, x, y }` (x in m).
+    #[wasm_bindgen(js_name = setOverlays)]
+    pub fn set_overlays(
+        &mut self,
+        force: js_sys::Array,
+        wheel: js_sys::Array,
+    ) -> Result<(), JsValue> {
+        self.view.force_overlays = overlays_from_js(&force)?;
+        self.view.wheel_overlays = overlays_from_js(&wheel)?;
+        Ok(())
+    }
+
     /// Draws the contact force chart; returns the pixel ↔ data mapping.
     #[wasm_bindgen(js_name = drawForce)]
     pub fn draw_force(
@@ -649,6 +676,14 @@ impl ProfileView {
         let a = s.assess(&profile).map_err(scenario_error)?;
         self.view.mark(&a).map_err(scenario_error)?;
         to_js(&a)
+    }
+
+    /// Pinned runs' profiles as the wheel saw them (an array of `{ label,
+    /// x, y }`, mm), drawn over the chart.
+    #[wasm_bindgen(js_name = setOverlays)]
+    pub fn set_overlays(&mut self, pins: js_sys::Array) -> Result<(), JsValue> {
+        self.view.overlays = overlays_from_js(&pins)?;
+        Ok(())
     }
 
     /// Draws the profile chart; `highlight` rings a sample (the one being

@@ -744,7 +744,7 @@ fn charts_export_as_svg() {
         ),
         (
             wasm::fit_view_svg(wasm::fit_view(TABLE1).unwrap(), 900, 300).unwrap(),
-            "Fit view: correa2012-table1",
+            "Fitted track correa2012-table1: vector fit",
         ),
     ];
     for (svg, title) in &svgs {

@@ -15,9 +15,14 @@
 //   exports.js         CSV downloads and the download helper
 //   verify.js          the check of the case on screen with the full finite-element model (in a worker)
 //   stale.js           marking results that no longer match the inputs
+//   link.js            the page-state document: the compact link, the state file
+//   compare.js         pinned runs: overlays, the side-by-side table, their CSV
+//   report.js          the printed report: header, active inputs, SVG charts
+//   embed-view.js      the compact embedded views (view=force | assessment) and their controls
+//   boot.js            (classic script) the message when the module graph fails to load
 //   warnings.js        the validity warnings beside the figures
 //   util.js            small shared helpers
-import { $, EMBED, cloneProfile } from './util.js';
+import { $, EMBED, cloneProfile, el } from './util.js';
 import { state, set } from './state.js';
 import { coefficientSetName, load, shippedCalculator, shippedCriteria, version } from './calc.js';
 import * as inputs from './inputs.js';
@@ -29,6 +34,9 @@ import * as customTrack from './custom-track.js';
 import * as storage from './storage.js';
 import * as downloads from './exports.js';
 import * as verify from './verify.js';
+import * as compare from './compare.js';
+import * as report from './report.js';
+import * as embedView from './embed-view.js';
 
 // ---------------------------------------------------------------- start-up helpers
 let selecting = 0;
@@ -57,19 +65,54 @@ async function selectTrack() {
   }
 }
 
+/** Asks before fetching a profile from another origin (a link or an embedding page chose it); resolves true to fetch. */
+function askToFetch(url) {
+  return new Promise((resolve) => {
+    const box = $('fetch-ask');
+    const yes = el('button', { type: 'button', textContent: `Load it from ${url.host}` });
+    const no = el('button', { type: 'button', textContent: 'Do not load it' });
+    const done = (answer) => { box.hidden = true; box.replaceChildren(); resolve(answer); };
+    yes.addEventListener('click', () => done(true));
+    no.addEventListener('click', () => done(false));
+    box.replaceChildren(el('span', { textContent: `This link asks to load a weld profile from another site: ${url.href}. ` +
+      'Until you agree, the selected example is shown.' }), ' ', yes, ' ', no);
+    box.hidden = false;
+  });
+}
+
 /** The profile at start-up (storage.js: restore's result): from a profile_url, as restored, or the selected example. */
 async function loadStartProfile(start) {
   try {
-    if (start.profileUrl) {
-      set({ profile: await editor.profileFrom(new URL(start.profileUrl, location.href).href,
-        start.profileSign ?? 'dip_positive') }, { restore: true });
-    } else if (!start.hadProfile) {
+    let url = start.profileUrl ? new URL(start.profileUrl, location.href) : null;
+    if (url && url.origin !== location.origin) {
+      const later = url;
+      url = null;
+      askToFetch(later).then(async (yes) => {
+        if (!yes) return;
+        try {
+          set({ profile: await editor.profileFrom(later.href, start.profileSign ?? 'dip_positive') });
+        } catch (err) {
+          inputs.report(err, 'weld');
+        }
+      });
+    }
+    if (url) {
+      set({ profile: await editor.profileFrom(url.href, start.profileSign ?? 'dip_positive') }, { restore: true });
+    } else if (!start.hadProfile || start.profileUrl) {
       const example = $('example').value;
       set({ profile: await editor.exampleProfile(example), profileName: example || null }, { restore: true });
     }
   } catch (err) {
     inputs.report(err, 'weld');
   }
+}
+
+/** Starts again from a restored state (a new fragment in an embedded page, an opened state file). */
+async function startFrom(start) {
+  await loadStartProfile(start);
+  set({ undo: [], redo: [] }, { restore: true });
+  editor.renderTable();
+  await selectTrack();
 }
 
 /** In an iframe (the custom element), tells the embedding page the content height. */
@@ -104,14 +147,15 @@ async function main() {
   }
   $('version').textContent = `v${version()}`;
   document.body.classList.toggle('embed', EMBED);
-  for (const m of [inputs, run, editor, charts, assessment, customTrack, storage, downloads, verify]) m.init();
+  for (const m of [inputs, run, editor, charts, assessment, customTrack, storage, downloads, verify, compare, report, embedView]) m.init();
   const start = await storage.restore();
+  storage.onOpen((saved) => startFrom(storage.applyRestored(saved)));
 
   // The form's fields are read when a run starts (inputs.js); the track and
   // example lists and the custom track's fields have their own handlers.
   const form = $('inputs');
   form.addEventListener('input', (e) => {
-    if (e.target.id === 'track' || e.target.id === 'example' || e.target.closest('#custom-track')) return;
+    if (e.target.id === 'track' || e.target.id === 'example' || e.target.closest('#custom-track') || e.target.closest('#report-fields')) return;
     run.schedule();
   });
   form.addEventListener('submit', (e) => { e.preventDefault(); run.schedule(0); });
@@ -124,13 +168,7 @@ async function main() {
   await selectTrack();
   if (EMBED) {
     // A new fragment from the embedding element: apply it as a fresh start.
-    window.addEventListener('hashchange', async () => {
-      const again = await storage.restore();
-      await loadStartProfile(again);
-      set({ undo: [], redo: [] }, { restore: true });
-      editor.renderTable();
-      await selectTrack();
-    });
+    window.addEventListener('hashchange', async () => startFrom(await storage.restore()));
     postHeight();
   }
   registerServiceWorker();
@@ -140,6 +178,12 @@ async function main() {
     get profile() { return cloneProfile(state.profile); },
     get profileMapping() { return state.profileMapping; },
     get runs() { return state.runs; },
+    /** The pinned runs (compare.js): label and summary each. */
+    get pins() { return compare.pinsView(); },
+    /** The compact link to the case on screen (a promise). */
+    link: () => storage.permalink(),
+    /** Prepares the report's SVG charts for printing (a promise; the Print button does it too). */
+    preparePrint: () => report.preparePrint(),
     get history() { return { undo: state.undo.length, redo: state.redo.length, dragging: Boolean(state.drag) }; },
     get selected() { return state.selected; },
     get assessment() { return state.assessment; },

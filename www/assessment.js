@@ -4,9 +4,8 @@
 // printable one-page report.
 import { $, el, fmt, bump } from './util.js';
 import { state, set, subscribe } from './state.js';
-import { version, shippedCriteria } from './calc.js';
+import { shippedCriteria } from './calc.js';
 import { showBayWarnings } from './warnings.js';
-import { printRefusal } from './stale.js';
 
 /** Delay of the bay sweep after a run, ms: it runs once the edits settle. */
 const BAY_DELAY_MS = 250;
@@ -91,6 +90,7 @@ export function showAssessment(summary, p2) {
     verdict.textContent = a.pass ? 'PASS' : 'FAIL';
     verdict.className = `verdict ${a.pass ? 'pass' : 'fail'}`;
     $('as-sources').textContent = `Band: ${a.band_source}. Gradient limit: ${a.gradient_source}.`;
+    $('as-sources').title = $('as-sources').textContent;
   }
   document.body.dataset.verdict = a ? (a.pass ? 'pass' : 'fail') : 'none';
   if (summary) {
@@ -197,19 +197,5 @@ export function init() {
   });
   $('criteria-editor').addEventListener('input', onCriteriaInput);
   $('criteria-reset').addEventListener('click', () => set({ criteria: shippedCriteria() }));
-  $('print-report').addEventListener('click', () => {
-    const refusal = printRefusal();
-    $('err-print').textContent = refusal;
-    if (!refusal) window.print();
-  });
-  window.addEventListener('beforeprint', () => {
-    const p = state.profile;
-    // Printed anyway (the browser's own Print): say so at the top.
-    const refusal = printRefusal();
-    $('print-meta').textContent = (refusal ? `OUT OF DATE. ${refusal} ` : '') + `wheelrail v${version()} (model of Correa et al., J. Sound Vib. 331 (2012)), ` +
-      `${state.calc?.trackName ?? ''}; printed ${new Date().toISOString().slice(0, 16).replace('T', ' ')} UTC. ` +
-      `Weld profile: ${p.x_mm.length} samples from x = ${fmt(p.x_mm[0], 0)} to ` +
-      `${fmt(p.x_mm.at(-1), 0)} mm (as edited; the example list names only where it started). ` +
-      'Displacements positive down; irregularity r positive = dip; straightedge rail high +, rail low −.';
-  });
+  // The Print button and the report: report.js.
 }

@@ -203,6 +203,8 @@ class RunOutput {
   displacementsSvg(w, h) { return this.#out.displacementsSvg(w, h); }
   drawForce(canvas, ratio) { return this.#out.drawForce(canvas, ratio); }
   drawDisplacements(canvas, ratio) { return this.#out.drawDisplacements(canvas, ratio); }
+  /** Pinned runs drawn over the charts: forces (kN) and wheel displacements (mm), each [{ label, x, y }] against x (m). */
+  setOverlays(force, wheel) { this.#out.setOverlays(force, wheel); }
   /** Releases the wasm memory of the output. */
   free() { this.#out.free(); }
 }
@@ -244,6 +246,10 @@ class ProfileChart {
   /** Draws the chart (`highlight`: a sample to ring; `rLo`, `rHi`: a held r axis); returns the pixel mapping. */
   draw(canvas, ratio, highlight, rLo, rHi) { return this.#view.draw(canvas, ratio, highlight, rLo, rHi); }
   svg(w, h) { return this.#view.svg(w, h); }
+  /** The profile as the wheel sees it: { x, y } (mm, plain arrays). */
+  filtered() { return { x: Array.from(this.#view.filteredXMm), y: Array.from(this.#view.filteredRMm) }; }
+  /** Pinned runs' profiles ([{ label, x, y }], mm) drawn over the chart. */
+  setOverlays(pins) { this.#view.setOverlays(pins); }
   free() { this.#view.free(); }
 }
 

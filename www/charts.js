@@ -9,6 +9,7 @@ import { drawFitView, drawSweep, fitViewOf, fitViewSvg, profileChart, sweepSvg }
 import { setSweepStale, sweepKey } from './stale.js';
 import { assessOn } from './assessment.js';
 import { download } from './exports.js';
+import { overlays } from './compare.js';
 
 export const charts = { force: $('force-chart'), displacement: $('displacement-chart'), profile: $('profile-chart'), sweep: $('sweep-chart'),
   fit: $('fit-chart') };
@@ -35,9 +36,12 @@ const td = (text) => el('td', { textContent: text });
  */
 export function drawProfile(scenario = readScenario()) {
   const canvas = charts.profile;
+  // Not laid out (hidden: a compact embedded view, print): nothing to draw into.
+  const shown = canvas.getBoundingClientRect().width >= 2;
   const ratio = fitBackingStore(canvas);
   const { x_mm, r_mm } = state.profile;
   if (!x_mm.length) {
+    if (!shown) return true;
     const ctx = canvas.getContext('2d');
     ctx.fillStyle = '#fff';
     ctx.fillRect(0, 0, canvas.width, canvas.height);
@@ -67,7 +71,8 @@ export function drawProfile(scenario = readScenario()) {
       set({ drag: { ...d, lo, hi } });
     }
     assessOn(view, scenario);
-    set({ profileMapping: view.draw(canvas, ratio, d?.index ?? state.selected ?? undefined, lo, hi) });
+    view.setOverlays(overlays('profile'));
+    if (shown) set({ profileMapping: view.draw(canvas, ratio, d?.index ?? state.selected ?? undefined, lo, hi) });
   } finally {
     view.free();
   }
@@ -77,8 +82,11 @@ export function drawProfile(scenario = readScenario()) {
 // ---------------------------------------------------------------- force and displacements
 /** Draws a run's force and displacement charts (calc.js: RunOutput). */
 export function drawRun(out) {
-  out.drawForce(charts.force, fitBackingStore(charts.force));
-  out.drawDisplacements(charts.displacement, fitBackingStore(charts.displacement));
+  out.setOverlays(overlays('force'), overlays('wheel'));
+  // A chart not laid out (hidden: a compact embedded view, print) is drawn when it shows again (run.js's ResizeObserver).
+  const shown = (c) => c.getBoundingClientRect().width >= 2;
+  if (shown(charts.force)) out.drawForce(charts.force, fitBackingStore(charts.force));
+  if (shown(charts.displacement)) out.drawDisplacements(charts.displacement, fitBackingStore(charts.displacement));
 }
 
 /** A text alternative to the charts: every 100 mm (every 100th sample at the 1 mm step). */
@@ -99,14 +107,41 @@ function fillSweepTable(s) {
     el('tr', {}, td(fmt(x, s.kind === 'speed' ? 1 : 3)), td(fmt(s.f[k], 2)))));
 }
 
-/** Runs a sweep of `kind` ("speed" | "position") with the form's inputs and draws it. */
+/** A whole number of sweep points from field `id` (2 to 200), or an error naming it. */
+function sweepCount(id, what) {
+  const v = $(id).valueAsNumber;
+  if (!(Number.isInteger(v) && v >= 2 && v <= 200)) throw Object.assign(new Error(`${what}: enter a whole number from 2 to 200`), { field: 'sweep', input: id });
+  return v;
+}
+
+/** The swept values of `kind` from the sweep fields: speeds (km/h) from–to in equal steps, or fractions of the bay. */
+export function sweepValues(kind) {
+  if (kind === 'position') {
+    const n = sweepCount('sweep-positions', 'positions in the bay');
+    return Array.from({ length: n }, (_, k) => k / n);
+  }
+  const from = $('sweep-from').valueAsNumber;
+  const to = $('sweep-to').valueAsNumber;
+  const n = sweepCount('sweep-steps', 'speeds');
+  const bad = (input, message) => Object.assign(new Error(message), { field: 'sweep', input });
+  if (!(Number.isFinite(from) && from > 0)) throw bad('sweep-from', 'sweep speed from (km/h): enter a speed above 0 km/h');
+  if (!(Number.isFinite(to) && to > from)) throw bad('sweep-to', `sweep speed to (km/h): enter a speed above the start, ${fmt(from, 0)} km/h`);
+  return Array.from({ length: n }, (_, k) => from + ((to - from) * k) / (n - 1));
+}
+
+/** Runs a sweep of `kind` ("speed" | "position") with the form's inputs and the sweep's range, and draws it. */
 export function runSweep(kind) {
   clearErrors();
   const scenario = readScenario();
   if (!state.calc) return;
-  const xs = kind === 'speed'
-    ? Array.from({ length: 20 }, (_, k) => 20 + (140 * k) / 19)
-    : Array.from({ length: 20 }, (_, k) => k / 20);
+  let xs;
+  try {
+    xs = sweepValues(kind);
+  } catch (err) {
+    report(err, 'sweep');
+    if (err.input) $(err.input).classList.add('invalid');
+    return;
+  }
   const t0 = performance.now();
   let f;
   try {
@@ -128,8 +163,13 @@ export function runSweep(kind) {
   fillSweepTable(state.lastSweep);
   const k = f.indexOf(Math.max(...f));
   const at = kind === 'speed' ? `${fmt(xs[k], 0)} km/h` : `${fmt(xs[k], 2)} of the bay`;
+  // The bay is periodic (its positions wrap); a speed range has ends.
+  const atEnd = kind === 'speed' && (k === 0 || k === xs.length - 1);
   $('sweep-status').textContent = `${xs.length} runs in ${fmt(ms, 0)} ms; largest ${fmt(f[k], 1)} kN at ${at}. ` +
+    (atEnd ? `The largest force is at the ${k === 0 ? 'start' : 'end'} of the range: the true maximum may lie beyond it; widen the range. ` : '') +
     'Press again after changing the inputs.';
+  $('sweep-status').classList.toggle('range-end', atEnd);
+  document.body.dataset.sweepEnd = atEnd ? 'yes' : 'no';
   bump('sweeps');
 }
 
@@ -174,8 +214,8 @@ function cssSize(canvas) {
 }
 
 /** SVG text of chart `name` at its on-page size (plotters' SVG backend, in wasm), or null when there is nothing yet. */
-async function chartSvg(name) {
-  const [w, h] = cssSize(charts[name]);
+export async function chartSvg(name, width, height) {
+  const [w, h] = width ? [width, height] : cssSize(charts[name]);
   switch (name) {
     case 'force': return state.lastOut?.forceSvg(w, h) ?? null;
     case 'displacement': return state.lastOut?.displacementsSvg(w, h) ?? null;
@@ -185,6 +225,7 @@ async function chartSvg(name) {
       const view = profileChart(state.profile, scenario.contact_filter);
       try {
         assessOn(view, scenario);
+        view.setOverlays(overlays('profile'));
         return view.svg(w, h);
       } finally {
         view.free();

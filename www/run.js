@@ -125,14 +125,15 @@ export function schedule(delay = DEBOUNCE_MS) {
 export function init() {
   subscribe((changed, meta) => {
     if (meta.restore) return;
-    if (changed.has('profile') || changed.has('criteria') || (changed.has('calc') && state.calc)) {
+    if (changed.has('profile') || changed.has('criteria') || changed.has('pins') || (changed.has('calc') && state.calc)) {
       schedule(meta.live ? DEBOUNCE_MS : 0);
     }
   });
   // A new chart size (window, zoom, device pixel ratio): redraw at it.
   let pending = 0;
-  new ResizeObserver(() => {
+  const resize = new ResizeObserver(() => {
     cancelAnimationFrame(pending);
     pending = requestAnimationFrame(() => schedule(0));
-  }).observe(charts.force);
+  });
+  for (const c of [charts.force, charts.displacement, charts.profile]) resize.observe(c);
 }

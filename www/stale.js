@@ -6,7 +6,7 @@
 import { $ } from './util.js';
 
 /** The parts of the page a run fills. */
-const RUN_PARTS = ['summary', 'warnings', 'charts-col', 'assessment', 'series-details'];
+const RUN_PARTS = ['summary', 'warnings', 'charts-col', 'disp-col', 'assessment', 'series-details'];
 let runReason = '';
 let sweepReason = '';
 

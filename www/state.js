@@ -7,7 +7,8 @@
 // keys changed. Values are replaced, never mutated in place.
 //
 // Who listens (each module subscribes in its own init()):
-//   run.js            profile, criteria, calc → re-simulate (debounced for a live edit)
+//   run.js            profile, criteria, calc, pins → re-simulate (debounced for a live edit)
+//   compare.js        pins, lastOut → the side-by-side table
 //   profile-editor.js profile → the (x, r) table; undo, redo → the Undo/Redo buttons
 //   assessment.js     criteria → the criteria editor
 //   charts.js         calc → the fit view
@@ -48,6 +49,8 @@ const data = {
   /** The last speed/position sweep and bay sweep. */
   lastSweep: null,
   lastBay: null,
+  /** Pinned runs to compare (compare.js), at most four. */
+  pins: [],
   /** Runs so far and the last one's time, ms. */
   runs: 0,
   lastMs: NaN,

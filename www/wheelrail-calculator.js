@@ -20,6 +20,10 @@
 //                     same-origin with the calculator or served with CORS
 //   sign              dip_positive (default) | height_up: the sign of r in profile-src
 //   height            iframe height in px (default: follows the content)
+//   view              full (default: the whole calculator) | force (the force chart and sliders) |
+//                     assessment (the verdict and the figures)
+//   controls          the inputs shown as sliders in a compact view, e.g. "speed,weld-position"
+//                     (also wheel-load; the force view shows the speed by default)
 
 const PAGE = new URL('index.html', import.meta.url);
 
@@ -33,7 +37,7 @@ const FIELDS = {
 
 class WheelrailCalculator extends HTMLElement {
   static get observedAttributes() {
-    return [...Object.keys(FIELDS), 'profile', 'profile-src', 'sign', 'height'];
+    return [...Object.keys(FIELDS), 'profile', 'profile-src', 'sign', 'height', 'view', 'controls'];
   }
 
   constructor() {
@@ -82,14 +86,18 @@ class WheelrailCalculator extends HTMLElement {
       q.set('profile', this.getAttribute('profile').replace(/\s+/g, ''));
     }
     const url = new URL(PAGE);
-    url.search = '?embed=1';
+    const search = new URLSearchParams({ embed: '1' });
+    for (const attr of ['view', 'controls']) {
+      if (this.hasAttribute(attr)) search.set(attr, this.getAttribute(attr));
+    }
+    url.search = `?${search}`;
     url.hash = q.toString();
     return url.href;
   }
 
   update() {
     const h = this.getAttribute('height');
-    this.frame.style.height = h ? `${Number(h)}px` : this.frame.style.height || '900px';
+    this.frame.style.height = h ? `${Number(h)}px` : this.frame.style.height || (this.hasAttribute('view') && this.getAttribute('view') !== 'full' ? '420px' : '900px');
     const src = this.src();
     // Same page, new fragment: the page applies it without reloading.
     if (this.frame.src !== src) this.frame.src = src;

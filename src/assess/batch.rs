@@ -556,6 +556,7 @@ fn weld_svg(f: &WeldFigures) -> Result<String, String> {
         v_mark_label: "G",
         include_zero: true,
         y_range: None,
+        peak: None,
     };
     let mut svg = String::new();
     plot::draw_line_chart(

@@ -57,6 +57,8 @@ pub struct ProfileView {
     pub filter_label: String,
     /// Marks of the last assessment ([`ProfileView::mark`]).
     pub marks: Vec<ProfileMark>,
+    /// Pinned runs' profiles as the wheel saw them, drawn over this one.
+    pub overlays: Vec<plot::Overlay>,
 }
 
 fn filter_label(filter: ContactFilter) -> String {
@@ -135,6 +137,7 @@ impl ProfileView {
             deepest_x_mm: deepest,
             filter_label: filter_label(filter),
             marks: Vec::new(),
+            overlays: Vec::new(),
         })
     }
 
@@ -214,7 +217,7 @@ impl ProfileView {
             width_css: 1.6,
             dashed: m.dashed,
         }));
-        chart
+        chart.with_overlays(&self.overlays)
     }
 }
 
@@ -317,8 +320,14 @@ impl FitView {
         }
         Ok(Self {
             caption: format!(
-                "Fit view: {} ({:?}, order {}, {} sections)",
-                set.track.id, set.method, set.order, n
+                "Fitted track {}: {}, order {}, {} sections",
+                set.track.id,
+                match set.method {
+                    crate::fit::MethodKind::VectorFitting => "vector fit (Gustavsen 2006)",
+                    crate::fit::MethodKind::RfpGa => "rational fit per section (RFP–GA)",
+                },
+                set.order,
+                n
             ),
             freq_hz: freq,
             lines,
@@ -357,21 +366,23 @@ pub struct OutcomeView {
     /// The run.
     pub outcome: super::Outcome,
     max_force_label: String,
-    mark_x: Vec<f64>,
-    mark_y: Vec<f64>,
     rail_surface_mm: Vec<f64>,
+    /// Pinned runs' contact forces (kN against x m), drawn over the force chart.
+    pub force_overlays: Vec<plot::Overlay>,
+    /// Pinned runs' wheel displacements (mm against x m), drawn over the displacement chart.
+    pub wheel_overlays: Vec<plot::Overlay>,
 }
 
 impl OutcomeView {
     /// The views of `outcome`.
     pub fn new(outcome: super::Outcome) -> Self {
         let s = &outcome.summary;
-        let (fx, fmax, w) = (s.max_force_x_m, s.max_force_kn, s.static_force_kn);
+        let (fx, fmax) = (s.max_force_x_m, s.max_force_kn);
         Self {
             max_force_label: format!("max force {fmax:.1} kN at x = {fx:.3} m"),
-            mark_x: vec![fx, fx],
-            mark_y: vec![w, fmax],
             rail_surface_mm: outcome.series.rail_surface_mm(),
+            force_overlays: Vec::new(),
+            wheel_overlays: Vec::new(),
             outcome,
         }
     }
@@ -399,15 +410,12 @@ impl OutcomeView {
                 s.max_force_kn
             ),
         );
-        chart.lines.push(plot::Line {
-            label: &self.max_force_label,
-            x: &self.mark_x,
-            y: &self.mark_y,
-            color: plot::colors::RED,
-            width_css: 1.6,
-            dashed: false,
+        chart.peak = Some(plot::PeakMark {
+            x: s.max_force_x_m,
+            y: s.max_force_kn,
+            label: self.max_force_label.clone(),
         });
-        chart
+        chart.with_overlays(&self.force_overlays)
     }
 
     /// The displacement chart (wheel, rail, rail surface y + r).
@@ -420,6 +428,7 @@ impl OutcomeView {
             &self.rail_surface_mm,
             self.sleepers(),
         )
+        .with_overlays(&self.wheel_overlays)
     }
 }
 
@@ -448,13 +457,23 @@ pub fn sweep_chart<'a>(
             "weld position",
         ),
     };
-    plot::sweep_chart(
+    let mut chart = plot::sweep_chart(
         x,
         max_force_kn,
         x_desc,
         static_kn,
         format!("Largest contact force against {what}"),
-    )
+    );
+    chart.peak = x
+        .iter()
+        .zip(max_force_kn)
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .map(|(&x, &f)| plot::PeakMark {
+            x,
+            y: f,
+            label: format!("largest {f:.1} kN"),
+        });
+    chart
 }
 
 #[cfg(all(test, not(target_arch = "wasm32")))]

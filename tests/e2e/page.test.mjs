@@ -9,7 +9,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { createRequire } from 'node:module';
 import { mkdirSync, mkdtempSync, readFileSync, rmSync, readdirSync } from 'node:fs';
-import { gzipSync } from 'node:zlib';
+import { gzipSync, inflateRawSync } from 'node:zlib';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -521,11 +521,11 @@ test('a link carries the inputs and the profile', async () => {
   const profile = await page.evaluate(() => window.wheelrail.profile);
   await page.click('#make-link');
   const link = await page.inputValue('#permalink');
-  // The versioned scenario document, base64url in the fragment.
-  assert.match(link, /#scenario=[A-Za-z0-9_-]+$/);
-  const doc = JSON.parse(Buffer.from(link.split('#scenario=')[1], 'base64url').toString('utf8'));
-  assert.equal(doc.schema_version, 1);
-  assert.equal(doc.speed_kmh, 55);
+  // The page-state document (the versioned scenario inside), deflate-raw and base64url in the fragment.
+  assert.match(link, /#z=[A-Za-z0-9_-]+$/);
+  const doc = JSON.parse(inflateRawSync(Buffer.from(link.split('#z=')[1], 'base64url')).toString('utf8'));
+  assert.equal(doc.scenario.schema_version, 1);
+  assert.equal(doc.scenario.speed_kmh, 55);
   // Change the page (and so localStorage), then open the link: the link wins.
   const m = await runs();
   await page.fill('#speed_kmh', '120');
@@ -540,8 +540,8 @@ test('a link carries the inputs and the profile', async () => {
   assert.deepEqual(await other.evaluate(() => window.wheelrail.profile), JSON.parse(JSON.stringify(profile)));
   await other.waitForTimeout(300);
   assert.equal(await other.textContent('#summary'), text);
-  // The link is applied once: a later edit survives a reload of that page.
-  assert.equal(new URL(other.url()).hash, '');
+  // The address bar keeps a link to what is on screen, and a later edit survives a reload of that page.
+  await other.waitForFunction(() => location.hash.startsWith('#z='));
   const r = await other.evaluate(() => Number(document.body.dataset.runs));
   await other.fill('#speed_kmh', '66');
   await other.waitForFunction((k) => Number(document.body.dataset.runs) > k, r);

@@ -1,0 +1,153 @@
+// Compare runs: "Pin this result" keeps up to four runs (their series, the
+// profile as the wheel saw it, figures and inputs). The charts draw them over
+// the run on screen (charts.js reads state.pins), each named in the legend by
+// what differs from the run on screen (profile, speed, track, vehicle, …); a
+// table puts their figures side by side, and a CSV holds all their series.
+import { $, el, fmt } from './util.js';
+import { state, set, subscribe } from './state.js';
+import { profileChart } from './calc.js';
+import { download } from './exports.js';
+import { showError } from './inputs.js';
+
+export const MAX_PINS = 4;
+const LETTERS = 'ABCD';
+
+const same = (a, b) => JSON.stringify(a ?? null) === JSON.stringify(b ?? null);
+
+/** What differs between scenarios `a` (a pinned run's) and `b` (the run on screen), in the user's words and units. */
+export function differences(a, b) {
+  const out = [];
+  const weld = (s) => (s.weld ? { x: s.weld.x_mm, r: s.weld.r_mm } : null);
+  if (!same(weld(a), weld(b)) || !same(a.contact_filter, b.contact_filter)) {
+    out.push(`profile ${a.weld?.name ?? (a.weld ? 'edited' : 'smooth rail')}` +
+      (same(weld(a), weld(b)) ? ' (other contact filter)' : ''));
+  }
+  if (!same(a.weld?.position_fraction_of_bay, b.weld?.position_fraction_of_bay) && same(weld(a), weld(b))) {
+    out.push(`weld at ${a.weld?.position_fraction_of_bay == null ? 'the default place' : `${fmt(a.weld.position_fraction_of_bay, 3)} of the bay`}`);
+  }
+  if (!same(a.speed_kmh, b.speed_kmh)) out.push(`${fmt(a.speed_kmh, 0)} km/h`);
+  if (!same([a.track, a.custom_track, a.track_path], [b.track, b.custom_track, b.track_path])) {
+    out.push(`track ${a.track === 'custom' ? 'custom' : a.track}${a.track_path === 'paper' ? ' (paper form)' : ''}`);
+  }
+  const v = a.vehicle ?? {};
+  const w = b.vehicle ?? {};
+  if (!same(v, w)) {
+    out.push(`vehicle W = ${fmt(v.wheel_load_kn, 1)} kN, m_w = ${fmt(v.unsprung_mass_kg, 0)} kg, C_H = ${fmt(v.hertz_gn_per_m15, 1)} GN/m^1.5`);
+  }
+  if (!same(a.flat, b.flat)) out.push(a.flat ? `flat ${fmt(a.flat.depth_mm, 2)} mm × ${fmt(a.flat.length_mm, 0)} mm` : 'no flat');
+  return out;
+}
+
+/** A pin's legend text against the run on screen. */
+function label(pin, current) {
+  const d = current ? differences(pin.scenario, current) : [];
+  return `pinned ${pin.letter}: ${d.length ? d.join(', ') : 'same inputs'}`;
+}
+
+/** The overlays of `kind` ("force" | "wheel" | "profile") for the charts: [{ label, x, y }]. */
+export function overlays(kind) {
+  const current = state.seriesScenario;
+  return state.pins.map((p) => {
+    const text = label(p, current);
+    if (kind === 'profile') return { label: text, x: p.profile.x, y: p.profile.y };
+    return { label: text, x: p.series.x_m, y: kind === 'force' ? p.series.force_kn : p.series.wheel_mm };
+  });
+}
+
+/** For tests: each pin's letter, legend text and summary. */
+export function pinsView() {
+  return state.pins.map((p) => ({ letter: p.letter, label: label(p, state.seriesScenario), summary: p.summary }));
+}
+
+function pin() {
+  $('err-compare').textContent = '';
+  const out = state.lastOut;
+  if (!out || (document.body.dataset.stale ?? '').includes('results')) {
+    showError('compare', 'compare: there is no up-to-date result to pin; fix the inputs marked in red first');
+    return;
+  }
+  if (state.pins.length >= MAX_PINS) {
+    showError('compare', `compare: ${MAX_PINS} runs are pinned already; remove one first`);
+    return;
+  }
+  const scenario = state.seriesScenario;
+  let profile = { x: [], y: [] };
+  if (state.profile.x_mm.length) {
+    const view = profileChart(state.profile, scenario.contact_filter);
+    try {
+      profile = view.filtered();
+    } finally {
+      view.free();
+    }
+  }
+  const used = new Set(state.pins.map((p) => p.letter));
+  const letter = [...LETTERS].find((l) => !used.has(l));
+  const s = out.series;
+  set({ pins: [...state.pins, {
+    letter, scenario: structuredClone(scenario), summary: out.summary, verdict: state.assessment?.pass,
+    series: { x_m: Array.from(s.x_m), force_kn: Array.from(s.force_kn), wheel_mm: Array.from(s.wheel_mm), rail_mm: Array.from(s.rail_mm) },
+    profile,
+  }] });
+}
+
+/** One CSV field, quoted; a leading = + - @ is defused (spreadsheets would run it). */
+function csvField(text) {
+  const t = /^[=+\-@]/.test(text) ? `'${text}` : text;
+  return `"${t.replaceAll('"', '""')}"`;
+}
+
+function exportCsv() {
+  const lines = ['# wheelrail pinned runs: one row per sample; forces kN, displacements mm positive down', 'pin,label,x_m,force_kn,wheel_mm,rail_mm'];
+  for (const p of state.pins) {
+    const l = csvField(label(p, state.seriesScenario));
+    const s = p.series;
+    for (let k = 0; k < s.x_m.length; k++) lines.push(`${p.letter},${l},${s.x_m[k]},${s.force_kn[k]},${s.wheel_mm[k]},${s.rail_mm[k]}`);
+  }
+  download('wheelrail-pinned-series.csv', `${lines.join('\n')}\n`);
+}
+
+const td = (text) => el('td', { textContent: text });
+
+/** The side-by-side table: the run on screen and each pin. */
+function renderTable() {
+  const pins = state.pins;
+  $('pins-wrap').hidden = pins.length === 0;
+  $('export-pins').disabled = pins.length === 0;
+  $('clear-pins').disabled = pins.length === 0;
+  $('pin-run').disabled = !state.lastOut;
+  if (!pins.length) return;
+  const current = state.lastOut ? { scenario: state.seriesScenario, summary: state.lastOut.summary, verdict: state.assessment?.pass } : null;
+  const cols = [...(current ? [{ head: 'on screen', ...current }] : []), ...pins.map((p) => ({ head: p.letter, ...p }))];
+  const head = el('tr', {}, el('th', { scope: 'col', textContent: 'figure' }), ...cols.map((c) => {
+    const th = el('th', { scope: 'col', textContent: c.head === 'on screen' ? 'on screen' : `pinned ${c.head}` });
+    if (c.letter) {
+      const rm = el('button', { type: 'button', textContent: '×', 'aria-label': `Remove pinned run ${c.letter}` });
+      rm.addEventListener('click', () => set({ pins: state.pins.filter((p) => p.letter !== c.letter) }));
+      th.append(' ', rm);
+    }
+    return th;
+  }));
+  const row = (name, f) => el('tr', {}, el('th', { scope: 'row', textContent: name }), ...cols.map((c) => td(f(c))));
+  const rows = [
+    row('differs from the run on screen', (c) => (c.letter ? (current ? differences(c.scenario, current.scenario).join('; ') || 'nothing' : '—') : '')),
+    row('speed (km/h)', (c) => fmt(c.scenario.speed_kmh, 0)),
+    row('max contact force (kN)', (c) => fmt(c.summary.max_force_kn, 1)),
+    row('at x (m)', (c) => fmt(c.summary.max_force_x_m, 3)),
+    row('dynamic increment (%)', (c) => fmt(c.summary.dynamic_increment_percent, 1)),
+    row('min contact force (kN)', (c) => fmt(c.summary.min_force_kn, 1)),
+    row('contact loss', (c) => (c.summary.contact_lost ? `yes, ${c.summary.contact_losses.length}×` : 'no')),
+    row('max rail displacement (mm)', (c) => fmt(c.summary.max_rail_displacement_mm, 3)),
+    row('geometry verdict', (c) => (c.verdict == null ? '—' : c.verdict ? 'pass' : 'fail')),
+  ];
+  $('pins-table').tHead.replaceChildren(head);
+  $('pins-table').tBodies[0].replaceChildren(...rows);
+}
+
+export function init() {
+  $('pin-run').addEventListener('click', pin);
+  $('export-pins').addEventListener('click', exportCsv);
+  $('clear-pins').addEventListener('click', () => set({ pins: [] }));
+  subscribe((changed) => {
+    if (changed.has('pins') || changed.has('lastOut')) renderTable();
+  });
+}
