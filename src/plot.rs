@@ -566,7 +566,7 @@ fn header<DB: DrawingBackend>(
 fn layout(width: u32, height: u32, pr: f64) -> (f64, usize, usize) {
     let (w, h) = (f64::from(width) / pr, f64::from(height) / pr);
     let fs = if w < 560.0 || h < 240.0 { 0.85 } else { 1.0 };
-    let x_ticks = ((w - 80.0) / 85.0).clamp(2.0, 10.0) as usize;
+    let x_ticks = ((w - 60.0) / 70.0).clamp(3.0, 10.0) as usize;
     let y_ticks = ((h - 110.0) / 32.0).clamp(2.0, 6.0) as usize;
     (fs, x_ticks, y_ticks)
 }
@@ -922,7 +922,7 @@ pub fn profile_chart<'a>(
     LineChart {
         caption: "Weld profile and what the wheel sees of it".into(),
         x_desc: "Position along the profile (mm)",
-        y_desc: "Irregularity r (mm), dip positive, drawn down",
+        y_desc: "Dip r (mm), drawn down",
         y_down: true,
         lines: vec![
             Line {
@@ -1316,7 +1316,7 @@ mod tests {
             .collect();
         let chart = profile_chart(&x, &r, &x, &r, "filtered", Some(20), None);
         let (svg, m) = render(&chart, (900, 330), 2.0);
-        assert!(svg_texts(&svg).contains(&"Irregularity r (mm), dip positive, drawn down"));
+        assert!(svg_texts(&svg).contains(&"Dip r (mm), drawn down"));
         assert!(m.y_top <= 0.0 && m.y_bottom >= 0.2, "{m:?}");
         assert!(m.px_of_y(0.2) > m.px_of_y(0.0), "a dip is drawn downward");
         let held = profile_chart(&x, &r, &x, &r, "filtered", None, Some((-0.1, 0.5)));

@@ -734,10 +734,7 @@ fn charts_export_as_svg() {
             out.displacements_svg(900, 300).unwrap(),
             "Displacement (mm), positive down",
         ),
-        (
-            view.svg(900, 330).unwrap(),
-            "Irregularity r (mm), dip positive",
-        ),
+        (view.svg(900, 330).unwrap(), "Dip r (mm), drawn down"),
         (
             wasm::sweep_svg(900, 300, "speed".into(), speeds, sweep, 100.0).unwrap(),
             "Speed V (km/h)",

@@ -97,7 +97,9 @@ async function loadStartProfile(start) {
       });
     }
     if (url) {
-      set({ profile: await editor.profileFrom(url.href, start.profileSign ?? 'dip_positive') }, { restore: true });
+      // Named by its file (an example's file name is the example).
+      set({ profile: await editor.profileFrom(url.href, start.profileSign ?? 'dip_positive'),
+        profileName: decodeURIComponent(url.pathname.split('/').pop()) || null }, { restore: true });
     } else if (!start.hadProfile || start.profileUrl) {
       const example = $('example').value;
       set({ profile: await editor.exampleProfile(example), profileName: example || null }, { restore: true });

@@ -27,7 +27,7 @@ const LIMITS_KEY = 'wheelrail.limits.v1';
 const LEGACY_STORAGE_KEY = 'wheelrail.calculator.v1';
 /** Longest link the address bar is given (a longer state is kept in localStorage only). */
 const MAX_ADDRESS = 60_000;
-/** The fragment this tab last wrote to the address bar: a reload finds it and restores the newer saved state instead. */
+/** The fragments this tab wrote to the address bar (fingerprints): a reload finds one and restores the newer saved state instead. */
 const ADDRESS_KEY = 'wheelrail.address';
 
 /** The checked sign of the CSV paste box. */
@@ -89,11 +89,25 @@ function scheduleAddress(scenario) {
       const base = `${location.pathname}${location.search}`;
       const own = fragment.length < MAX_ADDRESS ? `#${fragment}` : '';
       history.replaceState(null, '', `${base}${own}`);
-      sessionStorage.setItem(ADDRESS_KEY, own);
+      // The last few: a reload may start while a newer one is being written.
+      sessionStorage.setItem(ADDRESS_KEY, JSON.stringify([digest(own), ...ownAddresses()].slice(0, 8)));
     } catch {
       // No CompressionStream (an old browser): the address stays as it is.
     }
   }, 300);
+}
+
+/** A short fingerprint of an address fragment. */
+const digest = (hash) => `${hash.length}:${hash.slice(0, 48)}:${hash.slice(-48)}`;
+
+/** Fingerprints of the fragments this tab wrote to the address bar, newest first. */
+function ownAddresses() {
+  try {
+    const list = JSON.parse(sessionStorage.getItem(ADDRESS_KEY) ?? '[]');
+    return Array.isArray(list) ? list : [];
+  } catch {
+    return [];
+  }
 }
 
 /** The compact link to the case on screen. */
@@ -222,14 +236,9 @@ export function applyRestored(saved) {
 /** Restores the case from the URL fragment or localStorage; see applyRestored. */
 export async function restore() {
   let saved = null;
-  let own = null;
-  try {
-    own = sessionStorage.getItem(ADDRESS_KEY);
-  } catch {
-    // Storage disabled: the fragment is a link like any other.
-  }
   // The page's own address after a reload: what localStorage holds is as new or newer (saved after every run).
-  const reloaded = !EMBED && own && location.hash === own && localStorage.getItem(STORAGE_KEY);
+  const reloaded = !EMBED && location.hash !== '' && ownAddresses().includes(digest(location.hash)) &&
+    localStorage.getItem(STORAGE_KEY);
   try {
     if (!reloaded) saved = await fromHash();
   } catch (err) {

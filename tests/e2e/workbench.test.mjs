@@ -49,6 +49,14 @@ async function open(width, height, { scale = 2 } = {}) {
   return { context, page };
 }
 
+/** A fresh context with the page loaded and run. */
+async function openPage(width, height, options) {
+  const opened = await open(width, height, options);
+  await opened.page.goto(url, { waitUntil: 'load' });
+  await ready(opened.page);
+  return opened;
+}
+
 const ready = (page) => page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 30_000 });
 
 /** Waits for a run after `n` runs, then for the debounce to settle. */
@@ -128,16 +136,21 @@ for (const [width, height] of [[390, 844], [1400, 1000]]) {
         const box = (id) => document.getElementById(id).getBoundingClientRect().toJSON();
         return { force: box('force-chart'), profile: box('profile-chart'), verdict: box('assessment') };
       });
-      assert.ok(r.profile.top - r.force.bottom < 160, `profile chart ${r.profile.top - r.force.bottom} px below the force chart`);
+      // Between them only the editor's title, its tools and its hints.
+      assert.ok(r.profile.top - r.force.bottom < 240, `profile chart ${r.profile.top - r.force.bottom} px below the force chart`);
       assert.ok(r.verdict.left >= r.force.right - 1, 'the assessment is beside the charts');
       // Editing: with the profile chart in view, the verdict stays in view too (sticky).
       await page.locator('#profile-chart').scrollIntoViewIfNeeded();
-      const v = await page.evaluate(() => document.getElementById('assess-verdict').getBoundingClientRect().toJSON());
-      assert.ok(v.top >= 0 && v.bottom <= innerHeight, `verdict at ${v.top}–${v.bottom} px with the profile in view`);
+      const v = await page.evaluate(() => ({ ...document.getElementById('assess-verdict').getBoundingClientRect().toJSON(), vh: innerHeight }));
+      assert.ok(v.top >= 0 && v.bottom <= v.vh, `verdict at ${v.top}–${v.bottom} px with the profile in view`);
       await page.evaluate(() => scrollTo(0, 0));
     }
+    await page.evaluate(() => scrollTo(0, 0));
     await page.screenshot({ path: join(shots, `layout-${width}.png`), fullPage: true });
     await page.screenshot({ path: join(shots, `layout-${width}-top.png`) });
+    // The results on a phone: the force chart and the tiles, as a supervisor sees them.
+    await page.locator('#summary').scrollIntoViewIfNeeded();
+    await page.screenshot({ path: join(shots, `layout-${width}-results.png`) });
     await context.close();
     assert.deepEqual([...new Set(problems)], []);
   });
@@ -197,9 +210,7 @@ async function stateFile(page, changes) {
 }
 
 test('a 2,400-point profile link is under 8,000 characters, round-trips exactly, carries edited limits; old links open', async () => {
-  const { context, page } = await open(1400, 1000);
-  await page.goto(url, { waitUntil: 'load' });
-  await ready(page);
+  const { context, page } = await openPage(1400, 1000);
   const profile = longProfile();
   const file = await stateFile(page, (d) => {
     d.scenario.weld = { name: 'measured weld W-2400', x_mm: profile.x_mm, r_mm: profile.r_mm, position_fraction_of_bay: null };
@@ -289,9 +300,7 @@ test('a 2,400-point profile link is under 8,000 characters, round-trips exactly,
 
 // ---------------------------------------------------------------- report
 test('the report: header fields, only the active inputs, SVG charts; one page at A4 and at US Letter', async () => {
-  const { context, page } = await open(1400, 1000);
-  await page.goto(url, { waitUntil: 'load' });
-  await ready(page);
+  const { context, page } = await openPage(1400, 1000);
   const header = { report_weld_id: 'W-17/2026', report_line_km: 'Up Main, 12.345 km', report_date: '2026-12-01',
     report_engineer: 'J. Doe', report_notes: 'Ground on 30 November.' };
   for (const [id, v] of Object.entries(header)) await page.fill(`#${id}`, v);
@@ -330,9 +339,7 @@ test('the report: header fields, only the active inputs, SVG charts; one page at
 
 // ---------------------------------------------------------------- compare
 test('compare: pin two runs at different speeds, both traces and the table, the CSV of the pinned series', async () => {
-  const { context, page } = await open(1400, 1000);
-  await page.goto(url, { waitUntil: 'load' });
-  await ready(page);
+  const { context, page } = await openPage(1400, 1000);
   for (const speed of ['60', '120']) {
     const n = await runs(page);
     await page.fill('#speed_kmh', speed);
@@ -374,9 +381,7 @@ test('compare: pin two runs at different speeds, both traces and the table, the 
 
 // ---------------------------------------------------------------- sweeps
 test('the speed sweep takes its range and flags a largest force at the end of it', async () => {
-  const { context, page } = await open(1400, 1000);
-  await page.goto(url, { waitUntil: 'load' });
-  await ready(page);
+  const { context, page } = await openPage(1400, 1000);
   await page.fill('#sweep-from', '20');
   await page.fill('#sweep-to', '160');
   await page.fill('#sweep-steps', '8');
@@ -404,9 +409,7 @@ test('hostile text from a state file, a link and a CSV stays text; the CSP is pr
     const text = readFileSync(join(root, 'www', f), 'utf8');
     assert.doesNotMatch(text, /innerHTML|outerHTML|insertAdjacentHTML|document\.write/, `www/${f}`);
   }
-  const { context, page } = await open(1400, 1000);
-  await page.goto(url, { waitUntil: 'load' });
-  await ready(page);
+  const { context, page } = await openPage(1400, 1000);
   const csp = await page.getAttribute('meta[http-equiv="Content-Security-Policy"]', 'content');
   assert.match(csp, /script-src 'self' 'wasm-unsafe-eval'/);
   const file = await stateFile(page, (d) => {
@@ -499,3 +502,25 @@ for (const width of [390, 1000]) {
     assert.deepEqual([...new Set(problems)], []);
   });
 }
+
+test('a profile_url on another origin is fetched only after the user agrees, and says where from', async () => {
+  // localhost and 127.0.0.1 are different origins for the browser.
+  const here = new URL(url);
+  const elsewhere = `http://localhost:${here.port}/data/welds/synthetic-dip-0.35mm-fails-1mm.csv`;
+  const { context, page } = await open(1400, 1000);
+  const asked = [];
+  page.on('request', (r) => { if (r.url().startsWith('http://localhost')) asked.push(r.url()); });
+  await page.goto(`${url}#v=1&speed_kmh=90&profile_url=${encodeURIComponent(elsewhere)}`, { waitUntil: 'load' });
+  await ready(page);
+  await page.waitForTimeout(300);
+  assert.ok(await page.locator('#fetch-ask').isVisible());
+  assert.match(await page.textContent('#fetch-ask'), /from another site: http:\/\/localhost:\d+\/data\/welds\/synthetic-dip-0\.35mm-fails-1mm\.csv/);
+  assert.deepEqual(asked, [], 'nothing fetched before the user agrees');
+  assert.equal((await page.evaluate(() => window.wheelrail.profile)).x_mm.length > 0, true, 'the example is shown meanwhile');
+  await page.click('#fetch-ask button:first-of-type');
+  await page.waitForTimeout(500);
+  assert.equal(asked.length, 1);
+  await context.close();
+  // A server without CORS refuses it: that failure is the only error expected here.
+  assert.ok(problems.every((p) => /CORS|Failed to fetch|ERR_FAILED|localhost/.test(p)), problems.join("\n"));
+});
