@@ -14,7 +14,7 @@ import { readReport } from './storage.js';
 import { chartSvg } from './charts.js';
 
 /** The printed charts' size in CSS px (the page's text width at the print scale): width × height. */
-const PRINT_SIZES = { force: [760, 185], displacement: [760, 170], profile: [760, 200] };
+const PRINT_SIZES = { force: [760, 175], displacement: [760, 182], profile: [760, 198] };
 const HEADER_NAMES = { weld_id: 'Weld ID', line_km: 'Line and km', date: 'Date', engineer: 'Engineer', notes: 'Notes' };
 
 /** The profile's name as the report prints it: the example's own words, or what it was loaded from. */

@@ -220,8 +220,9 @@ export function applyRestored(saved) {
     criteria = saved.limits === 'shipped' || !mine ? shippedCriteria() : mine;
   }
   set({ criteria }, { restore: true });
-  if (saved.source !== 'storage' && !EMBED && !same(criteria, mine ?? shippedCriteria())) {
-    askAboutLimits(mine ?? shippedCriteria(), criteria, saved.source);
+  // A link's or file's limits (or those of the last case, opened from one) that are not the user's: ask.
+  if (!EMBED && (saved.source !== 'storage' || mine) && !same(criteria, mine ?? shippedCriteria())) {
+    askAboutLimits(mine ?? shippedCriteria(), criteria, saved.source === 'storage' ? 'saved case' : saved.source);
   }
   const start = { hadProfile: false, profileUrl: saved.profileUrl ?? null, profileSign: saved.profileSign ?? null };
   if (start.profileUrl) return { ...start, hadProfile: true };

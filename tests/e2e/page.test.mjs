@@ -1009,7 +1009,8 @@ test('results that no longer match the inputs are marked stale, and a stale repo
   assert.equal(await page.evaluate(() => document.body.dataset.stale), '');
   assert.ok(await page.locator('#stale-banner').isHidden());
   await page.click('#print-report');
-  assert.equal(await page.evaluate(() => window.__printed), 1);
+  // Printed once its SVG charts are ready (report.js).
+  await page.waitForFunction(() => window.__printed === 1, null, { timeout: 10_000 });
   assert.equal(await page.textContent('#err-print'), '');
   assert.deepEqual(problems, []);
 });
