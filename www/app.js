@@ -168,11 +168,14 @@ async function main() {
   await loadStartProfile(start);
   editor.renderTable();
   await selectTrack();
-  if (EMBED) {
-    // A new fragment from the embedding element: apply it as a fresh start.
-    window.addEventListener('hashchange', async () => startFrom(await storage.restore()));
-    postHeight();
-  }
+  // A new fragment (from the embedding element, or a link pasted into the address bar of the open
+  // page): apply it as a fresh start. The page's own address updates are not navigations.
+  window.addEventListener('hashchange', async () => {
+    const q = new URLSearchParams(location.hash.slice(1));
+    const isCase = q.has('z') || q.has('scenario') || q.get('v') === '1';
+    if (isCase && !storage.isOwnAddress()) startFrom(await storage.restore());
+  });
+  if (EMBED) postHeight();
   registerServiceWorker();
 
   // For tests and the curious: read-only views and timing hooks.

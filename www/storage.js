@@ -110,6 +110,11 @@ function ownAddresses() {
   }
 }
 
+/** Whether the address bar's fragment is one this tab wrote (not a link from elsewhere). */
+export function isOwnAddress() {
+  return !EMBED && location.hash !== '' && ownAddresses().includes(digest(location.hash));
+}
+
 /** The compact link to the case on screen. */
 export async function permalink(scenario = readScenario()) {
   return `${location.origin}${location.pathname}#${await linkFragment(pageDocument(scenario))}`;
@@ -238,8 +243,7 @@ export function applyRestored(saved) {
 export async function restore() {
   let saved = null;
   // The page's own address after a reload: what localStorage holds is as new or newer (saved after every run).
-  const reloaded = !EMBED && location.hash !== '' && ownAddresses().includes(digest(location.hash)) &&
-    localStorage.getItem(STORAGE_KEY);
+  const reloaded = isOwnAddress() && localStorage.getItem(STORAGE_KEY);
   try {
     if (!reloaded) saved = await fromHash();
   } catch (err) {

@@ -281,10 +281,10 @@ test('a 2,400-point profile link is under 8,000 characters, round-trips exactly,
   assert.equal(await third.page.inputValue('#speed_kmh'), '77');
   assert.deepEqual(await third.page.evaluate(() => window.wheelrail.profile), profile);
   // …and the field list of the first pages.
+  // (pasted into the address bar of the open page: a new fragment is applied at once)
   await third.page.goto(`${url}#v=1&speed_kmh=95&profile=0:0,400:0,500:0.1,600:0,1000:0`, { waitUntil: 'load' });
-  await third.page.reload({ waitUntil: 'load' });
-  await ready(third.page);
-  assert.equal(await third.page.inputValue('#speed_kmh'), '95');
+  await third.page.waitForFunction(() => document.getElementById('speed_kmh').value === '95' &&
+    window.wheelrail.profile.x_mm.length === 5, null, { timeout: 20_000 });
   await third.context.close();
 
   // Save as file: the whole state, versioned, opens again.
