@@ -778,17 +778,14 @@ fn charts_export_as_svg() {
             out.displacements_svg(900, 300).unwrap(),
             "Displacement (mm), positive down",
         ),
-        (
-            view.svg(900, 330).unwrap(),
-            "Irregularity r (mm), dip positive",
-        ),
+        (view.svg(900, 330).unwrap(), "Dip r (mm), drawn down"),
         (
             wasm::sweep_svg(900, 300, "speed".into(), speeds, sweep, 100.0).unwrap(),
             "Speed V (km/h)",
         ),
         (
             wasm::fit_view_svg(wasm::fit_view(TABLE1).unwrap(), 900, 300).unwrap(),
-            "Fit view: correa2012-table1",
+            "Fitted track correa2012-table1: vector fit",
         ),
     ];
     for (svg, title) in &svgs {
