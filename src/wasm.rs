@@ -650,14 +650,24 @@ impl ProfileView {
 
 #[wasm_bindgen]
 impl ProfileView {
-    /// Validates and filters a profile (`{ x_mm, r_mm }`, x increasing, r
-    /// dip positive) with a scenario's `contact_filter` (`{ kind:
-    /// "moving_average", length_mm }`, `{ kind: "rolling_circle", radius_mm
-    /// }` or `{ kind: "none" }`); throws naming the field.
+    /// Validates and filters a profile (`xMm`, `rMm`: arrays of mm, x
+    /// increasing, r dip positive; copied as numbers, not as JSON, so that a
+    /// 100 000-sample profile redraws within a frame) with a scenario's
+    /// `contact_filter` (`{ kind: "moving_average", length_mm }`, `{ kind:
+    /// "rolling_circle", radius_mm }` or `{ kind: "none" }`); throws naming
+    /// the field.
     #[wasm_bindgen(constructor)]
-    pub fn new(profile: JsValue, contact_filter: JsValue) -> Result<ProfileView, JsValue> {
-        let samples: scenario::WeldInput = from_js(profile, "weld")?;
+    pub fn new(
+        x_mm: Vec<f64>,
+        r_mm: Vec<f64>,
+        contact_filter: JsValue,
+    ) -> Result<ProfileView, JsValue> {
         let filter: ContactFilter = from_js(contact_filter, "contact_filter")?;
+        let samples = scenario::WeldInput {
+            x_mm,
+            r_mm,
+            ..Default::default()
+        };
         let profile = samples.profile().map_err(scenario_error)?;
         Ok(Self {
             view: CoreProfileView::new(&profile, filter).map_err(scenario_error)?,
@@ -703,7 +713,7 @@ impl ProfileView {
         let s = scenario_from_js(scenario)?;
         let profile = MeasuredProfile::new(self.view.x_mm.clone(), self.view.r_mm.clone())
             .map_err(|e| error("weld", &e.to_string()))?;
-        let a = s.assess(&profile).map_err(scenario_error)?;
+        let a = s.assess_profile(&profile).map_err(scenario_error)?;
         self.view.mark(&a).map_err(scenario_error)?;
         to_js(&a)
     }

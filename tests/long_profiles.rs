@@ -202,10 +202,13 @@ fn each_weld_of_a_long_profile_is_assessed_on_its_stretch() {
             Some(wheelrail::scenario::p2::P2Outcome::Computed(_))
         ));
     }
-    // The verdict is the deepest (most critical) weld's.
+    // The verdict is the deepest (most critical) weld's, and the page's
+    // profile view, which assesses without a run, shows the same.
     let critical = out.assessment.as_ref().unwrap().assessed().unwrap();
     let first = out.weld_sites[0].assessment.assessed().unwrap();
     assert_eq!(critical.straightedge, first.straightedge);
+    let view = scenario(&long, Some(300.0)).assess_profile(&long).unwrap();
+    assert_eq!(&view, critical);
     // Marked welds instead of proposed ones.
     let mut s = scenario(&long, Some(300.0));
     s.assessment.welds_x_mm = vec![62_500.0, 12_500.0];

@@ -652,7 +652,7 @@ fn reads_profile_tables_with_a_report_and_previews_them() {
 }
 
 fn profile_view(p: &MeasuredProfile, filter: ContactFilter) -> wasm::ProfileView {
-    wasm::ProfileView::new(js(&WeldInput::inline(p)), js(&filter)).unwrap()
+    wasm::ProfileView::new(p.x_mm().to_vec(), p.r_mm().to_vec(), js(&filter)).unwrap()
 }
 
 #[wasm_bindgen_test]

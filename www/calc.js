@@ -254,7 +254,7 @@ class ProfileChart {
   #view;
 
   constructor(profile, contactFilter) {
-    this.#view = new ProfileView({ x_mm: profile.x_mm, r_mm: profile.r_mm }, contactFilter);
+    this.#view = new ProfileView(profile.x_mm, profile.r_mm, contactFilter);
   }
 
   /** The geometry assessment as a run of `scenario` makes it (its speed, criteria); later draws mark its figures. */

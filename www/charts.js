@@ -66,11 +66,16 @@ export function drawProfile(scenario = readScenario()) {
       // Hold the r axis while dragging (widened only if the point leaves it),
       // so the pixel mapping stays put under the pointer.
       const span = d.hi - d.lo;
-      lo = Math.min(d.lo, Math.min(...r_mm) - 0.05 * span);
-      hi = Math.max(d.hi, Math.max(...r_mm) + 0.05 * span);
+      // A loop, not Math.min(...r): a spread of 100 000 arguments is slow (and fails beyond ~120 000).
+      let rMin = Infinity;
+      let rMax = -Infinity;
+      for (const r of r_mm) { if (r < rMin) rMin = r; if (r > rMax) rMax = r; }
+      lo = Math.min(d.lo, rMin - 0.05 * span);
+      hi = Math.max(d.hi, rMax + 0.05 * span);
       set({ drag: { ...d, lo, hi } });
     }
-    assessOn(view, scenario);
+    // During a drag only the chart follows the pointer; the assessment follows the run after it.
+    if (!d) assessOn(view, scenario);
     view.setOverlays(overlays('profile'));
     if (shown) set({ profileMapping: view.draw(canvas, ratio, d?.index ?? state.selected ?? undefined, lo, hi) });
   } finally {

@@ -33,6 +33,10 @@ function markActiveInputs() {
   if (!$('flat_on').checked) off.add('flat-inputs');
   off.add($('contact_filter').value === 'rolling_circle' ? 'filter_mm' : 'wheel_radius_mm');
   off.add('report-fields');
+  // The long-profile fields, when not used (the weld is placed in the bay, its welds proposed).
+  for (const id of ['weld_sleeper_at_mm', 'assessment_welds_x_mm']) if (!$(id).value.trim()) off.add(id);
+  // With its sleepers placed in the profile, the weld's place in the bay is not used.
+  if ($('weld_sleeper_at_mm').value.trim()) off.add('weld_position_fraction_of_bay');
   for (const e of document.querySelectorAll('.print-off')) e.classList.remove('print-off');
   for (const id of off) {
     $(id)?.classList.add('print-off');

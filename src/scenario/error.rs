@@ -146,6 +146,14 @@ pub enum ScenarioError {
         /// Why.
         message: String,
     },
+    /// The weld could not be assessed (a long profile's weld: why).
+    #[error("{reason}")]
+    Unassessed {
+        /// Interface field at fault.
+        field: String,
+        /// Why.
+        reason: String,
+    },
     /// One run of a sweep failed.
     #[error("{field}: {source}")]
     Sweep {
@@ -194,7 +202,9 @@ impl ScenarioError {
             E::Simulation(_) => "run".into(),
             E::Reference { .. } => "run.model".into(),
             E::Criteria { field, .. } | E::Assessment { field, .. } => field.clone(),
-            E::Sweep { field, .. } | E::P2 { field, .. } => field.clone(),
+            E::Sweep { field, .. } | E::P2 { field, .. } | E::Unassessed { field, .. } => {
+                field.clone()
+            }
             E::Unsupported { field, .. } => (*field).into(),
         }
     }

@@ -14,6 +14,7 @@ use super::engine::PlacedProfile;
 use super::p2::P2Outcome;
 use super::{AssessmentOutcome, Scenario, ScenarioError};
 use crate::assess::sites::{DEFAULT_MIN_SEPARATION_MM, propose_welds, site_window};
+use crate::irregularity::MeasuredProfile;
 use crate::simulate::moving::{BayPeak, n_to_kn};
 use serde::{Deserialize, Serialize};
 
@@ -41,7 +42,110 @@ pub struct WeldSite {
 
 /// Whether `s` is assessed weld by weld: a long profile, or marked welds.
 pub(crate) fn by_site(s: &Scenario, placed: &PlacedProfile) -> bool {
-    !s.assessment.welds_x_mm.is_empty() || placed.profile.length_mm() > super::LONG_PROFILE_MM
+    profile_by_site(s, &placed.profile)
+}
+
+fn profile_by_site(s: &Scenario, profile: &MeasuredProfile) -> bool {
+    !s.assessment.welds_x_mm.is_empty() || profile.length_mm() > super::LONG_PROFILE_MM
+}
+
+/// The welds of `profile` to assess: marked, or proposed (x mm, marked,
+/// local dip mm).
+fn weld_positions(
+    s: &Scenario,
+    profile: &MeasuredProfile,
+) -> Result<Vec<(f64, bool, Option<f64>)>, ScenarioError> {
+    let base_mm = s
+        .assessment
+        .criteria
+        .as_ref()
+        .map_or(crate::assess::STRAIGHTEDGE_BASE_MM, |c| c.bands.base_mm);
+    if !s.assessment.welds_x_mm.is_empty() {
+        return Ok(s
+            .assessment
+            .welds_x_mm
+            .iter()
+            .map(|&x| (x, true, None))
+            .collect());
+    }
+    Ok(propose_welds(
+        profile,
+        s.assessment.propose_welds,
+        base_mm,
+        DEFAULT_MIN_SEPARATION_MM,
+    )
+    .map_err(|source| ScenarioError::Assessment {
+        field: "assessment.propose_welds".into(),
+        source,
+    })?
+    .into_iter()
+    .map(|w| (w.x_mm, false, Some(w.local_dip_mm)))
+    .collect())
+}
+
+/// The geometry of the weld at `x_mm` on its stretch of `profile`.
+fn site_assessment(s: &Scenario, profile: &MeasuredProfile, x_mm: f64) -> AssessmentOutcome {
+    match site_window(profile, x_mm) {
+        Ok(w) => {
+            let at = Scenario {
+                assessment: super::AssessmentInput {
+                    weld_x_mm: Some(x_mm),
+                    ..s.assessment.clone()
+                },
+                ..s.without_weld()
+            };
+            match at.assess(&w) {
+                Ok(a) => AssessmentOutcome::Assessed(Box::new(a)),
+                Err(e) => AssessmentOutcome::NotAssessed {
+                    field: e.field(),
+                    reason: e.to_string(),
+                },
+            }
+        }
+        Err(e) => AssessmentOutcome::NotAssessed {
+            field: "assessment.welds_x_mm".into(),
+            reason: e.to_string(),
+        },
+    }
+}
+
+impl Scenario {
+    /// The geometry assessment of `profile` as the page's profile view
+    /// shows it: the profile as one weld ([`Scenario::assess`]), or, on a
+    /// long profile or with welds marked, its most critical weld's, on that
+    /// weld's stretch (as the run's outcome gives it).
+    pub fn assess_profile(
+        &self,
+        profile: &MeasuredProfile,
+    ) -> Result<crate::assess::Assessment, ScenarioError> {
+        if !profile_by_site(self, profile) {
+            return self.assess(profile);
+        }
+        let outcomes: Vec<AssessmentOutcome> = weld_positions(self, profile)?
+            .into_iter()
+            .map(|(x, _, _)| site_assessment(self, profile, x))
+            .collect();
+        let critical = outcomes
+            .iter()
+            .filter_map(AssessmentOutcome::assessed)
+            .min_by(|a, b| {
+                a.straightedge_margin_mm
+                    .total_cmp(&b.straightedge_margin_mm)
+            });
+        match (critical, outcomes.first()) {
+            (Some(a), _) => Ok(a.clone()),
+            (None, Some(AssessmentOutcome::NotAssessed { field, reason })) => {
+                Err(ScenarioError::Unassessed {
+                    field: field.clone(),
+                    reason: reason.clone(),
+                })
+            }
+            _ => Err(ScenarioError::Unassessed {
+                field: "assessment.welds_x_mm".into(),
+                reason: "no weld found on the profile: mark the welds to assess".into(),
+            }),
+        }
+    }
 }
 
 /// The welds of the profile of `s` (see the module docs), with the run's
@@ -53,32 +157,7 @@ pub(crate) fn weld_sites(
     bay_m: f64,
     offset_m: f64,
 ) -> Result<Vec<WeldSite>, ScenarioError> {
-    let base_mm = s
-        .assessment
-        .criteria
-        .as_ref()
-        .map_or(crate::assess::STRAIGHTEDGE_BASE_MM, |c| c.bands.base_mm);
-    let welds: Vec<(f64, bool, Option<f64>)> = if s.assessment.welds_x_mm.is_empty() {
-        propose_welds(
-            &placed.profile,
-            s.assessment.propose_welds,
-            base_mm,
-            DEFAULT_MIN_SEPARATION_MM,
-        )
-        .map_err(|source| ScenarioError::Assessment {
-            field: "assessment.propose_welds".into(),
-            source,
-        })?
-        .into_iter()
-        .map(|w| (w.x_mm, false, Some(w.local_dip_mm)))
-        .collect()
-    } else {
-        s.assessment
-            .welds_x_mm
-            .iter()
-            .map(|&x| (x, true, None))
-            .collect()
-    };
+    let welds = weld_positions(s, &placed.profile)?;
     Ok(welds
         .into_iter()
         .map(|(x_mm, marked, local_dip_mm)| {
@@ -88,28 +167,7 @@ pub(crate) fn weld_sites(
                 .filter(|p| p.x_m >= run_x - bay_m && p.x_m <= run_x + 1.5 * bay_m)
                 .max_by(|a, b| a.force_n.total_cmp(&b.force_n));
             let window = site_window(&placed.profile, x_mm);
-            let assessment = match &window {
-                Ok(w) => {
-                    let at = Scenario {
-                        assessment: super::AssessmentInput {
-                            weld_x_mm: Some(x_mm),
-                            ..s.assessment.clone()
-                        },
-                        ..s.without_weld()
-                    };
-                    match at.assess(w) {
-                        Ok(a) => AssessmentOutcome::Assessed(Box::new(a)),
-                        Err(e) => AssessmentOutcome::NotAssessed {
-                            field: e.field(),
-                            reason: e.to_string(),
-                        },
-                    }
-                }
-                Err(e) => AssessmentOutcome::NotAssessed {
-                    field: "assessment.welds_x_mm".into(),
-                    reason: e.to_string(),
-                },
-            };
+            let assessment = site_assessment(s, &placed.profile, x_mm);
             let p2 = window
                 .ok()
                 .map(|w| P2Outcome::from_result(s.without_weld().p2_at(&w)));

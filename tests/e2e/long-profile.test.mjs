@@ -80,11 +80,16 @@ async function waitForRun(n, what) {
 test('a 100 000-point survey opens as a file, runs whole and draws; its events and welds are listed', async () => {
   const file = join(dir, 'survey-100m.csv');
   writeFileSync(file, surveyCsv());
-  await page.fill('#weld_sleeper_at_mm', '300');
   let n = await runs();
+  await page.fill('#weld_sleeper_at_mm', '300');
+  await waitForRun(n, 'sleeper position');
+  // Let that run settle, then time the file from the choice to its first result.
+  await page.waitForTimeout(300);
+  n = await runs();
   const t0 = Date.now();
   await page.setInputFiles('#csv-file', file);
-  await waitForRun(n, 'file load');
+  await page.waitForFunction((k) => Number(document.body.dataset.runs ?? 0) > k &&
+    document.getElementById('table-range').textContent.includes('100,000'), n, { timeout: 60_000 });
   const loadMs = Date.now() - t0;
   const p = await page.evaluate(() => window.wheelrail.profile);
   assert.equal(p.x_mm.length, POINTS);
