@@ -168,36 +168,47 @@ pub struct GradientIndex {
     pub x_mm: f64,
 }
 
-/// Computes the [`GradientIndex`] of `profile`. Needs at least 25 mm of
-/// profile (6 resampled points).
-pub fn gradient_index(profile: &MeasuredProfile) -> Result<GradientIndex, AssessError> {
+/// `profile` resampled every [`GRADIENT_STEP_MM`] from its first sample
+/// (linear in between; an end lying on the grid up to rounding is kept);
+/// `what` names the computation in the size error.
+pub(crate) fn resampled_5mm(
+    profile: &MeasuredProfile,
+    what: &'static str,
+) -> Result<Vec<f64>, AssessError> {
     let h = GRADIENT_STEP_MM;
-    let m = GRADIENT_AVERAGE_SAMPLES;
     let x = profile.x_mm();
     let (first, last) = (x[0], x[x.len() - 1]);
-    let needed_mm = m as f64 * h;
-    let length_mm = profile.length_mm();
-    // Count of resampled points, with a small slack so that an end lying on
-    // the grid up to rounding is kept.
-    let count_f = ((length_mm + 1e-9 * h) / h).floor() + 1.0;
+    let count_f = ((profile.length_mm() + 1e-9 * h) / h).floor() + 1.0;
     let max = crate::irregularity::MAX_GRID_POINTS as f64;
     if count_f > max {
         return Err(AssessError::TooLarge {
-            what: "the gradient index",
+            what,
             needed: count_f,
             unit: "5 mm samples",
             max,
         });
     }
-    let count = count_f as usize;
-    if count < m + 1 {
+    Ok((0..count_f as usize)
+        .map(|k| profile.r_at_mm((first + k as f64 * h).min(last)))
+        .collect())
+}
+
+/// Computes the [`GradientIndex`] of `profile`. Needs at least 25 mm of
+/// profile (6 resampled points).
+pub fn gradient_index(profile: &MeasuredProfile) -> Result<GradientIndex, AssessError> {
+    let h = GRADIENT_STEP_MM;
+    let m = GRADIENT_AVERAGE_SAMPLES;
+    let first = profile.x_mm()[0];
+
+    let needed_mm = m as f64 * h;
+    let length_mm = profile.length_mm();
+    let resampled = resampled_5mm(profile, "the gradient index")?;
+    if resampled.len() < m + 1 {
         return Err(AssessError::ProfileTooShortForGradient {
             length_mm,
             needed_mm,
         });
     }
-    let u = |k: usize| (first + k as f64 * h).min(last);
-    let resampled: Vec<f64> = (0..count).map(|k| profile.r_at_mm(u(k))).collect();
     let averaged: Vec<f64> = resampled
         .windows(m)
         .map(|w| w.iter().sum::<f64>() / m as f64)

@@ -18,8 +18,8 @@ use super::AssessError;
 use crate::irregularity::MeasuredProfile;
 use serde::{Deserialize, Serialize};
 
-/// Resampling step of the weld search, mm.
-pub const SITE_STEP_MM: f64 = 5.0;
+/// Resampling step of the weld search, mm (the gradient index's).
+pub const SITE_STEP_MM: f64 = super::GRADIENT_STEP_MM;
 
 /// Smoothing of the weld search, mm (the paper's contact filter).
 pub const SITE_SMOOTHING_MM: f64 = 25.0;
@@ -66,22 +66,9 @@ pub fn propose_welds(
         }
     }
     let h = SITE_STEP_MM;
-    let x = profile.x_mm();
-    let first = x[0];
-    let n_f = (profile.length_mm() / h).floor() + 1.0;
-    let max = crate::irregularity::MAX_GRID_POINTS as f64;
-    if n_f > max {
-        return Err(AssessError::TooLarge {
-            what: "the weld search",
-            needed: n_f,
-            unit: "5 mm samples",
-            max,
-        });
-    }
-    let n = n_f as usize;
-    let r: Vec<f64> = (0..n)
-        .map(|k| profile.r_at_mm(first + k as f64 * h))
-        .collect();
+    let first = profile.x_mm()[0];
+    let r = super::geometry::resampled_5mm(profile, "the weld search")?;
+    let n = r.len();
     let smooth = moving_mean(&r, (SITE_SMOOTHING_MM / h / 2.0).round() as usize);
     let level = moving_mean(&smooth, (base_mm / h / 2.0).round() as usize);
     let d: Vec<f64> = smooth.iter().zip(&level).map(|(a, b)| a - b).collect();

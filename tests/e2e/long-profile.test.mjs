@@ -161,3 +161,78 @@ test('a file the page cannot read changes nothing and names the line and column'
   assert.deepEqual(after.r_mm.slice(0, 1000), before.r_mm.slice(0, 1000));
   assert.deepEqual(problems, []);
 });
+
+test('a European export picks its columns, unit and sign from the header; a headerless table asks for its columns', async () => {
+  // Index; position in m; height in mm (up positive), semicolons and decimal commas.
+  const lines = ['Index;Position [m];Höhe [mm]'];
+  for (let k = 0; k <= 100; k++) {
+    const x = k * 0.01; // 0 … 1 m
+    const h = x >= 0.4 && x <= 0.6 ? -0.1 * (1 - Math.cos(2 * Math.PI * (x - 0.4) / 0.2)) : 0;
+    lines.push(`${k};${x.toFixed(2).replace('.', ',')};${h.toFixed(5).replace('.', ',')}`);
+  }
+  await page.fill('#csv-text', lines.join('\n'));
+  let n = await runs();
+  await page.click('#csv-load');
+  await waitForRun(n, 'European CSV');
+  const p = await page.evaluate(() => window.wheelrail.profile);
+  assert.equal(p.x_mm.length, 101);
+  assert.equal(p.x_mm.at(-1), 1000, 'x read in metres');
+  assert.ok(Math.abs(Math.max(...p.r_mm) - 0.2) < 1e-9, 'a height read up positive: the dip is positive');
+  assert.equal(await page.isVisible('#csv-picker'), true);
+  assert.equal(await page.locator('#csv-preview tbody tr').count(), 5);
+  const source = await page.textContent('#csv-source');
+  assert.match(source, /pasted profile: 101 points/);
+  assert.match(source, /height up/i, source);
+  // Three columns and no header: the picker asks, and nothing is loaded until it is answered.
+  const bare = ['0 0 0', '1 10 0.01', '2 20 0.02', '3 30 0.01', '4 40 0'].join('\n');
+  await page.fill('#csv-text', bare);
+  await page.click('#csv-load');
+  await page.waitForFunction(() => document.getElementById('err-csv').textContent !== '');
+  assert.equal((await page.evaluate(() => window.wheelrail.profile)).x_mm.length, 101, 'the profile stays');
+  n = await runs();
+  await page.selectOption('#csv-x-col', '2');
+  await page.selectOption('#csv-r-col', '3');
+  await waitForRun(n, 'columns chosen');
+  const q = await page.evaluate(() => window.wheelrail.profile);
+  assert.deepEqual(q.x_mm, [0, 10, 20, 30, 40]);
+  assert.deepEqual(q.r_mm, [0, 0.01, 0.02, 0.01, 0]);
+  await page.locator('#csv-drop').screenshot({ path: join(shots, 'column-picker.png') });
+  assert.deepEqual(problems, []);
+});
+
+test('editing: undo inside a cell stays the cell\'s, the page\'s undo takes a table edit as one step; rows count from 1; a bad row is outlined', async () => {
+  // A small profile: the first example.
+  let n = await runs();
+  await page.selectOption('#example', { index: 0 });
+  await waitForRun(n, 'example');
+  const base = await page.evaluate(() => window.wheelrail.profile);
+  const undoBefore = await page.evaluate(() => window.wheelrail.history.undo);
+  const firstRow = page.locator('#profile-table tbody tr').first();
+  assert.equal(await firstRow.locator('td').first().textContent(), '1', 'rows count from 1');
+  const cell = page.locator('#profile-table input[data-i="0"][data-k="r_mm"]');
+  // Typing into a cell, then the cell's own undo: the cell's text comes back, the page's history is untouched.
+  await cell.click();
+  await page.keyboard.press('Control+A');
+  await page.keyboard.type('0.5');
+  assert.equal((await page.evaluate(() => window.wheelrail.profile)).r_mm[0], 0.5);
+  await page.keyboard.press('Control+Z');
+  await page.waitForFunction((r) => window.wheelrail.profile.r_mm[0] === r, base.r_mm[0]);
+  assert.equal(await page.evaluate(() => window.wheelrail.history.undo), undoBefore, 'the cell\'s undo is not the page\'s');
+  // A committed edit is one step of the page's undo.
+  await page.keyboard.press('Control+A');
+  await page.keyboard.type('0.3');
+  await page.keyboard.press('Tab');
+  assert.equal(await page.evaluate(() => window.wheelrail.history.undo), undoBefore + 1);
+  n = await runs();
+  await page.click('#undo');
+  await waitForRun(n, 'page undo');
+  assert.deepEqual(await page.evaluate(() => window.wheelrail.profile), base);
+  assert.equal(await cell.inputValue(), String(+base.r_mm[0].toFixed(6)));
+  // A cell that is not a number is outlined, named from 1, and the profile stays.
+  const x2 = page.locator('#profile-table input[data-i="1"][data-k="x_mm"]');
+  await x2.fill('');
+  assert.match(await page.textContent('#err-weld'), /point 2: enter a number/);
+  assert.equal(await x2.evaluate((e) => e.classList.contains('invalid')), true);
+  assert.deepEqual(await page.evaluate(() => window.wheelrail.profile), base);
+  assert.deepEqual(problems, []);
+});
