@@ -256,3 +256,25 @@ fn bad_layout_inputs_name_the_field() {
     s.run.length_m = Some(-1.0);
     assert_eq!(calc().run(&s).unwrap_err().field(), "run.length_m");
 }
+
+/// The force chart marks the layout's sleepers: in a short survey's own x
+/// with its sleeper at 300 mm, at 0.3 + k·0.6 m; none on a run too long to
+/// read them (the events name the nearest sleeper instead).
+#[test]
+fn the_charts_mark_the_layouts_sleepers() {
+    use wheelrail::scenario::view::OutcomeView;
+    let short = survey(2000.0, 1.0, 36_500.0);
+    let out = run(&scenario(&short, Some(300.0)));
+    let marks = OutcomeView::new(out).force_chart().v_marks;
+    assert!(marks.len() >= 5, "{marks:?}");
+    for x in &marks {
+        let k = (x - 0.3) / BAY_M;
+        assert!(
+            (k - k.round()).abs() < 1e-9,
+            "{x} is not on the grid 0.3 + k·0.6 m"
+        );
+    }
+    let long = survey(100_000.0, 1.0, 0.0);
+    let out = run(&scenario(&long, Some(300.0)));
+    assert!(OutcomeView::new(out).force_chart().v_marks.is_empty());
+}

@@ -221,6 +221,11 @@ impl ProfileView {
     }
 }
 
+/// The most sleepers a force or displacement chart marks (a 36 m run at a
+/// 0.6 m bay); a longer run's charts leave them out, the events name the
+/// nearest sleeper.
+const MAX_SLEEPER_MARKS: f64 = 60.0;
+
 /// The fit view's data: exact and fitted |α| at the sleeper and at midspan
 /// on a log grid, and the set's stored errors there. Computed where the
 /// exact receptance is (the browser's worker), drawn anywhere.
@@ -393,7 +398,19 @@ impl OutcomeView {
             x.first().copied().unwrap_or(0.0),
             x.last().copied().unwrap_or(0.0),
         );
-        plot::sleepers_m(self.outcome.summary.sleeper_spacing_m, lo, hi)
+        // The sleepers of the run's layout (one at `layout.sleeper_x_m`: 0,
+        // or in the profile's x); none marked when too many to read.
+        let (l, s0) = (
+            self.outcome.summary.sleeper_spacing_m,
+            self.outcome.layout.sleeper_x_m,
+        );
+        if (hi - lo) / l > MAX_SLEEPER_MARKS {
+            return Vec::new();
+        }
+        plot::sleepers_m(l, lo - s0, hi - s0)
+            .into_iter()
+            .map(|x| x + s0)
+            .collect()
     }
 
     /// The contact force chart, the largest force marked.
