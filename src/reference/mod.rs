@@ -52,7 +52,10 @@ use crate::simulate::moving::{ContactLoss, Run, SimError, SimResult, SimStatus, 
 use crate::track::banded::Banded;
 use crate::track::banded::BandedLu;
 use crate::track::fe::{FeTrack, Part, shape};
-use crate::track::{GeneralizedMaxwell, RailDamping, SpringDamping, Track, TrackError};
+use crate::track::{
+    GeneralizedMaxwell, RailDamping, SpringDamping, SpringScale, SupportOverrides, SupportScale,
+    Track, TrackError,
+};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -163,17 +166,28 @@ struct CausalPart {
 }
 
 impl CausalPart {
-    /// The coefficient of K_p in the static stiffness: k, or g_∞k.
-    fn static_coef(&self) -> f64 {
-        match &self.damping {
-            PartDamping::Viscous(_) => self.k,
-            PartDamping::Maxwell(m) => self.k * m.relaxed_weight,
+    /// The factors of this part at a support: its pad or ballast factors
+    /// (1 for the rail).
+    fn scale(&self, s: &SupportScale) -> SpringScale {
+        match self.part {
+            Part::Pad => s.pad,
+            Part::Ballast => s.ballast,
+            _ => SpringScale::ONE,
         }
     }
-    /// The dashpot coefficient of K_p's pattern in C.
-    fn viscous_coef(&self) -> f64 {
+    /// The coefficient of K_p in the static stiffness at a support of
+    /// factors `s`: k s_k, or g_∞k s_k.
+    fn static_coef(&self, s: &SupportScale) -> f64 {
+        let sc = self.scale(s);
         match &self.damping {
-            PartDamping::Viscous(c) => *c,
+            PartDamping::Viscous(_) => self.k * sc.stiffness,
+            PartDamping::Maxwell(m) => self.k * m.relaxed_weight * sc.stiffness,
+        }
+    }
+    /// The dashpot coefficient of K_p's pattern in C: c s_c.
+    fn viscous_coef(&self, s: &SupportScale) -> f64 {
+        match &self.damping {
+            PartDamping::Viscous(c) => *c * self.scale(s).damping,
             PartDamping::Maxwell(_) => 0.0,
         }
     }
@@ -217,11 +231,11 @@ fn causal_parts(track: &Track) -> Result<[CausalPart; 3], ReferenceError> {
 
 /// The static stiffness K of the FE track (Maxwell parts relaxed).
 fn static_stiffness(fe: &FeTrack, parts: &[CausalPart; 3]) -> Banded<f64> {
-    fe.assemble(|p| {
+    fe.assemble(|p, s| {
         parts
             .iter()
             .find(|c| c.part == p)
-            .map_or(0.0, CausalPart::static_coef)
+            .map_or(0.0, |c| c.static_coef(s))
     })
 }
 
@@ -243,7 +257,15 @@ impl Relaxation {
             .iter()
             .filter_map(|c| match &c.damping {
                 PartDamping::Maxwell(m) if !m.branches.is_empty() => Some(RelaxingPart {
-                    k: fe.assemble(|p| if p == c.part { c.k } else { 0.0 }),
+                    // The branches of a support scale with its damping
+                    // factor s_c (k g_j s_c, [`SpringScale`]).
+                    k: fe.assemble(|p, s| {
+                        if p == c.part {
+                            c.k * c.scale(s).damping
+                        } else {
+                            0.0
+                        }
+                    }),
                     branches: m.recursion(dt),
                     z: vec![vec![0.0; fe.n_dof]; m.branches.len()],
                 }),
@@ -298,21 +320,27 @@ impl Newmark {
         let coef = |p: Part, f: &dyn Fn(&CausalPart) -> f64| {
             parts.iter().find(|c| c.part == p).map_or(0.0, f)
         };
-        let c = fe.assemble(|p| coef(p, &CausalPart::viscous_coef));
-        let m = fe.assemble(|p| match p {
-            Part::RailMass | Part::SleeperMass => 1.0,
+        let c = fe.assemble(|p, s| coef(p, &|c| c.viscous_coef(s)));
+        let m = fe.assemble(|p, s| match p {
+            Part::RailMass => 1.0,
+            Part::SleeperMass => s.sleeper_mass,
             _ => 0.0,
         });
-        let dynamic = |c: &CausalPart| match &c.damping {
-            PartDamping::Viscous(v) => c.k + a1 * v,
-            PartDamping::Maxwell(m) => {
-                c.k * (m.relaxed_weight + m.recursion(dt).iter().map(|b| b.0).sum::<f64>())
+        let dynamic = |c: &CausalPart, s: &SupportScale| {
+            let sc = c.scale(s);
+            match &c.damping {
+                PartDamping::Viscous(v) => c.k * sc.stiffness + a1 * v * sc.damping,
+                PartDamping::Maxwell(m) => {
+                    let branches = m.recursion(dt).iter().map(|b| b.0).sum::<f64>();
+                    c.k * (m.relaxed_weight * sc.stiffness + branches * sc.damping)
+                }
             }
         };
         let keff = fe
-            .assemble(|p| match p {
-                Part::RailMass | Part::SleeperMass => a0,
-                _ => coef(p, &dynamic),
+            .assemble(|p, s| match p {
+                Part::RailMass => a0,
+                Part::SleeperMass => a0 * s.sleeper_mass,
+                _ => coef(p, &|c| dynamic(c, s)),
             })
             .lu()
             .ok_or(ReferenceError::Singular)?;
@@ -423,6 +451,20 @@ pub fn simulate_reference_with_progress(
     options: &ReferenceOptions,
     progress: &mut dyn FnMut(f64),
 ) -> Result<SimResult, ReferenceError> {
+    simulate_reference_local(track, &SupportOverrides::none(), run, options, progress)
+}
+
+/// [`simulate_reference_with_progress`] on a track with local supports:
+/// the sleeper at kL (x = 0 at sleeper 0, as the run's `x_start_m`) takes
+/// `supports.at(k)` (pad, ballast and sleeper-mass factors, [`SupportScale`]).
+/// With no overrides it is the periodic run, bit for bit.
+pub fn simulate_reference_local(
+    track: &Track,
+    supports: &SupportOverrides,
+    run: &Run,
+    options: &ReferenceOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<SimResult, ReferenceError> {
     track.validate()?;
     let parts = causal_parts(track)?; // refuse hysteretic tracks before meshing
     run.validate_output(&options.output)?;
@@ -439,7 +481,7 @@ pub fn simulate_reference_with_progress(
     let margin = options.margin_bays as i64;
     let first = (x_start / l).floor() as i64 - margin;
     let last = (x_end / l).ceil() as i64 + margin;
-    let fe = FeTrack::spanning(track, first, last, options.elements_per_bay)?;
+    let fe = FeTrack::spanning_with(track, supports, first, last, options.elements_per_bay)?;
     let mesh_x0 = fe.node_x[0];
     let h_uniform = l / options.elements_per_bay as f64;
     let (ei, kga) = track.nominal_beam_stiffness();
@@ -767,7 +809,7 @@ mod tests {
         let h = l / 6.0;
         let x = 2.0 * h + 0.37 * h;
         let cp = Contact4::at(&coarse, h, coarse.node_x[0], x, ei, kga);
-        let k = coarse.assemble(|p| match p {
+        let k = coarse.assemble(|p, _| match p {
             Part::RailStiffness => 1.0,
             Part::Pad => t.pad.stiffness_n_per_m,
             Part::Ballast => t.ballast.stiffness_n_per_m,

@@ -24,7 +24,10 @@
 
 use super::banded::{Banded, BandedLu, Scalar};
 use super::receptance::{Receptance, ReceptanceProblem};
-use super::{Track, TrackError, spring_complex, validate_frequencies, validate_positions};
+use super::{
+    SupportOverrides, SupportScale, Track, TrackError, spring_complex_scaled, validate_frequencies,
+    validate_positions,
+};
 use crate::C64;
 use std::f64::consts::PI;
 
@@ -95,6 +98,10 @@ pub struct FeTrack {
     pub w_dof: Vec<usize>,
     /// (node index, sleeper DOF) of each support.
     pub sleepers: Vec<(usize, usize)>,
+    /// The factors of each support (aligned with `sleepers`):
+    /// [`SupportScale::NOMINAL`] except where a [`SupportOverrides`] says
+    /// otherwise.
+    pub support_scales: Vec<SupportScale>,
     /// The elements, left to right.
     pub elements: Vec<Element>,
     /// Number of DOFs.
@@ -175,7 +182,27 @@ impl FeTrack {
         options: FeOptions,
         extra_nodes_m: &[f64],
     ) -> Result<FeTrack, TrackError> {
+        let l = track.sleeper_spacing_m;
+        let reduced: Vec<f64> = extra_nodes_m.iter().map(|x| x.rem_euclid(l)).collect();
+        FeTrack::around(track, &SupportOverrides::none(), options, &reduced)
+    }
+
+    /// Meshes the track around the positions `nodes_m` (on the track,
+    /// sleepers at kL, at least one; with none, bay 0): from
+    /// (k_min − bays)·L to (k_max + bays)·L, k_min and k_max the bays
+    /// holding the first and last position, `elements_per_bay` equal
+    /// elements per bay, and in bays k_min … k_max extra nodes at every
+    /// position's offset in its bay. The sleeper at kL takes
+    /// `supports.at(k)`. With positions in [0, L) and no overrides it is the
+    /// mesh of [`FeTrack::new`].
+    pub fn around(
+        track: &Track,
+        supports: &SupportOverrides,
+        options: FeOptions,
+        nodes_m: &[f64],
+    ) -> Result<FeTrack, TrackError> {
         track.validate()?;
+        validate_positions(if nodes_m.is_empty() { &[0.0] } else { nodes_m })?;
         if options.bays_each_side < 2 {
             return Err(TrackError::OutOfRange {
                 field: "fe.bays_each_side".into(),
@@ -193,8 +220,11 @@ impl FeTrack {
         let l = track.sleeper_spacing_m;
         let nb = options.bays_each_side as i64;
         let ne = options.elements_per_bay;
+        let bay_of = |x: f64| (x / l).floor() as i64;
+        let k_min = nodes_m.iter().map(|&x| bay_of(x)).min().unwrap_or(0);
+        let k_max = nodes_m.iter().map(|&x| bay_of(x)).max().unwrap_or(0);
         let mut central: Vec<f64> = (0..ne).map(|i| l * i as f64 / ne as f64).collect();
-        for &x in extra_nodes_m {
+        for &x in nodes_m {
             central.push(x.rem_euclid(l));
         }
         central.sort_by(f64::total_cmp);
@@ -209,7 +239,13 @@ impl FeTrack {
                 merged.push(x);
             }
         }
-        Ok(FeTrack::build(track, -nb, nb, ne, &merged))
+        Ok(FeTrack::build(
+            track,
+            supports,
+            (k_min - nb, k_max + nb),
+            ne,
+            (k_min, k_max, &merged),
+        ))
     }
 
     /// Meshes the rail from `first_bay`·L to `last_bay`·L (a track for a
@@ -217,6 +253,24 @@ impl FeTrack {
     /// sleepers at every kL.
     pub fn spanning(
         track: &Track,
+        first_bay: i64,
+        last_bay: i64,
+        elements_per_bay: usize,
+    ) -> Result<FeTrack, TrackError> {
+        FeTrack::spanning_with(
+            track,
+            &SupportOverrides::none(),
+            first_bay,
+            last_bay,
+            elements_per_bay,
+        )
+    }
+
+    /// [`FeTrack::spanning`] with local supports: the sleeper at kL takes
+    /// `supports.at(k)` (overrides outside the span have no effect).
+    pub fn spanning_with(
+        track: &Track,
+        supports: &SupportOverrides,
         first_bay: i64,
         last_bay: i64,
         elements_per_bay: usize,
@@ -235,35 +289,44 @@ impl FeTrack {
             .collect();
         Ok(FeTrack::build(
             track,
-            first_bay,
-            last_bay,
+            supports,
+            (first_bay, last_bay),
             elements_per_bay,
-            &uniform,
+            (0, 0, &uniform),
         ))
     }
 
-    /// The mesh of bays first..last, bay 0 with the node offsets `central`
-    /// (sorted, in [0, L), starting at 0), the others uniform.
-    fn build(track: &Track, first: i64, last: i64, ne: usize, central: &[f64]) -> FeTrack {
+    /// The mesh of bays first..last, bays lo..=hi of `refined = (lo, hi,
+    /// offsets)` with the node offsets (sorted, in [0, L), starting at 0),
+    /// the others uniform; the sleeper at kL with the support
+    /// `supports.at(k)`.
+    fn build(
+        track: &Track,
+        supports: &SupportOverrides,
+        (first, last): (i64, i64),
+        ne: usize,
+        (lo, hi, central): (i64, i64, &[f64]),
+    ) -> FeTrack {
         let l = track.sleeper_spacing_m;
         let mut node_x = Vec::new();
-        let mut is_sleeper = Vec::new();
+        // The sleeper index k of each node that carries a sleeper.
+        let mut sleeper_of: Vec<Option<i64>> = Vec::new();
         for bay in first..last {
             let x0 = bay as f64 * l;
-            if bay == 0 {
+            if (lo..=hi).contains(&bay) {
                 for (i, &x) in central.iter().enumerate() {
                     node_x.push(x0 + x);
-                    is_sleeper.push(i == 0);
+                    sleeper_of.push((i == 0).then_some(bay));
                 }
             } else {
                 for i in 0..ne {
                     node_x.push(x0 + l * i as f64 / ne as f64);
-                    is_sleeper.push(i == 0);
+                    sleeper_of.push((i == 0).then_some(bay));
                 }
             }
         }
         node_x.push(last as f64 * l);
-        is_sleeper.push(true);
+        sleeper_of.push(Some(last));
 
         // The undamped stiffnesses: the damping factor scales K_e later
         // (D(ω) below, the reference's K, C and branch histories).
@@ -271,12 +334,14 @@ impl FeTrack {
         let (ei, kga) = track.nominal_beam_stiffness();
         let mut w_dof = Vec::with_capacity(node_x.len());
         let mut sleepers = Vec::new();
+        let mut support_scales = Vec::new();
         let mut dof = 0usize;
-        for (i, &s) in is_sleeper.iter().enumerate() {
+        for (i, s) in sleeper_of.iter().enumerate() {
             w_dof.push(dof);
             dof += 2;
-            if s {
+            if let Some(k) = s {
                 sleepers.push((i, dof));
+                support_scales.push(*supports.at(*k));
                 dof += 1;
             }
         }
@@ -302,6 +367,7 @@ impl FeTrack {
             node_x,
             w_dof,
             sleepers,
+            support_scales,
             elements,
             n_dof: dof,
             bandwidth,
@@ -315,59 +381,64 @@ impl FeTrack {
         (i < self.node_x.len() && (self.node_x[i] - x).abs() <= tol).then_some(i)
     }
 
-    /// Visits every matrix entry with the part it belongs to:
-    /// `visit(i, j, part, value)`.
-    pub fn for_each_entry(&self, mut visit: impl FnMut(usize, usize, Part, f64)) {
+    /// Visits every matrix entry with the part it belongs to and the factors
+    /// of its support ([`SupportScale::NOMINAL`] for the rail's parts):
+    /// `visit(i, j, part, scale, value)`. The sleeper mass entry is the
+    /// nominal m_s; its factor is `scale.sleeper_mass`.
+    pub fn for_each_entry(&self, mut visit: impl FnMut(usize, usize, Part, &SupportScale, f64)) {
         for e in &self.elements {
             let d0 = self.w_dof[e.node];
             let d1 = self.w_dof[e.node + 1];
             let dofs = [d0, d0 + 1, d1, d1 + 1];
             for a in 0..4 {
                 for b in 0..4 {
-                    visit(dofs[a], dofs[b], Part::RailStiffness, e.k[a][b]);
-                    visit(dofs[a], dofs[b], Part::RailMass, e.m[a][b]);
+                    let nominal = &SupportScale::NOMINAL;
+                    visit(dofs[a], dofs[b], Part::RailStiffness, nominal, e.k[a][b]);
+                    visit(dofs[a], dofs[b], Part::RailMass, nominal, e.m[a][b]);
                 }
             }
         }
         let t = &self.track;
-        for &(node, sd) in &self.sleepers {
+        for (&(node, sd), scale) in self.sleepers.iter().zip(&self.support_scales) {
             let rw = self.w_dof[node];
-            visit(rw, rw, Part::Pad, 1.0);
-            visit(sd, sd, Part::Pad, 1.0);
-            visit(rw, sd, Part::Pad, -1.0);
-            visit(sd, rw, Part::Pad, -1.0);
-            visit(sd, sd, Part::Ballast, 1.0);
-            visit(sd, sd, Part::SleeperMass, t.sleeper_mass_kg);
+            visit(rw, rw, Part::Pad, scale, 1.0);
+            visit(sd, sd, Part::Pad, scale, 1.0);
+            visit(rw, sd, Part::Pad, scale, -1.0);
+            visit(sd, rw, Part::Pad, scale, -1.0);
+            visit(sd, sd, Part::Ballast, scale, 1.0);
+            visit(sd, sd, Part::SleeperMass, scale, t.sleeper_mass_kg);
         }
     }
 
-    /// A banded matrix of this mesh's size, assembled with `coef(part)`
-    /// multiplying each part.
-    pub fn assemble<T>(&self, coef: impl Fn(Part) -> T) -> Banded<T>
+    /// A banded matrix of this mesh's size, assembled with
+    /// `coef(part, scale)` multiplying each part (`scale` the factors of the
+    /// entry's support, [`FeTrack::for_each_entry`]).
+    pub fn assemble<T>(&self, coef: impl Fn(Part, &SupportScale) -> T) -> Banded<T>
     where
         T: Scalar + From<f64>,
     {
         let mut a = Banded::zeros(self.n_dof, self.bandwidth, self.bandwidth);
-        self.for_each_entry(|i, j, p, v| {
+        self.for_each_entry(|i, j, p, s, v| {
             if v != 0.0 {
-                a.add(i, j, coef(p) * T::from(v));
+                a.add(i, j, coef(p, s) * T::from(v));
             }
         });
         a
     }
 
-    /// Dynamic stiffness D(ω) = K*(ω) − ω² M (e^{iωt}).
+    /// Dynamic stiffness D(ω) = K*(ω) − ω² M (e^{iωt}), each support with
+    /// its own pad k_p* and ballast k_b* ([`spring_complex_scaled`]) and
+    /// sleeper mass.
     pub fn dynamic_stiffness(&self, omega: f64) -> Banded<C64> {
         let t = &self.track;
         let rail = t.rail_damping_factor(omega);
-        let kp = spring_complex(&t.pad, omega);
-        let kb = spring_complex(&t.ballast, omega);
         let w2 = C64::new(omega * omega, 0.0);
-        self.assemble(|p| match p {
+        self.assemble(|p, s| match p {
             Part::RailStiffness => rail,
-            Part::RailMass | Part::SleeperMass => -w2,
-            Part::Pad => kp,
-            Part::Ballast => kb,
+            Part::RailMass => -w2,
+            Part::SleeperMass => -w2 * s.sleeper_mass,
+            Part::Pad => spring_complex_scaled(&t.pad, s.pad, omega),
+            Part::Ballast => spring_complex_scaled(&t.ballast, s.ballast, omega),
         })
     }
 
@@ -388,14 +459,39 @@ pub fn fe_receptance(
     problem: &ReceptanceProblem,
     options: FeOptions,
 ) -> Result<Receptance, TrackError> {
+    problem.track.validate()?;
+    validate_positions(&problem.positions_m)?;
+    let l = problem.track.sleeper_spacing_m;
+    let reduced = ReceptanceProblem {
+        positions_m: problem
+            .positions_m
+            .iter()
+            .map(|x| x.rem_euclid(l))
+            .collect(),
+        ..problem.clone()
+    };
+    let mut r = fe_local_receptance(&reduced, &SupportOverrides::none(), options)?;
+    r.positions_m.clone_from(&problem.positions_m);
+    Ok(r)
+}
+
+/// Point receptances α(x, f) (m/N) of the FE track with local supports:
+/// `problem.positions_m` are positions on the track (sleepers at kL, not
+/// reduced into a bay), the sleeper at kL has the support `supports.at(k)`,
+/// and the rail spans `options.bays_each_side` bays beyond the outermost
+/// positions ([`FeTrack::around`]). D(ω) u = e_x, α = u_x.
+pub fn fe_local_receptance(
+    problem: &ReceptanceProblem,
+    supports: &SupportOverrides,
+    options: FeOptions,
+) -> Result<Receptance, TrackError> {
     validate_positions(&problem.positions_m)?;
     validate_frequencies(&problem.freq_hz)?;
-    let fe = FeTrack::new(&problem.track, options, &problem.positions_m)?;
-    let l = problem.track.sleeper_spacing_m;
+    let fe = FeTrack::around(&problem.track, supports, options, &problem.positions_m)?;
     let mut dofs = Vec::with_capacity(problem.positions_m.len());
     for &x in &problem.positions_m {
         let node = fe
-            .node_at(x.rem_euclid(l))
+            .node_at(x)
             .ok_or(TrackError::Unsupported(format!("no FE node at x = {x} m")))?;
         dofs.push(fe.w_dof[node]);
     }

@@ -8,6 +8,7 @@
 pub mod banded;
 pub mod beam;
 pub mod custom;
+pub mod deviations;
 pub mod fe;
 pub mod receptance;
 pub mod viscoelastic;
@@ -335,19 +336,117 @@ impl Track {
     ///
     /// K_s(ω) = k_p* (k_b* − m_s ω²) / (k_p* + k_b* − m_s ω²).
     pub fn support_stiffness(&self, omega: f64) -> C64 {
-        let kp = spring_complex(&self.pad, omega);
-        let kb = spring_complex(&self.ballast, omega);
-        let lower = kb - self.sleeper_mass_kg * omega * omega;
+        self.local_support_stiffness(&SupportScale::NOMINAL, omega)
+    }
+
+    /// [`Track::support_stiffness`] of one support whose pad, ballast and
+    /// sleeper mass are scaled by `scale` ([`spring_complex_scaled`]): the
+    /// pad k_p* in series with (k_b* − s_m m_s ω²). With
+    /// [`SupportScale::NOMINAL`] it is the nominal support, bit for bit.
+    pub fn local_support_stiffness(&self, scale: &SupportScale, omega: f64) -> C64 {
+        let kp = spring_complex_scaled(&self.pad, scale.pad, omega);
+        let kb = spring_complex_scaled(&self.ballast, scale.ballast, omega);
+        let lower = kb - self.sleeper_mass_kg * scale.sleeper_mass * omega * omega;
         kp * lower / (kp + lower)
+    }
+}
+
+/// Factors on one spring (pad or ballast) of one support (-): `stiffness`
+/// scales its elastic part, `damping` its dissipative part
+/// ([`spring_complex_scaled`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpringScale {
+    /// Factor on the elastic part: k for a loss-factor or viscous spring,
+    /// the relaxed g_∞k of a generalized Maxwell one (-), > 0.
+    pub stiffness: f64,
+    /// Factor on the dissipative part: kη, the dashpot c, or the Maxwell
+    /// branches k g_j (-), ≥ 0.
+    pub damping: f64,
+}
+
+impl SpringScale {
+    /// No change: both factors 1.
+    pub const ONE: SpringScale = SpringScale {
+        stiffness: 1.0,
+        damping: 1.0,
+    };
+}
+
+/// How one support (pad, half-sleeper mass, ballast) differs from the
+/// track's nominal one, as factors (-). The sleeper mass becomes
+/// `sleeper_mass`·m_s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SupportScale {
+    /// Factors on the rail pad.
+    pub pad: SpringScale,
+    /// Factors on the ballast.
+    pub ballast: SpringScale,
+    /// Factor on the half-sleeper mass (-), > 0.
+    pub sleeper_mass: f64,
+}
+
+impl SupportScale {
+    /// The nominal support: every factor 1.
+    pub const NOMINAL: SupportScale = SupportScale {
+        pad: SpringScale::ONE,
+        ballast: SpringScale::ONE,
+        sleeper_mass: 1.0,
+    };
+}
+
+/// Supports of a track that differ from the nominal one, by sleeper index k
+/// (the sleeper at x = kL). Every sleeper not listed is nominal. Built from a
+/// deviations file by [`deviations::Deviations::supports_at`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SupportOverrides {
+    by_sleeper: std::collections::BTreeMap<i64, SupportScale>,
+}
+
+impl SupportOverrides {
+    /// No deviation: the periodic track.
+    pub fn none() -> SupportOverrides {
+        SupportOverrides::default()
+    }
+
+    /// Sets the support of sleeper `k` (replacing any earlier one).
+    pub fn insert(&mut self, k: i64, scale: SupportScale) {
+        self.by_sleeper.insert(k, scale);
+    }
+
+    /// The support of sleeper `k`: its override, or [`SupportScale::NOMINAL`].
+    pub fn at(&self, k: i64) -> &SupportScale {
+        self.by_sleeper.get(&k).unwrap_or(&SupportScale::NOMINAL)
+    }
+
+    /// True when no sleeper is overridden.
+    pub fn is_empty(&self) -> bool {
+        self.by_sleeper.is_empty()
+    }
+
+    /// The overridden sleepers (k, scale), in increasing k.
+    pub fn iter(&self) -> impl Iterator<Item = (i64, &SupportScale)> {
+        self.by_sleeper.iter().map(|(k, s)| (*k, s))
     }
 }
 
 /// Complex stiffness of a spring at ω: k(1 + iη), k + iωc or k·m(ω) (N/m).
 pub fn spring_complex(s: &Spring, omega: f64) -> C64 {
+    spring_complex_scaled(s, SpringScale::ONE, omega)
+}
+
+/// Complex stiffness of a spring with its elastic part scaled by
+/// s_k = `scale.stiffness` and its dissipative part by s_c = `scale.damping`
+/// (N/m): k s_k + i k η s_c, k s_k + iω c s_c, or
+/// k (g_∞ s_k + s_c Σ_j g_j iωτ_j/(1 + iωτ_j)). With [`SpringScale::ONE`] it
+/// is [`spring_complex`], bit for bit.
+pub fn spring_complex_scaled(s: &Spring, scale: SpringScale, omega: f64) -> C64 {
+    let k = s.stiffness_n_per_m;
     match &s.damping {
-        SpringDamping::LossFactor(eta) => C64::new(s.stiffness_n_per_m, s.stiffness_n_per_m * eta),
-        SpringDamping::ViscousNSPerM(c) => C64::new(s.stiffness_n_per_m, omega * c),
-        SpringDamping::GeneralizedMaxwell(m) => s.stiffness_n_per_m * m.factor(omega),
+        SpringDamping::LossFactor(eta) => C64::new(k * scale.stiffness, k * eta * scale.damping),
+        SpringDamping::ViscousNSPerM(c) => C64::new(k * scale.stiffness, omega * c * scale.damping),
+        SpringDamping::GeneralizedMaxwell(m) => {
+            k * m.factor_scaled(omega, scale.stiffness, scale.damping)
+        }
     }
 }
 

@@ -25,7 +25,7 @@
 //! is the convergence statement for N.
 
 use super::beam::{BeamGreen, static_green};
-use super::{Track, TrackError, validate_frequencies, validate_positions};
+use super::{SupportOverrides, Track, TrackError, validate_frequencies, validate_positions};
 use crate::C64;
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
@@ -258,15 +258,20 @@ pub fn truncated(
                 model: "analytic",
             })?;
         let ks = track.support_stiffness(omega);
+        let uniform = |n: usize| vec![ks; 2 * n + 1];
         let (values, n) = match truncation {
-            SupportTruncation::Fixed(n) => (solve_supports(&green, ks, l, &local, n, f)?.0, n),
+            SupportTruncation::Fixed(n) => (
+                solve_supports(&green, &uniform(n), -(n as i64), l, &local, f)?.0,
+                n,
+            ),
             SupportTruncation::Auto {
                 rel_tol,
                 max_each_side,
             } => {
                 let mut n = n_guess.clamp(4, max_each_side.max(4));
                 loop {
-                    let (vals, tail, decay) = solve_supports(&green, ks, l, &local, n, f)?;
+                    let (vals, tail, decay) =
+                        solve_supports(&green, &uniform(n), -(n as i64), l, &local, f)?;
                     if tail <= rel_tol || n >= max_each_side {
                         break (vals, n);
                     }
@@ -302,28 +307,106 @@ pub fn truncated(
     })
 }
 
-/// Solves the support system for N supports on each side. Returns the
-/// receptances at the local positions, the tail ratio max|w_{±N}| / max|w|,
-/// and the decay rate per bay estimated over the outer half.
+/// The truncated superposition on a track with local supports: the free
+/// infinite rail on the sleepers k = k_lo … k_hi (at kL, k_lo = k_min − N,
+/// k_hi = k_max + N, k_min and k_max the sleepers nearest the outermost
+/// positions), the sleeper k with the dynamic stiffness
+/// [`Track::local_support_stiffness`] of `supports.at(k)`. Positions are on
+/// the track (sleepers at kL), not reduced into a bay. N is fixed, or, with
+/// [`SupportTruncation::Auto`], doubled from 12 until the outermost support
+/// displacements are below `rel_tol` of the largest. With no overrides and
+/// one position it is [`truncated`] to round-off.
+pub fn truncated_local(
+    problem: &ReceptanceProblem,
+    supports: &SupportOverrides,
+    truncation: SupportTruncation,
+) -> Result<Receptance, TrackError> {
+    problem.track.validate()?;
+    validate_positions(&problem.positions_m)?;
+    validate_frequencies(&problem.freq_hz)?;
+    let track = &problem.track;
+    let l = track.sleeper_spacing_m;
+    let nearest = |x: &f64| (x / l).round() as i64;
+    let k_min = problem.positions_m.iter().map(nearest).min().unwrap_or(0);
+    let k_max = problem.positions_m.iter().map(nearest).max().unwrap_or(0);
+    let mut alpha = vec![Vec::with_capacity(problem.freq_hz.len()); problem.positions_m.len()];
+    let mut n_used = Vec::with_capacity(problem.freq_hz.len());
+    for &f in &problem.freq_hz {
+        let omega = 2.0 * PI * f;
+        let green = BeamGreen::new(&track.beam(omega), omega, C64::new(0.0, 0.0)).ok_or(
+            TrackError::Singular {
+                freq_hz: f,
+                model: "analytic",
+            },
+        )?;
+        let solve = |n: usize| {
+            let k_first = k_min - n as i64;
+            let ks: Vec<C64> = (k_first..=k_max + n as i64)
+                .map(|k| track.local_support_stiffness(supports.at(k), omega))
+                .collect();
+            solve_supports(&green, &ks, k_first, l, &problem.positions_m, f)
+        };
+        let (values, n) = match truncation {
+            SupportTruncation::Fixed(n) => (solve(n)?.0, n),
+            SupportTruncation::Auto {
+                rel_tol,
+                max_each_side,
+            } => {
+                let mut n = 12usize.min(max_each_side.max(4));
+                loop {
+                    let (vals, tail, _) = solve(n)?;
+                    if tail <= rel_tol || n >= max_each_side {
+                        break (vals, n);
+                    }
+                    n = (2 * n).min(max_each_side);
+                }
+            }
+        };
+        for (i, v) in values.into_iter().enumerate() {
+            if !v.is_finite() {
+                return Err(TrackError::NonFinite {
+                    x_m: problem.positions_m[i],
+                    freq_hz: f,
+                    model: "analytic",
+                });
+            }
+            alpha[i].push(v);
+        }
+        n_used.push(Some(n));
+    }
+    Ok(Receptance {
+        positions_m: problem.positions_m.clone(),
+        freq_hz: problem.freq_hz.clone(),
+        alpha,
+        supports_each_side: n_used,
+    })
+}
+
+/// Solves the support system for the supports i = 0 … m−1 at
+/// x_i = (k_first + i)L with dynamic stiffnesses `ks[i]` (N/m):
+/// w_i + Σ_j G(x_i − x_j) K_j w_j = G(x_i − x₀), α(x₀) = G(0) − Σ_j K_j G(x₀ − x_j) w_j.
+/// Returns the receptances at the positions `local` (m, same origin as
+/// x_i), the tail ratio max|w_first|, |w_last| / max|w|, and the decay rate
+/// per bay estimated over the outer half.
 fn solve_supports(
     green: &BeamGreen,
-    ks: C64,
+    ks: &[C64],
+    k_first: i64,
     l: f64,
     local: &[f64],
-    n: usize,
     freq_hz: f64,
 ) -> Result<(Vec<C64>, f64, f64), TrackError> {
-    let m = 2 * n + 1;
-    // G at distances d·L, d = 0 … 2N (Toeplitz structure).
+    let m = ks.len();
+    let n = m / 2;
+    let x_of = |i: usize| (k_first + i as i64) as f64 * l;
+    // G at distances d·L, d = 0 … m−1 (Toeplitz structure); the reaction of
+    // support j is K_j w_j, so column j carries K_j.
     let gd: Vec<C64> = (0..m).map(|d| green.eval(d as f64 * l)).collect();
-    let mut a = DMatrix::<C64>::from_fn(m, m, |i, j| ks * gd[i.abs_diff(j)]);
+    let mut a = DMatrix::<C64>::from_fn(m, m, |i, j| ks[j] * gd[i.abs_diff(j)]);
     for i in 0..m {
         a[(i, i)] += C64::new(1.0, 0.0);
     }
-    let rhs = DMatrix::<C64>::from_fn(m, local.len(), |i, p| {
-        let xi = (i as f64 - n as f64) * l;
-        green.eval(xi - local[p])
-    });
+    let rhs = DMatrix::<C64>::from_fn(m, local.len(), |i, p| green.eval(x_of(i) - local[p]));
     let lu = a.lu();
     let w = lu.solve(&rhs).ok_or(TrackError::Singular {
         freq_hz,
@@ -337,10 +420,9 @@ fn solve_supports(
         let col = w.column(p);
         let mut s = C64::new(0.0, 0.0);
         for i in 0..m {
-            let xi = (i as f64 - n as f64) * l;
-            s += green.eval(x0 - xi) * col[i];
+            s += ks[i] * green.eval(x0 - x_of(i)) * col[i];
         }
-        out.push(g0 - ks * s);
+        out.push(g0 - s);
         let wmax = col.iter().map(|v| v.norm()).fold(0.0, f64::max);
         if wmax > 0.0 {
             let edge = col[0].norm().max(col[m - 1].norm());

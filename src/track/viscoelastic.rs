@@ -162,10 +162,18 @@ pub struct MaxwellFit {
 impl GeneralizedMaxwell {
     /// m(ω) (module docs), ω in rad/s.
     pub fn factor(&self, omega: f64) -> C64 {
-        let mut m = C64::new(self.relaxed_weight, 0.0);
+        self.factor_scaled(omega, 1.0, 1.0)
+    }
+
+    /// m(ω) with the relaxed weight scaled by `relaxed_scale` and every
+    /// branch weight by `branch_scale`: g_∞ s_r + s_b Σ_j g_j iωτ_j/(1 + iωτ_j)
+    /// (a local support's deviation, [`super::SpringScale`]). With both 1 it
+    /// is [`GeneralizedMaxwell::factor`], bit for bit.
+    pub fn factor_scaled(&self, omega: f64, relaxed_scale: f64, branch_scale: f64) -> C64 {
+        let mut m = C64::new(self.relaxed_weight * relaxed_scale, 0.0);
         for b in &self.branches {
             let s = C64::new(0.0, omega * b.relaxation_time_s);
-            m += b.weight * s / (1.0 + s);
+            m += b.weight * branch_scale * s / (1.0 + s);
         }
         m
     }

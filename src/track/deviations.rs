@@ -1,0 +1,432 @@
+//! Local track deviations: supports near a weld that differ from the track's
+//! nominal one (a voided sleeper, a worn pad, a stiffer sleeper), declared in
+//! a file in interface units,
+//!
+//! `{"schema_version": 1, "supports": [{"relative_sleeper": 0,
+//!   "ballast_stiffness_factor": 0.1, "ballast_damping_factor": 0.1}]}`.
+//!
+//! Each support names its sleeper relative to a reference sleeper (0 that
+//! sleeper, −1 the one before, +1 the one after) and changes any of the pad
+//! stiffness and damping, the ballast stiffness and damping and the
+//! half-sleeper mass, each either as a factor on the nominal value or as an
+//! absolute value (kN/mm, kN·s/m, kg), never both. `"preset": "voided"` is a
+//! voided (hanging) sleeper: ballast stiffness and damping × 0.1
+//! ([`VOIDED_BALLAST_FACTOR`]). Linear only: a true gap under the sleeper
+//! would need a contact nonlinearity in the support.
+//!
+//! [`Deviations::supports_at`] resolves the file against a track and the
+//! reference sleeper's index k₀ into [`SupportOverrides`] (factors, SI-free),
+//! which the receptance models and the FE reference take.
+
+use super::{SpringDamping, SpringScale, SupportOverrides, SupportScale, Track};
+use crate::input::{Field, InputError};
+use serde::{Deserialize, Serialize};
+use std::ops::RangeInclusive;
+
+/// The schema version of deviations files.
+pub const DEVIATIONS_SCHEMA_VERSION: u32 = 1;
+
+/// The ballast stiffness and damping factor of the "voided" preset (-): a
+/// sleeper hanging over a void keeps a tenth of its ballast support.
+pub const VOIDED_BALLAST_FACTOR: f64 = 0.1;
+
+/// A named support condition.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Preset {
+    /// A voided (hanging) sleeper: ballast stiffness and damping ×
+    /// [`VOIDED_BALLAST_FACTOR`].
+    Voided,
+}
+
+/// One support that differs from the nominal one. Every change is optional;
+/// for each quantity give a factor or an absolute value, not both.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SupportDeviation {
+    /// The sleeper, counted from the reference sleeper (0 = it, −1 the one
+    /// before, +1 the one after).
+    pub relative_sleeper: i64,
+    /// A named condition; it sets the ballast factors, so the ballast
+    /// fields are then refused.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub preset: Option<Preset>,
+    /// Pad stiffness factor (-), > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pad_stiffness_factor: Option<f64>,
+    /// Pad stiffness, kN/mm, > 0 (replaces the track's `pad.stiffness_n_per_m`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pad_stiffness_kn_per_mm: Option<f64>,
+    /// Pad damping factor (-), ≥ 0: scales the dissipative part (kη, c or
+    /// the Maxwell branches).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pad_damping_factor: Option<f64>,
+    /// Pad viscous damping, kN·s/m, ≥ 0 (a track with viscous pad damping).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pad_damping_kn_s_per_m: Option<f64>,
+    /// Ballast stiffness factor (-), > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ballast_stiffness_factor: Option<f64>,
+    /// Ballast stiffness, kN/mm, > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ballast_stiffness_kn_per_mm: Option<f64>,
+    /// Ballast damping factor (-), ≥ 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ballast_damping_factor: Option<f64>,
+    /// Ballast viscous damping, kN·s/m, ≥ 0 (a track with viscous ballast
+    /// damping).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ballast_damping_kn_s_per_m: Option<f64>,
+    /// Half-sleeper mass factor (-), > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sleeper_mass_factor: Option<f64>,
+    /// Half-sleeper mass (under one rail), kg, > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sleeper_mass_kg: Option<f64>,
+}
+
+/// A deviations file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Deviations {
+    /// [`DEVIATIONS_SCHEMA_VERSION`].
+    pub schema_version: u32,
+    /// The supports that differ, each sleeper at most once.
+    pub supports: Vec<SupportDeviation>,
+}
+
+/// Why a deviations file is refused. Each names the field path (e.g.
+/// `supports[1].ballast_stiffness_factor`).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DeviationError {
+    /// Not valid JSON for this schema (an unknown field, a wrong type).
+    #[error("deviations file is not valid JSON for this schema: {0}")]
+    Parse(String),
+    /// Another schema version.
+    #[error("deviations schema_version {found} is not supported (expected {expected})")]
+    SchemaVersion {
+        /// The file's version.
+        found: u32,
+        /// The supported one.
+        expected: u32,
+    },
+    /// A value out of range, in its interface unit.
+    #[error("{}: {}", .0.field(), .0)]
+    Input(#[from] InputError),
+    /// A factor and an absolute value for the same quantity.
+    #[error("{path}: give {factor} or {absolute}, not both")]
+    Both {
+        /// The support, e.g. `supports[0]`.
+        path: String,
+        /// The factor field.
+        factor: &'static str,
+        /// The absolute field.
+        absolute: &'static str,
+    },
+    /// A preset together with a field it sets.
+    #[error("{path}.{field}: the preset {preset:?} sets it already")]
+    PresetConflict {
+        /// The support.
+        path: String,
+        /// The conflicting field.
+        field: &'static str,
+        /// The preset.
+        preset: Preset,
+    },
+    /// The same sleeper twice.
+    #[error("{path}.relative_sleeper = {sleeper}: sleeper already given at supports[{first}]")]
+    Duplicate {
+        /// The later support.
+        path: String,
+        /// Its relative sleeper.
+        sleeper: i64,
+        /// The index of the first one.
+        first: usize,
+    },
+    /// A sleeper outside the range the caller allows.
+    #[error("{path}.relative_sleeper = {sleeper}: must be between {min} and {max}")]
+    SleeperOutOfRange {
+        /// The support.
+        path: String,
+        /// Its relative sleeper.
+        sleeper: i64,
+        /// Lowest allowed.
+        min: i64,
+        /// Highest allowed.
+        max: i64,
+    },
+    /// An absolute damping the track's damping cannot take as a factor.
+    #[error("{field}: {reason}")]
+    Damping {
+        /// The field, e.g. `supports[0].pad_damping_kn_s_per_m`.
+        field: String,
+        /// Why.
+        reason: &'static str,
+    },
+}
+
+impl DeviationError {
+    /// The field path the error is about.
+    pub fn field(&self) -> String {
+        match self {
+            DeviationError::Parse(_) => String::new(),
+            DeviationError::SchemaVersion { .. } => "schema_version".into(),
+            DeviationError::Input(e) => e.field().to_string(),
+            DeviationError::Both { path, factor, .. } => format!("{path}.{factor}"),
+            DeviationError::PresetConflict { path, field, .. } => format!("{path}.{field}"),
+            DeviationError::Duplicate { path, .. }
+            | DeviationError::SleeperOutOfRange { path, .. } => format!("{path}.relative_sleeper"),
+            DeviationError::Damping { field, .. } => field.clone(),
+        }
+    }
+}
+
+/// One quantity: its factor field, its absolute field (with the factor
+/// from the interface unit to SI), and whether zero is allowed.
+struct Quantity {
+    factor: Field,
+    absolute: Field,
+    to_si: f64,
+    zero_allowed: bool,
+}
+
+const PAD_K: Quantity = Quantity {
+    factor: Field::new("pad_stiffness_factor", "pad stiffness factor", ""),
+    absolute: Field::new("pad_stiffness_kn_per_mm", "pad stiffness", "kN/mm"),
+    to_si: 1e6,
+    zero_allowed: false,
+};
+const PAD_C: Quantity = Quantity {
+    factor: Field::new("pad_damping_factor", "pad damping factor", ""),
+    absolute: Field::new("pad_damping_kn_s_per_m", "pad damping", "kN·s/m"),
+    to_si: 1e3,
+    zero_allowed: true,
+};
+const BALLAST_K: Quantity = Quantity {
+    factor: Field::new("ballast_stiffness_factor", "ballast stiffness factor", ""),
+    absolute: Field::new("ballast_stiffness_kn_per_mm", "ballast stiffness", "kN/mm"),
+    to_si: 1e6,
+    zero_allowed: false,
+};
+const BALLAST_C: Quantity = Quantity {
+    factor: Field::new("ballast_damping_factor", "ballast damping factor", ""),
+    absolute: Field::new("ballast_damping_kn_s_per_m", "ballast damping", "kN·s/m"),
+    to_si: 1e3,
+    zero_allowed: true,
+};
+const MASS: Quantity = Quantity {
+    factor: Field::new("sleeper_mass_factor", "sleeper mass factor", ""),
+    absolute: Field::new("sleeper_mass_kg", "sleeper mass", "kg"),
+    to_si: 1.0,
+    zero_allowed: false,
+};
+
+/// What a quantity's nominal SI value is, so that an absolute value becomes a
+/// factor: `Some(v)` (v > 0), or `None` with the reason it cannot.
+type Nominal = Result<f64, &'static str>;
+
+impl Quantity {
+    /// The factor this support gives the quantity (1 when neither field is
+    /// given), checked.
+    fn resolve(
+        &self,
+        path: &str,
+        factor: Option<f64>,
+        absolute: Option<f64>,
+        nominal: impl Fn() -> Nominal,
+    ) -> Result<f64, DeviationError> {
+        let check = |f: &Field, v: f64| {
+            let r = if self.zero_allowed {
+                f.non_negative(v)
+            } else {
+                f.positive(v)
+            };
+            r.map_err(|e| DeviationError::Input(e.at(format!("{path}.{}", f.path))))
+        };
+        match (factor, absolute) {
+            (Some(_), Some(_)) => Err(DeviationError::Both {
+                path: path.to_string(),
+                factor: self.factor.path,
+                absolute: self.absolute.path,
+            }),
+            (Some(f), None) => check(&self.factor, f),
+            (None, Some(a)) => {
+                let a = check(&self.absolute, a)?;
+                let n = nominal().map_err(|reason| DeviationError::Damping {
+                    field: format!("{path}.{}", self.absolute.path),
+                    reason,
+                })?;
+                Ok(a * self.to_si / n)
+            }
+            (None, None) => Ok(1.0),
+        }
+    }
+}
+
+/// The nominal dashpot of a spring (N·s/m), if it is viscous and > 0.
+fn viscous(d: &SpringDamping) -> Nominal {
+    match d {
+        SpringDamping::ViscousNSPerM(c) if *c > 0.0 => Ok(*c),
+        SpringDamping::ViscousNSPerM(_) => {
+            Err("the track's damping here is zero: give a damping factor instead")
+        }
+        _ => Err("an absolute damping in kN·s/m needs a track with viscous damping here"),
+    }
+}
+
+impl SupportDeviation {
+    /// A voided sleeper at `relative_sleeper` ([`Preset::Voided`]).
+    pub fn voided(relative_sleeper: i64) -> SupportDeviation {
+        SupportDeviation {
+            relative_sleeper,
+            preset: Some(Preset::Voided),
+            ..SupportDeviation::default()
+        }
+    }
+
+    /// The factors of this support on `track`, every value checked (the
+    /// errors name `path`.field). An absolute value becomes a factor on the
+    /// track's nominal one.
+    pub fn scale(&self, track: &Track, path: &str) -> Result<SupportScale, DeviationError> {
+        let (mut ballast_k, mut ballast_c) =
+            (self.ballast_stiffness_factor, self.ballast_damping_factor);
+        if let Some(preset) = self.preset {
+            let conflict = [
+                (
+                    BALLAST_K.factor.path,
+                    self.ballast_stiffness_factor.is_some(),
+                ),
+                (
+                    BALLAST_K.absolute.path,
+                    self.ballast_stiffness_kn_per_mm.is_some(),
+                ),
+                (BALLAST_C.factor.path, self.ballast_damping_factor.is_some()),
+                (
+                    BALLAST_C.absolute.path,
+                    self.ballast_damping_kn_s_per_m.is_some(),
+                ),
+            ];
+            if let Some((field, _)) = conflict.iter().find(|(_, given)| *given) {
+                return Err(DeviationError::PresetConflict {
+                    path: path.to_string(),
+                    field,
+                    preset,
+                });
+            }
+            match preset {
+                Preset::Voided => {
+                    ballast_k = Some(VOIDED_BALLAST_FACTOR);
+                    ballast_c = Some(VOIDED_BALLAST_FACTOR);
+                }
+            }
+        }
+        let pad = SpringScale {
+            stiffness: PAD_K.resolve(
+                path,
+                self.pad_stiffness_factor,
+                self.pad_stiffness_kn_per_mm,
+                || Ok(track.pad.stiffness_n_per_m),
+            )?,
+            damping: PAD_C.resolve(
+                path,
+                self.pad_damping_factor,
+                self.pad_damping_kn_s_per_m,
+                || viscous(&track.pad.damping),
+            )?,
+        };
+        let ballast = SpringScale {
+            stiffness: BALLAST_K.resolve(
+                path,
+                ballast_k,
+                self.ballast_stiffness_kn_per_mm,
+                || Ok(track.ballast.stiffness_n_per_m),
+            )?,
+            damping: BALLAST_C.resolve(path, ballast_c, self.ballast_damping_kn_s_per_m, || {
+                viscous(&track.ballast.damping)
+            })?,
+        };
+        let sleeper_mass =
+            MASS.resolve(path, self.sleeper_mass_factor, self.sleeper_mass_kg, || {
+                Ok(track.sleeper_mass_kg)
+            })?;
+        Ok(SupportScale {
+            pad,
+            ballast,
+            sleeper_mass,
+        })
+    }
+}
+
+impl Deviations {
+    /// No deviation.
+    pub fn none() -> Deviations {
+        Deviations {
+            schema_version: DEVIATIONS_SCHEMA_VERSION,
+            supports: Vec::new(),
+        }
+    }
+
+    /// Parses a deviations file: the schema version first, then the
+    /// structure (unknown fields refused). Values are checked against a
+    /// track by [`Deviations::supports_at`].
+    pub fn from_json(text: &str) -> Result<Deviations, DeviationError> {
+        #[derive(Deserialize)]
+        struct Version {
+            schema_version: u32,
+        }
+        let v: Version =
+            serde_json::from_str(text).map_err(|e| DeviationError::Parse(e.to_string()))?;
+        if v.schema_version != DEVIATIONS_SCHEMA_VERSION {
+            return Err(DeviationError::SchemaVersion {
+                found: v.schema_version,
+                expected: DEVIATIONS_SCHEMA_VERSION,
+            });
+        }
+        crate::json::document(text)
+            .map_err(|e| DeviationError::Parse(format!("at {}: {}", e.path, e.message)))
+    }
+
+    /// Resolves the file on `track` with the reference sleeper at index
+    /// `k0` (x = k₀L): the support of relative sleeper r goes to sleeper
+    /// k₀ + r. Every relative sleeper must lie in `allowed` (the caller's
+    /// range, e.g. the sleepers of the run), and appear once; every value is
+    /// checked in its interface unit.
+    pub fn supports_at(
+        &self,
+        track: &Track,
+        k0: i64,
+        allowed: RangeInclusive<i64>,
+    ) -> Result<SupportOverrides, DeviationError> {
+        if self.schema_version != DEVIATIONS_SCHEMA_VERSION {
+            return Err(DeviationError::SchemaVersion {
+                found: self.schema_version,
+                expected: DEVIATIONS_SCHEMA_VERSION,
+            });
+        }
+        let mut out = SupportOverrides::none();
+        for (i, s) in self.supports.iter().enumerate() {
+            let path = format!("supports[{i}]");
+            let r = s.relative_sleeper;
+            if !allowed.contains(&r) {
+                return Err(DeviationError::SleeperOutOfRange {
+                    path,
+                    sleeper: r,
+                    min: *allowed.start(),
+                    max: *allowed.end(),
+                });
+            }
+            if let Some(first) = self.supports[..i]
+                .iter()
+                .position(|p| p.relative_sleeper == r)
+            {
+                return Err(DeviationError::Duplicate {
+                    path,
+                    sleeper: r,
+                    first,
+                });
+            }
+            out.insert(k0 + r, s.scale(track, &path)?);
+        }
+        Ok(out)
+    }
+}
