@@ -231,37 +231,19 @@ pub fn truncated(
     problem.track.validate()?;
     validate_positions(&problem.positions_m)?;
     validate_frequencies(&problem.freq_hz)?;
-    if let SupportTruncation::Auto { rel_tol, .. } = truncation
-        && !(rel_tol.is_finite() && rel_tol > 0.0 && rel_tol < 1.0)
-    {
-        return Err(TrackError::OutOfRange {
-            field: "truncation.rel_tol".into(),
-            value: rel_tol,
-            expected: "a number between 0 and 1".into(),
-        });
-    }
+    check_truncation(truncation)?;
     let track = &problem.track;
     let l = track.sleeper_spacing_m;
     // Work with positions reduced to [−L/2, L/2) so the supports sit
     // symmetrically about the load.
     let local = reduce(&problem.positions_m, l, true);
-    let np = local.len();
-    let mut alpha = vec![Vec::with_capacity(problem.freq_hz.len()); np];
-    let mut n_used = Vec::with_capacity(problem.freq_hz.len());
     let mut n_guess = 12usize;
-    for &f in &problem.freq_hz {
-        let omega = 2.0 * PI * f;
-        let beam = track.beam(omega);
-        let green =
-            BeamGreen::new(&beam, omega, C64::new(0.0, 0.0)).ok_or(TrackError::Singular {
-                freq_hz: f,
-                model: "analytic",
-            })?;
+    per_frequency(problem, |f, omega, green| {
         let ks = track.support_stiffness(omega);
         let uniform = |n: usize| vec![ks; 2 * n + 1];
         let (values, n) = match truncation {
             SupportTruncation::Fixed(n) => (
-                solve_supports(&green, &uniform(n), -(n as i64), l, &local, f)?.0,
+                solve_supports(green, &uniform(n), -(n as i64), l, &local, f)?.0,
                 n,
             ),
             SupportTruncation::Auto {
@@ -271,7 +253,7 @@ pub fn truncated(
                 let mut n = n_guess.clamp(4, max_each_side.max(4));
                 loop {
                     let (vals, tail, decay) =
-                        solve_supports(&green, &uniform(n), -(n as i64), l, &local, f)?;
+                        solve_supports(green, &uniform(n), -(n as i64), l, &local, f)?;
                     if tail <= rel_tol || n >= max_each_side {
                         break (vals, n);
                     }
@@ -287,23 +269,7 @@ pub fn truncated(
             }
         };
         n_guess = ((n as f64) * 0.9) as usize;
-        for (i, v) in values.into_iter().enumerate() {
-            if !v.is_finite() {
-                return Err(TrackError::NonFinite {
-                    x_m: problem.positions_m[i],
-                    freq_hz: f,
-                    model: "analytic",
-                });
-            }
-            alpha[i].push(v);
-        }
-        n_used.push(Some(n));
-    }
-    Ok(Receptance {
-        positions_m: problem.positions_m.clone(),
-        freq_hz: problem.freq_hz.clone(),
-        alpha,
-        supports_each_side: n_used,
+        Ok((values, n))
     })
 }
 
@@ -326,25 +292,17 @@ pub fn truncated_local(
     validate_frequencies(&problem.freq_hz)?;
     let track = &problem.track;
     let l = track.sleeper_spacing_m;
+    check_truncation(truncation)?;
     let nearest = |x: &f64| (x / l).round() as i64;
     let k_min = problem.positions_m.iter().map(nearest).min().unwrap_or(0);
     let k_max = problem.positions_m.iter().map(nearest).max().unwrap_or(0);
-    let mut alpha = vec![Vec::with_capacity(problem.freq_hz.len()); problem.positions_m.len()];
-    let mut n_used = Vec::with_capacity(problem.freq_hz.len());
-    for &f in &problem.freq_hz {
-        let omega = 2.0 * PI * f;
-        let green = BeamGreen::new(&track.beam(omega), omega, C64::new(0.0, 0.0)).ok_or(
-            TrackError::Singular {
-                freq_hz: f,
-                model: "analytic",
-            },
-        )?;
+    per_frequency(problem, |f, omega, green| {
         let solve = |n: usize| {
             let k_first = k_min - n as i64;
             let ks: Vec<C64> = (k_first..=k_max + n as i64)
                 .map(|k| track.local_support_stiffness(supports.at(k), omega))
                 .collect();
-            solve_supports(&green, &ks, k_first, l, &problem.positions_m, f)
+            solve_supports(green, &ks, k_first, l, &problem.positions_m, f)
         };
         let (values, n) = match truncation {
             SupportTruncation::Fixed(n) => (solve(n)?.0, n),
@@ -362,6 +320,42 @@ pub fn truncated_local(
                 }
             }
         };
+        Ok((values, n))
+    })
+}
+
+/// An automatic truncation's `rel_tol` must lie in (0, 1).
+fn check_truncation(truncation: SupportTruncation) -> Result<(), TrackError> {
+    if let SupportTruncation::Auto { rel_tol, .. } = truncation
+        && !(rel_tol.is_finite() && rel_tol > 0.0 && rel_tol < 1.0)
+    {
+        return Err(TrackError::OutOfRange {
+            field: "truncation.rel_tol".into(),
+            value: rel_tol,
+            expected: "a number between 0 and 1".into(),
+        });
+    }
+    Ok(())
+}
+
+/// The truncated sums' frequency loop: for each frequency f (ω = 2πf) the
+/// free rail's Green's function, `solve(f, ω, G)` giving the receptance at
+/// every position and the N used; non-finite values refused.
+fn per_frequency(
+    problem: &ReceptanceProblem,
+    mut solve: impl FnMut(f64, f64, &BeamGreen) -> Result<(Vec<C64>, usize), TrackError>,
+) -> Result<Receptance, TrackError> {
+    let mut alpha = vec![Vec::with_capacity(problem.freq_hz.len()); problem.positions_m.len()];
+    let mut n_used = Vec::with_capacity(problem.freq_hz.len());
+    for &f in &problem.freq_hz {
+        let omega = 2.0 * PI * f;
+        let green = BeamGreen::new(&problem.track.beam(omega), omega, C64::new(0.0, 0.0)).ok_or(
+            TrackError::Singular {
+                freq_hz: f,
+                model: "analytic",
+            },
+        )?;
+        let (values, n) = solve(f, omega, &green)?;
         for (i, v) in values.into_iter().enumerate() {
             if !v.is_finite() {
                 return Err(TrackError::NonFinite {
