@@ -7,7 +7,9 @@
 
 use wheelrail::C64;
 use wheelrail::fixtures::{pieringer_flat, pieringer_run};
-use wheelrail::reference::{ReferenceOptions, simulate_reference, simulate_reference_local};
+use wheelrail::reference::{
+    ReferenceOptions, harmonic_receptance_local, simulate_reference, simulate_reference_local,
+};
 use wheelrail::track::deviations::{
     DeviationError, Deviations, SupportDeviation, VOIDED_BALLAST_FACTOR,
 };
@@ -15,7 +17,7 @@ use wheelrail::track::fe::{FeOptions, fe_local_receptance, fe_receptance};
 use wheelrail::track::receptance::{
     ReceptanceProblem, SupportTruncation, linspace, logspace, truncated, truncated_local,
 };
-use wheelrail::track::{SupportOverrides, Track};
+use wheelrail::track::{CausalOptions, SupportOverrides, Track};
 
 fn pieringer() -> Track {
     Track::standard("pieringer2008").expect("track")
@@ -336,7 +338,7 @@ fn deviations_file_is_checked() {
 }
 
 /// The FE reference over a voided sleeper: the paper's flat (0.9 × 100 mm,
-/// pieringer2008, 100 km/h) centred over sleeper 2 of a four-bay run, with
+/// pieringer2008, 100 km/h) centred over sleeper 2 of a three-bay run, with
 /// that sleeper voided (ballast × 0.1) and nominal. The softer support under
 /// the impact raises the peak force (the issue expects about +15 %); the
 /// band asserted, +5 … +40 %, allows for the reference's own figures. The
@@ -346,8 +348,15 @@ fn deviations_file_is_checked() {
 fn reference_flat_over_a_voided_sleeper() {
     let t = pieringer();
     let l = t.sleeper_spacing_m;
-    let run = pieringer_run(100.0 / 3.6, 4.0 * l, pieringer_flat(2.0 * l));
-    let opts = ReferenceOptions::default();
+    // Trimmed for time: three bays (the peak comes within half a bay of the
+    // flat), 20 bays of margin. Checked against four bays and the default
+    // 40 bays of margin: the same peaks, 197.1 → 227.0 kN (+15.1 %), and
+    // maximum rail displacements, 1.408 → 1.810 mm (+28.5 %).
+    let run = pieringer_run(100.0 / 3.6, 3.0 * l, pieringer_flat(2.0 * l));
+    let opts = ReferenceOptions {
+        margin_bays: 20,
+        ..ReferenceOptions::default()
+    };
     let started = std::time::Instant::now();
     let nominal = simulate_reference(&t, &run, &opts).expect("nominal");
     let voided =
@@ -381,4 +390,70 @@ fn reference_flat_over_a_voided_sleeper() {
     assert_eq!(same.series.rail_m, periodic.series.rail_m);
     assert!(peak > 0.05 && peak < 0.40, "peak change {peak}");
     assert!(disp > 0.0, "rail displacement change {disp}");
+}
+
+/// The FE reference's time-domain matrices of deviated supports (K, C, M
+/// and the generalized Maxwell histories, scaled per support) against the
+/// frequency-domain FE track with the same supports: a harmonic force over
+/// a voided sleeper whose pad also has half its stiffness and twice its
+/// damping, on the causal (generalized Maxwell) equivalent of the Table 1
+/// track, where the stiffness and damping factors act on different terms.
+/// 1 % in magnitude and 0.02 rad in phase, as the periodic check
+/// `harmonic_force_gives_the_receptance` (tests/reference.rs): Newmark's
+/// period error, the mesh and the residual transient.
+#[test]
+fn reference_matrices_take_the_deviated_supports() {
+    let base = Track::standard("correa2012-table1").expect("track");
+    let t = base
+        .causal_equivalent(&CausalOptions::default())
+        .expect("causal")
+        .track;
+    let dev = Deviations {
+        schema_version: 1,
+        supports: vec![SupportDeviation {
+            pad_stiffness_factor: Some(0.5),
+            pad_damping_factor: Some(2.0),
+            ..SupportDeviation::voided(0)
+        }],
+    }
+    .supports_at(&t, 0, -1..=1)
+    .expect("deviation");
+    // Trimmed for time (15 bays of margin, 0.12 s of forcing); checked
+    // against 30 bays and 0.25 s as in tests/reference.rs: errors 8.7e-6 at
+    // 100 Hz and 1.5e-4 at 400 Hz there.
+    let opts = ReferenceOptions {
+        margin_bays: 15,
+        ..ReferenceOptions::default()
+    };
+    for f in [100.0, 400.0] {
+        let cycles = (0.12 * f) as usize; // 0.12 s of forcing
+        let got =
+            harmonic_receptance_local(&t, &dev, 0.0, f, (cycles / 5, cycles, cycles / 5), &opts)
+                .expect("harmonic");
+        let want =
+            fe_local_receptance(&problem(&t, vec![0.0], vec![f]), &dev, FeOptions::default())
+                .expect("fe")
+                .alpha[0][0];
+        let nominal = fe_local_receptance(
+            &problem(&t, vec![0.0], vec![f]),
+            &SupportOverrides::none(),
+            FeOptions::default(),
+        )
+        .expect("fe")
+        .alpha[0][0];
+        let e = (got.norm() / want.norm() - 1.0).abs();
+        println!(
+            "f = {f} Hz: |α| time domain {:.4e}, frequency domain {:.4e} ({e:.2e}); nominal {:.4e}",
+            got.norm(),
+            want.norm(),
+            nominal.norm()
+        );
+        // The deviation matters here (so the check can fail): > 5 %.
+        assert!(rel(want, nominal) > 0.05);
+        assert!(e < 0.01, "f = {f}: {got} vs {want}");
+        assert!(
+            (got.arg() - want.arg()).abs() < 0.02,
+            "phase {got} vs {want}"
+        );
+    }
 }

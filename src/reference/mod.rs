@@ -682,6 +682,28 @@ pub fn harmonic_receptance(
     measure_cycles: usize,
     options: &ReferenceOptions,
 ) -> Result<crate::C64, ReferenceError> {
+    harmonic_receptance_local(
+        track,
+        &SupportOverrides::none(),
+        x_m,
+        freq_hz,
+        (ramp_cycles, total_cycles, measure_cycles),
+        options,
+    )
+}
+
+/// [`harmonic_receptance`] on a track with local supports (the sleeper at
+/// kL takes `supports.at(k)`), `cycles` = (ramp, total, measure): the
+/// time-domain check of the deviated supports' K, C, M and Maxwell
+/// histories against the frequency-domain FE track.
+pub fn harmonic_receptance_local(
+    track: &Track,
+    supports: &SupportOverrides,
+    x_m: f64,
+    freq_hz: f64,
+    (ramp_cycles, total_cycles, measure_cycles): (usize, usize, usize),
+    options: &ReferenceOptions,
+) -> Result<crate::C64, ReferenceError> {
     track.validate()?;
     let parts = causal_parts(track)?; // refuse hysteretic tracks before meshing
     if !(freq_hz.is_finite() && freq_hz > 0.0)
@@ -696,7 +718,7 @@ pub fn harmonic_receptance(
     }
     let l = track.sleeper_spacing_m;
     let margin = options.margin_bays as i64;
-    let fe = FeTrack::spanning(track, -margin, margin, options.elements_per_bay)?;
+    let fe = FeTrack::spanning_with(track, supports, -margin, margin, options.elements_per_bay)?;
     let h_uniform = l / options.elements_per_bay as f64;
     let (ei, kga) = track.nominal_beam_stiffness();
     let cp = Contact4::at(&fe, h_uniform, fe.node_x[0], x_m, ei, kga);
