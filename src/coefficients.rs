@@ -307,15 +307,10 @@ impl CoefficientSet {
     /// positions (increasing, in [0, L/2]) and model shape (one model per
     /// section, every pole stable).
     pub fn from_json(text: &str) -> Result<CoefficientSet, CoefficientError> {
-        #[derive(Deserialize)]
-        struct Version {
-            schema_version: u32,
-        }
-        let v: Version =
-            serde_json::from_str(text).map_err(|e| CoefficientError::Parse(e.to_string()))?;
-        if v.schema_version != COEFFICIENT_SCHEMA_VERSION {
+        let found = crate::json::schema_version(text).map_err(CoefficientError::Parse)?;
+        if found != COEFFICIENT_SCHEMA_VERSION {
             return Err(CoefficientError::SchemaVersion {
-                found: v.schema_version,
+                found,
                 expected: COEFFICIENT_SCHEMA_VERSION,
             });
         }

@@ -21,6 +21,19 @@ pub struct JsonError {
     pub message: String,
 }
 
+/// The `schema_version` of a versioned file (track, coefficient set,
+/// deviations), read before the rest so that a file of another version is
+/// refused as such rather than by its first unknown field.
+pub fn schema_version(text: &str) -> Result<u32, String> {
+    #[derive(serde::Deserialize)]
+    struct Version {
+        schema_version: u32,
+    }
+    serde_json::from_str::<Version>(text)
+        .map(|v| v.schema_version)
+        .map_err(|e| e.to_string())
+}
+
 /// Reads `text`, naming the path of the first problem.
 pub fn tracked<T: DeserializeOwned>(text: &str) -> Result<T, JsonError> {
     #[cfg(all(target_arch = "wasm32", not(feature = "worker")))]

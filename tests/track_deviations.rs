@@ -5,7 +5,9 @@
 //! the periodic track when every factor is 1), how far a voided sleeper's
 //! influence reaches, and the FE reference over a voided sleeper.
 
-use wheelrail::C64;
+mod track_common;
+
+use track_common::{FE_HIGH_TOL, FE_LOW_TOL, fe_band_errors, problem, rel};
 use wheelrail::fixtures::{pieringer_flat, pieringer_run};
 use wheelrail::reference::{
     ReferenceOptions, harmonic_receptance_local, simulate_reference, simulate_reference_local,
@@ -15,24 +17,12 @@ use wheelrail::track::deviations::{
 };
 use wheelrail::track::fe::{FeOptions, fe_local_receptance, fe_receptance};
 use wheelrail::track::receptance::{
-    ReceptanceProblem, SupportTruncation, linspace, logspace, truncated, truncated_local,
+    SupportTruncation, linspace, logspace, truncated, truncated_local,
 };
 use wheelrail::track::{CausalOptions, SupportOverrides, Track};
 
 fn pieringer() -> Track {
     Track::standard("pieringer2008").expect("track")
-}
-
-fn problem(track: &Track, positions_m: Vec<f64>, freq_hz: Vec<f64>) -> ReceptanceProblem {
-    ReceptanceProblem {
-        track: track.clone(),
-        positions_m,
-        freq_hz,
-    }
-}
-
-fn rel(a: C64, b: C64) -> f64 {
-    (a - b).norm() / b.norm()
 }
 
 /// A voided sleeper at sleeper index k.
@@ -108,8 +98,6 @@ fn all_factors_one_recover_the_periodic_track() {
 /// converge as h²). The truncated sum uses N chosen by convergence (1e-6).
 #[test]
 fn truncated_agrees_with_fe_on_a_voided_sleeper() {
-    const LOW_TOL: f64 = 0.01; // as the periodic check, below 600 Hz
-    const HIGH_TOL: f64 = 0.04; // as the periodic check, 600–3000 Hz
     let t = pieringer();
     let l = t.sleeper_spacing_m;
     let freqs = logspace(5.0, 3000.0, 24);
@@ -118,20 +106,10 @@ fn truncated_agrees_with_fe_on_a_voided_sleeper() {
         let dev = voided_at(&t, k);
         let a = truncated_local(&p, &dev, SupportTruncation::default()).expect("truncated");
         let fe = fe_local_receptance(&p, &dev, FeOptions::default()).expect("fe");
-        let (mut low, mut high) = (0.0f64, 0.0f64);
-        for i in 0..2 {
-            for (j, &f) in freqs.iter().enumerate() {
-                let e = (a.alpha[i][j].norm() / fe.alpha[i][j].norm() - 1.0).abs();
-                if f < 600.0 {
-                    low = low.max(e);
-                } else {
-                    high = high.max(e);
-                }
-            }
-        }
+        let (low, high) = fe_band_errors(&a, &fe);
         println!("voided sleeper {k}: truncated vs FE below 600 Hz {low:.2e}, above {high:.2e}");
-        assert!(low < LOW_TOL, "voided {k}: {low:e} below 600 Hz");
-        assert!(high < HIGH_TOL, "voided {k}: {high:e} above 600 Hz");
+        assert!(low < FE_LOW_TOL, "voided {k}: {low:e} below 600 Hz");
+        assert!(high < FE_HIGH_TOL, "voided {k}: {high:e} above 600 Hz");
     }
 }
 

@@ -3,29 +3,19 @@
 //! the analytic model against the finite-element track, and the pinned–pinned
 //! resonance of the paper's Table 1 track.
 
+mod track_common;
+
 use proptest::prelude::*;
-use wheelrail::C64;
+use track_common::{FE_HIGH_TOL, FE_LOW_TOL, fe_band_errors, problem, rel};
 use wheelrail::track::fe::{FeOptions, fe_receptance, fe_static_compliance};
 use wheelrail::track::receptance::{
-    ReceptanceProblem, SupportSum, SupportTruncation, analytic, continuous_foundation, linspace,
-    logspace, periodic, static_compliance, truncated,
+    SupportSum, SupportTruncation, analytic, continuous_foundation, linspace, logspace, periodic,
+    static_compliance, truncated,
 };
 use wheelrail::track::{SpringDamping, Track, TrackError};
 
 fn standard(id: &str) -> Track {
     Track::standard(id).expect("standard track parses")
-}
-
-fn problem(track: &Track, positions_m: Vec<f64>, freq_hz: Vec<f64>) -> ReceptanceProblem {
-    ReceptanceProblem {
-        track: track.clone(),
-        positions_m,
-        freq_hz,
-    }
-}
-
-fn rel(a: C64, b: C64) -> f64 {
-    (a - b).norm() / b.norm()
 }
 
 /// Low-frequency limit: α(x, f → 0) tends to the static compliance of the same
@@ -185,20 +175,10 @@ fn analytic_agrees_with_fe_track() {
         let p = problem(&t, vec![0.0, 0.5 * l], freqs.clone());
         let a = analytic(&p, SupportSum::Infinite).expect("analytic");
         let fe = fe_receptance(&p, FeOptions::default()).expect("fe");
-        let (mut low, mut high) = (0.0f64, 0.0f64);
-        for i in 0..2 {
-            for (j, &f) in freqs.iter().enumerate() {
-                let e = (a.alpha[i][j].norm() / fe.alpha[i][j].norm() - 1.0).abs();
-                if f < 600.0 {
-                    low = low.max(e);
-                } else {
-                    high = high.max(e);
-                }
-            }
-        }
+        let (low, high) = fe_band_errors(&a, &fe);
         println!("{id}: max magnitude error below 600 Hz {low:.2e}, 600–3000 Hz {high:.2e}");
-        assert!(low < 0.01, "{id}: {low:e} below 600 Hz");
-        assert!(high < 0.04, "{id}: {high:e} above 600 Hz");
+        assert!(low < FE_LOW_TOL, "{id}: {low:e} below 600 Hz");
+        assert!(high < FE_HIGH_TOL, "{id}: {high:e} above 600 Hz");
     }
 }
 

@@ -370,15 +370,10 @@ impl Deviations {
     /// structure (unknown fields refused). Values are checked against a
     /// track by [`Deviations::supports_at`].
     pub fn from_json(text: &str) -> Result<Deviations, DeviationError> {
-        #[derive(Deserialize)]
-        struct Version {
-            schema_version: u32,
-        }
-        let v: Version =
-            serde_json::from_str(text).map_err(|e| DeviationError::Parse(e.to_string()))?;
-        if v.schema_version != DEVIATIONS_SCHEMA_VERSION {
+        let found = crate::json::schema_version(text).map_err(DeviationError::Parse)?;
+        if found != DEVIATIONS_SCHEMA_VERSION {
             return Err(DeviationError::SchemaVersion {
-                found: v.schema_version,
+                found,
                 expected: DEVIATIONS_SCHEMA_VERSION,
             });
         }

@@ -188,15 +188,10 @@ pub struct BeamProps {
 impl Track {
     /// Parses and validates a track definition from JSON text.
     pub fn from_json(text: &str) -> Result<Track, TrackError> {
-        #[derive(Deserialize)]
-        struct Version {
-            schema_version: u32,
-        }
-        let v: Version =
-            serde_json::from_str(text).map_err(|e| TrackError::Parse(e.to_string()))?;
-        if v.schema_version != TRACK_SCHEMA_VERSION {
+        let found = crate::json::schema_version(text).map_err(TrackError::Parse)?;
+        if found != TRACK_SCHEMA_VERSION {
             return Err(TrackError::SchemaVersion {
-                found: v.schema_version,
+                found,
                 expected: TRACK_SCHEMA_VERSION,
             });
         }
