@@ -83,9 +83,14 @@ fn weld_positions(
     .collect())
 }
 
-/// The geometry of the weld at `x_mm` on its stretch of `profile`.
-fn site_assessment(s: &Scenario, profile: &MeasuredProfile, x_mm: f64) -> AssessmentOutcome {
-    match site_window(profile, x_mm) {
+/// The geometry of the weld at `x_mm` on `window`, its stretch of the
+/// profile ([`site_window`]).
+fn site_assessment(
+    s: &Scenario,
+    window: &Result<MeasuredProfile, crate::assess::AssessError>,
+    x_mm: f64,
+) -> AssessmentOutcome {
+    match window {
         Ok(w) => {
             let at = Scenario {
                 assessment: super::AssessmentInput {
@@ -94,7 +99,7 @@ fn site_assessment(s: &Scenario, profile: &MeasuredProfile, x_mm: f64) -> Assess
                 },
                 ..s.without_weld()
             };
-            match at.assess(&w) {
+            match at.assess(w) {
                 Ok(a) => AssessmentOutcome::Assessed(Box::new(a)),
                 Err(e) => AssessmentOutcome::NotAssessed {
                     field: e.field(),
@@ -123,15 +128,9 @@ impl Scenario {
         }
         let outcomes: Vec<AssessmentOutcome> = weld_positions(self, profile)?
             .into_iter()
-            .map(|(x, _, _)| site_assessment(self, profile, x))
+            .map(|(x, _, _)| site_assessment(self, &site_window(profile, x), x))
             .collect();
-        let critical = outcomes
-            .iter()
-            .filter_map(AssessmentOutcome::assessed)
-            .min_by(|a, b| {
-                a.straightedge_margin_mm
-                    .total_cmp(&b.straightedge_margin_mm)
-            });
+        let critical = most_critical(outcomes.iter()).and_then(|k| outcomes[k].assessed());
         match (critical, outcomes.first()) {
             (Some(a), _) => Ok(a.clone()),
             (None, Some(AssessmentOutcome::NotAssessed { field, reason })) => {
@@ -167,7 +166,7 @@ pub(crate) fn weld_sites(
                 .filter(|p| p.x_m >= run_x - bay_m && p.x_m <= run_x + 1.5 * bay_m)
                 .max_by(|a, b| a.force_n.total_cmp(&b.force_n));
             let window = site_window(&placed.profile, x_mm);
-            let assessment = site_assessment(s, &placed.profile, x_mm);
+            let assessment = site_assessment(s, &window, x_mm);
             let p2 = window
                 .ok()
                 .map(|w| P2Outcome::from_result(s.without_weld().p2_at(&w)));
@@ -188,16 +187,19 @@ pub(crate) fn weld_sites(
 /// The most critical site: the smallest straightedge margin among those
 /// assessed (the first site when none is).
 pub(crate) fn critical(sites: &[WeldSite]) -> Option<&WeldSite> {
-    sites
-        .iter()
-        .filter_map(|w| {
-            w.assessment
-                .assessed()
-                .map(|a| (w, a.straightedge_margin_mm))
-        })
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-        .map(|(w, _)| w)
+    most_critical(sites.iter().map(|w| &w.assessment))
+        .map(|k| &sites[k])
         .or(sites.first())
+}
+
+/// The index of the assessed outcome with the smallest straightedge margin
+/// (the first of equals), `None` when none is assessed.
+fn most_critical<'a>(outcomes: impl Iterator<Item = &'a AssessmentOutcome>) -> Option<usize> {
+    outcomes
+        .enumerate()
+        .filter_map(|(k, o)| o.assessed().map(|a| (k, a.straightedge_margin_mm)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(k, _)| k)
 }
 
 impl Scenario {
