@@ -17,7 +17,8 @@ use wheelrail::track::deviations::{
 };
 use wheelrail::track::fe::{FeOptions, fe_local_receptance, fe_receptance};
 use wheelrail::track::receptance::{
-    SupportTruncation, linspace, logspace, truncated, truncated_local,
+    SupportTruncation, linspace, logspace, periodic, periodic_local, static_compliance_local,
+    truncated, truncated_local,
 };
 use wheelrail::track::{CausalOptions, SupportOverrides, Track};
 
@@ -434,4 +435,51 @@ fn reference_matrices_take_the_deviated_supports() {
             "phase {got} vs {want}"
         );
     }
+}
+
+/// The closed-form periodic track with the deviating supports added as
+/// point springs (periodic_local, the stretch fit's receptance) against
+/// the truncated superposition (an independent sum over finitely many
+/// supports, N per frequency until the outermost reactions are 1e-6 of the
+/// largest). Measured 8e-13 on every case: the sum's tail barely reaches
+/// the point receptance; tolerance 1e-9, far above that round-off and far
+/// below any physical effect (a voided sleeper changes the receptance by
+/// per cent to hundreds of per cent). Without overrides it is
+/// the periodic closed form, exactly; at 0.01 Hz it meets the static
+/// superposition with the same local supports to 1e-3 (the quasi-static
+/// line is within 1e-4 of static on the periodic track).
+#[test]
+fn closed_form_with_local_supports_matches_the_truncated_sum() {
+    let t = pieringer();
+    let l = t.sleeper_spacing_m;
+    let xs = vec![-0.3 * l, 0.0, 0.25 * l, 0.5 * l, 1.7 * l, 3.0 * l];
+    let freqs = logspace(5.0, 2500.0, 25);
+    let p = problem(&t, xs.clone(), freqs.clone());
+    for k in [0, 1, -2] {
+        let dev = voided_at(&t, k);
+        let exact = periodic_local(&p, &dev).expect("closed form");
+        let sum = truncated_local(&p, &dev, SupportTruncation::default()).expect("truncated");
+        let mut worst = 0.0f64;
+        for (a, b) in exact.alpha.iter().zip(&sum.alpha) {
+            for (x, y) in a.iter().zip(b) {
+                worst = worst.max(rel(*x, *y));
+            }
+        }
+        println!("voided sleeper {k}: closed form vs truncated sum {worst:.2e}");
+        assert!(worst < 1e-9, "voided {k}: {worst:e}");
+        let q = problem(&t, xs.clone(), vec![0.01]);
+        let quasi = periodic_local(&q, &dev).expect("quasi-static");
+        for (i, &x) in xs.iter().enumerate() {
+            let st = static_compliance_local(&t, &dev, x, 40).expect("static");
+            let e = rel(quasi.alpha[i][0], st);
+            assert!(
+                e < 1e-3,
+                "voided {k}, x = {x}: quasi-static vs static {e:e}"
+            );
+        }
+    }
+    let none = periodic_local(&p, &SupportOverrides::none()).expect("none");
+    let reduced: Vec<f64> = xs.iter().map(|x| x.rem_euclid(l)).collect();
+    let per = periodic(&problem(&t, reduced, freqs)).expect("periodic");
+    assert_eq!(none.alpha, per.alpha);
 }

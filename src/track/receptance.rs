@@ -140,14 +140,49 @@ pub fn periodic(problem: &ReceptanceProblem) -> Result<Receptance, TrackError> {
     let track = &problem.track;
     let l = track.sleeper_spacing_m;
     let local = reduce(&problem.positions_m, l, false);
-    let one = C64::new(1.0, 0.0);
-    let i = C64::new(0.0, 1.0);
     let mut alpha = vec![Vec::with_capacity(problem.freq_hz.len()); local.len()];
     for &f in &problem.freq_hz {
+        let fl = Floquet::new(track, f)?;
+        for (p, &x0) in local.iter().enumerate() {
+            let v = fl.point(x0);
+            if !v.is_finite() {
+                return Err(TrackError::NonFinite {
+                    x_m: problem.positions_m[p],
+                    freq_hz: f,
+                    model: "analytic",
+                });
+            }
+            alpha[p].push(v);
+        }
+    }
+    Ok(Receptance {
+        positions_m: problem.positions_m.clone(),
+        freq_hz: problem.freq_hz.clone(),
+        alpha,
+        supports_each_side: vec![None; problem.freq_hz.len()],
+    })
+}
+
+/// The periodic track's closed form at one frequency: the free beam's
+/// Green's function, a_j, the support stiffness and the Floquet roots λ
+/// (|λ| < 1) with H′(λ) ([`periodic`]).
+struct Floquet {
+    g: BeamGreen,
+    l: f64,
+    ks: C64,
+    a: [C64; 2],
+    lambdas: Vec<(C64, C64)>,
+}
+
+impl Floquet {
+    fn new(track: &Track, f: f64) -> Result<Floquet, TrackError> {
         let singular = TrackError::Singular {
             freq_hz: f,
             model: "analytic",
         };
+        let one = C64::new(1.0, 0.0);
+        let i = C64::new(0.0, 1.0);
+        let l = track.sleeper_spacing_m;
         let omega = 2.0 * PI * f;
         let g = BeamGreen::new(&track.beam(omega), omega, C64::new(0.0, 0.0))
             .ok_or(singular.clone())?;
@@ -159,7 +194,7 @@ pub fn periodic(problem: &ReceptanceProblem) -> Result<Receptance, TrackError> {
         let qa = a[0] * a[1];
         let qb = -(a[0] * s[1] + a[1] * s[0] + e[0] * a[1] + e[1] * a[0]);
         let qc = s[0] * s[1] + e[0] * s[1] + e[1] * s[0];
-        let roots_u = quadratic_roots(qa, qb, qc).ok_or(singular.clone())?;
+        let roots_u = quadratic_roots(qa, qb, qc).ok_or(singular)?;
         let mut lambdas = Vec::with_capacity(2);
         for u in roots_u {
             let r = (u * u - 4.0).sqrt();
@@ -175,21 +210,133 @@ pub fn periodic(problem: &ReceptanceProblem) -> Result<Receptance, TrackError> {
             let dh = hu * (one - one / (lam * lam));
             lambdas.push((lam, dh));
         }
-        for (p, &x0) in local.iter().enumerate() {
-            let b: [C64; 2] = std::array::from_fn(|j| (-i * g.k[j] * x0).exp());
-            let c: [C64; 2] = std::array::from_fn(|j| (-i * g.k[j] * (l - x0)).exp());
-            let ghat = |z: C64| -> C64 {
-                (0..2)
-                    .map(|j| g.amp[j] * (c[j] / (z - a[j]) + b[j] / (one - a[j] * z)))
-                    .sum()
+        Ok(Floquet {
+            g,
+            l,
+            ks,
+            a,
+            lambdas,
+        })
+    }
+
+    /// Ĝ(z) for the load at x₀ ∈ [0, L).
+    fn ghat(&self, x0: f64, z: C64) -> C64 {
+        let one = C64::new(1.0, 0.0);
+        let i = C64::new(0.0, 1.0);
+        (0..2)
+            .map(|j| {
+                let b = (-i * self.g.k[j] * x0).exp();
+                let c = (-i * self.g.k[j] * (self.l - x0)).exp();
+                self.g.amp[j] * (c / (z - self.a[j]) + b / (one - self.a[j] * z))
+            })
+            .sum()
+    }
+
+    /// Point receptance at x₀ ∈ [0, L), m/N.
+    fn point(&self, x0: f64) -> C64 {
+        let one = C64::new(1.0, 0.0);
+        let mut v = C64::new(0.0, 0.0);
+        for &(lam, dh) in &self.lambdas {
+            v -= self.ghat(x0, lam) * self.ghat(x0, one / lam) / (lam * dh);
+        }
+        v
+    }
+
+    /// Displacement (m/N) of the rail over sleeper n (at nL) under a unit
+    /// load at x (any position on the track): the contour integral of
+    /// W(z) z^{n−1} over |z| = 1, by residues at the Floquet roots (the
+    /// poles of Ĝ at z = a_j cancel those of H), with x₀ = x − mL ∈ [0, L)
+    /// and n′ = n − m:
+    ///
+    /// w_{n′} = Σ_λ Ĝ(λ) λ^{n′−1} / (K_s H′(λ)) for n′ ≥ 1,
+    /// w_{n′} = Σ_λ Ĝ(1/λ) λ^{−n′−1} / (K_s H′(λ)) for n′ ≤ 0.
+    ///
+    /// By reciprocity it is also the rail's displacement at x under a unit
+    /// load over sleeper n.
+    fn over_sleeper(&self, n: i64, x: f64) -> C64 {
+        let one = C64::new(1.0, 0.0);
+        let m = (x / self.l).floor();
+        let mut x0 = x - m * self.l;
+        if x0 >= self.l {
+            x0 = 0.0;
+        }
+        let np = n - m as i64;
+        let mut v = C64::new(0.0, 0.0);
+        for &(lam, dh) in &self.lambdas {
+            let (gh, power) = if np >= 1 {
+                (self.ghat(x0, lam), np - 1)
+            } else {
+                (self.ghat(x0, one / lam), -np - 1)
             };
-            let mut v = C64::new(0.0, 0.0);
-            for &(lam, dh) in &lambdas {
-                v -= ghat(lam) * ghat(one / lam) / (lam * dh);
+            v += gh * lam.powi(power as i32) / (self.ks * dh);
+        }
+        v
+    }
+}
+
+/// The exact infinite track with local supports: the periodic track in
+/// closed form ([`periodic`]) with the supports that deviate added as point
+/// springs ΔK_k = K_k − K_s on the rail over their sleepers. With α_p the
+/// periodic track's transfer receptance (α_p(x_j, x) the rail's
+/// displacement over sleeper j under a unit load at x,
+/// [`Floquet::over_sleeper`]) and S the deviating sleepers,
+///
+/// u_j + Σ_{k∈S} α_p(x_j, x_k) ΔK_k u_k = α_p(x_j, x),  j ∈ S,
+/// α(x) = α_p(x, x) − Σ_{k∈S} α_p(x_k, x) ΔK_k u_k,
+///
+/// one |S|×|S| system per position and frequency. Positions are on the
+/// track (sleepers at kL), not reduced into a bay. Without overrides it is
+/// [`periodic`] exactly; against [`truncated_local`] it is the N → ∞ limit
+/// (tested).
+pub fn periodic_local(
+    problem: &ReceptanceProblem,
+    supports: &SupportOverrides,
+) -> Result<Receptance, TrackError> {
+    problem.track.validate()?;
+    validate_positions(&problem.positions_m)?;
+    validate_frequencies(&problem.freq_hz)?;
+    let track = &problem.track;
+    let l = track.sleeper_spacing_m;
+    let sleepers: Vec<(i64, super::SupportScale)> = supports.iter().map(|(k, s)| (k, *s)).collect();
+    let m = sleepers.len();
+    let mut alpha = vec![Vec::with_capacity(problem.freq_hz.len()); problem.positions_m.len()];
+    for &f in &problem.freq_hz {
+        let omega = 2.0 * PI * f;
+        let fl = Floquet::new(track, f)?;
+        let dk: Vec<C64> = sleepers
+            .iter()
+            .map(|(_, s)| track.local_support_stiffness(s, omega) - fl.ks)
+            .collect();
+        // I + α_p(x_j, x_k) ΔK_k, shared by every position.
+        let mut a = DMatrix::<C64>::identity(m, m);
+        for (j, (kj, _)) in sleepers.iter().enumerate() {
+            for (k, (kk, _)) in sleepers.iter().enumerate() {
+                a[(j, k)] += fl.over_sleeper(*kj, *kk as f64 * l) * dk[k];
+            }
+        }
+        let lu = a.lu();
+        for (p, &x) in problem.positions_m.iter().enumerate() {
+            let mut reduced = x.rem_euclid(l);
+            if reduced >= l {
+                reduced = 0.0;
+            }
+            let mut v = fl.point(reduced);
+            if m > 0 {
+                let rhs = DVector::<C64>::from_iterator(
+                    m,
+                    sleepers.iter().map(|(k, _)| fl.over_sleeper(*k, x)),
+                );
+                let u = lu.solve(&rhs).ok_or(TrackError::Singular {
+                    freq_hz: f,
+                    model: "analytic",
+                })?;
+                for k in 0..m {
+                    v -= rhs[k] * dk[k] * u[k];
+                }
             }
             if !v.is_finite() {
                 return Err(TrackError::NonFinite {
-                    x_m: problem.positions_m[p],
+                    x_m: x,
                     freq_hz: f,
                     model: "analytic",
                 });
@@ -440,14 +587,38 @@ fn solve_supports(
 /// Σ R_n = F, Σ R_n x_n = F x₀. Damping enters as at ω → 0 (a hysteretic track
 /// has a complex static compliance).
 pub fn static_compliance(track: &Track, x0: f64, n_each_side: usize) -> Result<C64, TrackError> {
+    static_compliance_local(track, &SupportOverrides::none(), x0, n_each_side)
+}
+
+/// [`static_compliance`] on a track with local supports: the sleepers
+/// k = k₀ − N … k₀ + N around the sleeper k₀ nearest x₀ (positions on the
+/// track, sleepers at kL), sleeper k with the static stiffness
+/// [`Track::local_support_stiffness`] of `supports.at(k)` at ω = 0. With no
+/// overrides and x₀ in the first bay it is [`static_compliance`].
+pub fn static_compliance_local(
+    track: &Track,
+    supports: &SupportOverrides,
+    x0: f64,
+    n_each_side: usize,
+) -> Result<C64, TrackError> {
     track.validate()?;
+    validate_positions(&[x0])?;
     let l = track.sleeper_spacing_m;
     let beam = track.beam(0.0);
-    let ks = track.support_stiffness(0.0);
+    let k0 = if supports.is_empty() {
+        0
+    } else {
+        (x0 / l).round() as i64
+    };
     let m = 2 * n_each_side + 1;
     let dim = m + 2;
+    let ks_of: Vec<C64> = (0..m)
+        .map(|i| {
+            track.local_support_stiffness(supports.at(k0 + i as i64 - n_each_side as i64), 0.0)
+        })
+        .collect();
     let xs: Vec<f64> = (0..m)
-        .map(|i| (i as f64 - n_each_side as f64) * l)
+        .map(|i| (k0 as f64 + i as f64 - n_each_side as f64) * l)
         .collect();
     let g = |x: f64| static_green(beam.ei, beam.kga, x);
     let one = C64::new(1.0, 0.0);
@@ -455,8 +626,8 @@ pub fn static_compliance(track: &Track, x0: f64, n_each_side: usize) -> Result<C
     let mut a = DMatrix::<C64>::zeros(dim, dim);
     let mut rhs = DVector::<C64>::zeros(dim);
     for i in 0..m {
-        // R_i / K_s + Σ_n R_n g(x_i − x_n) − a − b x_i = F g(x_i − x₀), with F = 1.
-        a[(i, i)] += one / ks;
+        // R_i / K_i + Σ_n R_n g(x_i − x_n) − a − b x_i = F g(x_i − x₀), with F = 1.
+        a[(i, i)] += one / ks_of[i];
         for n in 0..m {
             a[(i, n)] += g(xs[i] - xs[n]);
         }

@@ -28,6 +28,9 @@ use crate::track::{Track, TrackError};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+pub mod stretch;
+pub use stretch::{StretchFit, StretchOptions, generate_stretch, stretch_hash};
+
 /// The schema version of coefficient-set files.
 pub const COEFFICIENT_SCHEMA_VERSION: u32 = 1;
 
@@ -45,13 +48,13 @@ pub const SHIPPED_SETS: &[&str] = &[
 #[cfg(not(target_arch = "wasm32"))]
 pub fn shipped_json(name: &str) -> Option<&'static str> {
     Some(match name {
-        "correa2012-table1" => include_str!("../data/fits/correa2012-table1.json"),
+        "correa2012-table1" => include_str!("../../data/fits/correa2012-table1.json"),
         "correa2012-table1-canonical" => {
-            include_str!("../data/fits/correa2012-table1-canonical.json")
+            include_str!("../../data/fits/correa2012-table1-canonical.json")
         }
-        "correa2012-table1-rfp-ga" => include_str!("../data/fits/correa2012-table1-rfp-ga.json"),
-        "pieringer2008" => include_str!("../data/fits/pieringer2008.json"),
-        "pieringer2008-rfp-ga" => include_str!("../data/fits/pieringer2008-rfp-ga.json"),
+        "correa2012-table1-rfp-ga" => include_str!("../../data/fits/correa2012-table1-rfp-ga.json"),
+        "pieringer2008" => include_str!("../../data/fits/pieringer2008.json"),
+        "pieringer2008-rfp-ga" => include_str!("../../data/fits/pieringer2008-rfp-ga.json"),
         _ => return None,
     })
 }
@@ -185,6 +188,11 @@ pub struct CoefficientSet {
         serde(skip_deserializing)
     )]
     pub notes: Vec<String>,
+    /// Sections over a stretch of non-identical bays (local support
+    /// deviations), fitted with the same poles; absent for a periodic
+    /// track.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stretch: Option<StretchFit>,
 }
 
 /// Section positions over half a bay: every 4 cm from 0, then L/2, dropping
@@ -228,7 +236,11 @@ pub fn frequency_lines(fmax_hz: f64) -> Result<Vec<f64>, CoefficientError> {
 
 /// FNV-1a 64-bit hash of the track's compact JSON, as hex.
 pub fn track_hash(track: &Track) -> String {
-    let text = serde_json::to_string(track).unwrap_or_default();
+    fnv1a_hex(&serde_json::to_string(track).unwrap_or_default())
+}
+
+/// FNV-1a 64-bit hash of `text`, as hex.
+pub(crate) fn fnv1a_hex(text: &str) -> String {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for b in text.bytes() {
         h ^= u64::from(b);
@@ -299,6 +311,7 @@ pub fn generate(
         status: report.status,
         errors: report.sections,
         notes: report.notes,
+        stretch: None,
     })
 }
 
@@ -372,6 +385,58 @@ impl CoefficientSet {
                 field: "model".into(),
                 reason: format!("a pole is not strictly stable (max Re p = {max_re} rad/s)"),
             });
+        }
+        if let Some(st) = &self.stretch {
+            self.validate_stretch(st)?;
+        }
+        Ok(())
+    }
+
+    /// A stretch needs common poles, one residue set per section of that
+    /// pole set, and equally spaced, increasing sections.
+    fn validate_stretch(&self, st: &StretchFit) -> Result<(), CoefficientError> {
+        let bad = |field: &str, reason: String| CoefficientError::Invalid {
+            field: format!("stretch.{field}"),
+            reason,
+        };
+        let BayModel::SharedPoles(m) = &self.model else {
+            return Err(bad("model", "a stretch needs a common-pole model".into()));
+        };
+        let xs = &st.sections_x_m;
+        if xs.len() < 3 || xs.len() != st.sections.len() {
+            return Err(bad(
+                "sections",
+                format!(
+                    "{} residue sets for {} sections",
+                    st.sections.len(),
+                    xs.len()
+                ),
+            ));
+        }
+        let h = (xs[xs.len() - 1] - xs[0]) / (xs.len() - 1) as f64;
+        for (i, x) in xs.iter().enumerate() {
+            let expected = xs[0] + i as f64 * h;
+            if !(x.is_finite() && h > 0.0 && (x - expected).abs() <= 1e-9 * (1.0 + x.abs())) {
+                return Err(bad(
+                    "sections_x_m",
+                    format!("sections_x_m[{i}] = {x} m is not on the grid of spacing {h} m"),
+                ));
+            }
+        }
+        for (j, sec) in st.sections.iter().enumerate() {
+            if sec.real.len() != m.real_poles.len()
+                || sec.pairs.len() != m.pair_poles.len()
+                || !sec
+                    .real
+                    .iter()
+                    .chain(sec.pairs.iter().flatten())
+                    .all(|v| v.is_finite())
+            {
+                return Err(bad(
+                    "sections",
+                    format!("section {j} does not match the set's poles"),
+                ));
+            }
         }
         Ok(())
     }

@@ -1,0 +1,388 @@
+//! Coefficient sets for a track whose bays are not all the same: local
+//! support deviations (a voided sleeper, a worn pad) declared in a
+//! [`Deviations`] file, fitted over the disturbed stretch.
+//!
+//! The paper fits the receptance at sections over half a periodic bay
+//! (Sect. 2.4). Here the sections also cover a stretch of
+//! ±N bays around the deviating sleepers, every 1 cm, and **one pole set
+//! is fitted to every section at once** (the periodic half bay and the
+//! stretch alike, vector fitting with common poles), so that one modal
+//! state carries the wheel from the periodic track into the stretch and
+//! out again; only the residues vary with the wheel's position.
+//!
+//! **N** is the smallest number of bays (from [`MIN_BAYS_EACH_SIDE`]) for
+//! which the receptance of the disturbed track at the stretch's ends (the
+//! end sleeper and the midspan of the outermost bay, each side, every
+//! frequency line) is within [`STRETCH_END_TOL`] (1 %) of the periodic
+//! track's. On pieringer2008 with one voided sleeper that is N = 4.
+//!
+//! **Receptances.** The periodic track's closed form with the deviating
+//! supports added as point springs ([`periodic_local`], the N → ∞ limit of
+//! the truncated superposition) for the dynamic lines and the static
+//! superposition with local supports ([`static_compliance_local`]) for the
+//! 0 Hz line; the periodic half bay as in [`generate`].
+
+use super::{
+    CoefficientError, CoefficientSet, GenerateOptions, SectionPolynomial, frequency_lines,
+    generate, section_positions,
+};
+use crate::C64;
+use crate::fit::{
+    BayModel, FitProblem, InitialPoles, Method, OrderSelection, SectionErrors, SectionResidues, fit,
+};
+use crate::track::deviations::{DeviationError, Deviations};
+use crate::track::receptance::{
+    ReceptanceProblem, periodic, periodic_local, static_compliance, static_compliance_local,
+};
+use crate::track::{SupportOverrides, Track};
+use serde::{Deserialize, Serialize};
+
+/// Section spacing over the stretch, m (1 cm; rounded so that every
+/// sleeper falls on a section).
+pub const STRETCH_SECTION_SPACING_M: f64 = 0.01;
+/// Largest relative change of the receptance at the stretch's ends from the
+/// periodic track's (-): 1 %.
+pub const STRETCH_END_TOL: f64 = 0.01;
+/// Fewest bays on each side of the outermost deviating sleeper.
+pub const MIN_BAYS_EACH_SIDE: usize = 2;
+/// Most bays on each side tried by the automatic choice of N.
+pub const MAX_BAYS_EACH_SIDE: usize = 8;
+/// Deviating sleepers may lie this far (in sleepers) from the reference
+/// sleeper.
+pub const MAX_RELATIVE_SLEEPER: i64 = 20;
+/// Supports on each side in the static superposition (as [`generate`]).
+const STATIC_SUPPORTS_EACH_SIDE: usize = 40;
+
+/// Options of [`generate_stretch`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StretchOptions {
+    /// The periodic set's options (its sections, f_max and fit settings;
+    /// the order is the starting order of the joint fit).
+    pub base: GenerateOptions,
+    /// Bays on each side of the outermost deviating sleeper; `None` for the
+    /// smallest N that meets [`STRETCH_END_TOL`].
+    pub bays_each_side: Option<usize>,
+    /// Section spacing over the stretch, m.
+    pub section_spacing_m: f64,
+}
+
+impl Default for StretchOptions {
+    fn default() -> Self {
+        StretchOptions {
+            base: GenerateOptions::default(),
+            bays_each_side: None,
+            section_spacing_m: STRETCH_SECTION_SPACING_M,
+        }
+    }
+}
+
+/// The fitted stretch of a [`CoefficientSet`]: sections over the disturbed
+/// bays, with the set's poles.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(
+    not(all(target_arch = "wasm32", not(feature = "worker"))),
+    serde(deny_unknown_fields)
+)]
+pub struct StretchFit {
+    /// The deviations fitted (relative sleepers; 0 is the reference
+    /// sleeper, at x = 0 of `sections_x_m`).
+    pub deviations: Deviations,
+    /// FNV-1a hash (hex) of the track and the deviations, the key the page
+    /// caches fits under ([`stretch_hash`]).
+    pub hash: String,
+    /// N: bays on each side of the outermost deviating sleeper.
+    pub bays_each_side: usize,
+    /// Largest relative change of the receptance at the stretch's ends
+    /// from the periodic track's (-), over every line.
+    pub end_change: f64,
+    /// Section positions, m from the reference sleeper, equally spaced,
+    /// from the first to the last sleeper of the stretch.
+    pub sections_x_m: Vec<f64>,
+    /// Residues per section (poles: the set's `model`), m/(N·s).
+    pub sections: Vec<SectionResidues>,
+    /// Fit errors per section (magnitude dB, phase degrees, per band).
+    #[cfg_attr(
+        all(target_arch = "wasm32", not(feature = "worker")),
+        serde(skip_deserializing)
+    )]
+    pub errors: Vec<SectionErrors>,
+}
+
+impl StretchFit {
+    /// The sleepers (relative) at the stretch's two ends.
+    pub fn end_sleepers(&self, bay_m: f64) -> (i64, i64) {
+        let first = self.sections_x_m.first().copied().unwrap_or(0.0);
+        let last = self.sections_x_m.last().copied().unwrap_or(0.0);
+        (
+            (first / bay_m).round() as i64,
+            (last / bay_m).round() as i64,
+        )
+    }
+}
+
+/// FNV-1a 64-bit hash (hex) of the track's and the deviations' compact
+/// JSON: one fit per track and deviations.
+pub fn stretch_hash(track: &Track, deviations: &Deviations) -> String {
+    let text = format!(
+        "{}|{}",
+        serde_json::to_string(track).unwrap_or_default(),
+        serde_json::to_string(deviations).unwrap_or_default()
+    );
+    super::fnv1a_hex(&text)
+}
+
+/// Resolves `deviations` on `track` with the reference sleeper at index 0.
+fn overrides(track: &Track, deviations: &Deviations) -> Result<SupportOverrides, CoefficientError> {
+    let o = deviations
+        .supports_at(track, 0, -MAX_RELATIVE_SLEEPER..=MAX_RELATIVE_SLEEPER)
+        .map_err(deviation_error)?;
+    if o.is_empty() {
+        return Err(CoefficientError::Invalid {
+            field: "deviations.supports".into(),
+            reason: "no support deviates; give at least one".into(),
+        });
+    }
+    Ok(o)
+}
+
+fn deviation_error(e: DeviationError) -> CoefficientError {
+    CoefficientError::Invalid {
+        field: e.field(),
+        reason: e.to_string(),
+    }
+}
+
+/// Largest relative difference |α − α_p| / |α_p| between the disturbed
+/// track's receptance and the periodic one at the positions `xs` (track
+/// x, sleepers at kL) over the lines `freqs` (no 0 Hz line).
+fn change_from_periodic(
+    track: &Track,
+    supports: &SupportOverrides,
+    xs: &[f64],
+    freqs: &[f64],
+) -> Result<f64, CoefficientError> {
+    let l = track.sleeper_spacing_m;
+    let problem = ReceptanceProblem {
+        track: track.clone(),
+        positions_m: xs.to_vec(),
+        freq_hz: freqs.to_vec(),
+    };
+    let local = periodic_local(&problem, supports)?;
+    let reduced: Vec<f64> = xs.iter().map(|x| x.rem_euclid(l)).collect();
+    let nominal = periodic(&ReceptanceProblem {
+        positions_m: reduced,
+        ..problem
+    })?;
+    let mut worst = 0.0f64;
+    for (a, b) in local.alpha.iter().zip(&nominal.alpha) {
+        for (x, y) in a.iter().zip(b) {
+            worst = worst.max(crate::math::norm(*x - *y) / crate::math::norm(*y));
+        }
+    }
+    Ok(worst)
+}
+
+/// The check points of a stretch from sleeper `first` to sleeper `last`:
+/// each end sleeper and the midspan of each outermost bay, m.
+fn end_points(l: f64, first: i64, last: i64) -> Vec<f64> {
+    vec![
+        first as f64 * l,
+        (first as f64 + 0.5) * l,
+        (last as f64 - 0.5) * l,
+        last as f64 * l,
+    ]
+}
+
+/// Fits the receptances of `track` with `deviations` over the periodic half
+/// bay and the disturbed stretch, with common poles (see the module docs).
+/// `progress(fraction, stage)` is told how far it is; returning `false`
+/// cancels (an error naming the cancellation).
+pub fn generate_stretch(
+    track: &Track,
+    deviations: &Deviations,
+    options: &StretchOptions,
+    progress: &mut dyn FnMut(f64, &str) -> bool,
+) -> Result<CoefficientSet, CoefficientError> {
+    track.validate()?;
+    let supports = overrides(track, deviations)?;
+    let spacing = options.section_spacing_m;
+    if !(spacing.is_finite() && spacing > 0.0) {
+        return Err(CoefficientError::Invalid {
+            field: "section_spacing_m".into(),
+            reason: format!("must be a positive length in metres, got {spacing}"),
+        });
+    }
+    let cancelled = || CoefficientError::Invalid {
+        field: "fit".into(),
+        reason: "cancelled".into(),
+    };
+    let l = track.sleeper_spacing_m;
+    let freqs = frequency_lines(options.base.fmax_hz)?;
+    let r_min = supports.iter().map(|(k, _)| k).min().unwrap_or(0);
+    let r_max = supports.iter().map(|(k, _)| k).max().unwrap_or(0);
+    // N: given, or the smallest that meets the end tolerance.
+    let (n_bays, end_change) = match options.bays_each_side {
+        Some(n) if n == 0 || n > 4 * MAX_BAYS_EACH_SIDE => {
+            return Err(CoefficientError::Invalid {
+                field: "bays_each_side".into(),
+                reason: format!("must be between 1 and {}, got {n}", 4 * MAX_BAYS_EACH_SIDE),
+            });
+        }
+        Some(n) => {
+            let ends = end_points(l, r_min - n as i64, r_max + n as i64);
+            (
+                n,
+                change_from_periodic(track, &supports, &ends, &freqs[1..])?,
+            )
+        }
+        None => {
+            let mut chosen = None;
+            for n in MIN_BAYS_EACH_SIDE..=MAX_BAYS_EACH_SIDE {
+                if !progress(
+                    0.02 * (n - MIN_BAYS_EACH_SIDE) as f64,
+                    "choosing the stretch",
+                ) {
+                    return Err(cancelled());
+                }
+                let ends = end_points(l, r_min - n as i64, r_max + n as i64);
+                let change = change_from_periodic(track, &supports, &ends, &freqs[1..])?;
+                chosen = Some((n, change));
+                if change <= STRETCH_END_TOL {
+                    break;
+                }
+            }
+            chosen.unwrap_or((MAX_BAYS_EACH_SIDE, f64::NAN))
+        }
+    };
+    let first = r_min - n_bays as i64;
+    let last = r_max + n_bays as i64;
+    let per_bay = (l / spacing).round().max(2.0) as usize;
+    let h = l / per_bay as f64;
+    let count = (last - first) as usize * per_bay + 1;
+    let xs: Vec<f64> = (0..count)
+        .map(|i| first as f64 * l + i as f64 * h)
+        .collect();
+    // Dynamic lines in chunks, for progress and cancellation.
+    let dynamic_freqs = &freqs[1..];
+    let mut stretch: Vec<Vec<C64>> = xs
+        .iter()
+        .map(|&x| {
+            let mut v = Vec::with_capacity(freqs.len());
+            v.push(static_compliance_local(
+                track,
+                &supports,
+                x,
+                STATIC_SUPPORTS_EACH_SIDE,
+            )?);
+            Ok(v)
+        })
+        .collect::<Result<_, CoefficientError>>()?;
+    const CHUNK: usize = 16;
+    for (c, chunk) in dynamic_freqs.chunks(CHUNK).enumerate() {
+        let done = (c * CHUNK) as f64 / dynamic_freqs.len() as f64;
+        if !progress(0.1 + 0.6 * done, "receptance of the stretch") {
+            return Err(cancelled());
+        }
+        let r = periodic_local(
+            &ReceptanceProblem {
+                track: track.clone(),
+                positions_m: xs.clone(),
+                freq_hz: chunk.to_vec(),
+            },
+            &supports,
+        )?;
+        for (v, a) in stretch.iter_mut().zip(r.alpha) {
+            v.extend(a);
+        }
+    }
+    // The periodic half bay, as the periodic set.
+    let half = section_positions(l, options.base.sections)?;
+    let dynamic = periodic(&ReceptanceProblem {
+        track: track.clone(),
+        positions_m: half.clone(),
+        freq_hz: dynamic_freqs.to_vec(),
+    })?;
+    let mut responses: Vec<Vec<C64>> = Vec::with_capacity(half.len() + xs.len());
+    for (i, &x) in half.iter().enumerate() {
+        let mut r = Vec::with_capacity(freqs.len());
+        r.push(static_compliance(track, x, STATIC_SUPPORTS_EACH_SIDE)?);
+        r.extend_from_slice(&dynamic.alpha[i]);
+        responses.push(r);
+    }
+    responses.extend(stretch);
+    if !progress(0.72, "fitting common poles") {
+        return Err(cancelled());
+    }
+    // Start from the periodic set's poles and order: the stretch adds
+    // little that the periodic track does not have.
+    let periodic_set = generate(track, &options.base)?;
+    let mut fit_options = options.base.fit.clone();
+    if let (BayModel::SharedPoles(m), Method::VectorFitting(vo)) =
+        (&periodic_set.model, &mut fit_options.method)
+    {
+        vo.initial_poles = Some(InitialPoles {
+            real: m.real_poles.clone(),
+            pairs: m.pair_poles.clone(),
+        });
+        fit_options.order = OrderSelection::Fixed { order: m.order() };
+    } else {
+        return Err(CoefficientError::Invalid {
+            field: "fit.method".into(),
+            reason: "a stretch needs common poles: fit it with vector fitting".into(),
+        });
+    }
+    let report = fit(
+        &FitProblem {
+            freqs_hz: freqs.clone(),
+            responses,
+            weights: None,
+        },
+        &fit_options,
+    )?;
+    let BayModel::SharedPoles(mut model) = report.model else {
+        return Err(CoefficientError::Invalid {
+            field: "model".into(),
+            reason: "the joint fit did not give common poles".into(),
+        });
+    };
+    let stretch_sections = model.sections.split_off(half.len());
+    let mut errors = report.sections;
+    let stretch_errors = errors.split_off(half.len());
+    let s_scale = 2.0 * std::f64::consts::PI * options.base.fmax_hz;
+    let polynomials = half
+        .iter()
+        .enumerate()
+        .map(|(j, &x)| {
+            Ok(SectionPolynomial {
+                x_m: x,
+                polynomial: model.to_polynomial(j, s_scale)?,
+            })
+        })
+        .collect::<Result<Vec<_>, CoefficientError>>()?;
+    progress(1.0, "done");
+    let mut notes = report.notes;
+    notes.push(format!(
+        "common poles fitted over the periodic half bay and the stretch of sleepers {first} to {last} \
+         around the reference sleeper ({count} sections every {:.1} mm)",
+        h * 1e3
+    ));
+    Ok(CoefficientSet {
+        order: report.order,
+        method: report.method,
+        model: BayModel::SharedPoles(model),
+        polynomials,
+        status: report.status,
+        errors,
+        notes,
+        stretch: Some(StretchFit {
+            deviations: deviations.clone(),
+            hash: stretch_hash(track, deviations),
+            bays_each_side: n_bays,
+            end_change,
+            sections_x_m: xs,
+            sections: stretch_sections,
+            errors: stretch_errors,
+        }),
+        ..periodic_set
+    })
+}
