@@ -122,11 +122,15 @@ impl StretchFit {
 
 /// FNV-1a 64-bit hash (hex) of the track's and the deviations' compact
 /// JSON: one fit per track and deviations.
+/// The supports are taken in the order of their sleepers, so the order they
+/// were listed in does not matter.
 pub fn stretch_hash(track: &Track, deviations: &Deviations) -> String {
+    let mut d = deviations.clone();
+    d.supports.sort_by_key(|s| s.relative_sleeper);
     let text = format!(
         "{}|{}",
         serde_json::to_string(track).unwrap_or_default(),
-        serde_json::to_string(deviations).unwrap_or_default()
+        serde_json::to_string(&d).unwrap_or_default()
     );
     super::fnv1a_hex(&text)
 }

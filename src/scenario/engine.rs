@@ -2,7 +2,7 @@
 //! track path, and the conversion of a [`Scenario`] into the core's
 //! [`Run`] — units, placement, contact filter, nothing else.
 
-use super::outcome::{Coordinates, ForceEventOut, Placed, RunLayout};
+use super::outcome::{Coordinates, DeviatingSleeper, ForceEventOut, Placed, RunLayout};
 use super::*;
 use crate::assess::{self, AssessError, GeometryOptions};
 use crate::coefficients::{CoefficientSet, GenerateOptions, generate};
@@ -11,8 +11,8 @@ use crate::irregularity::{
     Irregularity, IrregularityError, Placement, Weld, WeldAnchor, WheelFlat,
 };
 use crate::simulate::moving::{
-    MovingTrack, OutputOptions, RUN_IN_BAYS, Run, SimError, SimResult, TrackForm, Vehicle,
-    default_method, kmh_to_m_per_s, kn_to_n, m_to_mm, mm_to_m, n_to_kn,
+    MovingTrack, OutputOptions, RUN_IN_BAYS, Run, SimError, SimResult, StretchPlacement, TrackForm,
+    Vehicle, default_method, kmh_to_m_per_s, kn_to_n, m_to_mm, mm_to_m, n_to_kn,
 };
 
 /// A scenario converted for the core: the run, where its irregularities
@@ -27,6 +27,51 @@ pub(crate) struct Prepared {
     /// Reported positions are the run's plus this, m: 0, or in the
     /// profile's own x when the scenario places the sleepers in it.
     pub offset_m: f64,
+    /// The reference sleeper k₀ of the deviations (at x = k₀L): nearest the
+    /// weld's deepest point, the flat's centre where it first meets the
+    /// rail, or the middle of the run.
+    pub reference_sleeper: i64,
+    /// The relative sleepers the run passes over (the deviations must lie
+    /// among them).
+    pub run_sleepers: std::ops::RangeInclusive<i64>,
+}
+
+impl Prepared {
+    /// The scenario's deviations resolved at the reference sleeper (none
+    /// when it has none).
+    pub(crate) fn supports(
+        &self,
+        s: &Scenario,
+        track: &crate::track::Track,
+    ) -> Result<crate::track::SupportOverrides, ScenarioError> {
+        match s.deviations.as_ref().filter(|d| !d.supports.is_empty()) {
+            None => Ok(crate::track::SupportOverrides::none()),
+            Some(d) => d
+                .supports_at(track, self.reference_sleeper, self.run_sleepers.clone())
+                .map_err(ScenarioError::deviations),
+        }
+    }
+
+    /// The deviating sleepers where the run puts them (run x).
+    pub(crate) fn deviating_sleepers(&self, s: &Scenario) -> Vec<DeviatingSleeper> {
+        let Some(d) = &s.deviations else {
+            return Vec::new();
+        };
+        let mut out: Vec<DeviatingSleeper> = d
+            .supports
+            .iter()
+            .map(|sd| DeviatingSleeper {
+                relative_sleeper: sd.relative_sleeper,
+                // k·L to the micrometre: no 1.9500000000000002 m.
+                x_m: ((self.reference_sleeper + sd.relative_sleeper) as f64 * self.bay_m * 1e6)
+                    .round()
+                    * 1e-6,
+                description: sd.describe(),
+            })
+            .collect();
+        out.sort_by_key(|d| d.relative_sleeper);
+        out
+    }
 }
 
 /// A weld profile as placed along the run: its profile x `anchor_mm` sits
@@ -221,6 +266,16 @@ impl Scenario {
             weld_end_m.map_or(DEFAULT_LENGTH_M, |end| DEFAULT_LENGTH_M.max(end + bay_m))
         });
         self.check_samples(length_m)?;
+        let reference_x_m = match (placed.weld_anchor_m, self.flat) {
+            (Some(x), _) => x,
+            (None, Some(f)) => {
+                placed.flat_first_contact_m.unwrap_or(0.0) + mm_to_m(0.5 * f.length_mm)
+            }
+            (None, None) => 0.5 * length_m,
+        };
+        let reference_sleeper = (reference_x_m / bay_m).round() as i64;
+        let last_sleeper = (length_m / bay_m).floor() as i64;
+        let run_sleepers = -reference_sleeper..=last_sleeper - reference_sleeper;
         Ok(Prepared {
             run: Run {
                 vehicle: Vehicle {
@@ -243,6 +298,8 @@ impl Scenario {
                 max_points: Some(self.run.max_output_points),
             },
             offset_m,
+            reference_sleeper,
+            run_sleepers,
         })
     }
 
@@ -393,11 +450,47 @@ impl Calculator {
         s: &Scenario,
     ) -> Result<(SimResult, Prepared), ScenarioError> {
         let prepared = s.prepare(self.bay_m())?;
-        let result = self
-            .track(s.track_path)?
-            .simulate_with(&prepared.run, &prepared.output)
-            .map_err(sim_error)?;
+        let stretch = self.stretch(s, &prepared)?;
+        let path = s.track_path;
+        let track = self.track(path)?;
+        let result = match stretch {
+            None => track.simulate_with(&prepared.run, &prepared.output),
+            Some(st) => track
+                .with_stretch(&st)
+                .map_err(|source| ScenarioError::TrackPath {
+                    path: path.name(),
+                    source,
+                })?
+                .simulate_with(&prepared.run, &prepared.output),
+        }
+        .map_err(sim_error)?;
         Ok((result, prepared))
+    }
+
+    /// The fitted stretch for the scenario's deviations, placed at its
+    /// reference sleeper; `None` without deviations. The set must carry a
+    /// fit of exactly these deviations on its track.
+    fn stretch(
+        &self,
+        s: &Scenario,
+        prepared: &Prepared,
+    ) -> Result<Option<StretchPlacement>, ScenarioError> {
+        let supports = prepared.supports(s, &self.set.track)?;
+        if supports.is_empty() {
+            return Ok(None);
+        }
+        let Some(d) = &s.deviations else {
+            return Ok(None);
+        };
+        let hash = crate::coefficients::stretch_hash(&self.set.track, d);
+        match &self.set.stretch {
+            Some(st) if st.hash == hash => Ok(Some(StretchPlacement {
+                sleeper_m: prepared.reference_sleeper as f64 * self.bay_m(),
+                sections_m: st.sections_x_m.clone(),
+                sections: st.sections.clone(),
+            })),
+            _ => Err(ScenarioError::StretchNotFitted),
+        }
     }
 
     /// Runs the scenario on the fast model and returns the [`Outcome`]:
@@ -633,6 +726,7 @@ fn outcome(
         events,
         layout,
         weld_sites,
+        deviating_sleepers: prepared.deviating_sleepers(s),
     };
     out.shift_x(prepared.offset_m);
     out
@@ -658,12 +752,14 @@ pub fn run_reference_with_progress(
     progress: &mut dyn FnMut(f64),
 ) -> Result<Outcome, ScenarioError> {
     let prepared = s.prepare(set.track.sleeper_spacing_m)?;
+    let supports = prepared.supports(s, &set.track)?;
     let options = crate::reference::ReferenceOptions {
         output: prepared.output,
         ..*options
     };
-    let result = crate::reference::simulate_reference_with_progress(
+    let result = crate::reference::simulate_reference_local(
         &set.track,
+        &supports,
         &prepared.run,
         &options,
         progress,

@@ -162,6 +162,20 @@ pub enum ScenarioError {
         /// Why that run failed.
         source: Box<ScenarioError>,
     },
+    /// The deviations file is invalid, or does not fit the run.
+    #[error("{field}: {message}")]
+    Deviations {
+        /// JSON path (`"deviations.supports[0].ballast_stiffness_factor"`).
+        field: String,
+        /// What is wrong, in interface units.
+        message: String,
+    },
+    /// The coefficient set has no fit for the scenario's deviations.
+    #[error(
+        "deviations: the coefficient set has no fit for these support deviations; fit them first \
+         (wheelrail fit --deviations, or the page's fit)"
+    )]
+    StretchNotFitted,
     /// Not available on this front end (e.g. a file in the browser).
     #[error("{field}: {reason}")]
     Unsupported {
@@ -206,6 +220,15 @@ impl ScenarioError {
                 field.clone()
             }
             E::Unsupported { field, .. } => (*field).into(),
+            E::Deviations { field, .. } => field.clone(),
+            E::StretchNotFitted => "deviations".into(),
+        }
+    }
+
+    pub(crate) fn deviations(e: crate::track::deviations::DeviationError) -> Self {
+        ScenarioError::Deviations {
+            field: format!("deviations.{}", e.field()),
+            message: e.to_string(),
         }
     }
 

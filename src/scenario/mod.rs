@@ -61,8 +61,8 @@ pub mod warning;
 pub use engine::{Calculator, fit_custom_track, run_reference, run_reference_with_progress};
 pub use error::ScenarioError;
 pub use outcome::{
-    AssessmentOutcome, ContactLossOut, Coordinates, ForceEventOut, Outcome, RunLayout,
-    SERIES_COLUMNS, Series, Summary,
+    AssessmentOutcome, ContactLossOut, Coordinates, DeviatingSleeper, ForceEventOut, Outcome,
+    RunLayout, SERIES_COLUMNS, Series, Summary,
 };
 pub use sweep::{BaySweep, BaySweepOptions, DEFAULT_BAY_POSITIONS, MIN_BAY_POSITIONS, bay_sweep};
 pub use warning::{TrackFacts, Warning, WarningCode};
@@ -75,6 +75,7 @@ use crate::irregularity::{ContactFilter, MeasuredProfile};
 #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
 use crate::irregularity::{CsvOptions, ReadReport, read_profile};
 use crate::track::custom::CustomTrack;
+use crate::track::deviations::Deviations;
 use serde::{Deserialize, Serialize};
 
 /// The schema version of scenario documents (files, links, saved state).
@@ -397,6 +398,13 @@ pub struct Scenario {
     pub run: RunOptions,
     /// The geometry assessment's criteria.
     pub assessment: AssessmentInput,
+    /// Supports that differ from the track's (a voided sleeper, a worn
+    /// pad), counted from the sleeper nearest the weld's deepest point, the
+    /// flat's centre where it first meets the rail, or the middle of the
+    /// run; `null` = every bay the same. The run needs a coefficient set
+    /// fitted for them ([`crate::coefficients::generate_stretch`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub deviations: Option<Deviations>,
 }
 
 impl Default for Scenario {
@@ -415,6 +423,7 @@ impl Default for Scenario {
             contact_filter: ContactFilter::default(),
             run: RunOptions::default(),
             assessment: AssessmentInput::default(),
+            deviations: None,
         }
     }
 }

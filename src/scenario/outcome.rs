@@ -261,6 +261,23 @@ pub struct Outcome {
     /// The welds of a long profile, each assessed on its stretch (empty
     /// for a single weld; [`super::sites`]).
     pub weld_sites: Vec<super::sites::WeldSite>,
+    /// The sleepers whose support differs from the track's (empty: every
+    /// bay the same).
+    #[serde(default)]
+    pub deviating_sleepers: Vec<DeviatingSleeper>,
+}
+
+/// A sleeper whose support differs from the track's, where the run put it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DeviatingSleeper {
+    /// Counted from the reference sleeper (0: nearest the weld's deepest
+    /// point, the flat's centre, or the middle of the run).
+    pub relative_sleeper: i64,
+    /// Where, m (the positions of the summary).
+    pub x_m: f64,
+    /// What differs, in words and interface units ("voided: ballast
+    /// stiffness and damping × 0.1").
+    pub description: String,
 }
 
 /// A force event: where the force peaks in a bay, higher than in both
@@ -363,6 +380,9 @@ impl Outcome {
         }
         shift(&mut self.layout.start_x_m);
         shift(&mut self.layout.sleeper_x_m);
+        for d in &mut self.deviating_sleepers {
+            d.x_m = ((d.x_m + offset_m) * 1e6).round() * 1e-6;
+        }
     }
 
     /// The series as CSV, as every front end writes it: comment lines with

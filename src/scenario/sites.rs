@@ -219,6 +219,7 @@ impl Scenario {
             contact_filter: self.contact_filter,
             run: self.run,
             assessment: self.assessment.clone(),
+            deviations: self.deviations.clone(),
         }
     }
 }

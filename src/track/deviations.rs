@@ -284,6 +284,49 @@ impl SupportDeviation {
         }
     }
 
+    /// What this support changes, in words and interface units (for the
+    /// charts, the CLI and the report): "voided (ballast stiffness and
+    /// damping × 0.1)", "pad stiffness × 0.5, sleeper mass 150 kg", or
+    /// "nominal" when nothing is given.
+    pub fn describe(&self) -> String {
+        let mut parts: Vec<String> = Vec::new();
+        if self.preset == Some(Preset::Voided) {
+            parts.push(format!(
+                "voided (ballast stiffness and damping × {VOIDED_BALLAST_FACTOR})"
+            ));
+        }
+        let items: [(&str, Option<f64>, &str); 10] = [
+            ("pad stiffness", self.pad_stiffness_factor, "×"),
+            ("pad stiffness", self.pad_stiffness_kn_per_mm, "kN/mm"),
+            ("pad damping", self.pad_damping_factor, "×"),
+            ("pad damping", self.pad_damping_kn_s_per_m, "kN·s/m"),
+            ("ballast stiffness", self.ballast_stiffness_factor, "×"),
+            (
+                "ballast stiffness",
+                self.ballast_stiffness_kn_per_mm,
+                "kN/mm",
+            ),
+            ("ballast damping", self.ballast_damping_factor, "×"),
+            ("ballast damping", self.ballast_damping_kn_s_per_m, "kN·s/m"),
+            ("sleeper mass", self.sleeper_mass_factor, "×"),
+            ("sleeper mass", self.sleeper_mass_kg, "kg"),
+        ];
+        for (name, value, unit) in items {
+            if let Some(v) = value {
+                parts.push(if unit == "×" {
+                    format!("{name} × {v}")
+                } else {
+                    format!("{name} {v} {unit}")
+                });
+            }
+        }
+        if parts.is_empty() {
+            "nominal".into()
+        } else {
+            parts.join(", ")
+        }
+    }
+
     /// The factors of this support on `track`, every value checked (the
     /// errors name `path`.field). An absolute value becomes a factor on the
     /// track's nominal one.

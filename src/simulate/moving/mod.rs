@@ -73,10 +73,12 @@
 
 mod bay;
 pub mod output;
+mod stretch;
 mod track;
 
 pub use bay::{BayInterpolator, Interpolation};
 pub use output::{BayPeak, ForceEvent, OutputOptions, force_events};
+pub use stretch::StretchPlacement;
 pub use track::{
     CONDITIONING_TOL, MAX_STATIC_DEVIATION, MAX_TRACK_ORDER, MovingTrack, TrackFit, TrackForm,
 };
@@ -210,6 +212,18 @@ pub enum SimError {
          got per-section models"
     )]
     NotCommonPoles,
+    /// A stretch of non-identical bays needs a modal (common-pole) form.
+    #[error(
+        "track_path: a stretch of non-identical bays (local support deviations) needs the \
+         common-pole form"
+    )]
+    StretchNeedsCommonPoles,
+    /// The stretch's sections cannot be laid over the track.
+    #[error("stretch: {reason}")]
+    InvalidStretch {
+        /// What is wrong.
+        reason: &'static str,
+    },
     /// A direct term (G(∞) ≠ 0) would make the contact force implicit.
     #[error(
         "track.model: section {section} has a direct term D = {d_m_per_n} m/N; \

@@ -43,6 +43,7 @@
 
 use super::SimError;
 use super::bay::{BayError, BayInterpolator, Interpolation};
+use super::stretch::{StretchInterp, StretchPlacement};
 use crate::C64;
 use crate::fit::{BayModel, FitReport, ResidueSide, StateSpace};
 use nalgebra::{DMatrix, DVector};
@@ -153,6 +154,8 @@ enum Core {
         /// interpolated (for a pair b = s[Re β, −Im β], c = [2 Re β, 2 Im β]/s
         /// with s its scale: gain = [2/s², −2/s²]; for a real pole gain = 0).
         gain: Vec<f64>,
+        /// The per-state scale of the stored states.
+        scale: Vec<f64>,
     },
 }
 
@@ -173,6 +176,8 @@ pub struct MovingTrack {
     core: Core,
     interp: BayInterpolator,
     fit: TrackFit,
+    /// A stretch of non-identical bays over the periodic interpolation.
+    stretch: Option<StretchInterp>,
 }
 
 fn bay_error(e: BayError, fit: &TrackFit) -> SimError {
@@ -452,6 +457,7 @@ impl MovingTrack {
             core: Core::Canonical { e, d1: d[0] },
             interp,
             fit: fit.clone(),
+            stretch: None,
         };
         track.check_interpolated_stability()?;
         Ok(track)
@@ -590,10 +596,121 @@ impl MovingTrack {
                 pairs: shared.pair_poles.clone(),
                 fixed,
                 gain,
+                scale,
             },
             interp,
             fit: fit.clone(),
+            stretch: None,
         })
+    }
+
+    /// This track with a stretch of non-identical bays laid over it (see
+    /// [`super::stretch`]): the stretch's sections carry residues for this
+    /// track's poles, and its outermost bay each side blends into the
+    /// periodic track. Modal forms only (the canonical form's per-section
+    /// polynomials cannot share a stretch); the stretch needs at least two
+    /// bays and equally spaced sections.
+    pub fn with_stretch(&self, stretch: &StretchPlacement) -> Result<MovingTrack, SimError> {
+        let Core::Modal {
+            side,
+            real,
+            pairs,
+            scale,
+            ..
+        } = &self.core
+        else {
+            return Err(SimError::StretchNeedsCommonPoles);
+        };
+        let xs = &stretch.sections_m;
+        let l = self.fit.bay_m;
+        let bad = |reason: &'static str| SimError::InvalidStretch { reason };
+        if xs.len() < 3 || xs.len() != stretch.sections.len() {
+            return Err(bad("one residue set per section, at least three sections"));
+        }
+        let h = (xs[xs.len() - 1] - xs[0]) / (xs.len() - 1) as f64;
+        if !(h.is_finite() && h > 0.0 && stretch.sleeper_m.is_finite()) {
+            return Err(bad("sections must increase and be finite"));
+        }
+        if xs[xs.len() - 1] - xs[0] < 2.0 * l * (1.0 - 1e-9) {
+            return Err(bad("the stretch must cover at least two bays"));
+        }
+        let (nr, np) = (real.len(), pairs.len());
+        let n = self.n;
+        let mut delta: Vec<Vec<f64>> = Vec::with_capacity(xs.len());
+        let mut periodic = vec![0.0; self.coefficient_len()];
+        // √r per pair, the branch continuous along the stretch (as for the
+        // bay), starting from the periodic track's at the first section.
+        let mut roots: Vec<Vec<crate::C64>> = vec![Vec::new(); np];
+        for (j, (x, sec)) in xs.iter().zip(&stretch.sections).enumerate() {
+            if (x - (xs[0] + j as f64 * h)).abs() > 1e-9 * (1.0 + x.abs()) {
+                return Err(bad("sections must be equally spaced"));
+            }
+            if sec.real.len() != nr || sec.pairs.len() != np || sec.direct != 0.0 {
+                return Err(bad("a section's residues do not match the track's poles"));
+            }
+            let at = stretch.sleeper_m + x;
+            self.interp.eval_into(at, &mut periodic);
+            let mut v = vec![0.0; n];
+            for k in 0..nr {
+                v[k] = match side {
+                    Placement::Output => sec.real[k] / scale[k],
+                    _ => sec.real[k] * scale[k],
+                };
+            }
+            for (q, (pq, rq)) in sec.pairs.iter().zip(roots.iter_mut()).enumerate() {
+                let i = nr + 2 * q;
+                let r = crate::C64::new(pq[0], pq[1]);
+                let (a, b) = match side {
+                    Placement::Input => (r.re * scale[i], -r.im * scale[i]),
+                    Placement::Output => (2.0 * r.re / scale[i], 2.0 * r.im / scale[i]),
+                    Placement::Split => {
+                        let mut root = crate::math::csqrt(r);
+                        let guess = match rq.len() {
+                            0 => {
+                                crate::C64::new(periodic[i] / scale[i], -periodic[i + 1] / scale[i])
+                            }
+                            1 => rq[0],
+                            k => rq[k - 1] * 2.0 - rq[k - 2],
+                        };
+                        if crate::math::norm(root + guess) < crate::math::norm(root - guess) {
+                            root = -root;
+                        }
+                        rq.push(root);
+                        (root.re * scale[i], -root.im * scale[i])
+                    }
+                };
+                v[i] = a;
+                v[i + 1] = b;
+            }
+            for (vk, pk) in v.iter_mut().zip(&periodic) {
+                *vk -= pk;
+            }
+            if !v.iter().all(|d| d.is_finite()) {
+                return Err(SimError::NonFiniteFit { section: j });
+            }
+            delta.push(v);
+        }
+        // The branch must meet the periodic track's at the far end too.
+        if *side == Placement::Split {
+            let last = delta
+                .last()
+                .map_or(0.0, |d| d.iter().map(|v| v.abs()).fold(0.0, f64::max));
+            self.interp
+                .eval_into(stretch.sleeper_m + xs[xs.len() - 1], &mut periodic);
+            let size = periodic.iter().map(|v| v.abs()).fold(0.0, f64::max);
+            if last.is_nan() || last > 0.5 * size {
+                return Err(bad("the stretch's end does not meet the periodic track"));
+            }
+        }
+        let mut track = self.clone();
+        track.stretch = Some(StretchInterp::new(stretch.sleeper_m + xs[0], h, &delta, l));
+        Ok(track)
+    }
+
+    /// First and last track position (m) of the stretch of non-identical
+    /// bays, if any.
+    pub fn stretch_range_m(&self) -> Option<(f64, f64)> {
+        self.stretch.as_ref().map(|s| s.range_m())
     }
 
     /// Checks the frozen canonical system at 1/4, 1/2 and 3/4 of every
@@ -668,6 +785,7 @@ impl MovingTrack {
                 pairs,
                 fixed,
                 gain,
+                ..
             } => {
                 let nr = real.len();
                 for (k, &p) in real.iter().enumerate() {
@@ -774,6 +892,9 @@ impl MovingTrack {
     #[inline]
     pub fn load_coefficients(&self, x_m: f64, coef: &mut [f64]) {
         self.interp.eval_into(x_m, coef);
+        if let Some(s) = &self.stretch {
+            s.add_into(x_m, coef);
+        }
     }
 
     /// Rail displacement at the contact y (m, positive down) from the
