@@ -713,6 +713,7 @@ fn outcome(
         start_x_m: prepared.run.x_start_m,
         length_m: prepared.run.length_m,
         sleeper_x_m: 0.0,
+        reference_sleeper_x_m: prepared.reference_sleeper as f64 * prepared.bay_m,
         output_samples,
         series_samples: series.len(),
         series_decimated: decimated,

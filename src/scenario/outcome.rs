@@ -316,6 +316,11 @@ pub struct RunLayout {
     pub length_m: f64,
     /// A sleeper's position, m (the others at multiples of the spacing).
     pub sleeper_x_m: f64,
+    /// The reference sleeper of support deviations (relative sleeper 0:
+    /// nearest the weld's deepest point, the flat's centre where it first
+    /// meets the rail, or the middle of the run), m.
+    #[serde(default)]
+    pub reference_sleeper_x_m: f64,
     /// Output samples of the full-resolution run.
     pub output_samples: usize,
     /// Samples kept in the series (fewer when decimated).
@@ -380,6 +385,8 @@ impl Outcome {
         }
         shift(&mut self.layout.start_x_m);
         shift(&mut self.layout.sleeper_x_m);
+        self.layout.reference_sleeper_x_m =
+            ((self.layout.reference_sleeper_x_m + offset_m) * 1e6).round() * 1e-6;
         for d in &mut self.deviating_sleepers {
             d.x_m = ((d.x_m + offset_m) * 1e6).round() * 1e-6;
         }
