@@ -3,16 +3,19 @@
 //! track path against the FE moving-wheel reference on pieringer2008 at 36,
 //! 100 and 180 km/h, with the tolerances each path reaches asserted, and the
 //! committed table checked against the run (figures, not times).
-//! Takes ~40 s (12 FE runs, two at a time).
+//! Takes ~80 s (12 FE runs, and 24 over a voided sleeper, two at a time).
 
 use wheelrail::fixtures::{shipped_set, weld_profile};
-use wheelrail::reference::validate::{NamedProfile, ValidationProblem, track_paths, validate};
+use wheelrail::reference::validate::{
+    DeviationCases, NamedProfile, ValidationProblem, track_paths, validate,
+};
 
 const PEAK: &str = "peak force (kN)";
 const LOSS: &str = "contact-loss length (mm)";
 const LOWEST: &str = "lowest force (kN)";
 const FLUCT: &str = "force fluctuation max − min (kN)";
 const RANGE: &str = "rail displacement range (mm)";
+const PEAK_RAIL: &str = "peak rail displacement (mm)";
 
 fn read(rel: &str) -> String {
     let p = format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"));
@@ -25,7 +28,10 @@ fn problem() -> ValidationProblem {
     let l = set.track.sleeper_spacing_m;
     let profile = weld_profile("synthetic-dip-0.15mm-1mm.csv");
     let weld = NamedProfile::before_sleeper("synthetic-dip-0.15mm-1mm.csv".into(), profile, l);
-    ValidationProblem::pieringer2008(set.track_fit(), track_paths(), Some(weld)).expect("problem")
+    let mut p = ValidationProblem::pieringer2008(set.track_fit(), track_paths(), Some(weld))
+        .expect("problem");
+    p.deviations = Some(DeviationCases::voided_sleeper(&set, vec![100.0, 180.0]).expect("stretch"));
+    p
 }
 
 #[test]
@@ -79,6 +85,46 @@ fn fast_model_against_the_fe_reference() {
                 report.forms[k],
                 r.reference
             );
+        }
+    }
+    // Over one voided sleeper (the flat centred over it, the weld's deepest
+    // point over it, the smooth rail), at 100 and 180 km/h: the fast model
+    // on the stretch fit against the FE reference with the same supports,
+    // peak force within 2 % and peak rail displacement within 3 % (the
+    // goal; measured worst 0.4 % and 0.2 %, docs/accuracy.md).
+    let dev = &report.deviation_rows;
+    assert_eq!(dev.len(), 2 * 3 * 2, "3 cases × 2 speeds × 2 figures");
+    for r in dev {
+        let tol = if r.figure == PEAK { 0.02 } else { 0.03 };
+        assert!(r.figure == PEAK || r.figure == PEAK_RAIL, "{}", r.figure);
+        let e = r.relative_error(0).expect("non-zero reference");
+        assert!(
+            e.abs() < tol,
+            "{} at {} km/h, {}: fast {} vs FE {} ({:+.2} %)",
+            r.case,
+            r.speed_kmh,
+            r.figure,
+            r.fast[0],
+            r.reference,
+            100.0 * e
+        );
+    }
+    // The effect the fast model must carry is large: the voided sleeper
+    // raises the flat's peak at 100 km/h by more than 10 % (FE: about
+    // +15 %) and the rail's peak displacement everywhere by more than 20 %
+    // (FE: +28 to +68 %), so agreement within 2 % is not agreement with the
+    // periodic track.
+    for r in dev {
+        let rise = r.reference / r.fast[1] - 1.0;
+        if r.figure == PEAK_RAIL {
+            assert!(
+                rise > 0.2,
+                "{} at {} km/h: rail rise {rise}",
+                r.case,
+                r.speed_kmh
+            );
+        } else if r.case.starts_with("flat") && r.speed_kmh == 100.0 {
+            assert!(rise > 0.1, "flat at 100 km/h: peak rise {rise}");
         }
     }
     // The flat at 180 km/h loses contact in the reference, so the table

@@ -16,14 +16,17 @@
 //!
 //! Native only: the reference takes seconds per run.
 
-use super::{ReferenceError, ReferenceOptions, simulate_reference};
+use super::{ReferenceError, ReferenceOptions, simulate_reference, simulate_reference_local};
+use crate::coefficients::CoefficientSet;
 use crate::fit::ResidueSide;
 use crate::irregularity::MeasuredProfile;
+use crate::scenario::Calculator;
 use crate::scenario::{FlatInput, RunOptions, Scenario, ScenarioError, VehicleInput, WeldInput};
 use crate::simulate::moving::{
     Interpolation, MovingTrack, SimError, SimResult, TrackFit, TrackForm,
 };
 use crate::track::Track;
+use crate::track::deviations::Deviations;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -74,6 +77,26 @@ pub struct ValidationProblem {
     pub reference: ReferenceOptions,
     /// Output sample spacing of every run, m.
     pub output_step_m: f64,
+    /// Cases over a stretch of non-identical bays, if any.
+    pub deviations: Option<DeviationCases>,
+}
+
+/// The table's cases over local support deviations: the paper's flat
+/// centred over the reference sleeper, the weld with its deepest point over
+/// it, and the smooth rail passing over it, on the fast model's default
+/// path with the stretch fitted for them, against the FE reference with
+/// the same supports (and the FE reference with every bay the same, for
+/// the size of the effect).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DeviationCases {
+    /// What the table calls them, e.g. "one voided sleeper".
+    pub label: String,
+    /// The deviations (relative sleeper 0 at the irregularity).
+    pub deviations: Deviations,
+    /// The coefficient set fitted for them (with its stretch).
+    pub set: CoefficientSet,
+    /// Speeds, km/h.
+    pub speeds_kmh: Vec<f64>,
 }
 
 impl ValidationProblem {
@@ -101,6 +124,7 @@ impl ValidationProblem {
             weld,
             reference: ReferenceOptions::default(),
             output_step_m: 1e-3,
+            deviations: None,
         })
     }
 }
@@ -178,6 +202,13 @@ pub struct ValidationReport {
     pub rows: Vec<FigureRow>,
     /// Every case's wall times.
     pub timings: Vec<CaseTiming>,
+    /// The cases over support deviations: `fast` holds the default path's
+    /// value, then the FE reference's with every bay the same.
+    #[serde(default)]
+    pub deviation_rows: Vec<FigureRow>,
+    /// What the deviation cases are ([`DeviationCases::label`]).
+    #[serde(default)]
+    pub deviation_label: String,
 }
 
 /// Errors of a validation run.
@@ -232,6 +263,8 @@ enum Measure {
     Impact,
     /// Peak and lowest force (kN).
     Weld,
+    /// Peak force (kN) and peak rail displacement (mm).
+    Peaks,
 }
 
 struct Case {
@@ -270,6 +303,7 @@ fn figures(res: &SimResult, from_m: f64, measure: Measure) -> [f64; 2] {
             [res.summary.max_force_n * 1e-3, lost * 1e3]
         }
         Measure::Weld => [f_hi * 1e-3, f_lo * 1e-3],
+        Measure::Peaks => [f_hi * 1e-3, range(&s.rail_m).1 * 1e3],
     }
 }
 
@@ -281,6 +315,7 @@ fn figure_names(measure: Measure) -> [&'static str; 2] {
         ],
         Measure::Impact => ["peak force (kN)", "contact-loss length (mm)"],
         Measure::Weld => ["peak force (kN)", "lowest force (kN)"],
+        Measure::Peaks => ["peak force (kN)", "peak rail displacement (mm)"],
     }
 }
 
@@ -377,11 +412,193 @@ pub fn validate(problem: &ValidationProblem) -> Result<ValidationReport, Validat
         rows.append(&mut r_rows);
         timings.push(t);
     }
+    let mut deviation_rows = Vec::new();
+    let mut deviation_label = String::new();
+    if let Some(dc) = &problem.deviations {
+        deviation_label = dc.label.clone();
+        let cases = deviation_cases(problem, dc)?;
+        let jobs: Vec<(f64, &Case)> = dc
+            .speeds_kmh
+            .iter()
+            .flat_map(|&v| cases.iter().map(move |c| (v, c)))
+            .collect();
+        let results: Vec<_> = jobs
+            .par_iter()
+            .map(|&(v, case)| run_deviation_case(problem, dc, case, v))
+            .collect();
+        for r in results {
+            let (mut r_rows, t) = r?;
+            deviation_rows.append(&mut r_rows);
+            timings.push(t);
+        }
+    }
     Ok(ValidationReport {
         forms: problem.forms.iter().map(|(n, _)| n.clone()).collect(),
         rows,
         timings,
+        deviation_rows,
+        deviation_label,
     })
+}
+
+/// The deviation cases: the flat centred over the reference sleeper (its
+/// leading edge meets the rail half its length before it), the weld with
+/// its deepest point over it, the smooth rail with it at the middle of the
+/// run; each with the reference sleeper past the run-in.
+fn deviation_cases(
+    problem: &ValidationProblem,
+    dc: &DeviationCases,
+) -> Result<Vec<Case>, ValidationError> {
+    let l = problem.track.sleeper_spacing_m;
+    let mut cases = vec![
+        Case {
+            name: format!("flat centred over {}", dc.label),
+            weld: None,
+            flat: Some(FlatInput {
+                depth_mm: problem.flat_depth_mm,
+                length_mm: problem.flat_length_mm,
+                position_fraction_of_bay: 1.0 - 0.5e-3 * problem.flat_length_mm / l,
+                wheel_radius_mm: None,
+            }),
+            bays: 7.0,
+            measure: Measure::Peaks,
+        },
+        Case {
+            name: format!("smooth rail over {}", dc.label),
+            weld: None,
+            flat: None,
+            bays: 8.0,
+            measure: Measure::Peaks,
+        },
+    ];
+    if let Some(w) = &problem.weld {
+        let weld = WeldInput {
+            name: Some(w.name.clone()),
+            position_fraction_of_bay: Some(0.0),
+            ..WeldInput::inline(&w.profile)
+        };
+        let s = problem.scenario(&weld_case(&weld), 100.0);
+        let end_m = s
+            .prepare(l)
+            .map_err(|source| ValidationError::Scenario {
+                case: "weld".into(),
+                source,
+            })?
+            .run
+            .irregularity
+            .prepare()
+            .ok()
+            .and_then(|p| p.support_m())
+            .map_or(5.0 * l, |(_, b)| b);
+        cases.insert(
+            1,
+            Case {
+                name: format!("weld {}, deepest point over {}", w.name, dc.label),
+                weld: Some(weld),
+                flat: None,
+                bays: (end_m / l).ceil() + 3.0,
+                measure: Measure::Peaks,
+            },
+        );
+    }
+    Ok(cases)
+}
+
+impl DeviationCases {
+    /// One voided sleeper (ballast stiffness and damping × 0.1) at the
+    /// reference sleeper of `set`'s track, fitted with `set`'s options, at
+    /// `speeds_kmh`.
+    pub fn voided_sleeper(
+        set: &CoefficientSet,
+        speeds_kmh: Vec<f64>,
+    ) -> Result<Self, crate::coefficients::CoefficientError> {
+        use crate::coefficients::{StretchOptions, generate_stretch};
+        use crate::track::deviations::{SupportDeviation, VOIDED_BALLAST_FACTOR};
+        let deviations = Deviations {
+            schema_version: crate::track::deviations::DEVIATIONS_SCHEMA_VERSION,
+            supports: vec![SupportDeviation::voided(0)],
+        };
+        let options = StretchOptions {
+            base: set.options.clone(),
+            ..StretchOptions::default()
+        };
+        let set = generate_stretch(&set.track, &deviations, &options, &mut |_, _| true)?;
+        Ok(Self {
+            label: format!("one voided sleeper (ballast × {VOIDED_BALLAST_FACTOR})"),
+            deviations,
+            set,
+            speeds_kmh,
+        })
+    }
+}
+
+/// One deviation case: the FE reference with the deviating supports, the
+/// fast model on the stretch set (the calculator's path, default form),
+/// and the FE reference with every bay the same.
+fn run_deviation_case(
+    problem: &ValidationProblem,
+    dc: &DeviationCases,
+    case: &Case,
+    speed_kmh: f64,
+) -> Result<(Vec<FigureRow>, CaseTiming), ValidationError> {
+    let l = problem.track.sleeper_spacing_m;
+    let scenario_err = |source| ValidationError::Scenario {
+        case: case.name.clone(),
+        source,
+    };
+    let s = Scenario {
+        deviations: Some(dc.deviations.clone()),
+        ..problem.scenario(case, speed_kmh)
+    };
+    let prepared = s.prepare(l).map_err(scenario_err)?;
+    let supports = prepared
+        .supports(&s, &problem.track)
+        .map_err(scenario_err)?;
+    let ref_err = |e| ValidationError::Reference {
+        case: case.name.clone(),
+        speed_kmh,
+        source: e,
+    };
+    let t0 = Instant::now();
+    let reference = simulate_reference_local(
+        &problem.track,
+        &supports,
+        &prepared.run,
+        &problem.reference,
+        &mut |_| {},
+    )
+    .map_err(ref_err)?;
+    let reference_s = t0.elapsed().as_secs_f64();
+    let nominal =
+        simulate_reference(&problem.track, &prepared.run, &problem.reference).map_err(ref_err)?;
+    let t0 = Instant::now();
+    let (fast, _) = Calculator::new(dc.set.clone())
+        .simulate(&s)
+        .map_err(scenario_err)?;
+    let fast_s = t0.elapsed().as_secs_f64();
+    let from_m = 2.0 * l;
+    let [r, f, n] = [&reference, &fast, &nominal].map(|res| figures(res, from_m, case.measure));
+    let rows = figure_names(case.measure)
+        .iter()
+        .enumerate()
+        .map(|(i, name)| FigureRow {
+            case: case.name.clone(),
+            speed_kmh,
+            figure: (*name).into(),
+            reference: r[i],
+            fast: vec![f[i], n[i]],
+        })
+        .collect();
+    Ok((
+        rows,
+        CaseTiming {
+            case: case.name.clone(),
+            speed_kmh,
+            length_m: prepared.run.length_m,
+            reference_s,
+            fast_s: vec![fast_s],
+        },
+    ))
 }
 
 fn weld_case(weld: &WeldInput) -> Case {
@@ -542,6 +759,51 @@ impl ValidationReport {
             }
             s.push('\n');
         }
+        if !self.deviation_rows.is_empty() {
+            let _ = write!(
+                s,
+                "\n## Over {label}\n\nThe fast model on its default path (common-pole split) \
+                 with the stretch fitted for {label}, against the FE reference with the same \
+                 supports; the last column is the FE reference with every bay the same, for the \
+                 size of the effect.\n\n\
+                 | case | km/h | figure | FE reference | fast, stretch fit | FE, every bay the same |\n\
+                 |---|---:|---|---:|---:|---:|\n",
+                label = self.deviation_label
+            );
+            for r in &self.deviation_rows {
+                let e = r
+                    .relative_error(0)
+                    .map_or(String::new(), |e| format!(" ({:+.1} %)", 100.0 * e));
+                let change = r.relative_error(1).map_or(String::new(), |e| {
+                    format!(" ({:+.1} %)", -100.0 * e / (1.0 + e))
+                });
+                let _ = writeln!(
+                    s,
+                    "| {} | {} | {} | {} | {}{e} | {}{change} |",
+                    r.case,
+                    r.speed_kmh,
+                    r.figure,
+                    fmt_value(r.reference),
+                    fmt_value(r.fast[0]),
+                    fmt_value(r.fast[1]),
+                );
+            }
+            let worst = |figure: &str| {
+                self.deviation_rows
+                    .iter()
+                    .filter(|r| r.figure == figure)
+                    .filter_map(|r| r.relative_error(0))
+                    .fold(0.0, |m: f64, e| m.max(e.abs()))
+            };
+            let _ = writeln!(
+                s,
+                "\nWorst |relative error|: peak force {:.1} %, peak rail displacement {:.1} %. \
+                 In brackets after the last column: the deviations' effect, \
+                 (FE with them − FE without)/FE without.",
+                100.0 * worst("peak force (kN)"),
+                100.0 * worst("peak rail displacement (mm)")
+            );
+        }
         let _ = write!(
             s,
             "\nWall time per run (release build, cases run two at a time on this machine):\n\n\
@@ -561,6 +823,10 @@ impl ValidationReport {
                 "| {} | {} | {:.2} | {:.2} |",
                 t.case, t.speed_kmh, t.length_m, t.reference_s
             );
+            // A deviation case runs the default path only: its column.
+            for _ in t.fast_s.len()..self.forms.len() {
+                let _ = write!(s, " — |");
+            }
             for f in &t.fast_s {
                 let _ = write!(s, " {:.1} |", f * 1e3);
             }
