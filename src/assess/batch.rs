@@ -17,7 +17,7 @@ use crate::irregularity::{CsvOptions, MeasuredProfile, ReadWarning, SignConventi
 use crate::plot::{self, Line, LineChart};
 use crate::scenario::p2::{DipAngleSource, P2Outcome};
 use crate::scenario::{
-    BaySweep, BaySweepOptions, Scenario, ScenarioError, TrackFacts, WeldInput, bay_sweep,
+    BaySweep, BaySweepOptions, Scenario, ScenarioError, TrackFacts, WeldInput, bay_sweep_with,
 };
 use crate::simulate::moving::MovingTrack;
 use rayon::prelude::*;
@@ -49,6 +49,11 @@ pub struct BatchOptions {
     pub geometry: GeometryOptions,
     /// The bay sweep's positions and run layout.
     pub sweep: BaySweepOptions,
+    /// The set's fitted stretch, for a scenario with support deviations
+    /// (counted from the sleeper nearest each weld's deepest point).
+    pub stretch: Option<crate::coefficients::StretchFit>,
+    /// The set's track.
+    pub track: crate::track::Track,
 }
 
 impl BatchOptions {
@@ -70,6 +75,8 @@ impl BatchOptions {
             csv: CsvOptions::default(),
             geometry: GeometryOptions::default(),
             sweep: BaySweepOptions::default(),
+            stretch: set.stretch.clone(),
+            track: set.track.clone(),
         }
     }
 
@@ -309,8 +316,23 @@ pub fn assess_profile(
         weld: Some(WeldInput::inline(&profile)),
         ..options.scenario.clone()
     };
-    let sweep = bay_sweep(track, &options.track_facts, &scenario, &options.sweep)
-        .map_err(|e: ScenarioError| e.to_string())?;
+    let sweep = (|| {
+        let prepared = scenario.prepare(track.bay_m())?;
+        let stretch = crate::scenario::engine::placed_stretch(
+            &options.track,
+            options.stretch.as_ref(),
+            &scenario,
+            &prepared,
+        )?;
+        bay_sweep_with(
+            track,
+            stretch.as_ref(),
+            &options.track_facts,
+            &scenario,
+            &options.sweep,
+        )
+    })()
+    .map_err(|e: ScenarioError| e.to_string())?;
     let p2 = P2Outcome::from_result(
         scenario
             .p2(None)
@@ -616,7 +638,19 @@ pub fn html_report(rows: &[WeldRow], options: &BatchOptions) -> String {
 <li>Gradient index (5 mm resampling, 5-sample average): limit {limit} mrad at {v} km/h (table interpolated {interp}, clamped outside it). Source: {gsrc}</li>\
 <li>Dynamic: max contact force over {pos} weld positions in the bay, contact filter: {filter}, wheel load {w} kN, unsprung mass {m} kg.</li>\
 <li>P2 force: {p2formula}; dip angle {p2angle}, track Kt {kt} MN/m, Ct {ct} kN&middot;s/m, Mt {mt} kg, Mu {m} kg, P0 {w} kN.</li>\
-<li>Profiles read as x in {xu}, vertical in {ru}, {sign}; straightedge centred on {centre}.</li></ul>\n",
+<li>Profiles read as x in {xu}, vertical in {ru}, {sign}; straightedge centred on {centre}.</li>{supports}</ul>\n",
+        supports = match options.scenario.deviations.as_ref().filter(|d| !d.supports.is_empty()) {
+            None => String::new(),
+            Some(d) => format!(
+                "<li>Supports that differ from the track's (counted from the sleeper nearest each weld's deepest point): {}; the fast model fitted over a stretch of non-identical bays around them.</li>",
+                escape(&d
+                    .supports
+                    .iter()
+                    .map(|s| format!("sleeper {:+}: {}", s.relative_sleeper, s.describe()))
+                    .collect::<Vec<_>>()
+                    .join("; "))
+            ),
+        },
         p2formula = escape(crate::scenario::p2::P2_FORMULA),
         p2angle = match options.scenario.assessment.p2.dip_angle_mrad {
             Some(a) => format!("{a} mrad (given)"),

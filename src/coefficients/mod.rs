@@ -18,8 +18,8 @@
 
 use crate::C64;
 use crate::fit::{
-    BayModel, FitError, FitOptions, FitProblem, FitStatus, MethodKind, RationalPolynomial,
-    SectionErrors, fit,
+    BayModel, FitError, FitOptions, FitProblem, FitStatus, MethodKind, OrderSelection,
+    RationalPolynomial, SectionErrors, fit,
 };
 use crate::track::receptance::{
     ReceptanceProblem, linspace, logspace, periodic, static_compliance,
@@ -102,6 +102,13 @@ pub struct GenerateOptions {
     pub sections: Option<usize>,
     /// Highest frequency line, Hz.
     pub fmax_hz: f64,
+}
+
+impl GenerateOptions {
+    /// The fit's order selection.
+    pub fn order_selection(&self) -> OrderSelection {
+        self.fit.order.clone()
+    }
 }
 
 impl Default for GenerateOptions {

@@ -335,14 +335,51 @@ pub fn generate_stretch(
             reason: "a stretch needs common poles: fit it with vector fitting".into(),
         });
     }
-    let report = fit(
-        &FitProblem {
-            freqs_hz: freqs.clone(),
-            responses,
-            weights: None,
-        },
-        &fit_options,
-    )?;
+    let problem = FitProblem {
+        freqs_hz: freqs.clone(),
+        responses,
+        weights: None,
+    };
+    let mut report = fit(&problem, &fit_options)?;
+    // With an automatic order, add a pole pair at the worst line while the
+    // worst section misses the order selection's target (the stretch can
+    // have resonances the periodic bay lacks).
+    if let OrderSelection::Auto {
+        max_order,
+        target_max_db,
+        from_hz,
+        ..
+    } = options.base.order_selection()
+    {
+        let mut worst = worst_line(&report.model, &problem, from_hz);
+        while worst.0 > target_max_db && report.order + 2 <= max_order {
+            if !progress(0.8, "adding a pole pair") {
+                return Err(cancelled());
+            }
+            let BayModel::SharedPoles(m) = &report.model else {
+                break;
+            };
+            let w = 2.0 * std::f64::consts::PI * worst.1.max(1.0);
+            let mut pairs = m.pair_poles.clone();
+            pairs.push([-w / 100.0, w]);
+            let mut next_options = fit_options.clone();
+            if let Method::VectorFitting(vo) = &mut next_options.method {
+                vo.initial_poles = Some(InitialPoles {
+                    real: m.real_poles.clone(),
+                    pairs,
+                });
+            }
+            next_options.order = OrderSelection::Fixed {
+                order: report.order + 2,
+            };
+            let next = fit(&problem, &next_options)?;
+            let next_worst = worst_line(&next.model, &problem, from_hz);
+            if next_worst.0 >= worst.0 {
+                break;
+            }
+            (report, worst, fit_options) = (next, next_worst, next_options);
+        }
+    }
     let BayModel::SharedPoles(mut model) = report.model else {
         return Err(CoefficientError::Invalid {
             field: "model".into(),
@@ -389,4 +426,28 @@ pub fn generate_stretch(
         }),
         ..periodic_set
     })
+}
+
+/// The largest magnitude error |20·log10(|G|/|α|)| (dB) over every section
+/// and every non-static line at or above `from_hz`, and its frequency (Hz).
+fn worst_line(model: &BayModel, problem: &FitProblem, from_hz: f64) -> (f64, f64) {
+    let BayModel::SharedPoles(m) = model else {
+        return (0.0, 0.0);
+    };
+    let mut worst = (0.0f64, 0.0f64);
+    for (j, data) in problem.responses.iter().enumerate() {
+        for (&f, a) in problem.freqs_hz.iter().zip(data) {
+            if f <= 0.0 || f < from_hz {
+                continue;
+            }
+            let g = m
+                .eval(j, 2.0 * std::f64::consts::PI * f)
+                .unwrap_or(C64::new(f64::NAN, 0.0));
+            let e = (20.0 * (crate::math::norm(g) / crate::math::norm(*a)).log10()).abs();
+            if e.is_nan() || e > worst.0 {
+                worst = (if e.is_nan() { f64::INFINITY } else { e }, f);
+            }
+        }
+    }
+    worst
 }

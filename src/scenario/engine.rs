@@ -468,29 +468,13 @@ impl Calculator {
     }
 
     /// The fitted stretch for the scenario's deviations, placed at its
-    /// reference sleeper; `None` without deviations. The set must carry a
-    /// fit of exactly these deviations on its track.
+    /// reference sleeper ([`placed_stretch`]).
     fn stretch(
         &self,
         s: &Scenario,
         prepared: &Prepared,
     ) -> Result<Option<StretchPlacement>, ScenarioError> {
-        let supports = prepared.supports(s, &self.set.track)?;
-        if supports.is_empty() {
-            return Ok(None);
-        }
-        let Some(d) = &s.deviations else {
-            return Ok(None);
-        };
-        let hash = crate::coefficients::stretch_hash(&self.set.track, d);
-        match &self.set.stretch {
-            Some(st) if st.hash == hash => Ok(Some(StretchPlacement {
-                sleeper_m: prepared.reference_sleeper as f64 * self.bay_m(),
-                sections_m: st.sections_x_m.clone(),
-                sections: st.sections.clone(),
-            })),
-            _ => Err(ScenarioError::StretchNotFitted),
-        }
+        placed_stretch(&self.set.track, self.set.stretch.as_ref(), s, prepared)
     }
 
     /// Runs the scenario on the fast model and returns the [`Outcome`]:
@@ -587,8 +571,36 @@ impl Calculator {
             ..Default::default()
         };
         let facts = TrackFacts::of(&self.set);
+        let stretch = self.stretch(s, &s.prepare(self.bay_m())?)?;
         let track = self.track(s.track_path)?;
-        super::bay_sweep(track, &facts, s, &options)
+        super::sweep::bay_sweep_with(track, stretch.as_ref(), &facts, s, &options)
+    }
+}
+
+/// The fitted `stretch` for the scenario's deviations on `track`, placed at
+/// the run's reference sleeper; `None` without deviations. The stretch must
+/// be a fit of exactly these deviations on this track
+/// ([`crate::coefficients::stretch_hash`]), else
+/// [`ScenarioError::StretchNotFitted`]; the deviations must lie among the
+/// run's sleepers.
+pub(crate) fn placed_stretch(
+    track: &crate::track::Track,
+    stretch: Option<&crate::coefficients::StretchFit>,
+    s: &Scenario,
+    prepared: &Prepared,
+) -> Result<Option<StretchPlacement>, ScenarioError> {
+    let supports = prepared.supports(s, track)?;
+    let Some(d) = s.deviations.as_ref().filter(|_| !supports.is_empty()) else {
+        return Ok(None);
+    };
+    let hash = crate::coefficients::stretch_hash(track, d);
+    match stretch {
+        Some(st) if st.hash == hash => Ok(Some(StretchPlacement {
+            sleeper_m: prepared.reference_sleeper as f64 * prepared.bay_m,
+            sections_m: st.sections_x_m.clone(),
+            sections: st.sections.clone(),
+        })),
+        _ => Err(ScenarioError::StretchNotFitted),
     }
 }
 

@@ -47,7 +47,7 @@
 //! assert_eq!(e.to_string(), "speed 0 km/h: must be > 0");
 //! ```
 
-mod engine;
+pub(crate) mod engine;
 mod error;
 pub mod legacy;
 mod outcome;
@@ -64,7 +64,9 @@ pub use outcome::{
     AssessmentOutcome, ContactLossOut, Coordinates, DeviatingSleeper, ForceEventOut, Outcome,
     RunLayout, SERIES_COLUMNS, Series, Summary,
 };
-pub use sweep::{BaySweep, BaySweepOptions, DEFAULT_BAY_POSITIONS, MIN_BAY_POSITIONS, bay_sweep};
+pub use sweep::{
+    BaySweep, BaySweepOptions, DEFAULT_BAY_POSITIONS, MIN_BAY_POSITIONS, bay_sweep, bay_sweep_with,
+};
 pub use warning::{TrackFacts, Warning, WarningCode};
 
 use crate::assess::{Criteria, CriteriaDocument};

@@ -176,6 +176,20 @@ pub fn bay_sweep(
     s: &Scenario,
     options: &BaySweepOptions,
 ) -> Result<BaySweep, ScenarioError> {
+    bay_sweep_with(track, None, facts, s, options)
+}
+
+/// [`bay_sweep`] over a stretch of non-identical bays placed for the
+/// scenario as given: at each position the stretch follows the weld by
+/// whole bays (the shift rounded to the nearest bay), so its sleepers keep
+/// counting from the sleeper nearest the weld.
+pub fn bay_sweep_with(
+    track: &MovingTrack,
+    stretch: Option<&crate::simulate::moving::StretchPlacement>,
+    facts: &super::TrackFacts,
+    s: &Scenario,
+    options: &BaySweepOptions,
+) -> Result<BaySweep, ScenarioError> {
     let l = track.bay_m();
     // The scenario's own checks, with its layout.
     let prepared = s.prepare(l)?;
@@ -261,10 +275,20 @@ pub fn bay_sweep(
             length_m: end - x_start,
             ..prepared.run.clone()
         };
-        let r = track
-            .simulate_with(&run, &prepared.output)
-            .map_err(sim_error)?
-            .summary;
+        let r = match stretch {
+            None => track.simulate_with(&run, &prepared.output),
+            Some(st) => {
+                let moved = crate::simulate::moving::StretchPlacement {
+                    sleeper_m: st.sleeper_m + (dx / l).round() * l,
+                    ..st.clone()
+                };
+                track
+                    .with_stretch(&moved)
+                    .and_then(|t| t.simulate_with(&run, &prepared.output))
+            }
+        }
+        .map_err(sim_error)?
+        .summary;
         let placed = super::outcome::Placed {
             weld_anchor_m: prepared.placed.weld_anchor_m.map(|x| x + dx),
             flat_first_contact_m: prepared.placed.flat_first_contact_m.map(|x| x + dx),

@@ -102,6 +102,9 @@ pub struct AssessArgs {
     /// The P2 force of each weld (Jenkins et al. 1974).
     #[command(flatten, next_help_heading = "P2 force (Jenkins et al. 1974)")]
     p2: crate::common::P2Args,
+    /// Support deviations (a voided sleeper, a worn pad) in a JSON file, counted from the sleeper nearest each weld's deepest point; fitted on the fly (cached by hash) unless --fit carries their stretch.
+    #[arg(long)]
+    deviations: Option<std::path::PathBuf>,
     /// Also count out-of-tolerance welds in the exit status.
     #[arg(long)]
     strict: bool,
@@ -109,7 +112,14 @@ pub struct AssessArgs {
 
 /// Runs the subcommand; returns the exit status.
 pub fn run(a: &AssessArgs) -> Result<u8, String> {
-    let set = coefficient_set(a.fit.as_deref(), &a.track)?;
+    let mut set = coefficient_set(a.fit.as_deref(), &a.track)?;
+    let deviations = match &a.deviations {
+        Some(p) => Some(crate::common::load_deviations(p)?),
+        None => None,
+    };
+    if let Some(d) = deviations.as_ref().filter(|d| !d.supports.is_empty()) {
+        set = crate::common::stretch_set(set, d)?;
+    }
     let track =
         MovingTrack::new(&set.track_fit(), TrackForm::default()).map_err(|e| e.to_string())?;
     let criteria = batch::load_criteria(a.band.as_deref(), a.gradient_limits.as_deref())?;
@@ -121,6 +131,7 @@ pub fn run(a: &AssessArgs) -> Result<u8, String> {
     o.sweep.positions = a.positions;
     o.scenario.vehicle.wheel_load_kn = a.wheel_load_kn;
     o.scenario.vehicle.unsprung_mass_kg = a.unsprung_kg;
+    o.scenario.deviations = deviations;
     a.p2.apply(&mut o.scenario.assessment.p2);
     o.scenario.contact_filter = match a.filter {
         AssessFilterArg::MovingAverage => ContactFilter::MovingAverage {

@@ -1,11 +1,14 @@
 //! What the subcommands share: loading tracks and coefficient sets, and
 //! writing files atomically.
 
-use wheelrail::coefficients::{CoefficientSet, shipped_json};
+use wheelrail::coefficients::{
+    CoefficientSet, StretchOptions, generate_stretch, shipped_json, stretch_hash,
+};
 use wheelrail::irregularity::{
     ColumnRef, CsvOptions, DecimalMark, Delimiter, LengthUnit, ReadReport, SignConvention,
 };
 use wheelrail::track::Track;
+use wheelrail::track::deviations::Deviations;
 
 /// Loads a standard track by id, or a track definition file.
 pub fn load_track(arg: &str) -> Result<Track, String> {
@@ -37,6 +40,71 @@ pub fn coefficient_set(
         )
     })?;
     CoefficientSet::from_json(text).map_err(|e| e.to_string())
+}
+
+/// Reads a deviations file (`{"schema_version": 1, "supports": [...]}`).
+pub fn load_deviations(path: &std::path::Path) -> Result<Deviations, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("--deviations {}: {e}", path.display()))?;
+    Deviations::from_json(&text).map_err(|e| format!("--deviations {}: {e}", path.display()))
+}
+
+/// Where fitted stretches are cached: `$WHEELRAIL_CACHE`, else
+/// `$XDG_CACHE_HOME/wheelrail`, else `~/.cache/wheelrail`.
+fn cache_dir() -> Option<std::path::PathBuf> {
+    let env = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty());
+    env("WHEELRAIL_CACHE")
+        .map(std::path::PathBuf::from)
+        .or_else(|| env("XDG_CACHE_HOME").map(|d| std::path::Path::new(&d).join("wheelrail")))
+        .or_else(|| env("HOME").map(|h| std::path::Path::new(&h).join(".cache/wheelrail")))
+}
+
+/// `set` with a stretch fitted for `deviations` on its track: the set
+/// itself when it already carries that fit, else a cached fit (by the hash
+/// of track and deviations), else a new fit with the set's options
+/// (cached when the cache directory is writable).
+pub fn stretch_set(set: CoefficientSet, deviations: &Deviations) -> Result<CoefficientSet, String> {
+    let hash = stretch_hash(&set.track, deviations);
+    if set.stretch.as_ref().is_some_and(|s| s.hash == hash) {
+        return Ok(set);
+    }
+    let cached = cache_dir().map(|d| d.join(format!("stretch-{hash}.json")));
+    if let Some(p) = &cached
+        && let Ok(text) = std::fs::read_to_string(p)
+        && let Ok(c) = CoefficientSet::from_json(&text)
+        && c.stretch.as_ref().is_some_and(|s| s.hash == hash)
+    {
+        eprintln!("using the stretch fit cached in {}", p.display());
+        return Ok(c);
+    }
+    eprintln!("fitting the stretch over the support deviations (receptance and vector fit)…");
+    let t0 = std::time::Instant::now();
+    let options = StretchOptions {
+        base: set.options.clone(),
+        ..StretchOptions::default()
+    };
+    let fitted = generate_stretch(&set.track, deviations, &options, &mut |_, _| true)
+        .map_err(|e| format!("fitting the stretch: {e}"))?;
+    if let Some(st) = &fitted.stretch {
+        eprintln!(
+            "stretch fitted in {:.1} s: ±{} bays, {} sections, order {}",
+            t0.elapsed().as_secs_f64(),
+            st.bays_each_side,
+            st.sections_x_m.len(),
+            fitted.order
+        );
+    }
+    if let Some(p) = &cached {
+        let written = p
+            .parent()
+            .map_or(Ok(()), std::fs::create_dir_all)
+            .map_err(|e| e.to_string())
+            .and_then(|_| write_atomically(p, &fitted.to_json()));
+        if written.is_ok() {
+            eprintln!("cached in {}", p.display());
+        }
+    }
+    Ok(fitted)
 }
 
 /// Writes beside the target and renames, so a failed write leaves no

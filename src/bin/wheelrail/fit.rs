@@ -32,6 +32,12 @@ pub struct FitArgs {
     /// Seed of the GA (rfp-ga).
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Support deviations (a voided sleeper, a worn pad) in a JSON file: also fit a stretch of ±N bays around them, every 1 cm, with the same poles.
+    #[arg(long)]
+    deviations: Option<std::path::PathBuf>,
+    /// Bays on each side of the deviating sleepers (with --deviations) [default: the smallest N whose ends are within 1 % of the periodic track].
+    #[arg(long)]
+    bays_each_side: Option<usize>,
     /// Output file (written only when the fit succeeds).
     #[arg(long)]
     out: std::path::PathBuf,
@@ -57,7 +63,19 @@ pub fn run(a: &FitArgs) -> Result<(), String> {
         opts.fit.order = OrderSelection::Fixed { order };
     }
     let t0 = std::time::Instant::now();
-    let set = generate(&track, &opts).map_err(|e| e.to_string())?;
+    let set = match &a.deviations {
+        None => generate(&track, &opts).map_err(|e| e.to_string())?,
+        Some(p) => {
+            let d = crate::common::load_deviations(p)?;
+            let options = wheelrail::coefficients::StretchOptions {
+                base: opts,
+                bays_each_side: a.bays_each_side,
+                ..Default::default()
+            };
+            wheelrail::coefficients::generate_stretch(&track, &d, &options, &mut |_, _| true)
+                .map_err(|e| e.to_string())?
+        }
+    };
     let secs = t0.elapsed().as_secs_f64();
     write_atomically(&a.out, &format!("{}\n", set.to_json()))?;
     println!(
@@ -77,28 +95,68 @@ pub fn run(a: &FitArgs) -> Result<(), String> {
         "x_m", "static_%", "<100Hz_dB", "0.1-0.8k_dB", "0.8-1.5k_dB", ">1.5k_dB"
     );
     for (x, e) in set.sections_x_m.iter().zip(&set.errors) {
-        let band = |i: usize| {
-            e.bands
-                .get(i)
-                .and_then(|b| b.stats.as_ref())
-                .map_or("-".to_string(), |s| format!("{:.3}", s.mag_max_db))
-        };
-        let stat = e
-            .static_fit
-            .as_ref()
-            .map_or("-".to_string(), |s| format!("{:.2e}", s.error_pct));
+        print_row(*x, e);
+    }
+    if let Some(st) = &set.stretch {
         println!(
-            "{:>8.3} {:>10} {:>12} {:>12} {:>12} {:>12}",
-            x,
-            stat,
-            band(0),
-            band(1),
-            band(2),
-            band(3)
+            "stretch: ±{} bays around sleepers {}, {} sections every {:.1} mm, receptance at its ends within {:.2} % of the periodic track's",
+            st.bays_each_side,
+            st.deviations
+                .supports
+                .iter()
+                .map(|s| format!("{:+} ({})", s.relative_sleeper, s.describe()))
+                .collect::<Vec<_>>()
+                .join(", "),
+            st.sections_x_m.len(),
+            1e3 * (st.sections_x_m[1] - st.sections_x_m[0]),
+            100.0 * st.end_change
         );
+        println!(
+            "stretch sections every 5 cm (all {} in the file):",
+            st.sections_x_m.len()
+        );
+        let step = ((0.05 / (st.sections_x_m[1] - st.sections_x_m[0])).round() as usize).max(1);
+        for (x, e) in st.sections_x_m.iter().zip(&st.errors).step_by(step) {
+            print_row(*x, e);
+        }
+        let worst = st
+            .errors
+            .iter()
+            .map(|e| {
+                e.bands
+                    .iter()
+                    .filter_map(|b| b.stats.as_ref().map(|s| s.mag_max_db))
+                    .fold(0.0_f64, f64::max)
+            })
+            .fold(0.0_f64, f64::max);
+        println!("worst stretch section: {worst:.3} dB");
     }
     for n in &set.notes {
         println!("note: {n}");
     }
     Ok(())
+}
+
+/// One section's row of the error table: position, static error and the
+/// largest magnitude error per band.
+fn print_row(x: f64, e: &wheelrail::fit::SectionErrors) {
+    let band = |i: usize| {
+        e.bands
+            .get(i)
+            .and_then(|b| b.stats.as_ref())
+            .map_or("-".to_string(), |s| format!("{:.3}", s.mag_max_db))
+    };
+    let stat = e
+        .static_fit
+        .as_ref()
+        .map_or("-".to_string(), |s| format!("{:.2e}", s.error_pct));
+    println!(
+        "{:>8.3} {:>10} {:>12} {:>12} {:>12} {:>12}",
+        x,
+        stat,
+        band(0),
+        band(1),
+        band(2),
+        band(3)
+    );
 }

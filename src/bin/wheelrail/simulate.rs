@@ -56,6 +56,9 @@ pub struct SimulateArgs {
     /// A coefficient-set file to use instead of the shipped one.
     #[arg(long)]
     fit: Option<PathBuf>,
+    /// Support deviations (a voided sleeper, a worn pad) in a JSON file; fitted on the fly (cached by hash) unless --fit already carries their stretch.
+    #[arg(long)]
+    deviations: Option<PathBuf>,
     /// Speed (km/h) [default: 80].
     #[arg(long, allow_negative_numbers = true)]
     speed_kmh: Option<f64>,
@@ -197,6 +200,9 @@ pub fn scenario(a: &SimulateArgs) -> Result<(Scenario, Option<ReadReport>), Stri
     if let Some(f) = &a.fit {
         s.fit_file = Some(absolute(f).display().to_string());
     }
+    if let Some(d) = &a.deviations {
+        s.deviations = Some(crate::common::load_deviations(d)?);
+    }
     if let Some(p) = a.path {
         s.track_path = match p {
             PathArg::Paper => TrackPath::Paper,
@@ -327,6 +333,15 @@ pub fn scenario(a: &SimulateArgs) -> Result<(Scenario, Option<ReadReport>), Stri
 /// The coefficient set a scenario runs on: its `fit_file`, a fit of its
 /// custom track, or the shipped set.
 pub fn coefficient_set_of(s: &Scenario) -> Result<CoefficientSet, String> {
+    let set = periodic_set_of(s)?;
+    match s.deviations.as_ref().filter(|d| !d.supports.is_empty()) {
+        Some(d) => crate::common::stretch_set(set, d),
+        None => Ok(set),
+    }
+}
+
+/// The scenario's coefficient set before any stretch.
+fn periodic_set_of(s: &Scenario) -> Result<CoefficientSet, String> {
     if let Some(f) = &s.fit_file {
         return coefficient_set(Some(Path::new(f)), &s.track);
     }
@@ -541,6 +556,15 @@ fn print_long_run(out: &Outcome) {
             _ => String::new(),
         };
         println!("  x = {:.0} mm ({how}): {geometry}{force}{p2}", w.x_mm);
+    }
+    if !out.deviating_sleepers.is_empty() {
+        println!("supports that differ from the track's:");
+    }
+    for d in &out.deviating_sleepers {
+        println!(
+            "  sleeper {:+} at x = {:.3} m: {}",
+            d.relative_sleeper, d.x_m, d.description
+        );
     }
     if !out.events.is_empty() {
         println!("largest forces (one per impact):");
