@@ -594,6 +594,35 @@ pub fn draw_line_chart<DB: DrawingBackend>(
     chart: &LineChart,
     pixel_ratio: f64,
 ) -> Result<ChartMapping, PlotError> {
+    draw_line_chart_with_supports(backend, chart, pixel_ratio, &[])
+}
+
+/// A sleeper whose support differs from the track's (a voided sleeper, a
+/// worn pad), marked on a chart in [`SUPPORT_COLOR`] with a short label.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SupportMark {
+    /// Where the sleeper is (chart x units).
+    pub x: f64,
+    /// Its short label at the top of the plot, e.g. "0 voided".
+    pub label: String,
+}
+
+/// Colour of the deviating-support marks: a dark teal, apart from every
+/// curve, the static load, the peak mark and the pinned runs.
+pub const SUPPORT_COLOR: RGBColor = RGBColor(0, 128, 128);
+
+/// Legend text of the deviating-support marks.
+pub const SUPPORT_LEGEND: &str = "deviating support";
+
+/// [`draw_line_chart`] with the deviating supports `supports` marked: a
+/// solid vertical line and a shaded band in [`SUPPORT_COLOR`], labelled
+/// under the sleeper's "S", and a legend entry.
+pub fn draw_line_chart_with_supports<DB: DrawingBackend>(
+    backend: DB,
+    chart: &LineChart,
+    pixel_ratio: f64,
+    supports: &[SupportMark],
+) -> Result<ChartMapping, PlotError> {
     let pr = check_area(&backend, pixel_ratio)?;
     let (width, height) = backend.get_size();
     for l in &chart.lines {
@@ -676,6 +705,16 @@ pub fn draw_line_chart<DB: DrawingBackend>(
     if let Some(p) = &chart.peak {
         entries.push((&p.label, Swatch::Triangle));
     }
+    let supports: Vec<&SupportMark> = supports
+        .iter()
+        .filter(|m| m.x.is_finite() && (x_lo..=x_hi).contains(&m.x))
+        .collect();
+    if !supports.is_empty() {
+        entries.push((
+            SUPPORT_LEGEND,
+            Swatch::Line(SUPPORT_COLOR.stroke_width(px(2.5)), false),
+        ));
+    }
     let area = header(&root, &chart.caption, &entries, pr, fs)?;
     let mut ctx = ChartBuilder::on(&area)
         .margin(px(6.0))
@@ -725,6 +764,29 @@ pub fn draw_line_chart<DB: DrawingBackend>(
             chart.v_mark_label.to_string(),
             (bx + px(3.0) as i32, by + px(2.0) as i32),
             font(12.0).into_font().color(&colors::GREY),
+        ))
+        .map_err(draw_err)?;
+    }
+    // Deviating supports: a shaded band and a solid line, labelled below the "S".
+    let band = (x_hi - x_lo) * 0.006;
+    for (k, m) in supports.iter().enumerate() {
+        ctx.draw_series([Rectangle::new(
+            [(m.x - band, p_lo), (m.x + band, p_hi)],
+            SUPPORT_COLOR.mix(0.15).filled(),
+        )])
+        .map_err(draw_err)?;
+        ctx.draw_series(LineSeries::new(
+            [(m.x, p_lo), (m.x, p_hi)],
+            SUPPORT_COLOR.stroke_width(px(2.5)),
+        ))
+        .map_err(draw_err)?;
+        let (bx, by) = ctx.backend_coord(&(m.x, p_hi));
+        // Neighbouring sleepers' labels on alternate rows, so that they do not overlap.
+        let row = 16.0 + 14.0 * (k % 2) as f64;
+        root.draw(&Text::new(
+            m.label.clone(),
+            (bx + px(4.0) as i32, by + px(row * fs) as i32),
+            font(12.0).into_font().color(&SUPPORT_COLOR),
         ))
         .map_err(draw_err)?;
     }
@@ -799,6 +861,29 @@ pub fn draw_line_chart<DB: DrawingBackend>(
         y_top: sign * p_hi,
         y_bottom: sign * p_lo,
     })
+}
+
+/// The marks of a run's deviating sleepers: each at its position, labelled
+/// with its relative sleeper and "voided" (the preset) or "changed".
+pub fn support_marks(sleepers: &[crate::scenario::DeviatingSleeper]) -> Vec<SupportMark> {
+    sleepers
+        .iter()
+        .map(|d| SupportMark {
+            x: d.x_m,
+            label: format!(
+                "{}{} {}",
+                if d.relative_sleeper > 0 { "+" } else { "" },
+                d.relative_sleeper,
+                if d.description.starts_with("voided") {
+                    "voided"
+                } else if d.description == "nominal" {
+                    "nominal"
+                } else {
+                    "changed"
+                }
+            ),
+        })
+        .collect()
 }
 
 /// Sleeper positions k·L (m) inside [x_lo, x_hi].

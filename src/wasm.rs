@@ -49,6 +49,7 @@ use crate::scenario::view::{FitView, OutcomeView, ProfileView as CoreProfileView
 use crate::scenario::{self, Scenario, ScenarioError};
 #[cfg(feature = "worker")]
 use crate::track::custom::CustomTrack;
+use crate::track::deviations::Deviations;
 
 /// Samples drawn for a chart's curve: smooth at any canvas width.
 #[cfg(feature = "worker")]
@@ -198,8 +199,31 @@ fn line_chart_canvas(
     canvas: &HtmlCanvasElement,
     pixel_ratio: f64,
 ) -> Result<JsValue, JsValue> {
-    let m = plot::draw_line_chart(backend(canvas)?, chart, pixel_ratio).map_err(plot_err)?;
+    supports_chart_canvas(chart, &[], canvas, pixel_ratio)
+}
+
+/// A line chart with deviating supports marked, on a canvas.
+fn supports_chart_canvas(
+    chart: &plot::LineChart,
+    supports: &[plot::SupportMark],
+    canvas: &HtmlCanvasElement,
+    pixel_ratio: f64,
+) -> Result<JsValue, JsValue> {
+    let m = plot::draw_line_chart_with_supports(backend(canvas)?, chart, pixel_ratio, supports)
+        .map_err(plot_err)?;
     mapping_js(&m)
+}
+
+/// A line chart with deviating supports marked, as SVG.
+fn supports_chart_svg(
+    chart: &plot::LineChart,
+    supports: &[plot::SupportMark],
+    width: u32,
+    height: u32,
+) -> Result<String, JsValue> {
+    svg_string(width, height, |b| {
+        plot::draw_line_chart_with_supports(b, chart, 1.0, supports).map(|_| ())
+    })
 }
 
 /// Pinned runs from JS: an array of `{ label, x, y }` (arrays of numbers).
@@ -339,6 +363,15 @@ pub fn scenario_from_legacy(state: JsValue) -> Result<JsValue, JsValue> {
     to_js(&scenario::legacy::from_legacy(&state).map_err(scenario_error)?)
 }
 
+/// What each support of `deviations` (the scenario's `deviations`
+/// document) changes, in words and interface units ("voided (ballast
+/// stiffness and damping × 0.1)", "pad stiffness × 0.5"), in its order.
+#[wasm_bindgen(js_name = describeSupports)]
+pub fn describe_supports(deviations: JsValue) -> Result<Vec<String>, JsValue> {
+    let d: Deviations = from_js(deviations, "deviations")?;
+    Ok(d.supports.iter().map(|s| s.describe()).collect())
+}
+
 /// The coefficient set a scenario runs on (`"correa2012-table1-canonical"`
 /// for the paper's path on the Table 1 track), or `null` for a custom track.
 #[wasm_bindgen(js_name = coefficientSetName)]
@@ -391,6 +424,45 @@ impl Calculator {
     #[wasm_bindgen(getter, js_name = supportsCommonPole)]
     pub fn supports_common_pole(&self) -> bool {
         self.core.supports_common_pole()
+    }
+
+    /// The key of a fit of `deviations` (the scenario's `deviations`
+    /// document) on this set's track
+    /// ([`crate::coefficients::stretch_hash`]): the page caches its fits
+    /// under it. Every value is checked first in its interface unit; an
+    /// error names its field (`"deviations.supports[0].pad_stiffness_factor"`).
+    #[wasm_bindgen(js_name = stretchHash)]
+    pub fn stretch_hash(&self, deviations: JsValue) -> Result<String, JsValue> {
+        use crate::coefficients::stretch::MAX_RELATIVE_SLEEPER;
+        let d: Deviations = from_js(deviations, "deviations")?;
+        let track = &self.core.set().track;
+        d.supports_at(track, 0, -MAX_RELATIVE_SLEEPER..=MAX_RELATIVE_SLEEPER)
+            .map_err(|e| scenario_error(ScenarioError::deviations(e)))?;
+        Ok(crate::coefficients::stretch_hash(track, &d))
+    }
+
+    /// The set's fitted stretch, `{ hash, bays_each_side, end_change,
+    /// sections }` (N bays each side of the deviating sleepers, the largest
+    /// relative change of the receptance at its ends, the number of
+    /// sections), or `null` for a periodic set.
+    #[wasm_bindgen(getter)]
+    pub fn stretch(&self) -> Result<JsValue, JsValue> {
+        #[derive(Serialize)]
+        struct S<'a> {
+            hash: &'a str,
+            bays_each_side: usize,
+            end_change: f64,
+            sections: usize,
+        }
+        match &self.core.set().stretch {
+            None => Ok(JsValue::NULL),
+            Some(st) => to_js(&S {
+                hash: &st.hash,
+                bays_each_side: st.bays_each_side,
+                end_change: st.end_change,
+                sections: st.sections_x_m.len(),
+            }),
+        }
     }
 
     /// The scenario with every default filled in for this set.
@@ -471,6 +543,11 @@ impl Outcome {
     /// The core's outcome (plain Rust, for tests).
     pub fn outcome(&self) -> &scenario::Outcome {
         &self.view.outcome
+    }
+
+    /// The chart marks of the run's deviating sleepers.
+    fn support_marks(&self) -> Vec<plot::SupportMark> {
+        plot::support_marks(&self.view.outcome.deviating_sleepers)
     }
 }
 
@@ -575,6 +652,14 @@ impl Outcome {
         to_js(&self.view.outcome.layout)
     }
 
+    /// The sleepers whose support differs from the track's, where the run
+    /// put them: `[{ relative_sleeper, x_m, description }]` (empty without
+    /// deviations).
+    #[wasm_bindgen(getter, js_name = deviatingSleepers)]
+    pub fn deviating_sleepers(&self) -> Result<JsValue, JsValue> {
+        to_js(&self.view.outcome.deviating_sleepers)
+    }
+
     /// The welds of a long profile, each assessed on its stretch: `[{ x_mm,
     /// x_m, marked, local_dip_mm, peak_force_kn, peak_force_x_m, assessment,
     /// p2 }]` (empty for a single weld).
@@ -616,7 +701,12 @@ impl Outcome {
         canvas: &HtmlCanvasElement,
         pixel_ratio: f64,
     ) -> Result<JsValue, JsValue> {
-        line_chart_canvas(&self.view.force_chart(), canvas, pixel_ratio)
+        supports_chart_canvas(
+            &self.view.force_chart(),
+            &self.support_marks(),
+            canvas,
+            pixel_ratio,
+        )
     }
 
     /// Draws wheel and rail displacements (mm, positive down, drawn
@@ -627,7 +717,12 @@ impl Outcome {
         canvas: &HtmlCanvasElement,
         pixel_ratio: f64,
     ) -> Result<JsValue, JsValue> {
-        line_chart_canvas(&self.view.displacement_chart(), canvas, pixel_ratio)
+        supports_chart_canvas(
+            &self.view.displacement_chart(),
+            &self.support_marks(),
+            canvas,
+            pixel_ratio,
+        )
     }
 }
 
@@ -916,6 +1011,49 @@ pub fn fit_view(coefficient_set_json: &str) -> Result<JsValue, JsValue> {
     to_js(&FitView::of(&set).map_err(scenario_error)?)
 }
 
+/// Fits the coefficient set `coefficientSetJson` (its track and fit
+/// options) over the stretch disturbed by `deviations` (the scenario's
+/// `deviations` document; see [`crate::coefficients::generate_stretch`]) and
+/// returns `{ coefficient_set_json, hash, bays_each_side, end_change }`.
+/// `progress(fraction, stage)` is called on the way. Seconds: call it from
+/// a Web Worker (cancel by terminating it). Throws naming the field.
+#[cfg(feature = "worker")]
+#[wasm_bindgen(js_name = fitStretch)]
+pub fn fit_stretch(
+    coefficient_set_json: &str,
+    deviations: JsValue,
+    progress: &js_sys::Function,
+) -> Result<JsValue, JsValue> {
+    use crate::coefficients::{CoefficientSet, StretchOptions, generate_stretch};
+    let set = CoefficientSet::from_json(coefficient_set_json)
+        .map_err(|e| scenario_error(ScenarioError::coefficients(e)))?;
+    let d: Deviations = from_js(deviations, "deviations")?;
+    let options = StretchOptions {
+        base: set.options.clone(),
+        ..StretchOptions::default()
+    };
+    let fitted = generate_stretch(&set.track, &d, &options, &mut |f, stage| {
+        // A failing progress callback must not stop the fit.
+        let _ = progress.call2(&JsValue::NULL, &JsValue::from_f64(f), &stage.into());
+        true
+    })
+    .map_err(|e| scenario_error(ScenarioError::coefficients(e)))?;
+    #[derive(Serialize)]
+    struct Out<'a> {
+        coefficient_set_json: String,
+        hash: &'a str,
+        bays_each_side: usize,
+        end_change: f64,
+    }
+    let st = fitted.stretch.as_ref();
+    to_js(&Out {
+        coefficient_set_json: fitted.to_json(),
+        hash: st.map_or("", |s| &s.hash),
+        bays_each_side: st.map_or(0, |s| s.bays_each_side),
+        end_change: st.map_or(0.0, |s| s.end_change),
+    })
+}
+
 /// Verifies a scenario with the full FE model (see
 /// [`crate::scenario::verify::verify`]): the fast and the FE summaries, the
 /// differences of peak, lowest force, contact loss and rail displacement
@@ -976,13 +1114,23 @@ impl Outcome {
     /// The contact force chart as an SVG document of `widthCss`×`heightCss` px.
     #[wasm_bindgen(js_name = forceSvg)]
     pub fn force_svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
-        line_chart_svg(&self.view.force_chart(), width_css, height_css)
+        supports_chart_svg(
+            &self.view.force_chart(),
+            &self.support_marks(),
+            width_css,
+            height_css,
+        )
     }
 
     /// The displacement chart as an SVG document of `widthCss`×`heightCss` px.
     #[wasm_bindgen(js_name = displacementsSvg)]
     pub fn displacements_svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
-        line_chart_svg(&self.view.displacement_chart(), width_css, height_css)
+        supports_chart_svg(
+            &self.view.displacement_chart(),
+            &self.support_marks(),
+            width_css,
+            height_css,
+        )
     }
 }
 

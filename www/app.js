@@ -21,6 +21,7 @@
 //   embed-view.js      the compact embedded views (view=force | assessment) and their controls
 //   boot.js            (classic script) the message when the module graph fails to load
 //   warnings.js        the validity warnings beside the figures
+//   supports.js        the track supports: a click on a sleeper mark, the list, the editor, the stretch fit in a worker
 //   util.js            small shared helpers
 import { $, EMBED, cloneProfile, el } from './util.js';
 import { state, set } from './state.js';
@@ -38,6 +39,7 @@ import * as events from './events.js';
 import * as compare from './compare.js';
 import * as report from './report.js';
 import * as embedView from './embed-view.js';
+import * as supports from './supports.js';
 
 // ---------------------------------------------------------------- start-up helpers
 let selecting = 0;
@@ -150,7 +152,7 @@ async function main() {
   }
   $('version').textContent = `v${version()}`;
   document.body.classList.toggle('embed', EMBED);
-  for (const m of [inputs, run, editor, charts, assessment, customTrack, storage, downloads, verify, compare, report, embedView, events]) m.init();
+  for (const m of [inputs, run, editor, charts, assessment, customTrack, storage, downloads, verify, compare, report, embedView, events, supports]) m.init();
   const start = await storage.restore();
   storage.onOpen((saved) => startFrom(storage.applyRestored(saved)));
 
@@ -158,7 +160,8 @@ async function main() {
   // example lists and the custom track's fields have their own handlers.
   const form = $('inputs');
   form.addEventListener('input', (e) => {
-    if (e.target.id === 'track' || e.target.id === 'example' || e.target.closest('#custom-track') || e.target.closest('#report-fields')) return;
+    if (e.target.id === 'track' || e.target.id === 'example' || e.target.closest('#custom-track') || e.target.closest('#report-fields') ||
+      e.target.closest('#supports')) return;
     run.schedule();
   });
   form.addEventListener('submit', (e) => { e.preventDefault(); run.schedule(0); });
@@ -199,6 +202,13 @@ async function main() {
     get summary() { return state.lastOut?.summary ?? null; },
     /** The last run's layout (coordinates, extent, samples kept). */
     get layout() { return state.lastOut?.layout ?? null; },
+    /** The supports that differ (the scenario's deviations.supports), and the last stretch fit: running (its hash), ms, fits made. */
+    get deviations() { return structuredClone(state.deviations); },
+    get stretchFit() { return { ...state.stretchFit }; },
+    /** The last run's deviating sleepers ([{ relative_sleeper, x_m, description }]). */
+    /** The force and displacement charts' pixel ↔ data mappings (x in m) from their last draw. */
+    get chartMappings() { return { ...charts.runMappings }; },
+    get deviatingSleepers() { return state.lastOut?.deviatingSleepers ?? []; },
     /** The last custom-track fit: worker time (ms) and its error summary. */
     get fit() { return { running: state.fit.running, ms: state.fit.ms, summary: state.fit.summary }; },
     /** One synchronous re-simulation + redraw, ms. */

@@ -19,6 +19,7 @@ import init, {
   fitViewSvg as wasmFitViewSvg,
   shippedCriteria as wasmShippedCriteria, defaultScenario as wasmDefaultScenario,
   parseScenario as wasmParseScenario, coefficientSetName as wasmCoefficientSetName,
+  describeSupports as wasmDescribeSupports,
 } from '../pkg/wheelrail.js';
 import { fetchText } from './util.js';
 
@@ -55,6 +56,11 @@ export async function scenarioFromLegacy(saved) {
 /** The shipped coefficient set a scenario runs on (the paper's path may take `<track>-canonical`), or null for a custom track. */
 export function coefficientSetName(scenario) {
   return wasmCoefficientSetName(scenario) ?? null;
+}
+
+/** What each support of a `deviations` document changes, in words (the core's), in its order. */
+export function describeSupports(deviations) {
+  return wasmDescribeSupports(deviations);
 }
 
 /** The shipped acceptance criteria { bands, gradient_limits } (data/bands/). */
@@ -157,6 +163,38 @@ class TrackCalculator {
     this.customTrack = customTrack;
     /** The fit view's data, once asked for (a promise). */
     this.fitView = null;
+    /** The fitted stretch of a set fitted with support deviations: { hash, bays_each_side, end_change, sections }, or null. */
+    this.stretch = this.#calc.stretch ?? null;
+  }
+
+  /**
+   * The key of a fit of `deviations` on this track (the core's stretch hash);
+   * throws naming the field of a bad value ("deviations.supports[0].pad_stiffness_factor").
+   */
+  stretchHash(deviations) {
+    return this.#calc.stretchHash(deviations);
+  }
+
+  /**
+   * The calculator that runs `scenario`: this one without support
+   * deviations, else the one fitted over their stretch (cached by the stretch
+   * hash). Not fitted yet: throws an Error (field "deviations") whose
+   * `needsFit` is { hash, deviations, set } for the worker's fit.
+   */
+  #pick(scenario) {
+    const d = scenario?.deviations;
+    if (!d?.supports?.length) return this;
+    const hash = this.#calc.stretchHash(d);
+    if (this.stretch?.hash === hash) return this;
+    const fitted = stretched.get(hash);
+    if (fitted) return fitted;
+    throw Object.assign(new Error('deviations: the track is being fitted over the deviating sleepers; the results follow when it is done'),
+      { field: 'deviations', needsFit: { hash, deviations: d, set: this.set, customTrack: this.customTrack } });
+  }
+
+  /** How the worker finds the coefficient set that runs `scenario` ({ name } or { json }). */
+  setFor(scenario) {
+    return this.#pick(scenario).set;
   }
 
   /** The track's id (e.g. "correa2012-table1") and name. */
@@ -174,21 +212,24 @@ class TrackCalculator {
 
   /** One run of `scenario`: a RunOutput (free it when replaced). */
   run(scenario) {
-    return new RunOutput(this.#calc.run(scenario));
+    const c = this.#pick(scenario);
+    const out = new RunOutput(c.#calc.run(scenario));
+    out.stretch = out.deviatingSleepers.length ? c.stretch : null;
+    return out;
   }
 
   /** Largest contact force (kN, a Float64Array) at each speed (km/h) / weld position (fraction of the bay). */
   sweepSpeeds(scenario, speeds) {
-    return this.#calc.sweepSpeeds(scenario, speeds);
+    return this.#pick(scenario).#calc.sweepSpeeds(scenario, speeds);
   }
 
   sweepPositions(scenario, fractions) {
-    return this.#calc.sweepPositions(scenario, fractions);
+    return this.#pick(scenario).#calc.sweepPositions(scenario, fractions);
   }
 
   /** The worst case over the bay at `positions` places, computed in the page's worker: resolves with the core's BaySweep (kN). */
   async baySweep(scenario, positions) {
-    return (await inWorker({ op: 'bay', set: this.set, scenario, positions })).bay;
+    return (await inWorker({ op: 'bay', set: this.setFor(scenario), scenario, positions })).bay;
   }
 }
 
@@ -209,6 +250,10 @@ class RunOutput {
     this.events = out.events;
     this.layout = out.layout;
     this.weldSites = out.weldSites;
+    /** The sleepers whose support differs: [{ relative_sleeper, x_m, description }]. */
+    this.deviatingSleepers = out.deviatingSleepers;
+    /** The fitted stretch the run used ({ hash, bays_each_side, end_change, sections }), or null. */
+    this.stretch = null;
   }
 
   /** The series as the CSV every front end writes (the core's column order, the scenario in its comments). */
@@ -226,6 +271,7 @@ class RunOutput {
 }
 
 const shipped = new Map(); // set name → TrackCalculator
+const stretched = new Map(); // stretch hash (track and deviations) → TrackCalculator fitted over the stretch
 const custom = new Map(); // custom-track parameters (JSON text) → { calculator, fit }
 
 /** The calculator of the shipped coefficient set `name` (data/fits/<name>.json), loaded once. */
@@ -246,6 +292,23 @@ export function addCustomCalculator(parameters, coefficientSetJson, fit) {
   const entry = { calculator: new TrackCalculator(coefficientSetJson, { json: coefficientSetJson }, parameters), fit };
   custom.set(JSON.stringify(parameters), entry);
   return entry;
+}
+
+/** A fit over the stretch of support deviations, already made: its calculator, or undefined. */
+export function stretchedCalculator(hash) {
+  return stretched.get(hash);
+}
+
+/** The calculator of a set fitted over a stretch (the worker's fitStretch), cached under its hash. */
+export function addStretchedCalculator(hash, coefficientSetJson, customTrack = null) {
+  const c = new TrackCalculator(coefficientSetJson, { json: coefficientSetJson }, customTrack);
+  stretched.set(hash, c);
+  return c;
+}
+
+/** Fits of support deviations held in memory (for tests). */
+export function stretchedCount() {
+  return stretched.size;
 }
 
 // ---------------------------------------------------------------- profile view

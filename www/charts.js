@@ -85,13 +85,16 @@ export function drawProfile(scenario = readScenario()) {
 }
 
 // ---------------------------------------------------------------- force and displacements
-/** Draws a run's force and displacement charts (calc.js: RunOutput). */
+/** The force and displacement charts' pixel ↔ data mappings from their last draw (x in m), for a click on a sleeper. */
+export const runMappings = { force: null, displacement: null };
+
+/** Draws a run's force and displacement charts (calc.js: RunOutput), the deviating supports marked. */
 export function drawRun(out) {
   out.setOverlays(overlays('force'), overlays('wheel'));
   // A chart not laid out (hidden: a compact embedded view, print) is drawn when it shows again (run.js's ResizeObserver).
   const shown = (c) => c.getBoundingClientRect().width >= 2;
-  if (shown(charts.force)) out.drawForce(charts.force, fitBackingStore(charts.force));
-  if (shown(charts.displacement)) out.drawDisplacements(charts.displacement, fitBackingStore(charts.displacement));
+  if (shown(charts.force)) runMappings.force = out.drawForce(charts.force, fitBackingStore(charts.force));
+  if (shown(charts.displacement)) runMappings.displacement = out.drawDisplacements(charts.displacement, fitBackingStore(charts.displacement));
 }
 
 /** A text alternative to the charts: every 100 mm (every 100th sample at the 1 mm step). */

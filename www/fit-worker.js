@@ -9,13 +9,15 @@
 //   { op: 'customTrackParameters', base } a standard track's parameters, to edit
 //   { op: 'legacy', saved }               the scenario of an earlier page's link or saved record
 //   { op: 'bay', set, scenario, positions } the worst case over the bay (tens of ms)
+//   { op: 'stretch', set, deviations }   the set fitted over the stretch of support deviations
+//                                         (posts { id, progress, stage } on the way; seconds)
 //   { op: 'verify', set, scenario }       the case on the fast model and the FE reference, side by side
 //                                         (posts { id, progress } on the way; seconds to a minute)
 // `set` is { name } (a shipped set, fetched here) or { json } (a custom track's fit).
 // The page terminates a worker to cancel a fit or a verification that an edit has made stale.
 import init, {
   Calculator, customTrackParameters, fitCustomTrack, fitView, parseProfileCsv, previewProfileTable, readProfileTable,
-  scenarioFromLegacy, verifyScenario,
+  scenarioFromLegacy, verifyScenario, fitStretch,
 } from '../pkg-worker/wheelrail.js';
 
 const ready = init();
@@ -55,6 +57,11 @@ async function work(d) {
       if (!calculators.has(json)) calculators.set(json, new Calculator(json));
       return { bay: calculators.get(json).baySweep(d.scenario, d.positions) };
     }
+    case 'stretch':
+      return {
+        stretch: fitStretch(await setJson(d.set), d.deviations,
+          (progress, stage) => self.postMessage({ id: d.id, progress, stage })),
+      };
     case 'verify':
       return {
         verification: verifyScenario(await setJson(d.set), d.scenario,

@@ -33,6 +33,7 @@ const FIELD_OF = {
   track_path: 'track_path',
   weld: 'weld',
   custom_track: 'custom_track',
+  deviations: 'deviations',
 };
 /** Where a field's message goes when it has no slot of its own. */
 const SLOT_OF = {
@@ -153,6 +154,8 @@ export function readScenario({ fromForm = false } = {}) {
         position_fraction_of_bay: num('flat_position_fraction_of_bay'), wheel_radius_mm: null }
       : null,
     contact_filter: readContactFilter(),
+    // Supports that differ from the track's (none: the key is left out, every bay the same).
+    ...(state.deviations.length ? { deviations: { schema_version: 1, supports: state.deviations } } : {}),
     // The whole profile: 6 m, or to a bay past a longer profile's end.
     run: { length_m: null, output_step_mm: 1, model: 'fast' },
     assessment: {

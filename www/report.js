@@ -12,6 +12,7 @@ import { version } from './calc.js';
 import { printRefusal } from './stale.js';
 import { readReport } from './storage.js';
 import { chartSvg } from './charts.js';
+import { fillReport as fillSupports } from './supports.js';
 
 /** The printed charts' size in CSS px (the page's text width at the print scale): width × height. */
 const PRINT_SIZES = { force: [760, 175], displacement: [760, 182], profile: [760, 198] };
@@ -33,6 +34,8 @@ function markActiveInputs() {
   if (!$('flat_on').checked) off.add('flat-inputs');
   off.add($('contact_filter').value === 'rolling_circle' ? 'filter_mm' : 'wheel_radius_mm');
   off.add('report-fields');
+  // The supports are printed as the report's own table (supports.js).
+  off.add('supports');
   // The long-profile fields, when not used (the weld is placed in the bay, its welds proposed).
   for (const id of ['weld_sleeper_at_mm', 'assessment_welds_x_mm']) if (!$(id).value.trim()) off.add(id);
   // With its sleepers placed in the profile, the weld's place in the bay is not used.
@@ -96,6 +99,7 @@ export async function preparePrint() {
   document.activeElement?.blur?.();
   markActiveInputs();
   fillHeader();
+  fillSupports();
   await printCharts();
   document.body.dataset.printReady = String(Number(document.body.dataset.printReady ?? 0) + 1);
 }
@@ -124,6 +128,7 @@ export function init() {
   window.addEventListener('beforeprint', () => {
     markActiveInputs();
     fillHeader();
+    fillSupports();
     printCharts();
   });
 }

@@ -11,6 +11,7 @@ import { showRunWarnings } from './warnings.js';
 import { showLongRun } from './events.js';
 import { errorsOnScreen, setRunStale, setSweepStale, sweepKey } from './stale.js';
 import { checkCurrent as checkVerification } from './verify.js';
+import { fitStretch, showSupports } from './supports.js';
 
 /** Debounce of a full re-simulation after an input change, ms. */
 const DEBOUNCE_MS = 40;
@@ -80,6 +81,13 @@ export function render() {
   try {
     out = calc.run(scenario);
   } catch (err) {
+    if (err.needsFit) {
+      // The supports differ from the track's: the worker fits the stretch, then this runs again.
+      fitStretch(err.needsFit);
+      showStatus('Fitting the track over the deviating sleepers in the background (see Track supports); the figures follow when it is done.');
+      if (state.lastOut) setRunStale('the track supports changed; the track is being fitted over the deviating sleepers');
+      return NaN;
+    }
     report(err, 'general');
     return notRecomputed();
   }
@@ -95,6 +103,7 @@ export function render() {
     showRunWarnings(out.warnings);
     showLongRun(out);
     showAssessment(summary, out.p2);
+    showSupports(out);
     scheduleBaySweep(scenario);
   } catch (err) {
     report(err, 'general');
@@ -131,7 +140,8 @@ export function schedule(delay = DEBOUNCE_MS) {
 export function init() {
   subscribe((changed, meta) => {
     if (meta.restore) return;
-    if (changed.has('profile') || changed.has('criteria') || changed.has('pins') || (changed.has('calc') && state.calc)) {
+    if (changed.has('profile') || changed.has('criteria') || changed.has('pins') || (changed.has('calc') && state.calc) ||
+      changed.has('deviations') || (changed.has('stretchFit') && meta.fitted)) {
       schedule(meta.live ? DEBOUNCE_MS : 0);
     }
   });

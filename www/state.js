@@ -13,6 +13,8 @@
 //   assessment.js     criteria → the criteria editor
 //   charts.js         calc → the fit view
 //   inputs.js         calc → the track ODE form choices
+//   run.js            deviations, stretchFit (a fit done) → re-simulate
+//   supports.js       deviations, lastOut → the "Track supports" list
 //
 // A change may carry `meta` for the subscribers:
 //   { live: true }    an edit in progress (a drag, typing in a field): the
@@ -54,6 +56,13 @@ const data = {
   /** Runs so far and the last one's time, ms. */
   runs: 0,
   lastMs: NaN,
+  /**
+   * The sleepers whose support differs from the track's: the scenario's
+   * `deviations.supports` ([{ relative_sleeper, preset | …_factor | absolute values }]), empty = every bay the same.
+   */
+  deviations: [],
+  /** The worker's fit over the stretch of the deviations: one running (its hash), the last one's time (ms), fits made. */
+  stretchFit: { running: null, ms: NaN, fits: 0, lastHash: null },
   /** The custom-track fit: one running, and the last one's worker time (ms) and error summary. */
   fit: { running: false, ms: NaN, summary: null },
 };

@@ -213,6 +213,7 @@ export function applyRestored(saved) {
   }
   const s = saved.scenario;
   applyScenario(s);
+  set({ deviations: s.deviations?.supports ?? [] }, { restore: true });
   applyReport(saved.report);
   const example = saved.example ?? s.weld?.name;
   if (example != null && [...$('example').options].some((o) => o.value === example)) $('example').value = example;

@@ -100,7 +100,18 @@ export function start(scenario = readScenario()) {
       bump('verifications');
       resolve({ ...v, wall_ms: wall });
     };
-    worker.postMessage({ id, op: 'verify', set: calc.set, scenario });
+    let set;
+    try {
+      set = calc.setFor(scenario);
+    } catch (err) {
+      stopWorker();
+      delete document.body.dataset.verifying;
+      $('verify-status').textContent = '';
+      $('err-verify').textContent = err.message;
+      resolve(null);
+      return;
+    }
+    worker.postMessage({ id, op: 'verify', set, scenario });
   });
 }
 
