@@ -1022,3 +1022,49 @@ fn old_links_open_as_scenarios() {
     let (f, _) = field_and_message(wasm::parse_scenario(r#"{"schema_version": 9}"#).unwrap_err());
     assert_eq!(f, "schema_version");
 }
+
+/// A deviations document as the page sends it.
+fn deviations(json: &str) -> JsValue {
+    js_sys::JSON::parse(json).unwrap()
+}
+
+#[wasm_bindgen_test]
+fn stretch_hash_is_the_cores_key_and_names_a_bad_value() {
+    use wheelrail::track::deviations::Deviations;
+    let calc = wasm::Calculator::new(TABLE1).unwrap();
+    let text = r#"{"schema_version": 1, "supports": [{"relative_sleeper": 1, "pad_stiffness_factor": 0.5},
+        {"relative_sleeper": 0, "preset": "voided"}]}"#;
+    let hash = calc.stretch_hash(deviations(text)).expect("hash");
+    let table1 = CoefficientSet::from_json(TABLE1).unwrap();
+    let core =
+        wheelrail::coefficients::stretch_hash(&table1.track, &Deviations::from_json(text).unwrap());
+    assert_eq!(hash, core);
+    // The order the supports are listed in does not change the key (the page's cache).
+    let swapped = r#"{"schema_version": 1, "supports": [{"relative_sleeper": 0, "preset": "voided"},
+        {"relative_sleeper": 1, "pad_stiffness_factor": 0.5}]}"#;
+    assert_eq!(calc.stretch_hash(deviations(swapped)).unwrap(), hash);
+    // A value out of range: the core's message, the field named.
+    let bad = r#"{"schema_version": 1, "supports": [{"relative_sleeper": 0, "pad_stiffness_factor": -1}]}"#;
+    let (field, msg) = field_and_message(calc.stretch_hash(deviations(bad)).unwrap_err());
+    assert_eq!(field, "deviations.supports[0].pad_stiffness_factor");
+    assert!(msg.contains("supports[0].pad_stiffness_factor"), "{msg}");
+    // The preset sets the ballast: a ballast factor with it is refused.
+    let both = r#"{"schema_version": 1, "supports": [{"relative_sleeper": 0, "preset": "voided", "ballast_stiffness_factor": 0.5}]}"#;
+    let (field, _) = field_and_message(calc.stretch_hash(deviations(both)).unwrap_err());
+    assert_eq!(field, "deviations.supports[0].ballast_stiffness_factor");
+    // A periodic set has no stretch; a run with deviations asks for the fit.
+    assert!(calc.stretch().unwrap().is_null());
+    let mut calc = calc;
+    let scenario = paper_scenario(TrackPath::CommonPole);
+    set(&scenario, "deviations", deviations(text));
+    let (field, _) = field_and_message(calc.run(scenario).err().expect("not fitted"));
+    assert_eq!(field, "deviations");
+    let described = wasm::describe_supports(deviations(text)).unwrap();
+    assert_eq!(
+        described,
+        [
+            "pad stiffness × 0.5",
+            "voided (ballast stiffness and damping × 0.1)"
+        ]
+    );
+}
