@@ -428,7 +428,7 @@ impl Calculator {
 
     /// The key of a fit of `deviations` (the scenario's `deviations`
     /// document) on this set's track
-    /// ([`crate::coefficients::stretch_hash`]): the page caches its fits
+    /// ([`crate::coefficients::stretch_key`]): the page caches its fits
     /// under it. Every value is checked first in its interface unit; an
     /// error names its field (`"deviations.supports[0].pad_stiffness_factor"`).
     #[wasm_bindgen(js_name = stretchHash)]
@@ -438,7 +438,10 @@ impl Calculator {
         let track = &self.core.set().track;
         d.supports_at(track, 0, -MAX_RELATIVE_SLEEPER..=MAX_RELATIVE_SLEEPER)
             .map_err(|e| scenario_error(ScenarioError::deviations(e)))?;
-        Ok(crate::coefficients::stretch_hash(track, &d))
+        Ok(crate::coefficients::stretch_key(
+            &self.core.set().track_hash,
+            &d,
+        ))
     }
 
     /// The set's fitted stretch, `{ hash, bays_each_side, end_change,

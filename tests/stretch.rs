@@ -313,6 +313,16 @@ fn deviations_the_set_cannot_run() {
         supports: vec![SupportDeviation::voided(1), SupportDeviation::voided(0)],
     };
     assert_eq!(stretch_hash(&set.track, &a), stretch_hash(&set.track, &b));
+    // The page keys fits by a set's stored track hash: the shipped sets'
+    // are current.
+    for name in wheelrail::coefficients::SHIPPED_SETS {
+        let s = shipped_set(name);
+        assert_eq!(
+            s.track_hash,
+            wheelrail::coefficients::track_hash(&s.track),
+            "{name}"
+        );
+    }
     // None listed: the periodic model, even on a stretch set.
     let empty = Scenario {
         deviations: Some(Deviations {

@@ -320,6 +320,7 @@ pub fn assess_profile(
         let prepared = scenario.prepare(track.bay_m())?;
         let stretch = crate::scenario::engine::placed_stretch(
             &options.track,
+            &crate::coefficients::track_hash(&options.track),
             options.stretch.as_ref(),
             &scenario,
             &prepared,

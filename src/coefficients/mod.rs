@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 pub mod stretch;
-pub use stretch::{StretchFit, StretchOptions, generate_stretch, stretch_hash};
+pub use stretch::{StretchFit, StretchOptions, generate_stretch, stretch_hash, stretch_key};
 
 /// The schema version of coefficient-set files.
 pub const COEFFICIENT_SCHEMA_VERSION: u32 = 1;

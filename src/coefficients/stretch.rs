@@ -120,18 +120,47 @@ impl StretchFit {
     }
 }
 
-/// FNV-1a 64-bit hash (hex) of the track's and the deviations' compact
-/// JSON: one fit per track and deviations.
-/// The supports are taken in the order of their sleepers, so the order they
-/// were listed in does not matter.
+/// FNV-1a 64-bit hash (hex) of the track ([`super::track_hash`]) and the
+/// deviations: one fit per track and deviations. The supports are taken in
+/// the order of their sleepers, so the order they were listed in does not
+/// matter.
 pub fn stretch_hash(track: &Track, deviations: &Deviations) -> String {
-    let mut d = deviations.clone();
-    d.supports.sort_by_key(|s| s.relative_sleeper);
-    let text = format!(
-        "{}|{}",
-        serde_json::to_string(track).unwrap_or_default(),
-        serde_json::to_string(&d).unwrap_or_default()
-    );
+    stretch_key(&super::track_hash(track), deviations)
+}
+
+/// [`stretch_hash`] from the track's hash (a set's `track_hash`), without
+/// serialising the track (the page's calculator needs only this).
+pub fn stretch_key(track_hash: &str, deviations: &Deviations) -> String {
+    use std::fmt::Write;
+    let mut order: Vec<&crate::track::deviations::SupportDeviation> =
+        deviations.supports.iter().collect();
+    // Insertion sort by sleeper: a handful of supports.
+    for i in 1..order.len() {
+        let mut j = i;
+        while j > 0 && order[j - 1].relative_sleeper > order[j].relative_sleeper {
+            order.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+    let mut text = format!("{track_hash}|{}", deviations.schema_version);
+    for s in order {
+        let _ = write!(
+            text,
+            "|{}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}",
+            s.relative_sleeper,
+            s.preset,
+            s.pad_stiffness_factor,
+            s.pad_stiffness_kn_per_mm,
+            s.pad_damping_factor,
+            s.pad_damping_kn_s_per_m,
+            s.ballast_stiffness_factor,
+            s.ballast_stiffness_kn_per_mm,
+            s.ballast_damping_factor,
+            s.ballast_damping_kn_s_per_m,
+            s.sleeper_mass_factor,
+            s.sleeper_mass_kg
+        );
+    }
     super::fnv1a_hex(&text)
 }
 

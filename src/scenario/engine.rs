@@ -69,7 +69,14 @@ impl Prepared {
                 description: sd.describe(),
             })
             .collect();
-        out.sort_by_key(|d| d.relative_sleeper);
+        // Insertion sort by sleeper: a handful of supports.
+        for i in 1..out.len() {
+            let mut j = i;
+            while j > 0 && out[j - 1].relative_sleeper > out[j].relative_sleeper {
+                out.swap(j - 1, j);
+                j -= 1;
+            }
+        }
         out
     }
 }
@@ -474,7 +481,13 @@ impl Calculator {
         s: &Scenario,
         prepared: &Prepared,
     ) -> Result<Option<StretchPlacement>, ScenarioError> {
-        placed_stretch(&self.set.track, self.set.stretch.as_ref(), s, prepared)
+        placed_stretch(
+            &self.set.track,
+            &self.set.track_hash,
+            self.set.stretch.as_ref(),
+            s,
+            prepared,
+        )
     }
 
     /// Runs the scenario on the fast model and returns the [`Outcome`]:
@@ -580,11 +593,12 @@ impl Calculator {
 /// The fitted `stretch` for the scenario's deviations on `track`, placed at
 /// the run's reference sleeper; `None` without deviations. The stretch must
 /// be a fit of exactly these deviations on this track
-/// ([`crate::coefficients::stretch_hash`]), else
+/// ([`crate::coefficients::stretch_key`] of `track_hash`, the set's), else
 /// [`ScenarioError::StretchNotFitted`]; the deviations must lie among the
 /// run's sleepers.
 pub(crate) fn placed_stretch(
     track: &crate::track::Track,
+    track_hash: &str,
     stretch: Option<&crate::coefficients::StretchFit>,
     s: &Scenario,
     prepared: &Prepared,
@@ -593,7 +607,7 @@ pub(crate) fn placed_stretch(
     let Some(d) = s.deviations.as_ref().filter(|_| !supports.is_empty()) else {
         return Ok(None);
     };
-    let hash = crate::coefficients::stretch_hash(track, d);
+    let hash = crate::coefficients::stretch_key(track_hash, d);
     match stretch {
         Some(st) if st.hash == hash => Ok(Some(StretchPlacement {
             sleeper_m: prepared.reference_sleeper as f64 * prepared.bay_m,
