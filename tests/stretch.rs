@@ -393,3 +393,38 @@ fn the_bay_sweep_over_a_voided_sleeper() {
         sweep.max_force_kn, nominal.max_force_kn
     );
 }
+
+/// A stretch whose ends still differ from the periodic track by more than
+/// 1 % (a set edited to say 2.56 %, what two deviating sleepers on the
+/// hysteretic correa2012-table1 track reach at the most bays tried) gives
+/// the `stretch_ends_disturbed` warning with the figure; the pieringer2008
+/// fit (0.97 %) and a run without deviations give none.
+#[test]
+fn a_stretch_whose_ends_are_still_disturbed_is_flagged() {
+    use wheelrail::scenario::WarningCode;
+    let set = voided_set();
+    let s = Scenario {
+        deviations: Some(voided()),
+        ..pieringer_scenario()
+    };
+    let code = WarningCode::StretchEndsDisturbed;
+    let has =
+        |o: &wheelrail::scenario::Outcome| o.warnings.iter().find(|w| w.code == code).cloned();
+    assert!(has(&Calculator::new(set.clone()).run(&s).expect("run")).is_none());
+    let mut edited = set.clone();
+    if let Some(st) = &mut edited.stretch {
+        st.end_change = 0.0256;
+    }
+    let mut calc = Calculator::new(edited);
+    let w = has(&calc.run(&s).expect("run")).expect("warning");
+    assert!(
+        w.message.contains("2.6 %") && w.message.contains("4 bays"),
+        "{}",
+        w.message
+    );
+    let plain = Scenario {
+        deviations: None,
+        ..s.clone()
+    };
+    assert!(has(&calc.run(&plain).expect("run")).is_none());
+}

@@ -351,8 +351,18 @@ pub enum Detrend {
 /// What the wheel sees of a rail profile: the contact filter. One type for
 /// every run (the CLI, the page, the bay sweep, the assessment and the FE
 /// reference).
+///
+/// In JSON `{"kind": "none"}`, `{"kind": "moving_average", "length_mm":
+/// 25}` or `{"kind": "rolling_circle", "radius_mm": 460}`; read through a
+/// plain record ([`ContactFilterDoc`]), which keeps serde's buffering of
+/// internally tagged enums out of the page's module.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(
+    tag = "kind",
+    rename_all = "snake_case",
+    deny_unknown_fields,
+    try_from = "ContactFilterDoc"
+)]
 pub enum ContactFilter {
     /// No filtering: the wheel meets the profile as measured.
     None,
@@ -373,6 +383,57 @@ pub enum ContactFilter {
         /// Wheel radius R, mm (> 0).
         radius_mm: f64,
     },
+}
+
+/// The kinds of [`ContactFilter`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactFilterKind {
+    /// [`ContactFilter::None`].
+    None,
+    /// [`ContactFilter::MovingAverage`].
+    MovingAverage,
+    /// [`ContactFilter::RollingCircle`].
+    RollingCircle,
+}
+
+/// A contact filter as written in JSON: its kind and the one length that
+/// kind takes.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactFilterDoc {
+    /// The filter.
+    pub kind: ContactFilterKind,
+    /// Moving-average window, mm (`moving_average` only).
+    #[serde(default)]
+    pub length_mm: Option<f64>,
+    /// Wheel radius, mm (`rolling_circle` only).
+    #[serde(default)]
+    pub radius_mm: Option<f64>,
+}
+
+impl TryFrom<ContactFilterDoc> for ContactFilter {
+    type Error = String;
+
+    fn try_from(d: ContactFilterDoc) -> Result<Self, String> {
+        use ContactFilterKind as K;
+        match (d.kind, d.length_mm, d.radius_mm) {
+            (K::None, None, None) => Ok(ContactFilter::None),
+            (K::MovingAverage, Some(length_mm), None) => {
+                Ok(ContactFilter::MovingAverage { length_mm })
+            }
+            (K::RollingCircle, None, Some(radius_mm)) => {
+                Ok(ContactFilter::RollingCircle { radius_mm })
+            }
+            (K::None, ..) => Err("kind \"none\" takes no length_mm or radius_mm".into()),
+            (K::MovingAverage, _, _) => {
+                Err("kind \"moving_average\" takes length_mm (mm), and no radius_mm".into())
+            }
+            (K::RollingCircle, _, _) => {
+                Err("kind \"rolling_circle\" takes radius_mm (mm), and no length_mm".into())
+            }
+        }
+    }
 }
 
 impl ContactFilter {

@@ -46,6 +46,9 @@ pub enum WarningCode {
     IntegratorLimit,
     /// A hysteretic track in the time domain, on an impact.
     HystereticTrack,
+    /// The stretch fitted around deviating supports ends where the track
+    /// still differs from the periodic one by more than 1 %.
+    StretchEndsDisturbed,
 }
 
 impl WarningCode {
@@ -58,6 +61,7 @@ impl WarningCode {
             WarningCode::LongContactLoss => "long_contact_loss",
             WarningCode::IntegratorLimit => "integrator_limit",
             WarningCode::HystereticTrack => "hysteretic_track",
+            WarningCode::StretchEndsDisturbed => "stretch_ends_disturbed",
         }
     }
 }
@@ -86,6 +90,10 @@ pub struct TrackFacts {
     pub bay_m: f64,
     /// Whether the damping is causal (viscous), not hysteretic.
     pub causal: bool,
+    /// The set's fitted stretch, if any: N bays each side and the largest
+    /// relative change of the receptance at its ends from the periodic
+    /// track's (-).
+    pub stretch: Option<(usize, f64)>,
 }
 
 impl TrackFacts {
@@ -95,6 +103,10 @@ impl TrackFacts {
             f_max_hz: set.band_hz[1],
             bay_m: set.track.sleeper_spacing_m,
             causal: set.track.is_causal(),
+            stretch: set
+                .stretch
+                .as_ref()
+                .map(|st| (st.bays_each_side, st.end_change)),
         }
     }
 }
@@ -138,6 +150,22 @@ pub fn warnings(
     summary: Option<&Summary>,
 ) -> Vec<Warning> {
     let mut out = Vec::new();
+    // 0. Deviations whose influence reaches past the fitted stretch.
+    if let (Some(d), Some((n, change))) = (&s.deviations, track.stretch)
+        && !d.supports.is_empty()
+        && !(change <= crate::coefficients::stretch::STRETCH_END_TOL)
+    {
+        out.push(Warning::new(
+            WarningCode::StretchEndsDisturbed,
+            format!(
+                "The track model was fitted over {n} bays each side of the deviating supports, \
+                 where the receptance still differs from that of a track with every bay the \
+                 same by {:.1} % (more than 1 %); beyond the stretch the model takes the \
+                 undisturbed track, so forces a few bays from the deviations are approximate.",
+                100.0 * change
+            ),
+        ));
+    }
     let v_m_s = s.speed_kmh / 3.6;
     let f_max = track.f_max_hz;
     // 1. What the weld's profile excites.

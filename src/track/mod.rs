@@ -394,7 +394,9 @@ impl SupportScale {
 /// deviations file by [`deviations::Deviations::supports_at`].
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct SupportOverrides {
-    by_sleeper: std::collections::BTreeMap<i64, SupportScale>,
+    /// Sorted by k, one entry per sleeper (a handful: a plain vector keeps
+    /// a map's code out of the page's module).
+    by_sleeper: Vec<(i64, SupportScale)>,
 }
 
 impl SupportOverrides {
@@ -405,12 +407,19 @@ impl SupportOverrides {
 
     /// Sets the support of sleeper `k` (replacing any earlier one).
     pub fn insert(&mut self, k: i64, scale: SupportScale) {
-        self.by_sleeper.insert(k, scale);
+        let at = self.by_sleeper.partition_point(|(j, _)| *j < k);
+        match self.by_sleeper.get_mut(at) {
+            Some((j, s)) if *j == k => *s = scale,
+            _ => self.by_sleeper.insert(at, (k, scale)),
+        }
     }
 
     /// The support of sleeper `k`: its override, or [`SupportScale::NOMINAL`].
     pub fn at(&self, k: i64) -> &SupportScale {
-        self.by_sleeper.get(&k).unwrap_or(&SupportScale::NOMINAL)
+        self.by_sleeper
+            .iter()
+            .find(|(j, _)| *j == k)
+            .map_or(&SupportScale::NOMINAL, |(_, s)| s)
     }
 
     /// True when no sleeper is overridden.
