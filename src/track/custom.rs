@@ -12,24 +12,88 @@ use super::{Rail, RailDamping, Spring, SpringDamping, Track, TrackError};
 use crate::input::{Field, InputError, nullable_f64};
 use serde::{Deserialize, Serialize};
 
+/// A damping value as written in JSON, `{"kind": …, "value": …}` (a
+/// missing or null value reads as NaN, for the check to name): read
+/// through this plain record, which keeps serde's buffering of tagged
+/// enums out of the page's module.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaggedValue<K> {
+    /// The kind.
+    pub kind: K,
+    /// The value in the kind's unit.
+    #[serde(default)]
+    pub value: Option<f64>,
+}
+
+/// The kinds of [`SpringDampingInput`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SpringDampingKind {
+    /// [`SpringDampingInput::LossFactor`].
+    LossFactor,
+    /// [`SpringDampingInput::ViscousKnSPerM`].
+    ViscousKnSPerM,
+}
+
+/// The kinds of [`RailDampingInput`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RailDampingKind {
+    /// [`RailDampingInput::LossFactor`].
+    LossFactor,
+    /// [`RailDampingInput::StiffnessProportionalUs`].
+    StiffnessProportionalUs,
+}
+
+impl From<TaggedValue<SpringDampingKind>> for SpringDampingInput {
+    fn from(t: TaggedValue<SpringDampingKind>) -> Self {
+        let v = t.value.unwrap_or(f64::NAN);
+        match t.kind {
+            SpringDampingKind::LossFactor => SpringDampingInput::LossFactor(v),
+            SpringDampingKind::ViscousKnSPerM => SpringDampingInput::ViscousKnSPerM(v),
+        }
+    }
+}
+
+impl From<TaggedValue<RailDampingKind>> for RailDampingInput {
+    fn from(t: TaggedValue<RailDampingKind>) -> Self {
+        let v = t.value.unwrap_or(f64::NAN);
+        match t.kind {
+            RailDampingKind::LossFactor => RailDampingInput::LossFactor(v),
+            RailDampingKind::StiffnessProportionalUs => RailDampingInput::StiffnessProportionalUs(v),
+        }
+    }
+}
+
 /// Damping of a rail pad or of the ballast, in interface units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", content = "value", rename_all = "snake_case")]
+#[serde(
+    tag = "kind",
+    content = "value",
+    rename_all = "snake_case",
+    from = "TaggedValue<SpringDampingKind>"
+)]
 pub enum SpringDampingInput {
     /// Hysteretic loss factor η (–): k* = k(1 + iη).
-    LossFactor(#[serde(deserialize_with = "nullable_f64")] f64),
+    LossFactor(f64),
     /// Viscous dashpot c in kN·s/m: k* = k + iωc.
-    ViscousKnSPerM(#[serde(deserialize_with = "nullable_f64")] f64),
+    ViscousKnSPerM(f64),
 }
 
 /// Damping of the rail, in interface units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", content = "value", rename_all = "snake_case")]
+#[serde(
+    tag = "kind",
+    content = "value",
+    rename_all = "snake_case",
+    from = "TaggedValue<RailDampingKind>"
+)]
 pub enum RailDampingInput {
     /// Hysteretic loss factor η (–): E* = E(1 + iη).
-    LossFactor(#[serde(deserialize_with = "nullable_f64")] f64),
+    LossFactor(f64),
     /// Stiffness-proportional (viscous) β in µs: E* = E(1 + iωβ).
-    StiffnessProportionalUs(#[serde(deserialize_with = "nullable_f64")] f64),
+    StiffnessProportionalUs(f64),
 }
 
 /// A track's parameters as the page edits them, per rail (interface units).
