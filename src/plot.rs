@@ -615,7 +615,7 @@ pub const SUPPORT_COLOR: RGBColor = RGBColor(0, 128, 128);
 pub const SUPPORT_LEGEND: &str = "deviating support";
 
 /// [`draw_line_chart`] with the deviating supports `supports` marked: a
-/// solid vertical line and a shaded band in [`SUPPORT_COLOR`], labelled
+/// solid vertical line in [`SUPPORT_COLOR`], labelled
 /// under the sleeper's "S", and a legend entry.
 pub fn draw_line_chart_with_supports<DB: DrawingBackend>(
     backend: DB,
@@ -767,14 +767,8 @@ pub fn draw_line_chart_with_supports<DB: DrawingBackend>(
         ))
         .map_err(draw_err)?;
     }
-    // Deviating supports: a shaded band and a solid line, labelled below the "S".
-    let band = (x_hi - x_lo) * 0.006;
+    // Deviating supports: a solid line, labelled below the "S".
     for (k, m) in supports.iter().enumerate() {
-        ctx.draw_series([Rectangle::new(
-            [(m.x - band, p_lo), (m.x + band, p_hi)],
-            SUPPORT_COLOR.mix(0.15).filled(),
-        )])
-        .map_err(draw_err)?;
         ctx.draw_series(LineSeries::new(
             [(m.x, p_lo), (m.x, p_hi)],
             SUPPORT_COLOR.stroke_width(px(2.5)),

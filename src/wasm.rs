@@ -98,6 +98,18 @@ fn from_js<T: DeserializeOwned>(value: JsValue, root: &str) -> Result<T, JsValue
     })
 }
 
+/// Reads a scenario's `deviations` document, through the scenario's own
+/// reader (one JSON reader for both in the page's module; errors name
+/// `deviations.…`).
+fn deviations_from_js(deviations: JsValue) -> Result<Deviations, JsValue> {
+    let wrapper = js_sys::Object::new();
+    js_sys::Reflect::set(&wrapper, &"deviations".into(), &deviations)
+        .map_err(|_| error("deviations", "deviations: expected an object"))?;
+    Ok(scenario_from_js(wrapper.into())?
+        .deviations
+        .unwrap_or_default())
+}
+
 /// Reads a scenario object (see [`Scenario::from_json`]: its schema version
 /// is checked too).
 fn scenario_from_js(value: JsValue) -> Result<Scenario, JsValue> {
@@ -368,7 +380,7 @@ pub fn scenario_from_legacy(state: JsValue) -> Result<JsValue, JsValue> {
 /// stiffness and damping × 0.1)", "pad stiffness × 0.5"), in its order.
 #[wasm_bindgen(js_name = describeSupports)]
 pub fn describe_supports(deviations: JsValue) -> Result<Vec<String>, JsValue> {
-    let d: Deviations = from_js(deviations, "deviations")?;
+    let d = deviations_from_js(deviations)?;
     Ok(d.supports.iter().map(|s| s.describe()).collect())
 }
 
@@ -429,15 +441,24 @@ impl Calculator {
     /// The key of a fit of `deviations` (the scenario's `deviations`
     /// document) on this set's track
     /// ([`crate::coefficients::stretch_key`]): the page caches its fits
-    /// under it. Every value is checked first in its interface unit; an
-    /// error names its field (`"deviations.supports[0].pad_stiffness_factor"`).
+    /// under it. The worker's build checks every value first in its
+    /// interface unit (an error names its field,
+    /// `"deviations.supports[0].pad_stiffness_factor"`); the page's module
+    /// leaves the values to it (the page asks the worker before it takes an
+    /// edit) and reads only their structure.
     #[wasm_bindgen(js_name = stretchHash)]
     pub fn stretch_hash(&self, deviations: JsValue) -> Result<String, JsValue> {
-        use crate::coefficients::stretch::MAX_RELATIVE_SLEEPER;
-        let d: Deviations = from_js(deviations, "deviations")?;
-        let track = &self.core.set().track;
-        d.supports_at(track, 0, -MAX_RELATIVE_SLEEPER..=MAX_RELATIVE_SLEEPER)
+        let d = deviations_from_js(deviations)?;
+        #[cfg(feature = "worker")]
+        {
+            use crate::coefficients::stretch::MAX_RELATIVE_SLEEPER;
+            d.supports_at(
+                &self.core.set().track,
+                0,
+                -MAX_RELATIVE_SLEEPER..=MAX_RELATIVE_SLEEPER,
+            )
             .map_err(|e| scenario_error(ScenarioError::deviations(e)))?;
+        }
         Ok(crate::coefficients::stretch_key(
             &self.core.set().track_hash,
             &d,

@@ -89,3 +89,58 @@ fn shipped_sets_on_every_path() {
         }
     }
 }
+
+/// The canonical form's stability check finds the largest real part of the
+/// frozen system's eigenvalues from its characteristic polynomial (the
+/// page's module carries no eigenvalue decomposition): against the
+/// balanced Schur decomposition of the same frozen matrix (nalgebra), on
+/// the shipped sets the paper's path runs and on the per-section RFP fits,
+/// at 41 points over the bay. Tolerance: 1e-6 of the largest |λ| (the
+/// polynomial's roots carry round-off of about 1e-12 of |λ|; the Schur
+/// iteration on a matrix spanning orders of magnitude, more).
+#[test]
+fn the_stability_check_matches_a_schur_decomposition() {
+    use nalgebra::DMatrix;
+    for name in [
+        "correa2012-table1-canonical",
+        "pieringer2008",
+        "correa2012-table1-rfp-ga",
+    ] {
+        let fit = shipped(name);
+        let Ok(track) = MovingTrack::new(&fit, TrackForm::PAPER) else {
+            // A refused set was refused by this very check or an earlier
+            // one (see above); nothing to compare.
+            continue;
+        };
+        let n = track.dim();
+        for k in 0..=40 {
+            let x = fit.bay_m * k as f64 / 40.0;
+            let ss = track.frozen_state_space(x);
+            let mut a = DMatrix::from_fn(n, n, |i, j| ss.a[i][j]);
+            // Balance by powers of 2 (exact), as a Schur decomposition of a
+            // companion matrix needs.
+            for _ in 0..100 {
+                for i in 0..n {
+                    let c: f64 = (0..n).filter(|&j| j != i).map(|j| a[(j, i)].abs()).sum();
+                    let r: f64 = (0..n).filter(|&j| j != i).map(|j| a[(i, j)].abs()).sum();
+                    if c > 0.0 && r > 0.0 {
+                        let f = 2f64.powi(((r / c).log2() / 2.0).round() as i32);
+                        for j in 0..n {
+                            a[(i, j)] /= f;
+                            a[(j, i)] *= f;
+                        }
+                    }
+                }
+            }
+            let ev = a.complex_eigenvalues();
+            let schur = ev.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+            let scale = ev.iter().map(|z| z.norm()).fold(0.0, f64::max);
+            let got = track.frozen_max_real_part(x).expect("roots");
+            assert!(
+                (got - schur).abs() < 1e-6 * scale,
+                "{name} at x = {x} m: {got} vs Schur {schur} rad/s (|λ| up to {scale})"
+            );
+        }
+        println!("{name}: the canonical form's stability check agrees with Schur");
+    }
+}

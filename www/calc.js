@@ -167,12 +167,18 @@ class TrackCalculator {
     this.stretch = this.#calc.stretch ?? null;
   }
 
-  /**
-   * The key of a fit of `deviations` on this track (the core's stretch hash);
-   * throws naming the field of a bad value ("deviations.supports[0].pad_stiffness_factor").
-   */
+  /** The key of a fit of `deviations` on this track (the core's stretch hash; the values are checked by checkSupports). */
   stretchHash(deviations) {
     return this.#calc.stretchHash(deviations);
+  }
+
+  /**
+   * Every value of `deviations` checked by the core, in the page's worker
+   * (whose module carries the checks): resolves with their stretch hash,
+   * rejects naming the field of a bad value ("deviations.supports[0].pad_stiffness_factor").
+   */
+  async checkSupports(deviations) {
+    return (await inWorker({ op: 'checkSupports', set: this.set, deviations })).hash;
   }
 
   /**

@@ -9,6 +9,8 @@
 //   { op: 'customTrackParameters', base } a standard track's parameters, to edit
 //   { op: 'legacy', saved }               the scenario of an earlier page's link or saved record
 //   { op: 'bay', set, scenario, positions } the worst case over the bay (tens of ms)
+//   { op: 'checkSupports', set, deviations } every value of the deviations checked (the error names
+//                                         its field), and the key their fit is cached under
 //   { op: 'stretch', set, deviations }   the set fitted over the stretch of support deviations
 //                                         (posts { id, progress, stage } on the way; seconds)
 //   { op: 'verify', set, scenario }       the case on the fast model and the FE reference, side by side
@@ -56,6 +58,11 @@ async function work(d) {
       const json = await setJson(d.set);
       if (!calculators.has(json)) calculators.set(json, new Calculator(json));
       return { bay: calculators.get(json).baySweep(d.scenario, d.positions) };
+    }
+    case 'checkSupports': {
+      const json = await setJson(d.set);
+      if (!calculators.has(json)) calculators.set(json, new Calculator(json));
+      return { hash: calculators.get(json).stretchHash(d.deviations) };
     }
     case 'stretch':
       return {

@@ -190,7 +190,7 @@ function inputOfField(field) {
 }
 
 /** Applies the editor to the list: every value checked by the core first (the error shown in the editor, nothing changed). */
-function applyEditor() {
+async function applyEditor() {
   const { n } = editing;
   const err = $('err-support-dialog');
   err.textContent = '';
@@ -206,8 +206,10 @@ function applyEditor() {
   }
   const next = withSupport(n, support);
   if (next.length && state.calc) {
+    const apply = $('support-apply');
+    apply.disabled = true;
     try {
-      state.calc.stretchHash({ schema_version: 1, supports: next });
+      await state.calc.checkSupports({ schema_version: 1, supports: next });
     } catch (e) {
       if (e instanceof WebAssembly.RuntimeError) throw e;
       // The core's message names the support and field ("deviations.supports[0].pad_stiffness_factor: …").
@@ -215,7 +217,11 @@ function applyEditor() {
       const id = inputOfField(e.field);
       if (id) { $(id).classList.add('invalid'); $(id).focus(); }
       return false;
+    } finally {
+      apply.disabled = false;
     }
+    // The editor was closed, or opened on another sleeper, while the worker checked.
+    if (editing?.n !== n || !$('support-dialog').open) return false;
   }
   closeEditor();
   set({ deviations: next });

@@ -50,6 +50,15 @@ pub const MAX_BAYS_EACH_SIDE: usize = 8;
 /// Deviating sleepers may lie this far (in sleepers) from the reference
 /// sleeper.
 pub const MAX_RELATIVE_SLEEPER: i64 = 20;
+/// Most pole relocations of the joint fit: it starts from the periodic
+/// set's converged poles, which the stretch moves little (on hysteretic
+/// data the poles never stop moving by ~1e-6, and the 30 of a periodic fit
+/// would triple the time for no visible gain).
+pub const STRETCH_RELOCATIONS: usize = 10;
+/// Most pole pairs the joint fit adds to the periodic set's (each costs a
+/// full fit; two bring one voided sleeper on the Table 1 track from 1.09 to
+/// 0.73 dB, and two deviating sleepers from 1.37 to 1.03 dB).
+pub const STRETCH_EXTRA_PAIRS: usize = 2;
 /// Supports on each side in the static superposition (as [`generate`]).
 const STATIC_SUPPORTS_EACH_SIDE: usize = 40;
 
@@ -85,7 +94,12 @@ impl Default for StretchOptions {
 )]
 pub struct StretchFit {
     /// The deviations fitted (relative sleepers; 0 is the reference
-    /// sleeper, at x = 0 of `sections_x_m`).
+    /// sleeper, at x = 0 of `sections_x_m`). The page's module does not
+    /// read them: `hash` identifies the fit.
+    #[cfg_attr(
+        all(target_arch = "wasm32", not(feature = "worker")),
+        serde(skip_deserializing)
+    )]
     pub deviations: Deviations,
     /// FNV-1a hash (hex) of the track and the deviations, the key the page
     /// caches fits under ([`stretch_hash`]).
@@ -357,6 +371,7 @@ pub fn generate_stretch(
             real: m.real_poles.clone(),
             pairs: m.pair_poles.clone(),
         });
+        vo.max_iterations = vo.max_iterations.min(STRETCH_RELOCATIONS);
         fit_options.order = OrderSelection::Fixed { order: m.order() };
     } else {
         return Err(CoefficientError::Invalid {
@@ -372,7 +387,8 @@ pub fn generate_stretch(
     let mut report = fit(&problem, &fit_options)?;
     // With an automatic order, add a pole pair at the worst line while the
     // worst section misses the order selection's target (the stretch can
-    // have resonances the periodic bay lacks).
+    // have resonances the periodic bay lacks), at most
+    // STRETCH_EXTRA_PAIRS.
     if let OrderSelection::Auto {
         max_order,
         target_max_db,
@@ -381,7 +397,8 @@ pub fn generate_stretch(
     } = options.base.order_selection()
     {
         let mut worst = worst_line(&report.model, &problem, from_hz);
-        while worst.0 > target_max_db && report.order + 2 <= max_order {
+        let most = max_order.min(report.order + 2 * STRETCH_EXTRA_PAIRS);
+        while worst.0 > target_max_db && report.order + 2 <= most {
             if !progress(0.8, "adding a pole pair") {
                 return Err(cancelled());
             }

@@ -52,6 +52,30 @@ impl Prepared {
         }
     }
 
+    /// Every deviating sleeper must lie in the run (the range of
+    /// [`Deviations::supports_at`](crate::track::deviations::Deviations::supports_at),
+    /// checked without reading the values).
+    pub(crate) fn check_run_sleepers(
+        &self,
+        d: &crate::track::deviations::Deviations,
+    ) -> Result<(), ScenarioError> {
+        let (lo, hi) = (*self.run_sleepers.start(), *self.run_sleepers.end());
+        match d
+            .supports
+            .iter()
+            .position(|s| !self.run_sleepers.contains(&s.relative_sleeper))
+        {
+            None => Ok(()),
+            Some(i) => Err(ScenarioError::Deviations {
+                field: format!("deviations.supports[{i}].relative_sleeper"),
+                message: format!(
+                    "sleeper {} is not among the run's: must be between {lo} and {hi}",
+                    d.supports[i].relative_sleeper
+                ),
+            }),
+        }
+    }
+
     /// The deviating sleepers where the run puts them (run x).
     pub(crate) fn deviating_sleepers(&self, s: &Scenario) -> Vec<DeviatingSleeper> {
         let Some(d) = &s.deviations else {
@@ -603,10 +627,17 @@ pub(crate) fn placed_stretch(
     s: &Scenario,
     prepared: &Prepared,
 ) -> Result<Option<StretchPlacement>, ScenarioError> {
-    let supports = prepared.supports(s, track)?;
-    let Some(d) = s.deviations.as_ref().filter(|_| !supports.is_empty()) else {
+    let Some(d) = s.deviations.as_ref().filter(|d| !d.supports.is_empty()) else {
         return Ok(None);
     };
+    // Every value checked natively and in the worker (which fits the
+    // stretch, so a set that carries it has had them checked); the page's
+    // module checks only that the sleepers lie in the run.
+    #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
+    prepared.supports(s, track)?;
+    #[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
+    let _ = track;
+    prepared.check_run_sleepers(d)?;
     let hash = crate::coefficients::stretch_key(track_hash, d);
     match stretch {
         Some(st) if st.hash == hash => Ok(Some(StretchPlacement {

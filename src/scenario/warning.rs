@@ -153,7 +153,7 @@ pub fn warnings(
     // 0. Deviations whose influence reaches past the fitted stretch.
     if let (Some(d), Some((n, change))) = (&s.deviations, track.stretch)
         && !d.supports.is_empty()
-        && !(change <= crate::coefficients::stretch::STRETCH_END_TOL)
+        && (change.is_nan() || change > crate::coefficients::stretch::STRETCH_END_TOL)
     {
         out.push(Warning::new(
             WarningCode::StretchEndsDisturbed,

@@ -61,7 +61,9 @@ impl From<TaggedValue<RailDampingKind>> for RailDampingInput {
         let v = t.value.unwrap_or(f64::NAN);
         match t.kind {
             RailDampingKind::LossFactor => RailDampingInput::LossFactor(v),
-            RailDampingKind::StiffnessProportionalUs => RailDampingInput::StiffnessProportionalUs(v),
+            RailDampingKind::StiffnessProportionalUs => {
+                RailDampingInput::StiffnessProportionalUs(v)
+            }
         }
     }
 }

@@ -41,8 +41,7 @@ pub enum Preset {
 
 /// One support that differs from the nominal one. Every change is optional;
 /// for each quantity give a factor or an absolute value, not both.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
 pub struct SupportDeviation {
     /// The sleeper, counted from the reference sleeper (0 = it, −1 the one
     /// before, +1 the one after).
@@ -85,8 +84,86 @@ pub struct SupportDeviation {
     pub sleeper_mass_kg: Option<f64>,
 }
 
+/// The fields of a [`SupportDeviation`] as written in JSON.
+const SUPPORT_FIELDS: &[&str] = &[
+    "relative_sleeper",
+    "preset",
+    "pad_stiffness_factor",
+    "pad_stiffness_kn_per_mm",
+    "pad_damping_factor",
+    "pad_damping_kn_s_per_m",
+    "ballast_stiffness_factor",
+    "ballast_stiffness_kn_per_mm",
+    "ballast_damping_factor",
+    "ballast_damping_kn_s_per_m",
+    "sleeper_mass_factor",
+    "sleeper_mass_kg",
+];
+
+/// Read by hand, as the derived reader would (unknown and repeated fields
+/// refused, `relative_sleeper` required, the others optional or `null`),
+/// in a third of its code: the page's module carries it.
+impl<'de> Deserialize<'de> for SupportDeviation {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::{Error, MapAccess, Visitor};
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = SupportDeviation;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a support deviation")
+            }
+            fn visit_map<A: MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<SupportDeviation, A::Error> {
+                let mut out = SupportDeviation::default();
+                let (mut sleeper, mut preset_seen) = (None, false);
+                while let Some(key) = map.next_key::<String>()? {
+                    let repeated = || A::Error::custom(format!("duplicate field `{key}`"));
+                    let slot = match key.as_str() {
+                        "relative_sleeper" => {
+                            if sleeper.is_some() {
+                                return Err(repeated());
+                            }
+                            sleeper = Some(map.next_value::<i64>()?);
+                            continue;
+                        }
+                        "preset" => {
+                            if preset_seen {
+                                return Err(repeated());
+                            }
+                            preset_seen = true;
+                            out.preset = map.next_value::<Option<Preset>>()?;
+                            continue;
+                        }
+                        "pad_stiffness_factor" => &mut out.pad_stiffness_factor,
+                        "pad_stiffness_kn_per_mm" => &mut out.pad_stiffness_kn_per_mm,
+                        "pad_damping_factor" => &mut out.pad_damping_factor,
+                        "pad_damping_kn_s_per_m" => &mut out.pad_damping_kn_s_per_m,
+                        "ballast_stiffness_factor" => &mut out.ballast_stiffness_factor,
+                        "ballast_stiffness_kn_per_mm" => &mut out.ballast_stiffness_kn_per_mm,
+                        "ballast_damping_factor" => &mut out.ballast_damping_factor,
+                        "ballast_damping_kn_s_per_m" => &mut out.ballast_damping_kn_s_per_m,
+                        "sleeper_mass_factor" => &mut out.sleeper_mass_factor,
+                        "sleeper_mass_kg" => &mut out.sleeper_mass_kg,
+                        other => return Err(A::Error::unknown_field(other, SUPPORT_FIELDS)),
+                    };
+                    if slot.is_some() {
+                        return Err(repeated());
+                    }
+                    *slot = map.next_value::<Option<f64>>()?;
+                }
+                out.relative_sleeper =
+                    sleeper.ok_or_else(|| A::Error::missing_field("relative_sleeper"))?;
+                Ok(out)
+            }
+        }
+        d.deserialize_map(V)
+    }
+}
+
 /// A deviations file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Deviations {
     /// [`DEVIATIONS_SCHEMA_VERSION`].

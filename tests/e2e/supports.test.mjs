@@ -245,6 +245,8 @@ test('the list: remove, add again at the same sleeper from the keyboard — no s
   await page.fill('#sd-pad_stiffness', '-0.5');
   const runsNow = await runs();
   await page.click('#support-apply');
+  // The values are checked by the core in the page's worker: the message follows.
+  await page.waitForFunction(() => document.getElementById('err-support-dialog').textContent !== '', null, { timeout: 10_000 });
   assert.match(await page.textContent('#err-support-dialog'), /supports\[1\]\.pad_stiffness_factor/);
   assert.equal(await page.evaluate(() => document.getElementById('sd-pad_stiffness').classList.contains('invalid')), true);
   assert.equal(await page.evaluate(() => document.getElementById('support-dialog').open), true);

@@ -140,7 +140,14 @@ enum Core {
     /// Coefficient layout: [Ã_1 … Ã_n, C̃_1 … C̃_n] with, in scaled states
     /// x̃ = x/d and physical time, x̃_k' = e_k x̃_{k+1} + C̃_k f (k < n),
     /// x̃_n' = Σ_j Ã_j x̃_j + C̃_n f, y = d₁ x̃₁.
-    Canonical { e: Vec<f64>, d1: f64 },
+    /// `mono[j]` = d_n/(s d_j): the characteristic polynomial of the frozen
+    /// system in σ = λ/s is σ^n − Σ_j Ã_j mono[j] σ^j (`s_scale` = s).
+    Canonical {
+        e: Vec<f64>,
+        d1: f64,
+        mono: Vec<f64>,
+        s_scale: f64,
+    },
     /// Modal blocks; coefficient layout: the varying vector (b(x) for the
     /// input side and the split, c(x) for the output side), scaled.
     Modal {
@@ -454,7 +461,12 @@ impl MovingTrack {
         let track = Self {
             form,
             n,
-            core: Core::Canonical { e, d1: d[0] },
+            core: Core::Canonical {
+                e,
+                d1: d[0],
+                mono: d.iter().map(|dj| d[n - 1] / (s * dj)).collect(),
+                s_scale: s,
+            },
             interp,
             fit: fit.clone(),
             stretch: None,
@@ -740,24 +752,26 @@ impl MovingTrack {
         Ok(())
     }
 
-    /// Largest real part of the eigenvalues of the frozen system at x (rad/s).
-    fn frozen_max_real_part(&self, x_m: f64) -> Result<f64, SimError> {
-        let (mut a, _, _) = self.frozen_matrices(x_m);
-        let n = a.nrows();
-        // The scaled companion matrix can span tens of orders of magnitude
-        // (fast real poles make c_k grow like (|p|/s)^k); without balancing
-        // the Schur iteration returns eigenvalues that are far off.
-        balance(&mut a);
-        let schur = nalgebra::linalg::Schur::try_new(a, f64::EPSILON, 200 * n.max(10)).ok_or(
-            SimError::Numerical {
-                stage: "eigenvalues of the frozen track system",
-            },
-        )?;
-        Ok(schur
-            .complex_eigenvalues()
+    /// Largest real part of the eigenvalues of the frozen canonical system
+    /// at x (rad/s): the roots of its characteristic polynomial in σ = λ/s,
+    /// whose coefficients are the canonical form's a_i (O(1) by the choice
+    /// of s), by [`crate::math::polynomial_roots`].
+    /// (−∞ for the modal forms, whose poles are the fit's.)
+    pub fn frozen_max_real_part(&self, x_m: f64) -> Result<f64, SimError> {
+        let Core::Canonical { mono, s_scale, .. } = &self.core else {
+            return Ok(f64::NEG_INFINITY);
+        };
+        let mut coef = vec![0.0; self.coefficient_len()];
+        self.load_coefficients(x_m, &mut coef);
+        let a: Vec<f64> = coef[..self.n]
             .iter()
-            .map(|z| z.re)
-            .fold(f64::NEG_INFINITY, f64::max))
+            .zip(mono)
+            .map(|(aj, m)| -aj * m)
+            .collect();
+        let roots = crate::math::polynomial_roots(&a).ok_or(SimError::Numerical {
+            stage: "eigenvalues of the frozen track system",
+        })?;
+        Ok(s_scale * roots.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max))
     }
 
     /// The frozen (x fixed) scaled system ż = A z + b f, y = cᵀz at x, dense.
@@ -769,7 +783,7 @@ impl MovingTrack {
         let mut b = DVector::<f64>::zeros(n);
         let mut c = DVector::<f64>::zeros(n);
         match &self.core {
-            Core::Canonical { e, d1 } => {
+            Core::Canonical { e, d1, .. } => {
                 for k in 0..n - 1 {
                     a[(k, k + 1)] = e[k];
                 }
@@ -959,51 +973,6 @@ impl MovingTrack {
                     dz[i + 1] = -w * z0 + sig * z1 + b[i + 1] * force_n;
                 }
             }
-        }
-    }
-}
-
-/// Parlett–Reinsch balancing by powers of 2 (exact in floating point): a
-/// diagonal similarity D⁻¹AD making each row and column norm comparable,
-/// which leaves the eigenvalues unchanged and makes them computable.
-fn balance(a: &mut DMatrix<f64>) {
-    const RADIX: f64 = 2.0;
-    let n = a.nrows();
-    for _sweep in 0..1000 {
-        let mut done = true;
-        for i in 0..n {
-            let (mut c, mut r) = (0.0, 0.0);
-            for j in 0..n {
-                if j != i {
-                    c += a[(j, i)].abs();
-                    r += a[(i, j)].abs();
-                }
-            }
-            if c == 0.0 || r == 0.0 || !(c.is_finite() && r.is_finite()) {
-                continue;
-            }
-            let s = c + r;
-            let mut f = 1.0;
-            let mut g = r / RADIX;
-            while c < g {
-                f *= RADIX;
-                c *= RADIX * RADIX;
-            }
-            g = r * RADIX;
-            while c > g {
-                f /= RADIX;
-                c /= RADIX * RADIX;
-            }
-            if (c + r) / f < 0.95 * s {
-                done = false;
-                for j in 0..n {
-                    a[(i, j)] /= f;
-                    a[(j, i)] *= f;
-                }
-            }
-        }
-        if done {
-            break;
         }
     }
 }
