@@ -578,17 +578,7 @@ fn run_deviation_case(
     let fast_s = t0.elapsed().as_secs_f64();
     let from_m = 2.0 * l;
     let [r, f, n] = [&reference, &fast, &nominal].map(|res| figures(res, from_m, case.measure));
-    let rows = figure_names(case.measure)
-        .iter()
-        .enumerate()
-        .map(|(i, name)| FigureRow {
-            case: case.name.clone(),
-            speed_kmh,
-            figure: (*name).into(),
-            reference: r[i],
-            fast: vec![f[i], n[i]],
-        })
-        .collect();
+    let rows = figure_rows(case, speed_kmh, r, &[f, n]);
     Ok((
         rows,
         CaseTiming {
@@ -628,6 +618,26 @@ impl ValidationProblem {
             ..Scenario::default()
         }
     }
+}
+
+/// The rows of a case's two figures: the reference's and each fast value.
+fn figure_rows(
+    case: &Case,
+    speed_kmh: f64,
+    reference: [f64; 2],
+    fast: &[[f64; 2]],
+) -> Vec<FigureRow> {
+    figure_names(case.measure)
+        .iter()
+        .enumerate()
+        .map(|(i, name)| FigureRow {
+            case: case.name.clone(),
+            speed_kmh,
+            figure: (*name).into(),
+            reference: reference[i],
+            fast: fast.iter().map(|f| f[i]).collect(),
+        })
+        .collect()
 }
 
 fn run_case(
@@ -671,17 +681,7 @@ fn run_case(
         fast_s.push(t0.elapsed().as_secs_f64());
         fast_fig.push(figures(&res, from_m, case.measure));
     }
-    let rows = figure_names(case.measure)
-        .iter()
-        .enumerate()
-        .map(|(i, name)| FigureRow {
-            case: case.name.clone(),
-            speed_kmh,
-            figure: (*name).into(),
-            reference: ref_fig[i],
-            fast: fast_fig.iter().map(|f| f[i]).collect(),
-        })
-        .collect();
+    let rows = figure_rows(case, speed_kmh, ref_fig, &fast_fig);
     Ok((
         rows,
         CaseTiming {

@@ -144,23 +144,33 @@ pub fn periodic(problem: &ReceptanceProblem) -> Result<Receptance, TrackError> {
     for &f in &problem.freq_hz {
         let fl = Floquet::new(track, f)?;
         for (p, &x0) in local.iter().enumerate() {
-            let v = fl.point(x0);
-            if !v.is_finite() {
-                return Err(TrackError::NonFinite {
-                    x_m: problem.positions_m[p],
-                    freq_hz: f,
-                    model: "analytic",
-                });
-            }
-            alpha[p].push(v);
+            alpha[p].push(finite(fl.point(x0), problem.positions_m[p], f)?);
         }
     }
-    Ok(Receptance {
+    Ok(closed_form(problem, alpha))
+}
+
+/// A closed-form value, refused when not finite.
+fn finite(v: C64, x_m: f64, freq_hz: f64) -> Result<C64, TrackError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(TrackError::NonFinite {
+            x_m,
+            freq_hz,
+            model: "analytic",
+        })
+    }
+}
+
+/// The closed form's receptances `alpha` of `problem` (no truncation).
+fn closed_form(problem: &ReceptanceProblem, alpha: Vec<Vec<C64>>) -> Receptance {
+    Receptance {
         positions_m: problem.positions_m.clone(),
         freq_hz: problem.freq_hz.clone(),
         alpha,
         supports_each_side: vec![None; problem.freq_hz.len()],
-    })
+    }
 }
 
 /// The periodic track's closed form at one frequency: the free beam's
@@ -334,22 +344,10 @@ pub fn periodic_local(
                     v -= rhs[k] * dk[k] * u[k];
                 }
             }
-            if !v.is_finite() {
-                return Err(TrackError::NonFinite {
-                    x_m: x,
-                    freq_hz: f,
-                    model: "analytic",
-                });
-            }
-            alpha[p].push(v);
+            alpha[p].push(finite(v, x, f)?);
         }
     }
-    Ok(Receptance {
-        positions_m: problem.positions_m.clone(),
-        freq_hz: problem.freq_hz.clone(),
-        alpha,
-        supports_each_side: vec![None; problem.freq_hz.len()],
-    })
+    Ok(closed_form(problem, alpha))
 }
 
 /// Roots of a u² + b u + c = 0 (a ≠ 0), computed without cancellation.
