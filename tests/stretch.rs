@@ -428,3 +428,58 @@ fn a_stretch_whose_ends_are_still_disturbed_is_flagged() {
     };
     assert!(has(&calc.run(&plain).expect("run")).is_none());
 }
+
+/// Two deviating sleepers on the hysteretic, lightly damped Table 1 track
+/// (the page's default): the automatic N stops at its most bays with the
+/// ends 2.6 % off the periodic track, the fit adds pole pairs (order 18 →
+/// 22), and the fast model still lays the stretch over the track (each
+/// pair's √r meets the periodic track's branch at both ends) and runs,
+/// with the warning that the stretch's ends are disturbed.
+#[test]
+fn two_deviating_sleepers_on_the_table1_track() {
+    use wheelrail::scenario::WarningCode;
+    let base = shipped_set("correa2012-table1");
+    let d = Deviations {
+        schema_version: 1,
+        supports: vec![
+            SupportDeviation {
+                relative_sleeper: -1,
+                pad_stiffness_factor: Some(0.5),
+                sleeper_mass_kg: Some(150.0),
+                ..SupportDeviation::default()
+            },
+            SupportDeviation::voided(0),
+        ],
+    };
+    let options = StretchOptions {
+        base: base.options.clone(),
+        ..StretchOptions::default()
+    };
+    let set = generate_stretch(&base.track, &d, &options, &mut |_, _| true).expect("fit");
+    let st = set.stretch.as_ref().expect("stretch");
+    assert_eq!(
+        st.bays_each_side,
+        wheelrail::coefficients::stretch::MAX_BAYS_EACH_SIDE
+    );
+    assert!(st.end_change > STRETCH_END_TOL);
+    assert!(set.order > base.order);
+    let s = Scenario {
+        track: "correa2012-table1".into(),
+        flat: Some(FlatInput {
+            depth_mm: 0.9,
+            length_mm: 100.0,
+            position_fraction_of_bay: 0.9,
+            wheel_radius_mm: None,
+        }),
+        deviations: Some(d),
+        ..Scenario::default()
+    };
+    let o = Calculator::new(set).run(&s).expect("run");
+    assert!(o.summary.max_force_kn.is_finite());
+    assert!(
+        o.warnings
+            .iter()
+            .any(|w| w.code == WarningCode::StretchEndsDisturbed)
+    );
+    assert_eq!(o.deviating_sleepers.len(), 2);
+}

@@ -650,9 +650,6 @@ impl MovingTrack {
         let n = self.n;
         let mut delta: Vec<Vec<f64>> = Vec::with_capacity(xs.len());
         let mut periodic = vec![0.0; self.coefficient_len()];
-        // √r per pair, the branch continuous along the stretch (as for the
-        // bay), starting from the periodic track's at the first section.
-        let mut roots: Vec<Vec<crate::C64>> = vec![Vec::new(); np];
         for (j, (x, sec)) in xs.iter().zip(&stretch.sections).enumerate() {
             if (x - (xs[0] + j as f64 * h)).abs() > 1e-9 * (1.0 + x.abs()) {
                 return Err(bad("sections must be equally spaced"));
@@ -660,8 +657,51 @@ impl MovingTrack {
             if sec.real.len() != nr || sec.pairs.len() != np || sec.direct != 0.0 {
                 return Err(bad("a section's residues do not match the track's poles"));
             }
-            let at = stretch.sleeper_m + x;
-            self.interp.eval_into(at, &mut periodic);
+        }
+        // The periodic track's β = √r of pair q at track x (split form).
+        let periodic_root = |x: f64, q: usize, buf: &mut Vec<f64>| {
+            self.interp.eval_into(x, buf);
+            let i = nr + 2 * q;
+            crate::C64::new(buf[i] / scale[i], -buf[i + 1] / scale[i])
+        };
+        // √r per pair, the branch continuous along the stretch (as for the
+        // bay), starting from the periodic track's at the first section. A
+        // pair whose branch then ends opposite to the periodic track's has
+        // passed through a node of its mode shape on the way: its sign is
+        // turned after the section where |√r| is smallest, so that it meets
+        // the periodic track at both ends.
+        let mut roots: Vec<Vec<crate::C64>> = vec![Vec::with_capacity(xs.len()); np];
+        if *side == Placement::Split {
+            for (q, rq) in roots.iter_mut().enumerate() {
+                for (j, sec) in stretch.sections.iter().enumerate() {
+                    let mut root =
+                        crate::math::csqrt(crate::C64::new(sec.pairs[q][0], sec.pairs[q][1]));
+                    let guess = match j {
+                        0 => periodic_root(stretch.sleeper_m + xs[0], q, &mut periodic),
+                        1 => rq[0],
+                        k => rq[k - 1] * 2.0 - rq[k - 2],
+                    };
+                    if crate::math::norm(root + guess) < crate::math::norm(root - guess) {
+                        root = -root;
+                    }
+                    rq.push(root);
+                }
+                let end = periodic_root(stretch.sleeper_m + xs[xs.len() - 1], q, &mut periodic);
+                let last = rq[rq.len() - 1];
+                if crate::math::norm(last + end) < crate::math::norm(last - end) {
+                    let node = (1..rq.len())
+                        .min_by(|a, b| {
+                            crate::math::norm(rq[*a]).total_cmp(&crate::math::norm(rq[*b]))
+                        })
+                        .unwrap_or(0);
+                    for r in &mut rq[node..] {
+                        *r = -*r;
+                    }
+                }
+            }
+        }
+        for (j, (x, sec)) in xs.iter().zip(&stretch.sections).enumerate() {
+            self.interp.eval_into(stretch.sleeper_m + x, &mut periodic);
             let mut v = vec![0.0; n];
             for k in 0..nr {
                 v[k] = match side {
@@ -669,27 +709,13 @@ impl MovingTrack {
                     _ => sec.real[k] * scale[k],
                 };
             }
-            for (q, (pq, rq)) in sec.pairs.iter().zip(roots.iter_mut()).enumerate() {
+            for (q, pq) in sec.pairs.iter().enumerate() {
                 let i = nr + 2 * q;
                 let r = crate::C64::new(pq[0], pq[1]);
                 let (a, b) = match side {
                     Placement::Input => (r.re * scale[i], -r.im * scale[i]),
                     Placement::Output => (2.0 * r.re / scale[i], 2.0 * r.im / scale[i]),
-                    Placement::Split => {
-                        let mut root = crate::math::csqrt(r);
-                        let guess = match rq.len() {
-                            0 => {
-                                crate::C64::new(periodic[i] / scale[i], -periodic[i + 1] / scale[i])
-                            }
-                            1 => rq[0],
-                            k => rq[k - 1] * 2.0 - rq[k - 2],
-                        };
-                        if crate::math::norm(root + guess) < crate::math::norm(root - guess) {
-                            root = -root;
-                        }
-                        rq.push(root);
-                        (root.re * scale[i], -root.im * scale[i])
-                    }
+                    Placement::Split => (roots[q][j].re * scale[i], -roots[q][j].im * scale[i]),
                 };
                 v[i] = a;
                 v[i + 1] = b;
@@ -701,18 +727,6 @@ impl MovingTrack {
                 return Err(SimError::NonFiniteFit { section: j });
             }
             delta.push(v);
-        }
-        // The branch must meet the periodic track's at the far end too.
-        if *side == Placement::Split {
-            let last = delta
-                .last()
-                .map_or(0.0, |d| d.iter().map(|v| v.abs()).fold(0.0, f64::max));
-            self.interp
-                .eval_into(stretch.sleeper_m + xs[xs.len() - 1], &mut periodic);
-            let size = periodic.iter().map(|v| v.abs()).fold(0.0, f64::max);
-            if last.is_nan() || last > 0.5 * size {
-                return Err(bad("the stretch's end does not meet the periodic track"));
-            }
         }
         let mut track = self.clone();
         track.stretch = Some(StretchInterp::new(stretch.sleeper_m + xs[0], h, &delta, l));
