@@ -520,6 +520,8 @@ test('a link carries the inputs and the profile', async () => {
   const text = await summaryText();
   const profile = await page.evaluate(() => window.wheelrail.profile);
   await page.click('#make-link');
+  // The link is compressed asynchronously (CompressionStream): wait for it.
+  await page.waitForFunction(() => document.getElementById('permalink').value !== '', null, { timeout: 10_000 });
   const link = await page.inputValue('#permalink');
   // The page-state document (the versioned scenario inside), deflate-raw and base64url in the fragment.
   assert.match(link, /#z=[A-Za-z0-9_-]+$/);
