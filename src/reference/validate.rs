@@ -396,41 +396,19 @@ pub fn validate(problem: &ValidationProblem) -> Result<ValidationReport, Validat
             measure: Measure::Weld,
         });
     }
-    let jobs: Vec<(f64, &Case)> = problem
-        .speeds_kmh
-        .iter()
-        .flat_map(|&v| cases.iter().map(move |c| (v, c)))
-        .collect();
-    let results: Vec<_> = jobs
-        .par_iter()
-        .map(|&(v, case)| run_case(problem, case, v))
-        .collect();
-    let mut rows = Vec::new();
-    let mut timings = Vec::new();
-    for r in results {
-        let (mut r_rows, t) = r?;
-        rows.append(&mut r_rows);
-        timings.push(t);
-    }
+    let (rows, mut timings) = run_all(&problem.speeds_kmh, &cases, |case, v| {
+        run_case(problem, case, v)
+    })?;
     let mut deviation_rows = Vec::new();
     let mut deviation_label = String::new();
     if let Some(dc) = &problem.deviations {
         deviation_label = dc.label.clone();
         let cases = deviation_cases(problem, dc)?;
-        let jobs: Vec<(f64, &Case)> = dc
-            .speeds_kmh
-            .iter()
-            .flat_map(|&v| cases.iter().map(move |c| (v, c)))
-            .collect();
-        let results: Vec<_> = jobs
-            .par_iter()
-            .map(|&(v, case)| run_deviation_case(problem, dc, case, v))
-            .collect();
-        for r in results {
-            let (mut r_rows, t) = r?;
-            deviation_rows.append(&mut r_rows);
-            timings.push(t);
-        }
+        let (r, mut t) = run_all(&dc.speeds_kmh, &cases, |case, v| {
+            run_deviation_case(problem, dc, case, v)
+        })?;
+        deviation_rows = r;
+        timings.append(&mut t);
     }
     Ok(ValidationReport {
         forms: problem.forms.iter().map(|(n, _)| n.clone()).collect(),
@@ -439,6 +417,27 @@ pub fn validate(problem: &ValidationProblem) -> Result<ValidationReport, Validat
         deviation_rows,
         deviation_label,
     })
+}
+
+/// Every case at every speed, in parallel (rayon), rows and timings in
+/// order.
+fn run_all(
+    speeds_kmh: &[f64],
+    cases: &[Case],
+    run: impl Fn(&Case, f64) -> Result<(Vec<FigureRow>, CaseTiming), ValidationError> + Sync,
+) -> Result<(Vec<FigureRow>, Vec<CaseTiming>), ValidationError> {
+    let jobs: Vec<(f64, &Case)> = speeds_kmh
+        .iter()
+        .flat_map(|&v| cases.iter().map(move |c| (v, c)))
+        .collect();
+    let results: Vec<_> = jobs.par_iter().map(|&(v, case)| run(case, v)).collect();
+    let (mut rows, mut timings) = (Vec::new(), Vec::new());
+    for r in results {
+        let (mut r_rows, t) = r?;
+        rows.append(&mut r_rows);
+        timings.push(t);
+    }
+    Ok((rows, timings))
 }
 
 /// The deviation cases: the flat centred over the reference sleeper (its
