@@ -1,6 +1,6 @@
 #![cfg(not(target_arch = "wasm32"))]
 //! Timings of full-bay fits (run in release: `cargo test --release --test
-//! fit_timing -- --ignored --nocapture`). Ignored by default: timings are
+//! native fit_timing:: -- --ignored --nocapture`). Ignored by default: timings are
 //! only meaningful in release builds on an idle machine.
 
 mod fit_common;

@@ -16,7 +16,7 @@
 //!   from 5 Hz, order 14), and with a fit of the equivalent itself
 //!   (`coefficients::generate`, the `wheelrail fit` recipe).
 //!
-//! Figures are printed (`cargo test --test hysteretic_equivalent --
+//! Figures are printed (`cargo test --test native hysteretic_equivalent:: --
 //! --nocapture`). Runtime ~25 s in the test profile.
 #![cfg(not(target_arch = "wasm32"))]
 

@@ -8,7 +8,8 @@ mod scenario_common;
 use scenario_common::{SCENARIOS, fit_json, weld_file};
 use wheelrail::irregularity::ContactFilter;
 use wheelrail::scenario::warning::{
-    CHECKED_SPEEDS_KMH, LONG_FLIGHT_MM, MOVING_AVERAGE_HALF_GAIN, warnings,
+    CHECKED_SPEEDS_KMH, LONG_FLIGHT_MM, MOVING_AVERAGE_HALF_GAIN, PLAUSIBLE_FILTER_MM,
+    PLAUSIBLE_WHEEL_LOAD_KN, warnings,
 };
 use wheelrail::scenario::{
     Calculator, FlatInput, Outcome, Scenario, TrackFacts, WarningCode, WeldInput,
@@ -321,4 +322,119 @@ fn warnings_reach_the_cli_text_and_json() {
         w.iter()
             .any(|w| w["code"] == "speed_outside_checked_range" && w["message"].is_string())
     );
+}
+
+/// The input warnings of `s` on the Table 1 track (no run: they are the
+/// same before and after it).
+fn input_codes(s: &Scenario) -> Vec<WarningCode> {
+    let calc = calculator("correa2012-table1");
+    warnings(s, TrackFacts::of(calc.set()), None, None)
+        .iter()
+        .map(|w| w.code)
+        .collect()
+}
+
+#[test]
+fn wheel_loads_no_real_wheel_carries_are_flagged() {
+    // 5–250 kN (PLAUSIBLE_WHEEL_LOAD_KN): the bounds themselves and the
+    // paper's and Pieringer's loads are silent; 5,000 kN (a 1,000 t axle),
+    // 10⁹ kN and 1 kN fire.
+    let [lo, hi] = PLAUSIBLE_WHEEL_LOAD_KN;
+    for (w, fires) in [(100.0, false), (117.72, false), (lo, false), (hi, false)]
+        .into_iter()
+        .chain([(5000.0, true), (1e9, true), (1.0, true)])
+    {
+        let mut s = Scenario::default();
+        s.vehicle.wheel_load_kn = w;
+        assert_eq!(
+            input_codes(&s).contains(&WarningCode::WheelLoadImplausible),
+            fires,
+            "W = {w} kN"
+        );
+    }
+    // On a run, the warning comes with the outcome, in kN.
+    let mut s = Scenario::default();
+    s.vehicle.wheel_load_kn = 5000.0;
+    let out = run(&s);
+    let msg = find(&out, WarningCode::WheelLoadImplausible).expect("fires on the run");
+    assert!(msg.contains("5000 kN") && msg.contains("5–250 kN"), "{msg}");
+}
+
+#[test]
+fn unsprung_masses_and_hertz_constants_far_from_real_wheels_are_flagged() {
+    // m_w: 100–5,000 kg; 10⁷ kg (the 10,000 t) and 50 kg fire.
+    for (m, fires) in [(600.0, false), (592.5, false), (1e7, true), (50.0, true)] {
+        let mut s = Scenario::default();
+        s.vehicle.unsprung_mass_kg = m;
+        let codes = input_codes(&s);
+        assert_eq!(
+            codes.contains(&WarningCode::UnsprungMassImplausible),
+            fires,
+            "m_w = {m} kg"
+        );
+    }
+    // C_H: 50–150 GN/m^1.5 (Hertz's theory: 61–120 for real radii).
+    for (c, fires) in [(93.7, false), (87.0, false), (10.0, true), (1000.0, true)] {
+        let mut s = Scenario::default();
+        s.vehicle.hertz_gn_per_m15 = c;
+        assert_eq!(
+            input_codes(&s).contains(&WarningCode::HertzConstantImplausible),
+            fires,
+            "C_H = {c} GN/m^1.5"
+        );
+    }
+    // The documented default has none of these (the first test: no warning
+    // at all).
+    assert!(input_codes(&Scenario::default()).is_empty());
+}
+
+#[test]
+fn a_contact_filter_longer_than_the_profile_or_a_contact_patch_is_flagged() {
+    let calc = calculator("correa2012-table1");
+    let track = TrackFacts::of(calc.set());
+    // The example weld covers 1,000 mm (sampled every 5 mm on [0, 1000]).
+    let weld = |s: &Scenario| {
+        let w = s.weld.as_ref().expect("weld");
+        let p = wheelrail::irregularity::MeasuredProfile::new(w.x_mm.clone(), w.r_mm.clone())
+            .expect("profile");
+        wheelrail::scenario::warning::WeldFacts::new(&p, 0.15)
+    };
+    let mut s = with_weld("correa2012-table1", 80.0);
+    assert_eq!(weld(&s).span_mm, 1000.0);
+    let codes = |s: &Scenario| -> Vec<WarningCode> {
+        warnings(s, track, Some(weld(s)), None)
+            .iter()
+            .map(|w| w.code)
+            .collect()
+    };
+    // The paper's 25 mm and a 150 mm average are silent.
+    for len in [25.0, 150.0] {
+        s.contact_filter = ContactFilter::MovingAverage { length_mm: len };
+        assert!(
+            !codes(&s).contains(&WarningCode::ContactFilterTooLong),
+            "{len} mm"
+        );
+    }
+    // 300 mm: longer than PLAUSIBLE_FILTER_MM, shorter than the profile.
+    s.contact_filter = ContactFilter::MovingAverage { length_mm: 300.0 };
+    assert!(300.0 > PLAUSIBLE_FILTER_MM);
+    let w = warnings(&s, track, Some(weld(&s)), None);
+    let msg = w
+        .iter()
+        .find(|w| w.code == WarningCode::ContactFilterTooLong)
+        .map(|w| w.message.clone())
+        .expect("fires at 300 mm");
+    assert!(msg.contains("300 mm") && msg.contains("200 mm"), "{msg}");
+    // 1 km: longer than the profile itself, which it averages away.
+    s.contact_filter = ContactFilter::MovingAverage { length_mm: 1.0e6 };
+    let w = warnings(&s, track, Some(weld(&s)), None);
+    let msg = w
+        .iter()
+        .find(|w| w.code == WarningCode::ContactFilterTooLong)
+        .map(|w| w.message.clone())
+        .expect("fires at 1 km");
+    assert!(msg.contains("1000 mm the profile covers"), "{msg}");
+    // The rolling circle is a wheel's radius, not a window: silent.
+    s.contact_filter = ContactFilter::RollingCircle { radius_mm: 460.0 };
+    assert!(!codes(&s).contains(&WarningCode::ContactFilterTooLong));
 }

@@ -6,7 +6,7 @@
 //! the page give the same numbers. Also: the CLI's defaults are the page's,
 //! `--print-scenario` round-trips, and the library call gives the same.
 //!
-//! `WHEELRAIL_BLESS_SCENARIOS=1 cargo test --test scenarios` rewrites the
+//! `WHEELRAIL_BLESS_SCENARIOS=1 cargo test --test native scenarios::` rewrites the
 //! expected summaries (after a deliberate change of the model).
 
 mod scenario_common;

@@ -1,7 +1,7 @@
 //! The paper's cases on `correa2012-table1` (W = 100 kN, m_w = 600 kg,
 //! C_H = 93.7 GN/m^1.5), each run on all three track paths (paper canonical
 //! form; common poles with input- and output-side residues). Figures are
-//! printed (`cargo test --test simulate_paper -- --nocapture`); the
+//! printed (`cargo test --test native simulate_paper:: -- --nocapture`); the
 //! assertions are the qualitative facts of the paper plus the agreement of
 //! the paths.
 

@@ -1,6 +1,7 @@
 //! The track ODE itself: at every section (and its mirror image) the frozen
 //! system reproduces the fitted receptance; the interpolation is periodic,
 //! symmetric and of the stated kind; the per-step path does not allocate.
+#![cfg(not(target_arch = "wasm32"))]
 
 mod simulate_common;
 use simulate_common::*;

@@ -29,6 +29,38 @@ pub const MOVING_AVERAGE_HALF_GAIN: f64 = std::f64::consts::PI / 1.895_494_267_0
 /// the receptance's low frequencies.
 pub const HYSTERETIC_IMPACT_PERCENT: f64 = 30.0;
 
+/// The range of static wheel loads W of real rail vehicles, kN (per wheel).
+/// The heaviest axle loads in service are those of heavy-haul lines, up to
+/// about 40 t (≈ 196 kN a wheel; International Heavy Haul Association,
+/// *Guidelines to Best Practices for Heavy Haul Railway Operations: Wheel and
+/// Rail Interface Issues*, 2001); 250 kN is a 51 t axle. Below 5 kN (a 1 t
+/// axle) no railway vehicle runs: an empty two-axle wagon puts about 30 kN
+/// on each wheel.
+pub const PLAUSIBLE_WHEEL_LOAD_KN: [f64; 2] = [5.0, 250.0];
+
+/// The range of unsprung masses m_w of real wheels, kg (a wheel's share of
+/// its wheelset, axle box and axle-hung motor): from about 300 kg on a light
+/// rail wheel to about 2,000 kg on a locomotive's with a nose-suspended
+/// motor (Knothe and Grassie, *Modelling of railway track and
+/// vehicle/track interaction at high frequencies*, Vehicle System Dynamics
+/// 22, 1993); the bounds leave a factor of about 2.5 on each side.
+pub const PLAUSIBLE_UNSPRUNG_KG: [f64; 2] = [100.0, 5000.0];
+
+/// The range of Hertz constants C_H of steel on steel, GN/m^1.5 (Eq. 7).
+/// Hertz's theory (Johnson, *Contact Mechanics*, Cambridge University Press,
+/// 1985) gives C_H ≈ (4/3) E* √R_e with E* = E / (2(1 − ν²)) = 115 GPa for
+/// E = 210 GPa, ν = 0.3, and R_e = √(R_w R_r): wheel radii R_w of 0.3–0.625 m
+/// and rail-head radii R_r of 0.08–0.6 m give 61–120 GN/m^1.5 (the paper's
+/// 93.7 for 0.46 m and 0.3 m). Outside 50–150 the contact is not steel on
+/// steel.
+pub const PLAUSIBLE_HERTZ_GN_PER_M15: [f64; 2] = [50.0, 150.0];
+
+/// The longest plausible moving-average contact filter, mm. The contact
+/// patch of a wheel on a rail is 10–20 mm long (Johnson 1985, for the loads
+/// above), and the paper's filter is 25 mm long (Sect. 5); a window of
+/// 200 mm averages away the dips the wheel meets.
+pub const PLAUSIBLE_FILTER_MM: f64 = 200.0;
+
 /// What a warning is about; stable, for programs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -49,6 +81,18 @@ pub enum WarningCode {
     /// The stretch fitted around deviating supports ends where the track
     /// still differs from the periodic one by more than 1 %.
     StretchEndsDisturbed,
+    /// A static wheel load outside the range of real wheels
+    /// ([`PLAUSIBLE_WHEEL_LOAD_KN`]).
+    WheelLoadImplausible,
+    /// An unsprung mass outside the range of real wheels
+    /// ([`PLAUSIBLE_UNSPRUNG_KG`]).
+    UnsprungMassImplausible,
+    /// A Hertz constant far from steel on steel
+    /// ([`PLAUSIBLE_HERTZ_GN_PER_M15`]).
+    HertzConstantImplausible,
+    /// A moving-average contact filter longer than the profile or than
+    /// [`PLAUSIBLE_FILTER_MM`].
+    ContactFilterTooLong,
 }
 
 impl WarningCode {
@@ -62,6 +106,10 @@ impl WarningCode {
             WarningCode::IntegratorLimit => "integrator_limit",
             WarningCode::HystereticTrack => "hysteretic_track",
             WarningCode::StretchEndsDisturbed => "stretch_ends_disturbed",
+            WarningCode::WheelLoadImplausible => "wheel_load_implausible",
+            WarningCode::UnsprungMassImplausible => "unsprung_mass_implausible",
+            WarningCode::HertzConstantImplausible => "hertz_constant_implausible",
+            WarningCode::ContactFilterTooLong => "contact_filter_too_long",
         }
     }
 }
@@ -119,6 +167,8 @@ pub struct WeldFacts {
     pub depth_mm: f64,
     /// Smallest spacing of the measured samples, mm.
     pub min_spacing_mm: f64,
+    /// Length the samples cover (last x − first x), mm.
+    pub span_mm: f64,
 }
 
 impl WeldFacts {
@@ -129,9 +179,15 @@ impl WeldFacts {
             .windows(2)
             .map(|p| p[1] - p[0])
             .fold(f64::INFINITY, f64::min);
+        let x = profile.x_mm();
+        let span_mm = match (x.first(), x.last()) {
+            (Some(a), Some(b)) => b - a,
+            _ => 0.0,
+        };
         Self {
             depth_mm,
             min_spacing_mm,
+            span_mm,
         }
     }
 }
@@ -287,6 +343,7 @@ pub fn warnings(
             ),
         ));
     }
+    implausible_inputs(s, weld, &mut out);
     let Some(sum) = summary else {
         return out;
     };
@@ -345,6 +402,81 @@ pub fn warnings(
         ));
     }
     out
+}
+
+/// Inputs no real wheel, rail or contact has: each is computed as given, and
+/// flagged.
+fn implausible_inputs(s: &Scenario, weld: Option<WeldFacts>, out: &mut Vec<Warning>) {
+    let outside = |v: f64, [lo, hi]: [f64; 2]| !(lo..=hi).contains(&v);
+    let v = &s.vehicle;
+    let [lo, hi] = PLAUSIBLE_WHEEL_LOAD_KN;
+    if outside(v.wheel_load_kn, PLAUSIBLE_WHEEL_LOAD_KN) {
+        out.push(Warning::new(
+            WarningCode::WheelLoadImplausible,
+            format!(
+                "A static wheel load of {} kN is outside {}–{} kN, the range of real wheels \
+                 (the heaviest heavy-haul axles, 40 t, put about 196 kN on each wheel): check \
+                 that the load is per wheel, in kN.",
+                km_h(v.wheel_load_kn),
+                km_h(lo),
+                km_h(hi)
+            ),
+        ));
+    }
+    let [lo, hi] = PLAUSIBLE_UNSPRUNG_KG;
+    if outside(v.unsprung_mass_kg, PLAUSIBLE_UNSPRUNG_KG) {
+        out.push(Warning::new(
+            WarningCode::UnsprungMassImplausible,
+            format!(
+                "An unsprung mass of {} kg is outside {}–{} kg, the range of real wheels (a \
+                 wheel's share of its wheelset, about 300 kg on light rail to 2,000 kg on a \
+                 locomotive): check that the mass is per wheel, in kg.",
+                km_h(v.unsprung_mass_kg),
+                km_h(lo),
+                km_h(hi)
+            ),
+        ));
+    }
+    let [lo, hi] = PLAUSIBLE_HERTZ_GN_PER_M15;
+    if outside(v.hertz_gn_per_m15, PLAUSIBLE_HERTZ_GN_PER_M15) {
+        out.push(Warning::new(
+            WarningCode::HertzConstantImplausible,
+            format!(
+                "A Hertz constant of {} GN/m^1.5 is outside {}–{} GN/m^1.5, the values of \
+                 steel wheels on steel rails (Hertz's theory gives 61–120 for real wheel and \
+                 rail-head radii; the paper takes 93.7): the contact stiffness is not that of a \
+                 wheel on a rail.",
+                km_h(v.hertz_gn_per_m15),
+                km_h(lo),
+                km_h(hi)
+            ),
+        ));
+    }
+    if let ContactFilter::MovingAverage { length_mm } = s.contact_filter.effective() {
+        let span = weld.filter(|_| s.weld.is_some()).map(|w| w.span_mm);
+        if let Some(span) = span.filter(|&span| length_mm > span) {
+            out.push(Warning::new(
+                WarningCode::ContactFilterTooLong,
+                format!(
+                    "The {} mm moving average is longer than the {} mm the profile covers: it \
+                     averages the profile away, and the run no longer sees the weld.",
+                    km_h(length_mm),
+                    km_h(span)
+                ),
+            ));
+        } else if length_mm > PLAUSIBLE_FILTER_MM {
+            out.push(Warning::new(
+                WarningCode::ContactFilterTooLong,
+                format!(
+                    "A {} mm moving average is longer than {} mm, many times a wheel's contact \
+                     patch (10–20 mm; the paper takes 25 mm): it averages away dips the wheel \
+                     meets, and the force it gives may be too low.",
+                    km_h(length_mm),
+                    km_h(PLAUSIBLE_FILTER_MM)
+                ),
+            ));
+        }
+    }
 }
 
 /// `0.014`, `1.36`, `3.06` (three significant digits).

@@ -1,0 +1,120 @@
+#![cfg(not(target_arch = "wasm32"))]
+//! The native integration tests, one test binary: each `tests/NAME.rs` below
+//! is a module of it (`cargo test --test native NAME::` runs one file).
+//! Linking one binary instead of forty, and running all of their tests on
+//! one pool of threads, is most of the suite's build and run time saved.
+//! The files that are also browser tests (`wasm_bindgen_test`), the `web*`
+//! browser tests and `simulate_track.rs` (its own global allocator counts
+//! allocations) stay test binaries of their own, listed in `Cargo.toml`.
+//! `every_test_file_is_run` checks that no file is left out.
+
+#[path = "assess.rs"]
+mod assess;
+#[path = "assess_cli.rs"]
+mod assess_cli;
+#[path = "assess_dynamic.rs"]
+mod assess_dynamic;
+#[path = "assess_p2.rs"]
+mod assess_p2;
+#[path = "assess_props.rs"]
+mod assess_props;
+#[path = "bay_sweep_flat.rs"]
+mod bay_sweep_flat;
+#[path = "cli.rs"]
+mod cli;
+#[path = "cli_profile_read.rs"]
+mod cli_profile_read;
+#[path = "cli_receptance.rs"]
+mod cli_receptance;
+#[path = "cli_simulate.rs"]
+mod cli_simulate;
+#[path = "cli_verify.rs"]
+mod cli_verify;
+#[path = "coefficients.rs"]
+mod coefficients;
+#[path = "contact_hertz.rs"]
+mod contact_hertz;
+#[path = "fit_props.rs"]
+mod fit_props;
+#[path = "fit_timing.rs"]
+mod fit_timing;
+#[path = "hysteretic_equivalent.rs"]
+mod hysteretic_equivalent;
+#[path = "integrate_dopri5.rs"]
+mod integrate_dopri5;
+#[path = "integrate_events.rs"]
+mod integrate_events;
+#[path = "integrate_rk4.rs"]
+mod integrate_rk4;
+#[path = "irregularity_csv.rs"]
+mod irregularity_csv;
+#[path = "irregularity_profile.rs"]
+mod irregularity_profile;
+#[path = "irregularity_welds.rs"]
+mod irregularity_welds;
+#[path = "long_profiles.rs"]
+mod long_profiles;
+#[path = "reference.rs"]
+mod reference;
+#[path = "scenario_errors.rs"]
+mod scenario_errors;
+#[path = "scenario_views.rs"]
+mod scenario_views;
+#[path = "scenario_warnings.rs"]
+mod scenario_warnings;
+#[path = "scenarios.rs"]
+mod scenarios;
+#[path = "simulate_errors.rs"]
+mod simulate_errors;
+#[path = "simulate_methods.rs"]
+mod simulate_methods;
+#[path = "simulate_modal_oracle.rs"]
+mod simulate_modal_oracle;
+#[path = "simulate_one_mode.rs"]
+mod simulate_one_mode;
+#[path = "simulate_paper.rs"]
+mod simulate_paper;
+#[path = "simulate_props.rs"]
+mod simulate_props;
+#[path = "simulate_reference.rs"]
+mod simulate_reference;
+#[path = "simulate_shipped.rs"]
+mod simulate_shipped;
+#[path = "simulate_static.rs"]
+mod simulate_static;
+#[path = "sources.rs"]
+mod sources;
+#[path = "stretch.rs"]
+mod stretch;
+#[path = "track_deviations.rs"]
+mod track_deviations;
+#[path = "track_receptance.rs"]
+mod track_receptance;
+#[path = "validate.rs"]
+mod validate;
+
+/// Every `tests/*.rs` is a module here or a `[[test]]` of its own in
+/// `Cargo.toml` (the crate sets `autotests = false`, so a new file that is
+/// neither would silently never run).
+#[test]
+fn every_test_file_is_run() {
+    let here = include_str!("native.rs");
+    let manifest = include_str!("../Cargo.toml");
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests");
+    let mut missing = Vec::new();
+    for entry in std::fs::read_dir(dir).expect("tests/") {
+        let path = entry.expect("entry").path();
+        let Some(name) = path.file_name().and_then(|n| n.to_str()) else {
+            continue;
+        };
+        let Some(stem) = name.strip_suffix(".rs") else {
+            continue;
+        };
+        let module = format!("#[path = \"{name}\"]");
+        let target = format!("path = \"tests/{name}\"");
+        if stem != "native" && !here.contains(&module) && !manifest.contains(&target) {
+            missing.push(name.to_string());
+        }
+    }
+    assert!(missing.is_empty(), "test files that never run: {missing:?}");
+}
