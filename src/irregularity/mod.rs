@@ -23,7 +23,7 @@
 //!   profile tables (CSV, a spreadsheet's export, text; any delimiter,
 //!   decimal mark, columns, units and sign, detected and reported) →
 //!   [`MeasuredProfile`] (no I/O; the browser passes pasted text). See the
-//!   `csv` module's rules in [`read_profile`]'s docs and the README.
+//!   `table` module's rules (`src/irregularity/table/`) and the README.
 //!
 //! [`Irregularity::prepare`] turns the description into a [`RailProfile`]
 //! whose `r_m(x)` is O(1) per call: each weld is precomputed (detrended and
@@ -49,17 +49,17 @@
 
 use serde::{Deserialize, Serialize};
 
-mod csv;
 mod rolling;
+mod table;
 
-pub use csv::{
+pub use rolling::{DEFAULT_WHEEL_RADIUS_MM, MAX_ROLLING_CIRCLE_PAIRS, rolling_circle};
+pub use table::{
     ColumnChoice, ColumnRef, CsvError, CsvOptions, DecimalMark, Delimiter, LengthUnit,
     MAX_DATA_LINES, MAX_PLAUSIBLE_R_RANGE_MM, MAX_PLAUSIBLE_X_SPAN_MM, MAX_TEXT_BYTES,
     MIN_PLAUSIBLE_R_RANGE_MM, MIN_PLAUSIBLE_X_SPAN_MM, ProfileRead, ReadReport, ReadWarning,
     SignConvention, Source, TablePreview, WarningCode, parse_profile_csv, preview_profile_table,
     read_profile,
 };
-pub use rolling::{DEFAULT_WHEEL_RADIUS_MM, MAX_ROLLING_CIRCLE_PAIRS, rolling_circle};
 
 /// Most grid points one prepared weld may hold (10⁷ ≈ 10 km at 1 mm).
 pub const MAX_GRID_POINTS: usize = 10_000_000;
