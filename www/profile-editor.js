@@ -313,7 +313,10 @@ function readOptions() {
 function showPicker(preview) {
   const names = preview.header ?? [];
   const cols = Array.from({ length: preview.columns }, (_, k) => k + 1);
-  const label = (k) => (names[k - 1] ? `${k}: ${names[k - 1]}` : `column ${k}`);
+  const unit = (u) => ({ millimetres: 'mm', metres: 'm', micrometres: 'µm', centimetres: 'cm', decimetres: 'dm',
+    nanometres: 'nm', inches: 'in', feet: 'ft', thou: 'thou' })[u] ?? u;
+  const read = (k) => (preview.column_units?.[k - 1] ? `, read in ${unit(preview.column_units[k - 1])}` : '');
+  const label = (k) => (names[k - 1] ? `${k}: ${names[k - 1]}${read(k)}` : `column ${k}`);
   for (const [id, chosen] of [['csv-x-col', preview.x_column], ['csv-r-col', preview.r_column]]) {
     const select = $(id);
     const keep = select.value;
@@ -325,7 +328,6 @@ function showPicker(preview) {
   head.replaceChildren(el('tr', {}, ...cols.map((k) => el('th', { scope: 'col', textContent: label(k) }))));
   $('csv-preview').tBodies[0].replaceChildren(...preview.first_rows.slice(0, 5).map((row) =>
     el('tr', {}, ...row.map((f) => el('td', { textContent: f })))));
-  const unit = (u) => ({ millimetres: 'mm', metres: 'm', micrometres: 'µm' })[u] ?? u;
   $('csv-detected').textContent = `${preview.data_lines.toLocaleString('en')} data lines, ` +
     `${preview.delimiter}-separated, decimal ${preview.decimal}; x in ${unit(preview.x_unit)} (${preview.x_unit_source}), ` +
     `r in ${unit(preview.r_unit)} (${preview.r_unit_source}), ${preview.sign === 'height_up' ? 'height up' : 'dip positive'} ` +
