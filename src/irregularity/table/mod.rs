@@ -10,6 +10,8 @@
 //!   (digit, sign or point first); lines before it are title lines, the last
 //!   one with as many fields as the data being the column header (a line
 //!   of units only, `mm;mm`, under a header is read as that header's units).
+//! - **Fields**: split by `csv-core` (RFC 4180 quoting: `"x, mm"` holds
+//!   its comma), trimmed, trailing empty fields dropped.
 //! - **Delimiter** ([`Delimiter`]): `;` if a data line holds one, else tab if
 //!   every data line holds one, else `,` (or whitespace with decimal commas,
 //!   `0,5 0,25`), else whitespace (runs count once).
@@ -33,10 +35,13 @@
 //!   exists. Two columns without usable names are x, r. Anything else (three
 //!   or more columns without a header, several candidates) is refused with
 //!   [`CsvError::ColumnsNotGiven`], naming the options to give.
-//! - **Units** ([`LengthUnit`]: mm, m, µm): from the header name (`x [mm]`,
-//!   `x (m)`, `r (µm)`, `r(um)`, `x_mm`, `x_m`, `r_um`, `x mm`, `x/mm`, or a
-//!   units line), else mm. Other length units (km, cm, inches, …) are refused
-//!   unless the option is given.
+//! - **Units** ([`LengthUnit`]: mm, cm, dm, m, µm, nm, in, ft, thou): from
+//!   the header name in any style (`x [mm]`, `x (in)`, `x_in`, `x mm`,
+//!   `x/m`, `x, in`, `x in metres`, `x"`, a units line), else mm. Every
+//!   other unit a header names (km, yd, `°`, anything in square brackets)
+//!   is refused ([`CsvError::UnsupportedUnit`], naming it and the column)
+//!   unless the option is given; a name alone (`in`, `index`, `m`) is not
+//!   a unit.
 //! - **Sign** ([`SignConvention`]): a header r name with dip, depression,
 //!   irregularity or r is dip positive; with height, elevation, level, top,
 //!   surface or altitude (or Höhe, hauteur, altezza, altura, hoogte; and none
