@@ -48,6 +48,8 @@ mod integrate_events;
 mod integrate_rk4;
 #[path = "irregularity_csv.rs"]
 mod irregularity_csv;
+#[path = "irregularity_table.rs"]
+mod irregularity_table;
 #[path = "irregularity_profile.rs"]
 mod irregularity_profile;
 #[path = "irregularity_welds.rs"]
