@@ -1,32 +1,24 @@
 //! The JavaScript surface of wheelrail, and the only module with wasm-bindgen
 //! types. Each exported function converts JS values to core types, makes
 //! one core call and converts back: the cases, defaults, placement, filters,
-//! checks and error messages all live in [`crate::scenario`].
-//!
-//! Units at this interface: mm, kN, km/h, GN/m^1.5 (SI inside the core), and
-//! every field name carries its unit.
+//! checks and error messages all live in [`crate::scenario`]. Units: mm, kN,
+//! km/h, GN/m^1.5 (SI inside the core); every field name carries its unit.
 //!
 //! ```js
 //! const calc = new Calculator(await (await fetch('../data/fits/correa2012-table1.json')).text());
-//! const scenario = { ...defaultScenario(), speed_kmh: 80, weld: { x_mm: [...], r_mm: [...] } };
-//! const out = calc.run(scenario);      // r positive = dip
+//! const out = calc.run({ ...defaultScenario(), speed_kmh: 80, weld: { x_mm: [...], r_mm: [...] } });
 //! out.summary.max_force_kn; out.drawForce(canvas, devicePixelRatio);
 //! ```
 //!
-//! Errors are thrown as JS `Error`s whose message is the core's (in the
-//! interface's units, e.g. `speed 0 km/h: must be > 0`) and whose `field`
-//! property is the scenario field it concerns (`"speed_kmh"`,
-//! `"vehicle.wheel_load_kn"`, `"weld"`, …), so that a page can show it next
-//! to that field.
+//! Errors are JS `Error`s with the core's message (`speed 0 km/h: must be >
+//! 0`) and, as `field`, the scenario field it concerns (`"speed_kmh"`,
+//! `"weld"`, …), so that a page can show it next to that field.
 //!
-//! Built twice: the page's module, and the browser worker's with the cargo
-//! feature `worker`, which adds what the page need not carry: the
-//! custom-track fit (`fitCustomTrack`), the exact receptance of the fit view
-//! (`fitView`), the profile table reader (`parseProfileCsv`,
-//! `readProfileTable`, `previewProfileTable`), the standard tracks'
-//! parameters (`customTrackParameters`) and the reader of earlier links
-//! (`scenarioFromLegacy`). (Charts stay in the page: plotters measures its
-//! text through the page's DOM, which a worker has not.)
+//! Built twice: the page's module, and the browser worker's (cargo feature
+//! `worker`), which adds the fits (`fitCustomTrack`, `fitStretch`), the exact
+//! receptance (`fitView`), the profile table reader, the standard tracks'
+//! parameters and the reader of earlier links. (Charts stay in the page:
+//! plotters measures its text through the page's DOM, which a worker has not.)
 
 use js_sys::Float64Array;
 use plotters_canvas::CanvasBackend;
@@ -36,24 +28,18 @@ use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
 use crate::assess::Criteria;
-#[cfg(feature = "worker")]
-use crate::contact::Contact;
 use crate::contact::PAPER_C_H_GN_PER_M15;
-use crate::irregularity::{ContactFilter, MeasuredProfile};
+use crate::irregularity::ContactFilter;
 #[cfg(feature = "worker")]
-use crate::irregularity::{CsvOptions, parse_profile_csv, preview_profile_table, read_profile};
-#[cfg(feature = "worker")]
-use crate::plot::HertzCurve;
+use crate::irregularity::{
+    CsvError, CsvOptions, MeasuredProfile, parse_profile_csv, preview_profile_table, read_profile,
+};
 use crate::plot::{self, ChartMapping};
 use crate::scenario::view::{FitView, OutcomeView, ProfileView as CoreProfileView, SweepKind};
 use crate::scenario::{self, Scenario, ScenarioError};
 #[cfg(feature = "worker")]
 use crate::track::custom::CustomTrack;
 use crate::track::deviations::Deviations;
-
-/// Samples drawn for a chart's curve: smooth at any canvas width.
-#[cfg(feature = "worker")]
-const CHART_SAMPLES: usize = 400;
 
 /// Largest SVG export side, CSS px.
 pub const MAX_SVG_PX: u32 = 4000;
@@ -70,57 +56,42 @@ fn scenario_error(e: ScenarioError) -> JsValue {
     error(&e.field(), &e.to_string())
 }
 
-/// Reads a JS value as `T` through its JSON text (`JSON.stringify`: NaN and
-/// empty fields become `null`, which the core reports as "enter a number"),
-/// the same reader as for files, so unknown fields are refused; an error
-/// gives the JSON path under `root`.
-fn from_js<T: DeserializeOwned>(value: JsValue, root: &str) -> Result<T, JsValue> {
-    let text: String = js_sys::JSON::stringify(&value)
+fn document_error(e: scenario::document::DocumentError) -> JsValue {
+    error(&e.field, &e.message)
+}
+
+/// A coefficient set's JSON text read (errors name `"track"`).
+#[cfg(feature = "worker")]
+fn coefficient_set(json: &str) -> Result<crate::coefficients::CoefficientSet, JsValue> {
+    crate::coefficients::CoefficientSet::from_json(json)
+        .map_err(|e| scenario_error(ScenarioError::coefficients(e)))
+}
+
+/// A JS value's JSON text (`JSON.stringify`: NaN and empty fields become
+/// `null`, which the core reports as "enter a number").
+fn json_text(value: &JsValue, root: &str) -> Result<String, JsValue> {
+    js_sys::JSON::stringify(value)
         .ok()
         .and_then(|t| t.as_string())
-        .ok_or_else(|| error(root, &format!("{root}: expected an object")))?;
-    crate::json::tracked(&text).map_err(|e| {
-        let path = e.path;
-        let field = if path == "." || path.is_empty() {
-            root.to_string()
-        } else if root.is_empty() {
-            path
-        } else {
-            format!("{root}.{path}")
-        };
-        // serde_json ends its message with a position in the text, which
-        // means nothing to the page: the field path says where.
-        let message = e.message;
-        let message = message
-            .rfind(" at line ")
-            .map_or(message.as_str(), |i| &message[..i]);
-        error(&field, &format!("{field}: {message}"))
-    })
+        .ok_or_else(|| error(root, &format!("{root}: expected an object")))
 }
 
-/// Reads a scenario's `deviations` document, through the scenario's own
-/// reader (one JSON reader for both in the page's module; errors name
-/// `deviations.…`).
+/// Reads a JS value as `T` through its JSON text, the same reader as for
+/// files ([`scenario::document::read_document`]: unknown fields refused, an
+/// error names the JSON path under `root`).
+fn from_js<T: DeserializeOwned>(value: JsValue, root: &str) -> Result<T, JsValue> {
+    scenario::document::read_document(&json_text(&value, root)?, root).map_err(document_error)
+}
+
+/// Reads a scenario's `deviations` document (errors name `deviations.…`).
 fn deviations_from_js(deviations: JsValue) -> Result<Deviations, JsValue> {
-    let wrapper = js_sys::Object::new();
-    js_sys::Reflect::set(&wrapper, &"deviations".into(), &deviations)
-        .map_err(|_| error("deviations", "deviations: expected an object"))?;
-    Ok(scenario_from_js(wrapper.into())?
-        .deviations
-        .unwrap_or_default())
+    scenario::document::read_deviations(&json_text(&deviations, "deviations")?)
+        .map_err(document_error)
 }
 
-/// Reads a scenario object (see [`Scenario::from_json`]: its schema version
-/// is checked too).
+/// Reads a scenario object, refusing another schema version.
 fn scenario_from_js(value: JsValue) -> Result<Scenario, JsValue> {
-    let s: Scenario = from_js(value, "")?;
-    if s.schema_version != scenario::SCENARIO_SCHEMA_VERSION {
-        return Err(scenario_error(ScenarioError::SchemaVersion {
-            found: s.schema_version,
-            expected: scenario::SCENARIO_SCHEMA_VERSION,
-        }));
-    }
-    Ok(s)
+    scenario::document::read_scenario(&json_text(&value, "")?).map_err(document_error)
 }
 
 /// A core value as a plain JS object, through its JSON text (one
@@ -147,31 +118,21 @@ fn plot_err(e: plot::PlotError) -> JsValue {
 /// `{left_px, right_px, top_px, bottom_px, x_left, x_right, y_top, y_bottom}`
 /// (device pixels; data in the chart's units).
 fn mapping_js(m: &ChartMapping) -> Result<JsValue, JsValue> {
-    #[derive(Serialize)]
-    struct M {
-        left_px: f64,
-        right_px: f64,
-        top_px: f64,
-        bottom_px: f64,
-        x_left: f64,
-        x_right: f64,
-        y_top: f64,
-        y_bottom: f64,
+    // Drawn every frame of a drag: straight into a JS object, no JSON text.
+    let o = js_sys::Object::new();
+    for (k, v) in [
+        ("left_px", m.left_px),
+        ("right_px", m.right_px),
+        ("top_px", m.top_px),
+        ("bottom_px", m.bottom_px),
+        ("x_left", m.x_left),
+        ("x_right", m.x_right),
+        ("y_top", m.y_top),
+        ("y_bottom", m.y_bottom),
+    ] {
+        js_sys::Reflect::set(&o, &k.into(), &v.into())?;
     }
-    // Drawn every frame of a drag: straight into a JS object
-    // (serde-wasm-bindgen), no JSON text.
-    M {
-        left_px: m.left_px,
-        right_px: m.right_px,
-        top_px: m.top_px,
-        bottom_px: m.bottom_px,
-        x_left: m.x_left,
-        x_right: m.x_right,
-        y_top: m.y_top,
-        y_bottom: m.y_bottom,
-    }
-    .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-    .map_err(|e| error("chart", &e.to_string()))
+    Ok(o.into())
 }
 
 /// Renders `draw` onto an SVG document of `width`×`height` px (CSS px,
@@ -200,24 +161,10 @@ fn svg_string(
     Ok(text)
 }
 
-fn line_chart_svg(chart: &plot::LineChart, width: u32, height: u32) -> Result<String, JsValue> {
-    svg_string(width, height, |b| {
-        plot::draw_line_chart(b, chart, 1.0).map(|_| ())
-    })
-}
-
-fn line_chart_canvas(
-    chart: &plot::LineChart,
-    canvas: &HtmlCanvasElement,
-    pixel_ratio: f64,
-) -> Result<JsValue, JsValue> {
-    supports_chart_canvas(chart, &[], canvas, pixel_ratio)
-}
-
-/// A line chart with deviating supports marked, on a canvas.
-fn supports_chart_canvas(
-    chart: &plot::LineChart,
+/// A line chart, with deviating supports marked, on a canvas.
+fn chart_canvas(
     supports: &[plot::SupportMark],
+    chart: &plot::LineChart,
     canvas: &HtmlCanvasElement,
     pixel_ratio: f64,
 ) -> Result<JsValue, JsValue> {
@@ -226,10 +173,10 @@ fn supports_chart_canvas(
     mapping_js(&m)
 }
 
-/// A line chart with deviating supports marked, as SVG.
-fn supports_chart_svg(
-    chart: &plot::LineChart,
+/// A line chart, with deviating supports marked, as SVG.
+fn chart_svg(
     supports: &[plot::SupportMark],
+    chart: &plot::LineChart,
     width: u32,
     height: u32,
 ) -> Result<String, JsValue> {
@@ -252,14 +199,7 @@ fn overlays_from_js(pins: &js_sys::Array) -> Result<Vec<plot::Overlay>, JsValue>
         .collect()
 }
 
-/// Copies a slice into a new `Float64Array`.
-fn f64_array(v: &[f64]) -> Float64Array {
-    Float64Array::from(v)
-}
-
-// ---------------------------------------------------------------------------
-// Small helpers
-// ---------------------------------------------------------------------------
+// ---- Small helpers
 
 /// The crate version, e.g. "0.1.0".
 #[wasm_bindgen]
@@ -273,75 +213,7 @@ pub fn paper_hertz_constant() -> f64 {
     PAPER_C_H_GN_PER_M15
 }
 
-/// Sampled curve f(δ), copied out of wasm memory into `Float64Array`s.
-#[cfg(feature = "worker")]
-#[wasm_bindgen]
-pub struct Curve {
-    x: Vec<f64>,
-    y: Vec<f64>,
-}
-
-#[cfg(feature = "worker")]
-#[wasm_bindgen]
-impl Curve {
-    /// Compression δ in mm.
-    #[wasm_bindgen(getter, js_name = deltaMm)]
-    pub fn delta_mm(&self) -> Float64Array {
-        f64_array(&self.x)
-    }
-
-    /// Contact force f in kN.
-    #[wasm_bindgen(getter, js_name = forceKn)]
-    pub fn force_kn(&self) -> Float64Array {
-        f64_array(&self.y)
-    }
-
-    /// Contact force at the largest compression, in kN.
-    #[wasm_bindgen(getter, js_name = maxForceKn)]
-    pub fn max_force_kn(&self) -> f64 {
-        self.y.last().copied().unwrap_or(0.0)
-    }
-}
-
-#[cfg(feature = "worker")]
-impl From<HertzCurve> for Curve {
-    fn from(c: HertzCurve) -> Self {
-        Self {
-            x: c.delta_mm,
-            y: c.force_kn,
-        }
-    }
-}
-
-#[cfg(feature = "worker")]
-/// Samples the Hertzian law f = C_H·δ^{3/2} (paper, Eq. 7) with C_H in GN/m^1.5
-/// at `samples` compressions from 0 to `deltaMaxMm` (mm); forces in kN.
-#[wasm_bindgen(js_name = hertzCurve)]
-pub fn hertz_curve(c_h_gn: f64, delta_max_mm: f64, samples: u32) -> Result<Curve, JsError> {
-    let contact = Contact::from_gn_per_m15(c_h_gn)?;
-    Ok(HertzCurve::new(&contact, delta_max_mm, samples as usize)?.into())
-}
-
-#[cfg(feature = "worker")]
-/// Draws the Hertzian contact law with the paper's C_H for δ from 0 to
-/// `deltaMaxMm` (mm) on `canvas` (backing store in device px; `pixelRatio`
-/// = devicePixelRatio). Returns the curve drawn.
-#[wasm_bindgen(js_name = drawHertzChart)]
-pub fn draw_hertz_chart(
-    canvas: &HtmlCanvasElement,
-    delta_max_mm: f64,
-    pixel_ratio: f64,
-) -> Result<Curve, JsError> {
-    let curve = HertzCurve::new(&Contact::paper(), delta_max_mm, CHART_SAMPLES)?;
-    let backend = CanvasBackend::with_canvas_object(canvas.clone())
-        .ok_or_else(|| JsError::new("canvas has no 2D rendering context"))?;
-    plot::draw_hertz_chart(backend, &curve, pixel_ratio)?;
-    Ok(curve.into())
-}
-
-// ---------------------------------------------------------------------------
-// Scenarios
-// ---------------------------------------------------------------------------
+// ---- Scenarios
 
 /// The documented default scenario (the paper's weld case without a weld),
 /// as a plain object to edit.
@@ -393,9 +265,38 @@ pub fn coefficient_set_name(scenario: JsValue) -> Result<Option<String>, JsValue
         .map_err(scenario_error)
 }
 
-// ---------------------------------------------------------------------------
-// The calculator
-// ---------------------------------------------------------------------------
+/// The deviations document with no support listed, of the current schema
+/// version: what the page adds its supports to.
+#[wasm_bindgen(js_name = defaultDeviations)]
+pub fn default_deviations() -> Result<JsValue, JsValue> {
+    to_js(&scenario::supports::default_deviations())
+}
+
+/// What scenario `a` (a pinned run's) has that `b` (the run on screen) has
+/// not: `[{ input, text }]` ([`scenario::compare::differences`]: `input`
+/// is `"speed"`, `"deviations"`, `"p2"`, …; `text` in the user's words and
+/// units); empty for the same inputs.
+#[wasm_bindgen(js_name = scenarioDifferences)]
+pub fn scenario_differences(a: JsValue, b: JsValue) -> Result<JsValue, JsValue> {
+    to_js(&scenario::compare::differences(
+        &scenario_from_js(a)?,
+        &scenario_from_js(b)?,
+    ))
+}
+
+/// Whether a sweep of `kind` (`"speed"` | `"position"`) computed for
+/// scenario `drawn` still holds for `now`
+/// ([`scenario::compare::sweep_is_current`]).
+#[wasm_bindgen(js_name = sweepIsCurrent)]
+pub fn sweep_is_current(kind: JsValue, drawn: JsValue, now: JsValue) -> Result<bool, JsValue> {
+    Ok(scenario::compare::sweep_is_current(
+        from_js(kind, "kind")?,
+        &scenario_from_js(drawn)?,
+        &scenario_from_js(now)?,
+    ))
+}
+
+// ---- The calculator
 
 /// The wheel-over-weld calculator for one coefficient set (a fitted track).
 #[wasm_bindgen]
@@ -439,54 +340,30 @@ impl Calculator {
     }
 
     /// The key of a fit of `deviations` (the scenario's `deviations`
-    /// document) on this set's track
-    /// ([`crate::coefficients::stretch_key`]): the page caches its fits
-    /// under it. The worker's build checks every value first in its
-    /// interface unit (an error names its field,
-    /// `"deviations.supports[0].pad_stiffness_factor"`); the page's module
-    /// leaves the values to it (the page asks the worker before it takes an
-    /// edit) and reads only their structure.
+    /// document) on this set's track: the page caches its fits under it.
+    /// The worker's build checks every value first
+    /// ([`scenario::supports::checked_stretch_key`]: an error names its
+    /// field, `"deviations.supports[0].pad_stiffness_factor"`); the page's
+    /// module leaves the values to it (the page asks the worker before it
+    /// takes an edit) and reads only their structure
+    /// ([`crate::coefficients::stretch_key`]).
     #[wasm_bindgen(js_name = stretchHash)]
     pub fn stretch_hash(&self, deviations: JsValue) -> Result<String, JsValue> {
         let d = deviations_from_js(deviations)?;
+        let set = self.core.set();
         #[cfg(feature = "worker")]
-        {
-            use crate::coefficients::stretch::MAX_RELATIVE_SLEEPER;
-            d.supports_at(
-                &self.core.set().track,
-                0,
-                -MAX_RELATIVE_SLEEPER..=MAX_RELATIVE_SLEEPER,
-            )
-            .map_err(|e| scenario_error(ScenarioError::deviations(e)))?;
-        }
-        Ok(crate::coefficients::stretch_key(
-            &self.core.set().track_hash,
-            &d,
-        ))
+        let key = scenario::supports::checked_stretch_key(set, &d).map_err(scenario_error);
+        #[cfg(not(feature = "worker"))]
+        let key = Ok(crate::coefficients::stretch_key(&set.track_hash, &d));
+        key
     }
 
-    /// The set's fitted stretch, `{ hash, bays_each_side, end_change,
-    /// sections }` (N bays each side of the deviating sleepers, the largest
-    /// relative change of the receptance at its ends, the number of
-    /// sections), or `null` for a periodic set.
+    /// The set's fitted stretch ([`crate::coefficients::StretchSummary`]:
+    /// `{ hash, bays_each_side, end_change, sections, order }`), or `null`
+    /// for a periodic set.
     #[wasm_bindgen(getter)]
     pub fn stretch(&self) -> Result<JsValue, JsValue> {
-        #[derive(Serialize)]
-        struct S<'a> {
-            hash: &'a str,
-            bays_each_side: usize,
-            end_change: f64,
-            sections: usize,
-        }
-        match &self.core.set().stretch {
-            None => Ok(JsValue::NULL),
-            Some(st) => to_js(&S {
-                hash: &st.hash,
-                bays_each_side: st.bays_each_side,
-                end_change: st.end_change,
-                sections: st.sections_x_m.len(),
-            }),
-        }
+        to_js(&self.core.set().stretch_summary())
     }
 
     /// The scenario with every default filled in for this set.
@@ -521,7 +398,7 @@ impl Calculator {
             .core
             .sweep_speeds(&s, &speeds_kmh)
             .map_err(scenario_error)?;
-        Ok(f64_array(&f))
+        Ok(Float64Array::from(f.as_slice()))
     }
 
     /// Largest contact force (kN) with the weld's deepest point at each
@@ -537,7 +414,7 @@ impl Calculator {
             .core
             .sweep_positions(&s, &fractions)
             .map_err(scenario_error)?;
-        Ok(f64_array(&f))
+        Ok(Float64Array::from(f.as_slice()))
     }
 
     /// The worst case over the bay ([`crate::scenario::bay_sweep`]) with
@@ -569,9 +446,21 @@ impl Outcome {
         &self.view.outcome
     }
 
-    /// The chart marks of the run's deviating sleepers.
-    fn support_marks(&self) -> Vec<plot::SupportMark> {
-        plot::support_marks(&self.view.outcome.deviating_sleepers)
+    /// `chart` with the run's deviating sleepers marked, on a canvas.
+    fn draw(
+        &self,
+        chart: plot::LineChart,
+        canvas: &HtmlCanvasElement,
+        ratio: f64,
+    ) -> Result<JsValue, JsValue> {
+        let marks = plot::support_marks(&self.view.outcome.deviating_sleepers);
+        chart_canvas(&marks, &chart, canvas, ratio)
+    }
+
+    /// `chart` with the run's deviating sleepers marked, as SVG.
+    fn svg(&self, chart: plot::LineChart, width: u32, height: u32) -> Result<String, JsValue> {
+        let marks = plot::support_marks(&self.view.outcome.deviating_sleepers);
+        chart_svg(&marks, &chart, width, height)
     }
 }
 
@@ -587,109 +476,6 @@ impl Outcome {
     #[wasm_bindgen(getter, js_name = isEmpty)]
     pub fn is_empty(&self) -> bool {
         self.view.outcome.series.is_empty()
-    }
-
-    /// Contact position along the track, m (sleepers at k·L).
-    #[wasm_bindgen(getter, js_name = xM)]
-    pub fn x_m(&self) -> Float64Array {
-        f64_array(&self.view.outcome.series.x_m)
-    }
-
-    /// Time, s.
-    #[wasm_bindgen(getter, js_name = tS)]
-    pub fn t_s(&self) -> Float64Array {
-        f64_array(&self.view.outcome.series.t_s)
-    }
-
-    /// Contact force, kN.
-    #[wasm_bindgen(getter, js_name = forceKn)]
-    pub fn force_kn(&self) -> Float64Array {
-        f64_array(&self.view.outcome.series.force_kn)
-    }
-
-    /// Wheel displacement, mm, positive down.
-    #[wasm_bindgen(getter, js_name = wheelMm)]
-    pub fn wheel_mm(&self) -> Float64Array {
-        f64_array(&self.view.outcome.series.wheel_mm)
-    }
-
-    /// Rail displacement at the contact, mm, positive down.
-    #[wasm_bindgen(getter, js_name = railMm)]
-    pub fn rail_mm(&self) -> Float64Array {
-        f64_array(&self.view.outcome.series.rail_mm)
-    }
-
-    /// Irregularity the wheel sees (detrended, filtered, plus any flat), mm,
-    /// positive = dip.
-    #[wasm_bindgen(getter, js_name = irregularityMm)]
-    pub fn irregularity_mm(&self) -> Float64Array {
-        f64_array(&self.view.outcome.series.irregularity_mm)
-    }
-
-    /// The weld's samples as entered, placed on the track, mm, positive = dip.
-    #[wasm_bindgen(getter, js_name = irregularityRawMm)]
-    pub fn irregularity_raw_mm(&self) -> Float64Array {
-        f64_array(&self.view.outcome.series.irregularity_raw_mm)
-    }
-
-    /// The figures, as a plain object (see [`crate::scenario::Summary`]).
-    #[wasm_bindgen(getter)]
-    pub fn summary(&self) -> Result<JsValue, JsValue> {
-        to_js(&self.view.outcome.summary)
-    }
-
-    /// The weld's geometry assessment (`{ status: "assessed", … }` or
-    /// `{ status: "not_assessed", field, reason }`), or `null` without a weld.
-    #[wasm_bindgen(getter)]
-    pub fn assessment(&self) -> Result<JsValue, JsValue> {
-        to_js(&self.view.outcome.assessment)
-    }
-
-    /// The P2 force of Jenkins et al. (1974) beside the run's force split
-    /// (`{ status: "computed", p2_kn, …, inputs_text, split_text }` or
-    /// `{ status: "not_computed", field, reason }`), or `null` with no weld
-    /// and no dip angle given.
-    #[wasm_bindgen(getter)]
-    pub fn p2(&self) -> Result<JsValue, JsValue> {
-        to_js(&self.view.outcome.p2)
-    }
-
-    /// Where the answer may not hold: `[{ code, message }]` (see
-    /// [`crate::scenario::Warning`]); empty for the documented default.
-    #[wasm_bindgen(getter)]
-    pub fn warnings(&self) -> Result<JsValue, JsValue> {
-        to_js(&self.view.outcome.warnings)
-    }
-
-    /// The largest force events, largest first: `[{ x_m, force_kn,
-    /// dynamic_increment_percent, sleeper_x_m }]`.
-    #[wasm_bindgen(getter)]
-    pub fn events(&self) -> Result<JsValue, JsValue> {
-        to_js(&self.view.outcome.events)
-    }
-
-    /// The run's layout: `{ coordinates: "run" | "profile", start_x_m,
-    /// length_m, sleeper_x_m, output_samples, series_samples,
-    /// series_decimated }`.
-    #[wasm_bindgen(getter)]
-    pub fn layout(&self) -> Result<JsValue, JsValue> {
-        to_js(&self.view.outcome.layout)
-    }
-
-    /// The sleepers whose support differs from the track's, where the run
-    /// put them: `[{ relative_sleeper, x_m, description }]` (empty without
-    /// deviations).
-    #[wasm_bindgen(getter, js_name = deviatingSleepers)]
-    pub fn deviating_sleepers(&self) -> Result<JsValue, JsValue> {
-        to_js(&self.view.outcome.deviating_sleepers)
-    }
-
-    /// The welds of a long profile, each assessed on its stretch: `[{ x_mm,
-    /// x_m, marked, local_dip_mm, peak_force_kn, peak_force_x_m, assessment,
-    /// p2 }]` (empty for a single weld).
-    #[wasm_bindgen(getter, js_name = weldSites)]
-    pub fn weld_sites(&self) -> Result<JsValue, JsValue> {
-        to_js(&self.view.outcome.weld_sites)
     }
 
     /// The events as the CSV every front end writes.
@@ -725,12 +511,7 @@ impl Outcome {
         canvas: &HtmlCanvasElement,
         pixel_ratio: f64,
     ) -> Result<JsValue, JsValue> {
-        supports_chart_canvas(
-            &self.view.force_chart(),
-            &self.support_marks(),
-            canvas,
-            pixel_ratio,
-        )
+        self.draw(self.view.force_chart(), canvas, pixel_ratio)
     }
 
     /// Draws wheel and rail displacements (mm, positive down, drawn
@@ -741,18 +522,76 @@ impl Outcome {
         canvas: &HtmlCanvasElement,
         pixel_ratio: f64,
     ) -> Result<JsValue, JsValue> {
-        supports_chart_canvas(
-            &self.view.displacement_chart(),
-            &self.support_marks(),
-            canvas,
-            pixel_ratio,
-        )
+        self.draw(self.view.displacement_chart(), canvas, pixel_ratio)
     }
 }
 
-// ---------------------------------------------------------------------------
-// The weld profile
-// ---------------------------------------------------------------------------
+/// Outcome getters, each a copy of one series (`Float64Array`) or one part
+/// of the outcome as a plain object (its serde form).
+macro_rules! outcome_getters {
+    (series { $($(#[$s_doc:meta])* $s_js:ident => $s:ident,)* } parts { $($(#[$p_doc:meta])* $p_js:ident => $p:ident,)* }) => {
+        #[wasm_bindgen]
+        impl Outcome {
+            $($(#[$s_doc])*
+            #[wasm_bindgen(getter, js_name = $s_js)]
+            pub fn $s(&self) -> Float64Array {
+                Float64Array::from(self.view.outcome.series.$s.as_slice())
+            })*
+            $($(#[$p_doc])*
+            #[wasm_bindgen(getter, js_name = $p_js)]
+            pub fn $p(&self) -> Result<JsValue, JsValue> {
+                to_js(&self.view.outcome.$p)
+            })*
+        }
+    };
+}
+
+outcome_getters! {
+    series {
+    /// Contact position along the track, m (sleepers at k·L).
+    xM => x_m,
+    /// Time, s.
+    tS => t_s,
+    /// Contact force, kN.
+    forceKn => force_kn,
+    /// Wheel displacement, mm, positive down.
+    wheelMm => wheel_mm,
+    /// Rail displacement at the contact, mm, positive down.
+    railMm => rail_mm,
+    /// Irregularity the wheel sees (detrended, filtered, plus any flat), mm,
+    /// positive = dip.
+    irregularityMm => irregularity_mm,
+    /// The weld's samples as entered, placed on the track, mm, positive = dip.
+    irregularityRawMm => irregularity_raw_mm,
+    }
+    parts {
+    /// The figures (see [`crate::scenario::Summary`]).
+    summary => summary,
+    /// The weld's geometry assessment (`{ status: "assessed", … }` or
+    /// `{ status: "not_assessed", field, reason }`), or `null` without a weld.
+    assessment => assessment,
+    /// The P2 force of Jenkins et al. (1974) beside the run's force split
+    /// (`{ status: "computed", p2_kn, … }` or `{ status: "not_computed",
+    /// field, reason }`), or `null` with no weld and no dip angle given.
+    p2 => p2,
+    /// Where the answer may not hold: `[{ code, message }]` (see
+    /// [`crate::scenario::Warning`]); empty for the documented default.
+    warnings => warnings,
+    /// The largest force events, largest first: `[{ x_m, force_kn,
+    /// dynamic_increment_percent, sleeper_x_m }]`.
+    events => events,
+    /// The run's layout ([`crate::scenario::RunLayout`]).
+    layout => layout,
+    /// The sleepers whose support differs from the track's, where the run
+    /// put them: `[{ relative_sleeper, x_m, description }]`.
+    deviatingSleepers => deviating_sleepers,
+    /// The welds of a long profile, each assessed on its stretch (empty for
+    /// a single weld).
+    weldSites => weld_sites,
+    }
+}
+
+// ---- The weld profile
 
 /// A weld profile ready to draw: the samples and the profile the wheel sees.
 #[wasm_bindgen]
@@ -796,25 +635,25 @@ impl ProfileView {
     /// The samples' x, mm.
     #[wasm_bindgen(getter, js_name = xMm)]
     pub fn x_mm(&self) -> Float64Array {
-        f64_array(&self.view.x_mm)
+        Float64Array::from(self.view.x_mm.as_slice())
     }
 
     /// The samples' r, mm, dip positive.
     #[wasm_bindgen(getter, js_name = rMm)]
     pub fn r_mm(&self) -> Float64Array {
-        f64_array(&self.view.r_mm)
+        Float64Array::from(self.view.r_mm.as_slice())
     }
 
     /// x of the filtered curve, mm.
     #[wasm_bindgen(getter, js_name = filteredXMm)]
     pub fn filtered_x_mm(&self) -> Float64Array {
-        f64_array(&self.view.filtered_x_mm)
+        Float64Array::from(self.view.filtered_x_mm.as_slice())
     }
 
     /// The filtered, detrended r the wheel sees, mm, dip positive.
     #[wasm_bindgen(getter, js_name = filteredRMm)]
     pub fn filtered_r_mm(&self) -> Float64Array {
-        f64_array(&self.view.filtered_r_mm)
+        Float64Array::from(self.view.filtered_r_mm.as_slice())
     }
 
     /// Profile x of the deepest filtered point (what the weld position
@@ -830,8 +669,13 @@ impl ProfileView {
     /// reading and the largest gradient.
     pub fn assess(&mut self, scenario: JsValue) -> Result<JsValue, JsValue> {
         let s = scenario_from_js(scenario)?;
-        let profile = MeasuredProfile::new(self.view.x_mm.clone(), self.view.r_mm.clone())
-            .map_err(|e| error("weld", &e.to_string()))?;
+        let profile = scenario::WeldInput {
+            x_mm: self.view.x_mm.clone(),
+            r_mm: self.view.r_mm.clone(),
+            ..Default::default()
+        }
+        .profile()
+        .map_err(scenario_error)?;
         let a = s.assess_profile(&profile).map_err(scenario_error)?;
         self.view.mark(&a).map_err(scenario_error)?;
         to_js(&a)
@@ -859,7 +703,7 @@ impl ProfileView {
         let chart = self
             .view
             .chart(highlight.map(|i| i as usize), r_min_mm.zip(r_max_mm));
-        line_chart_canvas(&chart, canvas, pixel_ratio)
+        chart_canvas(&[], &chart, canvas, pixel_ratio)
     }
 }
 
@@ -873,12 +717,19 @@ fn csv_options_from_js(options: JsValue) -> Result<CsvOptions, JsValue> {
     }
 }
 
+/// A profile table's error: its message names the line and column; the
+/// field is the pasted text's.
+#[cfg(feature = "worker")]
+fn csv_error(e: CsvError) -> JsValue {
+    error("csv", &e.to_string())
+}
+
 /// `{ x_mm: Float64Array, r_mm: Float64Array }` of a profile.
 #[cfg(feature = "worker")]
 fn profile_object(p: &MeasuredProfile) -> Result<js_sys::Object, JsValue> {
     let obj = js_sys::Object::new();
-    js_sys::Reflect::set(&obj, &"x_mm".into(), &f64_array(p.x_mm()))?;
-    js_sys::Reflect::set(&obj, &"r_mm".into(), &f64_array(p.r_mm()))?;
+    js_sys::Reflect::set(&obj, &"x_mm".into(), &Float64Array::from(p.x_mm()))?;
+    js_sys::Reflect::set(&obj, &"r_mm".into(), &Float64Array::from(p.r_mm()))?;
     Ok(obj)
 }
 
@@ -890,25 +741,20 @@ fn profile_object(p: &MeasuredProfile) -> Result<js_sys::Object, JsValue> {
 #[wasm_bindgen(js_name = parseProfileCsv)]
 pub fn parse_profile_csv_js(text: &str, options: JsValue) -> Result<JsValue, JsValue> {
     let opts = csv_options_from_js(options)?;
-    let profile = parse_profile_csv(text, &opts).map_err(|e| error("csv", &e.to_string()))?;
+    let profile = parse_profile_csv(text, &opts).map_err(csv_error)?;
     Ok(profile_object(&profile)?.into())
 }
 
 #[cfg(feature = "worker")]
-/// `readProfileTable(text, options?)`: reads a profile table (CSV, a
-/// spreadsheet's export, text; see the README's "Profile files") with
-/// `options` (`{ x_column?: 2 | "height_mm", r_column?, x_unit?:
-/// "millimetres" | "metres" | "micrometres", r_unit?, sign?: "dip_positive" |
-/// "height_up", delimiter?: "comma" | "semicolon" | "tab" | "whitespace",
-/// decimal?: "point" | "comma" }`, all optional) into `{ x_mm: Float64Array,
-/// r_mm: Float64Array, report }` (mm, r positive = dip; `report` as the
-/// CLI's `profile_read`: columns, units, sign, each with its source, and
-/// `warnings: [{ code, message }]`; `summary`, its one line). Throws the core's message naming the
-/// line and column (field `"csv"`; a bad option: `"csv_options…"`).
+/// `readProfileTable(text, options?)`: a profile table (see the README's
+/// "Profile files") read with `options` ([`CsvOptions`], all optional) into
+/// `{ x_mm: Float64Array, r_mm: Float64Array, report, summary }` (mm, r
+/// positive = dip; `report` as the CLI's `profile_read`, `summary` its one
+/// line). Throws naming the line and column (field `"csv"`).
 #[wasm_bindgen(js_name = readProfileTable)]
 pub fn read_profile_table_js(text: &str, options: JsValue) -> Result<JsValue, JsValue> {
     let opts = csv_options_from_js(options)?;
-    let read = read_profile(text, &opts).map_err(|e| error("csv", &e.to_string()))?;
+    let read = read_profile(text, &opts).map_err(csv_error)?;
     let obj = profile_object(&read.profile)?;
     js_sys::Reflect::set(&obj, &"report".into(), &to_js(&read.report)?)?;
     js_sys::Reflect::set(&obj, &"summary".into(), &read.report.summary().into())?;
@@ -916,15 +762,10 @@ pub fn read_profile_table_js(text: &str, options: JsValue) -> Result<JsValue, Js
 }
 
 #[cfg(feature = "worker")]
-/// `previewProfileTable(text, maxLines, options?)`: the start of a table for
-/// a column picker: `{ delimiter, decimal, header_line, header: [names] |
-/// null, first_rows: [[fields]], columns, data_lines, x_column: { index
-/// (1-based), name, source } | null, r_column, columns_note: string | null,
-/// x_unit, x_unit_source, r_unit, r_unit_source, sign, sign_source }` (what
-/// `readProfileTable` would use with `options`; when it would refuse the
-/// columns, `columns_note` says what to choose and `x_column`/`r_column` are
-/// what it could tell, or null). Throws for a layout it cannot read (field
-/// `"csv"`).
+/// `previewProfileTable(text, maxLines, options?)`: the start of a table
+/// for a column picker, and the columns, units and sign `readProfileTable`
+/// would take with `options` (the core's `TablePreview`). Throws for a
+/// layout it cannot read (field `"csv"`).
 #[wasm_bindgen(js_name = previewProfileTable)]
 pub fn preview_profile_table_js(
     text: &str,
@@ -932,14 +773,11 @@ pub fn preview_profile_table_js(
     options: JsValue,
 ) -> Result<JsValue, JsValue> {
     let opts = csv_options_from_js(options)?;
-    let p = preview_profile_table(text, &opts, max_lines as usize)
-        .map_err(|e| error("csv", &e.to_string()))?;
+    let p = preview_profile_table(text, &opts, max_lines as usize).map_err(csv_error)?;
     to_js(&p)
 }
 
-// ---------------------------------------------------------------------------
-// Sweeps
-// ---------------------------------------------------------------------------
+// ---- Sweeps
 
 /// Draws a sweep (from [`Calculator::sweep_speeds`] or
 /// [`Calculator::sweep_positions`]): `maxForceKn` against `x` (`kind`
@@ -955,16 +793,15 @@ pub fn draw_sweep(
     static_kn: f64,
 ) -> Result<JsValue, JsValue> {
     let kind: SweepKind = from_js(kind, "kind")?;
-    line_chart_canvas(
+    chart_canvas(
+        &[],
         &scenario::view::sweep_chart(kind, &x, &max_force_kn, static_kn),
         canvas,
         pixel_ratio,
     )
 }
 
-// ---------------------------------------------------------------------------
-// Criteria and custom tracks
-// ---------------------------------------------------------------------------
+// ---- Criteria and custom tracks
 
 /// The shipped acceptance criteria `{ bands, gradient_limits }`, each with
 /// its named `source`, as a plain object to edit.
@@ -1016,10 +853,7 @@ pub fn fit_custom_track(parameters: JsValue, options: JsValue) -> Result<JsValue
     })
 }
 
-// ---------------------------------------------------------------------------
-// Charts of the worker's data: the fit view (the worker computes the exact
-// receptance; drawing needs the page, where plotters measures its text).
-// ---------------------------------------------------------------------------
+// ---- Charts of the worker's data: the fit view (the worker computes the exact receptance; drawing needs the page, where plotters measures its text).
 
 /// The fit view's data of the coefficient set `coefficientSetJson`: `{
 /// caption, freq_hz, lines: [{ label, magnitude_m_per_n, dashed, section }],
@@ -1030,15 +864,16 @@ pub fn fit_custom_track(parameters: JsValue, options: JsValue) -> Result<JsValue
 #[cfg(feature = "worker")]
 #[wasm_bindgen(js_name = fitView)]
 pub fn fit_view(coefficient_set_json: &str) -> Result<JsValue, JsValue> {
-    let set = crate::coefficients::CoefficientSet::from_json(coefficient_set_json)
-        .map_err(|e| scenario_error(ScenarioError::coefficients(e)))?;
+    let set = coefficient_set(coefficient_set_json)?;
     to_js(&FitView::of(&set).map_err(scenario_error)?)
 }
 
 /// Fits the coefficient set `coefficientSetJson` (its track and fit
 /// options) over the stretch disturbed by `deviations` (the scenario's
 /// `deviations` document; see [`crate::coefficients::generate_stretch`]) and
-/// returns `{ coefficient_set_json, hash, bays_each_side, end_change }`.
+/// returns `{ coefficient_set_json, hash, bays_each_side, end_change,
+/// sections, order }` (the set's JSON and its
+/// [`crate::coefficients::StretchSummary`]).
 /// `progress(fraction, stage)` is called on the way. Seconds: call it from
 /// a Web Worker (cancel by terminating it). Throws naming the field.
 #[cfg(feature = "worker")]
@@ -1048,33 +883,23 @@ pub fn fit_stretch(
     deviations: JsValue,
     progress: &js_sys::Function,
 ) -> Result<JsValue, JsValue> {
-    use crate::coefficients::{CoefficientSet, StretchOptions, generate_stretch};
-    let set = CoefficientSet::from_json(coefficient_set_json)
-        .map_err(|e| scenario_error(ScenarioError::coefficients(e)))?;
+    let set = coefficient_set(coefficient_set_json)?;
     let d: Deviations = from_js(deviations, "deviations")?;
-    let options = StretchOptions {
-        base: set.options.clone(),
-        ..StretchOptions::default()
-    };
-    let fitted = generate_stretch(&set.track, &d, &options, &mut |f, stage| {
+    let fitted = scenario::supports::fit_stretch(&set, &d, &mut |f, stage| {
         // A failing progress callback must not stop the fit.
         let _ = progress.call2(&JsValue::NULL, &JsValue::from_f64(f), &stage.into());
         true
     })
     .map_err(|e| scenario_error(ScenarioError::coefficients(e)))?;
     #[derive(Serialize)]
-    struct Out<'a> {
+    struct Out {
         coefficient_set_json: String,
-        hash: &'a str,
-        bays_each_side: usize,
-        end_change: f64,
+        #[serde(flatten)]
+        stretch: Option<crate::coefficients::StretchSummary>,
     }
-    let st = fitted.stretch.as_ref();
     to_js(&Out {
+        stretch: fitted.stretch_summary(),
         coefficient_set_json: fitted.to_json(),
-        hash: st.map_or("", |s| &s.hash),
-        bays_each_side: st.map_or(0, |s| s.bays_each_side),
-        end_change: st.map_or(0.0, |s| s.end_change),
     })
 }
 
@@ -1091,8 +916,7 @@ pub fn verify_scenario(
     scenario: JsValue,
     progress: &js_sys::Function,
 ) -> Result<JsValue, JsValue> {
-    let set = crate::coefficients::CoefficientSet::from_json(coefficient_set_json)
-        .map_err(|e| scenario_error(ScenarioError::coefficients(e)))?;
+    let set = coefficient_set(coefficient_set_json)?;
     let s = scenario_from_js(scenario)?;
     let v = crate::scenario::verify::verify(
         &set,
@@ -1138,23 +962,13 @@ impl Outcome {
     /// The contact force chart as an SVG document of `widthCss`×`heightCss` px.
     #[wasm_bindgen(js_name = forceSvg)]
     pub fn force_svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
-        supports_chart_svg(
-            &self.view.force_chart(),
-            &self.support_marks(),
-            width_css,
-            height_css,
-        )
+        self.svg(self.view.force_chart(), width_css, height_css)
     }
 
     /// The displacement chart as an SVG document of `widthCss`×`heightCss` px.
     #[wasm_bindgen(js_name = displacementsSvg)]
     pub fn displacements_svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
-        supports_chart_svg(
-            &self.view.displacement_chart(),
-            &self.support_marks(),
-            width_css,
-            height_css,
-        )
+        self.svg(self.view.displacement_chart(), width_css, height_css)
     }
 }
 
@@ -1162,7 +976,7 @@ impl Outcome {
 impl ProfileView {
     /// The profile chart as an SVG document of `widthCss`×`heightCss` px.
     pub fn svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
-        line_chart_svg(&self.view.chart(None, None), width_css, height_css)
+        chart_svg(&[], &self.view.chart(None, None), width_css, height_css)
     }
 }
 
@@ -1177,7 +991,8 @@ pub fn sweep_svg(
     static_kn: f64,
 ) -> Result<String, JsValue> {
     let kind: SweepKind = from_js(kind, "kind")?;
-    line_chart_svg(
+    chart_svg(
+        &[],
         &scenario::view::sweep_chart(kind, &x, &max_force_kn, static_kn),
         width_css,
         height_css,

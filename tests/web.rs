@@ -2,7 +2,7 @@
 //! Browser tests of the wasm API (`src/wasm.rs`), run by
 //! `wasm-pack test --headless --chrome` in a real Chromium.
 
-use wasm_bindgen::{JsCast, JsError, JsValue};
+use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 use wheelrail::wasm;
@@ -56,102 +56,10 @@ fn count(
         .count()
 }
 
-fn dark(p: &[u8]) -> bool {
-    p[3] > 0 && p[0] < 110 && p[1] < 110 && p[2] < 110
-}
-
-/// The curve's colour, (31, 119, 180), up to anti-aliasing.
-fn curve_blue(p: &[u8]) -> bool {
-    p[2] > 140 && p[0] < 90 && (p[1] as i32 - 119).abs() < 40
-}
-
-fn message(err: JsError) -> String {
-    let value: JsValue = err.into();
-    let err: js_sys::Error = value.dyn_into().expect("a JsError is a JS Error");
-    err.message().into()
-}
-
 #[wasm_bindgen_test]
 fn version_is_the_crate_version() {
     assert_eq!(wasm::version(), env!("CARGO_PKG_VERSION"));
-}
-
-#[wasm_bindgen_test]
-fn hertz_curve_crosses_the_wasm_boundary_in_interface_units() {
-    let curve = wasm::hertz_curve(93.7, 0.1, 11).unwrap();
-    let (d, f) = (curve.delta_mm().to_vec(), curve.force_kn().to_vec());
-    assert_eq!((d.len(), f.len()), (11, 11));
-    // δ = 0.1 mm with C_H = 93.7 GN/m^1.5 gives exactly 93.7 kN, up to rounding.
-    assert!((f[10] - 93.7).abs() < 1e-9, "f(0.1 mm) = {} kN", f[10]);
-    assert!((curve.max_force_kn() - 93.7).abs() < 1e-9);
     assert_eq!(wasm::paper_hertz_constant(), 93.7);
-}
-
-#[wasm_bindgen_test]
-fn draws_a_sharp_chart_with_axes_labels_and_curve() {
-    let ratio = 2.0;
-    let c = canvas(800, 500, ratio);
-    let curve = wasm::draw_hertz_chart(&c, 0.2, ratio).unwrap();
-    // 93.7e9 · (2e-4)^1.5 N = 265.02 kN.
-    assert!((curve.max_force_kn() - 265.02).abs() < 0.01);
-
-    let (w, h) = (c.width(), c.height());
-    assert_eq!((w, h), (1600, 1000));
-    let px = pixels(&c);
-    let total = (w * h) as usize;
-    let white = count(&px, w, (0, w), (0, h), |p| {
-        p[0] > 250 && p[1] > 250 && p[2] > 250
-    });
-    assert!(
-        white > total / 2,
-        "background should be mostly white: {white}/{total}"
-    );
-    let blue = count(&px, w, (0, w), (0, h), curve_blue);
-    // The curve spans the plot's width at 2.5 CSS px ≈ 5 device px thick.
-    assert!(blue > 3000, "curve pixels: {blue}");
-    // Text in the label areas: the y-axis title in the leftmost 40 CSS px and the
-    // x-axis title in the bottom 30 CSS px. Blank here means no font rendered.
-    let y_title = count(&px, w, (0, 80), (0, h), dark);
-    let x_title = count(&px, w, (0, w), (h - 60, h), dark);
-    assert!(y_title > 200, "y-axis title pixels: {y_title}");
-    assert!(x_title > 200, "x-axis title pixels: {x_title}");
-    c.remove();
-}
-
-#[wasm_bindgen_test]
-fn bad_inputs_return_errors_with_the_core_message() {
-    let c = canvas(400, 300, 1.0);
-    let err = wasm::draw_hertz_chart(&c, -1.0, 1.0)
-        .err()
-        .expect("δ_max < 0 must fail");
-    assert_eq!(
-        message(err),
-        "maximum compression must be finite and > 0 mm, got -1"
-    );
-    let err = wasm::draw_hertz_chart(&c, f64::NAN, 1.0)
-        .err()
-        .expect("NaN must fail");
-    assert!(message(err).starts_with("maximum compression"));
-    let err = wasm::draw_hertz_chart(&c, 0.2, 0.0)
-        .err()
-        .expect("ratio 0 must fail");
-    assert!(message(err).starts_with("pixel ratio"));
-    let err = wasm::hertz_curve(93.7, 0.2, 1)
-        .err()
-        .expect("1 sample must fail");
-    assert!(message(err).starts_with("number of samples"));
-    let err = wasm::hertz_curve(-93.7, 0.2, 10)
-        .err()
-        .expect("C_H < 0 must fail");
-    assert!(message(err).contains("-93.7"));
-    c.remove();
-
-    let tiny = canvas(50, 50, 1.0);
-    let err = wasm::draw_hertz_chart(&tiny, 0.2, 1.0)
-        .err()
-        .expect("tiny canvas must fail");
-    assert!(message(err).contains("too small"));
-    tiny.remove();
 }
 
 // ---------------------------------------------------------------------------
@@ -1067,4 +975,82 @@ fn stretch_hash_is_the_cores_key_and_names_a_bad_value() {
             "voided (ballast stiffness and damping × 0.1)"
         ]
     );
+}
+
+#[wasm_bindgen_test]
+fn the_default_deviations_are_the_cores_and_hash_like_any_other() {
+    let d = wasm::default_deviations().unwrap();
+    let text: String = js_sys::JSON::stringify(&d).unwrap().into();
+    let core = wheelrail::scenario::supports::default_deviations();
+    assert_eq!(
+        wheelrail::track::deviations::Deviations::from_json(&text).unwrap(),
+        core
+    );
+    // The page adds supports to it.
+    let supports = js_sys::JSON::parse(r#"[{"relative_sleeper": 0, "preset": "voided"}]"#).unwrap();
+    js_sys::Reflect::set(&d, &"supports".into(), &supports).unwrap();
+    let calc = wasm::Calculator::new(TABLE1).unwrap();
+    let table1 = CoefficientSet::from_json(TABLE1).unwrap();
+    let with = wheelrail::track::deviations::Deviations::from_json(
+        r#"{"schema_version": 1, "supports": [{"relative_sleeper": 0, "preset": "voided"}]}"#,
+    )
+    .unwrap();
+    assert_eq!(
+        calc.stretch_hash(d).unwrap(),
+        wheelrail::coefficients::stretch_hash(&table1.track, &with)
+    );
+}
+
+#[wasm_bindgen_test]
+fn differences_name_the_supports_and_p2() {
+    let on_screen = paper_scenario(TrackPath::CommonPole);
+    let pinned = paper_scenario(TrackPath::CommonPole);
+    set(
+        &pinned,
+        "deviations",
+        deviations(
+            r#"{"schema_version": 1, "supports": [{"relative_sleeper": 1, "preset": "voided"}]}"#,
+        ),
+    );
+    let d = wasm::scenario_differences(pinned.clone(), on_screen.clone()).unwrap();
+    let d: js_sys::Array = d.dyn_into().unwrap();
+    assert_eq!(d.length(), 1);
+    let first = d.get(0);
+    let get = |k: &str| {
+        js_sys::Reflect::get(&first, &k.into())
+            .unwrap()
+            .as_string()
+            .unwrap()
+    };
+    assert_eq!(get("input"), "deviations");
+    assert!(
+        get("text").starts_with("supports: sleeper +1 voided"),
+        "{}",
+        get("text")
+    );
+    // The same inputs: nothing.
+    let same = wasm::scenario_differences(on_screen.clone(), on_screen.clone()).unwrap();
+    assert_eq!(same.dyn_into::<js_sys::Array>().unwrap().length(), 0);
+    // A bad document names its field.
+    let bad = js_sys::JSON::parse(r#"{"schema_version": 1, "speed_kmh": "fast"}"#).unwrap();
+    let (field, _) = field_and_message(wasm::scenario_differences(bad, on_screen).unwrap_err());
+    assert_eq!(field, "speed_kmh");
+}
+
+#[wasm_bindgen_test]
+fn a_flat_only_position_sweep_stays_current_when_the_flat_moves() {
+    let flat = |fraction: f64| {
+        js_sys::JSON::parse(&format!(
+            r#"{{"schema_version": 1, "flat": {{"depth_mm": 1, "length_mm": 100, "position_fraction_of_bay": {fraction}}}}}"#
+        ))
+        .unwrap()
+    };
+    let position: JsValue = "position".into();
+    let speed: JsValue = "speed".into();
+    assert!(wasm::sweep_is_current(position.clone(), flat(0.0), flat(0.4)).unwrap());
+    assert!(!wasm::sweep_is_current(speed, flat(0.0), flat(0.4)).unwrap());
+    let (field, _) = field_and_message(
+        wasm::sweep_is_current("sideways".into(), flat(0.0), flat(0.0)).unwrap_err(),
+    );
+    assert_eq!(field, "kind");
 }

@@ -10,7 +10,7 @@
 //   profile-editor.js  dragging, keyboard editing, the (x, r) table, undo/redo, paste CSV
 //   charts.js          canvas sizing, the charts and their tables, sweeps, PNG/SVG exports
 //   assessment.js      the assessment panel, the bay sweep, the criteria editor, the report
-//   custom-track.js    the custom track's parameters and the fit worker
+//   custom-track.js    the custom track's parameters and its fit (a worker job)
 //   storage.js         localStorage and the permalink (URL fragment)
 //   exports.js         CSV downloads and the download helper
 //   verify.js          the check of the case on screen with the full finite-element model (in a worker)
@@ -21,7 +21,13 @@
 //   embed-view.js      the compact embedded views (view=force | assessment) and their controls
 //   boot.js            (classic script) the message when the module graph fails to load
 //   warnings.js        the validity warnings beside the figures
-//   supports.js        the track supports: a click on a sleeper mark, the list, the editor, the stretch fit in a worker
+//   supports.js        the track supports panel: the list, add a sleeper, the chart clicks wired
+//   sleeper-marks.js   where the last run's sleepers are; which sleeper mark a click is on
+//   support-editor.js  the dialog that edits a sleeper's support
+//   stretch-fit.js     the track fitted over the deviating sleepers (a worker job), cached by its hash
+//   supports-report.js the report's table of deviating sleepers
+//   worker-job.js      one long job in a worker of its own: progress, elapsed time, cancel
+//   format.js          the number formats, one per style
 //   util.js            small shared helpers
 import { $, EMBED, cloneProfile, el } from './util.js';
 import { state, set } from './state.js';

@@ -2,7 +2,8 @@
 // criteria (straightedge band, gradient limit), the run's dynamic figures, the
 // worst case over the bay (the core's bay sweep), the criteria editor, and the
 // printable one-page report.
-import { $, el, fmt, bump } from './util.js';
+import { $, el, bump } from './util.js';
+import { fixed, plus } from './format.js';
 import { state, set, subscribe } from './state.js';
 import { shippedCriteria } from './calc.js';
 import { showBayWarnings } from './warnings.js';
@@ -41,11 +42,11 @@ function showP2(p2) {
     for (const id of rows) setCell(id, id === 'as-p2' ? p2.reason : '—');
     return;
   }
-  setCell('as-p2', `${fmt(p2.p2_kn, 1)} kN (${p2.increment_kn >= 0 ? '+' : ''}${fmt(p2.increment_kn, 1)} kN over P0)`);
+  setCell('as-p2', `${fixed(p2.p2_kn, 1)} kN (${plus(p2.increment_kn, 1)} kN over P0)`);
   const s = p2.simulated;
-  setCell('as-p2-low', s ? `${fmt(s.low_frequency_peak_kn, 1)} kN at x = ${fmt(s.low_frequency_peak_x_m, 2)} m ` +
-    `(below ${fmt(s.low_pass_hz, 0)} Hz, zero-phase 2nd-order Butterworth)` : '—');
-  setCell('as-p2-full', s ? `${fmt(s.full_peak_kn, 1)} kN` : '—');
+  setCell('as-p2-low', s ? `${fixed(s.low_frequency_peak_kn, 1)} kN at x = ${fixed(s.low_frequency_peak_x_m, 2)} m ` +
+    `(below ${fixed(s.low_pass_hz, 0)} Hz, zero-phase 2nd-order Butterworth)` : '—');
+  setCell('as-p2-full', s ? `${fixed(s.full_peak_kn, 1)} kN` : '—');
   setCell('as-p2-inputs', `P2: ${p2.inputs_text}. Formula: ${p2.formula}.`);
   $('as-p2-inputs').title = p2.formula;
 }
@@ -78,15 +79,15 @@ export function showAssessment(summary, p2) {
   } else {
     const se = a.straightedge;
     const b = a.band;
-    const range = `${fmt(b.from_kmh, 0)}–${b.to_kmh == null ? '' : `${fmt(b.to_kmh, 0)} `}km/h`;
-    setCell('as-dip', `${se.dip_low_mm >= 0 ? '' : '−'}${fmt(Math.abs(se.dip_low_mm), 3)} mm`);
+    const range = `${fixed(b.from_kmh, 0)}–${b.to_kmh == null ? '' : `${fixed(b.to_kmh, 0)} `}km/h`;
+    setCell('as-dip', `${se.dip_low_mm >= 0 ? '' : '−'}${fixed(Math.abs(se.dip_low_mm), 3)} mm`);
     setCell('as-dip-ok', a.dip_low_pass ? 'pass' : 'fail', a.dip_low_pass);
-    setCell('as-peak', `+${fmt(se.peak_high_mm, 3)} mm`);
+    setCell('as-peak', `+${fixed(se.peak_high_mm, 3)} mm`);
     setCell('as-peak-ok', a.peak_high_pass ? 'pass' : 'fail', a.peak_high_pass);
-    setCell('as-band', `${b.dip_low_min_mm < 0 ? '−' : ''}${fmt(Math.abs(b.dip_low_min_mm), 2)} / +${fmt(b.peak_high_max_mm, 2)} mm (${range})`);
-    setCell('as-grad', `${fmt(a.gradient.max_abs_slope_mrad, 2)} mrad at x = ${fmt(a.gradient.x_mm, 0)} mm`);
+    setCell('as-band', `${b.dip_low_min_mm < 0 ? '−' : ''}${fixed(Math.abs(b.dip_low_min_mm), 2)} / +${fixed(b.peak_high_max_mm, 2)} mm (${range})`);
+    setCell('as-grad', `${fixed(a.gradient.max_abs_slope_mrad, 2)} mrad at x = ${fixed(a.gradient.x_mm, 0)} mm`);
     setCell('as-grad-ok', a.gradient_pass ? 'pass' : 'fail', a.gradient_pass);
-    setCell('as-grad-limit', `${fmt(a.gradient_limit_mrad, 2)} mrad at ${fmt(a.speed_kmh, 0)} km/h`);
+    setCell('as-grad-limit', `${fixed(a.gradient_limit_mrad, 2)} mrad at ${fixed(a.speed_kmh, 0)} km/h`);
     verdict.textContent = a.pass ? 'PASS' : 'FAIL';
     verdict.className = `verdict ${a.pass ? 'pass' : 'fail'}`;
     $('as-sources').textContent = `Band: ${a.band_source}. Gradient limit: ${a.gradient_source}.`;
@@ -94,9 +95,9 @@ export function showAssessment(summary, p2) {
   }
   document.body.dataset.verdict = a ? (a.pass ? 'pass' : 'fail') : 'none';
   if (summary) {
-    setCell('as-force', `${fmt(summary.max_force_kn, 1)} kN at x = ${fmt(summary.max_force_x_m, 2)} m`);
+    setCell('as-force', `${fixed(summary.max_force_kn, 1)} kN at x = ${fixed(summary.max_force_x_m, 2)} m`);
     const inc = summary.dynamic_increment_percent;
-    setCell('as-inc', `${inc >= 0 ? '+' : ''}${fmt(inc, 1)} % over W = ${fmt(summary.static_force_kn, 1)} kN`);
+    setCell('as-inc', `${plus(inc, 1)} % over W = ${fixed(summary.static_force_kn, 1)} kN`);
     setCell('as-loss', summary.contact_lost ? `yes (${summary.contact_losses.length}×)` : 'no', !summary.contact_lost);
     showP2(p2);
   }
@@ -118,10 +119,10 @@ export function scheduleBaySweep(scenario) {
       const b = await calc.baySweep(scenario, 9);
       if (token !== bayToken) return; // a later run has asked again
       const ms = performance.now() - t0;
-      setCell('as-bay', `${fmt(b.worst_max_force_kn, 1)} kN (+${fmt(100 * b.dynamic_increment, 1)} %) at ` +
-        `${fmt(b.worst_fraction, 2)} of the bay; swept: ${b.covers}`);
-      $('as-bay').title = `${fmt(b.speed_kmh, 0)} km/h, ${fmt(ms, 0)} ms: ` +
-        b.max_force_kn.map((f, k) => `${fmt(b.fractions[k], 2)}: ${fmt(f, 1)} kN`).join(', ');
+      setCell('as-bay', `${fixed(b.worst_max_force_kn, 1)} kN (+${fixed(100 * b.dynamic_increment, 1)} %) at ` +
+        `${fixed(b.worst_fraction, 2)} of the bay; swept: ${b.covers}`);
+      $('as-bay').title = `${fixed(b.speed_kmh, 0)} km/h, ${fixed(ms, 0)} ms: ` +
+        b.max_force_kn.map((f, k) => `${fixed(b.fractions[k], 2)}: ${fixed(f, 1)} kN`).join(', ');
       showBayWarnings(b.warnings);
       set({ lastBay: { ...b, ms } });
       bump('bays');
@@ -163,7 +164,7 @@ function renderCriteria() {
   // The sources are user-edited text: set as the textareas' values, never parsed.
   const source = (id, path, text) => el('textarea', { id, rows: 3, value: String(text ?? ''), 'data-path': path });
   $('criteria-editor').replaceChildren(
-    table(`Straightedge bands on a ${fmt(c.bands.base_mm, 0)} mm base`,
+    table(`Straightedge bands on a ${fixed(c.bands.base_mm, 0)} mm base`,
       ['from (km/h)', 'to (km/h)', 'rail low ≥ (mm)', 'rail high ≤ (mm)'], bands),
     el('label', { htmlFor: 'criteria-band-source', textContent: 'Source of the bands' }),
     source('criteria-band-source', 'bands.source', c.bands.source),

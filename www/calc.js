@@ -19,7 +19,8 @@ import init, {
   fitViewSvg as wasmFitViewSvg,
   shippedCriteria as wasmShippedCriteria, defaultScenario as wasmDefaultScenario,
   parseScenario as wasmParseScenario, coefficientSetName as wasmCoefficientSetName,
-  describeSupports as wasmDescribeSupports,
+  describeSupports as wasmDescribeSupports, defaultDeviations as wasmDefaultDeviations,
+  scenarioDifferences as wasmScenarioDifferences, sweepIsCurrent as wasmSweepIsCurrent,
 } from '../pkg/wheelrail.js';
 import { fetchText } from './util.js';
 
@@ -33,9 +34,29 @@ export function version() {
   return wasmVersion();
 }
 
-/** The core's documented default scenario (the paper's weld case without a weld). */
+/** The core's documented default scenario (the paper's weld case without a weld): a fresh copy to edit. */
 export function defaultScenario() {
   return wasmDefaultScenario();
+}
+
+/** The core's deviations document with no support listed (its schema version the core's): a fresh copy to edit. */
+export function defaultDeviations() {
+  return wasmDefaultDeviations();
+}
+
+/** What scenario `a` (a pinned run's) has that `b` (the run on screen) has not, in the user's words: the core's texts, [] for the same inputs. */
+export function differences(a, b) {
+  return wasmScenarioDifferences(a, b).map((d) => d.text);
+}
+
+/** Whether a sweep of `kind` ("speed" | "position") computed for scenario `drawn` still holds for `now` (the core's rule; false for a scenario it cannot read). */
+export function sweepIsCurrent(kind, drawn, now) {
+  try {
+    return wasmSweepIsCurrent(kind, drawn, now);
+  } catch (err) {
+    if (err instanceof WebAssembly.RuntimeError) throw err;
+    return false;
+  }
 }
 
 /** A scenario document (JSON text) read and checked for its schema version; throws naming the field. */
@@ -163,7 +184,7 @@ class TrackCalculator {
     this.customTrack = customTrack;
     /** The fit view's data, once asked for (a promise). */
     this.fitView = null;
-    /** The fitted stretch of a set fitted with support deviations: { hash, bays_each_side, end_change, sections }, or null. */
+    /** The fitted stretch of a set fitted with support deviations (the core's StretchSummary: { hash, bays_each_side, end_change, sections, order }), or null. */
     this.stretch = this.#calc.stretch ?? null;
   }
 
@@ -258,7 +279,7 @@ class RunOutput {
     this.weldSites = out.weldSites;
     /** The sleepers whose support differs: [{ relative_sleeper, x_m, description }]. */
     this.deviatingSleepers = out.deviatingSleepers;
-    /** The fitted stretch the run used ({ hash, bays_each_side, end_change, sections }), or null. */
+    /** The fitted stretch the run used (the core's StretchSummary), or null. */
     this.stretch = null;
   }
 

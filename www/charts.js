@@ -2,11 +2,12 @@
 // displacement, profile, sweep and fit-view charts (drawn by the wasm module
 // through calc.js), their tables for screen readers, the speed and position
 // sweeps, and each chart's PNG/SVG download.
-import { $, el, fmt, bump } from './util.js';
+import { $, el, bump } from './util.js';
+import { fixed } from './format.js';
 import { state, set, subscribe } from './state.js';
 import { clearErrors, readScenario, report, showError } from './inputs.js';
 import { drawFitView, drawSweep, fitViewOf, fitViewSvg, profileChart, sweepSvg } from './calc.js';
-import { setSweepStale, sweepKey } from './stale.js';
+import { setSweepStale } from './stale.js';
 import { assessOn } from './assessment.js';
 import { download } from './exports.js';
 import { overlays } from './compare.js';
@@ -101,8 +102,8 @@ export function drawRun(out) {
 export function fillSeriesTable(s) {
   const rows = [];
   for (let k = 0; k < s.x_m.length; k += 100) {
-    rows.push(el('tr', {}, td(fmt(s.x_m[k], 2)), td(fmt(s.force_kn[k], 2)), td(fmt(s.wheel_mm[k], 4)),
-      td(fmt(s.rail_mm[k], 4)), td(fmt(s.irregularity_mm[k], 4))));
+    rows.push(el('tr', {}, td(fixed(s.x_m[k], 2)), td(fixed(s.force_kn[k], 2)), td(fixed(s.wheel_mm[k], 4)),
+      td(fixed(s.rail_mm[k], 4)), td(fixed(s.irregularity_mm[k], 4))));
   }
   $('series-table').tBodies[0].replaceChildren(...rows);
 }
@@ -112,7 +113,7 @@ function fillSweepTable(s) {
   $('sweep-details').hidden = false;
   $('sweep-col').textContent = s.kind === 'speed' ? 'speed (km/h)' : 'deepest point in the bay (fraction)';
   $('sweep-table').tBodies[0].replaceChildren(...s.xs.map((x, k) =>
-    el('tr', {}, td(fmt(x, s.kind === 'speed' ? 1 : 3)), td(fmt(s.f[k], 2)))));
+    el('tr', {}, td(fixed(x, s.kind === 'speed' ? 1 : 3)), td(fixed(s.f[k], 2)))));
 }
 
 /** A whole number of sweep points from field `id` (2 to 200), or an error naming it. */
@@ -133,7 +134,7 @@ export function sweepValues(kind) {
   const n = sweepCount('sweep-steps', 'speeds');
   const bad = (input, message) => Object.assign(new Error(message), { field: 'sweep', input });
   if (!(Number.isFinite(from) && from > 0)) throw bad('sweep-from', 'sweep speed from (km/h): enter a speed above 0 km/h');
-  if (!(Number.isFinite(to) && to > from)) throw bad('sweep-to', `sweep speed to (km/h): enter a speed above the start, ${fmt(from, 0)} km/h`);
+  if (!(Number.isFinite(to) && to > from)) throw bad('sweep-to', `sweep speed to (km/h): enter a speed above the start, ${fixed(from, 0)} km/h`);
   return Array.from({ length: n }, (_, k) => from + ((to - from) * k) / (n - 1));
 }
 
@@ -166,14 +167,14 @@ export function runSweep(kind) {
     report(err, 'sweep');
     return;
   }
-  set({ lastSweep: { kind, xs, f: Array.from(f), staticKn: scenario.vehicle.wheel_load_kn, key: sweepKey(kind, scenario) } });
+  set({ lastSweep: { kind, xs, f: Array.from(f), staticKn: scenario.vehicle.wheel_load_kn, scenario: structuredClone(scenario) } });
   setSweepStale('');
   fillSweepTable(state.lastSweep);
   const k = f.indexOf(Math.max(...f));
-  const at = kind === 'speed' ? `${fmt(xs[k], 0)} km/h` : `${fmt(xs[k], 2)} of the bay`;
+  const at = kind === 'speed' ? `${fixed(xs[k], 0)} km/h` : `${fixed(xs[k], 2)} of the bay`;
   // The bay is periodic (its positions wrap); a speed range has ends.
   const atEnd = kind === 'speed' && (k === 0 || k === xs.length - 1);
-  $('sweep-status').textContent = `${xs.length} runs in ${fmt(ms, 0)} ms; largest ${fmt(f[k], 1)} kN at ${at}. ` +
+  $('sweep-status').textContent = `${xs.length} runs in ${fixed(ms, 0)} ms; largest ${fixed(f[k], 1)} kN at ${at}. ` +
     (atEnd ? `The largest force is at the ${k === 0 ? 'start' : 'end'} of the range: the true maximum may lie beyond it; widen the range. ` : '') +
     'Press again after changing the inputs.';
   $('sweep-status').classList.toggle('range-end', atEnd);
@@ -188,7 +189,7 @@ function fillFitTable(view) {
     ...view.lines.map((l) => el('th', { scope: 'col', textContent: l.label }))));
   const rows = [];
   for (let k = 0; k < view.freq_hz.length; k += 12) {
-    rows.push(el('tr', {}, td(fmt(view.freq_hz[k], 1)), ...view.lines.map((l) => td(fmt(l.magnitude_m_per_n[k] * 1e9, 3)))));
+    rows.push(el('tr', {}, td(fixed(view.freq_hz[k], 1)), ...view.lines.map((l) => td(fixed(l.magnitude_m_per_n[k] * 1e9, 3)))));
   }
   t.tBodies[0].replaceChildren(...rows);
 }
@@ -204,9 +205,9 @@ export async function drawFit() {
     if (calc !== state.calc || !$('fit-details').open) return; // another track meanwhile
     drawFitView(charts.fit, fitBackingStore(charts.fit), out);
     fillFitTable(out);
-    const parts = out.sections.map((s) => `x = ${fmt(s.x_m, 2)} m: RMS |α| error ${fmt(s.magnitude_rms_db, 2)} dB, ` +
-      `phase ${fmt(s.phase_rms_deg, 1)}°, complex ${fmt(s.rms_relative_percent, 1)} %`);
-    $('fit-status').textContent = `${state.calc.trackId}: ${parts.join('; ')} (drawn in ${fmt(performance.now() - t0, 0)} ms). ` +
+    const parts = out.sections.map((s) => `x = ${fixed(s.x_m, 2)} m: RMS |α| error ${fixed(s.magnitude_rms_db, 2)} dB, ` +
+      `phase ${fixed(s.phase_rms_deg, 1)}°, complex ${fixed(s.rms_relative_percent, 1)} %`);
+    $('fit-status').textContent = `${state.calc.trackId}: ${parts.join('; ')} (drawn in ${fixed(performance.now() - t0, 0)} ms). ` +
       'Solid: the exact periodic receptance of the track; dashed: the fitted rational model the simulation uses.';
     bump('fits');
   } catch (err) {

@@ -1,41 +1,31 @@
 // Compare runs: "Pin this result" keeps up to four runs (their series, the
 // profile as the wheel saw it, figures and inputs). The charts draw them over
 // the run on screen (charts.js reads state.pins), each named in the legend by
-// what differs from the run on screen (profile, speed, track, vehicle, …); a
+// what differs from the run on screen (the core's words: profile, speed, track,
+// vehicle, supports, P2, …); a
 // table puts their figures side by side, and a CSV holds all their series.
-import { $, el, fmt } from './util.js';
+import { $, el } from './util.js';
+import { fixed } from './format.js';
 import { state, set, subscribe } from './state.js';
-import { profileChart } from './calc.js';
+import { differences as coreDifferences, profileChart } from './calc.js';
 import { download } from './exports.js';
 import { showError } from './inputs.js';
 
 export const MAX_PINS = 4;
 const LETTERS = 'ABCD';
 
-const same = (a, b) => JSON.stringify(a ?? null) === JSON.stringify(b ?? null);
-
-/** What differs between scenarios `a` (a pinned run's) and `b` (the run on screen), in the user's words and units. */
+/**
+ * What differs between scenarios `a` (a pinned run's) and `b` (the run on
+ * screen), in the user's words and units: the core's answer (profile, its
+ * place, speed, track, vehicle, flat, supports, P2, …).
+ */
 export function differences(a, b) {
-  const out = [];
-  const weld = (s) => (s.weld ? { x: s.weld.x_mm, r: s.weld.r_mm } : null);
-  if (!same(weld(a), weld(b)) || !same(a.contact_filter, b.contact_filter)) {
-    out.push(`profile ${a.weld?.name ?? (a.weld ? 'edited' : 'smooth rail')}` +
-      (same(weld(a), weld(b)) ? ' (other contact filter)' : ''));
+  try {
+    return coreDifferences(a, b);
+  } catch (err) {
+    if (err instanceof WebAssembly.RuntimeError) throw err;
+    return ['inputs the model cannot read'];
   }
-  if (!same(a.weld?.position_fraction_of_bay, b.weld?.position_fraction_of_bay) && same(weld(a), weld(b))) {
-    out.push(`weld at ${a.weld?.position_fraction_of_bay == null ? 'the default place' : `${fmt(a.weld.position_fraction_of_bay, 3)} of the bay`}`);
-  }
-  if (!same(a.speed_kmh, b.speed_kmh)) out.push(`${fmt(a.speed_kmh, 0)} km/h`);
-  if (!same([a.track, a.custom_track, a.track_path], [b.track, b.custom_track, b.track_path])) {
-    out.push(`track ${a.track === 'custom' ? 'custom' : a.track}${a.track_path === 'paper' ? ' (paper form)' : ''}`);
-  }
-  const v = a.vehicle ?? {};
-  const w = b.vehicle ?? {};
-  if (!same(v, w)) {
-    out.push(`vehicle W = ${fmt(v.wheel_load_kn, 1)} kN, m_w = ${fmt(v.unsprung_mass_kg, 0)} kg, C_H = ${fmt(v.hertz_gn_per_m15, 1)} GN/m^1.5`);
-  }
-  if (!same(a.flat, b.flat)) out.push(a.flat ? `flat ${fmt(a.flat.depth_mm, 2)} mm × ${fmt(a.flat.length_mm, 0)} mm` : 'no flat');
-  return out;
 }
 
 /** A pin's legend text against the run on screen. */
@@ -130,13 +120,13 @@ function renderTable() {
   const row = (name, f) => el('tr', {}, el('th', { scope: 'row', textContent: name }), ...cols.map((c) => td(f(c))));
   const rows = [
     row('differs from the run on screen', (c) => (c.letter ? (current ? differences(c.scenario, current.scenario).join('; ') || 'nothing' : '—') : '')),
-    row('speed (km/h)', (c) => fmt(c.scenario.speed_kmh, 0)),
-    row('max contact force (kN)', (c) => fmt(c.summary.max_force_kn, 1)),
-    row('at x (m)', (c) => fmt(c.summary.max_force_x_m, 3)),
-    row('dynamic increment (%)', (c) => fmt(c.summary.dynamic_increment_percent, 1)),
-    row('min contact force (kN)', (c) => fmt(c.summary.min_force_kn, 1)),
+    row('speed (km/h)', (c) => fixed(c.scenario.speed_kmh, 0)),
+    row('max contact force (kN)', (c) => fixed(c.summary.max_force_kn, 1)),
+    row('at x (m)', (c) => fixed(c.summary.max_force_x_m, 3)),
+    row('dynamic increment (%)', (c) => fixed(c.summary.dynamic_increment_percent, 1)),
+    row('min contact force (kN)', (c) => fixed(c.summary.min_force_kn, 1)),
     row('contact loss', (c) => (c.summary.contact_lost ? `yes, ${c.summary.contact_losses.length}×` : 'no')),
-    row('max rail displacement (mm)', (c) => fmt(c.summary.max_rail_displacement_mm, 3)),
+    row('max rail displacement (mm)', (c) => fixed(c.summary.max_rail_displacement_mm, 3)),
     row('geometry verdict', (c) => (c.verdict == null ? '—' : c.verdict ? 'pass' : 'fail')),
   ];
   $('pins-table').tHead.replaceChildren(head);

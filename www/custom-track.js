@@ -2,21 +2,21 @@
 // fitted in a Web Worker (fit-worker.js, its own wasm instance) so that the page
 // keeps drawing; an edit cancels a running fit and starts again after a pause.
 // A finished fit becomes the page's calculator (state.js: calc).
-import { $, fmt, bump } from './util.js';
+import { $, bump } from './util.js';
+import { fixed, significant } from './format.js';
 import { state, set, update } from './state.js';
 import { CUSTOM_NUMBERS, DAMPING_FIELDS, readCustomTrack, report, showError } from './inputs.js';
 import { addCustomCalculator, customCalculator, customTrackParameters } from './calc.js';
+import { startJob } from './worker-job.js';
 
 /** Debounce of a custom-track fit after an edit of its parameters, ms. */
 const FIT_DEBOUNCE_MS = 300;
 
-// The worker and its bookkeeping (state.js has what others read: fit.running, ms, summary).
-let worker = null;
+// The fit's job and its bookkeeping (state.js has what others read: fit.running, ms, summary).
+let job = null;
 /** Id of the latest fit asked for: a result with another id is stale. */
 let fitId = 0;
 let debounce = 0;
-let tick = 0;
-let t0 = 0;
 
 const setFit = (patch) => update('fit', (f) => ({ ...f, ...patch }));
 
@@ -27,9 +27,9 @@ async function fillCustomFields(id) {
     if (k === 'base') continue;
     if (DAMPING_FIELDS.includes(k)) {
       $(`${k}_kind`).value = v.kind;
-      $(k).value = String(+v.value.toPrecision(6));
+      $(k).value = significant(v.value);
     } else {
-      $(k).value = String(+v.toPrecision(6));
+      $(k).value = significant(v);
     }
   }
 }
@@ -42,18 +42,17 @@ function fitStatus(text, busy = false) {
 
 /** The status line of a finished fit ({ ms, summary } from the worker). */
 function fittedText({ ms, summary: s }) {
-  return `Fitted in ${fmt(ms / 1000, 1)} s: order ${s.order} (${s.status === 'Converged' ? 'converged' : 'iteration limit'}), ` +
-    `worst |α| error ${fmt(s.worst_mag_max_db_above_100_hz, 2)} dB from 100 Hz up, ${fmt(s.worst_mag_max_db_below_100_hz, 2)} dB below; ` +
-    `phase ${fmt(s.worst_phase_rms_deg, 1)}° RMS (${s.sections} sections, ${s.frequency_lines} lines). See the fit view below.`;
+  return `Fitted in ${fixed(ms / 1000, 1)} s: order ${s.order} (${s.status === 'Converged' ? 'converged' : 'iteration limit'}), ` +
+    `worst |α| error ${fixed(s.worst_mag_max_db_above_100_hz, 2)} dB from 100 Hz up, ${fixed(s.worst_mag_max_db_below_100_hz, 2)} dB below; ` +
+    `phase ${fixed(s.worst_phase_rms_deg, 1)}° RMS (${s.sections} sections, ${s.frequency_lines} lines). See the fit view below.`;
 }
 
 /** Stops a running fit (its worker, with its own wasm instance, is discarded). */
 export function cancelFit() {
   clearTimeout(debounce);
-  clearInterval(tick);
   if (state.fit.running) {
-    worker.terminate();
-    worker = null;
+    job?.cancel();
+    job = null;
     setFit({ running: false });
     fitStatus('');
   }
@@ -84,26 +83,18 @@ function startFit() {
     return;
   }
   cancelFit();
-  if (!worker) {
-    worker = new Worker(new URL('fit-worker.js', import.meta.url), { type: 'module' });
-    worker.onerror = (e) => {
-      setFit({ running: false });
-      clearInterval(tick);
-      fitStatus(`The fit worker failed: ${e.message ?? 'could not start'}`);
-    };
-  }
   const id = ++fitId;
   setFit({ running: true });
-  t0 = performance.now();
   document.body.dataset.fitting = '1';
-  const elapsed = () => fitStatus(`Fitting the custom track… ${fmt((performance.now() - t0) / 1000, 1)} s ` +
-    '(receptance at 9 sections, 272 lines to 2.5 kHz, vector fit). Edit again to restart.', true);
-  elapsed();
-  tick = setInterval(elapsed, 100);
-  worker.onmessage = ({ data }) => {
-    if (data.id !== id || id !== fitId) return;
+  job = startJob({ op: 'fit', parameters: params }, {
+    tickMs: 100,
+    onTick: (s) => fitStatus(`Fitting the custom track… ${fixed(s, 1)} s ` +
+      '(receptance at 9 sections, 272 lines to 2.5 kHz, vector fit). Edit again to restart.', true),
+  });
+  job.done.then((data) => {
+    if (!data || id !== fitId) return;
+    job = null;
     setFit({ running: false });
-    clearInterval(tick);
     delete document.body.dataset.fitting;
     if (!data.ok) {
       fitStatus('Not fitted: fix the parameter marked in red (the charts show the last result).');
@@ -121,8 +112,11 @@ function startFit() {
     fitStatus(fittedText(fitted.fit));
     bump('customFits');
     set({ calc: fitted.calculator });
-  };
-  worker.postMessage({ id, parameters: params });
+  }, (err) => {
+    job = null;
+    setFit({ running: false });
+    fitStatus(`The fit worker failed: ${err.message}`);
+  });
 }
 
 /** "Custom track" chosen in the track list: its parameters shown (prefilled once) and fitted. */

@@ -5,7 +5,8 @@
 // lists the inputs shown as sliders ("speed,weld-position,wheel-load"; the
 // force view shows the speed by default). A slider sets the form field it
 // stands for, so the run, the checks and the errors are the page's own.
-import { $, el, EMBED, fmt } from './util.js';
+import { $, el, EMBED } from './util.js';
+import { fixed } from './format.js';
 
 const params = new URLSearchParams(location.search);
 /** The view asked for: "force", "assessment" or "full". */
@@ -31,14 +32,14 @@ function slider(name) {
   const id = `embed-${name}`;
   const current = () => (Number.isFinite(field.valueAsNumber) ? field.valueAsNumber : (name === 'weld-position' ? 0.83 : c.min));
   const input = el('input', { type: 'range', id, min: String(c.min), max: String(c.max), step: String(c.step), value: String(current()) });
-  const out = el('output', { htmlFor: id, textContent: fmt(current(), c.d) });
+  const out = el('output', { htmlFor: id, textContent: fixed(current(), c.d) });
   input.addEventListener('input', () => {
     field.value = input.value;
-    out.textContent = fmt(input.valueAsNumber, c.d);
+    out.textContent = fixed(input.valueAsNumber, c.d);
     field.dispatchEvent(new Event('input', { bubbles: true }));
   });
   // The form may be filled later (the fragment is read after this): follow it.
-  field.addEventListener('change', () => { input.value = String(current()); out.textContent = fmt(current(), c.d); });
+  field.addEventListener('change', () => { input.value = String(current()); out.textContent = fixed(current(), c.d); });
   return el('div', { className: 'embed-control' }, el('label', { htmlFor: id, textContent: c.label }), input, out);
 }
 
@@ -55,7 +56,7 @@ export function init() {
       const f = $(CONTROLS[n].field);
       if (Number.isFinite(f.valueAsNumber)) {
         $(`embed-${n}`).value = String(f.valueAsNumber);
-        $(`embed-${n}`).nextElementSibling.textContent = fmt(f.valueAsNumber, CONTROLS[n].d);
+        $(`embed-${n}`).nextElementSibling.textContent = fixed(f.valueAsNumber, CONTROLS[n].d);
       }
     }
   };

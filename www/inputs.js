@@ -5,8 +5,10 @@
 // "speed (km/h): enter a number". An error names the scenario field it
 // concerns (e.g. "vehicle.wheel_load_kn"); showError puts it next to the
 // form field that holds it.
-import { $, fmt } from './util.js';
+import { $ } from './util.js';
+import { fixed } from './format.js';
 import { state, subscribe } from './state.js';
+import { defaultDeviations, defaultScenario } from './calc.js';
 
 /** Scenario field (its first segments) → the form field that holds it. */
 const FIELD_OF = {
@@ -133,8 +135,10 @@ function trackPart(fromForm) {
  */
 export function readScenario({ fromForm = false } = {}) {
   const { x_mm, r_mm } = state.profile;
+  // The core's documents (their schema versions, the run's and P2's defaults), the form's values over them.
+  const d = defaultScenario();
   return {
-    schema_version: 1,
+    ...d,
     ...trackPart(fromForm),
     track_path: $('track_path').value,
     speed_kmh: num('speed_kmh'),
@@ -155,16 +159,17 @@ export function readScenario({ fromForm = false } = {}) {
       : null,
     contact_filter: readContactFilter(),
     // Supports that differ from the track's (none: the key is left out, every bay the same).
-    ...(state.deviations.length ? { deviations: { schema_version: 1, supports: state.deviations } } : {}),
-    // The whole profile: 6 m, or to a bay past a longer profile's end.
-    run: { length_m: null, output_step_mm: 1, model: 'fast' },
+    ...(state.deviations.length ? { deviations: { ...defaultDeviations(), supports: state.deviations } } : {}),
+    // The core's run: the whole profile (6 m, or to a bay past a longer profile's end), its output step.
+    run: d.run,
     assessment: {
+      ...d.assessment,
       criteria: state.criteria,
-      weld_x_mm: null,
       // "12500, 37500" → [12500, 37500]; anything not a number goes as null, for the core to name.
       welds_x_mm: $('assessment_welds_x_mm').value.split(/[,;\s]+/).filter(Boolean)
         .map((t) => (Number.isFinite(Number(t)) ? Number(t) : null)),
       p2: {
+        ...d.assessment.p2,
         // Empty: read from the profile (null); anything typed is checked by the core.
         dip_angle_mrad: $('p2_dip_angle_mrad').value.trim() === '' ? null : num('p2_dip_angle_mrad'),
         dip_base_mm: num('p2_dip_base_mm'),
@@ -235,9 +240,9 @@ export function applyScenario(s) {
 export function showPositionHint(bayM, fraction) {
   const typed = $('weld_position_fraction_of_bay').value.trim() !== '';
   $('position-hint').textContent = Number.isFinite(fraction) && bayM
-    ? `${typed ? '' : 'default, 10 cm before a sleeper: '}${fmt(fraction, 4)} of the bay = ` +
-      `${fmt(fraction * bayM * 1000, 0)} mm after a sleeper, ${fmt((1 - fraction) * bayM * 1000, 0)} mm before the next ` +
-      `(bay ${fmt(bayM * 1000, 0)} mm)`
+    ? `${typed ? '' : 'default, 10 cm before a sleeper: '}${fixed(fraction, 4)} of the bay = ` +
+      `${fixed(fraction * bayM * 1000, 0)} mm after a sleeper, ${fixed((1 - fraction) * bayM * 1000, 0)} mm before the next ` +
+      `(bay ${fixed(bayM * 1000, 0)} mm)`
     : '';
 }
 

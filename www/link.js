@@ -7,7 +7,7 @@
 // so a link reproduces every sample to the last bit.
 //
 //   { format: "wheelrail-page-state", version: 1,
-//     scenario,          the core's scenario document (schema_version 1)
+//     scenario,          the core's scenario document (of the core's schema version)
 //     limits,            "shipped" (the scenario carries none) or "edited"
 //     report,            { weld_id, line_km, date, engineer, notes } (text)
 //     example }          the example list's choice, if the profile is one

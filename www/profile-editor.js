@@ -3,7 +3,8 @@
 // CSV, open or drop a file, load an example, undo and redo. Every edit is a change of `profile` in state.js
 // (live while a drag or a typed number is in progress); the re-run follows
 // from there (run.js).
-import { $, el, fmt, fetchText, cloneProfile } from './util.js';
+import { $, el, fetchText, cloneProfile } from './util.js';
+import { fixed, count } from './format.js';
 import { state, set, subscribe } from './state.js';
 import { clearErrors, report, showError } from './inputs.js';
 import { parseProfileCsv, previewProfileTable, readProfileTable } from './calc.js';
@@ -107,7 +108,7 @@ export function renderTable() {
   $('profile-table').tBodies[0].replaceChildren(...rows);
   const last = Math.min(x.length, first + PAGE_ROWS);
   $('table-range').textContent = x.length
-    ? `points ${first + 1}–${last} of ${x.length.toLocaleString('en')}` : 'no points';
+    ? `points ${first + 1}–${last} of ${count(x.length)}` : 'no points';
   $('table-prev').disabled = page === 0;
   $('table-next').disabled = page >= pages - 1;
   const go = $('table-go');
@@ -210,8 +211,8 @@ function announcePoint() {
   const { x_mm, r_mm } = state.profile;
   if (i == null || i >= x_mm.length) return;
   const r = r_mm[i];
-  $('profile-announce').textContent = `Point ${i + 1} of ${x_mm.length}: x = ${fmt(x_mm[i], 1)} mm, ` +
-    `r = ${fmt(r, 3)} mm (${r > 0 ? 'dip' : r < 0 ? 'high' : 'level'})`;
+  $('profile-announce').textContent = `Point ${i + 1} of ${x_mm.length}: x = ${fixed(x_mm[i], 1)} mm, ` +
+    `r = ${fixed(r, 3)} mm (${r > 0 ? 'dip' : r < 0 ? 'high' : 'level'})`;
 }
 
 /** Arrow keys on the focused profile chart: pick a point, move it by 0.01 mm (Shift: 0.1 mm). */
@@ -326,7 +327,7 @@ function showPicker(preview) {
   $('csv-preview').tBodies[0].replaceChildren(...preview.first_rows.slice(0, 5).map((row) =>
     el('tr', {}, ...row.map((f) => el('td', { textContent: f })))));
   const unit = (u) => ({ millimetres: 'mm', metres: 'm', micrometres: 'µm' })[u] ?? u;
-  $('csv-detected').textContent = `${preview.data_lines.toLocaleString('en')} data lines, ` +
+  $('csv-detected').textContent = `${count(preview.data_lines)} data lines, ` +
     `${preview.delimiter}-separated, decimal ${preview.decimal}; x in ${unit(preview.x_unit)} (${preview.x_unit_source}), ` +
     `r in ${unit(preview.r_unit)} (${preview.r_unit_source}), ${preview.sign === 'height_up' ? 'height up' : 'dip positive'} ` +
     `(${preview.sign_source})` + (preview.columns_note ? `. ${preview.columns_note}` : '.');
@@ -367,8 +368,8 @@ async function loadCsvText(text, name, fresh = true) {
   set({ profileName: name }, { restore: true });
   commitProfile(p);
   const warnings = read.report.warnings ?? [];
-  $('csv-source').textContent = `${name}: ${p.x_mm.length.toLocaleString('en')} points, ` +
-    `x from ${fmt(p.x_mm[0], 1)} to ${fmt(p.x_mm.at(-1), 1)} mm. ${read.summary}` +
+  $('csv-source').textContent = `${name}: ${count(p.x_mm.length)} points, ` +
+    `x from ${fixed(p.x_mm[0], 1)} to ${fixed(p.x_mm.at(-1), 1)} mm. ${read.summary}` +
     (warnings.length ? ` Warning: ${warnings.map((w) => w.message).join(' ')}` : '');
   $('csv-source').classList.toggle('alert', warnings.length > 0);
   return true;

@@ -6,13 +6,14 @@
 // images (SVG from the same plotters code) drawn at the printed aspect ratio,
 // so their text is not squashed. No controls, focus rings, spinners or
 // editing hints. A stale report is not printed (stale.js).
-import { $, el, fmt } from './util.js';
+import { $, el } from './util.js';
+import { fixed } from './format.js';
 import { state, subscribe } from './state.js';
 import { version } from './calc.js';
 import { printRefusal } from './stale.js';
 import { readReport } from './storage.js';
 import { chartSvg } from './charts.js';
-import { fillReport as fillSupports } from './supports.js';
+import { fillReport as fillSupports } from './supports-report.js';
 
 /** The printed charts' size in CSS px (the page's text width at the print scale): width × height. */
 const PRINT_SIZES = { force: [760, 175], displacement: [760, 182], profile: [760, 198] };
@@ -25,7 +26,7 @@ function profileName() {
   const option = [...$('example').options].find((o) => o.value && o.value === state.profileName);
   const name = option ? `example ${option.textContent}` : (state.profileName ?? 'edited profile');
   const edited = state.undo.length ? ', as edited' : '';
-  return `${name}${edited}; ${p.x_mm.length} samples from x = ${fmt(p.x_mm[0], 0)} to ${fmt(p.x_mm.at(-1), 0)} mm`;
+  return `${name}${edited}; ${p.x_mm.length} samples from x = ${fixed(p.x_mm[0], 0)} to ${fixed(p.x_mm.at(-1), 0)} mm`;
 }
 
 /** Marks the inputs that take no part in the run (not printed) and gives each list its printed text. */

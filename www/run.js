@@ -1,7 +1,8 @@
 // The re-simulation: on every change of the inputs, the profile, the criteria
 // or the track, one run of the wasm model and a redraw of everything (the
 // charts, the summary tiles, the assessment panel, the status line).
-import { $, fmt } from './util.js';
+import { $ } from './util.js';
+import { fixed, plus } from './format.js';
 import { state, set, subscribe } from './state.js';
 import { clearErrors, readScenario, report, showPositionHint } from './inputs.js';
 import { charts, drawProfile, drawRun, fillSeriesTable } from './charts.js';
@@ -9,9 +10,11 @@ import { scheduleBaySweep, showAssessment } from './assessment.js';
 import { clearOutdatedLink, save } from './storage.js';
 import { showRunWarnings } from './warnings.js';
 import { showLongRun } from './events.js';
-import { errorsOnScreen, setRunStale, setSweepStale, sweepKey } from './stale.js';
+import { errorsOnScreen, setRunStale, setSweepStale } from './stale.js';
 import { checkCurrent as checkVerification } from './verify.js';
-import { fitStretch, showSupports } from './supports.js';
+import { showSupports } from './supports.js';
+import { fitStretch } from './stretch-fit.js';
+import { sweepIsCurrent } from './calc.js';
 
 /** Debounce of a full re-simulation after an input change, ms. */
 const DEBOUNCE_MS = 40;
@@ -32,17 +35,17 @@ function showSummary(s) {
     el.append(' ', small);
     el.title = `${main} ${sub}`; // the tile may cut a long text
   };
-  tile('sum-max-force', `${fmt(s.max_force_kn, 1)} kN`, `at x = ${fmt(s.max_force_x_m, 2)} m`);
+  tile('sum-max-force', `${fixed(s.max_force_kn, 1)} kN`, `at x = ${fixed(s.max_force_x_m, 2)} m`);
   const inc = s.dynamic_increment_percent;
-  tile('sum-increment', `${inc >= 0 ? '+' : ''}${fmt(inc, 1)} %`, `over W = ${fmt(s.static_force_kn, 1)} kN`);
+  tile('sum-increment', `${plus(inc, 1)} %`, `over W = ${fixed(s.static_force_kn, 1)} kN`);
   if (s.contact_lost) {
-    const lengths = s.contact_losses.map((l) => (l.length_mm == null ? 'to the end' : `${fmt(l.length_mm, 1)} mm`));
+    const lengths = s.contact_losses.map((l) => (l.length_mm == null ? 'to the end' : `${fixed(l.length_mm, 1)} mm`));
     tile('sum-loss', `yes, ${s.contact_losses.length}×`, `in flight ${lengths.join(', ')}`);
   } else {
-    tile('sum-loss', 'no', `min force ${fmt(s.min_force_kn, 1)} kN`);
+    tile('sum-loss', 'no', `min force ${fixed(s.min_force_kn, 1)} kN`);
   }
   $('sum-loss').classList.toggle('alert', s.contact_lost);
-  tile('sum-rail', `${fmt(s.max_rail_displacement_mm, 3)} mm`, `at x = ${fmt(s.max_rail_displacement_x_m, 2)} m`);
+  tile('sum-rail', `${fixed(s.max_rail_displacement_mm, 3)} mm`, `at x = ${fixed(s.max_rail_displacement_x_m, 2)} m`);
 }
 
 /**
@@ -66,7 +69,7 @@ export function render() {
   showPositionHint(calc?.bayM, fraction);
   const sweep = state.lastSweep;
   if (sweep) {
-    setSweepStale(sweepKey(sweep.kind, scenario) === sweep.key ? ''
+    setSweepStale(sweepIsCurrent(sweep.kind, sweep.scenario, scenario) ? ''
       : 'the inputs changed since this sweep was computed; press its button again');
   }
   const notRecomputed = () => {
@@ -115,15 +118,15 @@ export function render() {
   const ms = performance.now() - t0;
   set({ runs: state.runs + 1, lastMs: ms });
   const s = out.summary;
-  const where = [s.weld_deepest_point_x_m != null ? `the weld's deepest point at x = ${fmt(s.weld_deepest_point_x_m, 3)} m`
+  const where = [s.weld_deepest_point_x_m != null ? `the weld's deepest point at x = ${fixed(s.weld_deepest_point_x_m, 3)} m`
     : 'smooth rail',
-  s.flat_first_contact_x_m != null ? `the flat met at x = ${fmt(s.flat_first_contact_x_m, 3)} m` : '']
+  s.flat_first_contact_x_m != null ? `the flat met at x = ${fixed(s.flat_first_contact_x_m, 3)} m` : '']
     .filter(Boolean).join(', ');
   const l = out.layout;
   const extent = l.coordinates === 'profile'
-    ? `${fmt(l.length_m, 1)} m in the profile's own x`
-    : `${fmt(l.length_m, 1)} m from x = 0 over a sleeper`;
-  showStatus(`Computed and drawn in ${fmt(ms, 0)} ms (${calc.trackId}, ${s.track_path} form, ` +
+    ? `${fixed(l.length_m, 1)} m in the profile's own x`
+    : `${fixed(l.length_m, 1)} m from x = 0 over a sleeper`;
+  showStatus(`Computed and drawn in ${fixed(ms, 0)} ms (${calc.trackId}, ${s.track_path} form, ` +
     `${extent}; ${where}).`);
   document.body.dataset.runs = String(state.runs);
   document.body.dataset.ready = '1';

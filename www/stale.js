@@ -1,7 +1,8 @@
 // Whether the results on screen still match the inputs on screen. The run's
 // figures (tiles, charts, warnings, assessment, P2, worst case over the bay)
 // are marked stale, with the reason, when the inputs can no longer be
-// computed; the sweep chart when its inputs have changed since it was drawn.
+// computed; the sweep chart when its inputs have changed since it was drawn
+// (the core's rule: calc.js sweepIsCurrent).
 // A stale report is not printed.
 import { $ } from './util.js';
 
@@ -38,14 +39,6 @@ export function setSweepStale(reason) {
 /** Why the results on screen may not be printed ('' when they may). */
 export function printRefusal() {
   return runReason ? `Not printed: the results are out of date (${runReason}). Fix the inputs marked in red first.` : '';
-}
-
-/** What a sweep of `kind` depends on: the scenario without the swept input. */
-export function sweepKey(kind, scenario) {
-  const s = structuredClone(scenario);
-  if (kind === 'speed') s.speed_kmh = null;
-  else if (s.weld) s.weld.position_fraction_of_bay = null;
-  return JSON.stringify(s);
 }
 
 /** The field errors on screen, one line (the reason results are out of date). */

@@ -1,5 +1,5 @@
 // Small helpers shared by the page's modules: element lookup and creation
-// (never from HTML text), number formatting, fetching text, the counters the
+// (never from HTML text), fetching text, the counters the
 // e2e test waits on. Nothing here touches the DOM when the module loads, so
 // the fit worker can import calc.js (which imports this) too.
 
@@ -22,11 +22,6 @@ export function el(tag, props = {}, ...children) {
   }
   e.append(...children);
   return e;
-}
-
-/** A number with `d` decimals, or an em dash for anything not finite: never "NaN" on the page. */
-export function fmt(v, d) {
-  return Number.isFinite(v) ? v.toFixed(d) : '—';
 }
 
 export async function fetchText(url) {

@@ -30,6 +30,8 @@ use thiserror::Error;
 
 pub mod stretch;
 pub use stretch::{StretchFit, StretchOptions, generate_stretch, stretch_hash, stretch_key};
+mod summary;
+pub use summary::StretchSummary;
 
 /// The schema version of coefficient-set files.
 pub const COEFFICIENT_SCHEMA_VERSION: u32 = 1;

@@ -47,12 +47,15 @@
 //! assert_eq!(e.to_string(), "speed 0 km/h: must be > 0");
 //! ```
 
+pub mod compare;
+pub mod document;
 pub(crate) mod engine;
 mod error;
 pub mod legacy;
 mod outcome;
 pub mod p2;
 pub mod sites;
+pub mod supports;
 mod sweep;
 pub mod verify;
 pub mod view;

@@ -439,6 +439,27 @@ test('the paper track path and a flat run too; timings (printed)', async () => {
   assert.equal(await page.textContent('#err-assessment'), '');
   assert.equal(await page.textContent('#as-dip'), '— (smooth rail: no weld geometry)');
   assert.match(await page.textContent('#as-p2'), /no weld, no dip angle given/);
+  // Without a weld the position sweep moves the flat (the core's rule): it
+  // holds at any flat position, not at another flat.
+  const sweeps = () => page.evaluate(() => Number(document.body.dataset.sweeps ?? 0));
+  const s0 = await sweeps();
+  await page.click('#sweep-position');
+  await page.waitForFunction((k) => Number(document.body.dataset.sweeps ?? 0) > k, s0);
+  const flatAt = await page.inputValue('#flat_position_fraction_of_bay');
+  const flatDepth = await page.inputValue('#flat_depth_mm');
+  n = await runs();
+  await page.fill('#flat_position_fraction_of_bay', '0.4');
+  await waitForRun(n, 'the flat moved in the bay');
+  assert.equal(await page.textContent('#sweep-stale'), '', 'a flat-only position sweep holds at any flat position');
+  assert.doesNotMatch(await page.evaluate(() => document.body.dataset.stale), /sweep/);
+  n = await runs();
+  await page.fill('#flat_depth_mm', '1.5');
+  await waitForRun(n, 'a shallower flat');
+  assert.match(await page.textContent('#sweep-stale'), /^Out of date: the inputs changed since this sweep was computed/);
+  n = await runs();
+  await page.fill('#flat_position_fraction_of_bay', flatAt);
+  await page.fill('#flat_depth_mm', flatDepth);
+  await waitForRun(n, 'the flat as it was');
   n = await runs();
   await page.selectOption('#example', 'synthetic-dip-0.15mm-5mm.csv');
   await waitForRun(n, 'the example weld again');

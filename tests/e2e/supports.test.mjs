@@ -256,6 +256,30 @@ test('the list: remove, add again at the same sleeper from the keyboard — no s
   assert.doesNotMatch(await page.evaluate(() => document.body.innerText), /NaN/);
 });
 
+test('two pinned runs that differ only in their supports are named by them, not "same inputs"', async () => {
+  // The voided run on screen, pinned; then the same case with every sleeper nominal.
+  await page.click('#pin-run');
+  let before = await runs();
+  await page.click(`#supports-list li[data-sleeper="${voidN}"] button:has-text("Remove")`);
+  await waitForRun(before, 'removed for the comparison');
+  const [pin] = await page.evaluate(() => window.wheelrail.pins);
+  assert.match(pin.label, new RegExp(`^pinned A: supports: sleeper ${re(signed(voidN))} voided \\(ballast stiffness and damping × 0\\.1\\)$`));
+  assert.match(await page.textContent('#pins-table'), /supports: sleeper/);
+  // The supports back (cached: no second fit), the pin dropped.
+  const fitsBefore = await fits();
+  before = await runs();
+  await page.fill('#support-add-sleeper', String(voidN));
+  await page.click('#support-add');
+  await page.check('input[name=support-condition][value=voided]');
+  await page.click('#support-apply');
+  await waitForRun(before, 'voided again after the comparison');
+  assert.equal(await fits(), fitsBefore);
+  const [same] = await page.evaluate(() => window.wheelrail.pins);
+  assert.equal(same.label, 'pinned A: same inputs');
+  await page.click('#clear-pins');
+  assert.deepEqual(await page.evaluate(() => window.wheelrail.pins), []);
+});
+
 test('the link and a reload keep the supports; screenshots at 390 px and at desktop width', async () => {
   const link = await page.evaluate(() => window.wheelrail.link());
   assert.match(link, /#z=/);

@@ -1,9 +1,7 @@
 //! What the subcommands share: loading tracks and coefficient sets, and
 //! writing files atomically.
 
-use wheelrail::coefficients::{
-    CoefficientSet, StretchOptions, generate_stretch, shipped_json, stretch_hash,
-};
+use wheelrail::coefficients::{CoefficientSet, shipped_json, stretch_hash};
 use wheelrail::irregularity::{
     ColumnRef, CsvOptions, DecimalMark, Delimiter, LengthUnit, ReadReport, SignConvention,
 };
@@ -79,19 +77,12 @@ pub fn stretch_set(set: CoefficientSet, deviations: &Deviations) -> Result<Coeff
     }
     eprintln!("fitting the stretch over the support deviations (receptance and vector fit)…");
     let t0 = std::time::Instant::now();
-    let options = StretchOptions {
-        base: set.options.clone(),
-        ..StretchOptions::default()
-    };
-    let fitted = generate_stretch(&set.track, deviations, &options, &mut |_, _| true)
+    let fitted = wheelrail::scenario::supports::fit_stretch(&set, deviations, &mut |_, _| true)
         .map_err(|e| format!("fitting the stretch: {e}"))?;
-    if let Some(st) = &fitted.stretch {
+    if let Some(st) = fitted.stretch_summary() {
         eprintln!(
-            "stretch fitted in {:.1} s: ±{} bays, {} sections, order {}",
-            t0.elapsed().as_secs_f64(),
-            st.bays_each_side,
-            st.sections_x_m.len(),
-            fitted.order
+            "stretch fitted in {:.1} s: {st}",
+            t0.elapsed().as_secs_f64()
         );
     }
     if let Some(p) = &cached {
