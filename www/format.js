@@ -25,7 +25,7 @@ export function sleeper(n) {
 
 /** A count with thousands separators: "100,000". */
 export function count(n) {
-  return Number.isFinite(n) ? count(n) : DASH;
+  return Number.isFinite(n) ? n.toLocaleString('en') : DASH;
 }
 
 /** A value to edit, to 6 significant digits without trailing zeros: "0.0125", "93.7". */

@@ -156,8 +156,18 @@ pub const INPUTS: &[InputRow] = &[
     },
     InputRow {
         input: Input::Deviations,
-        same: |a, b| same_json(&supports(a), &supports(b)),
+        same: |a, b| {
+            let (p, q) = (supports(a), supports(b));
+            // Each sleeper once (the deviations' rule): the same supports,
+            // in whatever order they were listed.
+            p.len() == q.len()
+                && p.iter().all(|d| {
+                    q.iter()
+                        .any(|e| e.relative_sleeper == d.relative_sleeper && same_json(d, e))
+                })
+        },
         describe: |a, _| {
+            // As listed (the page keeps them in sleeper order).
             let s = supports(a);
             Some(if s.is_empty() {
                 "nominal supports".into()
@@ -253,9 +263,9 @@ pub fn sweep_is_current(kind: SweepKind, drawn: &Scenario, now: &Scenario) -> bo
 }
 
 /// Two values as the same JSON (NaN is `null`, as the page sends an empty
-/// field).
+/// field). Compared as text: the page's module carries no JSON value type.
 fn same_json<T: Serialize>(a: &T, b: &T) -> bool {
-    serde_json::to_value(a).ok() == serde_json::to_value(b).ok()
+    serde_json::to_string(a).ok() == serde_json::to_string(b).ok()
 }
 
 /// The weld samples of `a` and `b` are the same (no weld on both is the
@@ -282,15 +292,10 @@ fn profile_name(s: &Scenario) -> String {
     }
 }
 
-/// The deviating supports in the order of their sleepers (none = `[]`, the
-/// order they were listed in does not matter).
-fn supports(s: &Scenario) -> Vec<SupportDeviation> {
-    let mut v = s
-        .deviations
-        .as_ref()
-        .map_or_else(Vec::new, |d| d.supports.clone());
-    v.sort_by_key(|d| d.relative_sleeper);
-    v
+/// The deviating supports, as listed (none = `[]`). Never sorted: the
+/// page's module carries no sort.
+fn supports(s: &Scenario) -> &[SupportDeviation] {
+    s.deviations.as_ref().map_or(&[], |d| d.supports.as_slice())
 }
 
 /// `v` with `d` decimals, or an em dash for what is not a number.
