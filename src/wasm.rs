@@ -28,6 +28,7 @@ use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
 use crate::assess::Criteria;
+#[cfg(feature = "worker")]
 use crate::contact::PAPER_C_H_GN_PER_M15;
 use crate::irregularity::ContactFilter;
 #[cfg(feature = "worker")]
@@ -199,8 +200,6 @@ fn overlays_from_js(pins: &js_sys::Array) -> Result<Vec<plot::Overlay>, JsValue>
         .collect()
 }
 
-// ---- Small helpers
-
 /// The crate version, e.g. "0.1.0".
 #[wasm_bindgen]
 pub fn version() -> String {
@@ -208,6 +207,7 @@ pub fn version() -> String {
 }
 
 /// The Hertz constant C_H of the paper's examples, in GN/m^1.5.
+#[cfg(feature = "worker")]
 #[wasm_bindgen(js_name = paperHertzConstant)]
 pub fn paper_hertz_constant() -> f64 {
     PAPER_C_H_GN_PER_M15
@@ -215,8 +215,7 @@ pub fn paper_hertz_constant() -> f64 {
 
 // ---- Scenarios
 
-/// The documented default scenario (the paper's weld case without a weld),
-/// as a plain object to edit.
+/// The documented default scenario, as a plain object to edit.
 #[wasm_bindgen(js_name = defaultScenario)]
 pub fn default_scenario() -> Result<JsValue, JsValue> {
     to_js(&Scenario::default())
@@ -231,6 +230,7 @@ pub fn parse_scenario(json: &str) -> Result<JsValue, JsValue> {
 
 /// Checks every field of a scenario in its interface unit; throws the first
 /// problem, naming its field.
+#[cfg(feature = "worker")]
 #[wasm_bindgen(js_name = checkScenario)]
 pub fn check_scenario(scenario: JsValue) -> Result<(), JsValue> {
     scenario_from_js(scenario)?.check().map_err(scenario_error)
@@ -265,8 +265,7 @@ pub fn coefficient_set_name(scenario: JsValue) -> Result<Option<String>, JsValue
         .map_err(scenario_error)
 }
 
-/// The deviations document with no support listed, of the current schema
-/// version: what the page adds its supports to.
+/// The empty deviations document the page adds its supports to.
 #[wasm_bindgen(js_name = defaultDeviations)]
 pub fn default_deviations() -> Result<JsValue, JsValue> {
     to_js(&scenario::supports::default_deviations())

@@ -7,6 +7,8 @@ import { $ } from './util.js';
 
 /** Ids of the jobs started: a message with another id belongs to an earlier job. */
 let jobs = 0;
+/** A worker whose job finished, kept for the next job (its wasm already loaded). */
+let idle = null;
 
 /**
  * Starts `request` (a fit-worker.js message without its id) and returns
@@ -17,26 +19,33 @@ let jobs = 0;
  * - `onProgress(fraction, stage)` is called with each progress message;
  * - `onTick(seconds)` every `tickMs` ms (and once at the start), for a
  *   status line that shows the time taken;
- * - `cancel()` discards the worker; `done` then resolves with null.
+ * - `cancel()` discards the worker; `done` then resolves with null. A worker
+ *   whose job finished serves the next job (its wasm module loaded once).
  */
 export function startJob(request, { onProgress = () => {}, onTick = null, tickMs = 500 } = {}) {
   const id = ++jobs;
   const t0 = performance.now();
-  const worker = new Worker(new URL('fit-worker.js', import.meta.url), { type: 'module' });
+  const worker = idle ?? new Worker(new URL('fit-worker.js', import.meta.url), { type: 'module' });
+  idle = null;
   const elapsedMs = () => performance.now() - t0;
   let tick = 0;
+  let settled = false;
   let finish = () => {};
-  const stop = () => {
-    clearInterval(tick);
-    worker.terminate();
-  };
   const done = new Promise((resolve, reject) => {
-    finish = (value) => {
-      stop();
+    // `keep`: the job finished, the worker serves the next one; else it is discarded.
+    finish = (value, keep = false) => {
+      if (settled) return;
+      settled = true;
+      clearInterval(tick);
+      if (keep && !idle) idle = worker;
+      else worker.terminate();
       resolve(value);
     };
     worker.onerror = (e) => {
-      stop();
+      if (settled) return;
+      settled = true;
+      clearInterval(tick);
+      worker.terminate();
       reject(new Error(e.message ?? 'could not start'));
     };
     worker.onmessage = ({ data }) => {
@@ -45,7 +54,7 @@ export function startJob(request, { onProgress = () => {}, onTick = null, tickMs
         onProgress(data.progress, data.stage);
         return;
       }
-      finish(data);
+      finish(data, true);
     };
   });
   if (onTick) {

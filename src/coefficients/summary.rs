@@ -55,7 +55,8 @@ impl CoefficientSet {
     }
 }
 
-#[cfg(test)]
+// The shipped sets are read natively only.
+#[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
     use crate::coefficients::shipped_json;

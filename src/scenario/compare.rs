@@ -36,8 +36,6 @@ pub enum Input {
     Deviations,
     /// The P2 force's inputs (dip angle, track values, low-pass).
     P2,
-    /// The run's extent, output step and model.
-    Run,
 }
 
 /// A difference between a pinned run's scenario and the one on screen.
@@ -63,7 +61,8 @@ pub struct InputRow {
 
 /// Every input that changes a run, in the order a legend lists them.
 /// (The criteria and the welds marked for the assessment change the verdict,
-/// not the forces, and are not inputs of a run.)
+/// not the forces; the page runs every case over the whole profile at the
+/// core's output step.)
 pub const INPUTS: &[InputRow] = &[
     InputRow {
         input: Input::Profile,
@@ -82,12 +81,11 @@ pub const INPUTS: &[InputRow] = &[
     InputRow {
         input: Input::WeldPlacement,
         same: |a, b| {
-            let place = |s: &Scenario| {
-                s.weld
-                    .as_ref()
-                    .map(|w| (w.position_fraction_of_bay, w.sleeper_at_mm))
-            };
-            same_json(&place(a), &place(b))
+            let (p, q) = (a.weld.as_ref(), b.weld.as_ref());
+            same_json(
+                &p.map(|w| w.position_fraction_of_bay),
+                &q.map(|w| w.position_fraction_of_bay),
+            ) && same_json(&p.map(|w| w.sleeper_at_mm), &q.map(|w| w.sleeper_at_mm))
         },
         // Other samples: the profile's row says it.
         describe: |a, b| {
@@ -195,20 +193,6 @@ pub const INPUTS: &[InputRow] = &[
                     ("Ct", p.track_damping_kns_per_m, 0, "kN·s/m"),
                     ("Mt", p.track_mass_kg, 0, "kg"),
                 ])
-            ))
-        },
-    },
-    InputRow {
-        input: Input::Run,
-        same: |a, b| same_json(&a.run, &b.run),
-        describe: |a, _| {
-            let r = &a.run;
-            let length = r
-                .length_m
-                .map_or("the whole profile".into(), |l| format!("{} m", fixed(l, 1)));
-            Some(format!(
-                "run {length}, step {} mm",
-                fixed(r.output_step_mm, 2)
             ))
         },
     },
@@ -421,7 +405,6 @@ mod tests {
                 Input::P2,
                 Box::new(|s| s.assessment.p2.track_mass_kg = 300.0),
             ),
-            (Input::Run, Box::new(|s| s.run.length_m = Some(9.0))),
         ];
         for (input, change) in cases {
             let mut b = base.clone();
@@ -613,7 +596,9 @@ mod tests {
     }
 
     /// The rule above is the calculator's: a flat-only position sweep gives
-    /// the same forces whatever the flat's own position was.
+    /// the same forces whatever the flat's own position was (natively: the
+    /// shipped sets are read natively only).
+    #[cfg(not(target_arch = "wasm32"))]
     #[test]
     fn the_rule_is_what_the_calculator_sweeps() {
         let set = crate::coefficients::shipped_json("correa2012-table1").unwrap();

@@ -48,7 +48,8 @@ pub fn fit_stretch(
     generate_stretch(&set.track, deviations, &options, progress)
 }
 
-#[cfg(test)]
+// The shipped sets are read natively only.
+#[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
     use crate::coefficients::shipped_json;
