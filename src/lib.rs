@@ -16,10 +16,17 @@
 //! Conventions everywhere in the core: SI units, time dependence e^{iωt},
 //! displacements positive downward, irregularity r positive = dip (paper, Eq. 7).
 
+// Front ends above the scenario (native only): the folder run of
+// `wheelrail assess` and the accuracy table of `wheelrail validate`.
+#[cfg(not(target_arch = "wasm32"))]
+pub mod accuracy;
 pub mod assess;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod batch;
 pub mod coefficients;
 pub mod contact;
 pub mod fit;
+pub mod format;
 pub mod input;
 // Reference cases shared by the tests and the benchmarks; not API.
 #[doc(hidden)]

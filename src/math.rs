@@ -49,6 +49,15 @@ pub fn norm(z: C64) -> f64 {
     hypot(z.re, z.im)
 }
 
+/// `x` rounded to the nearest 1e-6 (a position in m to the micrometre, a
+/// length in mm to the nanometre): n/10⁶, the double nearest that decimal,
+/// so that k·L prints as 1.95, not 1.9500000000000002. Exact on every
+/// target (rounding and one correctly rounded division).
+#[inline]
+pub fn round_micro(x: f64) -> f64 {
+    (x * 1e6).round() / 1e6
+}
+
 /// The principal square root of z (Re ≥ 0, the branch cut on the negative
 /// real axis), by the algebraic formula √((|z| + Re z)/2) + i·sign(Im z)·
 /// √((|z| − Re z)/2), the larger part computed first and the smaller from

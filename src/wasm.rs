@@ -211,31 +211,8 @@ fn line_chart_canvas(
     canvas: &HtmlCanvasElement,
     pixel_ratio: f64,
 ) -> Result<JsValue, JsValue> {
-    supports_chart_canvas(chart, &[], canvas, pixel_ratio)
-}
-
-/// A line chart with deviating supports marked, on a canvas.
-fn supports_chart_canvas(
-    chart: &plot::LineChart,
-    supports: &[plot::SupportMark],
-    canvas: &HtmlCanvasElement,
-    pixel_ratio: f64,
-) -> Result<JsValue, JsValue> {
-    let m = plot::draw_line_chart_with_supports(backend(canvas)?, chart, pixel_ratio, supports)
-        .map_err(plot_err)?;
+    let m = plot::draw_line_chart(backend(canvas)?, chart, pixel_ratio).map_err(plot_err)?;
     mapping_js(&m)
-}
-
-/// A line chart with deviating supports marked, as SVG.
-fn supports_chart_svg(
-    chart: &plot::LineChart,
-    supports: &[plot::SupportMark],
-    width: u32,
-    height: u32,
-) -> Result<String, JsValue> {
-    svg_string(width, height, |b| {
-        plot::draw_line_chart_with_supports(b, chart, 1.0, supports).map(|_| ())
-    })
 }
 
 /// Pinned runs from JS: an array of `{ label, x, y }` (arrays of numbers).
@@ -568,11 +545,6 @@ impl Outcome {
     pub fn outcome(&self) -> &scenario::Outcome {
         &self.view.outcome
     }
-
-    /// The chart marks of the run's deviating sleepers.
-    fn support_marks(&self) -> Vec<plot::SupportMark> {
-        plot::support_marks(&self.view.outcome.deviating_sleepers)
-    }
 }
 
 #[wasm_bindgen]
@@ -725,12 +697,7 @@ impl Outcome {
         canvas: &HtmlCanvasElement,
         pixel_ratio: f64,
     ) -> Result<JsValue, JsValue> {
-        supports_chart_canvas(
-            &self.view.force_chart(),
-            &self.support_marks(),
-            canvas,
-            pixel_ratio,
-        )
+        line_chart_canvas(&self.view.force_chart(), canvas, pixel_ratio)
     }
 
     /// Draws wheel and rail displacements (mm, positive down, drawn
@@ -741,12 +708,7 @@ impl Outcome {
         canvas: &HtmlCanvasElement,
         pixel_ratio: f64,
     ) -> Result<JsValue, JsValue> {
-        supports_chart_canvas(
-            &self.view.displacement_chart(),
-            &self.support_marks(),
-            canvas,
-            pixel_ratio,
-        )
+        line_chart_canvas(&self.view.displacement_chart(), canvas, pixel_ratio)
     }
 }
 
@@ -1138,23 +1100,13 @@ impl Outcome {
     /// The contact force chart as an SVG document of `widthCss`×`heightCss` px.
     #[wasm_bindgen(js_name = forceSvg)]
     pub fn force_svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
-        supports_chart_svg(
-            &self.view.force_chart(),
-            &self.support_marks(),
-            width_css,
-            height_css,
-        )
+        line_chart_svg(&self.view.force_chart(), width_css, height_css)
     }
 
     /// The displacement chart as an SVG document of `widthCss`×`heightCss` px.
     #[wasm_bindgen(js_name = displacementsSvg)]
     pub fn displacements_svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
-        supports_chart_svg(
-            &self.view.displacement_chart(),
-            &self.support_marks(),
-            width_css,
-            height_css,
-        )
+        line_chart_svg(&self.view.displacement_chart(), width_css, height_css)
     }
 }
 

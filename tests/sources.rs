@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 use wheelrail::assess::Criteria;
-use wheelrail::assess::batch::{self, BatchOptions};
+use wheelrail::batch::{self, BatchOptions};
 use wheelrail::scenario::{Calculator, Scenario, WeldInput};
 use wheelrail::simulate::moving::{MovingTrack, TrackForm};
 

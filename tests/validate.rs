@@ -5,10 +5,8 @@
 //! committed table checked against the run (figures, not times).
 //! Takes ~80 s (12 FE runs, and 24 over a voided sleeper, two at a time).
 
+use wheelrail::accuracy::{DeviationCases, NamedProfile, ValidationProblem, track_paths, validate};
 use wheelrail::fixtures::{shipped_set, weld_profile};
-use wheelrail::reference::validate::{
-    DeviationCases, NamedProfile, ValidationProblem, track_paths, validate,
-};
 
 const PEAK: &str = "peak force (kN)";
 const LOSS: &str = "contact-loss length (mm)";

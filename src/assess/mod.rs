@@ -29,8 +29,6 @@
 //! - The dynamic figures (the max contact force over ≥ 9 weld positions in
 //!   the sleeper bay at one speed) are the scenario's bay sweep,
 //!   [`crate::scenario::bay_sweep`].
-//! - [`batch`] (native only): the `wheelrail assess` folder run (a scenario
-//!   per file), CSV and HTML reports.
 //!
 //! ```
 //! use wheelrail::assess::{Criteria, GeometryOptions, assess_geometry};
@@ -61,8 +59,6 @@ mod error;
 mod geometry;
 mod limits;
 
-#[cfg(not(target_arch = "wasm32"))]
-pub mod batch;
 pub mod p2;
 pub mod sites;
 

@@ -146,16 +146,7 @@ pub fn stretch_hash(track: &Track, deviations: &Deviations) -> String {
 /// serialising the track (the page's calculator needs only this).
 pub fn stretch_key(track_hash: &str, deviations: &Deviations) -> String {
     use std::fmt::Write;
-    let mut order: Vec<&crate::track::deviations::SupportDeviation> =
-        deviations.supports.iter().collect();
-    // Insertion sort by sleeper: a handful of supports.
-    for i in 1..order.len() {
-        let mut j = i;
-        while j > 0 && order[j - 1].relative_sleeper > order[j].relative_sleeper {
-            order.swap(j - 1, j);
-            j -= 1;
-        }
-    }
+    let order = deviations.sorted_supports();
     let mut text = format!("{track_hash}|{}", deviations.schema_version);
     for s in order {
         let _ = write!(

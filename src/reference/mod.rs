@@ -59,9 +59,6 @@ use crate::track::{
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-#[cfg(not(target_arch = "wasm32"))]
-pub mod validate;
-
 /// Errors of the reference model.
 #[derive(Debug, Error)]
 pub enum ReferenceError {

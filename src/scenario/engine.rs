@@ -10,6 +10,7 @@ use crate::contact::Contact;
 use crate::irregularity::{
     Irregularity, IrregularityError, Placement, Weld, WeldAnchor, WheelFlat,
 };
+use crate::math::round_micro;
 use crate::simulate::moving::{
     MovingTrack, OutputOptions, RUN_IN_BAYS, Run, SimError, SimResult, StretchPlacement, TrackForm,
     Vehicle, default_method, kmh_to_m_per_s, kn_to_n, m_to_mm, mm_to_m, n_to_kn,
@@ -81,27 +82,18 @@ impl Prepared {
         let Some(d) = &s.deviations else {
             return Vec::new();
         };
-        let mut out: Vec<DeviatingSleeper> = d
-            .supports
-            .iter()
+        d.sorted_supports()
+            .into_iter()
             .map(|sd| DeviatingSleeper {
                 relative_sleeper: sd.relative_sleeper,
                 // k·L to the micrometre: no 1.9500000000000002 m.
-                x_m: ((self.reference_sleeper + sd.relative_sleeper) as f64 * self.bay_m * 1e6)
-                    .round()
-                    * 1e-6,
+                x_m: round_micro(
+                    (self.reference_sleeper + sd.relative_sleeper) as f64 * self.bay_m,
+                ),
                 description: sd.describe(),
+                condition: sd.condition(),
             })
-            .collect();
-        // Insertion sort by sleeper: a handful of supports.
-        for i in 1..out.len() {
-            let mut j = i;
-            while j > 0 && out[j - 1].relative_sleeper > out[j].relative_sleeper {
-                out.swap(j - 1, j);
-                j -= 1;
-            }
-        }
-        out
+            .collect()
     }
 }
 

@@ -296,11 +296,6 @@ pub struct RunOptions {
     pub events: usize,
 }
 
-/// `6`, `6.35`: a length as typed.
-fn short(v: f64) -> String {
-    format!("{}", (v * 1e6).round() / 1e6)
-}
-
 /// The most output samples a run computes (1 km at 0.05 mm): the series
 /// keeps at most [`RunOptions::max_output_points`] of them, but each is
 /// computed.
@@ -474,7 +469,7 @@ impl Scenario {
                     self.run.output_step_mm,
                     &format!(
                         "gives {points} output samples over {} m, at most {MAX_RUN_SAMPLES}: take a longer step",
-                        short(length_m)
+                        crate::format::as_typed(length_m)
                     ),
                 )
                 .into());
@@ -724,5 +719,47 @@ mod tests {
         assert_eq!(s.coefficient_set_name().unwrap().unwrap(), "pieringer2008");
         s.track = "nowhere".into();
         assert_eq!(s.coefficient_set_name().unwrap_err().field(), "track");
+    }
+
+    /// The page's reader names the same path as `serde_path_to_error`.
+    #[cfg(not(target_arch = "wasm32"))]
+    #[test]
+    fn the_line_reader_names_the_same_path_as_the_tracking_reader() {
+        let docs = [
+            r#"{"speed_kmh": "fast"}"#,
+            r#"{"vehicle": {"wheel_load_kn": 100, "unsprung": 3}}"#,
+            r#"{"weld": {"x_mm": [0, 1, "two"], "r_mm": [0, 0, 0]}}"#,
+            r#"{"flat": {"depth_mm": 1, "length_mm": 2, "position_fraction_of_bay": true}}"#,
+            r#"{"contact_filter": {"kind": "sideways"}}"#,
+            r#"{"assessment": {"criteria": {"bands": {"schema_version": 1, "source": "x", "base_mm": 1000,
+                "bands": [{"from_kmh": 0, "to_kmh": 160, "dip_low_min_mm": -0.2, "peak_high_max_mm": 0.3},
+                          {"from_kmh": "160", "to_kmh": null, "dip_low_min_mm": 0, "peak_high_max_mm": 0.3}]},
+                "gradient_limits": {"schema_version": 1, "source": "y", "points": []}}}}"#,
+            r#"{"run": {"length_m": 6, "model": "slow"}}"#,
+            r#"{"track_path": 3}"#,
+        ];
+        for d in docs {
+            let a = crate::json::tracked::<Scenario>(d).unwrap_err();
+            let b = crate::json::by_lines::<Scenario>(d).unwrap_err();
+            assert_eq!(a.path, b.path, "{d}");
+            assert!(
+                b.message
+                    .starts_with(a.message.split(" at line ").next().unwrap()),
+                "{d}"
+            );
+        }
+        // Not JSON: the whole document.
+        assert_eq!(
+            crate::json::by_lines::<Scenario>("{speed")
+                .unwrap_err()
+                .path,
+            "."
+        );
+        // Accepted documents read the same.
+        let ok = r#"{"speed_kmh": 120, "weld": {"x_mm": [0, 1], "r_mm": [0, 0.1]}}"#;
+        assert_eq!(
+            crate::json::by_lines::<Scenario>(ok).unwrap(),
+            crate::json::tracked::<Scenario>(ok).unwrap()
+        );
     }
 }

@@ -2,7 +2,9 @@
 //! names for the CLI's JSON, the wasm API and the series CSV.
 
 use crate::assess::Assessment;
+use crate::math::round_micro;
 use crate::simulate::moving::{SimStatus, Summary as CoreSummary, m_to_mm, n_to_kn};
+use crate::track::deviations::SupportCondition;
 use serde::{Deserialize, Serialize};
 
 /// A contact loss, in interface units.
@@ -278,6 +280,8 @@ pub struct DeviatingSleeper {
     /// What differs, in words and interface units ("voided: ballast
     /// stiffness and damping × 0.1").
     pub description: String,
+    /// What it is, in one word (its mark on a chart).
+    pub condition: SupportCondition,
 }
 
 /// A force event: where the force peaks in a bay, higher than in both
@@ -381,14 +385,14 @@ impl Outcome {
         for e in &mut self.events {
             shift(&mut e.x_m);
             // k·L + offset, to the micrometre: no 12.299999999999999 m.
-            e.sleeper_x_m = ((e.sleeper_x_m + offset_m) * 1e6).round() * 1e-6;
+            e.sleeper_x_m = round_micro(e.sleeper_x_m + offset_m);
         }
         shift(&mut self.layout.start_x_m);
         shift(&mut self.layout.sleeper_x_m);
         self.layout.reference_sleeper_x_m =
-            ((self.layout.reference_sleeper_x_m + offset_m) * 1e6).round() * 1e-6;
+            round_micro(self.layout.reference_sleeper_x_m + offset_m);
         for d in &mut self.deviating_sleepers {
-            d.x_m = ((d.x_m + offset_m) * 1e6).round() * 1e-6;
+            d.x_m = round_micro(d.x_m + offset_m);
         }
     }
 

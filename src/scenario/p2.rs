@@ -170,7 +170,7 @@ impl P2Figures {
     /// How 2α was found and what the formula took, one line (the page, the
     /// CLI and the reports print it).
     pub fn inputs_text(&self) -> String {
-        let n = super::view::short_num;
+        let n = crate::format::short2;
         let angle = match self.dip_angle {
             DipAngleSource::Given => format!("2α = {:.2} mrad (given)", self.dip_angle_mrad),
             DipAngleSource::Profile {
@@ -205,7 +205,7 @@ impl P2Figures {
             Some(f) => format!(
                 "simulated: low-frequency part (P2-like, below {} Hz) {:.1} kN at x = {:.2} m, \
                  full peak (P1-like) {:.1} kN",
-                super::view::short_num(f.low_pass_hz),
+                crate::format::short2(f.low_pass_hz),
                 f.low_frequency_peak_kn,
                 f.low_frequency_peak_x_m,
                 f.full_peak_kn

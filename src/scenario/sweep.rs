@@ -222,7 +222,7 @@ pub fn bay_sweep_with(
             *w,
             format!(
                 "the weld's deepest point, with the flat {} m {} it (moved together)",
-                super::view::short_num(((f - w).abs() * 1e3).round() / 1e3),
+                crate::format::short2(((f - w).abs() * 1e3).round() / 1e3),
                 if f >= w { "after" } else { "before" }
             ),
         ),

@@ -137,7 +137,7 @@ impl WeldFacts {
 }
 
 fn km_h(v: f64) -> String {
-    super::view::short_num(v)
+    crate::format::short2(v)
 }
 
 /// The warnings of scenario `s` on a track with `track`'s facts; `summary`
@@ -266,7 +266,7 @@ pub fn warnings(
                      it is not one a real wheel would make.",
                     km_h(fl.length_mm),
                     km_h(r),
-                    short3(d_max),
+                    crate::format::sig3_fixed(d_max),
                     km_h(fl.depth_mm)
                 ),
             ));
@@ -345,13 +345,4 @@ pub fn warnings(
         ));
     }
     out
-}
-
-/// `0.014`, `1.36`, `3.06` (three significant digits).
-fn short3(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() {
-        return format!("{x}");
-    }
-    let digits = (2 - x.abs().log10().floor() as i32).max(0) as usize;
-    format!("{x:.digits$}")
 }

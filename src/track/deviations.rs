@@ -39,6 +39,29 @@ pub enum Preset {
     Voided,
 }
 
+/// What a deviating support is, in one word (its mark on a chart).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SupportCondition {
+    /// The "voided" preset, with or without other changes.
+    Voided,
+    /// Some other value changed.
+    Changed,
+    /// Nothing given: the track's own support.
+    Nominal,
+}
+
+impl SupportCondition {
+    /// The word: "voided", "changed" or "nominal".
+    pub fn name(self) -> &'static str {
+        match self {
+            SupportCondition::Voided => "voided",
+            SupportCondition::Changed => "changed",
+            SupportCondition::Nominal => "nominal",
+        }
+    }
+}
+
 /// One support that differs from the nominal one. Every change is optional;
 /// for each quantity give a factor or an absolute value, not both.
 #[derive(Debug, Clone, PartialEq, Default, Serialize)]
@@ -361,6 +384,22 @@ impl SupportDeviation {
         }
     }
 
+    /// Voided (the preset), changed, or nominal (nothing given).
+    pub fn condition(&self) -> SupportCondition {
+        if self.preset == Some(Preset::Voided) {
+            SupportCondition::Voided
+        } else if self
+            == &(SupportDeviation {
+                relative_sleeper: self.relative_sleeper,
+                ..SupportDeviation::default()
+            })
+        {
+            SupportCondition::Nominal
+        } else {
+            SupportCondition::Changed
+        }
+    }
+
     /// What this support changes, in words and interface units (for the
     /// charts, the CLI and the report): "voided (ballast stiffness and
     /// damping × 0.1)", "pad stiffness × 0.5, sleeper mass 150 kg", or
@@ -478,6 +517,23 @@ impl SupportDeviation {
 }
 
 impl Deviations {
+    /// The supports in the order of their sleepers (the order they were
+    /// listed in kept among equals): what the charts, the outcome and the
+    /// canonical encoding read.
+    pub fn sorted_supports(&self) -> Vec<&SupportDeviation> {
+        let mut order: Vec<&SupportDeviation> = self.supports.iter().collect();
+        // Insertion sort (stable): a handful of supports, and less code in
+        // the page's module than the standard library's sort.
+        for i in 1..order.len() {
+            let mut j = i;
+            while j > 0 && order[j - 1].relative_sleeper > order[j].relative_sleeper {
+                order.swap(j - 1, j);
+                j -= 1;
+            }
+        }
+        order
+    }
+
     /// No deviation.
     pub fn none() -> Deviations {
         Deviations {

@@ -8,7 +8,7 @@
 use crate::common::coefficient_set;
 use clap::ValueEnum;
 use std::io::{IsTerminal, Write};
-use wheelrail::assess::batch::{self, BatchCounts};
+use wheelrail::batch::{self, BatchCounts};
 use wheelrail::irregularity::ContactFilter;
 use wheelrail::simulate::moving::{MovingTrack, TrackForm};
 

@@ -42,11 +42,11 @@ const VALIDATION_WELD: (&str, &str) = (
 
 /// Runs the subcommand.
 pub fn run(a: &ValidateArgs) -> Result<(), String> {
-    use wheelrail::irregularity::{CsvOptions, parse_profile_csv};
-    use wheelrail::reference::ReferenceOptions;
-    use wheelrail::reference::validate::{
+    use wheelrail::accuracy::{
         DeviationCases, NamedProfile, ValidationProblem, track_paths, validate,
     };
+    use wheelrail::irregularity::{CsvOptions, parse_profile_csv};
+    use wheelrail::reference::ReferenceOptions;
     let set = coefficient_set(a.fit.as_deref(), "pieringer2008")?;
     if set.track.id != "pieringer2008" {
         return Err(format!(

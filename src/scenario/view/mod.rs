@@ -3,6 +3,8 @@
 //! coefficient set. Plain data with a chart builder each; the wasm binding
 //! only hands them a canvas.
 
+pub mod charts;
+
 use super::ScenarioError;
 use crate::assess::Assessment;
 use crate::coefficients::CoefficientSet;
@@ -16,11 +18,7 @@ use serde::{Deserialize, Serialize};
 /// Most points of the filtered-profile curve.
 pub const PROFILE_VIEW_POINTS: usize = 2000;
 
-/// `1`, `0.25`, `460` (at most two decimals, no trailing zeros).
-pub fn short_num(x: f64) -> String {
-    let s = format!("{x:.2}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
-}
+use crate::format::short2;
 
 /// A line drawn over the profile chart (the straightedge, its reading, the
 /// largest gradient): points in the chart's units (x mm, r mm dip positive).
@@ -64,14 +62,14 @@ pub struct ProfileView {
 fn filter_label(filter: ContactFilter) -> String {
     match filter {
         ContactFilter::MovingAverage { length_mm } if length_mm > 0.0 => {
-            format!("as the wheel sees it ({} mm filter)", short_num(length_mm))
+            format!("as the wheel sees it ({} mm filter)", short2(length_mm))
         }
         ContactFilter::MovingAverage { .. } | ContactFilter::None => {
             "as the wheel sees it (chord removed, no filter)".into()
         }
         ContactFilter::RollingCircle { radius_mm } => format!(
             "as the wheel sees it (rolling circle, R = {} mm)",
-            short_num(radius_mm)
+            short2(radius_mm)
         ),
     }
 }
@@ -162,7 +160,7 @@ impl ProfileView {
             ProfileMark {
                 label: format!(
                     "{} m straightedge (feet at x = {x0:.0}, {x1:.0} mm)",
-                    short_num(se.base_mm / 1000.0)
+                    short2(se.base_mm / 1000.0)
                 ),
                 x: vec![x0, x1],
                 y: vec![r0, r1],
@@ -200,7 +198,7 @@ impl ProfileView {
         highlight: Option<usize>,
         r_range_mm: Option<(f64, f64)>,
     ) -> plot::LineChart<'_> {
-        let mut chart = plot::profile_chart(
+        let mut chart = charts::profile_chart(
             &self.x_mm,
             &self.r_mm,
             &self.filtered_x_mm,
@@ -300,7 +298,7 @@ impl FitView {
                 overall.map(|o| o.phase_rms_deg),
             );
             lines.push(FitViewLine {
-                label: format!("exact, {what} (x = {} m)", short_num(x)),
+                label: format!("exact, {what} (x = {} m)", short2(x)),
                 magnitude_m_per_n: exact.alpha[k].iter().map(|a| a.norm()).collect(),
                 dashed: false,
                 section: k,
@@ -416,14 +414,14 @@ impl OutcomeView {
     /// The contact force chart, the largest force marked.
     pub fn force_chart(&self) -> plot::LineChart<'_> {
         let (s, series) = (&self.outcome.summary, &self.outcome.series);
-        let mut chart = plot::force_chart(
+        let mut chart = charts::force_chart(
             &series.x_m,
             &series.force_kn,
             s.static_force_kn,
             self.sleepers(),
             format!(
                 "Contact force at {} km/h: max {:.1} kN",
-                short_num(s.speed_kmh),
+                short2(s.speed_kmh),
                 s.max_force_kn
             ),
         );
@@ -432,20 +430,22 @@ impl OutcomeView {
             y: s.max_force_kn,
             label: self.max_force_label.clone(),
         });
+        chart.supports = charts::support_marks(&self.outcome.deviating_sleepers);
         chart.with_overlays(&self.force_overlays)
     }
 
     /// The displacement chart (wheel, rail, rail surface y + r).
     pub fn displacement_chart(&self) -> plot::LineChart<'_> {
         let series = &self.outcome.series;
-        plot::displacement_chart(
+        let mut chart = charts::displacement_chart(
             &series.x_m,
             &series.wheel_mm,
             &series.rail_mm,
             &self.rail_surface_mm,
             self.sleepers(),
-        )
-        .with_overlays(&self.wheel_overlays)
+        );
+        chart.supports = charts::support_marks(&self.outcome.deviating_sleepers);
+        chart.with_overlays(&self.wheel_overlays)
     }
 }
 
@@ -474,7 +474,7 @@ pub fn sweep_chart<'a>(
             "weld position",
         ),
     };
-    let mut chart = plot::sweep_chart(
+    let mut chart = charts::sweep_chart(
         x,
         max_force_kn,
         x_desc,

@@ -16,10 +16,12 @@
 //!
 //! Native only: the reference takes seconds per run.
 
-use super::{ReferenceError, ReferenceOptions, simulate_reference, simulate_reference_local};
 use crate::coefficients::CoefficientSet;
 use crate::fit::ResidueSide;
 use crate::irregularity::MeasuredProfile;
+use crate::reference::{
+    ReferenceError, ReferenceOptions, simulate_reference, simulate_reference_local,
+};
 use crate::scenario::Calculator;
 use crate::scenario::{FlatInput, RunOptions, Scenario, ScenarioError, VehicleInput, WeldInput};
 use crate::simulate::moving::{
@@ -726,13 +728,13 @@ impl ValidationReport {
                 r.case,
                 r.speed_kmh,
                 r.figure,
-                fmt_value(r.reference)
+                crate::format::table4(r.reference)
             );
             for k in 0..self.forms.len() {
                 let e = r
                     .relative_error(k)
                     .map_or(String::new(), |e| format!(" ({:+.1} %)", 100.0 * e));
-                let _ = write!(s, " {}{e} |", fmt_value(r.fast[k]));
+                let _ = write!(s, " {}{e} |", crate::format::table4(r.fast[k]));
             }
             s.push('\n');
         }
@@ -782,9 +784,9 @@ impl ValidationReport {
                     r.case,
                     r.speed_kmh,
                     r.figure,
-                    fmt_value(r.reference),
-                    fmt_value(r.fast[0]),
-                    fmt_value(r.fast[1]),
+                    crate::format::table4(r.reference),
+                    crate::format::table4(r.fast[0]),
+                    crate::format::table4(r.fast[1]),
                 );
             }
             let worst = |figure: &str| {
@@ -833,18 +835,5 @@ impl ValidationReport {
             let _ = writeln!(s, " {:.0}× |", t.reference_s / fastest);
         }
         s
-    }
-}
-
-/// Four significant digits, no exponent for the table's ranges.
-fn fmt_value(v: f64) -> String {
-    if v == 0.0 {
-        "0".into()
-    } else if v.abs() >= 100.0 {
-        format!("{v:.1}")
-    } else if v.abs() >= 1.0 {
-        format!("{v:.3}")
-    } else {
-        format!("{v:.4}")
     }
 }

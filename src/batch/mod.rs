@@ -8,7 +8,7 @@
 //! run goes on. (The CLI turns the counts into its exit status and draws
 //! the progress.)
 
-use super::{
+use crate::assess::{
     Assessment, Criteria, GeometryOptions, GradientLimits, ToleranceBands, assess_geometry,
     rolling_circle,
 };
@@ -587,13 +587,10 @@ fn weld_svg(f: &WeldFigures) -> Result<String, String> {
                 dashed: true,
             },
         ],
-        markers: None,
-        h_refs: Vec::new(),
         v_marks: vec![a.gradient.x_mm],
         v_mark_label: "G",
         include_zero: true,
-        y_range: None,
-        peak: None,
+        ..Default::default()
     };
     let mut svg = String::new();
     plot::draw_line_chart(

@@ -1,0 +1,181 @@
+//! The fit view's chart: receptance magnitudes against frequency, log–log.
+
+use super::axis::{Swatch, check_area, extent, header, layout};
+use super::{PlotError, draw_err};
+use crate::format::sig3;
+use plotters::prelude::*;
+
+/// One curve of a [`ReceptanceChart`]: |α(f)| in m/N.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MagnitudeLine<'a> {
+    /// Legend text.
+    pub label: String,
+    /// |α| at each frequency, m/N (> 0).
+    pub magnitude_m_per_n: &'a [f64],
+    /// Colour.
+    pub color: RGBColor,
+    /// Dashed (the fit) or solid (the exact receptance).
+    pub dashed: bool,
+}
+
+/// The fit view: receptance magnitudes against frequency on log–log axes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReceptanceChart<'a> {
+    /// Title.
+    pub caption: String,
+    /// Frequencies, Hz (> 0, increasing).
+    pub freq_hz: &'a [f64],
+    /// The curves.
+    pub lines: Vec<MagnitudeLine<'a>>,
+}
+
+/// Draws a [`ReceptanceChart`] (log–log, |α| in nm/N) onto `backend`; see
+/// [`draw_line_chart`] for sizes, the pixel ratio and the legend.
+pub fn draw_receptance_chart<DB: DrawingBackend>(
+    backend: DB,
+    chart: &ReceptanceChart,
+    pixel_ratio: f64,
+) -> Result<(), PlotError> {
+    let pr = check_area(&backend, pixel_ratio)?;
+    let (width, height) = backend.get_size();
+    let f = chart.freq_hz;
+    for l in &chart.lines {
+        if l.magnitude_m_per_n.len() != f.len() {
+            return Err(PlotError::LengthMismatch {
+                series: l.label.clone(),
+                x_len: f.len(),
+                y_len: l.magnitude_m_per_n.len(),
+            });
+        }
+        if l.magnitude_m_per_n
+            .iter()
+            .any(|m| !(m.is_finite() && *m > 0.0))
+        {
+            return Err(PlotError::NonFinite(l.label.clone()));
+        }
+    }
+    let (f_lo, f_hi) = extent([("frequency", f)].into_iter())?;
+    let (m_lo, m_hi) = extent(
+        chart
+            .lines
+            .iter()
+            .map(|l| (l.label.as_str(), l.magnitude_m_per_n)),
+    )?;
+    if !(f_lo > 0.0 && f_hi > f_lo) {
+        return Err(PlotError::InvalidRange { lo: f_lo, hi: f_hi });
+    }
+    let (fs, _, _) = layout(width, height, pr);
+    let px = |css: f64| (css * pr).round().max(1.0) as u32;
+    let font = |css: f64| (FontFamily::SansSerif, css * fs * pr);
+    let root = backend.into_drawing_area();
+    root.fill(&WHITE).map_err(draw_err)?;
+    let styles: Vec<ShapeStyle> = chart
+        .lines
+        .iter()
+        .map(|l| l.color.stroke_width(px(if l.dashed { 2.0 } else { 1.5 })))
+        .collect();
+    let entries: Vec<(&str, Swatch)> = chart
+        .lines
+        .iter()
+        .zip(&styles)
+        .map(|(l, s)| (l.label.as_str(), Swatch::Line(*s, l.dashed)))
+        .collect();
+    let area = header(&root, &chart.caption, &entries, pr, fs)?;
+    // m/N → nm/N: tick labels without exponents.
+    let (n_lo, n_hi) = (m_lo * 1e9 / 1.3, m_hi * 1e9 * 1.3);
+    let mut ctx = ChartBuilder::on(&area)
+        .margin(px(6.0))
+        .margin_right(px(20.0))
+        .x_label_area_size(px(44.0 * fs))
+        .y_label_area_size(px(64.0 * fs))
+        .build_cartesian_2d((f_lo..f_hi).log_scale(), (n_lo..n_hi).log_scale())
+        .map_err(draw_err)?;
+    ctx.configure_mesh()
+        .x_desc("Frequency f (Hz)")
+        .y_desc("Receptance magnitude |α| (nm/N)")
+        .label_style(font(13.0))
+        .axis_desc_style(font(14.0))
+        .axis_style(BLACK.stroke_width(px(1.0)))
+        .bold_line_style(RGBColor(215, 215, 215).stroke_width(px(1.0)))
+        .light_line_style(RGBColor(240, 240, 240).stroke_width(px(1.0)))
+        .set_all_tick_mark_size(px(4.0))
+        .x_label_formatter(&|v| sig3(*v))
+        .y_label_formatter(&|v| sig3(*v))
+        .draw()
+        .map_err(draw_err)?;
+    for (l, style) in chart.lines.iter().zip(styles) {
+        let pts = f
+            .iter()
+            .copied()
+            .zip(l.magnitude_m_per_n.iter().map(|m| m * 1e9));
+        if l.dashed {
+            ctx.draw_series(DashedLineSeries::new(pts, px(6.0), px(4.0), style))
+                .map_err(draw_err)?;
+        } else {
+            ctx.draw_series(LineSeries::new(pts, style))
+                .map_err(draw_err)?;
+        }
+    }
+    root.present().map_err(draw_err)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{colors, svg_texts};
+    use super::*;
+
+    #[test]
+    fn receptance_chart_is_log_log_with_units() {
+        let f: Vec<f64> = (0..50).map(|i| 10f64 * 1.1f64.powi(i)).collect();
+        let a: Vec<f64> = f.iter().map(|f| 1e-8 / (1.0 + f / 100.0)).collect();
+        let b: Vec<f64> = a.iter().map(|v| v * 1.05).collect();
+        let chart = ReceptanceChart {
+            caption: "Fit".into(),
+            freq_hz: &f,
+            lines: vec![
+                MagnitudeLine {
+                    label: "exact".into(),
+                    magnitude_m_per_n: &a,
+                    color: colors::BLUE,
+                    dashed: false,
+                },
+                MagnitudeLine {
+                    label: "fit".into(),
+                    magnitude_m_per_n: &b,
+                    color: colors::ORANGE,
+                    dashed: true,
+                },
+            ],
+        };
+        let mut svg = String::new();
+        draw_receptance_chart(SVGBackend::with_string(&mut svg, (900, 300)), &chart, 1.0).unwrap();
+        let texts = svg_texts(&svg);
+        for want in [
+            "Frequency f (Hz)",
+            "Receptance magnitude |α| (nm/N)",
+            "exact",
+            "fit",
+        ] {
+            assert!(texts.contains(&want), "missing {want:?} in {texts:?}");
+        }
+        assert!(
+            !texts.iter().any(|t| t.contains("e-")),
+            "exponent labels: {texts:?}"
+        );
+        let bad = [0.0; 50];
+        let chart = ReceptanceChart {
+            caption: String::new(),
+            freq_hz: &f,
+            lines: vec![MagnitudeLine {
+                label: "zero".into(),
+                magnitude_m_per_n: &bad,
+                color: colors::BLUE,
+                dashed: false,
+            }],
+        };
+        let mut svg = String::new();
+        let err = draw_receptance_chart(SVGBackend::with_string(&mut svg, (900, 300)), &chart, 1.0);
+        assert_eq!(err, Err(PlotError::NonFinite("zero".into())));
+    }
+}
