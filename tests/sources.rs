@@ -7,7 +7,6 @@ use std::path::{Path, PathBuf};
 use wheelrail::assess::Criteria;
 use wheelrail::batch::{self, BatchOptions};
 use wheelrail::scenario::{Calculator, Scenario, WeldInput};
-use wheelrail::simulate::moving::{MovingTrack, TrackForm};
 
 /// An internal reference: "issue" followed by a number, with or without
 /// "#" ("issue #8", "issue 12", "Issue #13").
@@ -71,11 +70,11 @@ fn the_reports_cite_no_internal_references() {
     // The assessment's CSV and HTML reports, the series CSV and the shipped
     // criteria's sources, as written for the shipped welds.
     let set = wheelrail::fixtures::shipped_set("correa2012-table1");
-    let track = MovingTrack::new(&set.track_fit(), TrackForm::default()).unwrap();
     let options = BatchOptions::new(&set, 120.0, Criteria::shipped().unwrap());
+    let calc = Calculator::new(set.clone());
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/welds");
     let files = batch::find_profiles(&dir).unwrap();
-    let rows = batch::run(&track, &files, &options, &|_, _| {});
+    let rows = batch::run(&calc, &files, &options, &|_, _| {});
     let mut csv = Vec::new();
     batch::write_csv(&rows, &options, &mut csv).unwrap();
     let html = batch::html_report(&rows, &options);

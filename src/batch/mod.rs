@@ -1,25 +1,22 @@
-//! The folder run behind `wheelrail assess` (native only): find the
-//! profiles, assess each (geometry + the scenario's bay sweep) in parallel
-//! over the cores, write one CSV row per weld and a self-contained HTML
-//! report. Each weld is run as the options' [`Scenario`] with the file's
-//! profile as its weld.
+//! The folder run behind `wheelrail assess` (native only), a front end above
+//! the scenario: find the profiles, assess each in parallel over the cores
+//! on one [`Calculator`] (its geometry by [`Scenario::assess_with`], its bay
+//! sweep by [`Calculator::sweep_bay`], its P2 by [`Scenario::p2`]), write
+//! one CSV row per weld and a self-contained HTML report. Each weld is run
+//! as the options' [`Scenario`] with the file's profile as its weld.
 //!
 //! A file that cannot be read or assessed becomes a row with its error; the
 //! run goes on. (The CLI turns the counts into its exit status and draws
 //! the progress.)
 
 use crate::assess::{
-    Assessment, Criteria, GeometryOptions, GradientLimits, ToleranceBands, assess_geometry,
-    rolling_circle,
+    Assessment, Criteria, GeometryOptions, GradientLimits, ToleranceBands, rolling_circle,
 };
 use crate::coefficients::CoefficientSet;
 use crate::irregularity::{CsvOptions, MeasuredProfile, ReadWarning, SignConvention, read_profile};
 use crate::plot::{self, Line, LineChart};
 use crate::scenario::p2::{DipAngleSource, P2Outcome};
-use crate::scenario::{
-    BaySweep, BaySweepOptions, Scenario, ScenarioError, TrackFacts, WeldInput, bay_sweep_with,
-};
-use crate::simulate::moving::MovingTrack;
+use crate::scenario::{BaySweep, BaySweepOptions, Calculator, Scenario, WeldInput};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::io::Write;
@@ -34,9 +31,6 @@ pub const PROFILE_EXTENSIONS: &[&str] = &["csv", "txt", "dat"];
 pub struct BatchOptions {
     /// Track id, for the report.
     pub track_id: String,
-    /// What the validity warnings need to know of the track (its fitted
-    /// band, spacing, damping).
-    pub track_facts: TrackFacts,
     /// The case each weld is run in: the line speed (which also selects the
     /// band and the gradient limit), the vehicle and the contact filter.
     /// Its weld is replaced by each file's profile.
@@ -49,11 +43,6 @@ pub struct BatchOptions {
     pub geometry: GeometryOptions,
     /// The bay sweep's positions and run layout.
     pub sweep: BaySweepOptions,
-    /// The set's fitted stretch, for a scenario with support deviations
-    /// (counted from the sleeper nearest each weld's deepest point).
-    pub stretch: Option<crate::coefficients::StretchFit>,
-    /// The set's track.
-    pub track: crate::track::Track,
 }
 
 impl BatchOptions {
@@ -65,7 +54,6 @@ impl BatchOptions {
         let track_id = set.track.id.as_str();
         Self {
             track_id: track_id.to_string(),
-            track_facts: TrackFacts::of(set),
             scenario: Scenario {
                 track: track_id.to_string(),
                 speed_kmh,
@@ -75,8 +63,6 @@ impl BatchOptions {
             csv: CsvOptions::default(),
             geometry: GeometryOptions::default(),
             sweep: BaySweepOptions::default(),
-            stretch: set.stretch.clone(),
-            track: set.track.clone(),
         }
     }
 
@@ -145,14 +131,16 @@ impl std::fmt::Display for RunSummary {
     }
 }
 
-/// The whole `wheelrail assess` run: finds the profiles under `input`,
-/// assesses them ([`run`], calling `progress(done, total)` after each),
+/// The whole `wheelrail assess` run on `calc` (the coefficient set; a
+/// scenario with deviations needs its fitted stretch): finds the profiles
+/// under `input`, assesses them ([`run`], calling `progress(done, total)`
+/// after each),
 /// writes the CSV to
 /// `csv_path` and the HTML to `html_path`. The report files are created
 /// before any work so that an unwritable path fails at once. Errors here
 /// are setup errors; per-file problems are rows.
 pub fn run_to_files(
-    track: &MovingTrack,
+    calc: &Calculator,
     input: &Path,
     options: &BatchOptions,
     csv_path: &Path,
@@ -178,7 +166,7 @@ pub fn run_to_files(
     let csv_file = create(csv_path)?;
     let html_file = html_path.map(create).transpose()?;
     let t0 = std::time::Instant::now();
-    let rows = run(track, &files, options, progress);
+    let rows = run(calc, &files, options, progress);
     let seconds = t0.elapsed().as_secs_f64();
     write_csv(&rows, options, std::io::BufWriter::new(csv_file))
         .map_err(|e| format!("cannot write {}: {e}", csv_path.display()))?;
@@ -271,13 +259,13 @@ pub fn find_profiles(path: &Path) -> std::io::Result<Vec<PathBuf>> {
 /// Reads and assesses one file; any failure becomes the row's error text.
 /// A panic (a bug: no input should cause one) is caught and reported as
 /// that file's error, so that one file cannot stop the run.
-pub fn assess_file(track: &MovingTrack, file: &Path, options: &BatchOptions) -> WeldRow {
+pub fn assess_file(calc: &Calculator, file: &Path, options: &BatchOptions) -> WeldRow {
     let work = || {
         std::fs::read_to_string(file)
             .map_err(|e| format!("cannot read: {e}"))
             .and_then(|text| read_profile(&text, &options.csv).map_err(|e| e.to_string()))
             .and_then(|read| {
-                let mut f = assess_profile(track, read.profile, options)?;
+                let mut f = assess_profile(calc, read.profile, options)?;
                 f.read_warnings = read.report.warnings;
                 Ok(f)
             })
@@ -299,41 +287,24 @@ pub fn assess_file(track: &MovingTrack, file: &Path, options: &BatchOptions) -> 
     }
 }
 
-/// Geometry and bay sweep of one profile.
+/// Geometry, bay sweep and P2 of one profile, run as the options'
+/// scenario with the profile as its weld.
 pub fn assess_profile(
-    track: &MovingTrack,
+    calc: &Calculator,
     profile: MeasuredProfile,
     options: &BatchOptions,
 ) -> Result<WeldFigures, String> {
-    let assessment = assess_geometry(
-        &profile,
-        options.speed_kmh(),
-        &options.criteria,
-        &options.geometry,
-    )
-    .map_err(|e| e.to_string())?;
+    let assessment = options
+        .scenario
+        .assess_with(&profile, &options.criteria, &options.geometry)
+        .map_err(|e| e.to_string())?;
     let scenario = Scenario {
         weld: Some(WeldInput::inline(&profile)),
         ..options.scenario.clone()
     };
-    let sweep = (|| {
-        let prepared = scenario.prepare(track.bay_m())?;
-        let stretch = crate::scenario::engine::placed_stretch(
-            &options.track,
-            &crate::coefficients::track_hash(&options.track),
-            options.stretch.as_ref(),
-            &scenario,
-            &prepared,
-        )?;
-        bay_sweep_with(
-            track,
-            stretch.as_ref(),
-            &options.track_facts,
-            &scenario,
-            &options.sweep,
-        )
-    })()
-    .map_err(|e: ScenarioError| e.to_string())?;
+    let sweep = calc
+        .sweep_bay(&scenario, &options.sweep)
+        .map_err(|e| e.to_string())?;
     let p2 = P2Outcome::from_result(
         scenario
             .p2(None)
@@ -351,7 +322,7 @@ pub fn assess_profile(
 /// Assesses `files` in parallel (rayon, one task per file), keeping their
 /// order, and calls `progress(done, total)` as each one finishes.
 pub fn run(
-    track: &MovingTrack,
+    calc: &Calculator,
     files: &[PathBuf],
     options: &BatchOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
@@ -361,7 +332,7 @@ pub fn run(
     files
         .par_iter()
         .map(|f| {
-            let row = assess_file(track, f, options);
+            let row = assess_file(calc, f, options);
             progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
             row
         })

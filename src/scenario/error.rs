@@ -2,9 +2,10 @@
 //! concerns ([`ScenarioError::field`], the JSON path in a scenario file) and
 //! speaks in the interface's units.
 
-use crate::assess::AssessError;
+use crate::assess::{AssessError, Criteria, CriteriaDocument};
 use crate::coefficients::CoefficientError;
 use crate::input::InputError;
+use crate::irregularity::ContactFilter;
 #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
 use crate::irregularity::CsvError;
 use crate::irregularity::IrregularityError;
@@ -237,4 +238,61 @@ impl ScenarioError {
             message: e.to_string(),
         }
     }
+}
+
+/// The interface field of a profile error under `filter`.
+pub(crate) fn profile_error(filter: ContactFilter, source: IrregularityError) -> ScenarioError {
+    let field = match (&source, filter) {
+        (IrregularityError::TooLarge { .. }, ContactFilter::RollingCircle { .. }) => {
+            "contact_filter.radius_mm"
+        }
+        _ => "weld",
+    };
+    ScenarioError::Profile {
+        field: field.into(),
+        source,
+    }
+}
+
+/// The interface field of a run's error: the layout ones name the input
+/// that moves the irregularity or the run's end.
+pub(crate) fn sim_error(e: SimError) -> ScenarioError {
+    match e {
+        SimError::IrregularityInRunIn { .. } => ScenarioError::Layout {
+            field: "weld",
+            source: e,
+        },
+        SimError::LengthShorterThanRunIn { .. } => ScenarioError::Layout {
+            field: "run.length_m",
+            source: e,
+        },
+        SimError::Irregularity(source) => ScenarioError::Profile {
+            field: "weld".into(),
+            source,
+        },
+        e => ScenarioError::Simulation(e),
+    }
+}
+
+/// Validates both criteria documents; errors name the field under
+/// `assessment.criteria.`.
+pub(crate) fn check_criteria(c: &CriteriaDocument) -> Result<Criteria, ScenarioError> {
+    c.validated().map_err(|(doc, e)| {
+        use AssessError as E;
+        let inner = match &e {
+            E::InvalidParameter { field, .. }
+            | E::Empty { field, .. }
+            | E::SpeedRangeNotContiguous { field, .. }
+            | E::SpeedsNotIncreasing { field, .. }
+            | E::OpenRangeNotLast { field } => Some(field.clone()),
+            _ => None,
+        };
+        ScenarioError::Criteria {
+            field: match inner {
+                Some(f) => format!("assessment.criteria.{doc}.{f}"),
+                None => format!("assessment.criteria.{doc}"),
+            },
+            source: e,
+        }
+    })
 }

@@ -47,22 +47,32 @@
 //! assert_eq!(e.to_string(), "speed 0 km/h: must be > 0");
 //! ```
 
-pub(crate) mod engine;
+// The modules, bottom to top: each imports only those before it (and the
+// document types of this file), so the graph is a DAG (docs/architecture.md
+// draws it): error, summary → warning, assess, view::charts →
+// view::profile → p2 → prepare → sites → sweep → outcome → view →
+// calculator → verify; legacy reads old links into the document.
+mod assess;
+mod calculator;
 mod error;
 pub mod legacy;
 mod outcome;
 pub mod p2;
+mod prepare;
 pub mod sites;
+mod summary;
 mod sweep;
 pub mod verify;
 pub mod view;
 pub mod warning;
 
-pub use engine::{Calculator, fit_custom_track, run_reference, run_reference_with_progress};
+pub use assess::AssessmentOutcome;
+pub use calculator::{Calculator, fit_custom_track, run_reference, run_reference_with_progress};
 pub use error::ScenarioError;
-pub use outcome::{
-    AssessmentOutcome, ContactLossOut, Coordinates, DeviatingSleeper, ForceEventOut, Outcome,
-    RunLayout, SERIES_COLUMNS, Series, Summary,
+pub use outcome::Outcome;
+pub use summary::{
+    ContactLossOut, Coordinates, DeviatingSleeper, ForceEventOut, RunLayout, SERIES_COLUMNS,
+    Series, Summary,
 };
 pub use sweep::{
     BaySweep, BaySweepOptions, DEFAULT_BAY_POSITIONS, MIN_BAY_POSITIONS, bay_sweep, bay_sweep_with,
@@ -331,7 +341,7 @@ pub struct AssessmentInput {
     pub weld_x_mm: Option<f64>,
     /// The P2 force of Jenkins et al. (1974): the track values, the dip
     /// angle (or how to read it from the profile), the low-pass filter.
-    pub p2: p2::P2Input,
+    pub p2: P2Input,
     /// The welds of a long profile, profile x in mm, each assessed on its
     /// own stretch ([`sites`]); empty = the deepest local dips are
     /// proposed on a profile longer than [`LONG_PROFILE_MM`].
@@ -347,7 +357,7 @@ impl Default for AssessmentInput {
         Self {
             criteria: None,
             weld_x_mm: None,
-            p2: p2::P2Input::default(),
+            p2: P2Input::default(),
             welds_x_mm: Vec::new(),
             propose_welds: DEFAULT_PROPOSED_WELDS,
         }
@@ -659,6 +669,83 @@ impl Scenario {
                 .ok_or(ScenarioError::MissingCustomTrack)?
                 .validate()?;
         }
+        Ok(())
+    }
+}
+
+/// Default ramp base each side of the dip for the dip angle, mm.
+pub const DEFAULT_DIP_BASE_MM: f64 = 200.0;
+
+/// Default cut-off of the low-pass filter that gives the simulated force's
+/// P2-like part, Hz: well above the P2 resonance of the unsprung mass on
+/// the track (about 70 Hz for the British Rail values), well below the
+/// P1 contact resonance (several hundred Hz).
+pub const DEFAULT_LOW_PASS_HZ: f64 = 200.0;
+
+/// The P2 calculation's inputs besides the vehicle and the speed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct P2Input {
+    /// The total dip angle 2α, mrad; `null` = from the weld profile.
+    pub dip_angle_mrad: Option<f64>,
+    /// Ramp base each side of the deepest point, for a dip angle from the
+    /// profile, mm.
+    pub dip_base_mm: f64,
+    /// Equivalent track stiffness per wheel Kt, MN/m.
+    pub track_stiffness_mn_per_m: f64,
+    /// Equivalent track damping per wheel Ct, kN·s/m.
+    pub track_damping_kns_per_m: f64,
+    /// Equivalent track mass per wheel Mt, kg.
+    pub track_mass_kg: f64,
+    /// Cut-off of the low-pass filter giving the simulated P2-like force, Hz.
+    pub low_pass_hz: f64,
+}
+
+impl Default for P2Input {
+    /// The British Rail track values usually quoted with the formula, the
+    /// dip angle from the profile over 200 mm ramps, a 200 Hz low-pass.
+    fn default() -> Self {
+        let t = crate::assess::p2::BRITISH_RAIL_TRACK;
+        Self {
+            dip_angle_mrad: None,
+            dip_base_mm: DEFAULT_DIP_BASE_MM,
+            track_stiffness_mn_per_m: t.stiffness_n_per_m * 1e-6,
+            track_damping_kns_per_m: t.damping_ns_per_m * 1e-3,
+            track_mass_kg: t.mass_kg,
+            low_pass_hz: DEFAULT_LOW_PASS_HZ,
+        }
+    }
+}
+
+pub(crate) const DIP_ANGLE: Field =
+    Field::new("assessment.p2.dip_angle_mrad", "dip angle 2α", "mrad");
+pub(crate) const DIP_BASE: Field =
+    Field::new("assessment.p2.dip_base_mm", "dip-angle ramp base", "mm");
+pub(crate) const KT: Field = Field::new(
+    "assessment.p2.track_stiffness_mn_per_m",
+    "track stiffness Kt",
+    "MN/m",
+);
+pub(crate) const CT: Field = Field::new(
+    "assessment.p2.track_damping_kns_per_m",
+    "track damping Ct",
+    "kN·s/m",
+);
+pub(crate) const MT: Field = Field::new("assessment.p2.track_mass_kg", "track mass Mt", "kg");
+pub(crate) const LOW_PASS: Field =
+    Field::new("assessment.p2.low_pass_hz", "low-pass cut-off", "Hz");
+
+impl P2Input {
+    /// Checks every number in its interface unit.
+    pub fn check(&self) -> Result<(), ScenarioError> {
+        if let Some(a) = self.dip_angle_mrad {
+            DIP_ANGLE.non_negative(a)?;
+        }
+        DIP_BASE.positive(self.dip_base_mm)?;
+        KT.positive(self.track_stiffness_mn_per_m)?;
+        CT.non_negative(self.track_damping_kns_per_m)?;
+        MT.non_negative(self.track_mass_kg)?;
+        LOW_PASS.positive(self.low_pass_hz)?;
         Ok(())
     }
 }

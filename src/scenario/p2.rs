@@ -3,93 +3,20 @@
 //! its full (P1-like) peak. The formula and the dip-angle method are those
 //! of [`crate::assess::p2`].
 
+use super::{CT, DIP_ANGLE, DIP_BASE, LOW_PASS};
 use super::{Scenario, ScenarioError, Series};
 use crate::assess::p2::{self, P2Problem, P2Track};
-use crate::input::Field;
 use crate::simulate::moving::{kmh_to_m_per_s, kn_to_n, n_to_kn};
 use serde::{Deserialize, Serialize};
-
-/// Default ramp base each side of the dip for the dip angle, mm.
-pub const DEFAULT_DIP_BASE_MM: f64 = 200.0;
-
-/// Default cut-off of the low-pass filter that gives the simulated force's
-/// P2-like part, Hz: well above the P2 resonance of the unsprung mass on
-/// the track (about 70 Hz for the British Rail values), well below the
-/// P1 contact resonance (several hundred Hz).
-pub const DEFAULT_LOW_PASS_HZ: f64 = 200.0;
 
 /// The formula as printed with every figure.
 pub const P2_FORMULA: &str = "P2 = P0 + 2α V √(Mu/(Mu+Mt)) · [1 − Ct π / (4 √(Kt (Mu+Mt)))] · √(Kt Mu) \
      (Jenkins, Stephenson, Clayton, Morland, Lyon, The effect of track and vehicle parameters on \
      wheel/rail vertical dynamic forces, Railway Engineering Journal 3 (1974) 2–16)";
 
-/// The P2 calculation's inputs besides the vehicle and the speed.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct P2Input {
-    /// The total dip angle 2α, mrad; `null` = from the weld profile.
-    pub dip_angle_mrad: Option<f64>,
-    /// Ramp base each side of the deepest point, for a dip angle from the
-    /// profile, mm.
-    pub dip_base_mm: f64,
-    /// Equivalent track stiffness per wheel Kt, MN/m.
-    pub track_stiffness_mn_per_m: f64,
-    /// Equivalent track damping per wheel Ct, kN·s/m.
-    pub track_damping_kns_per_m: f64,
-    /// Equivalent track mass per wheel Mt, kg.
-    pub track_mass_kg: f64,
-    /// Cut-off of the low-pass filter giving the simulated P2-like force, Hz.
-    pub low_pass_hz: f64,
-}
-
-impl Default for P2Input {
-    /// The British Rail track values usually quoted with the formula, the
-    /// dip angle from the profile over 200 mm ramps, a 200 Hz low-pass.
-    fn default() -> Self {
-        let t = p2::BRITISH_RAIL_TRACK;
-        Self {
-            dip_angle_mrad: None,
-            dip_base_mm: DEFAULT_DIP_BASE_MM,
-            track_stiffness_mn_per_m: t.stiffness_n_per_m * 1e-6,
-            track_damping_kns_per_m: t.damping_ns_per_m * 1e-3,
-            track_mass_kg: t.mass_kg,
-            low_pass_hz: DEFAULT_LOW_PASS_HZ,
-        }
-    }
-}
-
-pub(crate) const DIP_ANGLE: Field =
-    Field::new("assessment.p2.dip_angle_mrad", "dip angle 2α", "mrad");
-pub(crate) const DIP_BASE: Field =
-    Field::new("assessment.p2.dip_base_mm", "dip-angle ramp base", "mm");
-pub(crate) const KT: Field = Field::new(
-    "assessment.p2.track_stiffness_mn_per_m",
-    "track stiffness Kt",
-    "MN/m",
-);
-pub(crate) const CT: Field = Field::new(
-    "assessment.p2.track_damping_kns_per_m",
-    "track damping Ct",
-    "kN·s/m",
-);
-pub(crate) const MT: Field = Field::new("assessment.p2.track_mass_kg", "track mass Mt", "kg");
-pub(crate) const LOW_PASS: Field =
-    Field::new("assessment.p2.low_pass_hz", "low-pass cut-off", "Hz");
-
-impl P2Input {
-    /// Checks every number in its interface unit.
-    pub fn check(&self) -> Result<(), ScenarioError> {
-        if let Some(a) = self.dip_angle_mrad {
-            DIP_ANGLE.non_negative(a)?;
-        }
-        DIP_BASE.positive(self.dip_base_mm)?;
-        KT.positive(self.track_stiffness_mn_per_m)?;
-        CT.non_negative(self.track_damping_kns_per_m)?;
-        MT.non_negative(self.track_mass_kg)?;
-        LOW_PASS.positive(self.low_pass_hz)?;
-        Ok(())
-    }
-}
+// The inputs are part of the scenario document (`super`); their paths here
+// stay.
+pub use super::{DEFAULT_DIP_BASE_MM, DEFAULT_LOW_PASS_HZ, P2Input};
 
 /// How the dip angle was found.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -239,7 +166,7 @@ impl P2Outcome {
         }
     }
 
-    pub(crate) fn from_result(r: Result<P2Figures, ScenarioError>) -> Self {
+    pub fn from_result(r: Result<P2Figures, ScenarioError>) -> Self {
         match r {
             Ok(f) => P2Outcome::Computed(Box::new(f)),
             Err(e) => P2Outcome::NotComputed {
@@ -306,7 +233,7 @@ impl Scenario {
         let seen = match (&self.weld, input.dip_angle_mrad) {
             (Some(w), None) => match w
                 .profile()
-                .and_then(|p| super::view::ProfileView::new(&p, self.contact_filter))
+                .and_then(|p| super::view::profile::ProfileView::new(&p, self.contact_filter))
             {
                 Ok(v) => Some(v),
                 Err(e) => return Some(Err(e)),
@@ -326,7 +253,7 @@ impl Scenario {
         window: &crate::irregularity::MeasuredProfile,
     ) -> Result<P2Figures, ScenarioError> {
         let input = self.assessment.p2;
-        let view = super::view::ProfileView::new(window, self.contact_filter)?;
+        let view = super::view::profile::ProfileView::new(window, self.contact_filter)?;
         self.p2_figures(
             input,
             Some((view.filtered_x_mm.as_slice(), view.filtered_r_mm.as_slice())),

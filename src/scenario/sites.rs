@@ -10,8 +10,8 @@
 //! outcome's own `assessment` and `p2` are then those of the most critical
 //! weld (the smallest straightedge margin).
 
-use super::engine::PlacedProfile;
 use super::p2::P2Outcome;
+use super::prepare::PlacedProfile;
 use super::{AssessmentOutcome, Scenario, ScenarioError};
 use crate::assess::sites::{DEFAULT_MIN_SEPARATION_MM, propose_welds, site_window};
 use crate::irregularity::MeasuredProfile;

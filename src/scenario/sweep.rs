@@ -3,10 +3,12 @@
 //! sleeper bay, at the scenario's speed, from short runs of the same
 //! scenario.
 
-use super::engine::sim_error;
-use super::*;
+use super::error::sim_error;
+use super::{Scenario, ScenarioError};
+use crate::input::Field;
 use crate::irregularity::{Irregularity, Placement, Weld};
 use crate::simulate::moving::{MovingTrack, RUN_IN_BAYS, n_to_kn};
+use serde::{Deserialize, Serialize};
 
 /// Weld positions of the default sweep: fractions k/9 of the bay, k = 0…8.
 pub const DEFAULT_BAY_POSITIONS: usize = 9;
@@ -231,8 +233,8 @@ pub fn bay_sweep_with(
     let f_ref = x_ref / l - (x_ref / l).floor();
     // The weld's facts for the warnings (the profile, its depth seen).
     let weld_facts = match (&s.weld, &prepared.weld) {
-        (Some(_), Some(super::engine::PlacedProfile { profile, .. })) => {
-            let rail = super::view::ProfileView::new(profile, s.contact_filter)?;
+        (Some(_), Some(super::prepare::PlacedProfile { profile, .. })) => {
+            let rail = super::view::profile::ProfileView::new(profile, s.contact_filter)?;
             let depth = rail
                 .filtered_r_mm
                 .iter()
@@ -289,7 +291,7 @@ pub fn bay_sweep_with(
         }
         .map_err(sim_error)?
         .summary;
-        let placed = super::outcome::Placed {
+        let placed = super::summary::Placed {
             weld_anchor_m: prepared.placed.weld_anchor_m.map(|x| x + dx),
             flat_first_contact_m: prepared.placed.flat_first_contact_m.map(|x| x + dx),
         };

@@ -4,7 +4,7 @@
 //! default case gives none.
 
 use super::Scenario;
-use super::outcome::Summary;
+use super::summary::Summary;
 use crate::irregularity::{ContactFilter, DEFAULT_WHEEL_RADIUS_MM};
 use serde::{Deserialize, Serialize};
 

@@ -10,7 +10,7 @@ use clap::ValueEnum;
 use std::io::{IsTerminal, Write};
 use wheelrail::batch::{self, BatchCounts};
 use wheelrail::irregularity::ContactFilter;
-use wheelrail::simulate::moving::{MovingTrack, TrackForm};
+use wheelrail::scenario::Calculator;
 
 /// Largest exit status [`exit_status`] returns (126 and up mean other
 /// things to shells).
@@ -120,10 +120,13 @@ pub fn run(a: &AssessArgs) -> Result<u8, String> {
     if let Some(d) = deviations.as_ref().filter(|d| !d.supports.is_empty()) {
         set = crate::common::stretch_set(set, d)?;
     }
-    let track =
-        MovingTrack::new(&set.track_fit(), TrackForm::default()).map_err(|e| e.to_string())?;
     let criteria = batch::load_criteria(a.band.as_deref(), a.gradient_limits.as_deref())?;
     let mut o = batch::BatchOptions::new(&set, a.speed_kmh, criteria);
+    let mut calc = Calculator::new(set);
+    // The track's ODEs built once, before any file: an error here stops
+    // the run.
+    calc.track(o.scenario.track_path)
+        .map_err(|e| e.to_string())?;
     o.csv = a.read.options();
     o.geometry.weld_x_mm = a.weld_x_mm;
     o.geometry.moving_average_mm = a.filter_mm;
@@ -148,7 +151,7 @@ pub fn run(a: &AssessArgs) -> Result<u8, String> {
             draw_bar(done, total);
         }
     };
-    let summary = batch::run_to_files(&track, &a.input, &o, &a.out, a.html.as_deref(), &progress)?;
+    let summary = batch::run_to_files(&calc, &a.input, &o, &a.out, a.html.as_deref(), &progress)?;
     if bar {
         eprintln!();
     }

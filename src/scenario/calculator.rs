@@ -1,0 +1,358 @@
+//! The calculator, on top of the scenario's modules: a coefficient set with
+//! its track ODEs, built once per track path, that runs a [`Scenario`]
+//! (prepared by [`super::prepare`]) and returns its [`Outcome`]; the FE
+//! reference run and the fit of a custom track.
+
+use super::error::sim_error;
+use super::outcome::outcome;
+use super::prepare::{Prepared, placed_stretch};
+use super::*;
+use crate::coefficients::{CoefficientSet, GenerateOptions, generate};
+use crate::simulate::moving::{MovingTrack, SimResult, StretchPlacement, TrackForm};
+use std::sync::OnceLock;
+
+/// The core's form of a track path.
+fn form(path: TrackPath) -> TrackForm {
+    match path {
+        TrackPath::CommonPole => TrackForm::default(),
+        TrackPath::Paper => TrackForm::PAPER,
+    }
+}
+
+fn slot(path: TrackPath) -> usize {
+    match path {
+        TrackPath::CommonPole => 0,
+        TrackPath::Paper => 1,
+    }
+}
+
+/// The wheel-over-weld calculator for one coefficient set. Builds each
+/// track path's ODEs on first use and reuses them for every run; shared
+/// between threads (the batch report assesses its files in parallel on one
+/// calculator).
+#[derive(Debug)]
+pub struct Calculator {
+    set: CoefficientSet,
+    tracks: [OnceLock<Result<MovingTrack, ScenarioError>>; 2],
+}
+
+impl Calculator {
+    /// A calculator on `set`.
+    pub fn new(set: CoefficientSet) -> Self {
+        Self {
+            set,
+            tracks: [OnceLock::new(), OnceLock::new()],
+        }
+    }
+
+    /// A calculator on the set of JSON text `json` (`data/fits/*.json`).
+    pub fn from_json(json: &str) -> Result<Self, ScenarioError> {
+        CoefficientSet::from_json(json)
+            .map(Self::new)
+            .map_err(ScenarioError::coefficients)
+    }
+
+    /// The coefficient set.
+    pub fn set(&self) -> &CoefficientSet {
+        &self.set
+    }
+
+    /// Sleeper spacing L, m.
+    pub fn bay_m(&self) -> f64 {
+        self.set.track.sleeper_spacing_m
+    }
+
+    /// Whether the `"common-pole"` path applies (one pole set for the bay).
+    pub fn supports_common_pole(&self) -> bool {
+        matches!(self.set.model, crate::fit::BayModel::SharedPoles(_))
+    }
+
+    /// The track ODEs of `path`, built on first use.
+    pub fn track(&mut self, path: TrackPath) -> Result<&MovingTrack, ScenarioError> {
+        self.built_track(path)
+    }
+
+    /// [`Calculator::track`] through a shared reference.
+    fn built_track(&self, path: TrackPath) -> Result<&MovingTrack, ScenarioError> {
+        let set = &self.set;
+        self.tracks[slot(path)]
+            .get_or_init(|| {
+                MovingTrack::new(&set.track_fit(), form(path)).map_err(|source| {
+                    ScenarioError::TrackPath {
+                        path: path.name(),
+                        source,
+                    }
+                })
+            })
+            .as_ref()
+            .map_err(Clone::clone)
+    }
+
+    /// The scenario with every default filled in for this set: the weld's
+    /// position in the bay, and the coefficient set's name. What
+    /// `wheelrail simulate --print-scenario` prints.
+    pub fn resolved(&self, s: &Scenario) -> Result<Scenario, ScenarioError> {
+        let mut r = s.clone();
+        if let Some(w) = &mut r.weld {
+            w.position_fraction_of_bay = Some(w.fraction_of_bay(self.bay_m()));
+        }
+        if r.fit_file.is_none()
+            && let Some(name) = s.coefficient_set_name()?
+        {
+            r.track = name;
+        }
+        Ok(r)
+    }
+
+    fn labels(&self, s: &Scenario) -> [String; 4] {
+        let set = match (&s.fit_file, s.coefficient_set_name()) {
+            (Some(f), _) => f.clone(),
+            (None, Ok(Some(n))) => n,
+            _ => s.track.clone(),
+        };
+        [
+            self.set.track.id.clone(),
+            set,
+            s.track_path.name().into(),
+            match s.run.model {
+                Model::Fast => "fast".into(),
+                Model::Fe => "fe".into(),
+            },
+        ]
+    }
+
+    /// One fast run of `s`: the core's result and the layout.
+    pub(crate) fn simulate(
+        &mut self,
+        s: &Scenario,
+    ) -> Result<(SimResult, Prepared), ScenarioError> {
+        let prepared = s.prepare(self.bay_m())?;
+        let stretch = self.stretch(s, &prepared)?;
+        let path = s.track_path;
+        let track = self.track(path)?;
+        let result = match stretch {
+            None => track.simulate_with(&prepared.run, &prepared.output),
+            Some(st) => track
+                .with_stretch(&st)
+                .map_err(|source| ScenarioError::TrackPath {
+                    path: path.name(),
+                    source,
+                })?
+                .simulate_with(&prepared.run, &prepared.output),
+        }
+        .map_err(sim_error)?;
+        Ok((result, prepared))
+    }
+
+    /// The fitted stretch for the scenario's deviations, placed at its
+    /// reference sleeper ([`placed_stretch`]).
+    fn stretch(
+        &self,
+        s: &Scenario,
+        prepared: &Prepared,
+    ) -> Result<Option<StretchPlacement>, ScenarioError> {
+        placed_stretch(
+            &self.set.track,
+            &self.set.track_hash,
+            self.set.stretch.as_ref(),
+            s,
+            prepared,
+        )
+    }
+
+    /// Runs the scenario on the fast model and returns the [`Outcome`]:
+    /// the summary, the series and the weld's geometry assessment.
+    /// `s.run.model` must be [`Model::Fast`] (the FE reference is
+    /// [`run_reference`]).
+    pub fn run(&mut self, s: &Scenario) -> Result<Outcome, ScenarioError> {
+        if s.run.model == Model::Fe {
+            return Err(ScenarioError::Unsupported {
+                field: "run.model",
+                reason: "the FE reference runs with run_reference (wheelrail simulate --model fe)",
+            });
+        }
+        let (result, prepared) = self.simulate(s)?;
+        Ok(self.outcome(s, &result, &prepared))
+    }
+
+    fn outcome(&self, s: &Scenario, result: &SimResult, prepared: &Prepared) -> Outcome {
+        let labels = self.labels(s);
+        let labels = [
+            labels[0].as_str(),
+            labels[1].as_str(),
+            labels[2].as_str(),
+            labels[3].as_str(),
+        ];
+        outcome(s, result, prepared, labels, TrackFacts::of(&self.set))
+    }
+
+    /// Largest contact force (kN) at each speed of `speeds_kmh`, the rest
+    /// of `s` as given. An error names the speed (`speeds_kmh[3]`).
+    pub fn sweep_speeds(
+        &mut self,
+        s: &Scenario,
+        speeds_kmh: &[f64],
+    ) -> Result<Vec<f64>, ScenarioError> {
+        self.sweep(s, speeds_kmh, "speeds_kmh", |s, v| s.speed_kmh = v)
+    }
+
+    /// Largest contact force (kN) with the weld's deepest point at each
+    /// fraction of the bay in `fractions` (with no weld, the flat's first
+    /// contact moves instead), the rest of `s` as given.
+    pub fn sweep_positions(
+        &mut self,
+        s: &Scenario,
+        fractions: &[f64],
+    ) -> Result<Vec<f64>, ScenarioError> {
+        self.sweep(s, fractions, "fractions", |s, f| {
+            match (&mut s.weld, &mut s.flat) {
+                (Some(w), _) => w.position_fraction_of_bay = Some(f),
+                (None, Some(flat)) => flat.position_fraction_of_bay = f,
+                (None, None) => {}
+            }
+        })
+    }
+
+    /// The largest force of `s` with each of `values` put in by `put`; an
+    /// error names `name[i]`.
+    fn sweep(
+        &mut self,
+        s: &Scenario,
+        values: &[f64],
+        name: &str,
+        put: impl Fn(&mut Scenario, f64),
+    ) -> Result<Vec<f64>, ScenarioError> {
+        let mut s = s.clone();
+        values
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| {
+                put(&mut s, v);
+                self.max_force_kn(&s).map_err(|e| ScenarioError::Sweep {
+                    field: format!("{name}[{i}]"),
+                    source: Box::new(e),
+                })
+            })
+            .collect()
+    }
+
+    fn max_force_kn(&mut self, s: &Scenario) -> Result<f64, ScenarioError> {
+        Ok(crate::simulate::moving::n_to_kn(
+            self.simulate(s)?.0.summary.max_force_n,
+        ))
+    }
+
+    /// The worst case over the bay ([`super::bay_sweep`]) with `positions`
+    /// weld positions.
+    pub fn bay_sweep(
+        &mut self,
+        s: &Scenario,
+        positions: usize,
+    ) -> Result<super::BaySweep, ScenarioError> {
+        let options = super::BaySweepOptions {
+            positions,
+            ..Default::default()
+        };
+        self.sweep_bay(s, &options)
+    }
+
+    /// The worst case over the bay ([`super::bay_sweep`]) with `options`,
+    /// over the set's fitted stretch when the scenario has deviations.
+    /// Takes `&self`: one calculator serves many threads.
+    pub fn sweep_bay(
+        &self,
+        s: &Scenario,
+        options: &super::BaySweepOptions,
+    ) -> Result<super::BaySweep, ScenarioError> {
+        let facts = TrackFacts::of(&self.set);
+        let stretch = self.stretch(s, &s.prepare(self.bay_m())?)?;
+        let track = self.built_track(s.track_path)?;
+        super::sweep::bay_sweep_with(track, stretch.as_ref(), &facts, s, options)
+    }
+}
+
+/// Runs the scenario on the FE reference ([`crate::reference`]) over the
+/// track of `set` (causal tracks only; a hysteretic one is refused with the
+/// reason), with the same layout, vehicle and filter as the fast model.
+pub fn run_reference(
+    set: &CoefficientSet,
+    s: &Scenario,
+    options: &crate::reference::ReferenceOptions,
+) -> Result<Outcome, ScenarioError> {
+    run_reference_with_progress(set, s, options, &mut |_| {})
+}
+
+/// [`run_reference`], telling `progress` the fraction of the run done (0 to
+/// 1) as it goes.
+pub fn run_reference_with_progress(
+    set: &CoefficientSet,
+    s: &Scenario,
+    options: &crate::reference::ReferenceOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Outcome, ScenarioError> {
+    let prepared = s.prepare(set.track.sleeper_spacing_m)?;
+    let supports = prepared.supports(s, &set.track)?;
+    let options = crate::reference::ReferenceOptions {
+        output: prepared.output,
+        ..*options
+    };
+    let result = crate::reference::simulate_reference_local(
+        &set.track,
+        &supports,
+        &prepared.run,
+        &options,
+        progress,
+    )
+    .map_err(|e| match e {
+        crate::reference::ReferenceError::Run(e) => sim_error(e),
+        e => ScenarioError::Reference {
+            message: e.to_string(),
+        },
+    })?;
+    let calc = Calculator::new(set.clone());
+    let fe = Scenario {
+        run: RunOptions {
+            model: Model::Fe,
+            ..s.run
+        },
+        ..s.clone()
+    };
+    let labels = calc.labels(&fe);
+    Ok(outcome(
+        &fe,
+        &result,
+        &prepared,
+        [&labels[0], &labels[1], &labels[2], &labels[3]],
+        TrackFacts::of(set),
+    ))
+}
+
+/// Computes the receptances of a custom track at the shipped sets' sections
+/// and lines and fits them with the core's default options (vector fitting,
+/// automatic order), as `wheelrail fit` does. Takes about a second natively;
+/// the page runs it in a Web Worker. `sections` and `fmax_hz` override the
+/// defaults (every 4 cm, 2.5 kHz).
+pub fn fit_custom_track(
+    track: &CustomTrack,
+    sections: Option<usize>,
+    fmax_hz: Option<f64>,
+) -> Result<CoefficientSet, ScenarioError> {
+    let track = track.to_track()?;
+    let defaults = GenerateOptions::default();
+    if let Some(n) = sections {
+        Field::new("fit_options.sections", "sections over half a bay", "").check(
+            n as f64,
+            |v| v >= 2.0,
+            "must be at least 2",
+        )?;
+    }
+    if let Some(f) = fmax_hz {
+        Field::new("fit_options.fmax_hz", "highest fitted frequency", "Hz").positive(f)?;
+    }
+    let options = GenerateOptions {
+        sections,
+        fmax_hz: fmax_hz.unwrap_or(defaults.fmax_hz),
+        ..defaults
+    };
+    generate(&track, &options).map_err(ScenarioError::coefficients)
+}
