@@ -483,3 +483,39 @@ fn two_deviating_sleepers_on_the_table1_track() {
     );
     assert_eq!(o.deviating_sleepers.len(), 2);
 }
+
+/// The stretch's cache key is the FNV-1a hash of a canonical, versioned
+/// encoding: pinned here, so that a change of the encoding (which would
+/// orphan every cached fit) is a deliberate one, with its version raised.
+/// The expected string and hash were worked out by hand from the encoding's
+/// documentation (f64 bit patterns: 0.5 = 0x3fe0…, 150 = 0x4062c…).
+#[test]
+fn the_stretch_key_hashes_the_canonical_encoding_and_is_pinned() {
+    let d = Deviations {
+        schema_version: 1,
+        supports: vec![
+            SupportDeviation {
+                relative_sleeper: 1,
+                pad_stiffness_factor: Some(0.5),
+                sleeper_mass_kg: Some(150.0),
+                ..SupportDeviation::default()
+            },
+            SupportDeviation::voided(0),
+        ],
+    };
+    assert_eq!(
+        d.canonical(),
+        "deviations/1;schema=1;0:voided,-,-,-,-,-,-,-,-,-,-;\
+         1:-,3fe0000000000000,-,-,-,-,-,-,-,-,4062c00000000000"
+    );
+    assert_eq!(
+        wheelrail::coefficients::stretch_key("00d5ebd795970e3d", &d),
+        "6bdeb4efae5e4b65"
+    );
+    // −0 is 0: the same key.
+    let mut zero = d.clone();
+    zero.supports[0].pad_damping_factor = Some(0.0);
+    let mut minus_zero = d.clone();
+    minus_zero.supports[0].pad_damping_factor = Some(-0.0);
+    assert_eq!(zero.canonical(), minus_zero.canonical());
+}

@@ -135,38 +135,24 @@ impl StretchFit {
 }
 
 /// FNV-1a 64-bit hash (hex) of the track ([`super::track_hash`]) and the
-/// deviations: one fit per track and deviations. The supports are taken in
-/// the order of their sleepers, so the order they were listed in does not
-/// matter.
+/// deviations: one fit per track and deviations ([`stretch_key`]). The
+/// supports are taken in the order of their sleepers, so the order they
+/// were listed in does not matter.
 pub fn stretch_hash(track: &Track, deviations: &Deviations) -> String {
     stretch_key(&super::track_hash(track), deviations)
 }
 
 /// [`stretch_hash`] from the track's hash (a set's `track_hash`), without
-/// serialising the track (the page's calculator needs only this).
+/// serialising the track (the page's calculator needs only this): the
+/// FNV-1a 64-bit hash (hex, [`super::fnv1a_hex`]) of
+/// `stretch/1|<track_hash>|<deviations>`, the deviations in their canonical
+/// encoding ([`Deviations::canonical`]: versioned, fixed field order, each
+/// number by its bit pattern, supports sorted by sleeper).
 pub fn stretch_key(track_hash: &str, deviations: &Deviations) -> String {
-    use std::fmt::Write;
-    let order = deviations.sorted_supports();
-    let mut text = format!("{track_hash}|{}", deviations.schema_version);
-    for s in order {
-        let _ = write!(
-            text,
-            "|{}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}:{:?}",
-            s.relative_sleeper,
-            s.preset,
-            s.pad_stiffness_factor,
-            s.pad_stiffness_kn_per_mm,
-            s.pad_damping_factor,
-            s.pad_damping_kn_s_per_m,
-            s.ballast_stiffness_factor,
-            s.ballast_stiffness_kn_per_mm,
-            s.ballast_damping_factor,
-            s.ballast_damping_kn_s_per_m,
-            s.sleeper_mass_factor,
-            s.sleeper_mass_kg
-        );
-    }
-    super::fnv1a_hex(&text)
+    super::fnv1a_hex(&format!(
+        "stretch/1|{track_hash}|{}",
+        deviations.canonical()
+    ))
 }
 
 /// Resolves `deviations` on `track` with the reference sleeper at index 0.

@@ -30,6 +30,10 @@ pub const DEVIATIONS_SCHEMA_VERSION: u32 = 1;
 /// sleeper hanging over a void keeps a tenth of its ballast support.
 pub const VOIDED_BALLAST_FACTOR: f64 = 0.1;
 
+/// The version of [`Deviations::canonical`]'s encoding: a change of the
+/// encoding changes it, and with it every key built on it.
+pub const CANONICAL_ENCODING_VERSION: u32 = 1;
+
 /// A named support condition.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -37,6 +41,15 @@ pub enum Preset {
     /// A voided (hanging) sleeper: ballast stiffness and damping ×
     /// [`VOIDED_BALLAST_FACTOR`].
     Voided,
+}
+
+impl Preset {
+    /// Its name in a file: "voided".
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Voided => "voided",
+        }
+    }
 }
 
 /// What a deviating support is, in one word (its mark on a chart).
@@ -107,20 +120,21 @@ pub struct SupportDeviation {
     pub sleeper_mass_kg: Option<f64>,
 }
 
-/// The fields of a [`SupportDeviation`] as written in JSON.
+/// The fields of a [`SupportDeviation`] as written in JSON: the sleeper,
+/// the preset and the two fields of each of [`QUANTITIES`].
 const SUPPORT_FIELDS: &[&str] = &[
     "relative_sleeper",
     "preset",
-    "pad_stiffness_factor",
-    "pad_stiffness_kn_per_mm",
-    "pad_damping_factor",
-    "pad_damping_kn_s_per_m",
-    "ballast_stiffness_factor",
-    "ballast_stiffness_kn_per_mm",
-    "ballast_damping_factor",
-    "ballast_damping_kn_s_per_m",
-    "sleeper_mass_factor",
-    "sleeper_mass_kg",
+    QUANTITIES[0].factor.path,
+    QUANTITIES[0].absolute.path,
+    QUANTITIES[1].factor.path,
+    QUANTITIES[1].absolute.path,
+    QUANTITIES[2].factor.path,
+    QUANTITIES[2].absolute.path,
+    QUANTITIES[3].factor.path,
+    QUANTITIES[3].absolute.path,
+    QUANTITIES[4].factor.path,
+    QUANTITIES[4].absolute.path,
 ];
 
 /// Read by hand, as the derived reader would (unknown and repeated fields
@@ -159,17 +173,16 @@ impl<'de> Deserialize<'de> for SupportDeviation {
                             out.preset = map.next_value::<Option<Preset>>()?;
                             continue;
                         }
-                        "pad_stiffness_factor" => &mut out.pad_stiffness_factor,
-                        "pad_stiffness_kn_per_mm" => &mut out.pad_stiffness_kn_per_mm,
-                        "pad_damping_factor" => &mut out.pad_damping_factor,
-                        "pad_damping_kn_s_per_m" => &mut out.pad_damping_kn_s_per_m,
-                        "ballast_stiffness_factor" => &mut out.ballast_stiffness_factor,
-                        "ballast_stiffness_kn_per_mm" => &mut out.ballast_stiffness_kn_per_mm,
-                        "ballast_damping_factor" => &mut out.ballast_damping_factor,
-                        "ballast_damping_kn_s_per_m" => &mut out.ballast_damping_kn_s_per_m,
-                        "sleeper_mass_factor" => &mut out.sleeper_mass_factor,
-                        "sleeper_mass_kg" => &mut out.sleeper_mass_kg,
-                        other => return Err(A::Error::unknown_field(other, SUPPORT_FIELDS)),
+                        other => match out
+                            .values_mut()
+                            .into_iter()
+                            .zip(QUANTITIES.iter())
+                            .flat_map(|((f, a), q)| [(f, q.factor.path), (a, q.absolute.path)])
+                            .find(|(_, name)| *name == other)
+                        {
+                            Some((slot, _)) => slot,
+                            None => return Err(A::Error::unknown_field(other, SUPPORT_FIELDS)),
+                        },
                     };
                     if slot.is_some() {
                         return Err(repeated());
@@ -281,13 +294,18 @@ impl DeviationError {
     }
 }
 
-/// One quantity: its factor field, its absolute field (with the factor
-/// from the interface unit to SI), and whether zero is allowed.
-struct Quantity {
-    factor: Field,
-    absolute: Field,
-    to_si: f64,
-    zero_allowed: bool,
+/// One quantity of a support: its factor field, its absolute field (with
+/// the factor from the interface unit to SI), and whether zero is allowed.
+pub struct Quantity {
+    /// The factor field (-).
+    pub factor: Field,
+    /// The absolute field, in its interface unit (its label names the
+    /// quantity in words: "pad stiffness").
+    pub absolute: Field,
+    /// Interface unit → SI.
+    pub to_si: f64,
+    /// Whether 0 is allowed (a damping), else the value must be > 0.
+    pub zero_allowed: bool,
 }
 
 const PAD_K: Quantity = Quantity {
@@ -320,6 +338,12 @@ const MASS: Quantity = Quantity {
     to_si: 1.0,
     zero_allowed: false,
 };
+
+/// The quantities of a support, in their one fixed order: the file's
+/// fields, the description ([`SupportDeviation::describe`]), the canonical
+/// encoding ([`Deviations::canonical`]) and the reader all take them from
+/// here.
+pub const QUANTITIES: [Quantity; 5] = [PAD_K, PAD_C, BALLAST_K, BALLAST_C, MASS];
 
 /// What a quantity's nominal SI value is, so that an absolute value becomes a
 /// factor: `Some(v)` (v > 0), or `None` with the reason it cannot.
@@ -384,6 +408,43 @@ impl SupportDeviation {
         }
     }
 
+    /// The (factor, absolute) values of each of [`QUANTITIES`], in order.
+    pub fn values(&self) -> [(Option<f64>, Option<f64>); 5] {
+        [
+            (self.pad_stiffness_factor, self.pad_stiffness_kn_per_mm),
+            (self.pad_damping_factor, self.pad_damping_kn_s_per_m),
+            (
+                self.ballast_stiffness_factor,
+                self.ballast_stiffness_kn_per_mm,
+            ),
+            (self.ballast_damping_factor, self.ballast_damping_kn_s_per_m),
+            (self.sleeper_mass_factor, self.sleeper_mass_kg),
+        ]
+    }
+
+    /// [`SupportDeviation::values`], to write.
+    fn values_mut(&mut self) -> [(&mut Option<f64>, &mut Option<f64>); 5] {
+        [
+            (
+                &mut self.pad_stiffness_factor,
+                &mut self.pad_stiffness_kn_per_mm,
+            ),
+            (
+                &mut self.pad_damping_factor,
+                &mut self.pad_damping_kn_s_per_m,
+            ),
+            (
+                &mut self.ballast_stiffness_factor,
+                &mut self.ballast_stiffness_kn_per_mm,
+            ),
+            (
+                &mut self.ballast_damping_factor,
+                &mut self.ballast_damping_kn_s_per_m,
+            ),
+            (&mut self.sleeper_mass_factor, &mut self.sleeper_mass_kg),
+        ]
+    }
+
     /// Voided (the preset), changed, or nominal (nothing given).
     pub fn condition(&self) -> SupportCondition {
         if self.preset == Some(Preset::Voided) {
@@ -411,29 +472,13 @@ impl SupportDeviation {
                 "voided (ballast stiffness and damping × {VOIDED_BALLAST_FACTOR})"
             ));
         }
-        let items: [(&str, Option<f64>, &str); 10] = [
-            ("pad stiffness", self.pad_stiffness_factor, "×"),
-            ("pad stiffness", self.pad_stiffness_kn_per_mm, "kN/mm"),
-            ("pad damping", self.pad_damping_factor, "×"),
-            ("pad damping", self.pad_damping_kn_s_per_m, "kN·s/m"),
-            ("ballast stiffness", self.ballast_stiffness_factor, "×"),
-            (
-                "ballast stiffness",
-                self.ballast_stiffness_kn_per_mm,
-                "kN/mm",
-            ),
-            ("ballast damping", self.ballast_damping_factor, "×"),
-            ("ballast damping", self.ballast_damping_kn_s_per_m, "kN·s/m"),
-            ("sleeper mass", self.sleeper_mass_factor, "×"),
-            ("sleeper mass", self.sleeper_mass_kg, "kg"),
-        ];
-        for (name, value, unit) in items {
-            if let Some(v) = value {
-                parts.push(if unit == "×" {
-                    format!("{name} × {v}")
-                } else {
-                    format!("{name} {v} {unit}")
-                });
+        for (q, (factor, absolute)) in QUANTITIES.iter().zip(self.values()) {
+            let name = q.absolute.label;
+            if let Some(v) = factor {
+                parts.push(format!("{name} × {v}"));
+            }
+            if let Some(v) = absolute {
+                parts.push(format!("{name} {v} {}", q.absolute.unit));
             }
         }
         if parts.is_empty() {
@@ -532,6 +577,42 @@ impl Deviations {
             }
         }
         order
+    }
+
+    /// The canonical encoding of the deviations (version
+    /// [`CANONICAL_ENCODING_VERSION`]), which the stretch fit's cache key
+    /// hashes: one line of ASCII that depends only on the values, never on
+    /// the order the supports were listed in nor on how a number was
+    /// written.
+    ///
+    /// `deviations/1;schema=<schema_version>`, then for each support in the
+    /// order of its sleeper (the order of the list among equals)
+    /// `;<relative_sleeper>:<preset>`, the preset `-` (none) or its name
+    /// (`voided`), followed by, for each of [`QUANTITIES`] in order, its
+    /// factor and its absolute value, each `,` and either `-` (not given)
+    /// or the 16 lower-case hex digits of the f64's bit pattern (−0 written
+    /// as 0). E.g. a voided sleeper 0:
+    /// `deviations/1;schema=1;0:voided,-,-,-,-,-,-,-,-,-,-`.
+    pub fn canonical(&self) -> String {
+        use std::fmt::Write;
+        let mut out = format!(
+            "deviations/{CANONICAL_ENCODING_VERSION};schema={}",
+            self.schema_version
+        );
+        for s in self.sorted_supports() {
+            let preset = s.preset.map_or("-", Preset::name);
+            let _ = write!(out, ";{}:{preset}", s.relative_sleeper);
+            for v in s.values().into_iter().flat_map(|(f, a)| [f, a]) {
+                match v {
+                    // +0 for −0: the same value.
+                    Some(v) => {
+                        let _ = write!(out, ",{:016x}", (v + 0.0).to_bits());
+                    }
+                    None => out.push_str(",-"),
+                }
+            }
+        }
+        out
     }
 
     /// No deviation.
