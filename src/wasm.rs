@@ -162,28 +162,21 @@ fn svg_string(
     Ok(text)
 }
 
-/// A line chart, with deviating supports marked, on a canvas.
-fn chart_canvas(
-    supports: &[plot::SupportMark],
+/// A line chart (its support marks included) as SVG.
+fn line_chart_svg(chart: &plot::LineChart, width: u32, height: u32) -> Result<String, JsValue> {
+    svg_string(width, height, |b| {
+        plot::draw_line_chart(b, chart, 1.0).map(|_| ())
+    })
+}
+
+/// A line chart (its support marks included) on a canvas.
+fn line_chart_canvas(
     chart: &plot::LineChart,
     canvas: &HtmlCanvasElement,
     pixel_ratio: f64,
 ) -> Result<JsValue, JsValue> {
-    let m = plot::draw_line_chart_with_supports(backend(canvas)?, chart, pixel_ratio, supports)
-        .map_err(plot_err)?;
+    let m = plot::draw_line_chart(backend(canvas)?, chart, pixel_ratio).map_err(plot_err)?;
     mapping_js(&m)
-}
-
-/// A line chart, with deviating supports marked, as SVG.
-fn chart_svg(
-    supports: &[plot::SupportMark],
-    chart: &plot::LineChart,
-    width: u32,
-    height: u32,
-) -> Result<String, JsValue> {
-    svg_string(width, height, |b| {
-        plot::draw_line_chart_with_supports(b, chart, 1.0, supports).map(|_| ())
-    })
 }
 
 /// Pinned runs from JS: an array of `{ label, x, y }` (arrays of numbers).
@@ -444,23 +437,6 @@ impl Outcome {
     pub fn outcome(&self) -> &scenario::Outcome {
         &self.view.outcome
     }
-
-    /// `chart` with the run's deviating sleepers marked, on a canvas.
-    fn draw(
-        &self,
-        chart: plot::LineChart,
-        canvas: &HtmlCanvasElement,
-        ratio: f64,
-    ) -> Result<JsValue, JsValue> {
-        let marks = plot::support_marks(&self.view.outcome.deviating_sleepers);
-        chart_canvas(&marks, &chart, canvas, ratio)
-    }
-
-    /// `chart` with the run's deviating sleepers marked, as SVG.
-    fn svg(&self, chart: plot::LineChart, width: u32, height: u32) -> Result<String, JsValue> {
-        let marks = plot::support_marks(&self.view.outcome.deviating_sleepers);
-        chart_svg(&marks, &chart, width, height)
-    }
 }
 
 #[wasm_bindgen]
@@ -510,7 +486,7 @@ impl Outcome {
         canvas: &HtmlCanvasElement,
         pixel_ratio: f64,
     ) -> Result<JsValue, JsValue> {
-        self.draw(self.view.force_chart(), canvas, pixel_ratio)
+        line_chart_canvas(&self.view.force_chart(), canvas, pixel_ratio)
     }
 
     /// Draws wheel and rail displacements (mm, positive down, drawn
@@ -521,7 +497,7 @@ impl Outcome {
         canvas: &HtmlCanvasElement,
         pixel_ratio: f64,
     ) -> Result<JsValue, JsValue> {
-        self.draw(self.view.displacement_chart(), canvas, pixel_ratio)
+        line_chart_canvas(&self.view.displacement_chart(), canvas, pixel_ratio)
     }
 }
 
@@ -702,7 +678,7 @@ impl ProfileView {
         let chart = self
             .view
             .chart(highlight.map(|i| i as usize), r_min_mm.zip(r_max_mm));
-        chart_canvas(&[], &chart, canvas, pixel_ratio)
+        line_chart_canvas(&chart, canvas, pixel_ratio)
     }
 }
 
@@ -792,8 +768,7 @@ pub fn draw_sweep(
     static_kn: f64,
 ) -> Result<JsValue, JsValue> {
     let kind: SweepKind = from_js(kind, "kind")?;
-    chart_canvas(
-        &[],
+    line_chart_canvas(
         &scenario::view::sweep_chart(kind, &x, &max_force_kn, static_kn),
         canvas,
         pixel_ratio,
@@ -961,13 +936,13 @@ impl Outcome {
     /// The contact force chart as an SVG document of `widthCss`×`heightCss` px.
     #[wasm_bindgen(js_name = forceSvg)]
     pub fn force_svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
-        self.svg(self.view.force_chart(), width_css, height_css)
+        line_chart_svg(&self.view.force_chart(), width_css, height_css)
     }
 
     /// The displacement chart as an SVG document of `widthCss`×`heightCss` px.
     #[wasm_bindgen(js_name = displacementsSvg)]
     pub fn displacements_svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
-        self.svg(self.view.displacement_chart(), width_css, height_css)
+        line_chart_svg(&self.view.displacement_chart(), width_css, height_css)
     }
 }
 
@@ -975,7 +950,7 @@ impl Outcome {
 impl ProfileView {
     /// The profile chart as an SVG document of `widthCss`×`heightCss` px.
     pub fn svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
-        chart_svg(&[], &self.view.chart(None, None), width_css, height_css)
+        line_chart_svg(&self.view.chart(None, None), width_css, height_css)
     }
 }
 
@@ -990,8 +965,7 @@ pub fn sweep_svg(
     static_kn: f64,
 ) -> Result<String, JsValue> {
     let kind: SweepKind = from_js(kind, "kind")?;
-    chart_svg(
-        &[],
+    line_chart_svg(
         &scenario::view::sweep_chart(kind, &x, &max_force_kn, static_kn),
         width_css,
         height_css,

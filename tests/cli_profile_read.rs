@@ -6,9 +6,9 @@
 //! unit warnings reach the user, and layouts the reader will not guess are
 //! refused naming the flags.
 
-use std::path::{Path, PathBuf};
-mod cli_common;
+use crate::cli_common;
 use cli_common::run;
+use std::path::{Path, PathBuf};
 use wheelrail::irregularity::{CsvOptions, MeasuredProfile, parse_profile_csv};
 
 fn shipped() -> String {

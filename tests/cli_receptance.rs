@@ -2,7 +2,7 @@
 //! `wheelrail receptance` prints the core's receptance as JSON or a table, and
 //! refuses bad input with a clear message and exit status 2.
 
-mod cli_common;
+use crate::cli_common;
 use cli_common::run;
 use wheelrail::track::Track;
 use wheelrail::track::receptance::{ReceptanceProblem, periodic};

@@ -2,7 +2,7 @@
 //! `wheelrail simulate`: summary JSON in interface units, series CSV, and
 //! clear refusals of bad input (exit status 2, nothing half-done).
 
-mod cli_common;
+use crate::cli_common;
 use cli_common::run;
 
 fn weld() -> String {

@@ -2,7 +2,7 @@
 //! however malformed, makes the fitting panic.
 #![cfg(not(target_arch = "wasm32"))]
 
-mod fit_common;
+use crate::fit_common;
 
 use proptest::prelude::*;
 use rand::{RngExt, SeedableRng};

@@ -3,7 +3,7 @@
 //! native fit_timing:: -- --ignored --nocapture`). Ignored by default: timings are
 //! only meaningful in release builds on an idle machine.
 
-mod fit_common;
+use crate::fit_common;
 
 use fit_common::{LumpedTrack, log_lines, worst_mag_db};
 use std::time::Instant;

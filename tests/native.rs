@@ -8,6 +8,13 @@
 //! allocations) stay test binaries of their own, listed in `Cargo.toml`.
 //! `every_test_file_is_run` checks that no file is left out.
 
+// Helpers shared by several test files.
+mod cli_common;
+mod fit_common;
+mod scenario_common;
+mod simulate_common;
+mod track_common;
+
 #[path = "assess.rs"]
 mod assess;
 #[path = "assess_cli.rs"]
@@ -48,10 +55,10 @@ mod integrate_events;
 mod integrate_rk4;
 #[path = "irregularity_csv.rs"]
 mod irregularity_csv;
-#[path = "irregularity_table.rs"]
-mod irregularity_table;
 #[path = "irregularity_profile.rs"]
 mod irregularity_profile;
+#[path = "irregularity_table.rs"]
+mod irregularity_table;
 #[path = "irregularity_welds.rs"]
 mod irregularity_welds;
 #[path = "long_profiles.rs"]

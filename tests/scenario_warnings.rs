@@ -3,7 +3,7 @@
 //! hold and stays silent where it does; the documented default case gives
 //! none.
 
-mod scenario_common;
+use crate::scenario_common;
 
 use scenario_common::{SCENARIOS, fit_json, weld_file};
 use wheelrail::irregularity::ContactFilter;
@@ -417,7 +417,7 @@ fn a_contact_filter_longer_than_the_profile_or_a_contact_patch_is_flagged() {
     }
     // 300 mm: longer than PLAUSIBLE_FILTER_MM, shorter than the profile.
     s.contact_filter = ContactFilter::MovingAverage { length_mm: 300.0 };
-    assert!(300.0 > PLAUSIBLE_FILTER_MM);
+    const { assert!(300.0 > PLAUSIBLE_FILTER_MM) };
     let w = warnings(&s, track, Some(weld(&s)), None);
     let msg = w
         .iter()

@@ -9,7 +9,7 @@
 //! `WHEELRAIL_BLESS_SCENARIOS=1 cargo test --test native scenarios::` rewrites the
 //! expected summaries (after a deliberate change of the model).
 
-mod scenario_common;
+use crate::scenario_common;
 
 use scenario_common::{SCENARIOS, compare, fit_json, weld_file};
 use std::path::{Path, PathBuf};

@@ -1,6 +1,6 @@
 //! Bad input gives a typed error naming the field; nothing panics.
 
-mod simulate_common;
+use crate::simulate_common;
 use simulate_common::*;
 use wheelrail::contact::Contact;
 use wheelrail::fit::{BayModel, PoleResidueModel, SectionResidues};

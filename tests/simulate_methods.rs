@@ -2,7 +2,7 @@
 //! the default tolerance is accurate, and contact loss / re-contact
 //! instants are located to better than 1e-6 s.
 
-mod simulate_common;
+use crate::simulate_common;
 use simulate_common::*;
 use wheelrail::irregularity::Irregularity;
 use wheelrail::simulate::integrate::Method;

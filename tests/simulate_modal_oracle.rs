@@ -12,7 +12,7 @@
 //! Result: the symmetric split (√r on both sides) reproduces the oracle to
 //! the interpolation error; the input- and output-side placements do not.
 
-mod simulate_common;
+use crate::simulate_common;
 use simulate_common::*;
 use std::f64::consts::PI;
 use wheelrail::contact::Contact;

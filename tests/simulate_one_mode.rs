@@ -8,7 +8,7 @@
 //!
 //! F = −k_H R / (1 + k_H G(iΩ) − k_H / (m_w Ω²)),  Y = G F,  X = F / (m_w Ω²).
 
-mod simulate_common;
+use crate::simulate_common;
 use simulate_common::*;
 use std::f64::consts::PI;
 use wheelrail::C64;

@@ -5,7 +5,7 @@
 //! assertions are the qualitative facts of the paper plus the agreement of
 //! the paths.
 
-mod simulate_common;
+use crate::simulate_common;
 use simulate_common::*;
 use wheelrail::fixtures::table1_weld;
 use wheelrail::irregularity::Irregularity;

@@ -3,7 +3,7 @@
 //! (Eq. 7). Native only (proptest).
 #![cfg(not(target_arch = "wasm32"))]
 
-mod simulate_common;
+use crate::simulate_common;
 use proptest::prelude::*;
 use simulate_common::*;
 use wheelrail::irregularity::{Irregularity, WheelFlat};

@@ -6,7 +6,7 @@
 //! Takes ~10 s (two FE runs).
 #![cfg(not(target_arch = "wasm32"))]
 
-mod simulate_common;
+use crate::simulate_common;
 use simulate_common::*;
 use wheelrail::fixtures::{pieringer_flat, pieringer_run, vector_fit};
 use wheelrail::irregularity::Irregularity;

@@ -3,7 +3,7 @@
 //! Printed for the report; asserted: the default form runs the shipped
 //! vector-fitting sets, and a refusal is always one of the typed errors.
 
-mod simulate_common;
+use crate::simulate_common;
 use simulate_common::*;
 use wheelrail::fixtures::shipped_set;
 use wheelrail::irregularity::{Irregularity, Placement, Weld};

@@ -1,7 +1,7 @@
 //! A standing wheel (V tiny) on a smooth track stays at the static
 //! deflection of the fitted model: y = G(x, 0)·W and δ = δ0 = (W/C_H)^{2/3}.
 
-mod simulate_common;
+use crate::simulate_common;
 use simulate_common::*;
 use wheelrail::irregularity::Irregularity;
 use wheelrail::simulate::moving::{MovingTrack, Run, SimStatus, Vehicle, default_method};

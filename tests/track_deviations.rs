@@ -5,7 +5,7 @@
 //! the periodic track when every factor is 1), how far a voided sleeper's
 //! influence reaches, and the FE reference over a voided sleeper.
 
-mod track_common;
+use crate::track_common;
 
 use track_common::{FE_HIGH_TOL, FE_LOW_TOL, fe_band_errors, problem, rel};
 use wheelrail::fixtures::{pieringer_flat, pieringer_run};

@@ -3,7 +3,7 @@
 //! the analytic model against the finite-element track, and the pinned–pinned
 //! resonance of the paper's Table 1 track.
 
-mod track_common;
+use crate::track_common;
 
 use proptest::prelude::*;
 use track_common::{FE_HIGH_TOL, FE_LOW_TOL, fe_band_errors, problem, rel};

@@ -56,6 +56,15 @@ fn count(
         .count()
 }
 
+fn dark(p: &[u8]) -> bool {
+    p[3] > 0 && p[0] < 110 && p[1] < 110 && p[2] < 110
+}
+
+/// The curve's colour, (31, 119, 180), up to anti-aliasing.
+fn curve_blue(p: &[u8]) -> bool {
+    p[2] > 140 && p[0] < 90 && (p[1] as i32 - 119).abs() < 40
+}
+
 #[wasm_bindgen_test]
 fn version_is_the_crate_version() {
     assert_eq!(wasm::version(), env!("CARGO_PKG_VERSION"));

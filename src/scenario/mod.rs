@@ -47,25 +47,35 @@
 //! assert_eq!(e.to_string(), "speed 0 km/h: must be > 0");
 //! ```
 
+// The modules, bottom to top: each imports only those before it (and the
+// document types of this file), so the graph is a DAG (docs/architecture.md
+// draws it): error, summary → warning, assess, view::charts →
+// view::profile → p2 → prepare → sites → sweep → outcome → view →
+// calculator → verify; legacy reads old links into the document.
+mod assess;
+mod calculator;
 pub mod compare;
 pub mod document;
-pub(crate) mod engine;
 mod error;
 pub mod legacy;
 mod outcome;
 pub mod p2;
+mod prepare;
 pub mod sites;
+mod summary;
 pub mod supports;
 mod sweep;
 pub mod verify;
 pub mod view;
 pub mod warning;
 
-pub use engine::{Calculator, fit_custom_track, run_reference, run_reference_with_progress};
+pub use assess::AssessmentOutcome;
+pub use calculator::{Calculator, fit_custom_track, run_reference, run_reference_with_progress};
 pub use error::ScenarioError;
-pub use outcome::{
-    AssessmentOutcome, ContactLossOut, Coordinates, DeviatingSleeper, ForceEventOut, Outcome,
-    RunLayout, SERIES_COLUMNS, Series, Summary,
+pub use outcome::Outcome;
+pub use summary::{
+    ContactLossOut, Coordinates, DeviatingSleeper, ForceEventOut, RunLayout, SERIES_COLUMNS,
+    Series, Summary,
 };
 pub use sweep::{
     BaySweep, BaySweepOptions, DEFAULT_BAY_POSITIONS, MIN_BAY_POSITIONS, bay_sweep, bay_sweep_with,
@@ -299,11 +309,6 @@ pub struct RunOptions {
     pub events: usize,
 }
 
-/// `6`, `6.35`: a length as typed.
-fn short(v: f64) -> String {
-    format!("{}", (v * 1e6).round() / 1e6)
-}
-
 /// The most output samples a run computes (1 km at 0.05 mm): the series
 /// keeps at most [`RunOptions::max_output_points`] of them, but each is
 /// computed.
@@ -339,7 +344,7 @@ pub struct AssessmentInput {
     pub weld_x_mm: Option<f64>,
     /// The P2 force of Jenkins et al. (1974): the track values, the dip
     /// angle (or how to read it from the profile), the low-pass filter.
-    pub p2: p2::P2Input,
+    pub p2: P2Input,
     /// The welds of a long profile, profile x in mm, each assessed on its
     /// own stretch ([`sites`]); empty = the deepest local dips are
     /// proposed on a profile longer than [`LONG_PROFILE_MM`].
@@ -355,7 +360,7 @@ impl Default for AssessmentInput {
         Self {
             criteria: None,
             weld_x_mm: None,
-            p2: p2::P2Input::default(),
+            p2: P2Input::default(),
             welds_x_mm: Vec::new(),
             propose_welds: DEFAULT_PROPOSED_WELDS,
         }
@@ -477,7 +482,7 @@ impl Scenario {
                     self.run.output_step_mm,
                     &format!(
                         "gives {points} output samples over {} m, at most {MAX_RUN_SAMPLES}: take a longer step",
-                        short(length_m)
+                        crate::format::as_typed(length_m)
                     ),
                 )
                 .into());
@@ -671,6 +676,83 @@ impl Scenario {
     }
 }
 
+/// Default ramp base each side of the dip for the dip angle, mm.
+pub const DEFAULT_DIP_BASE_MM: f64 = 200.0;
+
+/// Default cut-off of the low-pass filter that gives the simulated force's
+/// P2-like part, Hz: well above the P2 resonance of the unsprung mass on
+/// the track (about 70 Hz for the British Rail values), well below the
+/// P1 contact resonance (several hundred Hz).
+pub const DEFAULT_LOW_PASS_HZ: f64 = 200.0;
+
+/// The P2 calculation's inputs besides the vehicle and the speed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct P2Input {
+    /// The total dip angle 2α, mrad; `null` = from the weld profile.
+    pub dip_angle_mrad: Option<f64>,
+    /// Ramp base each side of the deepest point, for a dip angle from the
+    /// profile, mm.
+    pub dip_base_mm: f64,
+    /// Equivalent track stiffness per wheel Kt, MN/m.
+    pub track_stiffness_mn_per_m: f64,
+    /// Equivalent track damping per wheel Ct, kN·s/m.
+    pub track_damping_kns_per_m: f64,
+    /// Equivalent track mass per wheel Mt, kg.
+    pub track_mass_kg: f64,
+    /// Cut-off of the low-pass filter giving the simulated P2-like force, Hz.
+    pub low_pass_hz: f64,
+}
+
+impl Default for P2Input {
+    /// The British Rail track values usually quoted with the formula, the
+    /// dip angle from the profile over 200 mm ramps, a 200 Hz low-pass.
+    fn default() -> Self {
+        let t = crate::assess::p2::BRITISH_RAIL_TRACK;
+        Self {
+            dip_angle_mrad: None,
+            dip_base_mm: DEFAULT_DIP_BASE_MM,
+            track_stiffness_mn_per_m: t.stiffness_n_per_m * 1e-6,
+            track_damping_kns_per_m: t.damping_ns_per_m * 1e-3,
+            track_mass_kg: t.mass_kg,
+            low_pass_hz: DEFAULT_LOW_PASS_HZ,
+        }
+    }
+}
+
+pub(crate) const DIP_ANGLE: Field =
+    Field::new("assessment.p2.dip_angle_mrad", "dip angle 2α", "mrad");
+pub(crate) const DIP_BASE: Field =
+    Field::new("assessment.p2.dip_base_mm", "dip-angle ramp base", "mm");
+pub(crate) const KT: Field = Field::new(
+    "assessment.p2.track_stiffness_mn_per_m",
+    "track stiffness Kt",
+    "MN/m",
+);
+pub(crate) const CT: Field = Field::new(
+    "assessment.p2.track_damping_kns_per_m",
+    "track damping Ct",
+    "kN·s/m",
+);
+pub(crate) const MT: Field = Field::new("assessment.p2.track_mass_kg", "track mass Mt", "kg");
+pub(crate) const LOW_PASS: Field =
+    Field::new("assessment.p2.low_pass_hz", "low-pass cut-off", "Hz");
+
+impl P2Input {
+    /// Checks every number in its interface unit.
+    pub fn check(&self) -> Result<(), ScenarioError> {
+        if let Some(a) = self.dip_angle_mrad {
+            DIP_ANGLE.non_negative(a)?;
+        }
+        DIP_BASE.positive(self.dip_base_mm)?;
+        KT.positive(self.track_stiffness_mn_per_m)?;
+        CT.non_negative(self.track_damping_kns_per_m)?;
+        MT.non_negative(self.track_mass_kg)?;
+        LOW_PASS.positive(self.low_pass_hz)?;
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -727,5 +809,47 @@ mod tests {
         assert_eq!(s.coefficient_set_name().unwrap().unwrap(), "pieringer2008");
         s.track = "nowhere".into();
         assert_eq!(s.coefficient_set_name().unwrap_err().field(), "track");
+    }
+
+    /// The page's reader names the same path as `serde_path_to_error`.
+    #[cfg(not(target_arch = "wasm32"))]
+    #[test]
+    fn the_line_reader_names_the_same_path_as_the_tracking_reader() {
+        let docs = [
+            r#"{"speed_kmh": "fast"}"#,
+            r#"{"vehicle": {"wheel_load_kn": 100, "unsprung": 3}}"#,
+            r#"{"weld": {"x_mm": [0, 1, "two"], "r_mm": [0, 0, 0]}}"#,
+            r#"{"flat": {"depth_mm": 1, "length_mm": 2, "position_fraction_of_bay": true}}"#,
+            r#"{"contact_filter": {"kind": "sideways"}}"#,
+            r#"{"assessment": {"criteria": {"bands": {"schema_version": 1, "source": "x", "base_mm": 1000,
+                "bands": [{"from_kmh": 0, "to_kmh": 160, "dip_low_min_mm": -0.2, "peak_high_max_mm": 0.3},
+                          {"from_kmh": "160", "to_kmh": null, "dip_low_min_mm": 0, "peak_high_max_mm": 0.3}]},
+                "gradient_limits": {"schema_version": 1, "source": "y", "points": []}}}}"#,
+            r#"{"run": {"length_m": 6, "model": "slow"}}"#,
+            r#"{"track_path": 3}"#,
+        ];
+        for d in docs {
+            let a = crate::json::tracked::<Scenario>(d).unwrap_err();
+            let b = crate::json::by_lines::<Scenario>(d).unwrap_err();
+            assert_eq!(a.path, b.path, "{d}");
+            assert!(
+                b.message
+                    .starts_with(a.message.split(" at line ").next().unwrap()),
+                "{d}"
+            );
+        }
+        // Not JSON: the whole document.
+        assert_eq!(
+            crate::json::by_lines::<Scenario>("{speed")
+                .unwrap_err()
+                .path,
+            "."
+        );
+        // Accepted documents read the same.
+        let ok = r#"{"speed_kmh": 120, "weld": {"x_mm": [0, 1], "r_mm": [0, 0.1]}}"#;
+        assert_eq!(
+            crate::json::by_lines::<Scenario>(ok).unwrap(),
+            crate::json::tracked::<Scenario>(ok).unwrap()
+        );
     }
 }

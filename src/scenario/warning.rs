@@ -4,7 +4,7 @@
 //! default case gives none.
 
 use super::Scenario;
-use super::outcome::Summary;
+use super::summary::Summary;
 use crate::irregularity::{ContactFilter, DEFAULT_WHEEL_RADIUS_MM};
 use serde::{Deserialize, Serialize};
 
@@ -193,7 +193,7 @@ impl WeldFacts {
 }
 
 fn km_h(v: f64) -> String {
-    super::view::short_num(v)
+    crate::format::short2(v)
 }
 
 /// The warnings of scenario `s` on a track with `track`'s facts; `summary`
@@ -322,7 +322,7 @@ pub fn warnings(
                      it is not one a real wheel would make.",
                     km_h(fl.length_mm),
                     km_h(r),
-                    short3(d_max),
+                    crate::format::sig3_fixed(d_max),
                     km_h(fl.depth_mm)
                 ),
             ));
@@ -477,13 +477,4 @@ fn implausible_inputs(s: &Scenario, weld: Option<WeldFacts>, out: &mut Vec<Warni
             ));
         }
     }
-}
-
-/// `0.014`, `1.36`, `3.06` (three significant digits).
-fn short3(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() {
-        return format!("{x}");
-    }
-    let digits = (2 - x.abs().log10().floor() as i32).max(0) as usize;
-    format!("{x:.digits$}")
 }

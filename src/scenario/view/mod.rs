@@ -3,223 +3,17 @@
 //! coefficient set. Plain data with a chart builder each; the wasm binding
 //! only hands them a canvas.
 
+pub mod charts;
+pub(in crate::scenario) mod profile;
+
+pub use profile::{PROFILE_VIEW_POINTS, ProfileMark, ProfileView};
+
 use super::ScenarioError;
-use crate::assess::Assessment;
 use crate::coefficients::CoefficientSet;
-use crate::irregularity::{
-    ContactFilter, Irregularity, MeasuredProfile, Placement, Weld, WeldAnchor,
-};
+use crate::format::short2;
 use crate::plot;
 use crate::track::receptance::{ReceptanceProblem, logspace, periodic};
 use serde::{Deserialize, Serialize};
-
-/// Most points of the filtered-profile curve.
-pub const PROFILE_VIEW_POINTS: usize = 2000;
-
-/// `1`, `0.25`, `460` (at most two decimals, no trailing zeros).
-pub fn short_num(x: f64) -> String {
-    let s = format!("{x:.2}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
-}
-
-/// A line drawn over the profile chart (the straightedge, its reading, the
-/// largest gradient): points in the chart's units (x mm, r mm dip positive).
-#[derive(Debug, Clone, PartialEq)]
-pub struct ProfileMark {
-    /// Legend text.
-    pub label: String,
-    /// x, mm.
-    pub x: Vec<f64>,
-    /// r, mm (dip positive).
-    pub y: Vec<f64>,
-    /// Colour.
-    pub color: plotters::style::RGBColor,
-    /// Dashed.
-    pub dashed: bool,
-}
-
-/// A weld profile ready to draw: the samples, and the profile the wheel
-/// sees (chord removed, contact filter) in the profile's own x (mm).
-#[derive(Debug, Clone, PartialEq)]
-pub struct ProfileView {
-    /// The samples, x mm.
-    pub x_mm: Vec<f64>,
-    /// The samples, r mm (dip positive).
-    pub r_mm: Vec<f64>,
-    /// x of the filtered curve, mm.
-    pub filtered_x_mm: Vec<f64>,
-    /// The filtered, detrended r, mm (dip positive).
-    pub filtered_r_mm: Vec<f64>,
-    /// Profile x of the deepest filtered point (what the weld position
-    /// places), mm.
-    pub deepest_x_mm: f64,
-    /// Legend text of the filtered curve.
-    pub filter_label: String,
-    /// Marks of the last assessment ([`ProfileView::mark`]).
-    pub marks: Vec<ProfileMark>,
-    /// Pinned runs' profiles as the wheel saw them, drawn over this one.
-    pub overlays: Vec<plot::Overlay>,
-}
-
-fn filter_label(filter: ContactFilter) -> String {
-    match filter {
-        ContactFilter::MovingAverage { length_mm } if length_mm > 0.0 => {
-            format!("as the wheel sees it ({} mm filter)", short_num(length_mm))
-        }
-        ContactFilter::MovingAverage { .. } | ContactFilter::None => {
-            "as the wheel sees it (chord removed, no filter)".into()
-        }
-        ContactFilter::RollingCircle { radius_mm } => format!(
-            "as the wheel sees it (rolling circle, R = {} mm)",
-            short_num(radius_mm)
-        ),
-    }
-}
-
-impl ProfileView {
-    /// Validates the samples and filters them exactly as a run does
-    /// (the core's weld preparation, sampled on its 1 mm grid, at most
-    /// [`PROFILE_VIEW_POINTS`] points).
-    pub fn new(profile: &MeasuredProfile, filter: ContactFilter) -> Result<Self, ScenarioError> {
-        let s = super::Scenario {
-            contact_filter: filter,
-            ..Default::default()
-        };
-        s.check()?;
-        let filter = filter.effective();
-        let profile_error = |source| ScenarioError::Profile {
-            field: match filter {
-                ContactFilter::RollingCircle { .. } => "contact_filter.radius_mm".into(),
-                _ => "weld".into(),
-            },
-            source,
-        };
-        let x = profile.x_mm();
-        let (first, last) = (x[0], x[x.len() - 1]);
-        let centre = 0.5 * (first + last);
-        // Anchored at its centre at x = 0 of a unit-spaced track: track x
-        // (m) = (profile x − centre)·1e-3.
-        let weld = Weld {
-            filter,
-            anchor: WeldAnchor::Centre,
-            ..Weld::new(
-                profile.clone(),
-                Placement::new(1.0, 0.0, 0, 0.0).map_err(profile_error)?,
-            )
-        };
-        let grid = weld.grid_step_mm;
-        let deepest = Weld {
-            anchor: WeldAnchor::DeepestPoint,
-            ..weld.clone()
-        }
-        .anchor_profile_x_mm()
-        .map_err(profile_error)?;
-        let rail = Irregularity::Weld(weld).prepare().map_err(profile_error)?;
-        let half = match filter {
-            ContactFilter::MovingAverage { length_mm } => 0.5 * length_mm,
-            _ => 0.0,
-        };
-        // The core's grid: aligned on the first sample, padded by the filter.
-        let pad = (half / grid).ceil() * grid;
-        let (lo, hi) = (first - pad, last + pad);
-        let n = (((hi - lo) / grid).round() as usize + 1).clamp(2, PROFILE_VIEW_POINTS);
-        let step = (hi - lo) / (n - 1) as f64;
-        let xs: Vec<f64> = (0..n).map(|i| lo + i as f64 * step).collect();
-        let rs: Vec<f64> = xs
-            .iter()
-            .map(|&u| rail.r_m((u - centre) * 1e-3) * 1e3)
-            .collect();
-        Ok(Self {
-            x_mm: x.to_vec(),
-            r_mm: profile.r_mm().to_vec(),
-            filtered_x_mm: xs,
-            filtered_r_mm: rs,
-            deepest_x_mm: deepest,
-            filter_label: filter_label(filter),
-            marks: Vec::new(),
-            overlays: Vec::new(),
-        })
-    }
-
-    /// Keeps the marks of assessment `a` (of this profile) to draw: the
-    /// straightedge between its feet, its reading, the largest gradient.
-    pub fn mark(&mut self, a: &Assessment) -> Result<(), ScenarioError> {
-        let profile =
-            MeasuredProfile::new(self.x_mm.clone(), self.r_mm.clone()).map_err(|source| {
-                ScenarioError::Profile {
-                    field: "weld".into(),
-                    source,
-                }
-            })?;
-        let se = &a.straightedge;
-        let [(x0, r0), (x1, r1)] = se.feet_mm(&profile);
-        // The straightedge in r (dip positive): the chord between its feet.
-        let chord = |x: f64| r0 + (x - x0) / (x1 - x0) * (r1 - r0);
-        let r_lo = self.r_mm.iter().copied().fold(f64::INFINITY, f64::min);
-        let r_hi = self.r_mm.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let xd = se.dip_low_x_mm;
-        self.marks = vec![
-            ProfileMark {
-                label: format!(
-                    "{} m straightedge (feet at x = {x0:.0}, {x1:.0} mm)",
-                    short_num(se.base_mm / 1000.0)
-                ),
-                x: vec![x0, x1],
-                y: vec![r0, r1],
-                color: plotters::style::RGBColor(60, 60, 60),
-                dashed: true,
-            },
-            ProfileMark {
-                label: format!(
-                    "straightedge reading {:+.3} mm (rail low) at x = {:.0} mm",
-                    se.dip_low_mm, xd
-                ),
-                x: vec![xd, xd],
-                y: vec![chord(xd), profile.r_at_mm(xd)],
-                color: plot::colors::RED,
-                dashed: false,
-            },
-            ProfileMark {
-                label: format!(
-                    "max gradient {:.2} mrad at x = {:.0} mm",
-                    a.gradient.max_abs_slope_mrad, a.gradient.x_mm
-                ),
-                x: vec![a.gradient.x_mm, a.gradient.x_mm],
-                y: vec![r_lo, r_hi],
-                color: plot::colors::GREEN,
-                dashed: true,
-            },
-        ];
-        Ok(())
-    }
-
-    /// The profile chart; `highlight` rings a sample (the one dragged),
-    /// `r_range_mm` fixes the r axis (held during a drag).
-    pub fn chart(
-        &self,
-        highlight: Option<usize>,
-        r_range_mm: Option<(f64, f64)>,
-    ) -> plot::LineChart<'_> {
-        let mut chart = plot::profile_chart(
-            &self.x_mm,
-            &self.r_mm,
-            &self.filtered_x_mm,
-            &self.filtered_r_mm,
-            &self.filter_label,
-            highlight,
-            r_range_mm,
-        );
-        chart.lines.extend(self.marks.iter().map(|m| plot::Line {
-            label: &m.label,
-            x: &m.x,
-            y: &m.y,
-            color: m.color,
-            width_css: 1.6,
-            dashed: m.dashed,
-        }));
-        chart.with_overlays(&self.overlays)
-    }
-}
 
 /// The most sleepers a force or displacement chart marks (a 36 m run at a
 /// 0.6 m bay); a longer run's charts leave them out, the events name the
@@ -300,7 +94,7 @@ impl FitView {
                 overall.map(|o| o.phase_rms_deg),
             );
             lines.push(FitViewLine {
-                label: format!("exact, {what} (x = {} m)", short_num(x)),
+                label: format!("exact, {what} (x = {} m)", short2(x)),
                 magnitude_m_per_n: exact.alpha[k].iter().map(|a| a.norm()).collect(),
                 dashed: false,
                 section: k,
@@ -416,14 +210,14 @@ impl OutcomeView {
     /// The contact force chart, the largest force marked.
     pub fn force_chart(&self) -> plot::LineChart<'_> {
         let (s, series) = (&self.outcome.summary, &self.outcome.series);
-        let mut chart = plot::force_chart(
+        let mut chart = charts::force_chart(
             &series.x_m,
             &series.force_kn,
             s.static_force_kn,
             self.sleepers(),
             format!(
                 "Contact force at {} km/h: max {:.1} kN",
-                short_num(s.speed_kmh),
+                short2(s.speed_kmh),
                 s.max_force_kn
             ),
         );
@@ -432,20 +226,22 @@ impl OutcomeView {
             y: s.max_force_kn,
             label: self.max_force_label.clone(),
         });
+        chart.supports = charts::support_marks(&self.outcome.deviating_sleepers);
         chart.with_overlays(&self.force_overlays)
     }
 
     /// The displacement chart (wheel, rail, rail surface y + r).
     pub fn displacement_chart(&self) -> plot::LineChart<'_> {
         let series = &self.outcome.series;
-        plot::displacement_chart(
+        let mut chart = charts::displacement_chart(
             &series.x_m,
             &series.wheel_mm,
             &series.rail_mm,
             &self.rail_surface_mm,
             self.sleepers(),
-        )
-        .with_overlays(&self.wheel_overlays)
+        );
+        chart.supports = charts::support_marks(&self.outcome.deviating_sleepers);
+        chart.with_overlays(&self.wheel_overlays)
     }
 }
 
@@ -474,7 +270,7 @@ pub fn sweep_chart<'a>(
             "weld position",
         ),
     };
-    let mut chart = plot::sweep_chart(
+    let mut chart = charts::sweep_chart(
         x,
         max_force_kn,
         x_desc,
