@@ -32,6 +32,7 @@ pub mod reference;
 pub mod scenario;
 pub mod simulate;
 pub mod track;
+pub mod vehicle;
 
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;
