@@ -10,6 +10,7 @@ pub mod beam;
 pub mod custom;
 pub mod deviations;
 pub mod fe;
+pub mod matrix;
 pub mod receptance;
 pub mod viscoelastic;
 

@@ -176,16 +176,16 @@ fn closed_form(problem: &ReceptanceProblem, alpha: Vec<Vec<C64>>) -> Receptance 
 /// The periodic track's closed form at one frequency: the free beam's
 /// Green's function, a_j, the support stiffness and the Floquet roots λ
 /// (|λ| < 1) with H′(λ) ([`periodic`]).
-struct Floquet {
-    g: BeamGreen,
-    l: f64,
-    ks: C64,
-    a: [C64; 2],
-    lambdas: Vec<(C64, C64)>,
+pub(crate) struct Floquet {
+    pub(crate) g: BeamGreen,
+    pub(crate) l: f64,
+    pub(crate) ks: C64,
+    pub(crate) a: [C64; 2],
+    pub(crate) lambdas: Vec<(C64, C64)>,
 }
 
 impl Floquet {
-    fn new(track: &Track, f: f64) -> Result<Floquet, TrackError> {
+    pub(crate) fn new(track: &Track, f: f64) -> Result<Floquet, TrackError> {
         let singular = TrackError::Singular {
             freq_hz: f,
             model: "analytic",
@@ -230,7 +230,7 @@ impl Floquet {
     }
 
     /// Ĝ(z) for the load at x₀ ∈ [0, L).
-    fn ghat(&self, x0: f64, z: C64) -> C64 {
+    pub(crate) fn ghat(&self, x0: f64, z: C64) -> C64 {
         let one = C64::new(1.0, 0.0);
         let i = C64::new(0.0, 1.0);
         (0..2)
@@ -243,7 +243,7 @@ impl Floquet {
     }
 
     /// Point receptance at x₀ ∈ [0, L), m/N.
-    fn point(&self, x0: f64) -> C64 {
+    pub(crate) fn point(&self, x0: f64) -> C64 {
         let one = C64::new(1.0, 0.0);
         let mut v = C64::new(0.0, 0.0);
         for &(lam, dh) in &self.lambdas {
@@ -263,7 +263,7 @@ impl Floquet {
     ///
     /// By reciprocity it is also the rail's displacement at x under a unit
     /// load over sleeper n.
-    fn over_sleeper(&self, n: i64, x: f64) -> C64 {
+    pub(crate) fn over_sleeper(&self, n: i64, x: f64) -> C64 {
         let one = C64::new(1.0, 0.0);
         let m = (x / self.l).floor();
         let mut x0 = x - m * self.l;
