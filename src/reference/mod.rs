@@ -61,6 +61,7 @@ use thiserror::Error;
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod validate;
+pub mod vehicle;
 
 /// Errors of the reference model.
 #[derive(Debug, Error)]

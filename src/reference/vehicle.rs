@@ -1,0 +1,535 @@
+//! The FE reference with a vehicle: n wheels at fixed offsets rolling along
+//! the FE track ([`super`]), coupled through the rail and, optionally, a
+//! rigid bogie frame on primary springs and dampers
+//! ([`crate::vehicle::Bogie`]).
+//!
+//! **Rail.** As for one wheel, M ü + C u̇ + K u = Σ_i N(x_i)ᵀ f_i, with wheel
+//! i's contact at x_i = x − s_i (x the leading wheel's position), each
+//! read with the element's bubble (the moving-load correction). A Newmark
+//! step gives u' = û + Σ_j f_j g_j, g_j = K_eff⁻¹ N(x_j)ᵀ (four cached unit
+//! solves per wheel and element), so the rail under wheel i is
+//! y_i = y⁰_i + Σ_j H_ij f_j, H_ij = N(x_i)·g_j + δ_ij b_i: the rail's
+//! flexibility at the n contacts for this step.
+//!
+//! **Vehicle.** The wheels, and with a bogie the frame's bounce and pitch,
+//! are the linear system M_v q̈ + C_v q̇ + K_v q = F − Bᵀ f about the static
+//! state (q the wheels' displacements from it, then z and θ; F the wheel
+//! loads W_i; B picks the wheels), integrated with the same Newmark rule:
+//! K_v,eff q′ = R_v − Bᵀ f, so the wheels move to x_i = x⁰_i + A_i −
+//! Σ_j S_ij f_j, S = B K_v,eff⁻¹ Bᵀ (diagonal Δt²/(4m_i) without a bogie).
+//!
+//! **Contact.** With r_i the rail's irregularity at x_i plus wheel i's own
+//! (a flat on its tread), the compressions δ = D − (S + H) f,
+//! D_i = x⁰_i + A_i − y⁰_i − r_i, and f_i = φ(δ_i) = C_H (δ_i)₊^{3/2}
+//! (Eq. 7). With 𝒮 = S + H (symmetric positive definite) these n equations
+//! are the stationarity conditions of the strictly convex
+//! Ψ(δ) = ½ δᵀ𝒮⁻¹δ − δᵀ𝒮⁻¹D + Σ_i Φ(δ_i), Φ(δ) = (2/5) C_H δ₊^{5/2},
+//! so they have one solution, found by Newton's method on ∇Ψ = 0 with a
+//! backtracking line search on Ψ (globally convergent); a wheel whose δ_i
+//! ≤ 0 has lost contact (f_i = 0). One wheel keeps the scalar solver of
+//! [`super::simulate_reference`].
+//!
+//! **Static start.** Every wheel starts at rest under its W_i: the rail's
+//! static deflection K⁻¹ Σ_i N(x_i)ᵀ W_i, each wheel pressed into it by the
+//! Hertzian compression of W_i, the frame at its static state.
+
+use super::{
+    Contact4, Extremes, Newmark, ReferenceError, ReferenceOptions, Relaxation, causal_parts,
+    contact_force, dot4, static_stiffness,
+};
+use crate::irregularity::{Irregularity, RailProfile};
+use crate::simulate::moving::ContactLoss;
+use crate::track::banded::BandedLu;
+use crate::track::fe::FeTrack;
+use crate::track::{SupportOverrides, Track};
+use crate::vehicle::VehicleModel;
+use nalgebra::{DMatrix, DVector};
+
+/// A vehicle's run along the track. Plain data.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VehicleRun {
+    /// The vehicle (SI).
+    pub vehicle: VehicleModel,
+    /// The rail's irregularity r(x), positive = dip, seen by every wheel at
+    /// its own position.
+    pub rail: Irregularity,
+    /// Each wheel's own tread irregularity (a flat, Eq. 8, whose
+    /// `first_contact_m` is that wheel's position when the flat first meets
+    /// the rail): empty, or one per wheel.
+    pub treads: Vec<Irregularity>,
+    /// Speed V, m/s.
+    pub speed_m_per_s: f64,
+    /// Leading wheel's start position, m (sleepers at kL).
+    pub x_start_m: f64,
+    /// Distance rolled, m.
+    pub length_m: f64,
+    /// Output sample spacing along the track, m.
+    pub output_step_m: f64,
+}
+
+impl VehicleRun {
+    /// Wheel `i`'s tread carries `flat` (the others none).
+    pub fn with_flat_on(mut self, i: usize, flat: Irregularity) -> VehicleRun {
+        let n = self.vehicle.len();
+        self.treads = vec![Irregularity::None; n];
+        if i < n {
+            self.treads[i] = flat;
+        }
+        self
+    }
+}
+
+/// What one wheel did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WheelSummary {
+    /// Largest contact force, N.
+    pub max_force_n: f64,
+    /// The leading wheel's position at it, m.
+    pub max_force_x_m: f64,
+    /// Smallest contact force, N.
+    pub min_force_n: f64,
+    /// Static contact force W_i, N.
+    pub static_force_n: f64,
+    /// Largest rail displacement under the wheel, m.
+    pub max_rail_displacement_m: f64,
+    /// Static rail displacement under the wheel at the start, m.
+    pub static_rail_displacement_m: f64,
+    /// Contact losses (positions of the leading wheel).
+    pub contact_losses: Vec<ContactLoss>,
+}
+
+/// The run's result: per wheel, its summary and, at every output point
+/// (the leading wheel's position), its contact force and the rail under it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VehicleResult {
+    /// Per wheel, in the vehicle's order.
+    pub wheels: Vec<WheelSummary>,
+    /// Leading wheel's positions of the samples, m.
+    pub x_m: Vec<f64>,
+    /// Contact force per wheel at each sample, N.
+    pub force_n: Vec<Vec<f64>>,
+    /// Rail displacement under each wheel at each sample, m.
+    pub rail_m: Vec<Vec<f64>>,
+    /// Time steps.
+    pub steps: u64,
+    /// Solves with the factorised K_eff.
+    pub solves: u64,
+}
+
+fn option(
+    field: &'static str,
+    value: f64,
+    ok: bool,
+    reason: &'static str,
+) -> Result<(), ReferenceError> {
+    if ok && value.is_finite() {
+        Ok(())
+    } else {
+        Err(ReferenceError::Option {
+            field,
+            value,
+            reason,
+        })
+    }
+}
+
+/// The vehicle's Newmark matrices (module docs): K_v,eff⁻¹ (dense, n or
+/// n + 2 DOFs), M_v, C_v and the wheels' S.
+struct VehicleNewmark {
+    inv: DMatrix<f64>,
+    m: DMatrix<f64>,
+    c: DMatrix<f64>,
+    s: DMatrix<f64>,
+    loads: DVector<f64>,
+    n: usize,
+}
+
+impl VehicleNewmark {
+    fn new(v: &VehicleModel, dt: f64) -> Result<VehicleNewmark, ReferenceError> {
+        let n = v.len();
+        let dim = if v.bogie.is_some() { n + 2 } else { n };
+        let mut m = DMatrix::<f64>::zeros(dim, dim);
+        let mut k = DMatrix::<f64>::zeros(dim, dim);
+        let mut c = DMatrix::<f64>::zeros(dim, dim);
+        let mut loads = DVector::<f64>::zeros(dim);
+        for (i, w) in v.wheels.iter().enumerate() {
+            m[(i, i)] = w.unsprung_mass_kg;
+            loads[i] = w.wheel_load_n;
+        }
+        if let Some(b) = &v.bogie {
+            m[(n, n)] = b.frame_mass_kg;
+            m[(n + 1, n + 1)] = b.pitch_inertia_kg_m2;
+            let centre = v.frame_centre_m();
+            // e_i = z + θ σ_i − x_i: T_i = (−1 at i, 1 at z, σ_i at θ);
+            // K_v = k TᵀT, C_v = c TᵀT.
+            for (i, w) in v.wheels.iter().enumerate() {
+                let mut t = DVector::<f64>::zeros(dim);
+                t[i] = -1.0;
+                t[n] = 1.0;
+                t[n + 1] = w.offset_m - centre;
+                let tt = &t * t.transpose();
+                k += &tt * b.primary_stiffness_n_per_m;
+                c += &tt * b.primary_damping_n_s_per_m;
+            }
+        }
+        let keff = &k + &c * (2.0 / dt) + &m * (4.0 / (dt * dt));
+        let inv = keff.try_inverse().ok_or(ReferenceError::Singular)?;
+        let s = inv.view((0, 0), (n, n)).into_owned();
+        Ok(VehicleNewmark {
+            inv,
+            m,
+            c,
+            s,
+            loads,
+            n,
+        })
+    }
+
+    /// R_v = M_v((4/Δt²) q + (4/Δt) q̇ + q̈) + C_v((2/Δt) q + q̇) + F.
+    fn history(
+        &self,
+        q: &DVector<f64>,
+        v: &DVector<f64>,
+        a: &DVector<f64>,
+        dt: f64,
+    ) -> DVector<f64> {
+        &self.m * (q * (4.0 / (dt * dt)) + v * (4.0 / dt) + a)
+            + &self.c * (q * (2.0 / dt) + v)
+            + &self.loads
+    }
+
+    /// q′ = K_v,eff⁻¹ (R_v − Bᵀ f), then the Newmark update of (q, q̇, q̈).
+    fn advance(
+        &self,
+        r: &DVector<f64>,
+        f: &[f64],
+        dt: f64,
+        q: &mut DVector<f64>,
+        v: &mut DVector<f64>,
+        a: &mut DVector<f64>,
+    ) {
+        let mut rhs = r.clone();
+        for (i, fi) in f.iter().enumerate().take(self.n) {
+            rhs[i] -= fi;
+        }
+        let qn = &self.inv * rhs;
+        for i in 0..q.len() {
+            let an = 4.0 / (dt * dt) * (qn[i] - q[i]) - 4.0 / dt * v[i] - a[i];
+            v[i] += dt / 2.0 * (a[i] + an);
+            a[i] = an;
+            q[i] = qn[i];
+        }
+    }
+}
+
+/// Solves δ + 𝒮 φ(δ) = D, φ(δ) = C_H δ₊^{3/2}, for the contact forces
+/// f = φ(δ) (module docs: Newton on ∇Ψ with a backtracking line search),
+/// starting from `guess` (the last step's compressions).
+fn contact_forces(
+    c_h: f64,
+    d: &DVector<f64>,
+    s: &DMatrix<f64>,
+    guess: &DVector<f64>,
+) -> Option<Vec<f64>> {
+    let n = d.len();
+    let sinv = s.clone().try_inverse()?;
+    let phi = |x: f64| c_h * x.max(0.0).powf(1.5);
+    let big_phi = |x: f64| 0.4 * c_h * x.max(0.0).powf(2.5);
+    let psi = |x: &DVector<f64>| {
+        let sx = &sinv * x;
+        0.5 * x.dot(&sx) - x.dot(&(&sinv * d)) + x.iter().map(|&v| big_phi(v)).sum::<f64>()
+    };
+    let mut x = guess.clone();
+    let scale = d.amax().max(1e-12);
+    for _ in 0..80 {
+        let mut g = &sinv * (&x - d);
+        let mut h = sinv.clone();
+        for i in 0..n {
+            g[i] += phi(x[i]);
+            h[(i, i)] += 1.5 * c_h * x[i].max(0.0).sqrt();
+        }
+        let step = -h.cholesky()?.solve(&g);
+        let slope = g.dot(&step);
+        let p0 = psi(&x);
+        let mut t = 1.0;
+        while t > 1e-12 && psi(&(&x + &step * t)) > p0 + 1e-4 * t * slope {
+            t *= 0.5;
+        }
+        x += &step * t;
+        if (&step * t).amax() <= 1e-14 * scale {
+            break;
+        }
+    }
+    Some(x.iter().map(|&v| phi(v)).collect())
+}
+
+/// Runs the vehicle over the FE track with local supports (the sleeper at
+/// kL takes `supports.at(k)`), telling `progress` the fraction done.
+pub fn simulate_reference_vehicle(
+    track: &Track,
+    supports: &SupportOverrides,
+    run: &VehicleRun,
+    options: &ReferenceOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<VehicleResult, ReferenceError> {
+    track.validate()?;
+    let parts = causal_parts(track)?;
+    let veh = &run.vehicle;
+    let nw = veh.len();
+    option(
+        "vehicle.wheels",
+        nw as f64,
+        nw > 0,
+        "needs at least one wheel",
+    )?;
+    option(
+        "treads",
+        run.treads.len() as f64,
+        run.treads.is_empty() || run.treads.len() == nw,
+        "give none or one per wheel",
+    )?;
+    option(
+        "speed_m_per_s",
+        run.speed_m_per_s,
+        run.speed_m_per_s > 0.0,
+        "must be > 0",
+    )?;
+    option("length_m", run.length_m, run.length_m > 0.0, "must be > 0")?;
+    option("x_start_m", run.x_start_m, true, "must be finite")?;
+    option(
+        "output_step_m",
+        run.output_step_m,
+        run.output_step_m > 0.0 && run.length_m / run.output_step_m < 1e7,
+        "must be > 0 and give at most 10 million samples",
+    )?;
+    option(
+        "dt_s",
+        options.dt_s,
+        options.dt_s > 0.0,
+        "must be a finite time step > 0",
+    )?;
+    let offsets: Vec<f64> = veh.wheels.iter().map(|w| w.offset_m).collect();
+    let l = track.sleeper_spacing_m;
+    let x_start = run.x_start_m;
+    let x_end = x_start + run.length_m;
+    let s_last = offsets.iter().cloned().fold(0.0, f64::max);
+    let margin = options.margin_bays as i64;
+    let first = ((x_start - s_last) / l).floor() as i64 - margin;
+    let last = (x_end / l).ceil() as i64 + margin;
+    let fe = FeTrack::spanning_with(track, supports, first, last, options.elements_per_bay)?;
+    let mesh_x0 = fe.node_x[0];
+    let h_uniform = l / options.elements_per_bay as f64;
+    let (ei, kga) = track.nominal_beam_stiffness();
+    let dt = options.dt_s;
+    let nm = Newmark::new(&fe, &parts, dt)?;
+    let mut relax = Relaxation::new(&fe, &parts, dt);
+    let keff = &nm.keff;
+    let kstat = static_stiffness(&fe, &parts)
+        .lu()
+        .ok_or(ReferenceError::Singular)?;
+    let vn = VehicleNewmark::new(veh, dt)?;
+
+    let rail = run.rail.prepare()?;
+    let treads: Vec<RailProfile> = if run.treads.is_empty() {
+        vec![RailProfile::smooth(); nw]
+    } else {
+        run.treads
+            .iter()
+            .map(|t| t.prepare())
+            .collect::<Result<_, _>>()?
+    };
+    let r_at = |i: usize, x: f64| {
+        let xi = x - offsets[i];
+        rail.r_m(xi) + treads[i].r_m(xi)
+    };
+    let c_h = veh.contact.c_h_n_per_m15();
+    let loads: Vec<f64> = veh.wheels.iter().map(|w| w.wheel_load_n).collect();
+    let delta0: Vec<f64> = loads
+        .iter()
+        .map(|&w| veh.contact.static_compression_m(w))
+        .collect::<Result<_, _>>()?;
+    let n = fe.n_dof;
+    let contact = |x: f64, i: usize| Contact4::at(&fe, h_uniform, mesh_x0, x - offsets[i], ei, kga);
+
+    // Static equilibrium at x_start: K u = Σ_i N_iᵀ W_i.
+    let mut u = vec![0.0; n];
+    let cps0: Vec<Contact4> = (0..nw).map(|i| contact(x_start, i)).collect();
+    for (cp, &w) in cps0.iter().zip(&loads) {
+        for (d, nv) in cp.dofs.iter().zip(cp.n) {
+            u[*d] += nv * w;
+        }
+    }
+    kstat.solve_in_place(&mut u);
+    let y_static: Vec<f64> = cps0
+        .iter()
+        .zip(&loads)
+        .map(|(cp, &w)| dot4(cp, &u) + cp.bubble * w)
+        .collect();
+    let x0: Vec<f64> = (0..nw)
+        .map(|i| y_static[i] + delta0[i] + r_at(i, x_start))
+        .collect();
+    let mut v = vec![0.0; n];
+    let mut a = vec![0.0; n];
+    let dim = vn.m.nrows();
+    let (mut q, mut qv, mut qa) = (
+        DVector::<f64>::zeros(dim),
+        DVector::<f64>::zeros(dim),
+        DVector::<f64>::zeros(dim),
+    );
+    let mut f = loads.clone();
+    let mut y = y_static.clone();
+    let mut delta = DVector::from_vec(delta0.clone());
+
+    let unit_solves = |lu: &BandedLu<f64>, dofs: [usize; 4]| -> [Vec<f64>; 4] {
+        std::array::from_fn(|k| {
+            let mut e = vec![0.0; n];
+            e[dofs[k]] = 1.0;
+            lu.solve_in_place(&mut e);
+            e
+        })
+    };
+    let mut cached: Vec<Option<(usize, [Vec<f64>; 4])>> = (0..nw).map(|_| None).collect();
+
+    let speed = run.speed_m_per_s;
+    let steps = (run.length_m / speed / dt).ceil() as u64;
+    let dx_out = run.output_step_m;
+    let mut next_out = 0usize;
+    let mut out = VehicleResult {
+        wheels: Vec::new(),
+        x_m: Vec::new(),
+        force_n: vec![Vec::new(); nw],
+        rail_m: vec![Vec::new(); nw],
+        steps,
+        solves: 0,
+    };
+    let mut losses: Vec<Vec<ContactLoss>> = vec![Vec::new(); nw];
+    let mut in_contact = vec![true; nw];
+    let mut ext: Vec<Extremes> = (0..nw)
+        .map(|i| Extremes::new(x_start, f[i], y[i], x0[i]))
+        .collect();
+    let (mut t_prev, mut x_prev) = (0.0, x_start);
+    let mut f_prev = f.clone();
+    let mut y_prev = y.clone();
+    let mut d_prev = delta0.clone();
+    let mut work = vec![0.0; n];
+    let mut u_new = vec![0.0; n];
+    let mut g = vec![vec![0.0; n]; nw];
+    let report_every = (steps / 100).max(1);
+    for step in 1..=steps {
+        if step % report_every == 0 {
+            progress(step as f64 / steps as f64);
+        }
+        let t = step as f64 * dt;
+        let x = x_start + speed * t;
+        let cps: Vec<Contact4> = (0..nw).map(|i| contact(x, i)).collect();
+        for (i, cp) in cps.iter().enumerate() {
+            if cached[i].as_ref().is_none_or(|(e, _)| *e != cp.element) {
+                cached[i] = Some((cp.element, unit_solves(keff, cp.dofs)));
+                out.solves += 4;
+            }
+        }
+        let mut rhs = nm.history_load(&u, &v, &a, &mut work);
+        relax.subtract_history(&u, &mut rhs, &mut work);
+        keff.solve_in_place(&mut rhs);
+        out.solves += 1;
+        // g_j = Σ_k N_jk col_jk, and the flexibility H_ij = N_i · g_j + δ_ij b_i.
+        for (j, cp) in cps.iter().enumerate() {
+            let cols = match &cached[j] {
+                Some((_, c)) => c,
+                None => return Err(ReferenceError::Singular),
+            };
+            for (idx, gv) in g[j].iter_mut().enumerate() {
+                *gv = (0..4).map(|k| cp.n[k] * cols[k][idx]).sum();
+            }
+        }
+        let hflex = DMatrix::from_fn(nw, nw, |i, j| {
+            let b = if i == j { cps[i].bubble } else { 0.0 };
+            dot4(&cps[i], &g[j]) + b
+        });
+        let y0: Vec<f64> = cps.iter().map(|cp| dot4(cp, &rhs)).collect();
+        let r: Vec<f64> = (0..nw).map(|i| r_at(i, x)).collect();
+        let rv = vn.history(&q, &qv, &qa, dt);
+        let big_a = vn.inv.view((0, 0), (nw, dim)) * &rv;
+        let d = DVector::from_fn(nw, |i, _| x0[i] + big_a[i] - y0[i] - r[i]);
+        let s_all = &vn.s + &hflex;
+        let fnew: Vec<f64> = if nw == 1 {
+            vec![contact_force(c_h, d[0], s_all[(0, 0)])]
+        } else {
+            contact_forces(c_h, &d, &s_all, &delta).ok_or(ReferenceError::NonFinite { t_s: t })?
+        };
+        for (idx, un) in u_new.iter_mut().enumerate() {
+            *un = rhs[idx] + (0..nw).map(|j| fnew[j] * g[j][idx]).sum::<f64>();
+        }
+        relax.advance(&u, &u_new);
+        for (idx, &un) in u_new.iter().enumerate() {
+            nm.advance(idx, un, &mut u, &mut v, &mut a);
+        }
+        vn.advance(&rv, &fnew, dt, &mut q, &mut qv, &mut qa);
+        f = fnew;
+        for i in 0..nw {
+            y[i] = y0[i] + (0..nw).map(|j| hflex[(i, j)] * f[j]).sum::<f64>();
+            let xw = x0[i] + q[i];
+            delta[i] = xw - y[i] - r[i];
+            if !(xw.is_finite() && y[i].is_finite() && f[i].is_finite()) {
+                return Err(ReferenceError::NonFinite { t_s: t });
+            }
+            let now = f[i] > 0.0;
+            if now != in_contact[i] {
+                let dp = d_prev[i];
+                let s = if (dp - delta[i]).abs() > 0.0 {
+                    (dp / (dp - delta[i])).clamp(0.0, 1.0)
+                } else {
+                    0.5
+                };
+                let (tc, xc) = (t_prev + s * (t - t_prev), x_prev + s * (x - x_prev));
+                if in_contact[i] {
+                    losses[i].push(ContactLoss {
+                        start_x_m: xc,
+                        end_x_m: None,
+                        start_t_s: tc,
+                        end_t_s: None,
+                    });
+                } else if let Some(last) = losses[i].last_mut() {
+                    last.end_x_m = Some(xc);
+                    last.end_t_s = Some(tc);
+                }
+                in_contact[i] = now;
+            }
+            ext[i].update(x, f[i], y[i], xw);
+        }
+        while next_out as f64 * dx_out <= run.length_m + 1e-12 * run.length_m {
+            let xo = x_start + next_out as f64 * dx_out;
+            if xo > x + 1e-12 {
+                break;
+            }
+            let s = if x > x_prev {
+                ((xo - x_prev) / (x - x_prev)).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
+            out.x_m.push(xo);
+            for i in 0..nw {
+                out.force_n[i].push(f_prev[i] + s * (f[i] - f_prev[i]));
+                out.rail_m[i].push(y_prev[i] + s * (y[i] - y_prev[i]));
+            }
+            next_out += 1;
+        }
+        t_prev = t;
+        x_prev = x;
+        f_prev.clone_from(&f);
+        y_prev.clone_from(&y);
+        d_prev = delta.iter().cloned().collect();
+    }
+    out.wheels = (0..nw)
+        .map(|i| WheelSummary {
+            max_force_n: ext[i].max_f,
+            max_force_x_m: ext[i].max_f_x,
+            min_force_n: ext[i].min_f,
+            static_force_n: loads[i],
+            max_rail_displacement_m: ext[i].max_y,
+            static_rail_displacement_m: y_static[i],
+            contact_losses: std::mem::take(&mut losses[i]),
+        })
+        .collect();
+    Ok(out)
+}
