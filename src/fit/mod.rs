@@ -58,6 +58,7 @@
 //! ```
 
 pub mod error;
+pub mod matrix;
 pub mod metrics;
 pub mod model;
 pub mod polynomial;
