@@ -404,6 +404,55 @@ impl Contact4 {
     }
 }
 
+/// The meshed track of a run and its time-stepping matrices: the rail over
+/// `options.margin_bays` bays beyond the contacts' span `(x_lo, x_hi)` (m),
+/// the mesh's origin and uniform element length, the beam's nominal EI and
+/// κGA, the Newmark and relaxation matrices and the factorised static
+/// stiffness.
+struct Setup {
+    fe: FeTrack,
+    mesh_x0: f64,
+    h_uniform: f64,
+    ei: f64,
+    kga: f64,
+    nm: Newmark,
+    relax: Relaxation,
+    kstat: BandedLu<f64>,
+}
+
+impl Setup {
+    fn new(
+        track: &Track,
+        supports: &SupportOverrides,
+        parts: &[CausalPart; 3],
+        (x_lo, x_hi): (f64, f64),
+        options: &ReferenceOptions,
+    ) -> Result<Setup, ReferenceError> {
+        let l = track.sleeper_spacing_m;
+        let margin = options.margin_bays as i64;
+        let first = (x_lo / l).floor() as i64 - margin;
+        let last = (x_hi / l).ceil() as i64 + margin;
+        let fe = FeTrack::spanning_with(track, supports, first, last, options.elements_per_bay)?;
+        let (ei, kga) = track.nominal_beam_stiffness();
+        let dt = options.dt_s;
+        let nm = Newmark::new(&fe, parts, dt)?;
+        let relax = Relaxation::new(&fe, parts, dt);
+        let kstat = static_stiffness(&fe, parts)
+            .lu()
+            .ok_or(ReferenceError::Singular)?;
+        Ok(Setup {
+            mesh_x0: fe.node_x[0],
+            h_uniform: l / options.elements_per_bay as f64,
+            fe,
+            ei,
+            kga,
+            nm,
+            relax,
+            kstat,
+        })
+    }
+}
+
 /// Solves f = C_H (D − f S)₊^{3/2} for f ≥ 0 (S > 0): f = 0 when D ≤ 0, else
 /// the unique root in (0, D/S), by Newton's method safeguarded by bisection.
 fn contact_force(c_h: f64, d: f64, s: f64) -> f64 {
@@ -478,21 +527,24 @@ pub fn simulate_reference_local(
     }
     let l = track.sleeper_spacing_m;
     let x_start = run.x_start_m;
-    let x_end = x_start + run.length_m;
-    let margin = options.margin_bays as i64;
-    let first = (x_start / l).floor() as i64 - margin;
-    let last = (x_end / l).ceil() as i64 + margin;
-    let fe = FeTrack::spanning_with(track, supports, first, last, options.elements_per_bay)?;
-    let mesh_x0 = fe.node_x[0];
-    let h_uniform = l / options.elements_per_bay as f64;
-    let (ei, kga) = track.nominal_beam_stiffness();
+    let Setup {
+        fe,
+        mesh_x0,
+        h_uniform,
+        ei,
+        kga,
+        nm,
+        mut relax,
+        kstat,
+    } = Setup::new(
+        track,
+        supports,
+        &parts,
+        (x_start, x_start + run.length_m),
+        options,
+    )?;
     let dt = options.dt_s;
-    let nm = Newmark::new(&fe, &parts, dt)?;
-    let mut relax = Relaxation::new(&fe, &parts, dt);
     let keff = &nm.keff;
-    let kstat = static_stiffness(&fe, &parts)
-        .lu()
-        .ok_or(ReferenceError::Singular)?;
 
     let profile = run.irregularity.prepare()?;
     let veh = &run.vehicle;

@@ -34,13 +34,11 @@
 //! Hertzian compression of W_i, the frame at its static state.
 
 use super::{
-    Contact4, Extremes, Newmark, ReferenceError, ReferenceOptions, Relaxation, causal_parts,
-    contact_force, dot4, static_stiffness,
+    Contact4, Extremes, ReferenceError, ReferenceOptions, Setup, causal_parts, contact_force, dot4,
 };
 use crate::irregularity::{Irregularity, RailProfile};
 use crate::simulate::moving::ContactLoss;
 use crate::track::banded::BandedLu;
-use crate::track::fe::FeTrack;
 use crate::track::{SupportOverrides, Track};
 use crate::vehicle::VehicleModel;
 use nalgebra::{DMatrix, DVector};
@@ -309,24 +307,26 @@ pub fn simulate_reference_vehicle(
         "must be a finite time step > 0",
     )?;
     let offsets: Vec<f64> = veh.wheels.iter().map(|w| w.offset_m).collect();
-    let l = track.sleeper_spacing_m;
     let x_start = run.x_start_m;
-    let x_end = x_start + run.length_m;
     let s_last = offsets.iter().cloned().fold(0.0, f64::max);
-    let margin = options.margin_bays as i64;
-    let first = ((x_start - s_last) / l).floor() as i64 - margin;
-    let last = (x_end / l).ceil() as i64 + margin;
-    let fe = FeTrack::spanning_with(track, supports, first, last, options.elements_per_bay)?;
-    let mesh_x0 = fe.node_x[0];
-    let h_uniform = l / options.elements_per_bay as f64;
-    let (ei, kga) = track.nominal_beam_stiffness();
+    let Setup {
+        fe,
+        mesh_x0,
+        h_uniform,
+        ei,
+        kga,
+        nm,
+        mut relax,
+        kstat,
+    } = Setup::new(
+        track,
+        supports,
+        &parts,
+        (x_start - s_last, x_start + run.length_m),
+        options,
+    )?;
     let dt = options.dt_s;
-    let nm = Newmark::new(&fe, &parts, dt)?;
-    let mut relax = Relaxation::new(&fe, &parts, dt);
     let keff = &nm.keff;
-    let kstat = static_stiffness(&fe, &parts)
-        .lu()
-        .ok_or(ReferenceError::Singular)?;
     let vn = VehicleNewmark::new(veh, dt)?;
 
     let rail = run.rail.prepare()?;

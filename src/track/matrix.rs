@@ -166,8 +166,22 @@ pub(crate) fn transfer(fl: &Floquet, x: f64, xp: f64) -> C64 {
 }
 
 /// The receptance matrices of the infinite periodic track in closed form
-/// (module docs).
+/// (module docs). The closed form is symmetric (tested), so the upper
+/// triangle is computed and mirrored.
 pub fn periodic_matrix(problem: &MatrixProblem) -> Result<ReceptanceMatrix, TrackError> {
+    closed_form_matrix(problem, true)
+}
+
+/// The same matrices with α(x_i, x_j) evaluated for every (i, j), both
+/// triangles: the check of the closed form's reciprocity.
+pub fn periodic_matrix_unmirrored(problem: &MatrixProblem) -> Result<ReceptanceMatrix, TrackError> {
+    closed_form_matrix(problem, false)
+}
+
+fn closed_form_matrix(
+    problem: &MatrixProblem,
+    mirror: bool,
+) -> Result<ReceptanceMatrix, TrackError> {
     check(problem)?;
     let n = problem.offsets_m.len();
     let mut alpha = vec![Vec::with_capacity(problem.freq_hz.len()); problem.positions_m.len()];
@@ -177,7 +191,7 @@ pub fn periodic_matrix(problem: &MatrixProblem) -> Result<ReceptanceMatrix, Trac
             let xs = problem.contacts_m(x);
             let mut m = DMatrix::<C64>::zeros(n, n);
             for i in 0..n {
-                for j in i..n {
+                for j in if mirror { i..n } else { 0..n } {
                     let v = transfer(&fl, xs[i], xs[j]);
                     if !v.is_finite() {
                         return Err(TrackError::NonFinite {
@@ -186,34 +200,13 @@ pub fn periodic_matrix(problem: &MatrixProblem) -> Result<ReceptanceMatrix, Trac
                             model: "analytic",
                         });
                     }
-                    // Reciprocity: the closed form is symmetric (tested),
-                    // so the upper triangle is computed and mirrored.
                     m[(i, j)] = v;
-                    m[(j, i)] = v;
+                    if mirror {
+                        m[(j, i)] = v;
+                    }
                 }
             }
             alpha[p].push(m);
-        }
-    }
-    Ok(ReceptanceMatrix {
-        offsets_m: problem.offsets_m.clone(),
-        positions_m: problem.positions_m.clone(),
-        freq_hz: problem.freq_hz.clone(),
-        alpha,
-    })
-}
-
-/// The same matrices with the full α(x_i, x_j) evaluated for every (i, j),
-/// both triangles: the check of the closed form's reciprocity.
-pub fn periodic_matrix_unmirrored(problem: &MatrixProblem) -> Result<ReceptanceMatrix, TrackError> {
-    check(problem)?;
-    let n = problem.offsets_m.len();
-    let mut alpha = vec![Vec::with_capacity(problem.freq_hz.len()); problem.positions_m.len()];
-    for &f in &problem.freq_hz {
-        let fl = Floquet::new(&problem.track, f)?;
-        for (p, &x) in problem.positions_m.iter().enumerate() {
-            let xs = problem.contacts_m(x);
-            alpha[p].push(DMatrix::from_fn(n, n, |i, j| transfer(&fl, xs[i], xs[j])));
         }
     }
     Ok(ReceptanceMatrix {
