@@ -453,6 +453,17 @@ impl Setup {
     }
 }
 
+/// K_eff⁻¹ e_d for the four DOFs `dofs` of a contact's element (systems of
+/// `n` DOFs): the columns that give the rail's flexibility under a wheel.
+fn unit_solves(lu: &BandedLu<f64>, n: usize, dofs: [usize; 4]) -> [Vec<f64>; 4] {
+    std::array::from_fn(|k| {
+        let mut e = vec![0.0; n];
+        e[dofs[k]] = 1.0;
+        lu.solve_in_place(&mut e);
+        e
+    })
+}
+
 /// Solves f = C_H (D − f S)₊^{3/2} for f ≥ 0 (S > 0): f = 0 when D ≤ 0, else
 /// the unique root in (0, D/S), by Newton's method safeguarded by bisection.
 fn contact_force(c_h: f64, d: f64, s: f64) -> f64 {
@@ -569,16 +580,8 @@ pub fn simulate_reference_local(
     let mut f = w_load;
     let mut y = y_static;
 
-    // Cached unit solves for the current element's four DOFs.
+    // Cached unit solves for the current element's four DOFs ([`unit_solves`]).
     let mut cached: Option<(usize, [Vec<f64>; 4])> = None;
-    let unit_solves = |lu: &BandedLu<f64>, dofs: [usize; 4]| -> [Vec<f64>; 4] {
-        std::array::from_fn(|k| {
-            let mut e = vec![0.0; n];
-            e[dofs[k]] = 1.0;
-            lu.solve_in_place(&mut e);
-            e
-        })
-    };
 
     let speed = run.speed_m_per_s;
     let t_end = run.length_m / speed;
@@ -602,7 +605,7 @@ pub fn simulate_reference_local(
         let x = x_start + speed * t;
         let cp = Contact4::at(&fe, h_uniform, mesh_x0, x, ei, kga);
         if cached.as_ref().is_none_or(|(e, _)| *e != cp.element) {
-            cached = Some((cp.element, unit_solves(keff, cp.dofs)));
+            cached = Some((cp.element, unit_solves(keff, n, cp.dofs)));
             solves += 4;
         }
         let cols = match &cached {

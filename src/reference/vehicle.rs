@@ -35,10 +35,10 @@
 
 use super::{
     Contact4, Extremes, ReferenceError, ReferenceOptions, Setup, causal_parts, contact_force, dot4,
+    unit_solves,
 };
 use crate::irregularity::{Irregularity, RailProfile};
 use crate::simulate::moving::ContactLoss;
-use crate::track::banded::BandedLu;
 use crate::track::{SupportOverrides, Track};
 use crate::vehicle::VehicleModel;
 use nalgebra::{DMatrix, DVector};
@@ -380,14 +380,6 @@ pub fn simulate_reference_vehicle(
     let mut y = y_static.clone();
     let mut delta = DVector::from_vec(delta0.clone());
 
-    let unit_solves = |lu: &BandedLu<f64>, dofs: [usize; 4]| -> [Vec<f64>; 4] {
-        std::array::from_fn(|k| {
-            let mut e = vec![0.0; n];
-            e[dofs[k]] = 1.0;
-            lu.solve_in_place(&mut e);
-            e
-        })
-    };
     let mut cached: Vec<Option<(usize, [Vec<f64>; 4])>> = (0..nw).map(|_| None).collect();
 
     let speed = run.speed_m_per_s;
@@ -424,7 +416,7 @@ pub fn simulate_reference_vehicle(
         let cps: Vec<Contact4> = (0..nw).map(|i| contact(x, i)).collect();
         for (i, cp) in cps.iter().enumerate() {
             if cached[i].as_ref().is_none_or(|(e, _)| *e != cp.element) {
-                cached[i] = Some((cp.element, unit_solves(keff, cp.dofs)));
+                cached[i] = Some((cp.element, unit_solves(keff, n, cp.dofs)));
                 out.solves += 4;
             }
         }
