@@ -125,6 +125,59 @@ impl BayInterpolator {
                 nodes.push((bay_m - x, v.as_slice()));
             }
         }
+        Ok(Self::from_nodes(bay_m, &nodes, width, interpolation))
+    }
+
+    /// The interpolant through full-period nodes (x, v), x increasing over
+    /// less than one period `bay_m`, with no mirroring: the coefficients of
+    /// a quantity without the bay's mirror symmetry (the receptance matrix
+    /// of several contacts), or, with `bay_m` two bays, one that changes
+    /// sign from one bay to the next.
+    pub(crate) fn periodic(
+        bay_m: f64,
+        positions_m: &[f64],
+        values: &[Vec<f64>],
+        interpolation: Interpolation,
+    ) -> Result<Self, BayError> {
+        if positions_m.is_empty() || values.len() != positions_m.len() {
+            return Err(BayError::Empty);
+        }
+        let width = values[0].len();
+        for (j, v) in values.iter().enumerate() {
+            if v.len() != width || !v.iter().all(|c| c.is_finite()) {
+                return Err(BayError::BadValues { index: j });
+            }
+        }
+        let tol = POS_TOL * bay_m;
+        let first = positions_m[0];
+        for (j, &x) in positions_m.iter().enumerate() {
+            let prev = if j > 0 {
+                positions_m[j - 1]
+            } else {
+                first - 1.0
+            };
+            if !(x.is_finite() && x > prev + tol && x < first + bay_m - tol) {
+                return Err(BayError::Unsorted {
+                    index: j,
+                    x_m: x,
+                    previous_m: prev,
+                });
+            }
+        }
+        let nodes: Vec<(f64, &[f64])> = positions_m
+            .iter()
+            .zip(values)
+            .map(|(&x, v)| (x, v.as_slice()))
+            .collect();
+        Ok(Self::from_nodes(bay_m, &nodes, width, interpolation))
+    }
+
+    fn from_nodes(
+        bay_m: f64,
+        nodes: &[(f64, &[f64])],
+        width: usize,
+        interpolation: Interpolation,
+    ) -> Self {
         let n = nodes.len();
         let origin_m = nodes[0].0;
         let mut offsets: Vec<f64> = nodes.iter().map(|(x, _)| x - origin_m).collect();
@@ -171,7 +224,7 @@ impl BayInterpolator {
             }
             cell_segment.push(s as u32);
         }
-        Ok(Self {
+        Self {
             bay_m,
             width,
             offsets,
@@ -179,7 +232,7 @@ impl BayInterpolator {
             coef,
             cell_segment,
             cells_per_m,
-        })
+        }
     }
 
     /// Length m of the interpolated vectors.

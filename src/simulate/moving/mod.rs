@@ -75,6 +75,7 @@ mod bay;
 pub mod output;
 mod stretch;
 mod track;
+pub mod vehicle;
 
 pub use bay::{BayInterpolator, Interpolation};
 pub use output::{BayPeak, ForceEvent, OutputOptions, force_events};

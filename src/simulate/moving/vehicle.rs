@@ -1,0 +1,895 @@
+//! The moving vehicle: several wheels on one rail at fixed offsets s_i
+//! behind the leading wheel, coupled through the track's receptance matrix
+//! ([`crate::fit::matrix`]) and, optionally, a rigid bogie frame on primary
+//! springs and dampers ([`crate::vehicle::Bogie`]).
+//!
+//! **Track.** The matrix fit has one pole set p_k for every entry and every
+//! position of the leading wheel x in the bay, α_ij(s; x) ≈ Σ_k
+//! R_k,ij(x)/(s − p_k) (+ conjugates), R_k(x) = R_k(x)ᵀ. Its state space
+//! carries the residues on the output side, the wheels' forces driving the
+//! states (one modal block per pole and wheel j):
+//!
+//! ```text
+//! ẇ_kj = p_k w_kj + f_j,    y_i = Σ_k Σ_j 2 Re[R_k,ij(x(t)) w_kj]   (real poles: R w)
+//! ```
+//!
+//! so the frozen system (x fixed) is the fitted matrix exactly, reciprocal
+//! and with its exact statics; R(x) is interpolated along the bay by a
+//! periodic cubic spline through the fit's sections (over a full bay: the
+//! matrix of contacts at different offsets has no mirror symmetry).
+//!
+//! **Wheels and frame** (about the static state, see [`crate::vehicle`]):
+//!
+//! ```text
+//! m_i ẍ_i = W_i + k e_i + c ė_i − f_i,   e_i = z + θ (s_i − s̄) − (x_i − x_i⁰)
+//! M z̈ = −Σ_i (k e_i + c ė_i),          I θ̈ = −Σ_i (s_i − s̄)(k e_i + c ė_i)
+//! ```
+//!
+//! (without a bogie m_i ẍ_i = W_i − f_i), and one Hertzian contact per
+//! wheel (Eq. 7), f_i = C_H δ_i₊^{3/2}, δ_i = x_i − y_i − r(x − s_i) −
+//! t_i(x − s_i), with r the rail's irregularity (seen by every wheel at its
+//! own position) and t_i wheel i's own tread (a flat).
+//!
+//! **Integration** as for the single wheel ([`super`]): the crate's
+//! integrator with one event per wheel on δ_i (loss of contact and
+//! re-contact located, a step ending on each), states scaled to metres
+//! (track states by their largest output weight; wheel and frame
+//! velocities over ω_H, the wheel-on-contact-spring frequency of the
+//! leading wheel; the pitch as θ times the largest lever |s_i − s̄|). The
+//! run starts from the frozen static state under the loads W_i at x_start
+//! and needs the single wheel's run-in of [`RUN_IN_BAYS`] bays before any
+//! wheel meets an irregularity.
+//!
+//! **One wheel** is not run here: [`VehicleTrack::Single`] routes it to the
+//! single-wheel [`MovingTrack`], so a one-wheel vehicle is today's run bit
+//! for bit.
+
+use super::bay::{BayError, BayInterpolator, Interpolation};
+use super::{
+    ContactLoss, MAX_OUTPUT_POINTS, MAX_TRACK_ORDER, MovingTrack, RUN_IN_BAYS, Run, SimError,
+    SimStatus, Vehicle,
+};
+use crate::contact::Contact;
+use crate::fit::PoleResidueModel;
+use crate::fit::matrix::{MatrixFit, upper_entries};
+use crate::irregularity::{Irregularity, RailProfile};
+use crate::reference::vehicle::{VehicleRun, WheelSummary};
+use crate::simulate::integrate::{
+    Crossing, Method, OdeSystem, OutputGrid, Solver, SolverOptions, Stop,
+};
+use serde::{Deserialize, Serialize};
+
+/// A fitted receptance matrix along the bay, as the moving vehicle takes
+/// it. Plain data.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MatrixTrackFit {
+    /// Sleeper spacing L, m.
+    pub bay_m: f64,
+    /// Offsets s_i of the contacts behind the leading one, m (the first 0).
+    pub offsets_m: Vec<f64>,
+    /// The leading contact's positions of the sections, m, increasing over
+    /// less than one bay.
+    pub positions_m: Vec<f64>,
+    /// The common-pole model: section p·E + e holds the e-th upper-triangle
+    /// entry (i ≤ j, row by row) at position p, E = n(n + 1)/2.
+    pub model: PoleResidueModel,
+}
+
+impl MatrixTrackFit {
+    /// The fit of [`crate::fit::matrix::fit_matrix`] on a bay of `bay_m`.
+    pub fn from_matrix_fit(fit: &MatrixFit, bay_m: f64) -> Self {
+        Self {
+            bay_m,
+            offsets_m: fit.offsets_m.clone(),
+            positions_m: fit.positions_m.clone(),
+            model: fit.model.clone(),
+        }
+    }
+}
+
+/// The receptance matrix's state space along the bay (module docs). Built
+/// by [`MatrixTrack::new`]; O(n² N) per evaluation (N poles), no
+/// allocation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MatrixTrack {
+    fit: MatrixTrackFit,
+    /// Wheels n.
+    n: usize,
+    real: Vec<f64>,
+    pairs: Vec<[f64; 2]>,
+    /// States per wheel's block, N = real + 2 pairs.
+    order: usize,
+    /// Scale of each state of a block (stored = w · scale).
+    scale: Vec<f64>,
+    /// Interpolated coefficients: per upper entry e, N values c/scale
+    /// (real pole: R; pair: [2 Re R, 2 Im R]).
+    interp: BayInterpolator,
+}
+
+fn bay_error(e: BayError) -> SimError {
+    match e {
+        BayError::Unsorted {
+            index,
+            x_m,
+            previous_m,
+        } => SimError::UnsortedSections {
+            index,
+            x_m,
+            previous_m,
+        },
+        BayError::BadValues { index } => SimError::NonFiniteFit { section: index },
+        BayError::OutsideHalfBay { index, .. } => SimError::NonFiniteFit { section: index },
+        BayError::Empty => SimError::EmptyModel { section: 0 },
+    }
+}
+
+impl MatrixTrack {
+    /// Builds the state space of `fit`: checks the bay, the offsets (first
+    /// 0, increasing), the sections (one per position and entry, positions
+    /// increasing within a bay), stable poles, no direct term.
+    pub fn new(fit: &MatrixTrackFit) -> Result<Self, SimError> {
+        let l = fit.bay_m;
+        if !(l.is_finite() && l > 0.0) {
+            return Err(SimError::InvalidParameter {
+                field: "track.bay_m",
+                value: l,
+                reason: "must be finite and > 0",
+            });
+        }
+        let n = fit.offsets_m.len();
+        for (i, &s) in fit.offsets_m.iter().enumerate() {
+            let ok = s.is_finite()
+                && if i == 0 {
+                    s == 0.0
+                } else {
+                    s > fit.offsets_m[i - 1]
+                };
+            if !ok {
+                return Err(SimError::InvalidParameter {
+                    field: "track.offsets_m",
+                    value: s,
+                    reason: "the first must be 0 and each larger than the one before",
+                });
+            }
+        }
+        let ne = upper_entries(n).len();
+        let m = &fit.model;
+        m.check_shape()?;
+        let np = fit.positions_m.len();
+        if n == 0 || np == 0 || m.sections.len() != np * ne {
+            return Err(SimError::SectionCountMismatch {
+                positions: np * ne,
+                model_sections: m.sections.len(),
+            });
+        }
+        let order = m.real_poles.len() + 2 * m.pair_poles.len();
+        if order == 0 {
+            return Err(SimError::EmptyModel { section: 0 });
+        }
+        if order > MAX_TRACK_ORDER {
+            return Err(SimError::OrderTooHigh {
+                section: 0,
+                order,
+                max: MAX_TRACK_ORDER,
+            });
+        }
+        let re = m.max_real_part();
+        if re >= 0.0 || re.is_nan() {
+            return Err(SimError::UnstablePole {
+                section: 0,
+                re_rad_s: re,
+            });
+        }
+        if let Some((j, s)) = m.sections.iter().enumerate().find(|(_, s)| s.direct != 0.0) {
+            return Err(SimError::DirectTerm {
+                section: j,
+                d_m_per_n: s.direct,
+            });
+        }
+        let nr = m.real_poles.len();
+        // Unscaled output weights per section q: real R, pair [2 Re R, 2 Im R].
+        let weights = |q: usize| -> Vec<f64> {
+            let s = &m.sections[q];
+            let mut v: Vec<f64> = s.real.clone();
+            for r in &s.pairs {
+                v.push(2.0 * r[0]);
+                v.push(2.0 * r[1]);
+            }
+            v
+        };
+        let all: Vec<Vec<f64>> = (0..m.sections.len()).map(weights).collect();
+        let mut scale = vec![1.0; order];
+        let colmax = |k: usize| all.iter().map(|v| v[k].abs()).fold(0.0, f64::max);
+        for (k, sk) in scale.iter_mut().enumerate().take(nr) {
+            *sk = colmax(k);
+        }
+        for q in 0..m.pair_poles.len() {
+            let i = nr + 2 * q;
+            let s = colmax(i).max(colmax(i + 1));
+            scale[i] = s;
+            scale[i + 1] = s;
+        }
+        for sk in &mut scale {
+            if !(sk.is_finite() && *sk > 0.0) {
+                *sk = 1.0;
+            }
+        }
+        let values: Vec<Vec<f64>> = (0..np)
+            .map(|p| {
+                (0..ne)
+                    .flat_map(|e| {
+                        all[p * ne + e]
+                            .iter()
+                            .zip(&scale)
+                            .map(|(c, s)| c / s)
+                            .collect::<Vec<_>>()
+                    })
+                    .collect()
+            })
+            .collect();
+        let interp =
+            BayInterpolator::periodic(l, &fit.positions_m, &values, Interpolation::CubicSpline)
+                .map_err(bay_error)?;
+        Ok(Self {
+            fit: fit.clone(),
+            n,
+            real: m.real_poles.clone(),
+            pairs: m.pair_poles.clone(),
+            order,
+            scale,
+            interp,
+        })
+    }
+
+    /// Wheels n.
+    pub fn wheels(&self) -> usize {
+        self.n
+    }
+
+    /// Track states, n N.
+    pub fn dim(&self) -> usize {
+        self.n * self.order
+    }
+
+    /// Bay length L, m.
+    pub fn bay_m(&self) -> f64 {
+        self.fit.bay_m
+    }
+
+    /// The fit this track was built from.
+    pub fn fit(&self) -> &MatrixTrackFit {
+        &self.fit
+    }
+
+    /// Length of the coefficient buffer of [`load_coefficients`](Self::load_coefficients).
+    pub fn coefficient_len(&self) -> usize {
+        self.interp.width()
+    }
+
+    /// Loads the interpolated output weights for the leading wheel at x.
+    #[inline]
+    pub fn load_coefficients(&self, x_m: f64, coef: &mut [f64]) {
+        self.interp.eval_into(x_m, coef);
+    }
+
+    fn entry(&self, i: usize, j: usize) -> usize {
+        let (a, b) = if i <= j { (i, j) } else { (j, i) };
+        // Row a of the upper triangle starts after Σ_{r<a} (n − r) entries.
+        a * self.n - a * (a + 1) / 2 + b
+    }
+
+    /// The rail under each wheel, y_i (m), from the scaled states.
+    #[inline]
+    pub fn rails_m(&self, coef: &[f64], z: &[f64], y: &mut [f64]) {
+        let no = self.order;
+        for (i, yi) in y.iter_mut().enumerate().take(self.n) {
+            let mut acc = 0.0;
+            for j in 0..self.n {
+                let c = &coef[self.entry(i, j) * no..][..no];
+                let w = &z[j * no..][..no];
+                acc += c.iter().zip(w).map(|(c, w)| c * w).sum::<f64>();
+            }
+            *yi = acc;
+        }
+    }
+
+    /// dz/dt of the scaled states under the wheels' forces.
+    #[inline]
+    pub fn derivative(&self, z: &[f64], forces_n: &[f64], dz: &mut [f64]) {
+        let no = self.order;
+        let nr = self.real.len();
+        for (j, &f) in forces_n.iter().enumerate().take(self.n) {
+            let (w, d) = (&z[j * no..][..no], &mut dz[j * no..][..no]);
+            for k in 0..nr {
+                d[k] = self.real[k] * w[k] + self.scale[k] * f;
+            }
+            for (q, &[sig, om]) in self.pairs.iter().enumerate() {
+                let i = nr + 2 * q;
+                let (z0, z1) = (w[i], w[i + 1]);
+                d[i] = sig * z0 + om * z1 + self.scale[i] * f;
+                d[i + 1] = -om * z0 + sig * z1;
+            }
+        }
+    }
+
+    /// The frozen static state under constant forces: w_kj = −f_j/p_k.
+    pub fn static_state(&self, forces_n: &[f64]) -> Vec<f64> {
+        let no = self.order;
+        let nr = self.real.len();
+        let mut z = vec![0.0; self.dim()];
+        for (j, &f) in forces_n.iter().enumerate().take(self.n) {
+            let w = &mut z[j * no..][..no];
+            for ((wk, sk), pk) in w.iter_mut().zip(&self.scale).zip(&self.real) {
+                *wk = -sk * f / pk;
+            }
+            for (q, &[sig, om]) in self.pairs.iter().enumerate() {
+                let i = nr + 2 * q;
+                let d = sig * sig + om * om;
+                w[i] = -self.scale[i] * f * sig / d;
+                w[i + 1] = -self.scale[i] * f * om / d;
+            }
+        }
+        z
+    }
+}
+
+/// The track a vehicle runs on: one wheel on the single-wheel model, or
+/// the receptance matrix of several.
+#[derive(Debug, Clone, PartialEq)]
+pub enum VehicleTrack {
+    /// One wheel: today's single-wheel model, unchanged.
+    Single(MovingTrack),
+    /// Several wheels at the matrix's offsets.
+    Matrix(MatrixTrack),
+}
+
+/// The integration of a vehicle run (as [`Run::method`] and
+/// [`Run::solver`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct VehicleMethod {
+    /// The integrator.
+    pub method: Method,
+    /// Its options.
+    pub solver: SolverOptions,
+}
+
+impl Default for VehicleMethod {
+    fn default() -> Self {
+        Self {
+            method: super::default_method(),
+            solver: SolverOptions::default(),
+        }
+    }
+}
+
+/// One wheel's series, sampled at the leading wheel's output points.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct WheelSeries {
+    /// Contact force, N.
+    pub force_n: Vec<f64>,
+    /// Rail displacement under the wheel, m, positive down.
+    pub rail_m: Vec<f64>,
+    /// Wheel displacement, m, positive down.
+    pub wheel_m: Vec<f64>,
+}
+
+/// The result of a vehicle run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VehicleSimResult {
+    /// Leading wheel's positions of the samples, m.
+    pub x_m: Vec<f64>,
+    /// Times of the samples, s.
+    pub t_s: Vec<f64>,
+    /// Per wheel, its series.
+    pub series: Vec<WheelSeries>,
+    /// Per wheel, its figures (extremes at the samples and every step end).
+    pub wheels: Vec<WheelSummary>,
+    /// Accepted steps.
+    pub steps: u64,
+    /// Rejected steps.
+    pub rejected_steps: u64,
+    /// Right-hand-side evaluations.
+    pub rhs_evals: u64,
+    /// How the run ended.
+    pub status: SimStatus,
+}
+
+impl VehicleTrack {
+    /// Runs `run`'s vehicle over this track (module docs).
+    pub fn simulate(
+        &self,
+        run: &VehicleRun,
+        method: &VehicleMethod,
+    ) -> Result<VehicleSimResult, SimError> {
+        match self {
+            VehicleTrack::Single(track) => simulate_single(track, run, method),
+            VehicleTrack::Matrix(track) => simulate_matrix(track, run, method),
+        }
+    }
+}
+
+/// Checks the run's scalars and the vehicle (each field named).
+fn validate(run: &VehicleRun, method: &VehicleMethod) -> Result<(), SimError> {
+    let pos = |field: &'static str, v: f64| super::finite_pos(field, v).map(|_| ());
+    pos("speed_m_per_s", run.speed_m_per_s)?;
+    pos("length_m", run.length_m)?;
+    pos("output_step_m", run.output_step_m)?;
+    if !run.x_start_m.is_finite() {
+        return Err(SimError::InvalidParameter {
+            field: "x_start_m",
+            value: run.x_start_m,
+            reason: "must be finite",
+        });
+    }
+    let v = &run.vehicle;
+    if v.wheels.is_empty() {
+        return Err(SimError::InvalidParameter {
+            field: "vehicle.wheels",
+            value: 0.0,
+            reason: "needs at least one wheel",
+        });
+    }
+    for w in &v.wheels {
+        pos("vehicle.wheels.wheel_load_n", w.wheel_load_n)?;
+        pos("vehicle.wheels.unsprung_mass_kg", w.unsprung_mass_kg)?;
+    }
+    if let Some(b) = &v.bogie {
+        pos("vehicle.bogie.frame_mass_kg", b.frame_mass_kg)?;
+        pos("vehicle.bogie.pitch_inertia_kg_m2", b.pitch_inertia_kg_m2)?;
+        for (field, x) in [
+            (
+                "vehicle.bogie.primary_stiffness_n_per_m",
+                b.primary_stiffness_n_per_m,
+            ),
+            (
+                "vehicle.bogie.primary_damping_n_s_per_m",
+                b.primary_damping_n_s_per_m,
+            ),
+        ] {
+            if !(x.is_finite() && x >= 0.0) {
+                return Err(SimError::InvalidParameter {
+                    field,
+                    value: x,
+                    reason: "must be finite and ≥ 0",
+                });
+            }
+        }
+    }
+    if !(run.treads.is_empty() || run.treads.len() == v.len()) {
+        return Err(SimError::InvalidParameter {
+            field: "treads",
+            value: run.treads.len() as f64,
+            reason: "give none or one per wheel",
+        });
+    }
+    let points = (run.length_m / run.output_step_m).floor() + 1.0;
+    if points > MAX_OUTPUT_POINTS as f64 {
+        return Err(SimError::TooManyOutputPoints {
+            points,
+            max: MAX_OUTPUT_POINTS,
+        });
+    }
+    method.method.validate()?;
+    method.solver.validate()?;
+    Ok(())
+}
+
+/// One wheel: the single-wheel model's own run of the same wheel, load,
+/// contact and irregularity (the rail's, or the wheel's flat).
+fn simulate_single(
+    track: &MovingTrack,
+    run: &VehicleRun,
+    method: &VehicleMethod,
+) -> Result<VehicleSimResult, SimError> {
+    validate(run, method)?;
+    let v = &run.vehicle;
+    if v.len() != 1 || v.bogie.is_some() {
+        return Err(SimError::InvalidParameter {
+            field: "vehicle.wheels",
+            value: v.len() as f64,
+            reason: "the single-wheel track takes one wheel without a bogie",
+        });
+    }
+    let tread = run.treads.first().cloned().unwrap_or_default();
+    let irregularity = match (&run.rail, &tread) {
+        (r, Irregularity::None) => r.clone(),
+        (Irregularity::None, t) => t.clone(),
+        _ => {
+            return Err(SimError::InvalidParameter {
+                field: "treads",
+                value: 1.0,
+                reason: "one wheel takes the rail's irregularity or its flat, not both",
+            });
+        }
+    };
+    let w = v.wheels[0];
+    let single = Run {
+        vehicle: Vehicle {
+            wheel_load_n: w.wheel_load_n,
+            unsprung_mass_kg: w.unsprung_mass_kg,
+            contact: v.contact,
+        },
+        irregularity,
+        speed_m_per_s: run.speed_m_per_s,
+        x_start_m: run.x_start_m,
+        length_m: run.length_m,
+        output_step_m: run.output_step_m,
+        method: method.method,
+        solver: method.solver,
+    };
+    let res = track.simulate(&single)?;
+    let s = res.summary;
+    Ok(VehicleSimResult {
+        x_m: res.series.x_m,
+        t_s: res.series.t_s,
+        series: vec![WheelSeries {
+            force_n: res.series.force_n,
+            rail_m: res.series.rail_m,
+            wheel_m: res.series.wheel_m,
+        }],
+        wheels: vec![WheelSummary {
+            max_force_n: s.max_force_n,
+            max_force_x_m: s.max_force_x_m,
+            min_force_n: s.min_force_n,
+            static_force_n: s.static_force_n,
+            max_rail_displacement_m: s.max_rail_displacement_m,
+            static_rail_displacement_m: s.static_rail_displacement_m,
+            contact_losses: s.contact_losses,
+        }],
+        steps: s.steps,
+        rejected_steps: s.rejected_steps,
+        rhs_evals: s.rhs_evals,
+        status: s.status,
+    })
+}
+
+/// The coupled vehicle: track states (n blocks), then per wheel x_i (m)
+/// and ẋ_i/ω_H (m), then (bogie) z, ż/ω_H, aθ, aθ̇/ω_H (m).
+struct Coupled<'a> {
+    track: &'a MatrixTrack,
+    rail: &'a RailProfile,
+    treads: &'a [RailProfile],
+    offsets: Vec<f64>,
+    contact: Contact,
+    loads: Vec<f64>,
+    inv_mass: Vec<f64>,
+    /// Static wheel displacements x_i⁰, m.
+    x_static: Vec<f64>,
+    bogie: Option<Frame>,
+    omega_h: f64,
+    x0: f64,
+    v: f64,
+    nt: usize,
+    coef: Vec<f64>,
+    rails: Vec<f64>,
+    forces: Vec<f64>,
+    r: Vec<f64>,
+}
+
+/// The frame's constants: levers σ_i = s_i − s̄, the pitch scale a, k, c,
+/// 1/M, 1/I.
+struct Frame {
+    lever: Vec<f64>,
+    a: f64,
+    k: f64,
+    c: f64,
+    inv_m: f64,
+    inv_i: f64,
+}
+
+impl Coupled<'_> {
+    /// Loads the coefficients at t and fills rails, irregularities and
+    /// forces; returns the leading wheel's position.
+    #[inline]
+    fn point(&mut self, t: f64, s: &[f64]) -> f64 {
+        let x = self.x0 + self.v * t;
+        self.track.load_coefficients(x, &mut self.coef);
+        self.track
+            .rails_m(&self.coef, &s[..self.nt], &mut self.rails);
+        for i in 0..self.loads.len() {
+            let xi = x - self.offsets[i];
+            self.r[i] = self.rail.r_m(xi) + self.treads.get(i).map_or(0.0, |p| p.r_m(xi));
+            let wheel = s[self.nt + 2 * i];
+            self.forces[i] =
+                self.contact
+                    .force_n(Contact::compression_m(wheel, self.rails[i], self.r[i]));
+        }
+        x
+    }
+}
+
+impl OdeSystem for Coupled<'_> {
+    fn dim(&self) -> usize {
+        self.nt + 2 * self.loads.len() + if self.bogie.is_some() { 4 } else { 0 }
+    }
+
+    fn rhs(&mut self, t: f64, s: &[f64], ds: &mut [f64]) {
+        self.point(t, s);
+        let (nt, nw, wh) = (self.nt, self.loads.len(), self.omega_h);
+        self.track.derivative(&s[..nt], &self.forces, &mut ds[..nt]);
+        let fb = nt + 2 * nw;
+        let (mut fz, mut mth) = (0.0, 0.0);
+        for i in 0..nw {
+            let (xi, vi) = (s[nt + 2 * i], s[nt + 2 * i + 1]);
+            let mut spring = 0.0;
+            if let Some(b) = &self.bogie {
+                // e_i = z + θσ_i − (x_i − x_i⁰); velocities stored over ω_H.
+                let e = s[fb] + s[fb + 2] * b.lever[i] / b.a - (xi - self.x_static[i]);
+                let ed = wh * (s[fb + 1] + s[fb + 3] * b.lever[i] / b.a - vi);
+                spring = b.k * e + b.c * ed;
+                fz -= spring;
+                mth -= b.lever[i] * spring;
+            }
+            ds[nt + 2 * i] = wh * vi;
+            ds[nt + 2 * i + 1] = (self.loads[i] + spring - self.forces[i]) * self.inv_mass[i] / wh;
+        }
+        if let Some(b) = &self.bogie {
+            ds[fb] = wh * s[fb + 1];
+            ds[fb + 1] = fz * b.inv_m / wh;
+            ds[fb + 2] = wh * s[fb + 3];
+            ds[fb + 3] = b.a * mth * b.inv_i / wh;
+        }
+    }
+
+    fn event_count(&self) -> usize {
+        self.loads.len()
+    }
+
+    fn events(&mut self, t: f64, s: &[f64], g: &mut [f64]) {
+        self.point(t, s);
+        for (i, gi) in g.iter_mut().enumerate() {
+            *gi = Contact::compression_m(s[self.nt + 2 * i], self.rails[i], self.r[i]);
+        }
+    }
+}
+
+/// Running extremes of one wheel.
+struct Extremes {
+    max_f: f64,
+    max_f_x: f64,
+    min_f: f64,
+    max_rail: f64,
+}
+
+impl Extremes {
+    fn add(&mut self, x: f64, f: f64, rail: f64) {
+        if f > self.max_f {
+            self.max_f = f;
+            self.max_f_x = x;
+        }
+        self.min_f = self.min_f.min(f);
+        self.max_rail = self.max_rail.max(rail);
+    }
+}
+
+/// Several wheels on the matrix track (module docs).
+fn simulate_matrix(
+    track: &MatrixTrack,
+    run: &VehicleRun,
+    method: &VehicleMethod,
+) -> Result<VehicleSimResult, SimError> {
+    validate(run, method)?;
+    let veh = &run.vehicle;
+    let nw = veh.len();
+    let offsets: Vec<f64> = veh.wheels.iter().map(|w| w.offset_m).collect();
+    let fit_offsets = &track.fit().offsets_m;
+    if nw != track.wheels()
+        || offsets
+            .iter()
+            .zip(fit_offsets)
+            .any(|(a, b)| (a - b).abs() > 1e-9 * (1.0 + b.abs()))
+    {
+        return Err(SimError::InvalidParameter {
+            field: "vehicle.wheels.offset_m",
+            value: offsets.last().copied().unwrap_or(f64::NAN),
+            reason: "the wheels' offsets must be those of the track's matrix fit",
+        });
+    }
+    let l = track.bay_m();
+    let rail = run.rail.prepare()?;
+    let treads: Vec<RailProfile> = run
+        .treads
+        .iter()
+        .map(|t| t.prepare())
+        .collect::<Result<_, _>>()?;
+    // Run-in: every wheel on smooth rail for its first RUN_IN_BAYS bays.
+    let run_in_m = RUN_IN_BAYS * l;
+    for (i, s) in offsets.iter().enumerate() {
+        let start_i = run.x_start_m - s;
+        let supports = [rail.support_m(), treads.get(i).and_then(|t| t.support_m())];
+        for (start, _) in supports.into_iter().flatten() {
+            let run_in_end_m = start_i + run_in_m;
+            if start < run_in_end_m - 1e-9 * l {
+                return Err(SimError::IrregularityInRunIn {
+                    starts_m: start,
+                    run_in_end_m,
+                });
+            }
+            if run.length_m < run_in_m {
+                return Err(SimError::LengthShorterThanRunIn {
+                    length_m: run.length_m,
+                    run_in_m,
+                });
+            }
+        }
+    }
+    let contact = veh.contact;
+    let loads: Vec<f64> = veh.wheels.iter().map(|w| w.wheel_load_n).collect();
+    let delta0: Vec<f64> = loads
+        .iter()
+        .map(|&w| contact.static_compression_m(w))
+        .collect::<Result<_, _>>()?;
+    let k_h = contact.static_stiffness_n_per_m(loads[0])?;
+    let omega_h = (k_h / veh.wheels[0].unsprung_mass_kg).sqrt();
+    let nt = track.dim();
+    let centre = veh.frame_centre_m();
+    let bogie = veh.bogie.map(|b| {
+        let lever: Vec<f64> = offsets.iter().map(|s| s - centre).collect();
+        let a = lever.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        Frame {
+            lever,
+            a: if a > 0.0 { a } else { 1.0 },
+            k: b.primary_stiffness_n_per_m,
+            c: b.primary_damping_n_s_per_m,
+            inv_m: 1.0 / b.frame_mass_kg,
+            inv_i: 1.0 / b.pitch_inertia_kg_m2,
+        }
+    });
+    let mut sys = Coupled {
+        track,
+        rail: &rail,
+        treads: &treads,
+        offsets: offsets.clone(),
+        contact,
+        loads: loads.clone(),
+        inv_mass: veh
+            .wheels
+            .iter()
+            .map(|w| 1.0 / w.unsprung_mass_kg)
+            .collect(),
+        x_static: vec![0.0; nw],
+        bogie,
+        omega_h,
+        x0: run.x_start_m,
+        v: run.speed_m_per_s,
+        nt,
+        coef: vec![0.0; track.coefficient_len()],
+        rails: vec![0.0; nw],
+        forces: vec![0.0; nw],
+        r: vec![0.0; nw],
+    };
+    // Static equilibrium at x_start under the loads W_i.
+    let mut s0 = track.static_state(&loads);
+    track.load_coefficients(run.x_start_m, &mut sys.coef);
+    let mut y_static = vec![0.0; nw];
+    track.rails_m(&sys.coef, &s0, &mut y_static);
+    for (i, s) in offsets.iter().enumerate() {
+        let xi = run.x_start_m - s;
+        let r0 = rail.r_m(xi) + treads.get(i).map_or(0.0, |p| p.r_m(xi));
+        let xw = y_static[i] + delta0[i] + r0;
+        sys.x_static[i] = xw;
+        s0.push(xw);
+        s0.push(0.0);
+    }
+    if sys.bogie.is_some() {
+        s0.extend([0.0; 4]);
+    }
+
+    let v = run.speed_m_per_s;
+    let t_end = run.length_m / v;
+    let dt_out = run.output_step_m / v;
+    let n_out = ((run.length_m / run.output_step_m).floor() + 1.0) as usize;
+    let mut out = VehicleSimResult {
+        x_m: Vec::with_capacity(n_out),
+        t_s: Vec::with_capacity(n_out),
+        series: (0..nw)
+            .map(|_| WheelSeries {
+                force_n: Vec::with_capacity(n_out),
+                rail_m: Vec::with_capacity(n_out),
+                wheel_m: Vec::with_capacity(n_out),
+            })
+            .collect(),
+        wheels: Vec::new(),
+        steps: 0,
+        rejected_steps: 0,
+        rhs_evals: 0,
+        status: SimStatus::Completed,
+    };
+    let mut ext: Vec<Extremes> = (0..nw)
+        .map(|_| Extremes {
+            max_f: f64::NEG_INFINITY,
+            max_f_x: f64::NAN,
+            min_f: f64::INFINITY,
+            max_rail: f64::NEG_INFINITY,
+        })
+        .collect();
+    let max_steps = method.solver.max_steps;
+    let opts = SolverOptions {
+        max_steps: 1,
+        ..method.solver
+    };
+    let mut solver = Solver::new(&mut sys, 0.0, &s0, method.method, opts)?;
+    solver.set_output_grid(Some(OutputGrid {
+        t_first: 0.0,
+        dt: dt_out,
+    }))?;
+    let x = sys.point(0.0, &s0);
+    for (i, e) in ext.iter_mut().enumerate() {
+        e.add(x, sys.forces[i], sys.rails[i]);
+    }
+    let mut losses: Vec<Vec<ContactLoss>> = vec![Vec::new(); nw];
+    let mut attempts: u64 = 0;
+    let status = loop {
+        let stop = solver.advance(&mut sys, t_end, |sys, t, y| {
+            let x = sys.point(t, y);
+            if out.x_m.len() < n_out {
+                out.x_m.push(x);
+                out.t_s.push(t);
+                for (i, s) in out.series.iter_mut().enumerate() {
+                    s.force_n.push(sys.forces[i]);
+                    s.rail_m.push(sys.rails[i]);
+                    s.wheel_m.push(y[sys.nt + 2 * i]);
+                }
+            }
+            for (i, e) in ext.iter_mut().enumerate() {
+                e.add(x, sys.forces[i], sys.rails[i]);
+            }
+        })?;
+        let t = solver.t();
+        let x = sys.point(t, solver.y());
+        for (i, e) in ext.iter_mut().enumerate() {
+            e.add(x, sys.forces[i], sys.rails[i]);
+        }
+        match stop {
+            Stop::Reached => break SimStatus::Completed,
+            Stop::Event(e) => {
+                let wheel = &mut losses[e.index];
+                match e.direction {
+                    Crossing::Falling => wheel.push(ContactLoss {
+                        start_x_m: x,
+                        end_x_m: None,
+                        start_t_s: e.t,
+                        end_t_s: None,
+                    }),
+                    Crossing::Rising => {
+                        if let Some(last) = wheel.last_mut().filter(|l| l.end_t_s.is_none()) {
+                            last.end_x_m = Some(x);
+                            last.end_t_s = Some(e.t);
+                        }
+                    }
+                }
+            }
+            Stop::MaxSteps { .. } => {}
+        }
+        attempts += 1;
+        if attempts >= max_steps {
+            break SimStatus::StepLimit { x_m: x };
+        }
+    };
+    let stats = solver.stats();
+    out.steps = stats.accepted_steps;
+    out.rejected_steps = stats.rejected_steps;
+    out.rhs_evals = stats.rhs_evals;
+    out.status = status;
+    for (i, e) in ext.iter().enumerate() {
+        for (field, v) in [
+            ("max_force_n", e.max_f),
+            ("min_force_n", e.min_f),
+            ("max_rail_displacement_m", e.max_rail),
+        ] {
+            if !v.is_finite() {
+                return Err(SimError::NonFiniteResult { field, t_s: t_end });
+            }
+        }
+        out.wheels.push(WheelSummary {
+            max_force_n: e.max_f,
+            max_force_x_m: e.max_f_x,
+            min_force_n: e.min_f,
+            static_force_n: loads[i],
+            max_rail_displacement_m: e.max_rail,
+            static_rail_displacement_m: y_static[i],
+            contact_losses: std::mem::take(&mut losses[i]),
+        });
+    }
+    Ok(out)
+}
