@@ -5,51 +5,19 @@
 //! one-wheel vehicle is the single-wheel run bit for bit.
 #![cfg(not(target_arch = "wasm32"))]
 
+mod vehicle_common;
+use vehicle_common::*;
+
 use wheelrail::fit::matrix::{bay_problem, fit_matrix};
 use wheelrail::fixtures::{pieringer_flat, vector_fit};
-use wheelrail::irregularity::Irregularity;
 use wheelrail::reference::ReferenceOptions;
-use wheelrail::reference::vehicle::{VehicleRun, simulate_reference_vehicle};
+use wheelrail::reference::vehicle::simulate_reference_vehicle;
 use wheelrail::simulate::moving::vehicle::{
     MatrixTrack, MatrixTrackFit, VehicleMethod, VehicleTrack,
 };
-use wheelrail::simulate::moving::{MovingTrack, Run, TrackForm, Vehicle, default_method};
+use wheelrail::simulate::moving::{MovingTrack, Run, TrackForm, default_method};
 use wheelrail::track::{SupportOverrides, Track};
-use wheelrail::vehicle::{VehicleDoc, VehicleModel};
-
-fn wheel() -> Vehicle {
-    Vehicle {
-        wheel_load_n: 117.72e3,
-        unsprung_mass_kg: 592.5,
-        ..Vehicle::paper()
-    }
-}
-
-fn two_wheels(bogie: bool) -> VehicleModel {
-    let text = if bogie {
-        r#"{"schema_version": 1, "name": "bogie", "wheels": [{"offset_m": 0}, {"offset_m": 2.5}],
-            "bogie": {"frame_mass_kg": 2600, "frame_pitch_inertia_kg_m2": 1500,
-                      "primary_stiffness_mn_per_m": 1.2, "primary_damping_kn_s_per_m": 12}}"#
-    } else {
-        r#"{"schema_version": 1, "name": "two wheels", "wheels": [{"offset_m": 0}, {"offset_m": 2.5}]}"#
-    };
-    VehicleDoc::from_json(text)
-        .expect("doc")
-        .model(&wheel())
-        .expect("model")
-}
-
-fn vehicle_run(vehicle: VehicleModel, speed_kmh: f64, length_m: f64) -> VehicleRun {
-    VehicleRun {
-        vehicle,
-        rail: Irregularity::None,
-        treads: Vec::new(),
-        speed_m_per_s: speed_kmh / 3.6,
-        x_start_m: 0.0,
-        length_m,
-        output_step_m: 0.0025,
-    }
-}
+use wheelrail::vehicle::VehicleModel;
 
 /// A one-wheel vehicle goes through the single-wheel model: its series and
 /// figures are those of `MovingTrack::simulate` exactly.
@@ -182,4 +150,78 @@ fn every_case_against_the_fe_reference() {
             check(&compare(&track, &fast, speed, bogie));
         }
     }
+}
+
+/// A synthetic two-wheel track: one mode (150 kg, 100 MN/m, 30 % damping)
+/// under each wheel and a tenth of it as the transfer, the same all along
+/// a 0.6 m bay.
+fn one_mode_pair() -> VehicleTrack {
+    use wheelrail::fit::{PoleResidueModel, SectionResidues};
+    let (m, k) = (150.0f64, 1e8f64);
+    let sigma = -0.3 * (k / m).sqrt();
+    let wd = (k / m - sigma * sigma).sqrt();
+    let r = -1.0 / (2.0 * m * wd);
+    let section = |scale: f64| SectionResidues {
+        real: vec![],
+        pairs: vec![[0.0, scale * r]],
+        direct: 0.0,
+    };
+    let fit = MatrixTrackFit {
+        bay_m: 0.6,
+        offsets_m: vec![0.0, 2.5],
+        positions_m: vec![0.0, 0.3],
+        model: PoleResidueModel {
+            real_poles: vec![],
+            pair_poles: vec![[sigma, wd]],
+            sections: [1.0, 0.1, 1.0, 1.0, 0.1, 1.0].map(section).to_vec(),
+        },
+    };
+    VehicleTrack::Matrix(MatrixTrack::new(&fit).expect("track"))
+}
+
+/// At rest each wheel's force is its W and the rail under wheel i is
+/// Σ_j G_ij(0) W_j; bad input is refused with the field named.
+#[test]
+fn statics_and_refused_input() {
+    use wheelrail::simulate::moving::SimError;
+    let track = one_mode_pair();
+    let mut run = vehicle_run(two_wheels(true), 36.0, 1.5);
+    run.vehicle.wheels[1].wheel_load_n = 90e3;
+    let res = track
+        .simulate(&run, &VehicleMethod::default())
+        .expect("run");
+    // G(0) = 2 Re(r/(−p)) = 1/k per unit residue.
+    let g = 1.0 / 1e8;
+    let loads = [117.72e3, 90e3];
+    for (i, w) in res.wheels.iter().enumerate() {
+        let other = loads[1 - i];
+        let y = g * (loads[i] + 0.1 * other);
+        // Round-off of the static solve (1e-12); the integration drifts by
+        // ~1e-9 m (rtol 1e-7 of the 1.3 mm displacements over ~10³ steps)
+        // against the 0.1 mm compression: measured 1.6e-5 of the force. A
+        // missing transfer term (0.1 × 90 kN / k = 0.09 mm) would change it
+        // by ~100 %.
+        assert!((w.static_rail_displacement_m / y - 1.0).abs() < 1e-12);
+        assert!((w.max_force_n / loads[i] - 1.0).abs() < 1e-4, "{w:?}");
+        assert!((w.min_force_n / loads[i] - 1.0).abs() < 1e-4, "{w:?}");
+    }
+    // A flat on the trailing wheel inside its run-in (it starts at −2.5 m).
+    let early = vehicle_run(two_wheels(false), 36.0, 3.0).with_flat_on(1, pieringer_flat(-2.0));
+    assert!(matches!(
+        track.simulate(&early, &VehicleMethod::default()),
+        Err(SimError::IrregularityInRunIn { .. })
+    ));
+    // Offsets other than the fit's.
+    let mut other = vehicle_run(two_wheels(false), 36.0, 1.5);
+    other.vehicle.wheels[1].offset_m = 2.0;
+    let e = track
+        .simulate(&other, &VehicleMethod::default())
+        .unwrap_err();
+    assert!(e.to_string().contains("offset_m"), "{e}");
+    // A negative speed.
+    let slow = vehicle_run(two_wheels(false), -1.0, 1.5);
+    let e = track
+        .simulate(&slow, &VehicleMethod::default())
+        .unwrap_err();
+    assert!(e.to_string().contains("speed_m_per_s"), "{e}");
 }

@@ -7,48 +7,17 @@
 //! `--ignored`).
 #![cfg(not(target_arch = "wasm32"))]
 
+mod vehicle_common;
+use vehicle_common::*;
+
 use wheelrail::fixtures::pieringer_flat;
 use wheelrail::irregularity::Irregularity;
 use wheelrail::reference::vehicle::{VehicleResult, VehicleRun, simulate_reference_vehicle};
 use wheelrail::reference::{ReferenceOptions, simulate_reference};
-use wheelrail::simulate::moving::{Run, Vehicle};
+use wheelrail::simulate::moving::Run;
 use wheelrail::track::matrix::static_flexibility;
 use wheelrail::track::{SupportOverrides, Track};
-use wheelrail::vehicle::{Bogie, VehicleDoc, VehicleModel, Wheel};
-
-fn wheel() -> Vehicle {
-    Vehicle {
-        wheel_load_n: 117.72e3,
-        unsprung_mass_kg: 592.5,
-        ..Vehicle::paper()
-    }
-}
-
-fn two_wheels(bogie: bool) -> VehicleModel {
-    let text = if bogie {
-        r#"{"schema_version": 1, "name": "bogie", "wheels": [{"offset_m": 0}, {"offset_m": 2.5}],
-            "bogie": {"frame_mass_kg": 2600, "frame_pitch_inertia_kg_m2": 1500,
-                      "primary_stiffness_mn_per_m": 1.2, "primary_damping_kn_s_per_m": 12}}"#
-    } else {
-        r#"{"schema_version": 1, "name": "two wheels", "wheels": [{"offset_m": 0}, {"offset_m": 2.5}]}"#
-    };
-    VehicleDoc::from_json(text)
-        .expect("doc")
-        .model(&wheel())
-        .expect("model")
-}
-
-fn vehicle_run(vehicle: VehicleModel, speed_kmh: f64, length_m: f64) -> VehicleRun {
-    VehicleRun {
-        vehicle,
-        rail: Irregularity::None,
-        treads: Vec::new(),
-        speed_m_per_s: speed_kmh / 3.6,
-        x_start_m: 0.0,
-        length_m,
-        output_step_m: 0.0025,
-    }
-}
+use wheelrail::vehicle::{Bogie, VehicleModel, Wheel};
 
 fn run_fe(track: &Track, run: &VehicleRun) -> VehicleResult {
     simulate_reference_vehicle(

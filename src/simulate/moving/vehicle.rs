@@ -16,7 +16,18 @@
 //! so the frozen system (x fixed) is the fitted matrix exactly, reciprocal
 //! and with its exact statics; R(x) is interpolated along the bay by a
 //! periodic cubic spline through the fit's sections (over a full bay: the
-//! matrix of contacts at different offsets has no mirror symmetry).
+//! matrix of contacts at different offsets has no mirror symmetry). The
+//! residues sit where the response is read, a first-order moving-load
+//! approximation that needs no factorisation of R_k (the single wheel's
+//! split √r generalised, R_k = B_k B_kᵀ continuous along the bay, is not
+//! built: an eigen or Takagi factorisation may turn fast, its vectors
+//! rotating where the two point residues are equal and the transfer one
+//! small). Against the FE reference with the same vehicle
+//! (`tests/vehicle_moving.rs`: `pieringer2008`, wheels 2.5 m apart with and
+//! without a bogie, the paper's flat on the leading wheel, order 24 on 8
+//! sections) every peak is within 0.3 % at 36, 100 and 180 km/h, on the
+//! wheel with the flat and on the other, whose peak at 180 km/h is twice
+//! its static load.
 //!
 //! **Wheels and frame** (about the static state, see [`crate::vehicle`]):
 //!
