@@ -6,8 +6,8 @@
 //! rtol 1e-7, atol 1e-10 m), 1 mm output.
 //!
 //! The vehicle's track is the matrix fit of `correa2012-table1` for
-//! contacts 2.5 m apart (order 24, 8 sections over the bay, built in the
-//! setup and not timed).
+//! contacts 2.5 m apart (order 24, and 16 for comparison; 8 sections over
+//! the bay; built in the setup and not timed).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -33,10 +33,17 @@ fn bench(c: &mut Criterion) {
 
     let track = table1_track();
     let l = track.sleeper_spacing_m;
-    let fit = fit_matrix(&bay_problem(&track, &[0.0, 2.5], 0.0, 8, 160), 24).expect("matrix fit");
-    let two = VehicleTrack::Matrix(
-        MatrixTrack::new(&MatrixTrackFit::from_matrix_fit(&fit, l)).expect("matrix track"),
-    );
+    let matrix_track = |order| {
+        let fit =
+            fit_matrix(&bay_problem(&track, &[0.0, 2.5], 0.0, 8, 160), order).expect("matrix fit");
+        VehicleTrack::Matrix(
+            MatrixTrack::new(&MatrixTrackFit::from_matrix_fit(&fit, l)).expect("matrix track"),
+        )
+    };
+    let two = matrix_track(24);
+    // Order 16: fewer states, the peaks against the FE reference within
+    // 0.9 % instead of 0.3 % (tests/vehicle_moving.rs).
+    let two16 = matrix_track(16);
     let w: Vehicle = single.vehicle;
     let wheel = |offset_m| Wheel {
         offset_m,
@@ -80,6 +87,9 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("two-wheel bogie, matrix fit order 24", |b| {
         b.iter(|| two.simulate(black_box(&run), &method).expect("run"))
+    });
+    g.bench_function("two-wheel bogie, matrix fit order 16", |b| {
+        b.iter(|| two16.simulate(black_box(&run), &method).expect("run"))
     });
     g.finish();
 }

@@ -51,7 +51,11 @@ fn one_wheel_is_the_single_wheel_run_bit_for_bit() {
 }
 
 /// The fast model of `pieringer2008` for wheels at 0 and 2.5 m: the
-/// matrix fit of order 24 on 8 sections over the bay.
+/// matrix fit of order 24 on 8 sections over the bay. The fit order is
+/// what limits the agreement: at order 16 (0.4 dB / 4.4° on the transfer
+/// entry) the bogie at 100 km/h gives +0.61 % / −0.32 % and two wheels at
+/// 180 km/h +0.04 % / +0.90 % (leading / trailing wheel), against the
+/// figures below at order 24.
 fn fast_track(track: &Track) -> VehicleTrack {
     let fit = fit_matrix(&bay_problem(track, &[0.0, 2.5], 0.0, 8, 160), 24).expect("matrix fit");
     VehicleTrack::Matrix(
