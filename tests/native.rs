@@ -14,6 +14,7 @@ mod fit_common;
 mod scenario_common;
 mod simulate_common;
 mod track_common;
+mod vehicle_common;
 
 #[path = "assess.rs"]
 mod assess;
@@ -101,6 +102,16 @@ mod track_deviations;
 mod track_receptance;
 #[path = "validate.rs"]
 mod validate;
+#[path = "vehicle_document.rs"]
+mod vehicle_document;
+#[path = "vehicle_fit.rs"]
+mod vehicle_fit;
+#[path = "vehicle_moving.rs"]
+mod vehicle_moving;
+#[path = "vehicle_receptance.rs"]
+mod vehicle_receptance;
+#[path = "vehicle_reference.rs"]
+mod vehicle_reference;
 
 /// Every `tests/*.rs` is a module here or a `[[test]]` of its own in
 /// `Cargo.toml` (the crate sets `autotests = false`, so a new file that is
