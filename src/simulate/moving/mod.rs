@@ -130,6 +130,35 @@ pub fn mm_to_m(mm: f64) -> f64 {
     mm * 1e-3
 }
 
+/// The run-in rule: a wheel starting at `x_start_m` rolls [`RUN_IN_BAYS`]
+/// bays of bay length `bay_m` on smooth rail before an irregularity whose
+/// support is `support` (None: no irregularity) may begin, and a run of
+/// `length_m` must cover the run-in. A support that begins with zeros is fine
+/// as long as r is zero before the end of the run-in; the support bound is
+/// conservative.
+pub(crate) fn check_run_in(
+    support: Option<(f64, f64)>,
+    x_start_m: f64,
+    length_m: f64,
+    bay_m: f64,
+) -> Result<(), SimError> {
+    let Some((start, _)) = support else {
+        return Ok(());
+    };
+    let run_in_m = RUN_IN_BAYS * bay_m;
+    let run_in_end_m = x_start_m + run_in_m;
+    if start < run_in_end_m - 1e-9 * bay_m {
+        return Err(SimError::IrregularityInRunIn {
+            starts_m: start,
+            run_in_end_m,
+        });
+    }
+    if length_m < run_in_m {
+        return Err(SimError::LengthShorterThanRunIn { length_m, run_in_m });
+    }
+    Ok(())
+}
+
 /// Errors of the moving-wheel model; each names the offending field.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
@@ -730,24 +759,7 @@ impl MovingTrack {
         run.validate_output(output)?;
         let l = self.bay_m();
         let rail = run.irregularity.prepare()?;
-        let run_in_m = RUN_IN_BAYS * l;
-        if let Some((start, _)) = rail.support_m() {
-            let run_in_end_m = run.x_start_m + run_in_m;
-            // A support that begins with zeros is fine as long as r is zero
-            // before the end of the run-in; the support bound is conservative.
-            if start < run_in_end_m - 1e-9 * l {
-                return Err(SimError::IrregularityInRunIn {
-                    starts_m: start,
-                    run_in_end_m,
-                });
-            }
-            if run.length_m < run_in_m {
-                return Err(SimError::LengthShorterThanRunIn {
-                    length_m: run.length_m,
-                    run_in_m,
-                });
-            }
-        }
+        check_run_in(rail.support_m(), run.x_start_m, run.length_m, l)?;
         let v = run.speed_m_per_s;
         let w_n = run.vehicle.wheel_load_n;
         let contact = run.vehicle.contact;

@@ -48,7 +48,7 @@
 //! velocities over ω_H, the wheel-on-contact-spring frequency of the
 //! leading wheel; the pitch as θ times the largest lever |s_i − s̄|). The
 //! run starts from the frozen static state under the loads W_i at x_start
-//! and needs the single wheel's run-in of [`RUN_IN_BAYS`] bays before any
+//! and needs the single wheel's run-in of [`RUN_IN_BAYS`](super::RUN_IN_BAYS) bays before any
 //! wheel meets an irregularity.
 //!
 //! **One wheel** is not run here: [`VehicleTrack::Single`] routes it to the
@@ -57,8 +57,8 @@
 
 use super::bay::{BayError, BayInterpolator, Interpolation};
 use super::{
-    ContactLoss, MAX_OUTPUT_POINTS, MAX_TRACK_ORDER, MovingTrack, RUN_IN_BAYS, Run, SimError,
-    SimStatus, Vehicle,
+    ContactLoss, MAX_OUTPUT_POINTS, MAX_TRACK_ORDER, MovingTrack, Run, SimError, SimStatus,
+    Vehicle, check_run_in,
 };
 use crate::contact::Contact;
 use crate::fit::PoleResidueModel;
@@ -704,24 +704,10 @@ fn simulate_matrix(
         .map(|t| t.prepare())
         .collect::<Result<_, _>>()?;
     // Run-in: every wheel on smooth rail for its first RUN_IN_BAYS bays.
-    let run_in_m = RUN_IN_BAYS * l;
     for (i, s) in offsets.iter().enumerate() {
         let start_i = run.x_start_m - s;
-        let supports = [rail.support_m(), treads.get(i).and_then(|t| t.support_m())];
-        for (start, _) in supports.into_iter().flatten() {
-            let run_in_end_m = start_i + run_in_m;
-            if start < run_in_end_m - 1e-9 * l {
-                return Err(SimError::IrregularityInRunIn {
-                    starts_m: start,
-                    run_in_end_m,
-                });
-            }
-            if run.length_m < run_in_m {
-                return Err(SimError::LengthShorterThanRunIn {
-                    length_m: run.length_m,
-                    run_in_m,
-                });
-            }
+        for support in [rail.support_m(), treads.get(i).and_then(|t| t.support_m())] {
+            check_run_in(support, start_i, run.length_m, l)?;
         }
     }
     let contact = veh.contact;
