@@ -108,21 +108,26 @@ fn a_survey_with_its_sleepers_runs_whole_in_its_own_coordinates() {
 
 /// Placed by its deepest point in the bay (no sleeper given), a long
 /// profile runs whole too: it is moved on by whole bays until the run-in
-/// fits before it, and the run continues to a bay past its end. Placing
-/// the sleepers in the profile so that its deepest point sits at the same
+/// fits before it, and the run continues to a bay past its end. It is a
+/// measured stretch of rail, so its positions are its own x. Placing the
+/// sleepers in the profile so that its deepest point sits at the same
 /// place in the bay gives the same run (to the placement's rounding).
 #[test]
 fn a_long_profile_placed_by_its_deepest_point_runs_whole() {
     let long = survey(100_000.0, 0.5, 0.0);
     let by_bay = run(&scenario(&long, None));
-    assert_eq!(by_bay.layout.coordinates, Coordinates::Run);
-    assert_eq!(by_bay.layout.start_x_m, 0.0);
+    assert_eq!(by_bay.layout.coordinates, Coordinates::Profile);
     let deepest = by_bay.summary.weld_deepest_point_x_m.unwrap();
+    // The deepest weld of the survey, 0.30 mm at 37.5 m of its own x (to
+    // the 0.5 mm sampling).
+    assert!((deepest - 37.5).abs() < 1e-3, "{deepest}");
     // The default place: 10 cm before a sleeper.
-    let f = deepest / BAY_M - (deepest / BAY_M).floor();
+    let rel = (deepest - by_bay.layout.sleeper_x_m) / BAY_M;
+    let f = rel - rel.floor();
     assert!((f - (1.0 - 0.1 / BAY_M)).abs() < 1e-9, "{f}");
-    // The profile (100 m) ahead of the deepest point (37.5 m) is run.
-    assert!(by_bay.layout.length_m > deepest + 62.5);
+    // The run covers the profile: from before 0 to beyond 100 m.
+    assert!(by_bay.layout.start_x_m < 0.0);
+    assert!(by_bay.layout.start_x_m + by_bay.layout.length_m > 100.0);
     // The same sleepers, given in the profile's x: the deepest filtered
     // point is at 37 500 mm, 100 mm before a sleeper.
     let at = run(&scenario(&long, Some(37_500.0 + 100.0)));
@@ -132,6 +137,71 @@ fn a_long_profile_placed_by_its_deepest_point_runs_whole() {
     // (whole bays), so only the start transient's remainder differs
     // (measured 7e-5).
     assert!(rel.abs() < 5e-4, "{rel}");
+}
+
+/// One frame of reference: a 100 m stretch with dips at 20, 50 and 80 m
+/// and no sleeper position given reports its largest forces at about 20,
+/// 50 and 80 m, in its events, its summary, its weld table and its
+/// series, and its JSON says so. A short weld profile keeps the run's x.
+#[test]
+fn a_measured_stretch_reports_positions_in_its_own_x() {
+    use std::f64::consts::PI;
+    let dips_m = [20.0, 50.0, 80.0];
+    let dx_mm = 1.0;
+    let x: Vec<f64> = (0..=100_000).map(|k| k as f64 * dx_mm).collect();
+    // Cosine dips 0.2 mm deep and 200 mm long (r positive = dip).
+    let r: Vec<f64> = x
+        .iter()
+        .map(|&x| {
+            dips_m
+                .iter()
+                .map(|c| x - c * 1e3)
+                .filter(|u| u.abs() < 100.0)
+                .map(|u| 0.1 * (1.0 + (PI * u / 100.0).cos()))
+                .sum()
+        })
+        .collect();
+    let profile = MeasuredProfile::new(x, r).unwrap();
+    let out = run(&scenario(&profile, None));
+    assert_eq!(out.layout.coordinates, Coordinates::Profile);
+    // A dip's force peaks within a bay after it (the wheel drops into it,
+    // the P1/P2 peaks follow within a few hundred millimetres).
+    let near_a_dip = |x_m: f64| dips_m.iter().any(|c| x_m > c - 0.1 && x_m < c + BAY_M);
+    let top3: Vec<f64> = out.events[..3].iter().map(|e| e.x_m).collect();
+    println!("largest forces at {top3:?} m");
+    for c in dips_m {
+        assert!(
+            top3.iter().any(|x| x > &(c - 0.1) && x < &(c + BAY_M)),
+            "no event near {c} m in {top3:?}"
+        );
+    }
+    assert!(near_a_dip(out.summary.max_force_x_m), "{:?}", out.summary);
+    // The weld table: each proposed weld at its dip, in mm and in m of the
+    // same x, and its force near it.
+    assert_eq!(out.weld_sites.len(), 3);
+    for w in &out.weld_sites {
+        assert!((w.x_m - w.x_mm * 1e-3).abs() < 1e-9, "{w:?}");
+        assert!(dips_m.iter().any(|c| (w.x_m - c).abs() < 0.01), "{w:?}");
+        let p = w.peak_force_x_m.unwrap();
+        assert!(p > w.x_m - 0.1 && p < w.x_m + BAY_M, "{w:?}");
+    }
+    // The series' largest force is where the summary says.
+    let (i, _) = out
+        .series
+        .force_kn
+        .iter()
+        .enumerate()
+        .fold((0, f64::MIN), |a, (i, &f)| if f > a.1 { (i, f) } else { a });
+    assert!((out.series.x_m[i] - out.summary.max_force_x_m).abs() < 0.01);
+    // The JSON names the frame.
+    let json = serde_json::to_value(out.layout).unwrap();
+    assert_eq!(json["coordinates"], "profile");
+
+    // A short weld profile (1 m) keeps the run's x.
+    let short = wheelrail::fixtures::weld_profile("synthetic-dip-0.15mm-1mm.csv");
+    let out = run(&scenario(&short, None));
+    assert_eq!(out.layout.coordinates, Coordinates::Run);
+    assert_eq!(out.layout.start_x_m, 0.0);
 }
 
 /// The series of a long run is decimated to the samples asked for, keeping

@@ -251,11 +251,7 @@ pub(crate) fn outcome(
         }
     }
     let layout = RunLayout {
-        coordinates: if s.weld.as_ref().is_some_and(|w| w.sleeper_at_mm.is_some()) {
-            Coordinates::Profile
-        } else {
-            Coordinates::Run
-        },
+        coordinates: prepared.coordinates,
         start_x_m: prepared.run.x_start_m,
         length_m: prepared.run.length_m,
         sleeper_x_m: 0.0,

@@ -3,7 +3,7 @@
 //! sleeper of its deviations, and the fitted stretch placed there.
 
 use super::error::profile_error;
-use super::summary::{DeviatingSleeper, Placed};
+use super::summary::{Coordinates, DeviatingSleeper, Placed};
 use super::{
     ContactFilter, DEFAULT_LENGTH_M, HERTZ, IRREGULARITY_BAY, MeasuredProfile, Scenario,
     ScenarioError, WELD_POSITION,
@@ -25,8 +25,12 @@ pub(crate) struct Prepared {
     pub weld: Option<PlacedProfile>,
     /// What the run keeps of its samples.
     pub output: OutputOptions,
-    /// Reported positions are the run's plus this, m: 0, or in the
-    /// profile's own x when the scenario places the sleepers in it.
+    /// What the reported positions are measured in: the profile's own x for
+    /// a measured stretch of rail (see [`Scenario::prepare`]), else the
+    /// run's.
+    pub coordinates: Coordinates,
+    /// Reported positions are the run's plus this, m: 0 in the run's
+    /// coordinates, the shift to the profile's own x in its.
     pub offset_m: f64,
     /// The reference sleeper k₀ of the deviations (at x = k₀L): nearest the
     /// weld's deepest point, the flat's centre where it first meets the
@@ -165,8 +169,12 @@ impl Scenario {
     /// A weld whose profile is long enough to reach back into the run-in is
     /// moved on by whole bays (its place in the bay unchanged), so that any
     /// length of profile runs whole; with `sleeper_at_mm`, the profile's
-    /// first sample is placed in its bay by that sleeper, and the reported
-    /// positions are the profile's own x.
+    /// first sample is placed in its bay by that sleeper.
+    ///
+    /// A measured stretch of rail (a profile longer than the run-in, or one
+    /// placed by `sleeper_at_mm`) reports every position in the profile's
+    /// own x, the frame the engineer measured it in; a short weld profile
+    /// keeps the run's x, as the paper's figures do.
     pub(crate) fn prepare(&self, bay_m: f64) -> Result<Prepared, ScenarioError> {
         self.check()?;
         let contact = Contact::from_gn_per_m15(self.vehicle.hertz_gn_per_m15)
@@ -176,6 +184,7 @@ impl Scenario {
         let mut parts = Vec::new();
         let mut raw = None;
         let mut offset_m = 0.0;
+        let mut coordinates = Coordinates::Run;
         let mut weld_end_m = None;
         if let Some(w) = &self.weld {
             let profile = w.profile()?;
@@ -216,7 +225,9 @@ impl Scenario {
             let anchor_m = weld.placement.anchor_m();
             // The summary's deepest point, wherever the sleepers put it.
             placed.weld_anchor_m = Some(anchor_m + (facts.deepest_mm - anchor_mm) * 1e-3);
-            if w.sleeper_at_mm.is_some() {
+            let run_in_mm = m_to_mm(RUN_IN_BAYS * bay_m);
+            if w.sleeper_at_mm.is_some() || profile.length_mm() > run_in_mm {
+                coordinates = Coordinates::Profile;
                 offset_m = anchor_mm * 1e-3 - anchor_m;
             }
             raw = Some(PlacedProfile {
@@ -283,6 +294,7 @@ impl Scenario {
             output: OutputOptions {
                 max_points: Some(self.run.max_output_points),
             },
+            coordinates,
             offset_m,
             reference_sleeper,
             run_sleepers,
