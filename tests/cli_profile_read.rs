@@ -174,6 +174,56 @@ fn headerless_columns_and_units_from_the_flags() {
     let _ = std::fs::remove_dir_all(d);
 }
 
+/// Inches, from a header or from the flags: the millimetre original's run,
+/// to the last bits of the conversion (25.4 mm exactly per inch).
+#[test]
+fn inches_from_the_header_or_the_flags_give_the_millimetre_run() {
+    let d = dir("inches");
+    let p = shipped_profile();
+    let rows: String = p
+        .x_mm()
+        .iter()
+        .zip(p.r_mm())
+        .map(|(x, r)| format!("{:?},{:?}\n", x / 25.4, r / 25.4))
+        .collect();
+    let headed = d.join("weld-in.csv");
+    std::fs::write(&headed, format!("x_in,r_in\n{rows}")).expect("write");
+    let bare = d.join("weld-in-bare.csv");
+    std::fs::write(&bare, &rows).expect("write");
+    let base = simulate_json(&shipped(), &[]);
+    let max = |v: &serde_json::Value| v["summary"]["max_force_kn"].as_f64().expect("max");
+    const REL_TOL: f64 = 1e-9; // mm through inches and back: last bits only
+    for (file, flags) in [
+        (&headed, &[][..]),
+        (&bare, &["--x-unit", "in", "--r-unit", "inch"][..]),
+    ] {
+        let v = simulate_json(file.to_str().expect("utf8"), flags);
+        assert!(
+            (max(&v) - max(&base)).abs() <= REL_TOL * max(&base),
+            "{file:?}: {} vs {} kN",
+            max(&v),
+            max(&base)
+        );
+        assert_eq!(v["profile_read"]["x_unit"], "inches", "{file:?}");
+        assert_eq!(v["profile_read"]["r_unit"], "inches", "{file:?}");
+    }
+    // Thou (mil) from the flag: the same profile in thousandths of an inch.
+    let thou: String = p
+        .x_mm()
+        .iter()
+        .zip(p.r_mm())
+        .map(|(x, r)| format!("{:?},{:?}\n", x / 25.4, r / 0.0254))
+        .collect();
+    let f = d.join("weld-thou.csv");
+    std::fs::write(&f, thou).expect("write");
+    let v = simulate_json(
+        f.to_str().expect("utf8"),
+        &["--x-unit", "in", "--r-unit", "mil"],
+    );
+    assert!((max(&v) - max(&base)).abs() <= REL_TOL * max(&base));
+    let _ = std::fs::remove_dir_all(d);
+}
+
 #[test]
 fn p2_and_scenario_files_read_the_same_layouts() {
     let d = dir("p2");

@@ -156,15 +156,46 @@ impl P2Args {
     }
 }
 
-/// Length unit of a profile column.
+/// Length unit of a profile column: every unit the table reader converts.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq)]
 pub enum UnitArg {
     /// Millimetres.
     Mm,
+    /// Centimetres.
+    Cm,
+    /// Decimetres.
+    Dm,
     /// Metres.
     M,
     /// Micrometres.
+    #[value(alias = "µm")]
     Um,
+    /// Nanometres.
+    Nm,
+    /// International inches (25.4 mm).
+    #[value(alias = "inch")]
+    In,
+    /// International feet (304.8 mm).
+    Ft,
+    /// Thousandths of an inch (0.0254 mm).
+    #[value(alias = "mil")]
+    Thou,
+}
+
+impl From<UnitArg> for LengthUnit {
+    fn from(u: UnitArg) -> Self {
+        match u {
+            UnitArg::Mm => LengthUnit::Millimetres,
+            UnitArg::Cm => LengthUnit::Centimetres,
+            UnitArg::Dm => LengthUnit::Decimetres,
+            UnitArg::M => LengthUnit::Metres,
+            UnitArg::Um => LengthUnit::Micrometres,
+            UnitArg::Nm => LengthUnit::Nanometres,
+            UnitArg::In => LengthUnit::Inches,
+            UnitArg::Ft => LengthUnit::Feet,
+            UnitArg::Thou => LengthUnit::Thou,
+        }
+    }
 }
 
 /// Sign of the profile's r column.
@@ -231,14 +262,9 @@ pub struct ProfileReadArgs {
 impl ProfileReadArgs {
     /// The reader's options.
     pub fn options(&self) -> CsvOptions {
-        let unit = |u: UnitArg| match u {
-            UnitArg::Mm => LengthUnit::Millimetres,
-            UnitArg::M => LengthUnit::Metres,
-            UnitArg::Um => LengthUnit::Micrometres,
-        };
         CsvOptions {
-            x_unit: self.x_unit.map(unit),
-            r_unit: self.r_unit.map(unit),
+            x_unit: self.x_unit.map(LengthUnit::from),
+            r_unit: self.r_unit.map(LengthUnit::from),
             sign: match (self.sign, self.height_up) {
                 (Some(SignArg::HeightUp), _) | (None, true) => Some(SignConvention::HeightUp),
                 (Some(SignArg::DipPositive), _) => Some(SignConvention::DipPositive),
