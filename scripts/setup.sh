@@ -8,6 +8,9 @@
 #     wasm-pack, side by side (6-8 min each, cold)
 #   - npm into .tools/: binaryen (wasm-opt; Debian 12's binaryen 108 silently breaks
 #     wasm-bindgen output) and playwright-core (drives Debian's Chromium, no download)
+#   - pip into a venv .tools/docsite-venv: mkdocs and mkdocs-material (the documentation
+#     site the embedding e2e test builds, tests/e2e/docsite.test.mjs); apt python3-venv
+#     if python3 has no venv/ensurepip
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
@@ -17,6 +20,8 @@ WBG_VERSION=$(sed -n 's/^wasm-bindgen = { version = "=\([0-9.]*\)".*/\1/p; s/^wa
 WASM_PACK_VERSION=0.15.1
 BINARYEN_VERSION=132.0.0
 PLAYWRIGHT_VERSION=1.66.0
+MKDOCS_VERSION=1.6.1
+MKDOCS_MATERIAL_VERSION=9.8.3
 TOOLS_DIR="$ROOT/.tools"
 
 log() { printf '[setup] %s\n' "$*" >&2; }
@@ -45,6 +50,7 @@ need_apt=()
 [ -x /usr/bin/chromium ] || need_apt+=(chromium)
 [ -x /usr/bin/chromedriver ] || need_apt+=(chromium-driver)
 [ -e /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || need_apt+=(fonts-dejavu-core)
+python3 -c 'import venv, ensurepip' 2>/dev/null || need_apt+=(python3-venv)
 if [ ${#need_apt[@]} -gt 0 ]; then
   SUDO=()
   [ "$(id -u)" -eq 0 ] || SUDO=(sudo)
@@ -88,15 +94,28 @@ if [ "$(npm_version binaryen)" != "$BINARYEN_VERSION" ] ||
     "binaryen@$BINARYEN_VERSION" "playwright-core@$PLAYWRIGHT_VERSION" >/dev/null
 fi
 
+# 5. pip tools into a venv in .tools/ (while cargo compiles), exact versions.
+DOCSITE_VENV="$TOOLS_DIR/docsite-venv"
+pip_version() { "$DOCSITE_VENV/bin/python" -c "import importlib.metadata as m; print(m.version('$1'))" 2>/dev/null || true; }
+if [ "$(pip_version mkdocs)" != "$MKDOCS_VERSION" ] ||
+   [ "$(pip_version mkdocs-material)" != "$MKDOCS_MATERIAL_VERSION" ]; then
+  log "pip install mkdocs==$MKDOCS_VERSION mkdocs-material==$MKDOCS_MATERIAL_VERSION into .tools/docsite-venv/"
+  mkdir -p "$TOOLS_DIR"
+  [ -x "$DOCSITE_VENV/bin/pip" ] || python3 -m venv "$DOCSITE_VENV"
+  "$DOCSITE_VENV/bin/pip" install -q --disable-pip-version-check \
+    "mkdocs==$MKDOCS_VERSION" "mkdocs-material==$MKDOCS_MATERIAL_VERSION" >/dev/null
+fi
+
 failed=()
 for i in "${!pids[@]}"; do
   wait "${pids[$i]}" || failed+=("${names[$i]}")
 done
 [ ${#failed[@]} -eq 0 ] || die "cargo install failed: ${failed[*]}"
 
-# 5. Check what the build and tests rely on.
+# 6. Check what the build and tests rely on.
 has_version wasm-bindgen "$WBG_VERSION" || die "wasm-bindgen $WBG_VERSION missing"
 has_version wasm-pack "$WASM_PACK_VERSION" || die "wasm-pack $WASM_PACK_VERSION missing"
 "$TOOLS_DIR/node_modules/.bin/wasm-opt" --version >/dev/null || die "wasm-opt missing in .tools/"
 [ -x /usr/bin/chromium ] && [ -x /usr/bin/chromedriver ] || die "chromium or chromedriver missing"
+"$DOCSITE_VENV/bin/mkdocs" --version >/dev/null || die "mkdocs missing in .tools/docsite-venv/"
 log "ready: $(wasm-bindgen --version), $(wasm-pack --version), $("$TOOLS_DIR/node_modules/.bin/wasm-opt" --version), $(/usr/bin/chromium --version 2>/dev/null)"

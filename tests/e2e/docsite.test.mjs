@@ -1,0 +1,252 @@
+// End-to-end test of the calculator embedded in a real documentation site: a
+// small MkDocs site (Material theme, its instant navigation: pages change
+// without a reload) built here with `mkdocs build`, served from a second
+// origin with the strict Content-Security-Policy such sites set, embedding the
+// calculator from the first origin with the <wheelrail-calculator> element and
+// with a plain iframe, in the full and the compact (force) views, on two pages.
+//
+//   node --test tests/e2e/docsite.test.mjs
+//
+// It starts its own two servers (tests/e2e/docsite/server.mjs), since it sets
+// their headers: the calculator (www/, pkg/, pkg-worker/, data/ of this repo)
+// on http://127.0.0.1:P, the site on http://localhost:Q. WHEELRAIL_E2E_URL
+// (the suite's server) is not needed. Screenshots: target/e2e/docsite-*.png.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { createRequire } from 'node:module';
+import { existsSync, mkdirSync } from 'node:fs';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { serve } from './docsite/server.mjs';
+import { buildSite, mkdocsPath, strictCsp } from './docsite/site.mjs';
+
+const root = resolve(dirname(fileURLToPath(import.meta.url)), '..', '..');
+const { chromium } = createRequire(join(root, '.tools', 'package.json'))('playwright-core');
+const executablePath = process.env.CHROMIUM ?? '/usr/bin/chromium';
+const shots = join(root, 'target', 'e2e');
+const ARGS = [
+  '--headless=new', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+  '--disable-background-networking', '--disable-component-update', '--disable-sync',
+  '--disable-dev-shm-usage',
+];
+/** The page's force curve colour (charts.js). */
+const BLUE = [31, 119, 180];
+
+let calc; // the calculator's server
+let docs; // the documentation site's server
+let csp = '';
+let browser;
+/** The problems recorded in the current test's context (open()), shown when a wait fails. */
+let problems = [];
+
+before(async () => {
+  assert.ok(existsSync(mkdocsPath(root)), 'mkdocs missing: run scripts/setup.sh (it makes .tools/docsite-venv)');
+  assert.ok(existsSync(join(root, 'pkg', 'wheelrail_bg.wasm')), 'pkg/ missing: run scripts/build-wasm.sh');
+  mkdirSync(shots, { recursive: true });
+  calc = await serve(root, { only: ['www', 'pkg', 'pkg-worker', 'data'] });
+  docs = await serve(join(root, 'target', 'docsite', 'site'), {
+    name: 'localhost',
+    headers: (path) => (/\.html$|\/$/.test(path) ? { 'Content-Security-Policy': csp } : {}),
+  });
+  const t0 = performance.now();
+  const site = await buildSite(root, join(root, 'target', 'docsite'), { docs: docs.origin, calc: calc.origin });
+  csp = strictCsp(site, calc.origin);
+  console.log(`[docsite] mkdocs build: ${(performance.now() - t0).toFixed(0)} ms; calculator ${calc.origin}, site ${docs.origin}`);
+  console.log(`[docsite] the site's CSP: ${csp}`);
+  browser = await chromium.launch({ executablePath, args: ARGS, headless: true });
+});
+
+after(async () => {
+  await browser?.close();
+  await calc?.close();
+  await docs?.close();
+});
+
+/**
+ * A fresh browser context on the site at `width` px: every request, console
+ * error, uncaught exception, failed request and CSP violation (in the site's
+ * page and in the calculator's frames and workers) recorded.
+ */
+async function open(width, height = 900) {
+  const context = await browser.newContext({ viewport: { width, height }, deviceScaleFactor: 1 });
+  const requests = [];
+  problems = [];
+  const warnings = [];
+  context.on('request', (r) => requests.push(r.url()));
+  await context.addInitScript(() => {
+    document.addEventListener('securitypolicyviolation', (e) => {
+      console.error(`CSP violation on ${location.origin}: ${e.violatedDirective} blocked ${e.blockedURI}`);
+    });
+  });
+  const page = await context.newPage();
+  page.on('console', (m) => {
+    if (m.type() === 'error') problems.push(`console error: ${m.text()} (${m.location()?.url})`);
+    if (m.type() === 'warning') warnings.push(m.text());
+  });
+  page.on('pageerror', (e) => problems.push(`uncaught exception: ${e.message}`));
+  page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()} (${r.failure()?.errorText})`));
+  page.on('response', (r) => { if (r.status() >= 400) problems.push(`HTTP ${r.status()} for ${r.url()}`); });
+  page.on('worker', (w) => w.on('console', (m) => {
+    if (m.type() === 'error') problems.push(`worker console error: ${m.text()}`);
+    if (m.type() === 'warning') warnings.push(m.text());
+  }));
+  return { context, page, requests, problems, warnings };
+}
+
+/** The calculator's frame of an element (`#id`, its iframe in the shadow root) or of a plain iframe (`#id`). */
+async function calculatorFrame(page, id) {
+  let handle;
+  try {
+    handle = await page.waitForSelector(`#${id} iframe, iframe#${id}`, { state: 'attached', timeout: 10_000 });
+  } catch (err) {
+    assert.fail(`no calculator frame #${id}: ${err.message}\n${problems.join('\n')}`);
+  }
+  await handle.scrollIntoViewIfNeeded();
+  const frame = await handle.contentFrame();
+  try {
+    await frame.waitForFunction(() => document.body?.dataset.ready === '1' && Number(document.body.dataset.runs ?? 0) > 0,
+      null, { timeout: 40_000 });
+  } catch (err) {
+    assert.fail(`${id} (${frame.url()}) did not draw: ${err.message}\n${problems.join('\n')}`);
+  }
+  return frame;
+}
+
+/** Non-white and near-blue pixels of the force chart's canvas in `frame`. */
+function chartStats(frame) {
+  return frame.evaluate((rgb) => {
+    const c = document.getElementById('force-chart');
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let nonWhite = 0;
+    let near = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      if (!(d[i] > 250 && d[i + 1] > 250 && d[i + 2] > 250)) nonWhite++;
+      if (Math.abs(d[i] - rgb[0]) < 30 && Math.abs(d[i + 1] - rgb[1]) < 30 && Math.abs(d[i + 2] - rgb[2]) < 30) near++;
+    }
+    const r = c.getBoundingClientRect();
+    return { cssW: r.width, cssH: r.height, nonWhite: nonWhite / (c.width * c.height), near };
+  }, BLUE);
+}
+
+/**
+ * The calculator `id` on the site's page has drawn: its force chart has a
+ * curve, the largest force is a figure in kN (shown, in the full view), and its
+ * frame's height follows the content (within 2 px, no inner scroll bar).
+ * Resolves to the largest force's text.
+ */
+async function assertCalculator(page, id, view) {
+  const frame = await calculatorFrame(page, id);
+  const s = await chartStats(frame);
+  assert.ok(s.cssW >= 250 && s.cssH >= 150, `${id}: force chart ${s.cssW}×${s.cssH} CSS px`);
+  assert.ok(s.nonWhite > 0.02 && s.nonWhite < 0.6 && s.near > 300, `${id}: the force chart looks blank: ${JSON.stringify(s)}`);
+  const force = await frame.textContent('#sum-max-force');
+  assert.match(force, /^\d+\.\d kN at x = \d+\.\d\d m$/, `${id}: largest force`);
+  const kn = Number(force.match(/^(\d+\.\d)/)[1]);
+  // The static wheel loads of these pages are 90 and 100 kN: a dip adds to them.
+  assert.ok(kn > 90 && kn < 400, `${id}: ${force}`);
+  assert.equal(await frame.locator('#sum-max-force').isVisible(), view === 'full', `${id}: the summary shows in the full view only`);
+  assert.equal(await frame.locator('#inputs').isVisible(), view === 'full', `${id}: the inputs show in the full view only`);
+  // The frame follows its content: poll, the height message follows a ResizeObserver.
+  let last;
+  for (let i = 0; i < 50; i++) {
+    const content = await frame.evaluate(() => {
+      const cs = getComputedStyle(document.body);
+      return document.body.offsetHeight + parseFloat(cs.marginTop) + parseFloat(cs.marginBottom);
+    });
+    const box = await page.evaluate((id) => document.getElementById(id).getBoundingClientRect().height, id);
+    const inner = await frame.evaluate(() => ({ scroll: document.documentElement.scrollHeight, client: document.documentElement.clientHeight }));
+    last = { content, box, inner };
+    if (Math.abs(box - content) <= 2 && inner.scroll <= inner.client + 1) break;
+    await page.waitForTimeout(100);
+  }
+  assert.ok(Math.abs(last.box - last.content) <= 2, `${id}: frame ${last.box} px high for ${last.content} px of content`);
+  assert.ok(last.inner.scroll <= last.inner.client + 1, `${id}: an inner scroll bar (${JSON.stringify(last.inner)})`);
+  if (view !== 'full') assert.ok(last.box < 700, `${id}: the compact view is ${last.box} px high`);
+  return { frame, force, height: last.box };
+}
+
+/** Follows the content link `href` on the site: Material's instant navigation, no page load. */
+async function navigate(page, href, heading) {
+  await page.evaluate(() => { window.__sameDocument = true; });
+  await page.locator(`article a[href="${href}"]`).first().click();
+  await page.waitForFunction((h) => document.querySelector('article h1')?.textContent.trim() === h, heading, { timeout: 10_000 });
+  assert.equal(await page.evaluate(() => window.__sameDocument), true, `${href}: the page was reloaded, not navigated in place`);
+}
+
+/** The origins of every request other than the site's and the calculator's. */
+function thirdOrigins(requests) {
+  const mine = new Set([calc.origin, docs.origin]);
+  return [...new Set(requests.filter((u) => /^https?:/.test(u)).map((u) => new URL(u).origin))].filter((o) => !mine.has(o));
+}
+
+const noOverflow = async (page) => {
+  const o = await page.evaluate(() => ({ scroll: document.documentElement.scrollWidth, inner: innerWidth }));
+  assert.ok(o.scroll <= o.inner, `the site's page is ${o.scroll} px wide in ${o.inner} px`);
+};
+
+for (const width of [1280, 390]) {
+  test(`MkDocs site at ${width} px, second origin, strict CSP: element and iframe, full and compact, across instant navigation`, async () => {
+    const t0 = performance.now();
+    const { context, page, requests } = await open(width);
+    const response = await page.goto(`${docs.origin}/`, { waitUntil: 'load' });
+    assert.match(response.headers()['content-security-policy'] ?? '', /frame-src http:\/\/127\.0\.0\.1:\d+/);
+    assert.doesNotMatch(csp, /unsafe-eval|wasm-unsafe-eval|script-src[^;]*unsafe-inline/);
+
+    // Page 1: the element in the full view, an iframe in the force view.
+    const full = await assertCalculator(page, 'weld-full', 'full');
+    const frame = await assertCalculator(page, 'weld-frame', 'force');
+    await noOverflow(page);
+    await page.screenshot({ path: join(shots, `docsite-welds-${width}.png`), fullPage: true });
+
+    // Page 2 by instant navigation: the element in the force view, an iframe in the full view.
+    await navigate(page, 'speeds/', 'Speeds');
+    const compact = await assertCalculator(page, 'speed-compact', 'force');
+    const whole = await assertCalculator(page, 'speed-frame', 'full');
+    await noOverflow(page);
+    await page.screenshot({ path: join(shots, `docsite-speeds-${width}.png`), fullPage: true });
+    // The compact element's slider re-runs its calculator.
+    const runs = await compact.frame.evaluate(() => Number(document.body.dataset.runs));
+    await compact.frame.locator('#embed-speed').fill('160');
+    await compact.frame.waitForFunction((k) => Number(document.body.dataset.runs) > k && document.getElementById('speed_kmh').value === '160', runs);
+    await compact.frame.waitForTimeout(200);
+    assert.notEqual(await compact.frame.textContent('#sum-max-force'), compact.force);
+
+    // And back: the calculators of page 1 start again in the new content.
+    await navigate(page, '../', 'Welds');
+    const again = await assertCalculator(page, 'weld-full', 'full');
+    const frameAgain = await assertCalculator(page, 'weld-frame', 'force');
+    assert.equal(again.force, full.force);
+    assert.equal(frameAgain.force, frame.force);
+
+    const documents = requests.filter((u) => u.startsWith(docs.origin) && /\/$|\.html$/.test(new URL(u).pathname));
+    console.log(`[docsite] ${width} px: ${(performance.now() - t0).toFixed(0)} ms; heights: element full ${full.height} px, ` +
+      `iframe force ${frame.height} px, element force ${compact.height} px, iframe full ${whole.height} px; ` +
+      `${requests.length} requests, ${documents.length} of the site's pages`);
+    assert.deepEqual(thirdOrigins(requests), [], 'a request to a third origin');
+    await context.close();
+    assert.deepEqual(problems, []);
+  });
+}
+
+test('a host that serves .wasm as application/octet-stream: the glue falls back to WebAssembly.instantiate', async () => {
+  calc.wasmType = 'application/octet-stream';
+  try {
+    const { context, page, requests, warnings } = await open(1280);
+    const types = [];
+    page.on('response', (r) => { if (r.url().endsWith('.wasm')) types.push(`${new URL(r.url()).pathname}: ${r.headers()['content-type']}`); });
+    await page.goto(`${docs.origin}/`, { waitUntil: 'load' });
+    const full = await assertCalculator(page, 'weld-full', 'full');
+    // The worker's module too: the full view's worst case over the bay runs in the worker.
+    await full.frame.waitForFunction(() => window.wheelrail.bay?.worst_max_force_kn > 0, null, { timeout: 30_000 });
+    assert.ok(types.some((t) => t.startsWith('/pkg/') && t.endsWith('application/octet-stream')), types.join('; '));
+    assert.ok(types.some((t) => t.startsWith('/pkg-worker/')), `the worker's module was not loaded: ${types.join('; ')}`);
+    const fallbacks = warnings.filter((w) => /instantiateStreaming.*application\/wasm/s.test(w));
+    assert.ok(fallbacks.length >= 1, `no fallback warning: ${warnings.join(' | ')}`);
+    console.log(`[docsite] wrong MIME: ${types.join('; ')}; ${fallbacks.length} fallback warning(s)`);
+    assert.deepEqual(thirdOrigins(requests), []);
+    await context.close();
+    assert.deepEqual(problems, []);
+  } finally {
+    calc.wasmType = 'application/wasm';
+  }
+});
