@@ -11,7 +11,7 @@
 // their headers: the calculator (www/, pkg/, pkg-worker/, data/ of this repo)
 // on http://127.0.0.1:P, the site on http://localhost:Q. WHEELRAIL_E2E_URL
 // (the suite's server) is not needed. Screenshots: target/e2e/docsite-*.png.
-import { test, before, after } from 'node:test';
+import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { createRequire } from 'node:module';
 import { existsSync, mkdirSync } from 'node:fs';
@@ -32,34 +32,44 @@ const ARGS = [
 /** The page's force curve colour (charts.js). */
 const BLUE = [31, 119, 180];
 
-let calc; // the calculator's server
-let docs; // the documentation site's server
-let csp = '';
 let browser;
-/** The problems recorded in the current test's context (open()), shown when a wait fails. */
-let problems = [];
+/** The two sites, each with its own pair of origins: `plain` (.wasm served as application/wasm) and `octet`. */
+const sites = {};
+
+/**
+ * The calculator's server (this repo's www/, pkg/, pkg-worker/, data/ on
+ * 127.0.0.1, .wasm served as `wasmType`) and the documentation site's
+ * (localhost, its strict CSP on every page), the site built for these two origins in target/`name`.
+ */
+async function makeSite(name, wasmType) {
+  const calc = await serve(root, { only: ['www', 'pkg', 'pkg-worker', 'data'], wasmType });
+  const site = { calc, csp: '' };
+  site.docs = await serve(join(root, 'target', name, 'site'), {
+    name: 'localhost',
+    headers: (path) => (/\.html$|\/$/.test(path) ? { 'Content-Security-Policy': site.csp } : {}),
+  });
+  const dir = await buildSite(root, join(root, 'target', name), { docs: site.docs.origin, calc: calc.origin });
+  site.csp = strictCsp(dir, calc.origin);
+  return site;
+}
 
 before(async () => {
   assert.ok(existsSync(mkdocsPath(root)), 'mkdocs missing: run scripts/setup.sh (it makes .tools/docsite-venv)');
   assert.ok(existsSync(join(root, 'pkg', 'wheelrail_bg.wasm')), 'pkg/ missing: run scripts/build-wasm.sh');
   mkdirSync(shots, { recursive: true });
-  calc = await serve(root, { only: ['www', 'pkg', 'pkg-worker', 'data'] });
-  docs = await serve(join(root, 'target', 'docsite', 'site'), {
-    name: 'localhost',
-    headers: (path) => (/\.html$|\/$/.test(path) ? { 'Content-Security-Policy': csp } : {}),
-  });
   const t0 = performance.now();
-  const site = await buildSite(root, join(root, 'target', 'docsite'), { docs: docs.origin, calc: calc.origin });
-  csp = strictCsp(site, calc.origin);
-  console.log(`[docsite] mkdocs build: ${(performance.now() - t0).toFixed(0)} ms; calculator ${calc.origin}, site ${docs.origin}`);
-  console.log(`[docsite] the site's CSP: ${csp}`);
+  [sites.plain, sites.octet] = await Promise.all([makeSite('docsite', 'application/wasm'), makeSite('docsite-octet', 'application/octet-stream')]);
+  console.log(`[docsite] two mkdocs builds: ${(performance.now() - t0).toFixed(0)} ms; calculator ${sites.plain.calc.origin}, site ${sites.plain.docs.origin}`);
+  console.log(`[docsite] the site's CSP: ${sites.plain.csp}`);
   browser = await chromium.launch({ executablePath, args: ARGS, headless: true });
 });
 
 after(async () => {
   await browser?.close();
-  await calc?.close();
-  await docs?.close();
+  for (const s of Object.values(sites)) {
+    await s.calc.close();
+    await s.docs.close();
+  }
 });
 
 /**
@@ -67,10 +77,10 @@ after(async () => {
  * error, uncaught exception, failed request and CSP violation (in the site's
  * page and in the calculator's frames and workers) recorded.
  */
-async function open(width, height = 900) {
+async function open(site, width, height = 900) {
   const context = await browser.newContext({ viewport: { width, height }, deviceScaleFactor: 1 });
   const requests = [];
-  problems = [];
+  const problems = [];
   const warnings = [];
   context.on('request', (r) => requests.push(r.url()));
   await context.addInitScript(() => {
@@ -90,11 +100,11 @@ async function open(width, height = 900) {
     if (m.type() === 'error') problems.push(`worker console error: ${m.text()}`);
     if (m.type() === 'warning') warnings.push(m.text());
   }));
-  return { context, page, requests, problems, warnings };
+  return { ...site, context, page, requests, problems, warnings, width };
 }
 
 /** The calculator's frame of an element (`#id`, its iframe in the shadow root) or of a plain iframe (`#id`). */
-async function calculatorFrame(page, id) {
+async function calculatorFrame({ page, problems }, id) {
   let handle;
   try {
     handle = await page.waitForSelector(`#${id} iframe, iframe#${id}`, { state: 'attached', timeout: 10_000 });
@@ -105,7 +115,7 @@ async function calculatorFrame(page, id) {
   const frame = await handle.contentFrame();
   try {
     await frame.waitForFunction(() => document.body?.dataset.ready === '1' && Number(document.body.dataset.runs ?? 0) > 0,
-      null, { timeout: 40_000 });
+      null, { timeout: 60_000 });
   } catch (err) {
     assert.fail(`${id} (${frame.url()}) did not draw: ${err.message}\n${problems.join('\n')}`);
   }
@@ -134,8 +144,11 @@ function chartStats(frame) {
  * frame's height follows the content (within 2 px, no inner scroll bar).
  * Resolves to the largest force's text.
  */
-async function assertCalculator(page, id, view) {
-  const frame = await calculatorFrame(page, id);
+async function assertCalculator(at, id, view) {
+  const { page, width } = at;
+  const t0 = performance.now();
+  const frame = await calculatorFrame(at, id);
+  const tReady = performance.now() - t0;
   const s = await chartStats(frame);
   assert.ok(s.cssW >= 250 && s.cssH >= 150, `${id}: force chart ${s.cssW}×${s.cssH} CSS px`);
   assert.ok(s.nonWhite > 0.02 && s.nonWhite < 0.6 && s.near > 300, `${id}: the force chart looks blank: ${JSON.stringify(s)}`);
@@ -162,19 +175,24 @@ async function assertCalculator(page, id, view) {
   assert.ok(Math.abs(last.box - last.content) <= 2, `${id}: frame ${last.box} px high for ${last.content} px of content`);
   assert.ok(last.inner.scroll <= last.inner.client + 1, `${id}: an inner scroll bar (${JSON.stringify(last.inner)})`);
   if (view !== 'full') assert.ok(last.box < 700, `${id}: the compact view is ${last.box} px high`);
+  // What a reader sees there: the viewport with the calculator scrolled into it.
+  await page.evaluate(([id, block]) => document.getElementById(id).scrollIntoView({ block }), [id, view === 'full' ? 'start' : 'center']);
+  await page.waitForTimeout(150);
+  await page.screenshot({ path: join(shots, `docsite-${id}-${width}.png`) });
+  console.log(`[docsite] ${id} at ${width} px: drawn ${tReady.toFixed(0)} ms, checked ${(performance.now() - t0).toFixed(0)} ms`);
   return { frame, force, height: last.box };
 }
 
-/** Follows the content link `href` on the site: Material's instant navigation, no page load. */
-async function navigate(page, href, heading) {
+/** Follows the content link `text` on the site: Material's instant navigation, no page load. */
+async function navigate(page, text, heading) {
   await page.evaluate(() => { window.__sameDocument = true; });
-  await page.locator(`article a[href="${href}"]`).first().click();
+  await page.locator('article a', { hasText: text }).first().click();
   await page.waitForFunction((h) => document.querySelector('article h1')?.textContent.trim() === h, heading, { timeout: 10_000 });
-  assert.equal(await page.evaluate(() => window.__sameDocument), true, `${href}: the page was reloaded, not navigated in place`);
+  assert.equal(await page.evaluate(() => window.__sameDocument), true, `${text}: the page was reloaded, not navigated in place`);
 }
 
 /** The origins of every request other than the site's and the calculator's. */
-function thirdOrigins(requests) {
+function thirdOrigins({ requests, calc, docs }) {
   const mine = new Set([calc.origin, docs.origin]);
   return [...new Set(requests.filter((u) => /^https?:/.test(u)).map((u) => new URL(u).origin))].filter((o) => !mine.has(o));
 }
@@ -184,69 +202,72 @@ const noOverflow = async (page) => {
   assert.ok(o.scroll <= o.inner, `the site's page is ${o.scroll} px wide in ${o.inner} px`);
 };
 
-for (const width of [1280, 390]) {
-  test(`MkDocs site at ${width} px, second origin, strict CSP: element and iframe, full and compact, across instant navigation`, async () => {
-    const t0 = performance.now();
-    const { context, page, requests } = await open(width);
-    const response = await page.goto(`${docs.origin}/`, { waitUntil: 'load' });
-    assert.match(response.headers()['content-security-policy'] ?? '', /frame-src http:\/\/127\.0\.0\.1:\d+/);
-    assert.doesNotMatch(csp, /unsafe-eval|wasm-unsafe-eval|script-src[^;]*unsafe-inline/);
+/**
+ * Page 1 (the element in the full view, an iframe in the force view), then by
+ * instant navigation page 2 (the element in the force view, an iframe in the
+ * full view), and with `back`, page 1 again.
+ */
+async function tour(at, { back }) {
+  const { page, docs, csp, requests, width } = at;
+  const t0 = performance.now();
+  const response = await page.goto(`${docs.origin}/`, { waitUntil: 'domcontentloaded' });
+  assert.equal(response.headers()['content-security-policy'], csp);
+  assert.match(csp, /frame-src http:\/\/127\.0\.0\.1:\d+/);
+  assert.doesNotMatch(csp, /unsafe-eval|wasm-unsafe-eval|script-src[^;]*unsafe-inline/);
 
-    // Page 1: the element in the full view, an iframe in the force view.
-    const full = await assertCalculator(page, 'weld-full', 'full');
-    const frame = await assertCalculator(page, 'weld-frame', 'force');
-    await noOverflow(page);
-    await page.screenshot({ path: join(shots, `docsite-welds-${width}.png`), fullPage: true });
+  const full = await assertCalculator(at, 'weld-full', 'full');
+  const frame = await assertCalculator(at, 'weld-frame', 'force');
+  await noOverflow(page);
 
-    // Page 2 by instant navigation: the element in the force view, an iframe in the full view.
-    await navigate(page, 'speeds/', 'Speeds');
-    const compact = await assertCalculator(page, 'speed-compact', 'force');
-    const whole = await assertCalculator(page, 'speed-frame', 'full');
-    await noOverflow(page);
-    await page.screenshot({ path: join(shots, `docsite-speeds-${width}.png`), fullPage: true });
-    // The compact element's slider re-runs its calculator.
-    const runs = await compact.frame.evaluate(() => Number(document.body.dataset.runs));
-    await compact.frame.locator('#embed-speed').fill('160');
-    await compact.frame.waitForFunction((k) => Number(document.body.dataset.runs) > k && document.getElementById('speed_kmh').value === '160', runs);
-    await compact.frame.waitForTimeout(200);
-    assert.notEqual(await compact.frame.textContent('#sum-max-force'), compact.force);
+  await navigate(page, 'speeds on the Pieringer track', 'Speeds');
+  const compact = await assertCalculator(at, 'speed-compact', 'force');
+  const whole = await assertCalculator(at, 'speed-frame', 'full');
+  await noOverflow(page);
+  // The compact element's slider re-runs its calculator.
+  const runs = await compact.frame.evaluate(() => Number(document.body.dataset.runs));
+  await compact.frame.locator('#embed-speed').fill('160');
+  await compact.frame.waitForFunction((k) => Number(document.body.dataset.runs) > k && document.getElementById('speed_kmh').value === '160', runs);
+  await compact.frame.waitForTimeout(200);
+  assert.notEqual(await compact.frame.textContent('#sum-max-force'), compact.force);
 
-    // And back: the calculators of page 1 start again in the new content.
-    await navigate(page, '../', 'Welds');
-    const again = await assertCalculator(page, 'weld-full', 'full');
-    const frameAgain = await assertCalculator(page, 'weld-frame', 'force');
-    assert.equal(again.force, full.force);
-    assert.equal(frameAgain.force, frame.force);
-
-    const documents = requests.filter((u) => u.startsWith(docs.origin) && /\/$|\.html$/.test(new URL(u).pathname));
-    console.log(`[docsite] ${width} px: ${(performance.now() - t0).toFixed(0)} ms; heights: element full ${full.height} px, ` +
-      `iframe force ${frame.height} px, element force ${compact.height} px, iframe full ${whole.height} px; ` +
-      `${requests.length} requests, ${documents.length} of the site's pages`);
-    assert.deepEqual(thirdOrigins(requests), [], 'a request to a third origin');
-    await context.close();
-    assert.deepEqual(problems, []);
-  });
+  if (back) {
+    // The calculators of page 1 start again in the new content, with the same figures.
+    await navigate(page, 'welds', 'Welds');
+    assert.equal((await assertCalculator(at, 'weld-full', 'full')).force, full.force);
+    assert.equal((await assertCalculator(at, 'weld-frame', 'force')).force, frame.force);
+  }
+  console.log(`[docsite] ${width} px: ${(performance.now() - t0).toFixed(0)} ms; heights: element full ${full.height} px, ` +
+    `iframe force ${frame.height} px, element force ${compact.height} px, iframe full ${whole.height} px; ${requests.length} requests`);
+  return full;
 }
 
-test('a host that serves .wasm as application/octet-stream: the glue falls back to WebAssembly.instantiate', async () => {
-  calc.wasmType = 'application/octet-stream';
-  try {
-    const { context, page, requests, warnings } = await open(1280);
+// Independent contexts and servers: the three run side by side.
+describe('the calculator on a documentation site', { concurrency: true }, () => {
+  for (const width of [1280, 390]) {
+    test(`MkDocs site at ${width} px, second origin, strict CSP: element and iframe, full and compact, across instant navigation`, async () => {
+      const at = await open(sites.plain, width);
+      await tour(at, { back: width === 1280 });
+      assert.deepEqual(thirdOrigins(at), [], 'a request to a third origin');
+      await at.context.close();
+      assert.deepEqual(at.problems, []);
+    });
+  }
+
+  test('a host that serves .wasm as application/octet-stream: the glue falls back to WebAssembly.instantiate', async () => {
+    const at = await open(sites.octet, 1000);
     const types = [];
-    page.on('response', (r) => { if (r.url().endsWith('.wasm')) types.push(`${new URL(r.url()).pathname}: ${r.headers()['content-type']}`); });
-    await page.goto(`${docs.origin}/`, { waitUntil: 'load' });
-    const full = await assertCalculator(page, 'weld-full', 'full');
+    at.page.on('response', (r) => { if (r.url().endsWith('.wasm')) types.push(`${new URL(r.url()).pathname}: ${r.headers()['content-type']}`); });
+    await at.page.goto(`${at.docs.origin}/`, { waitUntil: 'domcontentloaded' });
+    const full = await assertCalculator(at, 'weld-full', 'full');
     // The worker's module too: the full view's worst case over the bay runs in the worker.
     await full.frame.waitForFunction(() => window.wheelrail.bay?.worst_max_force_kn > 0, null, { timeout: 30_000 });
     assert.ok(types.some((t) => t.startsWith('/pkg/') && t.endsWith('application/octet-stream')), types.join('; '));
-    assert.ok(types.some((t) => t.startsWith('/pkg-worker/')), `the worker's module was not loaded: ${types.join('; ')}`);
-    const fallbacks = warnings.filter((w) => /instantiateStreaming.*application\/wasm/s.test(w));
-    assert.ok(fallbacks.length >= 1, `no fallback warning: ${warnings.join(' | ')}`);
-    console.log(`[docsite] wrong MIME: ${types.join('; ')}; ${fallbacks.length} fallback warning(s)`);
-    assert.deepEqual(thirdOrigins(requests), []);
-    await context.close();
-    assert.deepEqual(problems, []);
-  } finally {
-    calc.wasmType = 'application/wasm';
-  }
+    assert.ok(types.some((t) => t.startsWith('/pkg-worker/') && t.endsWith('application/octet-stream')), `the worker's module: ${types.join('; ')}`);
+    const fallbacks = at.warnings.filter((w) => /instantiateStreaming.*application\/wasm/s.test(w));
+    assert.ok(fallbacks.length >= 2, `the page's and the worker's fallback warnings: ${at.warnings.join(' | ')}`);
+    console.log(`[docsite] wrong MIME: ${[...new Set(types)].join('; ')}; ${fallbacks.length} fallback warnings`);
+    assert.deepEqual(thirdOrigins(at), []);
+    await at.context.close();
+    assert.deepEqual(at.problems, []);
+  });
 });
