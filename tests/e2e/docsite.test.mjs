@@ -14,7 +14,7 @@
 import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { createRequire } from 'node:module';
-import { existsSync, mkdirSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { serve } from './docsite/server.mjs';
@@ -36,20 +36,33 @@ let browser;
 /** The two sites, each with its own pair of origins: `plain` (.wasm served as application/wasm) and `octet`. */
 const sites = {};
 
+/** The calculator page's own policy (its <meta> in www/index.html). */
+function pagePolicy() {
+  const html = readFileSync(join(root, 'www', 'index.html'), 'utf8');
+  return html.match(/<meta http-equiv="Content-Security-Policy" content="([^"]+)">/)[1];
+}
+
 /**
  * The calculator's server (this repo's www/, pkg/, pkg-worker/, data/ on
- * 127.0.0.1, .wasm served as `wasmType`) and the documentation site's
- * (localhost, its strict CSP on every page), the site built for these two origins in target/`name`.
+ * 127.0.0.1, .wasm served as `wasmType`; its pages with the page's own policy
+ * as a header too, as a host may send it, plus the frame-ancestors a header
+ * alone can set: the site) and the documentation site's (localhost, its
+ * strict CSP on every page), the site built for these two origins in target/`name`.
  */
 async function makeSite(name, wasmType) {
-  const calc = await serve(root, { only: ['www', 'pkg', 'pkg-worker', 'data'], wasmType });
-  const site = { calc, csp: '' };
+  const site = { csp: '' };
+  const pages = (path) => /\.html$|\/$/.test(path);
+  site.calc = await serve(root, {
+    only: ['www', 'pkg', 'pkg-worker', 'data'],
+    wasmType,
+    headers: (path) => (pages(path) ? { 'Content-Security-Policy': `${pagePolicy()}; frame-ancestors ${site.docs.origin}` } : {}),
+  });
   site.docs = await serve(join(root, 'target', name, 'site'), {
     name: 'localhost',
-    headers: (path) => (/\.html$|\/$/.test(path) ? { 'Content-Security-Policy': site.csp } : {}),
+    headers: (path) => (pages(path) ? { 'Content-Security-Policy': site.csp } : {}),
   });
-  const dir = await buildSite(root, join(root, 'target', name), { docs: site.docs.origin, calc: calc.origin });
-  site.csp = strictCsp(dir, calc.origin);
+  const dir = await buildSite(root, join(root, 'target', name), { docs: site.docs.origin, calc: site.calc.origin });
+  site.csp = strictCsp(dir, site.calc.origin);
   return site;
 }
 
@@ -175,8 +188,13 @@ async function assertCalculator(at, id, view) {
   assert.ok(Math.abs(last.box - last.content) <= 2, `${id}: frame ${last.box} px high for ${last.content} px of content`);
   assert.ok(last.inner.scroll <= last.inner.client + 1, `${id}: an inner scroll bar (${JSON.stringify(last.inner)})`);
   if (view !== 'full') assert.ok(last.box < 700, `${id}: the compact view is ${last.box} px high`);
-  // What a reader sees there: the viewport with the calculator scrolled into it.
-  await page.evaluate(([id, block]) => document.getElementById(id).scrollIntoView({ block }), [id, view === 'full' ? 'start' : 'center']);
+  // What a reader sees there: the viewport with the calculator's result in it
+  // (a compact view whole; the full view from its summary, below the site's 48 px bar).
+  const summary = view === 'full' ? await frame.evaluate(() => document.getElementById('summary').getBoundingClientRect().top) : 0;
+  await page.evaluate(([id, view, summary]) => {
+    const box = document.getElementById(id).getBoundingClientRect();
+    scrollBy(0, view === 'full' ? box.top + summary - 60 : box.top + box.height / 2 - innerHeight / 2);
+  }, [id, view, summary]);
   await page.waitForTimeout(150);
   await page.screenshot({ path: join(shots, `docsite-${id}-${width}.png`) });
   console.log(`[docsite] ${id} at ${width} px: drawn ${tReady.toFixed(0)} ms, checked ${(performance.now() - t0).toFixed(0)} ms`);
