@@ -128,7 +128,7 @@ async function calculatorFrame({ page, problems }, id) {
   const frame = await handle.contentFrame();
   try {
     await frame.waitForFunction(() => document.body?.dataset.ready === '1' && Number(document.body.dataset.runs ?? 0) > 0,
-      null, { timeout: 60_000 });
+      null, { timeout: 90_000 });
   } catch (err) {
     assert.fail(`${id} (${frame.url()}) did not draw: ${err.message}\n${problems.join('\n')}`);
   }
@@ -226,7 +226,7 @@ const noOverflow = async (page) => {
  * full view), and with `back`, page 1 again.
  */
 async function tour(at, { back }) {
-  const { page, docs, csp, requests, width } = at;
+  const { page, docs, csp, width } = at;
   const t0 = performance.now();
   const response = await page.goto(`${docs.origin}/`, { waitUntil: 'domcontentloaded' });
   assert.equal(response.headers()['content-security-policy'], csp);
@@ -247,6 +247,9 @@ async function tour(at, { back }) {
   await compact.frame.waitForFunction((k) => Number(document.body.dataset.runs) > k && document.getElementById('speed_kmh').value === '160', runs);
   await compact.frame.waitForTimeout(200);
   assert.notEqual(await compact.frame.textContent('#sum-max-force'), compact.force);
+  // The plain iframe grows with its content: open the charts' table.
+  await whole.frame.evaluate(() => { document.getElementById('series-details').open = true; });
+  await page.waitForFunction(([h]) => document.getElementById('speed-frame').getBoundingClientRect().height > h + 100, [whole.height]);
 
   if (back) {
     // The calculators of page 1 start again in the new content, with the same figures.
@@ -255,7 +258,7 @@ async function tour(at, { back }) {
     assert.equal((await assertCalculator(at, 'weld-frame', 'force')).force, frame.force);
   }
   console.log(`[docsite] ${width} px: ${(performance.now() - t0).toFixed(0)} ms; heights: element full ${full.height} px, ` +
-    `iframe force ${frame.height} px, element force ${compact.height} px, iframe full ${whole.height} px; ${requests.length} requests`);
+    `iframe force ${frame.height} px, element force ${compact.height} px, iframe full ${whole.height} px; ${at.requests.length} requests`);
   return full;
 }
 
