@@ -17,6 +17,7 @@ import { createRequire } from 'node:module';
 import { existsSync, mkdirSync, readFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { ARGS, canvasStats } from './chromium.mjs';
 import { serve } from './docsite/server.mjs';
 import { buildSite, mkdocsPath, strictCsp } from './docsite/site.mjs';
 
@@ -24,14 +25,6 @@ const root = resolve(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const { chromium } = createRequire(join(root, '.tools', 'package.json'))('playwright-core');
 const executablePath = process.env.CHROMIUM ?? '/usr/bin/chromium';
 const shots = join(root, 'target', 'e2e');
-const ARGS = [
-  '--headless=new', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-  '--disable-background-networking', '--disable-component-update', '--disable-sync',
-  '--disable-dev-shm-usage',
-];
-/** The page's force curve colour (charts.js). */
-const BLUE = [31, 119, 180];
-
 let browser;
 /** The two sites, each with its own pair of origins: `plain` (.wasm served as application/wasm) and `octet`. */
 const sites = {};
@@ -135,22 +128,6 @@ async function calculatorFrame({ page, problems }, id) {
   return frame;
 }
 
-/** Non-white and near-blue pixels of the force chart's canvas in `frame`. */
-function chartStats(frame) {
-  return frame.evaluate((rgb) => {
-    const c = document.getElementById('force-chart');
-    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-    let nonWhite = 0;
-    let near = 0;
-    for (let i = 0; i < d.length; i += 4) {
-      if (!(d[i] > 250 && d[i + 1] > 250 && d[i + 2] > 250)) nonWhite++;
-      if (Math.abs(d[i] - rgb[0]) < 30 && Math.abs(d[i + 1] - rgb[1]) < 30 && Math.abs(d[i + 2] - rgb[2]) < 30) near++;
-    }
-    const r = c.getBoundingClientRect();
-    return { cssW: r.width, cssH: r.height, nonWhite: nonWhite / (c.width * c.height), near };
-  }, BLUE);
-}
-
 /**
  * The calculator `id` on the site's page has drawn: its force chart has a
  * curve, the largest force is a figure in kN (shown, in the full view), and its
@@ -162,7 +139,7 @@ async function assertCalculator(at, id, view) {
   const t0 = performance.now();
   const frame = await calculatorFrame(at, id);
   const tReady = performance.now() - t0;
-  const s = await chartStats(frame);
+  const s = await canvasStats(frame, 'force-chart');
   assert.ok(s.cssW >= 250 && s.cssH >= 150, `${id}: force chart ${s.cssW}×${s.cssH} CSS px`);
   assert.ok(s.nonWhite > 0.02 && s.nonWhite < 0.6 && s.near > 300, `${id}: the force chart looks blank: ${JSON.stringify(s)}`);
   const force = await frame.textContent('#sum-max-force');
@@ -250,6 +227,14 @@ async function tour(at, { back }) {
   // The plain iframe grows with its content: open the charts' table.
   await whole.frame.evaluate(() => { document.getElementById('series-details').open = true; });
   await page.waitForFunction(([h]) => document.getElementById('speed-frame').getBoundingClientRect().height > h + 100, [whole.height]);
+
+  // A site that runs the element's script again (a theme re-inserting scripts on navigation): no error, no second definition.
+  await page.evaluate((src) => new Promise((ok, fail) => {
+    const again = Object.assign(document.createElement('script'), { src });
+    again.onload = ok;
+    again.onerror = () => fail(new Error(`${src} did not load again`));
+    document.body.append(again);
+  }), `${at.calc.origin}/www/wheelrail-calculator.js`);
 
   if (back) {
     // The calculators of page 1 start again in the new content, with the same figures.

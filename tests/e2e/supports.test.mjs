@@ -14,6 +14,7 @@ import { mkdirSync, mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { ARGS } from './chromium.mjs';
 
 const root = resolve(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const { chromium } = createRequire(join(root, '.tools', 'package.json'))('playwright-core');
@@ -21,11 +22,6 @@ const { chromium } = createRequire(join(root, '.tools', 'package.json'))('playwr
 const url = process.env.WHEELRAIL_E2E_URL;
 const executablePath = process.env.CHROMIUM ?? '/usr/bin/chromium';
 const shots = join(root, 'target', 'e2e');
-const ARGS = [
-  '--headless=new', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-  '--disable-background-networking', '--disable-component-update', '--disable-sync',
-  '--disable-dev-shm-usage',
-];
 /** The issue's limit on the worker's fit, s. */
 const FIT_LIMIT_S = 30;
 

@@ -10,14 +10,13 @@ import { mkdirSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { inflateRawSync } from 'node:zlib';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { ARGS, canvasStats } from './chromium.mjs';
 
 const root = resolve(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const { chromium } = createRequire(join(root, '.tools', 'package.json'))('playwright-core');
 const url = process.env.WHEELRAIL_E2E_URL;
 const executablePath = process.env.CHROMIUM ?? '/usr/bin/chromium';
 const shots = join(root, 'target', 'e2e');
-const ARGS = ['--headless=new', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-  '--disable-background-networking', '--disable-component-update', '--disable-sync', '--disable-dev-shm-usage'];
 const CHARTS = ['force-chart', 'displacement-chart', 'profile-chart'];
 const HOSTILE = '"><img src=x onerror=window.__x=1>';
 
@@ -77,23 +76,6 @@ async function settle(page, n) {
 }
 
 const runs = (page) => page.evaluate(() => Number(document.body.dataset.runs ?? 0));
-
-/** Share of non-white pixels and of pixels near `rgb` in a canvas's backing store. */
-function canvasStats(page, id, rgb = [31, 119, 180]) {
-  return page.evaluate(([id, rgb]) => {
-    const c = document.getElementById(id);
-    const { width: w, height: h } = c;
-    const d = c.getContext('2d').getImageData(0, 0, w, h).data;
-    let nonWhite = 0;
-    let near = 0;
-    for (let i = 0; i < d.length; i += 4) {
-      if (!(d[i] > 250 && d[i + 1] > 250 && d[i + 2] > 250)) nonWhite++;
-      if (Math.abs(d[i] - rgb[0]) < 30 && Math.abs(d[i + 1] - rgb[1]) < 30 && Math.abs(d[i + 2] - rgb[2]) < 30) near++;
-    }
-    const r = c.getBoundingClientRect();
-    return { id, w, h, cssW: r.width, cssH: r.height, nonWhite: nonWhite / (w * h), near };
-  }, [id, rgb]);
-}
 
 async function assertChartsDrawn(page, what) {
   for (const id of CHARTS) {
