@@ -186,7 +186,8 @@ async function main() {
     if (isCase && !storage.isOwnAddress()) startFrom(await storage.restore());
   });
   if (EMBED) postHeight();
-  registerServiceWorker();
+  // Embedded, no service worker: its precache (both wasm modules, every fit and weld) is not for a reader of one page.
+  if (!EMBED) registerServiceWorker();
 
   // For tests and the curious: read-only views and timing hooks.
   window.wheelrail = {

@@ -139,6 +139,8 @@ async function assertCalculator(at, id, view) {
   const t0 = performance.now();
   const frame = await calculatorFrame(at, id);
   const tReady = performance.now() - t0;
+  // Embedded, the page registers no service worker (app.js sets data-sw when it does).
+  assert.equal(await frame.evaluate(() => document.body.dataset.sw), undefined, `${id}: a service worker`);
   const s = await canvasStats(frame, 'force-chart');
   assert.ok(s.cssW >= 250 && s.cssH >= 150, `${id}: force chart ${s.cssW}×${s.cssH} CSS px`);
   assert.ok(s.nonWhite > 0.02 && s.nonWhite < 0.6 && s.near > 300, `${id}: the force chart looks blank: ${JSON.stringify(s)}`);
@@ -184,6 +186,16 @@ async function navigate(page, text, heading) {
   await page.locator('article a', { hasText: text }).first().click();
   await page.waitForFunction((h) => document.querySelector('article h1')?.textContent.trim() === h, heading, { timeout: 10_000 });
   assert.equal(await page.evaluate(() => window.__sameDocument), true, `${text}: the page was reloaded, not navigated in place`);
+}
+
+/**
+ * What the embedded calculators downloaded from their host: no service worker
+ * and so no precache of every file (both wasm modules, every fit and weld) for a reader of one page.
+ */
+function assertNoPrecache({ requests, calc }) {
+  const fromCalc = requests.filter((u) => u.startsWith(calc.origin)).map((u) => new URL(u).pathname);
+  assert.deepEqual(fromCalc.filter((p) => /\/sw\.js$|\/build-id\.js$/.test(p)), [], 'an embedded calculator registered its service worker');
+  return fromCalc.length;
 }
 
 /** The origins of every request other than the site's and the calculator's. */
@@ -254,6 +266,7 @@ describe('the calculator on a documentation site', { concurrency: true }, () => 
       const at = await open(sites.plain, width);
       await tour(at, { back: width === 1280 });
       assert.deepEqual(thirdOrigins(at), [], 'a request to a third origin');
+      console.log(`[docsite] ${width} px: ${assertNoPrecache(at)} requests to the calculator's host`);
       await at.context.close();
       assert.deepEqual(at.problems, []);
     });
