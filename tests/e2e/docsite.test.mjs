@@ -3,7 +3,9 @@
 // without a reload) built here with `mkdocs build`, served from a second
 // origin with the strict Content-Security-Policy such sites set, embedding the
 // calculator from the first origin with the <wheelrail-calculator> element and
-// with a plain iframe, in the full and the compact (force) views, on two pages.
+// with a plain iframe, in the full and the compact (force) views, on two pages;
+// at 1280 px on a host that serves .wasm as application/wasm, at 390 px on one
+// that serves it as application/octet-stream (the wasm-bindgen glue's fallback).
 //
 //   node --test tests/e2e/docsite.test.mjs
 //
@@ -183,8 +185,23 @@ async function assertCalculator(at, id, view) {
 /** Follows the content link `text` on the site: Material's instant navigation, no page load. */
 async function navigate(page, text, heading) {
   await page.evaluate(() => { window.__sameDocument = true; });
-  await page.locator('article a', { hasText: text }).first().click();
-  await page.waitForFunction((h) => document.querySelector('article h1')?.textContent.trim() === h, heading, { timeout: 10_000 });
+  const link = page.locator('article a', { hasText: text }).first();
+  // The frames above it may still be settling to their content's height: let the link stay put first.
+  let y;
+  for (let i = 0; i < 20; i++) {
+    await link.scrollIntoViewIfNeeded();
+    const box = await link.boundingBox();
+    if (box && y === box.y) break;
+    y = box?.y;
+    await page.waitForTimeout(150);
+  }
+  await link.click();
+  try {
+    await page.waitForFunction((h) => document.querySelector('article h1')?.textContent.trim() === h, heading, { timeout: 30_000 });
+  } catch (err) {
+    const now = await page.evaluate(() => `${location.href}: ${document.querySelector('article h1')?.textContent}`);
+    assert.fail(`${text}: not on "${heading}" (${now}): ${err.message}`);
+  }
   assert.equal(await page.evaluate(() => window.__sameDocument), true, `${text}: the page was reloaded, not navigated in place`);
 }
 
@@ -256,37 +273,39 @@ async function tour(at, { back }) {
   }
   console.log(`[docsite] ${width} px: ${(performance.now() - t0).toFixed(0)} ms; heights: element full ${full.height} px, ` +
     `iframe force ${frame.height} px, element force ${compact.height} px, iframe full ${whole.height} px; ${at.requests.length} requests`);
-  return full;
+  return { full, whole };
 }
 
-// Independent contexts and servers: the three run side by side.
-describe('the calculator on a documentation site', { concurrency: true }, () => {
-  for (const width of [1280, 390]) {
-    test(`MkDocs site at ${width} px, second origin, strict CSP: element and iframe, full and compact, across instant navigation`, async () => {
-      const at = await open(sites.plain, width);
-      await tour(at, { back: width === 1280 });
-      assert.deepEqual(thirdOrigins(at), [], 'a request to a third origin');
-      console.log(`[docsite] ${width} px: ${assertNoPrecache(at)} requests to the calculator's host`);
-      await at.context.close();
-      assert.deepEqual(at.problems, []);
-    });
-  }
+/** Every check of a tour, and what the embedded calculators asked of their host. */
+function assertClean(at) {
+  assert.deepEqual(thirdOrigins(at), [], 'a request to a third origin');
+  console.log(`[docsite] ${at.width} px: ${assertNoPrecache(at)} requests to the calculator's host`);
+  assert.deepEqual(at.problems, []);
+}
 
-  test('a host that serves .wasm as application/octet-stream: the glue falls back to WebAssembly.instantiate', async () => {
-    const at = await open(sites.octet, 1000);
-    const types = [];
-    at.page.on('response', (r) => { if (r.url().endsWith('.wasm')) types.push(`${new URL(r.url()).pathname}: ${r.headers()['content-type']}`); });
-    await at.page.goto(`${at.docs.origin}/`, { waitUntil: 'domcontentloaded' });
-    const full = await assertCalculator(at, 'weld-full', 'full');
+// Independent contexts and servers: DOCSITE_CONCURRENCY=2 runs them side by side.
+describe('the calculator on a documentation site', { concurrency: Number(process.env.DOCSITE_CONCURRENCY ?? 1) }, () => {
+  test('MkDocs site at 1280 px, second origin, strict CSP: element and iframe, full and compact, there and back by instant navigation', async () => {
+    const at = await open(sites.plain, 1280);
+    await tour(at, { back: true });
+    await at.context.close();
+    assertClean(at);
+  });
+
+  test('the same at 390 px, on a host that serves .wasm as application/octet-stream: the glue falls back to WebAssembly.instantiate', async () => {
+    const at = await open(sites.octet, 390);
+    const types = new Set();
+    at.page.on('response', (r) => { if (r.url().endsWith('.wasm')) types.add(`${new URL(r.url()).pathname}: ${r.headers()['content-type']}`); });
+    const { whole } = await tour(at, { back: false });
     // The worker's module too: the full view's worst case over the bay runs in the worker.
-    await full.frame.waitForFunction(() => window.wheelrail.bay?.worst_max_force_kn > 0, null, { timeout: 30_000 });
-    assert.ok(types.some((t) => t.startsWith('/pkg/') && t.endsWith('application/octet-stream')), types.join('; '));
-    assert.ok(types.some((t) => t.startsWith('/pkg-worker/') && t.endsWith('application/octet-stream')), `the worker's module: ${types.join('; ')}`);
+    await whole.frame.waitForFunction(() => window.wheelrail.bay?.worst_max_force_kn > 0, null, { timeout: 30_000 });
+    const seen = [...types].join('; ');
+    assert.ok(seen.includes('/pkg/wheelrail_bg.wasm: application/octet-stream'), seen);
+    assert.ok(seen.includes('/pkg-worker/wheelrail_bg.wasm: application/octet-stream'), `the worker's module: ${seen}`);
     const fallbacks = at.warnings.filter((w) => /instantiateStreaming.*application\/wasm/s.test(w));
     assert.ok(fallbacks.length >= 2, `the page's and the worker's fallback warnings: ${at.warnings.join(' | ')}`);
-    console.log(`[docsite] wrong MIME: ${[...new Set(types)].join('; ')}; ${fallbacks.length} fallback warnings`);
-    assert.deepEqual(thirdOrigins(at), []);
+    console.log(`[docsite] wrong MIME: ${seen}; ${fallbacks.length} fallback warnings`);
     await at.context.close();
-    assert.deepEqual(at.problems, []);
+    assertClean(at);
   });
 });
