@@ -26,12 +26,13 @@
 //   support-editor.js  the dialog that edits a sleeper's support
 //   stretch-fit.js     the track fitted over the deviating sleepers (a worker job), cached by its hash
 //   supports-report.js the report's table of deviating sleepers
+//   phone.js           narrow screens: the verdict tile and the compact summary that stays on screen
 //   worker-job.js      one long job in a worker of its own: progress, elapsed time, cancel
 //   format.js          the number formats, one per style
 //   util.js            small shared helpers
 import { $, EMBED, cloneProfile, el } from './util.js';
 import { state, set } from './state.js';
-import { coefficientSetName, load, shippedCalculator, shippedCriteria, version } from './calc.js';
+import { coefficientSetName, inWorker, load, shippedCalculator, shippedCriteria, version } from './calc.js';
 import * as inputs from './inputs.js';
 import * as run from './run.js';
 import * as editor from './profile-editor.js';
@@ -46,6 +47,7 @@ import * as compare from './compare.js';
 import * as report from './report.js';
 import * as embedView from './embed-view.js';
 import * as supports from './supports.js';
+import * as phone from './phone.js';
 
 // ---------------------------------------------------------------- start-up helpers
 let selecting = 0;
@@ -137,6 +139,22 @@ function postHeight() {
   }).observe(document.body);
 }
 
+/**
+ * Once the page is idle after its first result: starts the page's worker, whose module (the
+ * profile reader, the fits) is then compiled and instantiated before the first paste or open
+ * of a profile needs it. `<body data-worker-ready>` says when (ms after the page's start).
+ */
+function warmWorker() {
+  const later = window.requestIdleCallback ?? ((f) => setTimeout(f, 200));
+  later(() => {
+    inWorker({ op: 'warm' }).then(() => {
+      document.body.dataset.workerReady = String(Math.round(performance.now()));
+    }, () => {
+      // Not fatal: the first request that needs the worker starts it (and says what failed).
+    });
+  }, { timeout: 2000 });
+}
+
 /** Offline after the first load: sw.js caches the page's own files. */
 function registerServiceWorker() {
   if (!('serviceWorker' in navigator)) return;
@@ -158,7 +176,7 @@ async function main() {
   }
   $('version').textContent = `v${version()}`;
   document.body.classList.toggle('embed', EMBED);
-  for (const m of [inputs, run, editor, charts, assessment, customTrack, storage, downloads, verify, compare, report, embedView, events, supports]) m.init();
+  for (const m of [inputs, run, editor, charts, assessment, customTrack, storage, downloads, verify, compare, report, embedView, events, supports, phone]) m.init();
   const start = await storage.restore();
   storage.onOpen((saved) => startFrom(storage.applyRestored(saved)));
 
@@ -187,6 +205,7 @@ async function main() {
   });
   if (EMBED) postHeight();
   registerServiceWorker();
+  warmWorker();
 
   // For tests and the curious: read-only views and timing hooks.
   window.wheelrail = {

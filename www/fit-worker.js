@@ -15,6 +15,8 @@
 //                                         (posts { id, progress, stage } on the way; seconds)
 //   { op: 'verify', set, scenario }       the case on the fast model and the FE reference, side by side
 //                                         (posts { id, progress } on the way; seconds to a minute)
+//   { op: 'warm' }                       nothing: the worker started and its module compiled and instantiated
+//                                         (the page asks once it is idle, so the first profile read does not wait for it)
 // `set` is { name } (a shipped set, fetched here) or { json } (a custom track's fit).
 // The page terminates a worker to cancel a fit or a verification that an edit has made stale.
 import init, {
@@ -38,6 +40,8 @@ async function setJson(set) {
 
 async function work(d) {
   switch (d.op ?? 'fit') {
+    case 'warm':
+      return {};
     case 'fit': {
       const out = fitCustomTrack(d.parameters, d.options);
       return { json: out.coefficient_set_json, summary: out.summary };

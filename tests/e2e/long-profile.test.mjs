@@ -83,8 +83,12 @@ test('a 100 000-point survey opens as a file, runs whole and draws; its events a
   let n = await runs();
   await page.fill('#weld_sleeper_at_mm', '300');
   await waitForRun(n, 'sleeper position');
-  // Let that run settle, then time the file from the choice to its first result.
+  // Let that run settle, then time the file from the choice to its first result. The page
+  // starts its worker (the reader's module compiled and instantiated) once idle after its
+  // first result (app.js warmWorker): a user's first file comes after that.
   await page.waitForTimeout(300);
+  const warmAt = Number(await (await page.waitForFunction(() => document.body.dataset.workerReady, null,
+    { timeout: 60_000 })).jsonValue());
   n = await runs();
   const t0 = Date.now();
   await page.setInputFiles('#csv-file', file);
@@ -110,7 +114,8 @@ test('a 100 000-point survey opens as a file, runs whole and draws; its events a
   assert.ok(Math.abs(s.max_force_x_m - 37.5) < 0.6, `peak at ${s.max_force_x_m} m`);
   // One more full run on its own, and the page's wall time for it.
   const renderMs = await page.evaluate(() => window.wheelrail.renderNow());
-  console.log(`[e2e] 100 000-point profile: file to first result ${loadMs} ms; ` +
+  console.log(`[e2e] 100 000-point profile: file to first result ${loadMs} ms (the first file of the page's life; ` +
+    `its worker was ready ${warmAt} ms after the navigation); ` +
     `one re-simulation + redraw of the 100 m ${renderMs.toFixed(0)} ms`);
   await page.screenshot({ path: join(shots, 'long-profile.png'), fullPage: true });
   assert.deepEqual(problems, []);

@@ -1126,6 +1126,163 @@ test('the page verifies its own case with the full finite-element model in a wor
   assert.deepEqual(problems, []);
 });
 
+// ---------------------------------------------------------------- narrow screens: the answer first
+/** A fresh browser at `width`×`height` (no storage), the page loaded and run. */
+async function openAt(width, height, path = '') {
+  const browser = await chromium.launch({ executablePath, args: ARGS, headless: true });
+  const ctx = await browser.newContext({ viewport: { width, height }, deviceScaleFactor: DEVICE_SCALE });
+  const p = await ctx.newPage();
+  const seen = [];
+  p.on('console', (m) => { if (m.type() === 'error') seen.push(`console error: ${m.text()}`); });
+  p.on('pageerror', (e) => seen.push(`uncaught exception: ${e.message}`));
+  await p.goto(`${url}${path}`, { waitUntil: 'load' });
+  await p.waitForFunction(() => document.body.dataset.ready === '1' && Number(document.body.dataset.runs ?? 0) > 0,
+    null, { timeout: 60_000 });
+  await p.waitForFunction(() => /^(PASS|FAIL)$/.test(document.getElementById('assess-verdict').textContent));
+  await p.waitForTimeout(300);
+  return { browser, p, seen };
+}
+
+/** Bounding boxes (viewport px) of elements by id, and the viewport. */
+const boxes = (p, ids) => p.evaluate((list) => ({
+  vh: innerHeight,
+  vw: innerWidth,
+  ...Object.fromEntries(list.map((id) => [id, document.getElementById(id).getBoundingClientRect().toJSON()])),
+}), ids);
+
+/** The max-force tile's figure ("123.4 kN", without its sub-line). */
+const tileForce = (p) => p.evaluate(() => document.getElementById('sum-max-force').firstChild.textContent.trim());
+
+test('at 390×844 the largest force, the verdict and the force chart come first; a compact summary stays while editing', async () => {
+  const { browser, p, seen } = await openAt(390, 844);
+  try {
+    await p.evaluate(() => scrollTo(0, 0));
+    const b = await boxes(p, ['sum-max-force', 'sum-verdict', 'force-chart', 'inputs', 'summary', 'profile-chart']);
+    // Within the first screen, without scrolling: the force tile, the verdict tile and the whole force chart.
+    for (const id of ['sum-max-force', 'sum-verdict', 'force-chart']) {
+      assert.ok(b[id].top >= 0 && b[id].bottom <= b.vh && b[id].height > 0, `${id} at ${b[id].top}–${b[id].bottom} px, viewport ${b.vh} px`);
+    }
+    assert.ok(b['force-chart'].height > 150, `force chart ${b['force-chart'].height} px high`);
+    assert.ok(b.inputs.top >= b['force-chart'].bottom, 'the inputs follow the force chart');
+    assert.ok(b['profile-chart'].top > b.inputs.top, 'the editor follows the inputs');
+    assert.match(await tileForce(p), /^\d+\.\d kN$/);
+    assert.equal(await p.textContent('#sum-verdict'), await p.textContent('#assess-verdict'));
+    // The document keeps its order (keyboard, screen reader, print): the inputs before the results.
+    assert.ok(await p.evaluate(() => Boolean(document.getElementById('inputs').compareDocumentPosition(
+      document.getElementById('summary')) & Node.DOCUMENT_POSITION_FOLLOWING)));
+    // No compact bar while the tiles are in view.
+    assert.equal(await p.isVisible('#sticky-summary'), false);
+    await p.screenshot({ path: join(shots, 'phone-390-first-screen.png') });
+    await p.screenshot({ path: join(shots, 'phone-390.png'), fullPage: true });
+    await p.keyboard.press('Tab');
+    assert.equal(await p.evaluate(() => document.activeElement.closest('form')?.id ?? document.activeElement.id), 'inputs',
+      'the first Tab goes to the inputs, as on the desktop');
+    await p.evaluate(() => scrollTo(0, 0));
+
+    // Editing further down: the compact summary at the top of the screen, the same figure as the tile.
+    await p.locator('#profile-chart').scrollIntoViewIfNeeded();
+    await p.waitForFunction(() => !document.getElementById('sticky-summary').hidden);
+    const bar = await boxes(p, ['sticky-summary', 'profile-chart']);
+    assert.ok(bar['sticky-summary'].top === 0 && bar['sticky-summary'].height > 10 && bar['sticky-summary'].height < 70,
+      JSON.stringify(bar['sticky-summary']));
+    assert.equal(await p.isVisible('#sticky-summary'), true);
+    assert.equal(await p.textContent('#bar-force'), await tileForce(p));
+    assert.equal(await p.textContent('#bar-verdict'), await p.textContent('#assess-verdict'));
+    assert.equal(await p.isVisible('#bar-stale'), false);
+    await p.screenshot({ path: join(shots, 'phone-390-editing.png') });
+    // A change further down: the bar follows the new result.
+    const before = await tileForce(p);
+    const n = await p.evaluate(() => Number(document.body.dataset.runs));
+    await p.fill('#speed_kmh', '140');
+    await p.waitForFunction((k) => Number(document.body.dataset.runs) > k, n);
+    await p.waitForTimeout(200);
+    assert.notEqual(await tileForce(p), before);
+    assert.equal(await p.textContent('#bar-force'), await tileForce(p));
+    // An input that cannot be computed: the bar says the figure is out of date.
+    await p.fill('#unsprung_mass_kg', '-5');
+    await p.waitForFunction(() => /results/.test(document.body.dataset.stale ?? ''));
+    await p.locator('#unsprung_mass_kg').scrollIntoViewIfNeeded();
+    await p.waitForFunction(() => !document.getElementById('sticky-summary').hidden);
+    assert.equal(await p.isVisible('#bar-stale'), true);
+    assert.equal(await p.textContent('#bar-stale'), 'out of date');
+    // The focused field is not under the bar.
+    const f = await boxes(p, ['unsprung_mass_kg', 'sticky-summary']);
+    assert.ok(f.unsprung_mass_kg.top >= f['sticky-summary'].bottom - 1, `field at ${f.unsprung_mass_kg.top} px, bar to ${f['sticky-summary'].bottom} px`);
+    await p.screenshot({ path: join(shots, 'phone-390-stale.png') });
+    await p.fill('#unsprung_mass_kg', '600');
+    await p.waitForFunction(() => !/results/.test(document.body.dataset.stale ?? ''));
+    assert.equal(await p.isVisible('#bar-stale'), false);
+    // Back at the top: the bar goes.
+    await p.evaluate(() => scrollTo(0, 0));
+    await p.waitForFunction(() => document.getElementById('sticky-summary').hidden);
+    const o = await p.evaluate(() => ({ scroll: document.documentElement.scrollWidth, inner: innerWidth }));
+    assert.ok(o.scroll <= o.inner, `page is ${o.scroll} px wide in ${o.inner} px`);
+    // The printed report keeps the document's order (inputs, then the figures and the charts) and has no bar.
+    await p.emulateMedia({ media: 'print' });
+    const printed = await boxes(p, ['inputs', 'charts-col']);
+    assert.ok(printed.inputs.top < printed['charts-col'].top, 'printed: the inputs first');
+    assert.equal(await p.isVisible('#sticky-summary'), false);
+    assert.equal(await p.isVisible('#sum-verdict'), false);
+    await p.emulateMedia({ media: 'screen' });
+    assert.deepEqual(seen, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('at 320×700 the largest force is on the first screen; at 1400×1000 the desktop layout is unchanged', async () => {
+  {
+    const { browser, p, seen } = await openAt(320, 700);
+    try {
+      const b = await boxes(p, ['sum-max-force', 'sum-verdict', 'force-chart', 'inputs']);
+      for (const id of ['sum-max-force', 'sum-verdict']) assert.ok(b[id].bottom <= b.vh, `${id} at ${b[id].bottom} px`);
+      assert.ok(b['force-chart'].top < b.vh, 'the force chart starts on the first screen');
+      assert.ok(b.inputs.top >= b['force-chart'].bottom);
+      const o = await p.evaluate(() => ({ scroll: document.documentElement.scrollWidth, inner: innerWidth }));
+      assert.ok(o.scroll <= o.inner, `page is ${o.scroll} px wide in ${o.inner} px`);
+      await p.screenshot({ path: join(shots, 'phone-320-first-screen.png') });
+      await p.screenshot({ path: join(shots, 'phone-320.png'), fullPage: true });
+      assert.deepEqual(seen, []);
+    } finally {
+      await browser.close();
+    }
+  }
+  const { browser, p, seen } = await openAt(1400, 1000);
+  try {
+    const b = await boxes(p, ['inputs', 'summary', 'force-chart', 'profile-chart', 'assessment']);
+    // The inputs on the left, the results beside them: tiles, then the force chart, the editor under it, the verdict beside.
+    assert.ok(b.inputs.right <= b.summary.left, 'the inputs beside the results');
+    assert.ok(Math.abs(b.inputs.top - b.summary.top) < 80, `inputs at ${b.inputs.top} px, tiles at ${b.summary.top} px`);
+    assert.ok(b.summary.bottom <= b['force-chart'].top && b['force-chart'].bottom <= b['profile-chart'].top);
+    assert.ok(b.assessment.left >= b['force-chart'].right - 1);
+    assert.equal(await p.isVisible('#sum-verdict'), false, 'no verdict tile on the desktop (the panel has it)');
+    await p.locator('#profile-chart').scrollIntoViewIfNeeded();
+    await p.waitForTimeout(200);
+    assert.equal(await p.isVisible('#sticky-summary'), false, 'no compact bar on the desktop');
+    await p.evaluate(() => scrollTo(0, 0));
+    await p.screenshot({ path: join(shots, 'desktop-1400-first-screen.png') });
+    assert.deepEqual(seen, []);
+  } finally {
+    await browser.close();
+  }
+});
+
+test('the compact embedded force view at 390 px is unchanged by the phone layout', async () => {
+  const { browser, p, seen } = await openAt(390, 844, '?embed=1&view=force');
+  try {
+    assert.equal(await p.isVisible('#inputs'), false);
+    assert.equal(await p.isVisible('#summary'), false);
+    assert.equal(await p.isVisible('#force-chart'), true);
+    await p.evaluate(() => scrollTo(0, document.body.scrollHeight));
+    await p.waitForTimeout(200);
+    assert.equal(await p.isVisible('#sticky-summary'), false);
+    await p.screenshot({ path: join(shots, 'phone-390-embed-force.png'), fullPage: true });
+    assert.deepEqual(seen, []);
+  } finally {
+    await browser.close();
+  }
+});
+
 test('every request is for the page\'s own files (same origin)', () => {
   const origin = new URL(url).origin;
   const foreign = requests.filter((u) => !(u.startsWith(`${origin}/`) || u.startsWith('blob:') || u.startsWith('data:')));
