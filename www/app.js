@@ -142,13 +142,16 @@ function postHeight() {
 /**
  * Once the page is idle after its first result: starts the page's worker, whose module (the
  * profile reader, the fits) is then compiled and instantiated before the first paste or open
- * of a profile needs it. `<body data-worker-ready>` says when (ms after the page's start).
+ * of a profile needs it. `<body data-worker-ready>` says when (ms after the page's start),
+ * `data-worker-warm-ms` how long it took.
  */
 function warmWorker() {
   const later = window.requestIdleCallback ?? ((f) => setTimeout(f, 200));
   later(() => {
+    const t0 = performance.now();
     inWorker({ op: 'warm' }).then(() => {
       document.body.dataset.workerReady = String(Math.round(performance.now()));
+      document.body.dataset.workerWarmMs = String(Math.round(performance.now() - t0));
     }, () => {
       // Not fatal: the first request that needs the worker starts it (and says what failed).
     });

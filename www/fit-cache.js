@@ -20,6 +20,9 @@ export const MAX_ENTRIES = 24;
 export const MAX_BYTES = 16 * 1024 * 1024;
 
 let opening = null;
+/** The last "used" stamp given: stamps strictly increase, so the eviction order has no ties. */
+let lastStamp = 0;
+const stamp = () => (lastStamp = Math.max(Date.now(), lastStamp + 1));
 
 function request(r) {
   return new Promise((resolve, reject) => {
@@ -91,7 +94,7 @@ export async function lookup(hash) {
         store.delete(hash);
         return null;
       }
-      store.put({ ...entry, used: Date.now() });
+      store.put({ ...entry, used: stamp() });
       return entry;
     });
   } catch {
@@ -111,7 +114,7 @@ export async function forget(hash) {
 /** Stores a fit made in the worker (the core's StretchFit: coefficient_set_json, bays_each_side, end_change), then evicts beyond the bounds. */
 export async function store(hash, stretch, fitMs) {
   const json = stretch.coefficient_set_json;
-  const now = Date.now();
+  const now = stamp();
   const entry = { hash, format: FORMAT, version: version(), json, bytes: json.length, check: checksum(json),
     bays_each_side: stretch.bays_each_side, end_change: stretch.end_change, fit_ms: fitMs, saved: now, used: now };
   if (entry.bytes > MAX_BYTES) return;

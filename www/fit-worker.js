@@ -15,8 +15,9 @@
 //                                         (posts { id, progress, stage } on the way; seconds)
 //   { op: 'verify', set, scenario }       the case on the fast model and the FE reference, side by side
 //                                         (posts { id, progress } on the way; seconds to a minute)
-//   { op: 'warm' }                       nothing: the worker started and its module compiled and instantiated
-//                                         (the page asks once it is idle, so the first profile read does not wait for it)
+//   { op: 'warm' }                       nothing: the worker started, its module compiled and instantiated, and
+//                                         its reader run on a small table (the page asks once it is idle, so the
+//                                         first profile read does not wait for any of it)
 // `set` is { name } (a shipped set, fetched here) or { json } (a custom track's fit).
 // The page terminates a worker to cancel a fit or a verification that an edit has made stale.
 import init, {
@@ -25,6 +26,8 @@ import init, {
 } from '../pkg-worker/wheelrail.js';
 
 const ready = init();
+/** Lines of the table the 'warm' request reads (a few milliseconds). */
+const WARM_LINES = 4000;
 const sets = new Map(); // name → JSON text
 const calculators = new Map(); // JSON text → Calculator (its track ODEs built once)
 
@@ -40,8 +43,16 @@ async function setJson(set) {
 
 async function work(d) {
   switch (d.op ?? 'fit') {
-    case 'warm':
+    case 'warm': {
+      // The reader's code run once on a small table of the usual form, so that the first real
+      // file runs optimised code (the engine optimises a wasm function once it has run).
+      const lines = ['x_mm;r_mm'];
+      for (let k = 0; k < WARM_LINES; k++) lines.push(`${k};${(0.001 * (k % 97)).toFixed(5)}`);
+      const text = lines.join('\n');
+      previewProfileTable(text, 6, {});
+      readProfileTable(text, {});
       return {};
+    }
     case 'fit': {
       const out = fitCustomTrack(d.parameters, d.options);
       return { json: out.coefficient_set_json, summary: out.summary };

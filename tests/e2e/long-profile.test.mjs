@@ -117,6 +117,19 @@ test('a 100 000-point survey opens as a file, runs whole and draws; its events a
   console.log(`[e2e] 100 000-point profile: file to first result ${loadMs} ms (the first file of the page's life; ` +
     `its worker was ready ${warmAt} ms after the navigation); ` +
     `one re-simulation + redraw of the 100 m ${renderMs.toFixed(0)} ms`);
+  // The same survey again, under another name: what a first file costs beyond any later one.
+  const again = join(dir, 'survey-100m-again.csv');
+  writeFileSync(again, surveyCsv());
+  n = await runs();
+  const t1 = Date.now();
+  await page.setInputFiles('#csv-file', again);
+  await page.waitForFunction((k) => Number(document.body.dataset.runs ?? 0) > k &&
+    document.getElementById('csv-source').textContent.includes('survey-100m-again.csv'), n, { timeout: 60_000 });
+  const secondMs = Date.now() - t1;
+  const warmMs = await page.evaluate(() => Number(document.body.dataset.workerWarmMs));
+  console.log(`[e2e] 100 000-point profile: first file ${loadMs} ms, the same file again ${secondMs} ms; ` +
+    `the worker's start (module fetched, compiled, instantiated) ${warmMs} ms, done while the page was idle`);
+  assert.equal((await page.evaluate(() => window.wheelrail.profile)).x_mm.length, POINTS);
   await page.screenshot({ path: join(shots, 'long-profile.png'), fullPage: true });
   assert.deepEqual(problems, []);
 });

@@ -3,8 +3,9 @@
 // (timed: under 30 s), the peak force against the nominal run, the report's
 // list of the deviation, the list in the inputs (add, edit, remove), the fit
 // cache (re-voiding the same sleeper does not refit), a bad value named by the
-// core, the link and a reload keeping the supports, and screenshots at phone
-// and desktop widths.
+// core, the link and a reload keeping the supports, screenshots at phone
+// and desktop widths, and the fits kept across reloads (IndexedDB): restored
+// without the worker, an altered entry refitted, the cache cleared.
 //
 //   WHEELRAIL_E2E_URL=http://127.0.0.1:8080/www/ node --test tests/e2e/supports.test.mjs
 import { test, before, after } from 'node:test';
@@ -293,8 +294,11 @@ test('the link and a reload keep the supports; screenshots at 390 px and at desk
   // The link, in a fresh tab without storage of its own.
   const other = await context.newPage();
   await other.goto(link, { waitUntil: 'load' });
-  await other.waitForFunction(() => document.body.dataset.ready === '1' && Number(document.body.dataset.stretchFits ?? 0) > 0,
-    null, { timeout: 120_000 });
+  // (The same browser's fit cache, fit-cache.js, has this fit: the tab takes it from there.)
+  await other.waitForFunction(() => document.body.dataset.ready === '1' &&
+    Number(document.body.dataset.stretchFits ?? 0) + Number(document.body.dataset.stretchFitsCached ?? 0) > 0,
+  null, { timeout: 120_000 });
+  assert.equal(await other.evaluate(() => Number(document.body.dataset.stretchFitsCached ?? 0)), 1, 'the other tab used the cached fit');
   await other.waitForTimeout(500);
   assert.deepEqual(await other.evaluate(() => window.wheelrail.deviations), [{ relative_sleeper: voidN, preset: 'voided' }]);
   assert.ok(Math.abs((await other.evaluate(() => window.wheelrail.summary)).max_force_kn - voidedKn) < 1e-9);
@@ -336,5 +340,98 @@ test('the link and a reload keep the supports; screenshots at 390 px and at desk
     await page.screenshot({ path: join(shots, `supports-dialog-${w}.png`) });
     await page.click('#support-cancel');
   }
+  assert.deepEqual(problems, []);
+});
+
+test('stretch fits are kept across reloads: restored without the worker; an altered or old entry is refitted; "Clear cached fits" empties the cache', async () => {
+  const hash = await page.evaluate(() => window.wheelrail.stretchFit.lastHash);
+  assert.match(hash ?? '', /\S/);
+  const before = await summary();
+  const workerMs = await page.evaluate(() => window.wheelrail.stretchFit.ms);
+  assert.match(await page.textContent('#fit-cache-size'), /^\d+ track fits? kept in this browser \(\d+\.\d MB\)\.$/);
+  // The stored entry is trusted whole only: another format, page version, hash or a changed digit is not.
+  const checks = await page.evaluate(async (h) => {
+    const cache = await import('./fit-cache.js');
+    const entry = await cache.lookup(h);
+    const digit = entry.json.replace(/\d(?=[^\d]*$)/, (d) => String((Number(d) + 1) % 10));
+    return {
+      stored: cache.valid(entry, h),
+      format: cache.valid({ ...entry, format: cache.FORMAT + 1 }, h),
+      version: cache.valid({ ...entry, version: '0.0.0-old' }, h),
+      hash: cache.valid(entry, `${h}x`),
+      digit: cache.valid({ ...entry, json: digit }, h),
+      cut: cache.valid({ ...entry, json: entry.json.slice(0, -1) }, h),
+    };
+  }, hash);
+  assert.deepEqual(checks, { stored: true, format: false, version: false, hash: false, digit: false, cut: false });
+
+  // A reload: the fit comes from the cache, the worker fits nothing, the result is the same to the last bit.
+  let t0 = Date.now();
+  await page.reload({ waitUntil: 'load' });
+  await page.waitForFunction(() => document.body.dataset.ready === '1' && Number(document.body.dataset.stretchFitsCached ?? 0) > 0,
+    null, { timeout: 60_000 });
+  await waitForRun(0, 'the reload with a cached fit', 60_000);
+  const reloadMs = Date.now() - t0;
+  const hit = await page.evaluate(() => window.wheelrail.stretchFit);
+  assert.equal(hit.fromCache, true);
+  assert.equal(hit.fits, 0, 'no fit in the worker');
+  assert.equal(await fits(), 0);
+  assert.match(await page.textContent('#supports-fit-status'), /^Fit restored from this browser's cache in \d+ ms \(fitted earlier in \d+\.\d s\)/);
+  assert.equal((await summary()).max_force_kn, before.max_force_kn);
+  assert.equal(await page.evaluate(() => document.body.dataset.stale ?? ''), '');
+  console.log(`[e2e] stretch fit after a reload: from the cache in ${hit.ms.toFixed(0)} ms (the worker's fit took ${(workerMs / 1000).toFixed(1)} s); ` +
+    `reload to the result ${reloadMs} ms`);
+
+  // An entry altered in storage (one digit of its coefficients): not trusted, fitted again in the worker, stored again.
+  await page.evaluate((h) => new Promise((resolve, reject) => {
+    const r = indexedDB.open('wheelrail-fit-cache');
+    r.onsuccess = () => {
+      const tx = r.result.transaction('stretch', 'readwrite');
+      const st = tx.objectStore('stretch');
+      const g = st.get(h);
+      g.onsuccess = () => {
+        const e = g.result;
+        st.put({ ...e, json: e.json.replace(/\d(?=[^\d]*$)/, (d) => String((Number(d) + 1) % 10)) });
+      };
+      tx.oncomplete = () => { r.result.close(); resolve(); };
+      tx.onerror = () => reject(tx.error);
+    };
+    r.onerror = () => reject(r.error);
+  }), hash);
+  t0 = Date.now();
+  await page.reload({ waitUntil: 'load' });
+  try {
+    await page.waitForFunction(() => document.body.dataset.ready === '1' && Number(document.body.dataset.stretchFits ?? 0) > 0,
+      null, { timeout: 180_000 });
+  } catch (err) {
+    await fail('the altered entry was not refitted', err);
+  }
+  await waitForRun(0, 'after the refit', 60_000);
+  assert.equal(await page.evaluate(() => Number(document.body.dataset.stretchFitsCached ?? 0)), 0, 'the altered entry was not used');
+  assert.match(await page.textContent('#supports-fit-status'), /^Fitted in \d+\.\d s/);
+  assert.equal((await summary()).max_force_kn, before.max_force_kn);
+  await page.waitForFunction((h) => import('./fit-cache.js').then(async (c) => c.valid(await c.lookup(h), h)), hash, { timeout: 10_000 });
+
+  // Bounded: beyond MAX_ENTRIES the least recently used go (here the real fit and the first test entries).
+  const ev = await page.evaluate(async () => {
+    const c = await import('./fit-cache.js');
+    const extra = 3;
+    for (let i = 0; i < c.MAX_ENTRIES + extra; i++) {
+      await c.store(`bound-${i}`, { coefficient_set_json: `{"entry":${i}}`, bays_each_side: 1, end_change: 0 }, 1);
+    }
+    const kept = [];
+    for (let i = 0; i < c.MAX_ENTRIES + extra; i++) if (await c.lookup(`bound-${i}`)) kept.push(i);
+    return { max: c.MAX_ENTRIES, extra, count: (await c.size()).count, kept };
+  });
+  assert.equal(ev.count, ev.max);
+  assert.deepEqual(ev.kept, Array.from({ length: ev.max }, (_, i) => i + ev.extra));
+  // Clear: the cache is empty, the line says so, and the next lookup misses.
+  await page.click('#fit-cache-clear');
+  await page.waitForFunction(() => Number(document.body.dataset.fitCacheCleared ?? 0) > 0);
+  await page.waitForFunction(() => document.getElementById('fit-cache-size').textContent === 'No track fits kept in this browser.');
+  assert.equal(await page.isDisabled('#fit-cache-clear'), true);
+  assert.equal(await page.evaluate((h) => import('./fit-cache.js').then((c) => c.lookup(h)), hash), null);
+  assert.deepEqual(await page.evaluate(() => import('./fit-cache.js').then((c) => c.size())), { count: 0, bytes: 0 });
+  await page.locator('#supports').screenshot({ path: join(shots, 'supports-panel-cache-cleared.png') });
   assert.deepEqual(problems, []);
 });
