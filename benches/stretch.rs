@@ -4,10 +4,15 @@
 //! ±3 bays and at the automatic N (4), with the shipped set's options; and
 //! the paper's flat centred over the voided sleeper at 100 km/h on the
 //! fast model across the stretch (`Calculator::run`, 7 bays), against the
-//! same run on the periodic track.
+//! same run on the periodic track. Then the page's default track,
+//! correa2012-table1, with one voided sleeper at the automatic N: the poles
+//! placed from every 4th stretch section (the default) against every
+//! section throughout (`pole_section_stride` 1), each printing the
+//! worst section's error so that the speed is seen with what it costs.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
+use wheelrail::coefficients::stretch::STRETCH_POLE_SECTION_STRIDE;
 use wheelrail::coefficients::{StretchOptions, generate_stretch};
 use wheelrail::fixtures::shipped_set;
 use wheelrail::scenario::{Calculator, FlatInput, Scenario};
@@ -78,6 +83,52 @@ fn bench(c: &mut Criterion) {
     g.bench_function("the same run, every bay the same", |b| {
         b.iter(|| calc.run(black_box(&nominal)).expect("run"))
     });
+    g.finish();
+
+    let correa = shipped_set("correa2012-table1");
+    let mut g = c.benchmark_group("stretch fit of the page's default track");
+    g.sample_size(10);
+    for stride in [STRETCH_POLE_SECTION_STRIDE, 1] {
+        let options = StretchOptions {
+            base: correa.options.clone(),
+            pole_section_stride: stride,
+            ..StretchOptions::default()
+        };
+        let set =
+            generate_stretch(&correa.track, &deviations, &options, &mut |_, _| true).expect("fit");
+        let st = set.stretch.as_ref().expect("stretch");
+        // The worst magnitude error from 100 Hz up over every section, periodic and stretch, dB
+        // (the figure `wheelrail fit --deviations` prints).
+        let worst = set
+            .errors
+            .iter()
+            .chain(&st.errors)
+            .flat_map(|e| e.bands.iter())
+            .filter(|b| b.f_lo_hz >= 100.0)
+            .filter_map(|b| b.stats.as_ref().map(|s| s.mag_max_db))
+            .fold(0.0_f64, f64::max);
+        println!(
+            "correa2012-table1, one voided sleeper, poles from every {stride} stretch section(s): \
+             N = {}, order {}, {} sections, worst from 100 Hz {worst:.3} dB",
+            st.bays_each_side,
+            set.order,
+            st.sections_x_m.len()
+        );
+        g.bench_function(
+            format!("correa2012-table1, one voided sleeper, poles from every {stride}"),
+            |b| {
+                b.iter(|| {
+                    generate_stretch(
+                        &correa.track,
+                        &deviations,
+                        black_box(&options),
+                        &mut |_, _| true,
+                    )
+                    .expect("fit")
+                })
+            },
+        );
+    }
     g.finish();
 }
 

@@ -8,7 +8,12 @@
 //! is fitted to every section at once** (the periodic half bay and the
 //! stretch alike, vector fitting with common poles), so that one modal
 //! state carries the wheel from the periodic track into the stretch and
-//! out again; only the residues vary with the wheel's position.
+//! out again; only the residues vary with the wheel's position. The poles
+//! are placed from the half bay and every 4th stretch section
+//! ([`STRETCH_POLE_SECTION_STRIDE`]), then relocated once over every
+//! section, and every section gets its own residues: the relocations are the
+//! bulk of the fit's time, and the 1 cm sections in between add little to
+//! where the poles belong.
 //!
 //! **N** is the smallest number of bays (from [`MIN_BAYS_EACH_SIDE`]) for
 //! which the receptance of the disturbed track at the stretch's ends (the
@@ -61,6 +66,17 @@ pub const STRETCH_RELOCATIONS: usize = 10;
 pub const STRETCH_EXTRA_PAIRS: usize = 2;
 /// Supports on each side in the static superposition (as [`generate`]).
 const STATIC_SUPPORTS_EACH_SIDE: usize = 40;
+/// The poles are placed from every 4th stretch section (4 cm; the sleepers
+/// always among them) and the periodic half bay; then one relocation over
+/// every section and the residues of every section. The receptance varies
+/// smoothly along the rail at 1 cm, so the sections in between add little to
+/// where the poles belong, and each relocation costs a QR per section (the
+/// bulk of the fit's time). 1: every section throughout.
+pub const STRETCH_POLE_SECTION_STRIDE: usize = 4;
+
+fn default_pole_stride() -> usize {
+    STRETCH_POLE_SECTION_STRIDE
+}
 
 /// Options of [`generate_stretch`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -73,6 +89,11 @@ pub struct StretchOptions {
     pub bays_each_side: Option<usize>,
     /// Section spacing over the stretch, m.
     pub section_spacing_m: f64,
+    /// Place the poles from every this-many stretch sections (the sleepers
+    /// always included), then relocate once over all
+    /// ([`STRETCH_POLE_SECTION_STRIDE`]); 1: every section throughout.
+    #[serde(default = "default_pole_stride")]
+    pub pole_section_stride: usize,
 }
 
 impl Default for StretchOptions {
@@ -81,6 +102,7 @@ impl Default for StretchOptions {
             base: GenerateOptions::default(),
             bays_each_side: None,
             section_spacing_m: STRETCH_SECTION_SPACING_M,
+            pole_section_stride: STRETCH_POLE_SECTION_STRIDE,
         }
     }
 }
@@ -236,6 +258,13 @@ pub fn generate_stretch(
             reason: format!("must be a positive length in metres, got {spacing}"),
         });
     }
+    let stride = options.pole_section_stride;
+    if stride == 0 {
+        return Err(CoefficientError::Invalid {
+            field: "pole_section_stride".into(),
+            reason: "must be at least 1 (every section)".into(),
+        });
+    }
     let cancelled = || CoefficientError::Invalid {
         field: "fit".into(),
         reason: "cancelled".into(),
@@ -356,12 +385,32 @@ pub fn generate_stretch(
             reason: "a stretch needs common poles: fit it with vector fitting".into(),
         });
     }
+    let n_half = half.len();
     let problem = FitProblem {
         freqs_hz: freqs.clone(),
         responses,
         weights: None,
     };
-    let mut report = fit(&problem, &fit_options)?;
+    // The poles from the periodic half bay and every `stride`-th stretch
+    // section (counted from each sleeper, so the sleepers are all in).
+    let subset;
+    let pole_problem = if stride > 1 {
+        subset = FitProblem {
+            freqs_hz: freqs.clone(),
+            responses: problem
+                .responses
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i < n_half || ((i - n_half) % per_bay).is_multiple_of(stride))
+                .map(|(_, r)| r.clone())
+                .collect(),
+            weights: None,
+        };
+        &subset
+    } else {
+        &problem
+    };
+    let mut report = fit(pole_problem, &fit_options)?;
     // With an automatic order, add a pole pair at the worst line while the
     // worst section misses the order selection's target (the stretch can
     // have resonances the periodic bay lacks), at most
@@ -373,7 +422,7 @@ pub fn generate_stretch(
         ..
     } = options.base.order_selection()
     {
-        let mut worst = worst_line(&report.model, &problem, from_hz);
+        let mut worst = worst_line(&report.model, pole_problem, from_hz);
         let most = max_order.min(report.order + 2 * STRETCH_EXTRA_PAIRS);
         while worst.0 > target_max_db && report.order + 2 <= most {
             if !progress(0.8, "adding a pole pair") {
@@ -395,13 +444,37 @@ pub fn generate_stretch(
             next_options.order = OrderSelection::Fixed {
                 order: report.order + 2,
             };
-            let next = fit(&problem, &next_options)?;
-            let next_worst = worst_line(&next.model, &problem, from_hz);
+            let next = fit(pole_problem, &next_options)?;
+            let next_worst = worst_line(&next.model, pole_problem, from_hz);
             if next_worst.0 >= worst.0 {
                 break;
             }
             (report, worst, fit_options) = (next, next_worst, next_options);
         }
+    }
+    // Every section: one relocation from those poles, and every section's residues.
+    if stride > 1 {
+        if !progress(0.9, "residues of every section") {
+            return Err(cancelled());
+        }
+        let BayModel::SharedPoles(m) = &report.model else {
+            return Err(CoefficientError::Invalid {
+                field: "model".into(),
+                reason: "the joint fit did not give common poles".into(),
+            });
+        };
+        let mut all_options = fit_options.clone();
+        if let Method::VectorFitting(vo) = &mut all_options.method {
+            vo.initial_poles = Some(InitialPoles {
+                real: m.real_poles.clone(),
+                pairs: m.pair_poles.clone(),
+            });
+            vo.max_iterations = 1;
+        }
+        all_options.order = OrderSelection::Fixed {
+            order: report.order,
+        };
+        report = fit(&problem, &all_options)?;
     }
     let BayModel::SharedPoles(mut model) = report.model else {
         return Err(CoefficientError::Invalid {

@@ -347,7 +347,6 @@ test('stretch fits are kept across reloads: restored without the worker; an alte
   const hash = await page.evaluate(() => window.wheelrail.stretchFit.lastHash);
   assert.match(hash ?? '', /\S/);
   const before = await summary();
-  const workerMs = await page.evaluate(() => window.wheelrail.stretchFit.ms);
   assert.match(await page.textContent('#fit-cache-size'), /^\d+ track fits? kept in this browser \(\d+\.\d MB\)\.$/);
   // The stored entry is trusted whole only: another format, page version, hash or a changed digit is not.
   const checks = await page.evaluate(async (h) => {
@@ -355,6 +354,7 @@ test('stretch fits are kept across reloads: restored without the worker; an alte
     const entry = await cache.lookup(h);
     const digit = entry.json.replace(/\d(?=[^\d]*$)/, (d) => String((Number(d) + 1) % 10));
     return {
+      fitMs: entry.fit_ms,
       stored: cache.valid(entry, h),
       format: cache.valid({ ...entry, format: cache.FORMAT + 1 }, h),
       version: cache.valid({ ...entry, version: '0.0.0-old' }, h),
@@ -363,6 +363,9 @@ test('stretch fits are kept across reloads: restored without the worker; an alte
       cut: cache.valid({ ...entry, json: entry.json.slice(0, -1) }, h),
     };
   }, hash);
+  const workerMs = checks.fitMs;
+  delete checks.fitMs;
+  assert.ok(workerMs > 0);
   assert.deepEqual(checks, { stored: true, format: false, version: false, hash: false, digit: false, cut: false });
 
   // A reload: the fit comes from the cache, the worker fits nothing, the result is the same to the last bit.
