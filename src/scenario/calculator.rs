@@ -8,8 +8,10 @@ use super::outcome::outcome;
 use super::prepare::{Prepared, placed_stretch};
 use super::*;
 use crate::coefficients::{CoefficientSet, GenerateOptions, generate};
+use crate::simulate::moving::vehicle::{MatrixTrack, MatrixTrackFit, VehicleMethod, VehicleTrack};
 use crate::simulate::moving::{MovingTrack, SimResult, StretchPlacement, TrackForm};
-use std::sync::OnceLock;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock};
 
 /// The core's form of a track path.
 fn form(path: TrackPath) -> TrackForm {
@@ -34,6 +36,8 @@ fn slot(path: TrackPath) -> usize {
 pub struct Calculator {
     set: CoefficientSet,
     tracks: [OnceLock<Result<MovingTrack, ScenarioError>>; 2],
+    /// The vehicles' matrix tracks, by [`vehicle::matrix_key`].
+    matrices: Mutex<HashMap<String, Arc<VehicleTrack>>>,
 }
 
 impl Calculator {
@@ -42,6 +46,7 @@ impl Calculator {
         Self {
             set,
             tracks: [OnceLock::new(), OnceLock::new()],
+            matrices: Mutex::new(HashMap::new()),
         }
     }
 
@@ -88,6 +93,66 @@ impl Calculator {
             .map_err(Clone::clone)
     }
 
+    /// Adds a vehicle's matrix fit of this set's track (a shipped one, or
+    /// one fitted before) to the cache, for the wheels at its offsets.
+    pub fn add_matrix_fit(&self, fit: &MatrixTrackFit) -> Result<(), ScenarioError> {
+        let track = MatrixTrack::new(fit).map_err(sim_error)?;
+        let key = vehicle::matrix_key(&self.set.track_hash, &fit.offsets_m);
+        if let Ok(mut m) = self.matrices.lock() {
+            m.insert(key, Arc::new(VehicleTrack::Matrix(track)));
+        }
+        Ok(())
+    }
+
+    /// The matrix track for wheels at `offsets_m`: from the cache, or
+    /// fitted ([`vehicle::fit_vehicle_track`]) and cached.
+    pub fn matrix_track(&self, offsets_m: &[f64]) -> Result<Arc<VehicleTrack>, ScenarioError> {
+        let key = vehicle::matrix_key(&self.set.track_hash, offsets_m);
+        if let Some(t) = self.matrices.lock().ok().and_then(|m| m.get(&key).cloned()) {
+            return Ok(t);
+        }
+        let fit = vehicle::fit_vehicle_track(&self.set.track, offsets_m)?;
+        let track = Arc::new(VehicleTrack::Matrix(
+            MatrixTrack::new(&fit).map_err(sim_error)?,
+        ));
+        if let Ok(mut m) = self.matrices.lock() {
+            m.insert(key, track.clone());
+        }
+        Ok(track)
+    }
+
+    /// A vehicle's run of `s` (several wheels or a bogie,
+    /// [`super::vehicle`]) on the matrix track of its offsets.
+    fn run_vehicle(&self, s: &Scenario) -> Result<Outcome, ScenarioError> {
+        if s.deviations.as_ref().is_some_and(|d| !d.supports.is_empty()) {
+            return Err(ScenarioError::Unsupported {
+                field: "deviations",
+                reason: "support deviations are not fitted under a vehicle of several wheels yet: run one wheel",
+            });
+        }
+        if s.track_path == TrackPath::Paper {
+            return Err(ScenarioError::Unsupported {
+                field: "track_path",
+                reason: "a vehicle of several wheels runs on the common-pole matrix fit: leave track_path at common-pole",
+            });
+        }
+        let mut prepared = s.prepare(self.bay_m())?;
+        let run = vehicle::vehicle_run(s, &mut prepared)?;
+        let offsets: Vec<f64> = run.vehicle.wheels.iter().map(|w| w.offset_m).collect();
+        let track = self.matrix_track(&offsets)?;
+        let method = VehicleMethod {
+            method: prepared.run.method,
+            solver: prepared.run.solver,
+        };
+        let res = track.simulate(&run, &method).map_err(sim_error)?;
+        let v = vehicle::vehicle_output(&res, &run, &prepared)?;
+        let mut out = self.outcome(s, &v.result, &prepared);
+        out.summary.max_force_wheel = Some(v.max_wheel);
+        out.series.wheel_force_kn = v.force_kn;
+        out.wheels = v.wheels;
+        Ok(out)
+    }
+
     /// The scenario with every default filled in for this set: the weld's
     /// position in the bay, and the coefficient set's name. What
     /// `wheelrail simulate --print-scenario` prints.
@@ -126,7 +191,8 @@ impl Calculator {
         &mut self,
         s: &Scenario,
     ) -> Result<(SimResult, Prepared), ScenarioError> {
-        let prepared = s.prepare(self.bay_m())?;
+        let mut prepared = s.prepare(self.bay_m())?;
+        s.apply_single_wheel(&mut prepared.run);
         let stretch = self.stretch(s, &prepared)?;
         let path = s.track_path;
         let track = self.track(path)?;
@@ -170,6 +236,9 @@ impl Calculator {
                 field: "run.model",
                 reason: "the FE reference runs with run_reference (wheelrail simulate --model fe)",
             });
+        }
+        if s.has_vehicle() {
+            return self.run_vehicle(s);
         }
         let (result, prepared) = self.simulate(s)?;
         Ok(self.outcome(s, &result, &prepared))
@@ -237,6 +306,9 @@ impl Calculator {
     }
 
     fn max_force_kn(&mut self, s: &Scenario) -> Result<f64, ScenarioError> {
+        if s.has_vehicle() {
+            return Ok(self.run_vehicle(s)?.summary.max_force_kn);
+        }
         Ok(crate::simulate::moving::n_to_kn(
             self.simulate(s)?.0.summary.max_force_n,
         ))
@@ -264,6 +336,12 @@ impl Calculator {
         s: &Scenario,
         options: &super::BaySweepOptions,
     ) -> Result<super::BaySweep, ScenarioError> {
+        if s.has_vehicle() {
+            return Err(ScenarioError::Unsupported {
+                field: "vehicle.wheels",
+                reason: "the bay sweep runs one wheel: leave out the vehicle's wheels",
+            });
+        }
         let facts = TrackFacts::of(&self.set);
         let stretch = self.stretch(s, &s.prepare(self.bay_m())?)?;
         let track = self.built_track(s.track_path)?;
@@ -290,7 +368,14 @@ pub fn run_reference_with_progress(
     options: &crate::reference::ReferenceOptions,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Outcome, ScenarioError> {
-    let prepared = s.prepare(set.track.sleeper_spacing_m)?;
+    if s.has_vehicle() {
+        return Err(ScenarioError::Unsupported {
+            field: "run.model",
+            reason: "the FE reference of the scenario runs one wheel: leave out the vehicle's wheels",
+        });
+    }
+    let mut prepared = s.prepare(set.track.sleeper_spacing_m)?;
+    s.apply_single_wheel(&mut prepared.run);
     let supports = prepared.supports(s, &set.track)?;
     let options = crate::reference::ReferenceOptions {
         output: prepared.output,

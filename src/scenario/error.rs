@@ -177,6 +177,15 @@ pub enum ScenarioError {
          (wheelrail fit --deviations, or the page's fit)"
     )]
     StretchNotFitted,
+    /// The vehicle (its wheels, its bogie, the flat's wheel) is invalid,
+    /// or its track cannot be fitted.
+    #[error("{message}")]
+    Vehicle {
+        /// JSON path (`"vehicle.wheels[1].offset_m"`, `"flat.wheel"`).
+        field: String,
+        /// What is wrong, in interface units, starting with the field.
+        message: String,
+    },
     /// Not available on this front end (e.g. a file in the browser).
     #[error("{field}: {reason}")]
     Unsupported {
@@ -221,7 +230,7 @@ impl ScenarioError {
                 field.clone()
             }
             E::Unsupported { field, .. } => (*field).into(),
-            E::Deviations { field, .. } => field.clone(),
+            E::Deviations { field, .. } | E::Vehicle { field, .. } => field.clone(),
             E::StretchNotFitted => "deviations".into(),
         }
     }

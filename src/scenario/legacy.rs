@@ -86,6 +86,7 @@ pub fn from_legacy(state: &LegacyState) -> Result<Scenario, ScenarioError> {
             wheel_load_kn: num("wheel_load_kn", d.vehicle.wheel_load_kn),
             unsprung_mass_kg: num("unsprung_mass_kg", d.vehicle.unsprung_mass_kg),
             hertz_gn_per_m15: num("hertz_gn_per_m15", d.vehicle.hertz_gn_per_m15),
+            ..VehicleInput::default()
         },
         ..d
     };
@@ -142,6 +143,7 @@ pub fn from_legacy(state: &LegacyState) -> Result<Scenario, ScenarioError> {
             // element may give its own).
             position_fraction_of_bay: num("flat_position_fraction_of_bay", fraction.unwrap_or(0.0)),
             wheel_radius_mm: None,
+            wheel: 0,
         });
     }
     if s.track == "custom" {

@@ -50,7 +50,7 @@
 // The modules, bottom to top: each imports only those before it (and the
 // document types of this file), so the graph is a DAG (docs/architecture.md
 // draws it): error, summary → warning, assess, view::charts →
-// view::profile → p2 → prepare → sites → sweep → outcome → view →
+// view::profile → p2 → prepare → vehicle → sites → sweep → outcome → view →
 // calculator → verify; legacy reads old links into the document.
 mod assess;
 mod calculator;
@@ -65,6 +65,7 @@ pub mod sites;
 mod summary;
 pub mod supports;
 mod sweep;
+pub mod vehicle;
 pub mod verify;
 pub mod view;
 pub mod warning;
@@ -75,7 +76,7 @@ pub use error::ScenarioError;
 pub use outcome::Outcome;
 pub use summary::{
     ContactLossOut, Coordinates, DeviatingSleeper, ForceEventOut, RunLayout, SERIES_COLUMNS,
-    Series, Summary,
+    Series, Summary, WheelOut,
 };
 pub use sweep::{
     BaySweep, BaySweepOptions, DEFAULT_BAY_POSITIONS, MIN_BAY_POSITIONS, bay_sweep, bay_sweep_with,
@@ -91,6 +92,7 @@ use crate::irregularity::{ContactFilter, MeasuredProfile};
 use crate::irregularity::{CsvOptions, ReadReport, read_profile};
 use crate::track::custom::CustomTrack;
 use crate::track::deviations::Deviations;
+use crate::vehicle::{BogieDoc, WheelDoc};
 use serde::{Deserialize, Serialize};
 
 /// The schema version of scenario documents (files, links, saved state).
@@ -153,8 +155,11 @@ pub enum Model {
     Fe,
 }
 
-/// The wheel (Eqs. 6–7), in interface units.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// The wheel (Eqs. 6–7), in interface units; with `wheels`, a vehicle of
+/// several wheels on the rail (the body of a vehicle file,
+/// [`crate::vehicle::VehicleDoc`]), each wheel's unsprung mass and load
+/// these unless it sets its own.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct VehicleInput {
     /// Static wheel load W, kN (default 100).
@@ -166,6 +171,18 @@ pub struct VehicleInput {
     /// Hertz constant C_H, GN/m^1.5 (default 93.7).
     #[serde(deserialize_with = "nullable_f64")]
     pub hertz_gn_per_m15: f64,
+    /// What the vehicle is (a vehicle file's `name`); shown in reports.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// The wheels on the rail, leading wheel first, at offsets (m) behind
+    /// it; empty = one wheel, the paper's model (as is one wheel without a
+    /// bogie).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub wheels: Vec<WheelDoc>,
+    /// A rigid bogie frame on primary springs and dampers joining the
+    /// wheels; `null` = each wheel under a constant load.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bogie: Option<BogieDoc>,
 }
 
 impl Default for VehicleInput {
@@ -175,6 +192,9 @@ impl Default for VehicleInput {
             wheel_load_kn: 100.0,
             unsprung_mass_kg: 600.0,
             hertz_gn_per_m15: PAPER_C_H_GN_PER_M15,
+            name: None,
+            wheels: Vec::new(),
+            bogie: None,
         }
     }
 }
@@ -272,6 +292,15 @@ pub struct FlatInput {
     pub position_fraction_of_bay: f64,
     /// Wheel radius R, mm: the flat then recurs every 2πR; `null` = met once.
     pub wheel_radius_mm: Option<f64>,
+    /// The wheel with the flat, its index in `vehicle.wheels` (default 0,
+    /// the leading wheel); the flat's place in the bay is where it first
+    /// meets the rail under that wheel.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub wheel: usize,
+}
+
+fn is_zero(v: &usize) -> bool {
+    *v == 0
 }
 
 impl Default for FlatInput {
@@ -282,6 +311,7 @@ impl Default for FlatInput {
             length_mm: 150.0,
             position_fraction_of_bay: 0.0,
             wheel_radius_mm: None,
+            wheel: 0,
         }
     }
 }
@@ -614,6 +644,7 @@ impl Scenario {
         WHEEL_LOAD.positive(self.vehicle.wheel_load_kn)?;
         UNSPRUNG.positive(self.vehicle.unsprung_mass_kg)?;
         HERTZ.positive(self.vehicle.hertz_gn_per_m15)?;
+        self.check_vehicle()?;
         if let Some(f) = self.weld.as_ref().and_then(|w| w.position_fraction_of_bay) {
             WELD_POSITION.fraction(f)?;
         }

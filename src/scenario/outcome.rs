@@ -6,7 +6,9 @@ use super::Scenario;
 use super::assess::AssessmentOutcome;
 use super::prepare::{PlacedProfile, Prepared};
 use super::sites::WeldSite;
-use super::summary::{Coordinates, DeviatingSleeper, ForceEventOut, RunLayout, Series, Summary};
+use super::summary::{
+    Coordinates, DeviatingSleeper, ForceEventOut, RunLayout, Series, Summary, WheelOut,
+};
 use super::warning::{TrackFacts, Warning};
 use crate::math::round_micro;
 use crate::simulate::moving::{RUN_IN_BAYS, SimResult, n_to_kn};
@@ -38,6 +40,10 @@ pub struct Outcome {
     /// bay the same).
     #[serde(default)]
     pub deviating_sleepers: Vec<DeviatingSleeper>,
+    /// With a vehicle of several wheels: each wheel's figures, in the
+    /// vehicle's order (empty: the single wheel).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub wheels: Vec<WheelOut>,
 }
 
 impl Outcome {
@@ -129,11 +135,22 @@ impl Outcome {
              rail_mm positive down, irregularity_mm positive = dip (as the wheel sees it), \
              irregularity_raw_mm: the weld samples as entered"
                 .to_string(),
+            if self.series.wheel_force_kn.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "a vehicle of {} wheels: x_m is the leading wheel's position and force_kn, wheel_mm, rail_mm, \
+                     irregularity_mm are the leading wheel's; force_wheelN_kn is wheel N's force (N its index in \
+                     vehicle.wheels, 0 the leading wheel) at the same instant, wheel N being at x_m minus its offset",
+                    self.series.wheel_force_kn.len()
+                )
+            },
             format!(
                 "scenario{samples}: {}",
                 serde_json::to_string(&brief).unwrap_or_default()
             ),
         ];
+        let comments: Vec<String> = comments.into_iter().filter(|c| !c.is_empty()).collect();
         self.series.to_csv(&comments)
     }
 }
@@ -223,6 +240,7 @@ pub(crate) fn outcome(
         rail_mm: series.rail_mm(),
         irregularity_mm: series.irregularity_mm(),
         irregularity_raw_mm,
+        wheel_force_kn: Vec::new(),
     };
     // The force split low-passes the whole series: not a decimated one.
     let mut p2 = if site_mode {
@@ -274,6 +292,7 @@ pub(crate) fn outcome(
         layout,
         weld_sites,
         deviating_sleepers: prepared.deviating_sleepers(s),
+        wheels: Vec::new(),
     };
     out.shift_x(prepared.offset_m);
     out

@@ -213,7 +213,7 @@ impl Scenario {
             fit_file: None,
             track_path: self.track_path,
             speed_kmh: self.speed_kmh,
-            vehicle: self.vehicle,
+            vehicle: self.vehicle.clone(),
             weld: None,
             flat: self.flat,
             contact_filter: self.contact_filter,

@@ -67,6 +67,41 @@ pub struct Summary {
     pub steps: u64,
     /// Right-hand-side evaluations.
     pub rhs_evals: u64,
+    /// With a vehicle of several wheels: the wheel these figures are of,
+    /// the most loaded (its index in `vehicle.wheels`; its positions are
+    /// its own place on the rail). `null`: the single wheel.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_force_wheel: Option<usize>,
+}
+
+/// One wheel of a vehicle's run, in interface units; positions are the
+/// wheel's own place on the rail.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WheelOut {
+    /// Distance behind the leading wheel, m.
+    pub offset_m: f64,
+    /// Unsprung mass, kg.
+    pub unsprung_mass_kg: f64,
+    /// Static contact force W, kN.
+    pub static_force_kn: f64,
+    /// Largest contact force, kN.
+    pub max_force_kn: f64,
+    /// Where on the rail, m.
+    pub max_force_x_m: f64,
+    /// Smallest contact force, kN (0 if contact was lost).
+    pub min_force_kn: f64,
+    /// (max force / W − 1)·100, %.
+    pub dynamic_increment_percent: f64,
+    /// Largest rail displacement under the wheel (positive down), mm.
+    pub max_rail_displacement_mm: f64,
+    /// Static rail displacement under the wheel at the start, mm.
+    pub static_rail_displacement_mm: f64,
+    /// Whether contact was lost.
+    pub contact_lost: bool,
+    /// Each loss of contact.
+    pub contact_losses: Vec<ContactLossOut>,
+    /// Whether this wheel carries the flat.
+    pub flat: bool,
 }
 
 /// Where the run's irregularities were placed (for the summary).
@@ -117,6 +152,7 @@ impl Summary {
             completed: matches!(s.status, SimStatus::Completed),
             steps: s.steps,
             rhs_evals: s.rhs_evals,
+            max_force_wheel: None,
         }
     }
 }
@@ -153,6 +189,11 @@ pub struct Series {
     /// The weld's samples as entered (no detrend, no filter, no flat),
     /// placed on the track like the filtered profile, mm.
     pub irregularity_raw_mm: Vec<f64>,
+    /// With a vehicle of several wheels: each wheel's contact force at the
+    /// samples, kN, in the vehicle's order (the other columns are the
+    /// leading wheel's, x its position); empty for the single wheel.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub wheel_force_kn: Vec<Vec<f64>>,
 }
 
 impl Series {
@@ -200,6 +241,9 @@ impl Series {
             }
         }
         out.push_str(&SERIES_COLUMNS.join(","));
+        for i in 0..self.wheel_force_kn.len() {
+            out.push_str(&format!(",force_wheel{i}_kn"));
+        }
         out.push('\n');
         let cols = self.columns();
         for i in 0..self.len() {
@@ -208,6 +252,10 @@ impl Series {
                     out.push(',');
                 }
                 out.push_str(&c[i].to_string());
+            }
+            for w in &self.wheel_force_kn {
+                out.push(',');
+                out.push_str(&w[i].to_string());
             }
             out.push('\n');
         }

@@ -1,0 +1,408 @@
+//! A scenario's vehicle of several wheels: its checks, its run on the
+//! track's receptance matrix ([`crate::simulate::moving::vehicle`]), and the
+//! run's result in the single wheel's terms, so that the outcome is built
+//! by the same code ([`super::outcome`]).
+//!
+//! **One wheel** (no `vehicle.wheels`, or one wheel without a bogie) is not
+//! run here: it is today's single-wheel run exactly, the wheel's own
+//! `unsprung_kg` / `wheel_load_kn` (if it sets them) in place of the
+//! scenario's.
+//!
+//! **Several wheels.** Each wheel's unsprung mass and static load are its
+//! own or the scenario's (`vehicle.unsprung_mass_kg`,
+//! `vehicle.wheel_load_kn`), one Hertz constant for all. The weld is on the
+//! rail, seen by every wheel at its own place x − s_i (x the leading
+//! wheel's position); the flat is on the tread of wheel `flat.wheel` and
+//! first meets the rail at the flat's place in the bay under that wheel. A
+//! run of the default length rolls on by the last wheel's offset, so that
+//! every wheel passes the irregularity.
+//!
+//! **The result.** The series is the leading wheel's (x its position, with
+//! a force column per wheel); the summary is the most loaded wheel's, its
+//! positions that wheel's own place on the rail, and says which wheel it
+//! is; the force events are the largest force of any wheel in each bay,
+//! where on the rail it acts. Every wheel's figures are in
+//! [`WheelOut`] (`wheels`, in the vehicle's order).
+//!
+//! **The track** is the common-pole matrix fit of the track for the
+//! vehicle's offsets ([`fit_vehicle_track`]: order [`MATRIX_ORDER`] on
+//! [`MATRIX_SECTIONS`] sections over the bay), which the
+//! [`Calculator`](super::Calculator) fits on first use and caches by
+//! [`matrix_key`]. Support deviations are not fitted under a vehicle yet.
+
+use super::error::sim_error;
+use super::prepare::Prepared;
+use super::summary::{ContactLossOut, WheelOut};
+use super::{Scenario, ScenarioError};
+use crate::fit::matrix::{bay_problem, fit_matrix};
+use crate::irregularity::Irregularity;
+use crate::reference::vehicle::VehicleRun;
+use crate::simulate::moving::output::BayPeak;
+use crate::simulate::moving::vehicle::{MatrixTrackFit, VehicleSimResult};
+use crate::simulate::moving::{
+    ContactLoss, Run, Series as CoreSeries, SimResult, Summary as CoreSummary, m_to_mm, n_to_kn,
+};
+use crate::track::Track;
+use crate::vehicle::{VEHICLE_SCHEMA_VERSION, VehicleDoc, VehicleError, VehicleModel};
+
+/// Order of the vehicle's matrix fit (the worst error on two wheels 2.5 m
+/// apart on `pieringer2008`: 0.044 dB / 0.43° on the transfer entry; peaks
+/// within 0.3 % of the FE reference, `tests/vehicle_moving.rs`).
+pub const MATRIX_ORDER: usize = 24;
+
+/// Sections of the matrix fit over one bay.
+pub const MATRIX_SECTIONS: usize = 8;
+
+/// Frequency lines of the matrix fit (log-spaced 5–2500 Hz).
+pub const MATRIX_LINES: usize = 160;
+
+/// A vehicle error as the scenario's, its field under `vehicle.`.
+fn vehicle_error(e: VehicleError) -> ScenarioError {
+    ScenarioError::Vehicle {
+        field: format!("vehicle.{}", e.field()),
+        message: format!("vehicle.{e}"),
+    }
+}
+
+impl Scenario {
+    /// The vehicle as a vehicle document (`None`: no `vehicle.wheels` and
+    /// no bogie, the single wheel).
+    pub fn vehicle_doc(&self) -> Option<VehicleDoc> {
+        let v = &self.vehicle;
+        if v.wheels.is_empty() && v.bogie.is_none() {
+            return None;
+        }
+        Some(VehicleDoc {
+            schema_version: VEHICLE_SCHEMA_VERSION,
+            name: v.name.clone().unwrap_or_default(),
+            wheels: v.wheels.clone(),
+            bogie: v.bogie,
+        })
+    }
+
+    /// Puts the wheels, bogie and name of a vehicle file in `vehicle`
+    /// (its unsprung mass, load and Hertz constant stay the scenario's).
+    pub fn set_vehicle(&mut self, doc: &VehicleDoc) {
+        self.vehicle.name = Some(doc.name.clone());
+        self.vehicle.wheels = doc.wheels.clone();
+        self.vehicle.bogie = doc.bogie;
+    }
+
+    /// Whether the run is a vehicle's (several wheels, or a bogie); false:
+    /// the single wheel, the paper's model.
+    pub fn has_vehicle(&self) -> bool {
+        self.vehicle.wheels.len() > 1 || self.vehicle.bogie.is_some()
+    }
+
+    /// Checks the vehicle's wheels and bogie (each error naming its field,
+    /// `vehicle.wheels[1].offset_m`) and the flat's wheel.
+    pub(crate) fn check_vehicle(&self) -> Result<(), ScenarioError> {
+        if let Some(doc) = self.vehicle_doc() {
+            doc.validate().map_err(vehicle_error)?;
+        }
+        let n = self.vehicle.wheels.len().max(1);
+        if let Some(f) = &self.flat
+            && f.wheel >= n
+        {
+            return Err(ScenarioError::Vehicle {
+                field: "flat.wheel".into(),
+                message: format!(
+                    "flat.wheel {}: must be the index of one of the vehicle's {n} wheel(s), 0 to {}",
+                    f.wheel,
+                    n - 1
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    /// The vehicle in SI on the scenario's wheel (`run.vehicle`), checked.
+    pub(crate) fn vehicle_model(&self, run: &Run) -> Result<VehicleModel, ScenarioError> {
+        match self.vehicle_doc() {
+            Some(doc) => doc.model(&run.vehicle).map_err(vehicle_error),
+            None => Ok(VehicleModel::single(&run.vehicle)),
+        }
+    }
+
+    /// One wheel that sets its own unsprung mass or load: the single run
+    /// with them.
+    pub(crate) fn apply_single_wheel(&self, run: &mut Run) {
+        if let [w] = self.vehicle.wheels.as_slice() {
+            if let Some(m) = w.unsprung_kg {
+                run.vehicle.unsprung_mass_kg = m;
+            }
+            if let Some(kn) = w.wheel_load_kn {
+                run.vehicle.wheel_load_n = kn * 1e3;
+            }
+        }
+    }
+}
+
+/// The cache key of a vehicle's matrix fit: the track's canonical hash
+/// ([`crate::coefficients::track_hash`]), the offsets (shortest round-trip
+/// decimals) and the fit's settings.
+pub fn matrix_key(track_hash: &str, offsets_m: &[f64]) -> String {
+    let offsets: Vec<String> = offsets_m.iter().map(|s| format!("{s:?}")).collect();
+    crate::coefficients::fnv1a_hex(&format!(
+        "vehicle matrix v1; order {MATRIX_ORDER}; sections {MATRIX_SECTIONS}; lines {MATRIX_LINES}; track {track_hash}; offsets [{}]",
+        offsets.join(", ")
+    ))
+}
+
+/// The matrix fit of `track` for wheels at `offsets_m` (m behind the
+/// leading one): [`fit_matrix`] of [`bay_problem`] from a sleeper.
+pub fn fit_vehicle_track(track: &Track, offsets_m: &[f64]) -> Result<MatrixTrackFit, ScenarioError> {
+    let problem = bay_problem(track, offsets_m, 0.0, MATRIX_SECTIONS, MATRIX_LINES);
+    let fit = fit_matrix(&problem, MATRIX_ORDER).map_err(|e| ScenarioError::Vehicle {
+        field: "vehicle.wheels".into(),
+        message: format!(
+            "vehicle.wheels: the track's receptance matrix for these wheel offsets could not be fitted: {e}"
+        ),
+    })?;
+    Ok(MatrixTrackFit::from_matrix_fit(&fit, track.sleeper_spacing_m))
+}
+
+/// The rail's irregularity (the weld) and the tread's (the flat) of a
+/// prepared run.
+fn split(irregularity: Irregularity) -> (Irregularity, Option<Irregularity>) {
+    match irregularity {
+        f @ Irregularity::Flat(_) => (Irregularity::None, Some(f)),
+        Irregularity::Sum { parts } => {
+            let (flats, rail): (Vec<_>, Vec<_>) = parts
+                .into_iter()
+                .partition(|p| matches!(p, Irregularity::Flat(_)));
+            let mut rail = rail;
+            let rail = match rail.len() {
+                0 => Irregularity::None,
+                1 => rail.remove(0),
+                _ => Irregularity::Sum { parts: rail },
+            };
+            (rail, flats.into_iter().next())
+        }
+        r => (r, None),
+    }
+}
+
+/// The vehicle's run of the prepared scenario (module docs); the run's
+/// length is set in `prepared` too (its layout).
+pub(crate) fn vehicle_run(
+    s: &Scenario,
+    prepared: &mut Prepared,
+) -> Result<VehicleRun, ScenarioError> {
+    let vehicle = s.vehicle_model(&prepared.run)?;
+    let last = vehicle.wheels.last().map_or(0.0, |w| w.offset_m);
+    if s.run.length_m.is_none() {
+        prepared.run.length_m += last;
+    }
+    s.check_samples(prepared.run.length_m)?;
+    let r = &prepared.run;
+    let (rail, flat) = split(r.irregularity.clone());
+    let run = VehicleRun {
+        vehicle,
+        rail,
+        treads: Vec::new(),
+        speed_m_per_s: r.speed_m_per_s,
+        x_start_m: r.x_start_m,
+        length_m: r.length_m,
+        output_step_m: r.output_step_m,
+    };
+    Ok(match flat {
+        Some(f) => run.with_flat_on(s.flat.map_or(0, |f| f.wheel), f),
+        None => run,
+    })
+}
+
+/// The indices of the samples kept of `n`: all, or (more than `max`) in
+/// each bucket of consecutive samples those of the smallest and the largest
+/// force of any wheel, in order (as [`crate::simulate::moving::output`]
+/// decimates one wheel's).
+fn kept_samples(res: &VehicleSimResult, max: Option<usize>) -> Vec<usize> {
+    let n = res.x_m.len();
+    let bucket = match max {
+        Some(m) if n > m => n.div_ceil((m / 2).max(1)),
+        _ => return (0..n).collect(),
+    };
+    let mut kept = Vec::with_capacity(2 * n.div_ceil(bucket));
+    for start in (0..n).step_by(bucket) {
+        let end = (start + bucket).min(n);
+        let (mut lo, mut hi) = ((start, f64::INFINITY), (start, f64::NEG_INFINITY));
+        for j in start..end {
+            for w in &res.series {
+                let f = w.force_n[j];
+                if f < lo.1 {
+                    lo = (j, f);
+                }
+                if f > hi.1 {
+                    hi = (j, f);
+                }
+            }
+        }
+        let (a, b) = if lo.0 <= hi.0 { (lo.0, hi.0) } else { (hi.0, lo.0) };
+        kept.push(a);
+        if b != a {
+            kept.push(b);
+        }
+    }
+    kept
+}
+
+/// A vehicle run's result as the scenario reads it.
+pub(crate) struct VehicleOutput {
+    /// The run in the single wheel's terms: the leading wheel's series,
+    /// the most loaded wheel's summary, the bay peaks of every wheel.
+    pub result: SimResult,
+    /// The most loaded wheel.
+    pub max_wheel: usize,
+    /// Each wheel's figures.
+    pub wheels: Vec<WheelOut>,
+    /// Each wheel's force at the series' samples, kN.
+    pub force_kn: Vec<Vec<f64>>,
+}
+
+/// The vehicle's result in the single wheel's terms (module docs).
+/// Positions are shifted by `offset_m` in `wheels` (the profile's x), as
+/// the outcome shifts the rest.
+pub(crate) fn vehicle_output(
+    res: &VehicleSimResult,
+    run: &VehicleRun,
+    prepared: &Prepared,
+) -> Result<VehicleOutput, ScenarioError> {
+    let veh = &run.vehicle;
+    let offsets: Vec<f64> = veh.wheels.iter().map(|w| w.offset_m).collect();
+    let bay = prepared.bay_m;
+    let max_wheel = (0..res.wheels.len())
+        .fold(0, |k, i| {
+            if res.wheels[i].max_force_n > res.wheels[k].max_force_n {
+                i
+            } else {
+                k
+            }
+        });
+    let kept = kept_samples(res, prepared.output.max_points);
+    let pick = |v: &[f64]| kept.iter().map(|&j| v[j]).collect::<Vec<f64>>();
+    // The leading wheel's irregularity at its samples: the rail's and its
+    // own tread's.
+    let rail = run.rail.prepare().map_err(|e| sim_error(e.into()))?;
+    let tread = match run.treads.first() {
+        Some(t) => Some(t.prepare().map_err(|e| sim_error(e.into()))?),
+        None => None,
+    };
+    let lead = &res.series[0];
+    let x_m = pick(&res.x_m);
+    let series = CoreSeries {
+        irregularity_m: x_m
+            .iter()
+            .map(|&x| rail.r_m(x) + tread.as_ref().map_or(0.0, |t| t.r_m(x)))
+            .collect(),
+        x_m,
+        t_s: pick(&res.t_s),
+        wheel_m: pick(&lead.wheel_m),
+        rail_m: pick(&lead.rail_m),
+        force_n: pick(&lead.force_n),
+    };
+    // The largest force of any wheel in each bay of the rail, at full
+    // output resolution.
+    let mut peaks: std::collections::BTreeMap<i64, BayPeak> = Default::default();
+    for (w, s) in res.series.iter().zip(&offsets) {
+        for (&x, &f) in res.x_m.iter().zip(&w.force_n) {
+            let at = x - s;
+            let k = (at / bay).floor() as i64;
+            let p = peaks.entry(k).or_insert(BayPeak {
+                bay: k,
+                x_m: at,
+                force_n: f,
+            });
+            if f > p.force_n {
+                p.x_m = at;
+                p.force_n = f;
+            }
+        }
+    }
+    let own = |l: &ContactLoss, s: f64| ContactLoss {
+        start_x_m: l.start_x_m - s,
+        end_x_m: l.end_x_m.map(|e| e - s),
+        ..*l
+    };
+    let (k, s_k) = (max_wheel, offsets[max_wheel]);
+    let wk = &res.wheels[k];
+    let (rail_max_j, _) = res.series[k]
+        .rail_m
+        .iter()
+        .enumerate()
+        .fold((0, f64::NEG_INFINITY), |a, (j, &y)| if y > a.1 { (j, y) } else { a });
+    let load_k = veh.wheels[k].wheel_load_n;
+    let summary = CoreSummary {
+        max_force_n: wk.max_force_n,
+        max_force_x_m: wk.max_force_x_m - s_k,
+        min_force_n: wk.min_force_n,
+        static_force_n: wk.static_force_n,
+        dynamic_increment: wk.max_force_n / wk.static_force_n - 1.0,
+        contact_losses: wk.contact_losses.iter().map(|l| own(l, s_k)).collect(),
+        max_rail_displacement_m: wk.max_rail_displacement_m,
+        max_rail_displacement_x_m: res.x_m.get(rail_max_j).map_or(f64::NAN, |x| x - s_k),
+        max_wheel_displacement_m: res.series[k]
+            .wheel_m
+            .iter()
+            .fold(f64::NEG_INFINITY, |a, &b| a.max(b)),
+        static_rail_displacement_m: wk.static_rail_displacement_m,
+        static_compression_m: veh
+            .contact
+            .static_compression_m(load_k)
+            .map_err(|e| sim_error(e.into()))?,
+        steps: res.steps,
+        rejected_steps: res.rejected_steps,
+        rhs_evals: res.rhs_evals,
+        status: res.status,
+    };
+    let flat_wheel = run
+        .treads
+        .iter()
+        .position(|t| !matches!(t, Irregularity::None));
+    let shift = prepared.offset_m;
+    let wheels = res
+        .wheels
+        .iter()
+        .zip(&veh.wheels)
+        .enumerate()
+        .map(|(i, (w, v))| WheelOut {
+            offset_m: v.offset_m,
+            unsprung_mass_kg: v.unsprung_mass_kg,
+            static_force_kn: n_to_kn(w.static_force_n),
+            max_force_kn: n_to_kn(w.max_force_n),
+            max_force_x_m: w.max_force_x_m - v.offset_m + shift,
+            min_force_kn: n_to_kn(w.min_force_n),
+            dynamic_increment_percent: 100.0 * (w.max_force_n / w.static_force_n - 1.0),
+            max_rail_displacement_mm: m_to_mm(w.max_rail_displacement_m),
+            static_rail_displacement_mm: m_to_mm(w.static_rail_displacement_m),
+            contact_lost: !w.contact_losses.is_empty(),
+            contact_losses: w
+                .contact_losses
+                .iter()
+                .map(|l| {
+                    let l = own(l, v.offset_m - shift);
+                    ContactLossOut {
+                        start_x_m: l.start_x_m,
+                        end_x_m: l.end_x_m,
+                        length_mm: l.end_x_m.map(|e| m_to_mm(e - l.start_x_m)),
+                    }
+                })
+                .collect(),
+            flat: flat_wheel == Some(i),
+        })
+        .collect();
+    let force_kn = res
+        .series
+        .iter()
+        .map(|w| kept.iter().map(|&j| n_to_kn(w.force_n[j])).collect())
+        .collect();
+    Ok(VehicleOutput {
+        result: SimResult {
+            series,
+            summary,
+            bay_peaks: peaks.into_values().collect(),
+        },
+        max_wheel,
+        wheels,
+        force_kn,
+    })
+}
