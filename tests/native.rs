@@ -102,6 +102,8 @@ mod track_deviations;
 mod track_receptance;
 #[path = "validate.rs"]
 mod validate;
+#[path = "vehicle_cli.rs"]
+mod vehicle_cli;
 #[path = "vehicle_document.rs"]
 mod vehicle_document;
 #[path = "vehicle_fit.rs"]
@@ -112,6 +114,8 @@ mod vehicle_moving;
 mod vehicle_receptance;
 #[path = "vehicle_reference.rs"]
 mod vehicle_reference;
+#[path = "vehicle_scenario.rs"]
+mod vehicle_scenario;
 
 /// Every `tests/*.rs` is a module here or a `[[test]]` of its own in
 /// `Cargo.toml` (the crate sets `autotests = false`, so a new file that is

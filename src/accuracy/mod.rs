@@ -350,7 +350,6 @@ pub fn validate(problem: &ValidationProblem) -> Result<ValidationReport, Validat
         length_mm: problem.flat_length_mm,
         position_fraction_of_bay: fraction,
         wheel_radius_mm: None,
-        wheel: 0,
     };
     // Lengths: the irregularity sits in the fourth bay (after the run-in
     // and one more), then a bay or two for the decay of the response.
@@ -461,7 +460,6 @@ fn deviation_cases(
                 length_mm: problem.flat_length_mm,
                 position_fraction_of_bay: 1.0 - 0.5e-3 * problem.flat_length_mm / l,
                 wheel_radius_mm: None,
-                wheel: 0,
             }),
             bays: 7.0,
             measure: Measure::Peaks,

@@ -145,11 +145,12 @@ impl Calculator {
             solver: prepared.run.solver,
         };
         let res = track.simulate(&run, &method).map_err(sim_error)?;
-        let v = vehicle::vehicle_output(&res, &run, &prepared)?;
+        let v = vehicle::vehicle_output(s, &res, &run, &prepared)?;
         let mut out = self.outcome(s, &v.result, &prepared);
         out.summary.max_force_wheel = Some(v.max_wheel);
         out.series.wheel_force_kn = v.force_kn;
         out.wheels = v.wheels;
+        out.events = v.events;
         Ok(out)
     }
 
@@ -191,8 +192,7 @@ impl Calculator {
         &mut self,
         s: &Scenario,
     ) -> Result<(SimResult, Prepared), ScenarioError> {
-        let mut prepared = s.prepare(self.bay_m())?;
-        s.apply_single_wheel(&mut prepared.run);
+        let prepared = s.prepare(self.bay_m())?;
         let stretch = self.stretch(s, &prepared)?;
         let path = s.track_path;
         let track = self.track(path)?;
@@ -240,6 +240,7 @@ impl Calculator {
         if s.has_vehicle() {
             return self.run_vehicle(s);
         }
+        let s = &*s.as_run();
         let (result, prepared) = self.simulate(s)?;
         Ok(self.outcome(s, &result, &prepared))
     }
@@ -309,6 +310,7 @@ impl Calculator {
         if s.has_vehicle() {
             return Ok(self.run_vehicle(s)?.summary.max_force_kn);
         }
+        let s = &*s.as_run();
         Ok(crate::simulate::moving::n_to_kn(
             self.simulate(s)?.0.summary.max_force_n,
         ))
@@ -342,6 +344,7 @@ impl Calculator {
                 reason: "the bay sweep runs one wheel: leave out the vehicle's wheels",
             });
         }
+        let s = &*s.as_run();
         let facts = TrackFacts::of(&self.set);
         let stretch = self.stretch(s, &s.prepare(self.bay_m())?)?;
         let track = self.built_track(s.track_path)?;
@@ -374,8 +377,8 @@ pub fn run_reference_with_progress(
             reason: "the FE reference of the scenario runs one wheel: leave out the vehicle's wheels",
         });
     }
-    let mut prepared = s.prepare(set.track.sleeper_spacing_m)?;
-    s.apply_single_wheel(&mut prepared.run);
+    let s = &*s.as_run();
+    let prepared = s.prepare(set.track.sleeper_spacing_m)?;
     let supports = prepared.supports(s, &set.track)?;
     let options = crate::reference::ReferenceOptions {
         output: prepared.output,

@@ -181,7 +181,7 @@ pub enum ScenarioError {
     /// or its track cannot be fitted.
     #[error("{message}")]
     Vehicle {
-        /// JSON path (`"vehicle.wheels[1].offset_m"`, `"flat.wheel"`).
+        /// JSON path (`"vehicle.wheels[1].offset_m"`, `"flat_wheel"`).
         field: String,
         /// What is wrong, in interface units, starting with the field.
         message: String,

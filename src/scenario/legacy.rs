@@ -143,7 +143,6 @@ pub fn from_legacy(state: &LegacyState) -> Result<Scenario, ScenarioError> {
             // element may give its own).
             position_fraction_of_bay: num("flat_position_fraction_of_bay", fraction.unwrap_or(0.0)),
             wheel_radius_mm: None,
-            wheel: 0,
         });
     }
     if s.track == "custom" {

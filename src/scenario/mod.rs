@@ -292,11 +292,6 @@ pub struct FlatInput {
     pub position_fraction_of_bay: f64,
     /// Wheel radius R, mm: the flat then recurs every 2πR; `null` = met once.
     pub wheel_radius_mm: Option<f64>,
-    /// The wheel with the flat, its index in `vehicle.wheels` (default 0,
-    /// the leading wheel); the flat's place in the bay is where it first
-    /// meets the rail under that wheel.
-    #[serde(skip_serializing_if = "is_zero")]
-    pub wheel: usize,
 }
 
 fn is_zero(v: &usize) -> bool {
@@ -311,7 +306,6 @@ impl Default for FlatInput {
             length_mm: 150.0,
             position_fraction_of_bay: 0.0,
             wheel_radius_mm: None,
-            wheel: 0,
         }
     }
 }
@@ -432,6 +426,11 @@ pub struct Scenario {
     pub weld: Option<WeldInput>,
     /// A wheel flat; `null` = none.
     pub flat: Option<FlatInput>,
+    /// The wheel with the flat, its index in `vehicle.wheels` (default 0,
+    /// the leading wheel); the flat's place in the bay is where it first
+    /// meets the rail under that wheel.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub flat_wheel: usize,
     /// What the wheel sees of the weld profile.
     pub contact_filter: ContactFilter,
     /// Extent and output of the run.
@@ -460,6 +459,7 @@ impl Default for Scenario {
             vehicle: VehicleInput::default(),
             weld: None,
             flat: None,
+            flat_wheel: 0,
             contact_filter: ContactFilter::default(),
             run: RunOptions::default(),
             assessment: AssessmentInput::default(),

@@ -216,6 +216,7 @@ impl Scenario {
             vehicle: self.vehicle.clone(),
             weld: None,
             flat: self.flat,
+            flat_wheel: self.flat_wheel,
             contact_filter: self.contact_filter,
             run: self.run,
             assessment: self.assessment.clone(),

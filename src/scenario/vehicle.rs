@@ -12,7 +12,7 @@
 //! own or the scenario's (`vehicle.unsprung_mass_kg`,
 //! `vehicle.wheel_load_kn`), one Hertz constant for all. The weld is on the
 //! rail, seen by every wheel at its own place x − s_i (x the leading
-//! wheel's position); the flat is on the tread of wheel `flat.wheel` and
+//! wheel's position); the flat is on the tread of wheel `flat_wheel` and
 //! first meets the rail at the flat's place in the bay under that wheel. A
 //! run of the default length rolls on by the last wheel's offset, so that
 //! every wheel passes the irregularity.
@@ -32,15 +32,16 @@
 
 use super::error::sim_error;
 use super::prepare::Prepared;
-use super::summary::{ContactLossOut, WheelOut};
+use super::summary::{ContactLossOut, ForceEventOut, WheelOut};
 use super::{Scenario, ScenarioError};
 use crate::fit::matrix::{bay_problem, fit_matrix};
 use crate::irregularity::Irregularity;
 use crate::reference::vehicle::VehicleRun;
-use crate::simulate::moving::output::BayPeak;
+use crate::math::round_micro;
+use crate::simulate::moving::output::{BayPeak, force_events};
 use crate::simulate::moving::vehicle::{MatrixTrackFit, VehicleSimResult};
 use crate::simulate::moving::{
-    ContactLoss, Run, Series as CoreSeries, SimResult, Summary as CoreSummary, m_to_mm, n_to_kn,
+    ContactLoss, RUN_IN_BAYS, Run, Series as CoreSeries, SimResult, Summary as CoreSummary, m_to_mm, n_to_kn,
 };
 use crate::track::Track;
 use crate::vehicle::{VEHICLE_SCHEMA_VERSION, VehicleDoc, VehicleError, VehicleModel};
@@ -77,6 +78,8 @@ impl Scenario {
             name: v.name.clone().unwrap_or_default(),
             wheels: v.wheels.clone(),
             bogie: v.bogie,
+            source: None,
+            notes: None,
         })
     }
 
@@ -101,14 +104,12 @@ impl Scenario {
             doc.validate().map_err(vehicle_error)?;
         }
         let n = self.vehicle.wheels.len().max(1);
-        if let Some(f) = &self.flat
-            && f.wheel >= n
-        {
+        if self.flat_wheel >= n {
             return Err(ScenarioError::Vehicle {
-                field: "flat.wheel".into(),
+                field: "flat_wheel".into(),
                 message: format!(
-                    "flat.wheel {}: must be the index of one of the vehicle's {n} wheel(s), 0 to {}",
-                    f.wheel,
+                    "flat_wheel {}: must be the index of one of the vehicle's {n} wheel(s), 0 to {}",
+                    self.flat_wheel,
                     n - 1
                 ),
             });
@@ -124,16 +125,22 @@ impl Scenario {
         }
     }
 
-    /// One wheel that sets its own unsprung mass or load: the single run
-    /// with them.
-    pub(crate) fn apply_single_wheel(&self, run: &mut Run) {
-        if let [w] = self.vehicle.wheels.as_slice() {
-            if let Some(m) = w.unsprung_kg {
-                run.vehicle.unsprung_mass_kg = m;
+    /// The scenario as run: a one-wheel vehicle (no bogie) that sets its
+    /// own unsprung mass or load is the plain scenario with them, so that
+    /// every figure (the run, P2, the warnings) is the plain run's.
+    pub(crate) fn as_run(&self) -> std::borrow::Cow<'_, Scenario> {
+        match self.vehicle.wheels.as_slice() {
+            [w] if self.vehicle.bogie.is_none()
+                && (w.unsprung_kg.is_some() || w.wheel_load_kn.is_some()) =>
+            {
+                let mut s = self.clone();
+                s.vehicle.unsprung_mass_kg = w.unsprung_kg.unwrap_or(s.vehicle.unsprung_mass_kg);
+                s.vehicle.wheel_load_kn = w.wheel_load_kn.unwrap_or(s.vehicle.wheel_load_kn);
+                s.vehicle.wheels[0].unsprung_kg = None;
+                s.vehicle.wheels[0].wheel_load_kn = None;
+                std::borrow::Cow::Owned(s)
             }
-            if let Some(kn) = w.wheel_load_kn {
-                run.vehicle.wheel_load_n = kn * 1e3;
-            }
+            _ => std::borrow::Cow::Borrowed(self),
         }
     }
 }
@@ -207,7 +214,7 @@ pub(crate) fn vehicle_run(
         output_step_m: r.output_step_m,
     };
     Ok(match flat {
-        Some(f) => run.with_flat_on(s.flat.map_or(0, |f| f.wheel), f),
+        Some(f) => run.with_flat_on(s.flat_wheel, f),
         None => run,
     })
 }
@@ -257,12 +264,16 @@ pub(crate) struct VehicleOutput {
     pub wheels: Vec<WheelOut>,
     /// Each wheel's force at the series' samples, kN.
     pub force_kn: Vec<Vec<f64>>,
+    /// The largest forces of any wheel, one per impact, where on the rail
+    /// (shifted to the profile's x), largest first.
+    pub events: Vec<ForceEventOut>,
 }
 
 /// The vehicle's result in the single wheel's terms (module docs).
 /// Positions are shifted by `offset_m` in `wheels` (the profile's x), as
 /// the outcome shifts the rest.
 pub(crate) fn vehicle_output(
+    s: &Scenario,
     res: &VehicleSimResult,
     run: &VehicleRun,
     prepared: &Prepared,
@@ -300,24 +311,53 @@ pub(crate) fn vehicle_output(
         rail_m: pick(&lead.rail_m),
         force_n: pick(&lead.force_n),
     };
-    // The largest force of any wheel in each bay of the rail, at full
-    // output resolution.
-    let mut peaks: std::collections::BTreeMap<i64, BayPeak> = Default::default();
-    for (w, s) in res.series.iter().zip(&offsets) {
+    // The largest force of any wheel in each bay of the rail, at the output
+    // samples after each wheel's run-in (the leading wheel past x_start +
+    // RUN_IN_BAYS L), and the wheel it is of.
+    let run_in_end = run.x_start_m + RUN_IN_BAYS * bay;
+    let mut peaks: std::collections::BTreeMap<i64, (BayPeak, usize)> = Default::default();
+    for (i, (w, off)) in res.series.iter().zip(&offsets).enumerate() {
         for (&x, &f) in res.x_m.iter().zip(&w.force_n) {
-            let at = x - s;
+            if x < run_in_end - 1e-9 {
+                continue;
+            }
+            let at = x - off;
             let k = (at / bay).floor() as i64;
-            let p = peaks.entry(k).or_insert(BayPeak {
-                bay: k,
-                x_m: at,
-                force_n: f,
-            });
-            if f > p.force_n {
-                p.x_m = at;
-                p.force_n = f;
+            let p = peaks.entry(k).or_insert((
+                BayPeak {
+                    bay: k,
+                    x_m: at,
+                    force_n: f,
+                },
+                i,
+            ));
+            if f > p.0.force_n {
+                *p = (
+                    BayPeak {
+                        bay: k,
+                        x_m: at,
+                        force_n: f,
+                    },
+                    i,
+                );
             }
         }
     }
+    let bay_peaks: Vec<BayPeak> = peaks.values().map(|p| p.0).collect();
+    let events = force_events(&bay_peaks, bay, s.run.events)
+        .into_iter()
+        .map(|e| {
+            let k = (e.x_m / bay).floor() as i64;
+            let w = peaks.get(&k).map_or(0, |p| p.1);
+            ForceEventOut {
+                x_m: e.x_m + prepared.offset_m,
+                force_kn: n_to_kn(e.force_n),
+                dynamic_increment_percent: 100.0
+                    * (e.force_n / veh.wheels[w].wheel_load_n - 1.0),
+                sleeper_x_m: round_micro(e.sleeper_x_m + prepared.offset_m),
+            }
+        })
+        .collect();
     let own = |l: &ContactLoss, s: f64| ContactLoss {
         start_x_m: l.start_x_m - s,
         end_x_m: l.end_x_m.map(|e| e - s),
@@ -399,8 +439,9 @@ pub(crate) fn vehicle_output(
         result: SimResult {
             series,
             summary,
-            bay_peaks: peaks.into_values().collect(),
+            bay_peaks,
         },
+        events,
         max_wheel,
         wheels,
         force_kn,

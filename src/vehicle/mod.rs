@@ -89,6 +89,12 @@ pub struct VehicleDoc {
     /// The bogie; without it each wheel carries a constant load W_i.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bogie: Option<BogieDoc>,
+    /// Where the values come from (author, title, year).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
+    /// How the values were derived, and which are assumptions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub notes: Option<String>,
 }
 
 /// Why a vehicle is refused; each names its field.
@@ -269,6 +275,8 @@ impl VehicleDoc {
                 wheel_load_kn: None,
             }],
             bogie: None,
+            source: None,
+            notes: None,
         }
     }
 

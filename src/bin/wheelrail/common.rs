@@ -47,6 +47,15 @@ pub fn load_deviations(path: &std::path::Path) -> Result<Deviations, String> {
     Deviations::from_json(&text).map_err(|e| format!("--deviations {}: {e}", path.display()))
 }
 
+/// Reads a vehicle file (`--vehicle`): its errors name the file and the
+/// field (`wheels[1].offset_m`).
+pub fn load_vehicle(path: &std::path::Path) -> Result<wheelrail::vehicle::VehicleDoc, String> {
+    let text =
+        std::fs::read_to_string(path).map_err(|e| format!("--vehicle {}: {e}", path.display()))?;
+    wheelrail::vehicle::VehicleDoc::from_json(&text)
+        .map_err(|e| format!("--vehicle {}: {e}", path.display()))
+}
+
 /// Where fitted stretches are cached: `$WHEELRAIL_CACHE`, else
 /// `$XDG_CACHE_HOME/wheelrail`, else `~/.cache/wheelrail`.
 fn cache_dir() -> Option<std::path::PathBuf> {

@@ -96,6 +96,12 @@ pub struct SimulateArgs {
     /// Where the flat first meets the rail, as a fraction of the spacing after a sleeper [default: 0, over a sleeper].
     #[arg(long, allow_negative_numbers = true)]
     flat_at: Option<f64>,
+    /// The wheel with the flat: its index in the vehicle's wheels (0 the leading wheel) [default: 0].
+    #[arg(long)]
+    flat_wheel: Option<usize>,
+    /// A vehicle file (JSON: wheels at offsets in m behind the leading wheel, an optional bogie; see data/vehicles/): the run is the vehicle's, x the leading wheel's position.
+    #[arg(long)]
+    vehicle: Option<PathBuf>,
     /// Wheel radius R (mm) for the flat: it then recurs every 2πR [default: met once].
     #[arg(long, allow_negative_numbers = true)]
     flat_wheel_radius_mm: Option<f64>,
@@ -259,9 +265,16 @@ pub fn scenario(a: &SimulateArgs) -> Result<(Scenario, Option<ReadReport>), Stri
         }
         _ => return Err("--flat-depth-mm and --flat-length-mm go together".into()),
     }
+    if let Some(p) = &a.vehicle {
+        s.set_vehicle(&crate::common::load_vehicle(p)?);
+    }
+    if let Some(w) = a.flat_wheel {
+        s.flat_wheel = w;
+    }
     for (value, what) in [
         (a.flat_at, "--flat-at"),
         (a.flat_wheel_radius_mm, "--flat-wheel-radius-mm"),
+        (a.flat_wheel.map(|w| w as f64), "--flat-wheel"),
     ] {
         if value.is_some() && s.flat.is_none() {
             return Err(format!(
@@ -276,6 +289,7 @@ pub fn scenario(a: &SimulateArgs) -> Result<(Scenario, Option<ReadReport>), Stri
         if let Some(r) = a.flat_wheel_radius_mm {
             flat.wheel_radius_mm = Some(r);
         }
+
     }
     let kind = a.filter.or(match (a.filter_mm, a.wheel_radius_mm) {
         (Some(_), None) => Some(FilterArg::MovingAverage),
@@ -446,6 +460,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
             "events": out.events,
             "layout": out.layout,
             "weld_sites": out.weld_sites,
+            "wheels": out.wheels,
             "wall_time_ms": ms,
             "profile_read": read,
         });
@@ -467,6 +482,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
             sum.steps,
             ms
         );
+        print_wheels(&s, &out);
         if let Some(a) = &out.assessment {
             if !out.weld_sites.is_empty() {
                 print!("the most critical of the welds below: ");
@@ -513,6 +529,34 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// A vehicle's run: which wheel the summary is of, and each wheel's
+/// figures.
+fn print_wheels(s: &Scenario, out: &Outcome) {
+    let Some(k) = out.summary.max_force_wheel else {
+        return;
+    };
+    println!(
+        "vehicle {:?}, {} wheels: the figures above are of the most loaded wheel, wheels[{k}] ({} m behind the leading wheel); positions are each wheel's own place on the rail",
+        s.vehicle.name.as_deref().unwrap_or(""),
+        out.wheels.len(),
+        out.wheels[k].offset_m
+    );
+    for (i, w) in out.wheels.iter().enumerate() {
+        println!(
+            "  wheels[{i}] at {} m{}: max force {:.2} kN at x = {:.3} m, min {:.2} kN, static {:.2} kN, dynamic increment {:+.1} %, {} contact loss(es), max rail displacement {:.4} mm",
+            w.offset_m,
+            if w.flat { " (flat)" } else { "" },
+            w.max_force_kn,
+            w.max_force_x_m,
+            w.min_force_kn,
+            w.static_force_kn,
+            w.dynamic_increment_percent,
+            w.contact_losses.len(),
+            w.max_rail_displacement_mm
+        );
+    }
 }
 
 /// The parts of a long run's text output: the welds one by one, the force

@@ -1,0 +1,252 @@
+//! The scenario with a vehicle (`vehicle.wheels`, `vehicle.bogie`,
+//! `flat_wheel`): a one-wheel vehicle is the plain run bit for bit; several
+//! wheels run the core's moving vehicle on the matrix fit exactly as laid
+//! out (the flat on its wheel, the weld seen by every wheel), and give a
+//! per-wheel list; bad vehicles are refused naming the field.
+#![cfg(not(target_arch = "wasm32"))]
+
+use crate::vehicle_common;
+use vehicle_common::wheel;
+
+use wheelrail::fixtures::{pieringer_flat, shipped_set};
+use wheelrail::scenario::{Calculator, FlatInput, RunOptions, Scenario, WeldInput};
+use wheelrail::simulate::moving::vehicle::VehicleMethod;
+use wheelrail::vehicle::{VehicleDoc, WheelDoc};
+
+/// Two wheels 2.5 m apart, with or without the issue's bogie.
+pub fn two_wheel_doc(bogie: bool) -> VehicleDoc {
+    let text = if bogie {
+        r#"{"schema_version": 1, "name": "bogie, wheelbase 2.5 m", "wheels": [{"offset_m": 0}, {"offset_m": 2.5}],
+            "bogie": {"frame_mass_kg": 2600, "frame_pitch_inertia_kg_m2": 1500,
+                      "primary_stiffness_mn_per_m": 1.2, "primary_damping_kn_s_per_m": 12}}"#
+    } else {
+        r#"{"schema_version": 1, "name": "two wheels", "wheels": [{"offset_m": 0}, {"offset_m": 2.5}]}"#
+    };
+    VehicleDoc::from_json(text).expect("vehicle")
+}
+
+/// The FE-reference case: `pieringer2008`, W = 117.72 kN, m_w = 592.5 kg,
+/// the paper's flat (0.9 × 100 mm) met over a sleeper, at `speed_kmh`.
+fn flat_case(speed_kmh: f64) -> Scenario {
+    let mut s = Scenario {
+        track: "pieringer2008".into(),
+        speed_kmh,
+        flat: Some(FlatInput {
+            depth_mm: 0.9,
+            length_mm: 100.0,
+            ..FlatInput::default()
+        }),
+        ..Scenario::default()
+    };
+    s.vehicle.wheel_load_kn = 117.72;
+    s.vehicle.unsprung_mass_kg = 592.5;
+    s
+}
+
+fn calculator() -> Calculator {
+    Calculator::new(shipped_set("pieringer2008"))
+}
+
+/// A one-wheel vehicle file (offset 0, no bogie) gives today's outcome:
+/// every series value, every summary figure and the events compared with
+/// `==`; a wheel that sets its own load is the plain run with that load.
+#[test]
+fn a_one_wheel_vehicle_is_the_plain_run_bit_for_bit() {
+    let mut calc = calculator();
+    let mut plain = flat_case(100.0);
+    plain.weld = Some(WeldInput::inline(&wheelrail::fixtures::weld_profile(
+        "synthetic-dip-0.15mm-1mm.csv",
+    )));
+    let a = calc.run(&plain).expect("plain");
+    let mut one = plain.clone();
+    one.set_vehicle(
+        &VehicleDoc::from_json(
+            r#"{"schema_version": 1, "name": "one wheel", "wheels": [{"offset_m": 0}]}"#,
+        )
+        .expect("doc"),
+    );
+    assert!(!one.has_vehicle());
+    let b = calc.run(&one).expect("one wheel");
+    assert_eq!(a, b);
+    for (x, y) in a.series.columns().iter().zip(b.series.columns()) {
+        assert!(x.iter().zip(y).all(|(p, q)| p == q));
+    }
+    assert_eq!(a.summary.max_force_kn, b.summary.max_force_kn);
+    assert!(b.wheels.is_empty() && b.summary.max_force_wheel.is_none());
+    // The wheel's own load.
+    one.vehicle.wheels[0].wheel_load_kn = Some(90.0);
+    plain.vehicle.wheel_load_kn = 90.0;
+    assert_eq!(calc.run(&one).expect("one"), calc.run(&plain).expect("plain"));
+}
+
+/// Two wheels (with and without the bogie) through the scenario: the same
+/// run as the core's moving vehicle on the same fit with the layout of the
+/// scenario (the flat met over the sleeper at 3L by the leading wheel), bit
+/// for bit; the per-wheel list in the vehicle's order; the trailing wheel's
+/// peak at 180 km/h about twice its static load (the FE reference gives
+/// 238.2 / 239.2 kN, README "Several wheels on the rail").
+#[test]
+fn two_wheels_run_the_core_vehicle_as_laid_out() {
+    let calc = calculator();
+    let l = calc.bay_m();
+    for bogie in [false, true] {
+        let mut s = flat_case(180.0);
+        s.set_vehicle(&two_wheel_doc(bogie));
+        s.run.length_m = Some(5.0 * l);
+        let mut calc = calculator();
+        let out = calc.run(&s).expect("vehicle");
+        assert_eq!(out.wheels.len(), 2);
+        assert!(out.wheels[0].flat && !out.wheels[1].flat);
+        assert_eq!(out.summary.max_force_wheel, Some(0));
+        assert_eq!(out.series.wheel_force_kn.len(), 2);
+        assert_eq!(out.series.wheel_force_kn[0], out.series.force_kn);
+        // The core's run of the same case.
+        let model = two_wheel_doc(bogie).model(&wheel()).expect("model");
+        let run = vehicle_common::vehicle_run(model, 180.0, 5.0 * l);
+        let run = wheelrail::reference::vehicle::VehicleRun {
+            output_step_m: 1e-3,
+            ..run
+        }
+        .with_flat_on(0, pieringer_flat(3.0 * l));
+        let track = calc.matrix_track(&[0.0, 2.5]).expect("matrix");
+        let core = track
+            .simulate(&run, &VehicleMethod::default())
+            .expect("core");
+        for (w, c) in out.wheels.iter().zip(&core.wheels) {
+            assert_eq!(w.max_force_kn, c.max_force_n * 1e-3);
+            assert_eq!(w.min_force_kn, c.min_force_n * 1e-3);
+        }
+        assert_eq!(out.summary.max_force_kn, core.wheels[0].max_force_n * 1e-3);
+        let trailing = &out.wheels[1];
+        let ratio = trailing.max_force_kn / trailing.static_force_kn;
+        assert!((1.9..2.15).contains(&ratio), "trailing wheel ×{ratio:.3}");
+        // The FE reference's 238.2 kN (two wheels) / 239.2 kN (bogie): the
+        // fast model within 1 % (measured +0.3 %).
+        let fe = if bogie { 239.2 } else { 238.2 };
+        assert!(
+            (trailing.max_force_kn / fe - 1.0).abs() < 0.01,
+            "{}",
+            trailing.max_force_kn
+        );
+    }
+}
+
+/// The flat on the trailing wheel: that wheel is the most loaded, the
+/// summary says so and its positions are that wheel's own place on the
+/// rail (where the flat first meets the rail, plus its impact).
+#[test]
+fn a_flat_on_the_trailing_wheel_makes_it_the_summarys_wheel() {
+    let mut calc = calculator();
+    let mut s = flat_case(100.0);
+    s.set_vehicle(&two_wheel_doc(true));
+    s.flat_wheel = 1;
+    let out = calc.run(&s).expect("vehicle");
+    assert_eq!(out.summary.max_force_wheel, Some(1));
+    assert!(out.wheels[1].flat && !out.wheels[0].flat);
+    assert_eq!(out.summary.max_force_kn, out.wheels[1].max_force_kn);
+    let first = out.summary.flat_first_contact_x_m.expect("flat placed");
+    let x = out.summary.max_force_x_m;
+    assert!(x > first && x < first + 0.3, "peak at {x} m, flat at {first} m");
+    assert_eq!(out.wheels[1].max_force_x_m, x);
+    // The default length rolls on by the wheelbase: both wheels pass.
+    assert_eq!(out.layout.length_m, 6.0 + 2.5);
+    // The largest event is the impact, where on the rail it happens (the
+    // largest output sample; the summary's also takes the step ends).
+    let e = &out.events[0];
+    assert!(e.force_kn <= out.summary.max_force_kn && e.force_kn > 0.99 * out.summary.max_force_kn);
+    assert!((e.x_m - x).abs() < 0.01, "{} vs {x}", e.x_m);
+    // The matrix fit is cached: the same track for the same offsets.
+    let a = calc.matrix_track(&[0.0, 2.5]).expect("a");
+    let b = calc.matrix_track(&[0.0, 2.5]).expect("b");
+    assert!(std::sync::Arc::ptr_eq(&a, &b));
+}
+
+/// Bad vehicles are refused naming the field, in the user's units.
+#[test]
+fn bad_vehicles_are_refused_naming_the_field() {
+    let mut calc = calculator();
+    let mut s = flat_case(100.0);
+    s.set_vehicle(&two_wheel_doc(false));
+    s.vehicle.wheels[1].offset_m = -1.0;
+    let e = calc.run(&s).unwrap_err();
+    assert_eq!(e.field(), "vehicle.wheels[1].offset_m");
+    assert!(e.to_string().starts_with("vehicle.wheels[1].offset_m"), "{e}");
+    assert!(e.to_string().contains(" m"), "{e}");
+    s.set_vehicle(&two_wheel_doc(false));
+    s.flat_wheel = 2;
+    assert_eq!(calc.run(&s).unwrap_err().field(), "flat_wheel");
+    s.flat_wheel = 0;
+    s.vehicle.wheels.push(WheelDoc {
+        offset_m: 5.0,
+        unsprung_kg: Some(f64::NAN),
+        wheel_load_kn: None,
+    });
+    assert_eq!(
+        calc.run(&s).unwrap_err().field(),
+        "vehicle.wheels[2].unsprung_kg"
+    );
+    // A bogie that must pull a wheel up.
+    let mut s = flat_case(100.0);
+    s.set_vehicle(&two_wheel_doc(true));
+    s.vehicle.wheels[1].wheel_load_kn = Some(1.0);
+    assert_eq!(
+        calc.run(&s).unwrap_err().field(),
+        "vehicle.wheels[1].wheel_load_kn"
+    );
+    // Unknown fields in the scenario's vehicle.
+    let e = Scenario::from_json(r#"{"vehicle": {"wheels": [{"offset_m": 0, "mass": 3}]}}"#)
+        .unwrap_err();
+    assert!(e.field().starts_with("vehicle.wheels"), "{}", e.field());
+    // The bay sweep takes one wheel.
+    let mut s = flat_case(100.0);
+    s.set_vehicle(&two_wheel_doc(false));
+    s.run = RunOptions {
+        length_m: Some(6.0),
+        ..RunOptions::default()
+    };
+    assert_eq!(calc.bay_sweep(&s, 8).unwrap_err().field(), "vehicle.wheels");
+}
+
+/// Every file of the vehicle library (`data/vehicles/`) reads, cites its
+/// source, and runs the paper's flat at 100 km/h on `pieringer2008`: each
+/// wheel's static force is its load, the flat's wheel the most loaded.
+#[test]
+fn every_library_vehicle_runs() {
+    let dir = format!("{}/data/vehicles", env!("CARGO_MANIFEST_DIR"));
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect("data/vehicles")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 3, "{files:?}");
+    let mut calc = calculator();
+    for p in files {
+        let text = std::fs::read_to_string(&p).expect("read");
+        let doc = VehicleDoc::from_json(&text).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        let source = doc.source.clone().unwrap_or_default();
+        assert!(
+            source.len() > 40 && (source.contains("(19") || source.contains("(20")),
+            "{}: the source by author, title and year",
+            p.display()
+        );
+        let mut s = flat_case(100.0);
+        s.set_vehicle(&doc);
+        let out = calc.run(&s).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        let loads: Vec<f64> = doc
+            .wheels
+            .iter()
+            .map(|w| w.wheel_load_kn.unwrap_or(s.vehicle.wheel_load_kn))
+            .collect();
+        if s.has_vehicle() {
+            assert_eq!(out.wheels.len(), doc.wheels.len());
+            for (w, l) in out.wheels.iter().zip(&loads) {
+                assert!((w.static_force_kn - l).abs() < 1e-9, "{}", p.display());
+            }
+            assert_eq!(out.summary.max_force_wheel, Some(0), "{}", p.display());
+        } else {
+            assert!((out.summary.static_force_kn - loads[0]).abs() < 1e-9);
+        }
+        assert!(out.summary.max_force_kn > out.summary.static_force_kn, "{}", p.display());
+    }
+}
