@@ -193,8 +193,9 @@ fn vehicle_rows_against_the_fe_reference() {
     let length = weld_x + 2.5 + l;
     // Per case: [flat leading, flat trailing, weld leading, weld trailing]
     // peaks (kN), fast and FE.
-    let run_case = |bogie: bool, kmh: f64| -> ([f64; 4], [f64; 4]) {
-        let mut run = vehicle_run(two_wheels(bogie), kmh, length).with_flat_on(0, pieringer_flat(3.0 * l));
+    let run_case = |bogie: bool, kmh: f64| -> Peaks {
+        let mut run =
+            vehicle_run(two_wheels(bogie), kmh, length).with_flat_on(0, pieringer_flat(3.0 * l));
         run.rail = Irregularity::Weld(weld.clone());
         run.output_step_m = 1e-3;
         let windows = |x: &[f64], force: &[Vec<f64>]| -> [f64; 4] {
@@ -212,7 +213,9 @@ fn vehicle_rows_against_the_fe_reference() {
                 peak(1, weld_x - l + 2.5, weld_x + l + 2.5),
             ]
         };
-        let f = fast.simulate(&run, &VehicleMethod::default()).expect("fast");
+        let f = fast
+            .simulate(&run, &VehicleMethod::default())
+            .expect("fast");
         let forces: Vec<Vec<f64>> = f.series.iter().map(|s| s.force_n.clone()).collect();
         let a = windows(&f.x_m, &forces);
         let fe = simulate_reference_vehicle(
@@ -226,7 +229,8 @@ fn vehicle_rows_against_the_fe_reference() {
         (a, windows(&fe.x_m, &fe.force_n))
     };
     let speeds = [36.0, 100.0, 180.0];
-    let results: Vec<(bool, Vec<([f64; 4], [f64; 4])>)> = std::thread::scope(|scope| {
+    type Peaks = ([f64; 4], [f64; 4]);
+    let results: Vec<(bool, Vec<Peaks>)> = std::thread::scope(|scope| {
         let handles: Vec<_> = [false, true]
             .into_iter()
             .map(|bogie| {
@@ -234,7 +238,10 @@ fn vehicle_rows_against_the_fe_reference() {
                 scope.spawn(move || (bogie, speeds.iter().map(|&v| run_case(bogie, v)).collect()))
             })
             .collect();
-        handles.into_iter().map(|h| h.join().expect("thread")).collect()
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("thread"))
+            .collect()
     });
     let figures = [
         ("flat on the leading wheel", "leading (flat)", 0.01),
@@ -249,7 +256,11 @@ fn vehicle_rows_against_the_fe_reference() {
                 let d = fast[k] / fe[k] - 1.0;
                 let row = format!(
                     "| {} | {case} | {wheel} | {kmh} | {:.1} | {:.1} ({:+.2} %) |",
-                    if *bogie { "bogie, wheelbase 2.5 m" } else { "two wheels, 2.5 m apart" },
+                    if *bogie {
+                        "bogie, wheelbase 2.5 m"
+                    } else {
+                        "two wheels, 2.5 m apart"
+                    },
                     fe[k],
                     fast[k],
                     100.0 * d
@@ -262,6 +273,9 @@ fn vehicle_rows_against_the_fe_reference() {
     }
     let doc = read("docs/accuracy.md");
     for row in &rows {
-        assert!(doc.contains(row.as_str()), "docs/accuracy.md lacks the run's row\n{row}");
+        assert!(
+            doc.contains(row.as_str()),
+            "docs/accuracy.md lacks the run's row\n{row}"
+        );
     }
 }

@@ -150,7 +150,12 @@ fn a_bad_vehicle_file_is_refused_naming_the_field() {
     assert!(err.contains("wheels[1].offset_m"), "{err}");
     let mut args = CASE.to_vec();
     let two = vehicle_file(false);
-    args.extend(["--vehicle", two.to_str().expect("utf8"), "--flat-wheel", "2"]);
+    args.extend([
+        "--vehicle",
+        two.to_str().expect("utf8"),
+        "--flat-wheel",
+        "2",
+    ]);
     let (code, _, err) = run(&args);
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("flat_wheel"), "{err}");

@@ -76,7 +76,10 @@ fn a_one_wheel_vehicle_is_the_plain_run_bit_for_bit() {
     // The wheel's own load.
     one.vehicle.wheels[0].wheel_load_kn = Some(90.0);
     plain.vehicle.wheel_load_kn = 90.0;
-    assert_eq!(calc.run(&one).expect("one"), calc.run(&plain).expect("plain"));
+    assert_eq!(
+        calc.run(&one).expect("one"),
+        calc.run(&plain).expect("plain")
+    );
 }
 
 /// Two wheels (with and without the bogie) through the scenario: the same
@@ -146,7 +149,10 @@ fn a_flat_on_the_trailing_wheel_makes_it_the_summarys_wheel() {
     assert_eq!(out.summary.max_force_kn, out.wheels[1].max_force_kn);
     let first = out.summary.flat_first_contact_x_m.expect("flat placed");
     let x = out.summary.max_force_x_m;
-    assert!(x > first && x < first + 0.3, "peak at {x} m, flat at {first} m");
+    assert!(
+        x > first && x < first + 0.3,
+        "peak at {x} m, flat at {first} m"
+    );
     assert_eq!(out.wheels[1].max_force_x_m, x);
     // The default length rolls on by the wheelbase: both wheels pass.
     assert_eq!(out.layout.length_m, 6.0 + 2.5);
@@ -170,7 +176,10 @@ fn bad_vehicles_are_refused_naming_the_field() {
     s.vehicle.wheels[1].offset_m = -1.0;
     let e = calc.run(&s).unwrap_err();
     assert_eq!(e.field(), "vehicle.wheels[1].offset_m");
-    assert!(e.to_string().starts_with("vehicle.wheels[1].offset_m"), "{e}");
+    assert!(
+        e.to_string().starts_with("vehicle.wheels[1].offset_m"),
+        "{e}"
+    );
     assert!(e.to_string().contains(" m"), "{e}");
     s.set_vehicle(&two_wheel_doc(false));
     s.flat_wheel = 2;
@@ -232,7 +241,9 @@ fn every_library_vehicle_runs() {
         );
         let mut s = flat_case(100.0);
         s.set_vehicle(&doc);
-        let out = calc.run(&s).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        let out = calc
+            .run(&s)
+            .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
         let loads: Vec<f64> = doc
             .wheels
             .iter()
@@ -247,6 +258,10 @@ fn every_library_vehicle_runs() {
         } else {
             assert!((out.summary.static_force_kn - loads[0]).abs() < 1e-9);
         }
-        assert!(out.summary.max_force_kn > out.summary.static_force_kn, "{}", p.display());
+        assert!(
+            out.summary.max_force_kn > out.summary.static_force_kn,
+            "{}",
+            p.display()
+        );
     }
 }

@@ -124,7 +124,10 @@ impl Calculator {
     /// A vehicle's run of `s` (several wheels or a bogie,
     /// [`super::vehicle`]) on the matrix track of its offsets.
     fn run_vehicle(&self, s: &Scenario) -> Result<Outcome, ScenarioError> {
-        if s.deviations.as_ref().is_some_and(|d| !d.supports.is_empty()) {
+        if s.deviations
+            .as_ref()
+            .is_some_and(|d| !d.supports.is_empty())
+        {
             return Err(ScenarioError::Unsupported {
                 field: "deviations",
                 reason: "support deviations are not fitted under a vehicle of several wheels yet: run one wheel",

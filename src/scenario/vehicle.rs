@@ -36,12 +36,13 @@ use super::summary::{ContactLossOut, ForceEventOut, WheelOut};
 use super::{Scenario, ScenarioError};
 use crate::fit::matrix::{bay_problem, fit_matrix};
 use crate::irregularity::Irregularity;
-use crate::reference::vehicle::VehicleRun;
 use crate::math::round_micro;
+use crate::reference::vehicle::VehicleRun;
 use crate::simulate::moving::output::{BayPeak, force_events};
 use crate::simulate::moving::vehicle::{MatrixTrackFit, VehicleSimResult};
 use crate::simulate::moving::{
-    ContactLoss, RUN_IN_BAYS, Run, Series as CoreSeries, SimResult, Summary as CoreSummary, m_to_mm, n_to_kn,
+    ContactLoss, RUN_IN_BAYS, Run, Series as CoreSeries, SimResult, Summary as CoreSummary,
+    m_to_mm, n_to_kn,
 };
 use crate::track::Track;
 use crate::vehicle::{VEHICLE_SCHEMA_VERSION, VehicleDoc, VehicleError, VehicleModel};
@@ -158,7 +159,10 @@ pub fn matrix_key(track_hash: &str, offsets_m: &[f64]) -> String {
 
 /// The matrix fit of `track` for wheels at `offsets_m` (m behind the
 /// leading one): [`fit_matrix`] of [`bay_problem`] from a sleeper.
-pub fn fit_vehicle_track(track: &Track, offsets_m: &[f64]) -> Result<MatrixTrackFit, ScenarioError> {
+pub fn fit_vehicle_track(
+    track: &Track,
+    offsets_m: &[f64],
+) -> Result<MatrixTrackFit, ScenarioError> {
     let problem = bay_problem(track, offsets_m, 0.0, MATRIX_SECTIONS, MATRIX_LINES);
     let fit = fit_matrix(&problem, MATRIX_ORDER).map_err(|e| ScenarioError::Vehicle {
         field: "vehicle.wheels".into(),
@@ -166,7 +170,10 @@ pub fn fit_vehicle_track(track: &Track, offsets_m: &[f64]) -> Result<MatrixTrack
             "vehicle.wheels: the track's receptance matrix for these wheel offsets could not be fitted: {e}"
         ),
     })?;
-    Ok(MatrixTrackFit::from_matrix_fit(&fit, track.sleeper_spacing_m))
+    Ok(MatrixTrackFit::from_matrix_fit(
+        &fit,
+        track.sleeper_spacing_m,
+    ))
 }
 
 /// The rail's irregularity (the weld) and the tread's (the flat) of a
@@ -244,7 +251,11 @@ fn kept_samples(res: &VehicleSimResult, max: Option<usize>) -> Vec<usize> {
                 }
             }
         }
-        let (a, b) = if lo.0 <= hi.0 { (lo.0, hi.0) } else { (hi.0, lo.0) };
+        let (a, b) = if lo.0 <= hi.0 {
+            (lo.0, hi.0)
+        } else {
+            (hi.0, lo.0)
+        };
         kept.push(a);
         if b != a {
             kept.push(b);
@@ -281,14 +292,13 @@ pub(crate) fn vehicle_output(
     let veh = &run.vehicle;
     let offsets: Vec<f64> = veh.wheels.iter().map(|w| w.offset_m).collect();
     let bay = prepared.bay_m;
-    let max_wheel = (0..res.wheels.len())
-        .fold(0, |k, i| {
-            if res.wheels[i].max_force_n > res.wheels[k].max_force_n {
-                i
-            } else {
-                k
-            }
-        });
+    let max_wheel = (0..res.wheels.len()).fold(0, |k, i| {
+        if res.wheels[i].max_force_n > res.wheels[k].max_force_n {
+            i
+        } else {
+            k
+        }
+    });
     let kept = kept_samples(res, prepared.output.max_points);
     let pick = |v: &[f64]| kept.iter().map(|&j| v[j]).collect::<Vec<f64>>();
     // The leading wheel's irregularity at its samples: the rail's and its
@@ -352,8 +362,7 @@ pub(crate) fn vehicle_output(
             ForceEventOut {
                 x_m: e.x_m + prepared.offset_m,
                 force_kn: n_to_kn(e.force_n),
-                dynamic_increment_percent: 100.0
-                    * (e.force_n / veh.wheels[w].wheel_load_n - 1.0),
+                dynamic_increment_percent: 100.0 * (e.force_n / veh.wheels[w].wheel_load_n - 1.0),
                 sleeper_x_m: round_micro(e.sleeper_x_m + prepared.offset_m),
             }
         })
@@ -365,11 +374,15 @@ pub(crate) fn vehicle_output(
     };
     let (k, s_k) = (max_wheel, offsets[max_wheel]);
     let wk = &res.wheels[k];
-    let (rail_max_j, _) = res.series[k]
-        .rail_m
-        .iter()
-        .enumerate()
-        .fold((0, f64::NEG_INFINITY), |a, (j, &y)| if y > a.1 { (j, y) } else { a });
+    let (rail_max_j, _) =
+        res.series[k]
+            .rail_m
+            .iter()
+            .enumerate()
+            .fold(
+                (0, f64::NEG_INFINITY),
+                |a, (j, &y)| if y > a.1 { (j, y) } else { a },
+            );
     let load_k = veh.wheels[k].wheel_load_n;
     let summary = CoreSummary {
         max_force_n: wk.max_force_n,

@@ -289,7 +289,6 @@ pub fn scenario(a: &SimulateArgs) -> Result<(Scenario, Option<ReadReport>), Stri
         if let Some(r) = a.flat_wheel_radius_mm {
             flat.wheel_radius_mm = Some(r);
         }
-
     }
     let kind = a.filter.or(match (a.filter_mm, a.wheel_radius_mm) {
         (Some(_), None) => Some(FilterArg::MovingAverage),
