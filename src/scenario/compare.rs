@@ -129,8 +129,21 @@ pub const INPUTS: &[InputRow] = &[
         same: |a, b| same_json(&a.vehicle, &b.vehicle),
         describe: |a, _| {
             let v = &a.vehicle;
+            let wheels = if v.wheels.len() > 1 {
+                let offsets: Vec<String> = v.wheels.iter().map(|w| fixed(w.offset_m, 2)).collect();
+                format!(", {} wheels at {} m", v.wheels.len(), offsets.join(" / "))
+            } else {
+                String::new()
+            };
+            let bogie = v.bogie.map_or(String::new(), |b| {
+                format!(
+                    ", bogie (primary {} MN/m, {} kN s/m)",
+                    fixed(b.primary_stiffness_mn_per_m, 2),
+                    fixed(b.primary_damping_kn_s_per_m, 1)
+                )
+            });
             Some(format!(
-                "vehicle {}",
+                "vehicle {}{wheels}{bogie}",
                 figures(&[
                     ("W", v.wheel_load_kn, 1, "kN"),
                     ("m_w", v.unsprung_mass_kg, 0, "kg"),
@@ -141,11 +154,16 @@ pub const INPUTS: &[InputRow] = &[
     },
     InputRow {
         input: Input::Flat,
-        same: |a, b| same_json(&a.flat, &b.flat),
+        same: |a, b| same_json(&a.flat, &b.flat) && a.flat_wheel == b.flat_wheel,
         describe: |a, _| {
             Some(a.flat.as_ref().map_or("no flat".into(), |f| {
+                let wheel = if a.flat_wheel > 0 {
+                    format!(" on wheels[{}]", a.flat_wheel)
+                } else {
+                    String::new()
+                };
                 format!(
-                    "flat {} mm × {} mm",
+                    "flat {} mm × {} mm{wheel}",
                     fixed(f.depth_mm, 2),
                     fixed(f.length_mm, 0)
                 )
@@ -627,5 +645,37 @@ mod tests {
         let one = calc.run(&a).unwrap().summary.max_force_kn;
         let other = calc.run(&b).unwrap().summary.max_force_kn;
         assert!((one - other).abs() > 1e-3, "{one} vs {other}");
+    }
+
+    /// A vehicle's wheels and bogie, and the flat's wheel, are rows of the
+    /// table in the user's words.
+    #[test]
+    fn the_vehicle_and_the_flats_wheel_are_inputs() {
+        let a = Scenario::default();
+        let mut b = a.clone();
+        b.set_vehicle(
+            &crate::vehicle::VehicleDoc::from_json(
+                r#"{"schema_version": 1, "name": "b", "wheels": [{"offset_m": 0}, {"offset_m": 2.5}],
+                    "bogie": {"frame_mass_kg": 2600, "frame_pitch_inertia_kg_m2": 1500,
+                              "primary_stiffness_mn_per_m": 1.2, "primary_damping_kn_s_per_m": 12}}"#,
+            )
+            .unwrap(),
+        );
+        let d = differences(&b, &a);
+        assert_eq!(d.len(), 1);
+        assert_eq!(d[0].input, Input::Vehicle);
+        assert!(
+            d[0].text
+                .ends_with(", 2 wheels at 0.00 / 2.50 m, bogie (primary 1.20 MN/m, 12.0 kN s/m)"),
+            "{}",
+            d[0].text
+        );
+        let mut c = b.clone();
+        c.flat = Some(FlatInput::default());
+        let mut e = c.clone();
+        e.flat_wheel = 1;
+        let d = differences(&e, &c);
+        assert_eq!(d.len(), 1);
+        assert!(d[0].text.ends_with(" on wheels[1]"), "{}", d[0].text);
     }
 }
