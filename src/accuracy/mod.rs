@@ -608,7 +608,7 @@ impl ValidationProblem {
         Scenario {
             track: self.track.id.clone(),
             speed_kmh,
-            vehicle: self.vehicle,
+            vehicle: self.vehicle.clone(),
             weld: case.weld.clone(),
             flat: case.flat,
             run: RunOptions {
