@@ -6,8 +6,8 @@
 //! `serde_path_to_error`, which wraps every deserializer and so doubles the
 //! code of every document type. The browser's page module cannot carry that
 //! much code, so there [`tracked`] finds the path another way, and only when
-//! a document is refused: it pretty-prints the document (one value per line)
-//! and reads the path off the line the parser stopped at. The two give the
+//! a document is refused: it lays the document out one value per line and
+//! reads the path off the line the parser stopped at. The two give the
 //! same path (tested natively against each other).
 
 use serde::de::DeserializeOwned;
@@ -57,8 +57,8 @@ pub fn document<T: DeserializeOwned>(text: &str) -> Result<T, JsonError> {
 }
 
 /// [`tracked`] without `serde_path_to_error`: on a refusal, the document is
-/// pretty-printed and read again, and the path is the line's (see
-/// [`path_at_line`]).
+/// laid out one value per line ([`one_value_per_line`]) and read again, and
+/// the path is the line's (see [`path_at_line`]).
 pub fn by_lines<T: DeserializeOwned>(text: &str) -> Result<T, JsonError> {
     let message = |e: &serde_json::Error| {
         let m = e.to_string();
@@ -72,22 +72,68 @@ pub fn by_lines<T: DeserializeOwned>(text: &str) -> Result<T, JsonError> {
                 path: ".".into(),
                 message: message(&e),
             };
-            // Not JSON at all: no path to give.
-            let Ok(value) = serde_json::from_str::<serde_json::Value>(text) else {
+            // Not JSON at all: no path to give. (Checked over the whole
+            // text, with no value built.)
+            if serde_json::from_str::<serde::de::IgnoredAny>(text).is_err() {
                 return Err(whole);
-            };
-            let Ok(pretty) = serde_json::to_string_pretty(&value) else {
-                return Err(whole);
-            };
-            match serde_json::from_str::<T>(&pretty) {
+            }
+            let laid_out = one_value_per_line(text);
+            match serde_json::from_str::<T>(&laid_out) {
                 Ok(v) => Ok(v),
                 Err(e) => Err(JsonError {
-                    path: path_at_line(&pretty, e.line()),
+                    path: path_at_line(&laid_out, e.line()),
                     message: message(&e),
                 }),
             }
         }
     }
+}
+
+/// Valid JSON `text` laid out as `serde_json::to_string_pretty` lays it
+/// out, without indentation: one member or element per line, containers
+/// opened at the end of a line and closed on a line of their own, empty
+/// ones (`{}`, `[]`) whole. Strings, numbers and the order of members are
+/// kept as written, so it reads as `text` does.
+pub fn one_value_per_line(text: &str) -> String {
+    let mut out = String::with_capacity(2 * text.len());
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '"' => {
+                out.push(c);
+                let mut escaped = false;
+                for c in chars.by_ref() {
+                    out.push(c);
+                    match c {
+                        _ if escaped => escaped = false,
+                        '\\' => escaped = true,
+                        '"' => break,
+                        _ => {}
+                    }
+                }
+            }
+            '{' | '[' => {
+                out.push(c);
+                while chars.next_if(|c| c.is_ascii_whitespace()).is_some() {}
+                match chars.peek() {
+                    Some(&e @ ('}' | ']')) => {
+                        out.push(e);
+                        chars.next();
+                    }
+                    _ => out.push('\n'),
+                }
+            }
+            '}' | ']' => {
+                out.push('\n');
+                out.push(c);
+            }
+            ',' => out.push_str(",\n"),
+            ':' => out.push_str(": "),
+            c if c.is_ascii_whitespace() => {}
+            c => out.push(c),
+        }
+    }
+    out
 }
 
 /// The JSON path of the value on (1-based) line `line` of `pretty`, a
@@ -165,4 +211,30 @@ fn member_key(t: &str) -> Option<(String, &str)> {
         }
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The layout is `serde_json::to_string_pretty`'s line for line (its
+    /// keys sorted here, as a `Value` sorts them), so that [`path_at_line`]
+    /// reads it the same.
+    #[test]
+    fn one_value_per_line_is_the_pretty_layout_unindented() {
+        let text = r#" { "a" : [1, {"b\"}": [ ], "c": { }} , "x,y:[" ],
+            "d": {"e": -2.5, "f": [true, null, [ [] ]]} } "#;
+        let value: serde_json::Value = serde_json::from_str(text).unwrap();
+        let pretty = serde_json::to_string_pretty(&value).unwrap();
+        let ours: Vec<String> = one_value_per_line(text)
+            .lines()
+            .map(str::to_string)
+            .collect();
+        let theirs: Vec<String> = pretty.lines().map(|l| l.trim().to_string()).collect();
+        assert_eq!(ours, theirs);
+        assert_eq!(
+            serde_json::from_str::<serde_json::Value>(&one_value_per_line(text)).unwrap(),
+            value
+        );
+    }
 }

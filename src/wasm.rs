@@ -27,7 +27,6 @@ use serde::de::DeserializeOwned;
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
-use crate::assess::Criteria;
 #[cfg(feature = "worker")]
 use crate::contact::PAPER_C_H_GN_PER_M15;
 use crate::irregularity::ContactFilter;
@@ -696,7 +695,7 @@ fn csv_options_from_js(options: JsValue) -> Result<CsvOptions, JsValue> {
 /// field is the pasted text's.
 #[cfg(feature = "worker")]
 fn csv_error(e: CsvError) -> JsValue {
-    error("csv", &e.to_string())
+    error(e.field(), &e.to_string())
 }
 
 /// `{ x_mm: Float64Array, r_mm: Float64Array }` of a profile.
@@ -781,8 +780,7 @@ pub fn draw_sweep(
 /// its named `source`, as a plain object to edit.
 #[wasm_bindgen(js_name = shippedCriteria)]
 pub fn shipped_criteria() -> Result<JsValue, JsValue> {
-    let c = Criteria::shipped().map_err(|e| error("assessment.criteria", &e.to_string()))?;
-    to_js(&c)
+    to_js(&scenario::shipped_criteria().map_err(scenario_error)?)
 }
 
 #[cfg(feature = "worker")]

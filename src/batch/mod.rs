@@ -264,11 +264,7 @@ pub fn assess_file(calc: &Calculator, file: &Path, options: &BatchOptions) -> We
         std::fs::read_to_string(file)
             .map_err(|e| format!("cannot read: {e}"))
             .and_then(|text| read_profile(&text, &options.csv).map_err(|e| e.to_string()))
-            .and_then(|read| {
-                let mut f = assess_profile(calc, read.profile, options)?;
-                f.read_warnings = read.report.warnings;
-                Ok(f)
-            })
+            .and_then(|read| figures(calc, read.profile, read.report.warnings, options))
     };
     let outcome =
         std::panic::catch_unwind(std::panic::AssertUnwindSafe(work)).unwrap_or_else(|p| {
@@ -287,11 +283,14 @@ pub fn assess_file(calc: &Calculator, file: &Path, options: &BatchOptions) -> We
     }
 }
 
-/// Geometry, bay sweep and P2 of one profile, run as the options'
-/// scenario with the profile as its weld.
-pub fn assess_profile(
+/// Geometry ([`Scenario::assess_with`], the core's assessment of a
+/// profile, with the report's criteria and straightedge), bay sweep and P2
+/// of one profile, run as the options' scenario with the profile as its
+/// weld.
+fn figures(
     calc: &Calculator,
     profile: MeasuredProfile,
+    read_warnings: Vec<ReadWarning>,
     options: &BatchOptions,
 ) -> Result<WeldFigures, String> {
     let assessment = options
@@ -315,7 +314,7 @@ pub fn assess_profile(
         assessment,
         sweep,
         p2,
-        read_warnings: Vec::new(),
+        read_warnings,
     })
 }
 

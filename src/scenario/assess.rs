@@ -1,7 +1,7 @@
 //! The geometry assessment of one weld under a scenario (its speed, filter,
 //! criteria and straightedge centre), and what a run reports of it.
 
-use super::error::check_criteria;
+use super::error::{check_criteria, shipped_criteria};
 use super::{ContactFilter, Criteria, SPEED, Scenario, ScenarioError};
 use crate::assess::{self, AssessError, Assessment, GeometryOptions};
 use crate::irregularity::MeasuredProfile;
@@ -55,10 +55,7 @@ impl Scenario {
     pub fn assess(&self, profile: &MeasuredProfile) -> Result<assess::Assessment, ScenarioError> {
         let criteria = match &self.assessment.criteria {
             Some(c) => check_criteria(c)?,
-            None => Criteria::shipped().map_err(|source| ScenarioError::Criteria {
-                field: "assessment.criteria".into(),
-                source,
-            })?,
+            None => shipped_criteria()?,
         };
         SPEED.positive(self.speed_kmh)?;
         self.assess_with(profile, &criteria, &self.geometry_options())

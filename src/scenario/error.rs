@@ -274,6 +274,15 @@ pub(crate) fn sim_error(e: SimError) -> ScenarioError {
     }
 }
 
+/// The shipped acceptance criteria (errors name `assessment.criteria`: the
+/// criteria a scenario without its own takes).
+pub fn shipped_criteria() -> Result<Criteria, ScenarioError> {
+    Criteria::shipped().map_err(|source| ScenarioError::Criteria {
+        field: "assessment.criteria".into(),
+        source,
+    })
+}
+
 /// Validates both criteria documents; errors name the field under
 /// `assessment.criteria.`.
 pub(crate) fn check_criteria(c: &CriteriaDocument) -> Result<Criteria, ScenarioError> {

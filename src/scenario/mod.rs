@@ -71,7 +71,7 @@ pub mod warning;
 
 pub use assess::AssessmentOutcome;
 pub use calculator::{Calculator, fit_custom_track, run_reference, run_reference_with_progress};
-pub use error::ScenarioError;
+pub use error::{ScenarioError, shipped_criteria};
 pub use outcome::Outcome;
 pub use summary::{
     ContactLossOut, Coordinates, DeviatingSleeper, ForceEventOut, RunLayout, SERIES_COLUMNS,

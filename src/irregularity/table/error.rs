@@ -281,6 +281,14 @@ pub enum CsvError {
     },
 }
 
+impl CsvError {
+    /// The interface field every profile table error concerns: the table's
+    /// text (`"csv"`); the message names the line and column in it.
+    pub fn field(&self) -> &'static str {
+        "csv"
+    }
+}
+
 pub(super) fn decimal_hint(d: &DecimalMark) -> &'static str {
     match d {
         DecimalMark::Point => "",
