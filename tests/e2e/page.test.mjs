@@ -1173,7 +1173,7 @@ test('after the first load the page works offline (service worker)', async () =>
   assert.deepEqual(problems, []);
 });
 
-test('page sizes (gzip -9, reported; the page\'s wasm within its 254 KiB ceiling)', () => {
+test('page sizes (gzip -9, reported; the page\'s wasm within its 250 KiB budget)', () => {
   // Every file the page loads before its first result (all its modules),
   // then the worker's, which only a custom track, a CSV, the fit view or an
   // old link loads.
@@ -1191,10 +1191,8 @@ test('page sizes (gzip -9, reported; the page\'s wasm within its 254 KiB ceiling
     `page total ${kib(sum(parts))} + one coefficient set ${kib(Math.min(...fits))}–${kib(Math.max(...fits))}; ` +
     `worker ${worker.map(([f, b]) => `${f} ${kib(b)}`).join(', ')}`);
   const wasm = parts.find(([f]) => f === 'pkg/wheelrail_bg.wasm')[1];
-  // The budget is 250 KiB; the module is 3 KiB over it since the scenario
-  // comparisons and the plausibility warnings moved into the core (see
-  // scripts/build-wasm.sh), and must not grow further.
-  assert.ok(wasm <= 254 * 1024, `the page's wasm is ${kib(wasm)} gzip, over its 254 KiB ceiling`);
+  // It is downloaded before the page can compute (see scripts/build-wasm.sh).
+  assert.ok(wasm <= 250 * 1024, `the page's wasm is ${kib(wasm)} gzip, over its 250 KiB budget`);
 });
 
 test('no console errors, uncaught exceptions or failed requests', () => {

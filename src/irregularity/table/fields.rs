@@ -1,8 +1,10 @@
 //! The fields of a line, split by [`Fields`]:
-//! - comma, semicolon and tab: by `csv-core`'s reader (RFC 4180 quoting:
-//!   a quoted field may hold the delimiter, `""` inside quotes is a quote),
-//!   one line at a time, so that line numbers, comment lines and the header
-//!   search stay the reader's own;
+//! - comma, semicolon and tab: a line with a quote by `csv-core`'s reader
+//!   (RFC 4180 quoting: a quoted field may hold the delimiter, `""` inside
+//!   quotes is a quote), one line at a time, so that line numbers, comment
+//!   lines and the header search stay the reader's own; a line without one
+//!   (nearly every data line) at each delimiter, which is what `csv-core`
+//!   does with it, several times faster;
 //! - whitespace: runs of spaces or tabs count once, and a field that opens
 //!   with a quote runs to its closing quote (`"x (mm)" "r (mm)"`).
 //!
@@ -24,8 +26,8 @@ pub(super) fn strip_quotes(f: &str) -> &str {
 
 /// A line splitter for one delimiter, reusing its buffers from line to line.
 pub(super) struct Fields {
-    /// `csv-core`'s reader (None for whitespace).
-    reader: Option<Reader>,
+    /// The delimiter and `csv-core`'s reader (None for whitespace).
+    reader: Option<(u8, Reader)>,
     /// `csv-core`'s unescaped output.
     out: Vec<u8>,
     /// `csv-core`'s field ends in `out`.
@@ -51,10 +53,11 @@ impl Fields {
             // (to be refused as a number, naming it) rather than ending
             // the record and dropping the rest of the line.
             reader: byte.map(|b| {
-                ReaderBuilder::new()
+                let reader = ReaderBuilder::new()
                     .delimiter(b)
                     .terminator(Terminator::Any(b'\n'))
-                    .build()
+                    .build();
+                (b, reader)
             }),
             out: Vec::new(),
             ends: vec![0; 8],
@@ -73,7 +76,16 @@ impl Fields {
                 self.text.push_str(line);
                 whitespace_spans(line, &mut self.spans);
             }
-            Some(reader) => {
+            Some((delimiter, _)) if !line.contains('"') => {
+                self.text.push_str(line);
+                let mut start = 0;
+                for field in line.split(char::from(*delimiter)) {
+                    let end = start + field.len();
+                    self.spans.push(trimmed(line, start, end));
+                    start = end + 1;
+                }
+            }
+            Some((_, reader)) => {
                 reader.reset();
                 // Unescaping only removes bytes: the output fits in the line.
                 if self.out.len() < line.len() {
@@ -221,5 +233,36 @@ mod tests {
         // An unclosed quote: the rest of the line is the field.
         assert_eq!(split(r#""1,2"#, Comma), ["1,2"]);
         assert!(split("", Comma).is_empty());
+    }
+
+    /// A line without quotes is split at its delimiters, as `csv-core`
+    /// splits it: the same line with a quoted empty field appended (which
+    /// sends it through `csv-core`, and is dropped as a trailing empty
+    /// field) gives the same fields.
+    #[test]
+    fn lines_without_quotes_split_as_csv_core_splits_them() {
+        use Delimiter::*;
+        let lines = [
+            "0,1",
+            " 1,5 ; -0,25 ",
+            "x [mm];r [mm];;",
+            ";;1",
+            "1\t2\t\t3",
+            "1,2\r3,4",
+            "Höhe [µm],x",
+            ",",
+            "",
+        ];
+        for d in [Comma, Semicolon, Tab] {
+            let sep = match d {
+                Comma => ",",
+                Semicolon => ";",
+                _ => "\t",
+            };
+            for l in lines {
+                let quoted = format!("{l}{sep}\"\"");
+                assert_eq!(split(l, d), split(&quoted, d), "{l:?} {sep:?}");
+            }
+        }
     }
 }

@@ -59,6 +59,13 @@ pub(super) fn detect_decimal(
     let mut comma: Option<(usize, String)> = None;
     let mut fields = Fields::new(d);
     for &(line, l) in data {
+        // Neither mark is the delimiter here, so a line's marks are its
+        // fields': a line is split only when it holds both (a thousands
+        // separator?) or a mark not yet found (its field is named).
+        let (p, c) = (l.contains('.'), l.contains(','));
+        if !(p && c) && (!p || point.is_some()) && (!c || comma.is_some()) {
+            continue;
+        }
         for (i, f) in fields.split(l).iter().enumerate() {
             let (p, c) = (f.contains('.'), f.contains(','));
             if p && c {
