@@ -137,9 +137,10 @@ pub fn one_value_per_line(text: &str) -> String {
 }
 
 /// The JSON path of the value on (1-based) line `line` of `pretty`, a
-/// document as `serde_json::to_string_pretty` writes it: one member or
-/// element per line, containers opened at the end of a line and closed on a
-/// line of their own. A line that closes a container gives the container's
+/// document laid out as [`one_value_per_line`] (or
+/// `serde_json::to_string_pretty`) lays it out: one member or element per
+/// line, containers opened at the end of a line and closed on a line of
+/// their own. A line that closes a container gives the container's
 /// path; `.` for the whole document.
 pub fn path_at_line(pretty: &str, line: usize) -> String {
     // Each open container: its path, and for an array the next index.
