@@ -678,30 +678,7 @@ fn fit_vf(
         }
     };
     let out = vector_fit::run(prep, start, direct, vo.max_iterations, vo.pole_tolerance)?;
-    // Physical model.
-    let (wr, ar) = (prep.omega_ref, prep.alpha_ref);
-    let nr = out.poles.real.len();
-    let model = PoleResidueModel {
-        real_poles: out.poles.real.iter().map(|p| p * wr).collect(),
-        pair_poles: out
-            .poles
-            .pairs
-            .iter()
-            .map(|p| [p.re * wr, p.im * wr])
-            .collect(),
-        sections: out
-            .coefs
-            .iter()
-            .map(|(c, d)| SectionResidues {
-                real: c[..nr].iter().map(|r| r * ar * wr).collect(),
-                pairs: c[nr..]
-                    .chunks_exact(2)
-                    .map(|q| [q[0] * ar * wr, q[1] * ar * wr])
-                    .collect(),
-                direct: d * ar,
-            })
-            .collect(),
-    };
+    let model = physical_model(prep, &out.poles, &out.coefs);
     let sections = section_report(prep, |j, w| model.eval(j, w))?;
     Ok(FitReport {
         method: MethodKind::VectorFitting,
@@ -717,6 +694,34 @@ fn fit_vf(
         notes: dc_notes(prep),
         model: BayModel::SharedPoles(model),
     })
+}
+
+/// The physical model of normalised `poles` and each section's normalised
+/// coefficients `(c, d)` (the real poles' residues, then `[re, im]` of each
+/// pair's, and the direct term): poles × ω_ref, residues × α_ref·ω_ref,
+/// direct terms × α_ref.
+fn physical_model(
+    prep: &Prepared,
+    poles: &vector_fit::Poles,
+    coefs: &[(Vec<f64>, f64)],
+) -> PoleResidueModel {
+    let (wr, ar) = (prep.omega_ref, prep.alpha_ref);
+    let nr = poles.real.len();
+    PoleResidueModel {
+        real_poles: poles.real.iter().map(|p| p * wr).collect(),
+        pair_poles: poles.pairs.iter().map(|p| [p.re * wr, p.im * wr]).collect(),
+        sections: coefs
+            .iter()
+            .map(|(c, d)| SectionResidues {
+                real: c[..nr].iter().map(|r| r * ar * wr).collect(),
+                pairs: c[nr..]
+                    .chunks_exact(2)
+                    .map(|q| [q[0] * ar * wr, q[1] * ar * wr])
+                    .collect(),
+                direct: d * ar,
+            })
+            .collect(),
+    }
 }
 
 fn section_report<F>(prep: &Prepared, eval: F) -> Result<Vec<SectionErrors>, FitError>
@@ -863,20 +868,7 @@ fn rfp_to_model(
         Some(c) => c,
         None => vector_fit::residues(prep, j, &poles, direct)?,
     };
-    let (wr, ar) = (prep.omega_ref, prep.alpha_ref);
-    let nr = poles.real.len();
-    Ok(PoleResidueModel {
-        real_poles: poles.real.iter().map(|p| p * wr).collect(),
-        pair_poles: poles.pairs.iter().map(|p| [p.re * wr, p.im * wr]).collect(),
-        sections: vec![SectionResidues {
-            real: c[..nr].iter().map(|r| r * ar * wr).collect(),
-            pairs: c[nr..]
-                .chunks_exact(2)
-                .map(|q| [q[0] * ar * wr, q[1] * ar * wr])
-                .collect(),
-            direct: d * ar,
-        }],
-    })
+    Ok(physical_model(prep, &poles, &[(c, d)]))
 }
 
 /// Maps `f` over 0..n, on rayon's global thread pool natively (the one the

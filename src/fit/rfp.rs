@@ -169,12 +169,7 @@ fn refit_b(h: &[C64], w: &[f64], lines: &Lines, lay: &Layout, a: &[f64]) -> Opti
     let k = w.iter().filter(|&&x| x != 0.0).count();
     let mut mat = DMatrix::<f64>::zeros(2 * k, nb);
     let mut rhs = DVector::<f64>::zeros(2 * k);
-    let active = h
-        .iter()
-        .zip(w)
-        .zip(&lines.pow)
-        .filter(|((_, wk), _)| **wk != 0.0);
-    for (kk, ((hk, &wk), pw)) in active.enumerate() {
+    for (kk, (hk, wk, pw)) in weighted(h, w, lines).enumerate() {
         let av: C64 = (0..=n).map(|i| pw[n - i] * a[i]).sum();
         let inv = av.inv() * wk;
         for i in 0..nb {
@@ -195,6 +190,20 @@ fn refit_b(h: &[C64], w: &[f64], lines: &Lines, lay: &Layout, a: &[f64]) -> Opti
     Some(b)
 }
 
+/// The lines with non-zero weight (the GA masks many out): response,
+/// weight and powers of s̃, the rows of the least-squares problems.
+fn weighted<'a>(
+    h: &'a [C64],
+    w: &'a [f64],
+    lines: &'a Lines,
+) -> impl Iterator<Item = (&'a C64, f64, &'a Vec<C64>)> {
+    h.iter()
+        .zip(w)
+        .zip(&lines.pow)
+        .filter(|((_, wk), _)| **wk != 0.0)
+        .map(|((hk, &wk), pw)| (hk, wk, pw))
+}
+
 /// Levy's linearised (equation-error) fit:
 /// min Σ_k (w_k |B(s̃_k) − h_k A(s̃_k)|)² with A monic and b_m = h̃(0)·a_n,
 /// i.e. Σ b_i s^{m−i} − h Σ_{j≥1} a_j s^{n−j} = h sⁿ in the least-squares sense.
@@ -206,12 +215,7 @@ fn levy(h: &[C64], w: &[f64], lines: &Lines, lay: &Layout) -> Option<(Vec<f64>, 
     // Only lines with non-zero weight get rows (the GA masks many out).
     let mut mat = DMatrix::<f64>::zeros(2 * k, p);
     let mut rhs = DVector::<f64>::zeros(2 * k);
-    let active = h
-        .iter()
-        .zip(w)
-        .zip(&lines.pow)
-        .filter(|((_, wk), _)| **wk != 0.0);
-    for (kk, ((hk, &wk), pw)) in active.enumerate() {
+    for (kk, (hk, wk, pw)) in weighted(h, w, lines).enumerate() {
         for i in 0..nb {
             put_complex(&mut mat, kk, i, pw[m - i] * wk);
         }

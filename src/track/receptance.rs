@@ -113,6 +113,15 @@ fn reduce(positions: &[f64], l: f64, centred: bool) -> Vec<f64> {
         .collect()
 }
 
+impl ReceptanceProblem {
+    /// Checks the track, the positions and the frequency lines.
+    pub fn validate(&self) -> Result<(), TrackError> {
+        self.track.validate()?;
+        validate_positions(&self.positions_m)?;
+        validate_frequencies(&self.freq_hz)
+    }
+}
+
 /// The analytic model summed over all supports of the infinite periodic
 /// track, in closed form.
 ///
@@ -134,9 +143,7 @@ fn reduce(positions: &[f64], l: f64, centred: bool) -> Vec<f64> {
 /// 1 + K_s H = 0 is a quadratic in u (two roots, one λ inside the unit
 /// circle for each), so each frequency costs a few complex operations.
 pub fn periodic(problem: &ReceptanceProblem) -> Result<Receptance, TrackError> {
-    problem.track.validate()?;
-    validate_positions(&problem.positions_m)?;
-    validate_frequencies(&problem.freq_hz)?;
+    problem.validate()?;
     let track = &problem.track;
     let l = track.sleeper_spacing_m;
     let local = reduce(&problem.positions_m, l, false);
@@ -302,9 +309,7 @@ pub fn periodic_local(
     problem: &ReceptanceProblem,
     supports: &SupportOverrides,
 ) -> Result<Receptance, TrackError> {
-    problem.track.validate()?;
-    validate_positions(&problem.positions_m)?;
-    validate_frequencies(&problem.freq_hz)?;
+    problem.validate()?;
     let track = &problem.track;
     let l = track.sleeper_spacing_m;
     let sleepers: Vec<(i64, super::SupportScale)> = supports.iter().map(|(k, s)| (k, *s)).collect();
@@ -373,9 +378,7 @@ pub fn truncated(
     problem: &ReceptanceProblem,
     truncation: SupportTruncation,
 ) -> Result<Receptance, TrackError> {
-    problem.track.validate()?;
-    validate_positions(&problem.positions_m)?;
-    validate_frequencies(&problem.freq_hz)?;
+    problem.validate()?;
     check_truncation(truncation)?;
     let track = &problem.track;
     let l = track.sleeper_spacing_m;
@@ -432,9 +435,7 @@ pub fn truncated_local(
     supports: &SupportOverrides,
     truncation: SupportTruncation,
 ) -> Result<Receptance, TrackError> {
-    problem.track.validate()?;
-    validate_positions(&problem.positions_m)?;
-    validate_frequencies(&problem.freq_hz)?;
+    problem.validate()?;
     let track = &problem.track;
     let l = track.sleeper_spacing_m;
     check_truncation(truncation)?;
