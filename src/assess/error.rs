@@ -1,6 +1,6 @@
 //! The assessment's error type: every variant names the field and the problem.
 
-use crate::irregularity::IrregularityError;
+use crate::irregularity::{IrregularityError, TooMuchWork};
 use crate::simulate::moving::SimError;
 
 /// Invalid assessment input. `field` is the interface name (a JSON path
@@ -60,19 +60,8 @@ pub enum AssessError {
     },
     /// The profile would take too much work (too many samples for its
     /// spacing, e.g. a kilometre at 1 µm).
-    #[error(
-        "profile: {what} needs {needed} {unit}, at most {max} allowed; resample the profile coarser"
-    )]
-    TooLarge {
-        /// Which computation.
-        what: &'static str,
-        /// What it would need.
-        needed: f64,
-        /// Of what.
-        unit: &'static str,
-        /// The limit.
-        max: f64,
-    },
+    #[error(transparent)]
+    TooLarge(#[from] TooMuchWork),
     /// A JSON document could not be read.
     #[error("{document}: at {path}: {message}")]
     Json {

@@ -8,7 +8,7 @@
 //! `peak_high_mm` ≥ 0, `dip_low_mm` ≤ 0.
 
 use super::error::{AssessError, check};
-use crate::irregularity::MeasuredProfile;
+use crate::irregularity::{MeasuredProfile, TooMuchWork};
 use serde::{Deserialize, Serialize};
 
 /// The straightedge base, mm (1 m).
@@ -181,12 +181,13 @@ pub(crate) fn resampled_5mm(
     let count_f = ((profile.length_mm() + 1e-9 * h) / h).floor() + 1.0;
     let max = crate::irregularity::MAX_GRID_POINTS as f64;
     if count_f > max {
-        return Err(AssessError::TooLarge {
+        return Err(TooMuchWork {
             what,
             needed: count_f,
             unit: "5 mm samples",
             max,
-        });
+        }
+        .into());
     }
     Ok((0..count_f as usize)
         .map(|k| profile.r_at_mm((first + k as f64 * h).min(last)))

@@ -108,19 +108,25 @@ pub enum IrregularityError {
     #[error("weld: {points} grid points needed, at most {max} allowed; increase grid_step_mm")]
     TooManyGridPoints { points: f64, max: usize },
     /// A filter would take too much work (too many samples for its reach).
-    #[error(
-        "profile: {what} needs {needed} {unit}, at most {max} allowed; resample the profile coarser"
-    )]
-    TooLarge {
-        /// Which computation.
-        what: &'static str,
-        /// What it would need.
-        needed: f64,
-        /// Of what.
-        unit: &'static str,
-        /// The limit.
-        max: f64,
-    },
+    #[error(transparent)]
+    TooLarge(#[from] TooMuchWork),
+}
+
+/// A computation over a profile that would take too much work (too many
+/// samples for its spacing or reach, e.g. a kilometre at 1 µm).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "profile: {what} needs {needed} {unit}, at most {max} allowed; resample the profile coarser"
+)]
+pub struct TooMuchWork {
+    /// Which computation.
+    pub what: &'static str,
+    /// What it would need.
+    pub needed: f64,
+    /// Of what.
+    pub unit: &'static str,
+    /// The limit.
+    pub max: f64,
 }
 
 fn param(

@@ -33,7 +33,7 @@
 //! the dynamics. The surface beyond the measured ends is unknown and is
 //! not used.
 
-use super::{IrregularityError, MeasuredProfile, param};
+use super::{IrregularityError, MeasuredProfile, TooMuchWork, param};
 
 /// A typical wheel radius, mm (a 920 mm diameter wheel).
 pub const DEFAULT_WHEEL_RADIUS_MM: f64 = 460.0;
@@ -80,12 +80,13 @@ pub fn rolling_circle(
         .collect();
     let pairs: usize = reach.iter().map(|(lo, hi)| hi - lo).sum();
     if pairs > MAX_ROLLING_CIRCLE_PAIRS {
-        return Err(IrregularityError::TooLarge {
+        return Err(TooMuchWork {
             what: "the rolling circle",
             needed: pairs as f64,
             unit: "point pairs",
             max: MAX_ROLLING_CIRCLE_PAIRS as f64,
-        });
+        }
+        .into());
     }
     let mut out = Vec::with_capacity(n);
     for (i, &(lo, hi)) in reach.iter().enumerate() {
