@@ -3,6 +3,9 @@
 //! the check of its drawing area.
 
 use super::{MIN_CHART_PX, PEAK_COLOR, PlotError, check_pixel_ratio, draw_err};
+use plotters::chart::MeshStyle;
+use plotters::coord::Shift;
+use plotters::coord::ranged1d::Ranged;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -164,4 +167,43 @@ pub(super) fn check_area<DB: DrawingBackend>(
         });
     }
     Ok(pr)
+}
+
+/// The plotting area of a line or receptance chart on `area` (below its
+/// [`header`]): its margins and the room for the tick labels, at pixel
+/// ratio `pr` and font scale `fs` ([`layout`]).
+pub(super) fn plot_area<'a, 'b, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    pr: f64,
+    fs: f64,
+) -> ChartBuilder<'a, 'b, DB> {
+    let px = |css: f64| (css * pr).round().max(1.0) as u32;
+    let mut b = ChartBuilder::on(area);
+    b.margin(px(6.0))
+        .margin_right(px(20.0))
+        .x_label_area_size(px(44.0 * fs))
+        .y_label_area_size(px(64.0 * fs));
+    b
+}
+
+/// The grid, axes, tick marks and axis names of a line or receptance
+/// chart, at pixel ratio `pr` and font scale `fs`; the tick labels are the
+/// chart's own.
+pub(super) fn grid<'m, 'a, 'b, X: Ranged, Y: Ranged, DB: DrawingBackend>(
+    mesh: &'m mut MeshStyle<'a, 'b, X, Y, DB>,
+    x_desc: &str,
+    y_desc: &str,
+    pr: f64,
+    fs: f64,
+) -> &'m mut MeshStyle<'a, 'b, X, Y, DB> {
+    let px = |css: f64| (css * pr).round().max(1.0) as u32;
+    let font = |css: f64| (FontFamily::SansSerif, css * fs * pr);
+    mesh.x_desc(x_desc)
+        .y_desc(y_desc)
+        .label_style(font(13.0))
+        .axis_desc_style(font(14.0))
+        .axis_style(BLACK.stroke_width(px(1.0)))
+        .bold_line_style(RGBColor(215, 215, 215).stroke_width(px(1.0)))
+        .light_line_style(RGBColor(240, 240, 240).stroke_width(px(1.0)))
+        .set_all_tick_mark_size(px(4.0))
 }

@@ -2,7 +2,9 @@
 //! lines, sleeper and support marks, the peak) drawn on any backend, and the
 //! pixel ↔ data mapping it returns.
 
-use super::axis::{Swatch, check_area, extent, header, layout, padded, tick_decimals};
+use super::axis::{
+    Swatch, check_area, extent, grid, header, layout, padded, plot_area, tick_decimals,
+};
 use super::{PlotError, colors, draw_err};
 use plotters::prelude::*;
 
@@ -339,38 +341,32 @@ pub fn draw_line_chart<DB: DrawingBackend>(
         ));
     }
     let area = header(&root, &chart.caption, &entries, pr, fs)?;
-    let mut ctx = ChartBuilder::on(&area)
-        .margin(px(6.0))
-        .margin_right(px(20.0))
-        .x_label_area_size(px(44.0 * fs))
-        .y_label_area_size(px(64.0 * fs))
+    let mut ctx = plot_area(&area, pr, fs)
         .build_cartesian_2d(x_lo..x_hi, p_lo..p_hi)
         .map_err(draw_err)?;
-    ctx.configure_mesh()
-        .x_desc(chart.x_desc)
-        .y_desc(chart.y_desc)
-        .label_style(font(13.0))
-        .axis_desc_style(font(14.0))
-        .axis_style(BLACK.stroke_width(px(1.0)))
-        .bold_line_style(RGBColor(215, 215, 215).stroke_width(px(1.0)))
-        .light_line_style(RGBColor(240, 240, 240).stroke_width(px(1.0)))
-        .set_all_tick_mark_size(px(4.0))
-        .x_labels(x_ticks)
-        .y_labels(y_ticks)
-        .x_label_formatter(&|v| format!("{v:.x_dec$}"))
-        .y_label_formatter(&|v| {
-            let s = format!("{:.y_dec$}", sign * v);
-            if s.trim_start_matches('-')
-                .chars()
-                .all(|c| c == '0' || c == '.')
-            {
-                s.trim_start_matches('-').to_string()
-            } else {
-                s
-            }
-        })
-        .draw()
-        .map_err(draw_err)?;
+    grid(
+        &mut ctx.configure_mesh(),
+        chart.x_desc,
+        chart.y_desc,
+        pr,
+        fs,
+    )
+    .x_labels(x_ticks)
+    .y_labels(y_ticks)
+    .x_label_formatter(&|v| format!("{v:.x_dec$}"))
+    .y_label_formatter(&|v| {
+        let s = format!("{:.y_dec$}", sign * v);
+        if s.trim_start_matches('-')
+            .chars()
+            .all(|c| c == '0' || c == '.')
+        {
+            s.trim_start_matches('-').to_string()
+        } else {
+            s
+        }
+    })
+    .draw()
+    .map_err(draw_err)?;
     let columns = ctx.plotting_area().dim_in_pixel().0 as usize;
 
     // Sleeper marks: thin dashed verticals with their label at the top.

@@ -1,6 +1,6 @@
 //! The fit view's chart: receptance magnitudes against frequency, log–log.
 
-use super::axis::{Swatch, check_area, extent, header, layout};
+use super::axis::{Swatch, check_area, extent, grid, header, layout, plot_area};
 use super::{PlotError, draw_err};
 use crate::format::sig3;
 use plotters::prelude::*;
@@ -66,7 +66,6 @@ pub fn draw_receptance_chart<DB: DrawingBackend>(
     }
     let (fs, _, _) = layout(width, height, pr);
     let px = |css: f64| (css * pr).round().max(1.0) as u32;
-    let font = |css: f64| (FontFamily::SansSerif, css * fs * pr);
     let root = backend.into_drawing_area();
     root.fill(&WHITE).map_err(draw_err)?;
     let styles: Vec<ShapeStyle> = chart
@@ -83,26 +82,20 @@ pub fn draw_receptance_chart<DB: DrawingBackend>(
     let area = header(&root, &chart.caption, &entries, pr, fs)?;
     // m/N → nm/N: tick labels without exponents.
     let (n_lo, n_hi) = (m_lo * 1e9 / 1.3, m_hi * 1e9 * 1.3);
-    let mut ctx = ChartBuilder::on(&area)
-        .margin(px(6.0))
-        .margin_right(px(20.0))
-        .x_label_area_size(px(44.0 * fs))
-        .y_label_area_size(px(64.0 * fs))
+    let mut ctx = plot_area(&area, pr, fs)
         .build_cartesian_2d((f_lo..f_hi).log_scale(), (n_lo..n_hi).log_scale())
         .map_err(draw_err)?;
-    ctx.configure_mesh()
-        .x_desc("Frequency f (Hz)")
-        .y_desc("Receptance magnitude |α| (nm/N)")
-        .label_style(font(13.0))
-        .axis_desc_style(font(14.0))
-        .axis_style(BLACK.stroke_width(px(1.0)))
-        .bold_line_style(RGBColor(215, 215, 215).stroke_width(px(1.0)))
-        .light_line_style(RGBColor(240, 240, 240).stroke_width(px(1.0)))
-        .set_all_tick_mark_size(px(4.0))
-        .x_label_formatter(&|v| sig3(*v))
-        .y_label_formatter(&|v| sig3(*v))
-        .draw()
-        .map_err(draw_err)?;
+    grid(
+        &mut ctx.configure_mesh(),
+        "Frequency f (Hz)",
+        "Receptance magnitude |α| (nm/N)",
+        pr,
+        fs,
+    )
+    .x_label_formatter(&|v| sig3(*v))
+    .y_label_formatter(&|v| sig3(*v))
+    .draw()
+    .map_err(draw_err)?;
     for (l, style) in chart.lines.iter().zip(styles) {
         let pts = f
             .iter()

@@ -63,7 +63,8 @@ pub(super) fn detect_decimal(
         // fields': a line is split only when it holds both (a thousands
         // separator?) or a mark not yet found (its field is named).
         let (p, c) = (l.contains('.'), l.contains(','));
-        if !(p && c) && (!p || point.is_some()) && (!c || comma.is_some()) {
+        let telling = (p && (c || point.is_none())) || (c && comma.is_none());
+        if !telling {
             continue;
         }
         for (i, f) in fields.split(l).iter().enumerate() {
