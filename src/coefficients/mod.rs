@@ -136,13 +136,15 @@ pub struct SectionPolynomial {
 
 /// A fitted coefficient set, as stored in `data/fits/<id>.json`.
 ///
-/// One type in every build. The browser's page module reads only what a
-/// run needs (the track, the sections and the model): the fit's options,
-/// its polynomial form, its error statistics and notes are
-/// [`informational`], passed over there and left at their defaults, which
-/// keeps their readers out of the page's code (the worker reads them all).
+/// The browser's page module reads only what a run needs (the track, the
+/// sections and the model): the fit's options, its polynomial form, its
+/// error statistics and notes are left at their defaults there, which keeps
+/// their readers out of the page's code (the worker reads them all).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[cfg_attr(
+    not(all(target_arch = "wasm32", not(feature = "worker"))),
+    serde(deny_unknown_fields)
+)]
 pub struct CoefficientSet {
     /// [`COEFFICIENT_SCHEMA_VERSION`].
     pub schema_version: u32,
@@ -154,7 +156,10 @@ pub struct CoefficientSet {
     /// tell at a glance whether two sets share a track.
     pub track_hash: String,
     /// The options used.
-    #[serde(deserialize_with = "informational")]
+    #[cfg_attr(
+        all(target_arch = "wasm32", not(feature = "worker")),
+        serde(skip_deserializing)
+    )]
     pub options: GenerateOptions,
     /// Fit method that produced the model.
     pub method: MethodKind,
@@ -173,40 +178,30 @@ pub struct CoefficientSet {
     /// The fitted model, pole–residue form (poles rad/s, residues m/(N·s)).
     pub model: BayModel,
     /// The same model per section as the paper's polynomials (Eq. 1).
-    #[serde(deserialize_with = "informational")]
+    #[cfg_attr(
+        all(target_arch = "wasm32", not(feature = "worker")),
+        serde(skip_deserializing)
+    )]
     pub polynomials: Vec<SectionPolynomial>,
     /// Fit status.
     pub status: FitStatus,
     /// Fit errors per section (magnitude dB, phase degrees, per band).
-    #[serde(deserialize_with = "informational")]
+    #[cfg_attr(
+        all(target_arch = "wasm32", not(feature = "worker")),
+        serde(skip_deserializing)
+    )]
     pub errors: Vec<SectionErrors>,
     /// Notes of the fit (e.g. the 0 Hz phase forced to 0).
-    #[serde(deserialize_with = "informational")]
+    #[cfg_attr(
+        all(target_arch = "wasm32", not(feature = "worker")),
+        serde(skip_deserializing)
+    )]
     pub notes: Vec<String>,
     /// Sections over a stretch of non-identical bays (local support
     /// deviations), fitted with the same poles; absent for a periodic
     /// track.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stretch: Option<StretchFit>,
-}
-
-/// Reads an informational field of a [`CoefficientSet`] (one a run does not
-/// need): natively and in the worker, the value; in the page's module, the
-/// value is checked to be JSON and passed over, and the field takes its
-/// default.
-fn informational<'de, D, T>(d: D) -> Result<T, D::Error>
-where
-    D: serde::Deserializer<'de>,
-    T: Deserialize<'de> + Default,
-{
-    #[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
-    {
-        serde::de::IgnoredAny::deserialize(d).map(|_| T::default())
-    }
-    #[cfg(not(all(target_arch = "wasm32", not(feature = "worker"))))]
-    {
-        T::deserialize(d)
-    }
 }
 
 /// Section positions over half a bay: every 4 cm from 0, then L/2, dropping
