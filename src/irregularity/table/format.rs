@@ -59,6 +59,14 @@ pub(super) fn detect_decimal(
     let mut comma: Option<(usize, String)> = None;
     let mut fields = Fields::new(d);
     for &(line, l) in data {
+        // Neither mark is the delimiter here, so a line's marks are its
+        // fields': a line is split only when it holds both (a thousands
+        // separator?) or a mark not yet found (its field is named).
+        let (p, c) = (l.contains('.'), l.contains(','));
+        let telling = (p && (c || point.is_none())) || (c && comma.is_none());
+        if !telling {
+            continue;
+        }
         for (i, f) in fields.split(l).iter().enumerate() {
             let (p, c) = (f.contains('.'), f.contains(','));
             if p && c {
