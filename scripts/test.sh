@@ -1,37 +1,146 @@
 #!/usr/bin/env bash
 # The whole test suite, as CI runs it (.ci/run): setup, format, lints, native
-# tests, browser tests, the release wasm build and an end-to-end page test.
+# tests, browser tests, the release wasm build and the end-to-end page tests.
 # Prints which stage failed and exits non-zero on any failure.
+#
+# After setup and format, three lanes run side by side (each a chain of
+# stages that depend on each other; the lanes do not), so that one lane's
+# serial work (a large crate's front end, the release build's single-unit
+# LTO link, a test binary's slowest tests, the browser) leaves the other
+# core to the others:
+#   native   lint native, then the native tests           (target/debug)
+#   browser  lint wasm32, then the browser tests          (target/wasm-tests:
+#            its own directory, so that its host build does not wait for the
+#            native lane's lock on target/debug)
+#   page     the release wasm build, then the end-to-end page tests
+#                                                         (target/release, target/wasm32-unknown-unknown/release)
+# Each lane's output goes to target/test-logs/LANE.log and is printed when
+# the lane ends; a failing lane stops the others.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 export PATH="$ROOT/.tools/node_modules/.bin:$HOME/.cargo/bin:$PATH"
-
-STAGE="start"
-SERVER_PID=""
+LOGS="$ROOT/target/test-logs"
 T0=$SECONDS
+
+# The stage being run, in the current lane ("main" before the lanes start).
+LANE=main
+STAGE=start
 STAGE_T0=$SECONDS
+exec 3>&1 # the terminal: stage lines go there live, from every lane
+say() { # a stage line: to the lane's log and, from a lane, to the terminal too
+  if [ "$LANE" = main ]; then printf '[test] %s\n' "$*"; else printf '[test] %s: %s\n' "$LANE" "$*" | tee -a "$LOGS/$LANE.log" >&3; fi
+}
 stage() {
-  [ "$STAGE" = start ] || printf '[test] %s: ok (%ds)\n' "$STAGE" $((SECONDS - STAGE_T0))
+  [ "$STAGE" = start ] || say "$STAGE: ok ($((SECONDS - STAGE_T0))s)"
   STAGE=$1
   STAGE_T0=$SECONDS
-  printf '\n[test] ===== %s =====\n' "$STAGE"
+  say "===== $STAGE ====="
+  [ "$LANE" = main ] || echo "$STAGE" >"$LOGS/$LANE.stage"
 }
-finish() {
+hint() { # stage name
+  case $1 in
+    "browser tests"*)
+      echo "[test] hint: a tests/*.rs with wasm_bindgen_test tests must be a [[test]] of Cargo.toml;" \
+        "gate native-only files (proptest, criterion, processes) with #![cfg(not(target_arch = \"wasm32\"))]" ;;
+    "format"*) echo "[test] hint: cargo fmt (or rustfmt --edition 2024 <your files>)" ;;
+  esac
+}
+# A lane's end: its last stage's result (run in the lane's subshell).
+lane_done() { # [exit status]
   rc=$?
-  if [ -n "$SERVER_PID" ]; then kill "$SERVER_PID" 2>/dev/null || true; wait "$SERVER_PID" 2>/dev/null || true; fi
-  if [ "$rc" -ne 0 ]; then
-    printf '\n[test] FAILED at stage: %s (exit %d, after %ds)\n' "$STAGE" "$rc" $((SECONDS - T0)) >&2
-    case $STAGE in
-      "browser tests"*)
-        echo "[test] hint: wasm-pack test compiles every tests/*.rs for wasm32; gate native-only files" \
-          "(proptest, criterion, processes) with #![cfg(not(target_arch = \"wasm32\"))]" >&2 ;;
-      "format"*) echo "[test] hint: cargo fmt (or rustfmt --edition 2024 <your files>)" >&2 ;;
-    esac
+  rc=${1:-$rc}
+  if [ -e "$LOGS/stopped" ]; then
+    say "stopped at stage: $STAGE (another lane failed)"
+  elif [ "$rc" -eq 0 ]; then
+    say "$STAGE: ok ($((SECONDS - STAGE_T0))s)"
   else
-    printf '[test] %s: ok (%ds)\n\n[test] ALL STAGES PASSED (%ds)\n' "$STAGE" $((SECONDS - STAGE_T0)) $((SECONDS - T0))
+    say "FAILED at stage: $STAGE (exit $rc, after $((SECONDS - STAGE_T0))s)"
   fi
   exit "$rc"
+}
+
+# ---- the lanes ----
+
+lane_native() {
+  stage "lint native (cargo clippy --all-targets)"
+  cargo clippy --all-targets -- -D warnings
+
+  stage "native tests (cargo test, incl. doctests)"
+  cargo test
+}
+
+# The test targets with browser tests: every tests/*.rs with a
+# wasm_bindgen_test test, each of which must be a [[test]] of Cargo.toml (the
+# other targets compile to nothing for wasm32: they are gated to native, and
+# the library's own unit tests are native #[test]s).
+browser_targets() {
+  local f name missing=()
+  for f in $(grep -lE 'wasm_bindgen_test\)?\]' tests/*.rs); do
+    name=$(awk -v p="path = \"$f\"" '/^\[\[test\]\]/ { n = "" } /^name = / { n = $3 } $0 == p { gsub(/"/, "", n); print n }' Cargo.toml)
+    if [ -z "$name" ]; then missing+=("$f"); else printf -- '--test %s ' "$name"; fi
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    echo "[test] browser tests in files that are no [[test]] of Cargo.toml (never run): ${missing[*]}" >&2
+    return 1
+  fi
+}
+
+lane_browser() {
+  export CARGO_TARGET_DIR="$ROOT/target/wasm-tests"
+  # src/wasm.rs and tests/web.rs only exist for wasm32: lint them there too (the
+  # native-only test files are left out: under wasm32 their tests are dead code).
+  stage "lint wasm32 (cargo clippy --target wasm32-unknown-unknown, page and worker features, browser tests)"
+  cargo clippy --target wasm32-unknown-unknown --lib -- -D warnings
+  cargo clippy --target wasm32-unknown-unknown --lib --features worker --test web --test web_track --test web_custom --test web_scenarios -- -D warnings
+
+  # The browser tests (tests/web*.rs, and the core's tests in tests/fit_*.rs
+  # that also run in the browser), with the worker's `worker` feature, so the
+  # custom-track fit and the SVG exports are tested too.
+  stage "browser tests (wasm-pack test --headless --chrome --features worker)"
+  local targets
+  targets=$(browser_targets)
+  echo "[test] browser test targets: $targets"
+  # shellcheck disable=SC2086 # one word per flag
+  wasm-pack --log-level warn test --mode no-install --headless --chrome --chromedriver /usr/bin/chromedriver --features worker -- $targets
+}
+
+lane_page() {
+  local server_pid port
+  stage "release wasm build (scripts/build-wasm.sh)"
+  bash scripts/build-wasm.sh
+
+  # The e2e files run two at a time: each has its own browser (its own
+  # profile directory, so its own storage and service worker) and its own
+  # screenshot names in target/e2e/; they share only the static server.
+  stage "end-to-end page tests (node --test --test-concurrency=2 tests/e2e/)"
+  port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+  python3 -m http.server --bind 127.0.0.1 --directory "$ROOT" "$port" >"$ROOT/target/e2e-server.log" 2>&1 &
+  server_pid=$!
+  # shellcheck disable=SC2064 # the pid now
+  trap "rc=\$?; kill $server_pid 2>/dev/null; lane_done \$rc" EXIT
+  for _ in $(seq 50); do
+    python3 -c "import urllib.request; urllib.request.urlopen('http://127.0.0.1:$port/www/')" 2>/dev/null && break
+    kill -0 "$server_pid" 2>/dev/null || { cat "$ROOT/target/e2e-server.log" >&2; exit 1; }
+    sleep 0.2
+  done
+  rm -rf target/e2e
+  WHEELRAIL_E2E_URL="http://127.0.0.1:$port/www/" node --test --test-concurrency=2 --test-reporter=spec tests/e2e/*.test.mjs
+  echo "[test] screenshots: $(ls target/e2e/*.png | tr '\n' ' ')"
+}
+
+# ---- the run ----
+
+LANE_PIDS=()
+LANE_NAMES=()
+finish() {
+  rc=$?
+  for pid in "${LANE_PIDS[@]}"; do kill -- -"$pid" 2>/dev/null || true; done
+  if [ "$rc" -ne 0 ]; then
+    printf '\n[test] FAILED (exit %d, after %ds)\n' "$rc" $((SECONDS - T0)) >&2
+  else
+    printf '\n[test] ALL STAGES PASSED (%ds)\n' $((SECONDS - T0))
+  fi
 }
 trap finish EXIT
 
@@ -39,39 +148,47 @@ stage "setup (scripts/setup.sh)"
 bash scripts/setup.sh
 
 stage "format (cargo fmt --check)"
-cargo fmt --check
+cargo fmt --check || { hint "$STAGE" >&2; exit 1; }
+say "$STAGE: ok ($((SECONDS - STAGE_T0))s)"
 
-stage "lint native (cargo clippy --all-targets)"
-cargo clippy --all-targets -- -D warnings
-
-# src/wasm.rs and tests/web.rs only exist for wasm32: lint them there too (the
-# native-only test files are left out: under wasm32 their tests are dead code).
-stage "lint wasm32 (cargo clippy --target wasm32-unknown-unknown, page and worker features, browser tests)"
-cargo clippy --target wasm32-unknown-unknown --lib -- -D warnings
-cargo clippy --target wasm32-unknown-unknown --lib --features worker --test web --test web_track --test web_custom --test web_scenarios -- -D warnings
-
-stage "native tests (cargo test, incl. doctests)"
-cargo test
-
-# Compiles every tests/*.rs for wasm32; browser tests live in tests/web*.rs
-# (with the worker's `worker` feature, so the custom-track fit and the SVG
-# exports are tested too).
-stage "browser tests (wasm-pack test --headless --chrome --features worker)"
-wasm-pack --log-level warn test --mode no-install --headless --chrome --chromedriver /usr/bin/chromedriver --features worker
-
-stage "release wasm build (scripts/build-wasm.sh)"
-bash scripts/build-wasm.sh
-
-stage "end-to-end page test (node --test tests/e2e/)"
-mkdir -p target
-PORT=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-python3 -m http.server --bind 127.0.0.1 --directory "$ROOT" "$PORT" >target/e2e-server.log 2>&1 &
-SERVER_PID=$!
-for _ in $(seq 50); do
-  python3 -c "import urllib.request; urllib.request.urlopen('http://127.0.0.1:$PORT/www/')" 2>/dev/null && break
-  kill -0 "$SERVER_PID" 2>/dev/null || { cat target/e2e-server.log >&2; exit 1; }
-  sleep 0.2
+rm -rf "$LOGS"
+mkdir -p "$LOGS"
+# Each lane in its own process group (job control), so that a failure can
+# stop a lane with everything it started.
+set -m
+for lane in native browser page; do
+  (
+    LANE=$lane
+    STAGE=start
+    trap lane_done EXIT
+    "lane_$lane"
+  ) >>"$LOGS/$lane.log" 2>&1 &
+  LANE_PIDS+=($!)
+  LANE_NAMES+=("$lane")
 done
-rm -rf target/e2e
-WHEELRAIL_E2E_URL="http://127.0.0.1:$PORT/www/" node --test --test-reporter=spec tests/e2e/*.test.mjs
-echo "[test] screenshots: $(ls target/e2e/*.png | tr '\n' ' ')"
+set +m
+
+failed=""
+pending=("${LANE_PIDS[@]}")
+while [ ${#pending[@]} -gt 0 ]; do
+  rc=0
+  wait -n -p done_pid "${pending[@]}" || rc=$?
+  left=()
+  for pid in "${pending[@]}"; do [ "$pid" = "$done_pid" ] || left+=("$pid"); done
+  pending=("${left[@]}")
+  for i in "${!LANE_PIDS[@]}"; do [ "${LANE_PIDS[$i]}" = "$done_pid" ] && lane=${LANE_NAMES[$i]}; done
+  printf '\n[test] ---------- lane %s: output (target/test-logs/%s.log) ----------\n' "$lane" "$lane"
+  cat "$LOGS/$lane.log"
+  if [ "$rc" -ne 0 ]; then
+    failed=$lane
+    break
+  fi
+done
+if [ -n "$failed" ]; then
+  stage_failed=$(cat "$LOGS/$failed.stage" 2>/dev/null || echo "?")
+  touch "$LOGS/stopped"
+  for pid in "${LANE_PIDS[@]}"; do kill -- -"$pid" 2>/dev/null || true; done
+  printf '\n[test] FAILED at stage: %s (lane %s; the other lanes were stopped)\n' "$stage_failed" "$failed" >&2
+  hint "$stage_failed" >&2
+  exit 1
+fi
