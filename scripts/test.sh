@@ -21,6 +21,10 @@ cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 export PATH="$ROOT/.tools/node_modules/.bin:$HOME/.cargo/bin:$PATH"
 LOGS="$ROOT/target/test-logs"
+# No incremental compilation: a run builds each crate once, and the
+# incremental cache (its query results, 256 codegen units at opt-level 2)
+# only costs time then. (A plain `cargo test` afterwards rebuilds once.)
+export CARGO_INCREMENTAL=0
 T0=$SECONDS
 
 # The stage being run, in the current lane ("main" before the lanes start).
