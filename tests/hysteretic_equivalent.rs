@@ -20,13 +20,12 @@
 //! --nocapture`). Runtime ~25 s in the test profile.
 #![cfg(not(target_arch = "wasm32"))]
 
+use crate::simulate_common::table1_fit;
 use std::f64::consts::PI;
 use std::sync::OnceLock;
 use wheelrail::C64;
 use wheelrail::coefficients::{GenerateOptions, generate};
-use wheelrail::fixtures::{
-    BAY_M, paper_flat, paper_run, shipped_set, table1_fit, table1_track, table1_weld,
-};
+use wheelrail::fixtures::{BAY_M, paper_flat, paper_run, shipped_set, table1_track, table1_weld};
 use wheelrail::irregularity::Irregularity;
 use wheelrail::reference::{ReferenceOptions, harmonic_receptance, simulate_reference};
 use wheelrail::simulate::moving::{MovingTrack, Run, SimResult, TrackFit, TrackForm};
@@ -146,7 +145,7 @@ fn receptance_of_the_equivalent_against_the_hysteretic_track() {
         TrackForm::default(),
     )
     .expect("shipped");
-    let tests = MovingTrack::new(&table1_fit(), TrackForm::default()).expect("tests");
+    let tests = MovingTrack::new(table1_fit(), TrackForm::default()).expect("tests");
     let mut worst = [(0.0f64, 0.0, 0.0f64, 0.0); 2]; // (dB, at, deg, at) low, high
     let mut rms = [0.0f64; 3]; // equivalent, shipped, tests; 50 Hz – 2.5 kHz
     let mut n = 0.0;
@@ -330,7 +329,7 @@ fn paper_flat_fe_of_the_equivalent_against_the_fits() {
     let fe = simulate_reference(eq, &run, &fe_options()).expect("reference");
     let fe_s = t0.elapsed().as_secs_f64();
     let shipped = fast(&shipped_set("correa2012-table1").track_fit(), &run);
-    let tests = fast(&table1_fit(), &run);
+    let tests = fast(table1_fit(), &run);
     let set = generate(eq, &GenerateOptions::default()).expect("fit of the equivalent");
     let own = fast(&set.track_fit(), &run);
     let f_fe = figures(&fe);
@@ -381,7 +380,7 @@ fn paper_weld_fe_of_the_equivalent_against_the_fits() {
     let run = paper_run(80.0 / 3.6, 6.0 * BAY_M, Irregularity::Weld(table1_weld()));
     let fe = simulate_reference(eq, &run, &fe_options()).expect("reference");
     let shipped = fast(&shipped_set("correa2012-table1").track_fit(), &run);
-    let tests = fast(&table1_fit(), &run);
+    let tests = fast(table1_fit(), &run);
     let after = |r: &SimResult| {
         let s = &r.series;
         let lo = (0..s.len())
