@@ -54,6 +54,7 @@ hint() { # stage name
 lane_done() { # [exit status]
   rc=$?
   rc=${1:-$rc}
+  echo "$rc" >"$LOGS/$LANE.done"
   if [ -e "$LOGS/stopped" ]; then
     say "stopped at stage: $STAGE (another lane failed)"
   elif [ "$rc" -eq 0 ]; then
@@ -114,10 +115,18 @@ lane_page() {
   stage "release wasm build (scripts/build-wasm.sh)"
   bash scripts/build-wasm.sh
 
-  # The e2e files run two at a time: each has its own browser (its own
-  # profile directory, so its own storage and service worker) and its own
-  # screenshot names in target/e2e/; they share only the static server.
-  stage "end-to-end page tests (node --test --test-concurrency=2 tests/e2e/)"
+  # The e2e tests time the page (a fit in the worker, the main thread kept
+  # responsive): they start when the other lanes are done, with the machine
+  # to themselves.
+  stage "wait for the native and browser lanes"
+  until [ -e "$LOGS/native.done" ] && [ -e "$LOGS/browser.done" ]; do sleep 1; done
+
+  # The e2e files run two at a time (WHEELRAIL_E2E_CONCURRENCY): each has its
+  # own browser (its own profile directory, so its own storage and service
+  # worker) and its own screenshot names in target/e2e/; they share only the
+  # static server.
+  local jobs=${WHEELRAIL_E2E_CONCURRENCY:-2}
+  stage "end-to-end page tests (node --test --test-concurrency=$jobs tests/e2e/)"
   port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
   python3 -m http.server --bind 127.0.0.1 --directory "$ROOT" "$port" >"$ROOT/target/e2e-server.log" 2>&1 &
   server_pid=$!
@@ -129,70 +138,77 @@ lane_page() {
     sleep 0.2
   done
   rm -rf target/e2e
-  WHEELRAIL_E2E_URL="http://127.0.0.1:$port/www/" node --test --test-concurrency=2 --test-reporter=spec tests/e2e/*.test.mjs
+  WHEELRAIL_E2E_URL="http://127.0.0.1:$port/www/" node --test --test-concurrency="$jobs" --test-reporter=spec tests/e2e/*.test.mjs
   echo "[test] screenshots: $(ls target/e2e/*.png | tr '\n' ' ')"
 }
 
 # ---- the run ----
 
-LANE_PIDS=()
-LANE_NAMES=()
-finish() {
-  rc=$?
-  for pid in "${LANE_PIDS[@]}"; do kill -- -"$pid" 2>/dev/null || true; done
-  if [ "$rc" -ne 0 ]; then
-    printf '\n[test] FAILED (exit %d, after %ds)\n' "$rc" $((SECONDS - T0)) >&2
-  else
-    printf '\n[test] ALL STAGES PASSED (%ds)\n' $((SECONDS - T0))
+# One function, read whole before it runs (editing this file during a run
+# cannot derail it).
+run() {
+
+  LANE_PIDS=()
+  LANE_NAMES=()
+  finish() {
+    rc=$?
+    for pid in "${LANE_PIDS[@]}"; do kill -- -"$pid" 2>/dev/null || true; done
+    if [ "$rc" -ne 0 ]; then
+      printf '\n[test] FAILED (exit %d, after %ds)\n' "$rc" $((SECONDS - T0)) >&2
+    else
+      printf '\n[test] ALL STAGES PASSED (%ds)\n' $((SECONDS - T0))
+    fi
+  }
+  trap finish EXIT
+
+  stage "setup (scripts/setup.sh)"
+  bash scripts/setup.sh
+
+  stage "format (cargo fmt --check)"
+  cargo fmt --check || { hint "$STAGE" >&2; exit 1; }
+  say "$STAGE: ok ($((SECONDS - STAGE_T0))s)"
+
+  rm -rf "$LOGS"
+  mkdir -p "$LOGS"
+  # Each lane in its own process group (job control), so that a failure can
+  # stop a lane with everything it started.
+  set -m
+  for lane in native browser page; do
+    (
+      LANE=$lane
+      STAGE=start
+      trap lane_done EXIT
+      "lane_$lane"
+    ) >>"$LOGS/$lane.log" 2>&1 &
+    LANE_PIDS+=($!)
+    LANE_NAMES+=("$lane")
+  done
+  set +m
+
+  failed=""
+  pending=("${LANE_PIDS[@]}")
+  while [ ${#pending[@]} -gt 0 ]; do
+    rc=0
+    wait -n -p done_pid "${pending[@]}" || rc=$?
+    left=()
+    for pid in "${pending[@]}"; do [ "$pid" = "$done_pid" ] || left+=("$pid"); done
+    pending=("${left[@]}")
+    for i in "${!LANE_PIDS[@]}"; do [ "${LANE_PIDS[$i]}" = "$done_pid" ] && lane=${LANE_NAMES[$i]}; done
+    printf '\n[test] ---------- lane %s: output (target/test-logs/%s.log) ----------\n' "$lane" "$lane"
+    cat "$LOGS/$lane.log"
+    if [ "$rc" -ne 0 ]; then
+      failed=$lane
+      break
+    fi
+  done
+  if [ -n "$failed" ]; then
+    stage_failed=$(cat "$LOGS/$failed.stage" 2>/dev/null || echo "?")
+    touch "$LOGS/stopped"
+    for pid in "${LANE_PIDS[@]}"; do kill -- -"$pid" 2>/dev/null || true; done
+    printf '\n[test] FAILED at stage: %s (lane %s; the other lanes were stopped)\n' "$stage_failed" "$failed" >&2
+    hint "$stage_failed" >&2
+    exit 1
   fi
 }
-trap finish EXIT
-
-stage "setup (scripts/setup.sh)"
-bash scripts/setup.sh
-
-stage "format (cargo fmt --check)"
-cargo fmt --check || { hint "$STAGE" >&2; exit 1; }
-say "$STAGE: ok ($((SECONDS - STAGE_T0))s)"
-
-rm -rf "$LOGS"
-mkdir -p "$LOGS"
-# Each lane in its own process group (job control), so that a failure can
-# stop a lane with everything it started.
-set -m
-for lane in native browser page; do
-  (
-    LANE=$lane
-    STAGE=start
-    trap lane_done EXIT
-    "lane_$lane"
-  ) >>"$LOGS/$lane.log" 2>&1 &
-  LANE_PIDS+=($!)
-  LANE_NAMES+=("$lane")
-done
-set +m
-
-failed=""
-pending=("${LANE_PIDS[@]}")
-while [ ${#pending[@]} -gt 0 ]; do
-  rc=0
-  wait -n -p done_pid "${pending[@]}" || rc=$?
-  left=()
-  for pid in "${pending[@]}"; do [ "$pid" = "$done_pid" ] || left+=("$pid"); done
-  pending=("${left[@]}")
-  for i in "${!LANE_PIDS[@]}"; do [ "${LANE_PIDS[$i]}" = "$done_pid" ] && lane=${LANE_NAMES[$i]}; done
-  printf '\n[test] ---------- lane %s: output (target/test-logs/%s.log) ----------\n' "$lane" "$lane"
-  cat "$LOGS/$lane.log"
-  if [ "$rc" -ne 0 ]; then
-    failed=$lane
-    break
-  fi
-done
-if [ -n "$failed" ]; then
-  stage_failed=$(cat "$LOGS/$failed.stage" 2>/dev/null || echo "?")
-  touch "$LOGS/stopped"
-  for pid in "${LANE_PIDS[@]}"; do kill -- -"$pid" 2>/dev/null || true; done
-  printf '\n[test] FAILED at stage: %s (lane %s; the other lanes were stopped)\n' "$stage_failed" "$failed" >&2
-  hint "$stage_failed" >&2
-  exit 1
-fi
+run
+exit
