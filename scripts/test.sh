@@ -56,7 +56,7 @@ lane_done() { # [exit status]
   rc=${1:-$rc}
   echo "$rc" >"$LOGS/$LANE.done"
   if [ -e "$LOGS/stopped" ]; then
-    say "stopped at stage: $STAGE (another lane failed)"
+    say "stopped at stage: $STAGE (the run stopped: another lane failed or it was interrupted)"
   elif [ "$rc" -eq 0 ]; then
     say "$STAGE: ok ($((SECONDS - STAGE_T0))s)"
   else
@@ -152,6 +152,7 @@ run() {
   LANE_NAMES=()
   finish() {
     rc=$?
+    [ -d "$LOGS" ] && touch "$LOGS/stopped"
     for pid in "${LANE_PIDS[@]}"; do kill -- -"$pid" 2>/dev/null || true; done
     if [ "$rc" -ne 0 ]; then
       printf '\n[test] FAILED (exit %d, after %ds)\n' "$rc" $((SECONDS - T0)) >&2
@@ -178,6 +179,7 @@ run() {
       LANE=$lane
       STAGE=start
       trap lane_done EXIT
+      trap 'exit 143' TERM # stopped: never reported as passed
       "lane_$lane"
     ) >>"$LOGS/$lane.log" 2>&1 &
     LANE_PIDS+=($!)
