@@ -107,7 +107,10 @@ lane_browser() {
   targets=$(browser_targets)
   echo "[test] browser test targets: $targets"
   # shellcheck disable=SC2086 # one word per flag
-  wasm-pack --log-level warn test --mode no-install --headless --chrome --chromedriver /usr/bin/chromedriver --features worker -- $targets
+  # Every cargo option after the `--` (wasm-pack keeps a second `--` for
+  # the test binaries): its `cargo build --tests` and its `cargo test` then
+  # both see the feature, and the latter runs only these binaries.
+  wasm-pack --log-level warn test --mode no-install --headless --chrome --chromedriver /usr/bin/chromedriver -- --features worker $targets
 }
 
 lane_page() {
