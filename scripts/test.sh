@@ -124,7 +124,7 @@ lane_page() {
   stage "wait for the native and browser lanes"
   until [ -e "$LOGS/native.done" ] && [ -e "$LOGS/browser.done" ]; do sleep 1; done
 
-  # The e2e files run two at a time (WHEELRAIL_E2E_CONCURRENCY): each has its
+  # The e2e files run two at a time (WHEELRAIL_E2E_CONCURRENCY), but one: each has its
   # own browser (its own profile directory, so its own storage and service
   # worker) and its own screenshot names in target/e2e/; they share only the
   # static server.
@@ -141,7 +141,13 @@ lane_page() {
     sleep 0.2
   done
   rm -rf target/e2e
-  WHEELRAIL_E2E_URL="http://127.0.0.1:$port/www/" node --test --test-concurrency="$jobs" --test-reporter=spec tests/e2e/*.test.mjs
+  # supports.test.mjs times a stretch fit in the page's worker against a limit
+  # (30 s; about 11 s alone): it runs by itself, after the others.
+  local alone=tests/e2e/supports.test.mjs together=()
+  for f in tests/e2e/*.test.mjs; do [ "$f" = "$alone" ] || together+=("$f"); done
+  export WHEELRAIL_E2E_URL="http://127.0.0.1:$port/www/"
+  node --test --test-concurrency="$jobs" --test-reporter=spec "${together[@]}"
+  node --test --test-reporter=spec "$alone"
   echo "[test] screenshots: $(ls target/e2e/*.png | tr '\n' ' ')"
 }
 
