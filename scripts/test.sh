@@ -106,10 +106,10 @@ lane_browser() {
   local targets
   targets=$(browser_targets)
   echo "[test] browser test targets: $targets"
-  # shellcheck disable=SC2086 # one word per flag
   # Every cargo option after the `--` (wasm-pack keeps a second `--` for
   # the test binaries): its `cargo build --tests` and its `cargo test` then
   # both see the feature, and the latter runs only these binaries.
+  # shellcheck disable=SC2086 # one word per flag
   wasm-pack --log-level warn test --mode no-install --headless --chrome --chromedriver /usr/bin/chromedriver -- --features worker $targets
 }
 
@@ -124,8 +124,8 @@ lane_page() {
   stage "wait for the native and browser lanes"
   until [ -e "$LOGS/native.done" ] && [ -e "$LOGS/browser.done" ]; do sleep 1; done
 
-  # The e2e files run two at a time (WHEELRAIL_E2E_CONCURRENCY), but one: each has its
-  # own browser (its own profile directory, so its own storage and service
+  # The e2e files run two at a time (WHEELRAIL_E2E_CONCURRENCY; one runs
+  # alone, below): each has its own browser (its own profile directory, so its own storage and service
   # worker) and its own screenshot names in target/e2e/; they share only the
   # static server.
   local jobs=${WHEELRAIL_E2E_CONCURRENCY:-2}
