@@ -8,7 +8,7 @@ use super::outcome::outcome;
 use super::prepare::{Prepared, placed_stretch};
 use super::*;
 use crate::coefficients::{CoefficientSet, GenerateOptions, generate};
-use crate::simulate::moving::vehicle::{MatrixTrack, MatrixTrackFit, VehicleMethod, VehicleTrack};
+use crate::simulate::moving::vehicle::{MatrixTrack, MatrixTrackFit, VehicleTrack};
 use crate::simulate::moving::{MovingTrack, SimResult, StretchPlacement, TrackForm};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock};
@@ -111,7 +111,7 @@ impl Calculator {
         if let Some(t) = self.matrices.lock().ok().and_then(|m| m.get(&key).cloned()) {
             return Ok(t);
         }
-        let fit = vehicle::fit_vehicle_track(&self.set.track, offsets_m)?;
+        let fit = self.fit_matrix(offsets_m)?;
         let track = Arc::new(VehicleTrack::Matrix(
             MatrixTrack::new(&fit).map_err(sim_error)?,
         ));
@@ -121,8 +121,40 @@ impl Calculator {
         Ok(track)
     }
 
+    /// The matrix fit of this set's track for wheels at `offsets_m`
+    /// ([`vehicle::fit_vehicle_track`]).
+    #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
+    fn fit_matrix(&self, offsets_m: &[f64]) -> Result<MatrixTrackFit, ScenarioError> {
+        vehicle::fit_vehicle_track(&self.set.track, offsets_m)
+    }
+
+    /// The page's module fits nothing (it stays small): the page's worker
+    /// fits, and the page adds the fit ([`Calculator::add_matrix_fit`]).
+    #[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
+    fn fit_matrix(&self, _offsets_m: &[f64]) -> Result<MatrixTrackFit, ScenarioError> {
+        Err(ScenarioError::Vehicle {
+            field: "vehicle.wheels".into(),
+            message:
+                "vehicle.wheels: the track's receptance matrix for these wheel offsets is not \
+                      fitted yet: fit it in the page's worker first"
+                    .into(),
+        })
+    }
+
+    /// The page's own module does not carry the run of several wheels (it
+    /// stays within its download budget): the CLI and the page's worker
+    /// run it.
+    #[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
+    fn run_vehicle(&self, _s: &Scenario) -> Result<Outcome, ScenarioError> {
+        Err(ScenarioError::Unsupported {
+            field: "vehicle.wheels",
+            reason: "a vehicle of several wheels runs in the command-line tool; the page runs one wheel",
+        })
+    }
+
     /// A vehicle's run of `s` (several wheels or a bogie,
     /// [`super::vehicle`]) on the matrix track of its offsets.
+    #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
     fn run_vehicle(&self, s: &Scenario) -> Result<Outcome, ScenarioError> {
         if s.deviations
             .as_ref()
@@ -143,7 +175,7 @@ impl Calculator {
         let run = vehicle::vehicle_run(s, &mut prepared)?;
         let offsets: Vec<f64> = run.vehicle.wheels.iter().map(|w| w.offset_m).collect();
         let track = self.matrix_track(&offsets)?;
-        let method = VehicleMethod {
+        let method = crate::simulate::moving::vehicle::VehicleMethod {
             method: prepared.run.method,
             solver: prepared.run.solver,
         };

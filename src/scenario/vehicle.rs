@@ -30,20 +30,32 @@
 //! [`Calculator`](super::Calculator) fits on first use and caches by
 //! [`matrix_key`]. Support deviations are not fitted under a vehicle yet.
 
+// The page's own module runs one wheel (the run of several wheels is not
+// linked into it, to keep it within its download budget): there, the run's
+// parts below are unused.
+#![cfg_attr(
+    all(target_arch = "wasm32", not(feature = "worker")),
+    allow(dead_code, unused_imports)
+)]
+
 use super::error::sim_error;
 use super::prepare::Prepared;
 use super::summary::{ContactLossOut, ForceEventOut, WheelOut};
 use super::{Scenario, ScenarioError};
+#[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
 use crate::fit::matrix::{bay_problem, fit_matrix};
 use crate::irregularity::Irregularity;
 use crate::math::round_micro;
 use crate::reference::vehicle::VehicleRun;
 use crate::simulate::moving::output::{BayPeak, force_events};
-use crate::simulate::moving::vehicle::{MatrixTrackFit, VehicleSimResult};
+#[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
+use crate::simulate::moving::vehicle::MatrixTrackFit;
+use crate::simulate::moving::vehicle::VehicleSimResult;
 use crate::simulate::moving::{
     ContactLoss, RUN_IN_BAYS, Run, Series as CoreSeries, SimResult, Summary as CoreSummary,
     m_to_mm, n_to_kn,
 };
+#[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
 use crate::track::Track;
 use crate::vehicle::{VEHICLE_SCHEMA_VERSION, VehicleDoc, VehicleError, VehicleModel};
 
@@ -159,6 +171,11 @@ pub fn matrix_key(track_hash: &str, offsets_m: &[f64]) -> String {
 
 /// The matrix fit of `track` for wheels at `offsets_m` (m behind the
 /// leading one): [`fit_matrix`] of [`bay_problem`] from a sleeper.
+///
+/// Natively and in the page's worker only: the page's own module carries
+/// no fitting code (it stays small), so there a vehicle's fit is added to
+/// the [`Calculator`](super::Calculator) ready made.
+#[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
 pub fn fit_vehicle_track(
     track: &Track,
     offsets_m: &[f64],
