@@ -21,9 +21,16 @@ fi
 # instead of downloading or compiling another one.
 # The page's module is optimised for size (opt-level z: it is downloaded
 # before the page can compute; LLVM keeps IEEE semantics at every level, so
-# its numbers are those of the CLI), the worker's for speed (the fit).
-CARGO_PROFILE_RELEASE_OPT_LEVEL=z wasm-pack --log-level warn build --mode no-install --target web --release --out-dir pkg
-wasm-pack --log-level warn build --mode no-install --target web --release --out-dir pkg-worker -- --features worker
+# its numbers are those of the CLI), the worker's for speed (the fit): this
+# crate at opt-level 3. The dependencies are built once, at opt-level z, for
+# both (their own code is small; what the fit runs through, nalgebra's
+# generics and libm, is optimised again in the worker's single-unit LTO, at
+# this crate's opt-level 3).
+export CARGO_PROFILE_RELEASE_OPT_LEVEL=z
+wasm-pack --log-level warn build --mode no-install --target web --release --out-dir pkg
+wasm-pack --log-level warn build --mode no-install --target web --release --out-dir pkg-worker -- \
+  --features worker --config 'profile.release.package.wheelrail.opt-level=3'
+
 
 for wasm in pkg/wheelrail_bg.wasm pkg-worker/wheelrail_bg.wasm; do
   raw=$(stat -c %s "$wasm")

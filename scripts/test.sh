@@ -31,21 +31,44 @@ T0=$SECONDS
 LANE=main
 STAGE=start
 STAGE_T0=$SECONDS
+# CPU seconds (user + system) of the commands this shell has run and waited
+# for, from bash's `times`: a stage's line gives its wall time and its CPU
+# time, so a slow stage shows whether it computes or waits for the machine.
+# (`times` runs here, in this shell: in a subshell it would count the
+# subshell's children only.)
+cpu_now() {
+  local _ children f="${TMPDIR:-/tmp}/wheelrail-test-times.$BASHPID"
+  times >"$f"
+  { read -r _; read -r children; } <"$f"
+  rm -f "$f"
+  CPU_NOW=$(awk -v t="$children" 'BEGIN { n = split(t, f, " "); s = 0; for (i = 1; i <= n; i++) { split(f[i], ms, "m"); s += ms[1] * 60 + ms[2] } printf "%d", s }')
+}
+cpu_now
+STAGE_CPU=$CPU_NOW
+stage_time() { # sets STAGE_TIME (a function, not $(…): see cpu_now)
+  cpu_now
+  STAGE_TIME="$((SECONDS - STAGE_T0)) s, $((CPU_NOW - STAGE_CPU)) s CPU"
+}
 exec 3>&1 # the terminal: stage lines go there live, from every lane
 say() { # a stage line: to the lane's log and, from a lane, to the terminal too
   if [ "$LANE" = main ]; then printf '[test] %s\n' "$*"; else printf '[test] %s: %s\n' "$LANE" "$*" | tee -a "$LOGS/$LANE.log" >&3; fi
 }
 stage() {
-  [ "$STAGE" = start ] || say "$STAGE: ok ($((SECONDS - STAGE_T0))s)"
+  if [ "$STAGE" != start ]; then
+    stage_time
+    say "$STAGE: ok ($STAGE_TIME)"
+  fi
   STAGE=$1
   STAGE_T0=$SECONDS
+  cpu_now
+  STAGE_CPU=$CPU_NOW
   say "===== $STAGE ====="
   [ "$LANE" = main ] || echo "$STAGE" >"$LOGS/$LANE.stage"
 }
 hint() { # stage name
   case $1 in
     "browser tests"*)
-      echo "[test] hint: a tests/*.rs with wasm_bindgen_test tests must be a [[test]] of Cargo.toml;" \
+      echo "[test] hint: a tests/*.rs with wasm_bindgen_test tests must be a module of tests/browser.rs;" \
         "gate native-only files (proptest, criterion, processes) with #![cfg(not(target_arch = \"wasm32\"))]" ;;
     "format"*) echo "[test] hint: cargo fmt (or rustfmt --edition 2024 <your files>)" ;;
   esac
@@ -58,9 +81,11 @@ lane_done() { # [exit status]
   if [ -e "$LOGS/stopped" ]; then
     say "stopped at stage: $STAGE (the run stopped: another lane failed or it was interrupted)"
   elif [ "$rc" -eq 0 ]; then
-    say "$STAGE: ok ($((SECONDS - STAGE_T0))s)"
+    stage_time
+    say "$STAGE: ok ($STAGE_TIME)"
   else
-    say "FAILED at stage: $STAGE (exit $rc, after $((SECONDS - STAGE_T0))s)"
+    stage_time
+    say "FAILED at stage: $STAGE (exit $rc, after $STAGE_TIME)"
   fi
   exit "$rc"
 }
@@ -75,18 +100,20 @@ lane_native() {
   cargo test
 }
 
-# The test targets with browser tests: every tests/*.rs with a
-# wasm_bindgen_test test, each of which must be a [[test]] of Cargo.toml (the
-# other targets compile to nothing for wasm32: they are gated to native, and
-# the library's own unit tests are native #[test]s).
-browser_targets() {
-  local f name missing=()
+# The browser tests are one test target, tests/browser.rs, whose modules are
+# the files with wasm_bindgen_test tests (the other targets compile to
+# nothing for wasm32: they are gated to native, and the library's own unit
+# tests are native #[test]s). A file with browser tests that is no module of
+# it would never run: the stage fails (the native test every_test_file_is_run
+# checks the same).
+check_browser_modules() {
+  local f missing=()
   for f in $(grep -lE 'wasm_bindgen_test\)?\]' tests/*.rs); do
-    name=$(awk -v p="path = \"$f\"" '/^\[\[test\]\]/ { n = "" } /^name = / { n = $3 } $0 == p { gsub(/"/, "", n); print n }' Cargo.toml)
-    if [ -z "$name" ]; then missing+=("$f"); else printf -- '--test %s ' "$name"; fi
+    case $f in tests/native.rs | tests/browser.rs) continue ;; esac
+    grep -qF "#[path = \"${f#tests/}\"]" tests/browser.rs || missing+=("$f")
   done
   if [ ${#missing[@]} -gt 0 ]; then
-    echo "[test] browser tests in files that are no [[test]] of Cargo.toml (never run): ${missing[*]}" >&2
+    echo "[test] browser tests in files that are no module of tests/browser.rs (never run): ${missing[*]}" >&2
     return 1
   fi
 }
@@ -97,20 +124,19 @@ lane_browser() {
   # native-only test files are left out: under wasm32 their tests are dead code).
   stage "lint wasm32 (cargo clippy --target wasm32-unknown-unknown, page and worker features, browser tests)"
   cargo clippy --target wasm32-unknown-unknown --lib -- -D warnings
-  cargo clippy --target wasm32-unknown-unknown --lib --features worker --test web --test web_track --test web_custom --test web_scenarios -- -D warnings
+  cargo clippy --target wasm32-unknown-unknown --lib --features worker --test browser -- -D warnings
 
-  # The browser tests (tests/web*.rs, and the core's tests in tests/fit_*.rs
-  # that also run in the browser), with the worker's `worker` feature, so the
-  # custom-track fit and the SVG exports are tested too.
-  stage "browser tests (wasm-pack test --headless --chrome --features worker)"
-  local targets
-  targets=$(browser_targets)
-  echo "[test] browser test targets: $targets"
+  # The browser tests (tests/browser.rs: tests/web*.rs, and the core's tests
+  # in tests/fit_*.rs that also run in the browser), with the worker's
+  # `worker` feature, so the custom-track fit and the SVG exports are tested
+  # too.
+  stage "browser tests (wasm-pack test --headless --chrome --features worker --test browser)"
+  check_browser_modules
   # Every cargo option after the `--` (wasm-pack keeps a second `--` for
   # the test binaries): its `cargo build --tests` and its `cargo test` then
-  # both see the feature, and the latter runs only these binaries.
-  # shellcheck disable=SC2086 # one word per flag
-  wasm-pack --log-level warn test --mode no-install --headless --chrome --chromedriver /usr/bin/chromedriver -- --features worker $targets
+  # both see the feature and build (dev, then test: the same profile, see
+  # Cargo.toml, so the second reuses the first) and run only this binary.
+  wasm-pack --log-level warn test --mode no-install --headless --chrome --chromedriver /usr/bin/chromedriver -- --features worker --test browser
 }
 
 lane_page() {
@@ -166,7 +192,8 @@ run() {
     if [ "$rc" -ne 0 ]; then
       printf '\n[test] FAILED (exit %d, after %ds)\n' "$rc" $((SECONDS - T0)) >&2
     else
-      printf '\n[test] ALL STAGES PASSED (%ds)\n' $((SECONDS - T0))
+      cpu_now
+      printf '\n[test] ALL STAGES PASSED (%ds, %d s CPU)\n' $((SECONDS - T0)) "$CPU_NOW"
     fi
   }
   trap finish EXIT
@@ -176,7 +203,8 @@ run() {
 
   stage "format (cargo fmt --check)"
   cargo fmt --check || { hint "$STAGE" >&2; exit 1; }
-  say "$STAGE: ok ($((SECONDS - STAGE_T0))s)"
+  stage_time
+  say "$STAGE: ok ($STAGE_TIME)"
 
   rm -rf "$LOGS"
   mkdir -p "$LOGS"

@@ -1,10 +1,7 @@
 //! Input validation (structured errors), options (user weights, band,
 //! direct term, margin) and JSON round trips of the fitting API.
 
-mod fit_common;
-
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+use crate::fit_common;
 
 use fit_common::{LumpedTrack, known_model, lines, log_lines, sample, worst_mag_db};
 use wheelrail::C64;

@@ -1,10 +1,7 @@
 //! The derived forms (modal state spaces, Eq. 1 polynomials, Eqs. 3–4
 //! canonical ODE) give the same frequency response as the pole–residue form.
 
-mod fit_common;
-
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+use crate::fit_common;
 
 use fit_common::{known_model, lines, worst_rel};
 use std::f64::consts::PI;

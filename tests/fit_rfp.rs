@@ -1,10 +1,7 @@
 //! The paper's method (RFP + damped Gauss–Newton + binary NSGA-II weights)
 //! on an independent closed-form lumped track.
 
-mod fit_common;
-
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+use crate::fit_common;
 
 use fit_common::{LumpedTrack, log_lines, worst_mag_db};
 use wheelrail::fit::{

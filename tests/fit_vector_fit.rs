@@ -1,9 +1,6 @@
 //! Vector fitting: recovery of known poles and residues from synthetic data.
 
-mod fit_common;
-
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+use crate::fit_common;
 
 use fit_common::{known_model, lines, sample};
 use wheelrail::C64;

@@ -3,9 +3,10 @@
 //! is a module of it (`cargo test --test native NAME::` runs one file).
 //! Linking one binary instead of forty, and running all of their tests on
 //! one pool of threads, is most of the suite's build and run time saved.
-//! The files that are also browser tests (`wasm_bindgen_test`), the `web*`
-//! browser tests and `simulate_track.rs` (its own global allocator counts
-//! allocations) stay test binaries of their own, listed in `Cargo.toml`.
+//! The `fit_*` files are also browser tests, modules of `tests/browser.rs`
+//! too, the one browser test binary, with the `web*` browser tests;
+//! `simulate_track.rs` (its own global allocator counts allocations) stays
+//! a test binary of its own, listed in `Cargo.toml`.
 //! `every_test_file_is_run` checks that no file is left out.
 
 // Helpers shared by several test files.
@@ -42,10 +43,18 @@ mod cli_verify;
 mod coefficients;
 #[path = "contact_hertz.rs"]
 mod contact_hertz;
+#[path = "fit_api.rs"]
+mod fit_api;
+#[path = "fit_forms.rs"]
+mod fit_forms;
 #[path = "fit_props.rs"]
 mod fit_props;
+#[path = "fit_rfp.rs"]
+mod fit_rfp;
 #[path = "fit_timing.rs"]
 mod fit_timing;
+#[path = "fit_vector_fit.rs"]
+mod fit_vector_fit;
 #[path = "hysteretic_equivalent.rs"]
 mod hysteretic_equivalent;
 #[path = "integrate_dopri5.rs"]
@@ -117,12 +126,15 @@ mod vehicle_reference;
 #[path = "vehicle_scenario.rs"]
 mod vehicle_scenario;
 
-/// Every `tests/*.rs` is a module here or a `[[test]]` of its own in
-/// `Cargo.toml` (the crate sets `autotests = false`, so a new file that is
-/// neither would silently never run).
+/// Every `tests/*.rs` is a module here, a module of the browser tests
+/// (`tests/browser.rs`) or a `[[test]]` of its own in `Cargo.toml` (the
+/// crate sets `autotests = false`, so a new file that is none of these
+/// would silently never run); and every file with browser tests
+/// (`wasm_bindgen_test`) is a module of `tests/browser.rs`.
 #[test]
 fn every_test_file_is_run() {
     let here = include_str!("native.rs");
+    let browser = include_str!("browser.rs");
     let manifest = include_str!("../Cargo.toml");
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests");
     let mut missing = Vec::new();
@@ -136,8 +148,22 @@ fn every_test_file_is_run() {
         };
         let module = format!("#[path = \"{name}\"]");
         let target = format!("path = \"tests/{name}\"");
-        if stem != "native" && !here.contains(&module) && !manifest.contains(&target) {
+        let in_browser = browser.contains(&module);
+        if stem != "native"
+            && stem != "browser"
+            && !here.contains(&module)
+            && !in_browser
+            && !manifest.contains(&target)
+        {
             missing.push(name.to_string());
+        }
+        let text = std::fs::read_to_string(&path).expect("test file");
+        let browser_tests =
+            text.contains("wasm_bindgen_test]") || text.contains("wasm_bindgen_test)]");
+        if stem != "browser" && stem != "native" && browser_tests && !in_browser {
+            missing.push(format!(
+                "{name} (browser tests, not a module of tests/browser.rs)"
+            ));
         }
     }
     assert!(missing.is_empty(), "test files that never run: {missing:?}");

@@ -3,11 +3,9 @@
 //! `wasm-pack test --headless --chrome` in a real Chromium.
 
 use wasm_bindgen::{JsCast, JsValue};
-use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
+use wasm_bindgen_test::wasm_bindgen_test;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 use wheelrail::wasm;
-
-wasm_bindgen_test_configure!(run_in_browser);
 
 /// A canvas of `css_w`×`css_h` CSS px with a backing store scaled by `ratio`,
 /// attached to the document (plotters measures text through the DOM).

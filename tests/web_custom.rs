@@ -7,12 +7,10 @@
 
 use js_sys::Reflect;
 use wasm_bindgen::{JsCast, JsValue};
-use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
+use wasm_bindgen_test::wasm_bindgen_test;
 use wheelrail::track::Track;
 use wheelrail::track::custom::CustomTrack;
 use wheelrail::wasm;
-
-wasm_bindgen_test_configure!(run_in_browser);
 
 fn get(obj: &JsValue, key: &str) -> JsValue {
     Reflect::get(obj, &key.into()).unwrap()

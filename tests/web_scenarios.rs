@@ -4,15 +4,13 @@
 //! --json` gives (committed in `tests/scenarios/expected/`, checked against
 //! the CLI by `tests/scenarios.rs`), to 1e-9 relative.
 
-mod scenario_common;
+use crate::scenario_common;
 
 use scenario_common::{SCENARIOS, compare, fit_json, weld_file};
 use wasm_bindgen::JsValue;
-use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
+use wasm_bindgen_test::wasm_bindgen_test;
 use wheelrail::scenario::Scenario;
 use wheelrail::wasm;
-
-wasm_bindgen_test_configure!(run_in_browser);
 
 #[wasm_bindgen_test]
 fn every_scenario_file_gives_the_clis_summary_in_the_browser() {

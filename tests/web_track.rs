@@ -3,14 +3,12 @@
 //! in Chromium by `wasm-pack test`, so the numbers a page shows are the ones
 //! the native tests vouch for. Compared with tolerances, never bit for bit.
 
-use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
+use wasm_bindgen_test::wasm_bindgen_test;
 use wheelrail::C64;
 use wheelrail::track::Track;
 use wheelrail::track::receptance::{
     ReceptanceProblem, SupportTruncation, logspace, periodic, static_compliance, truncated,
 };
-
-wasm_bindgen_test_configure!(run_in_browser);
 
 fn rel(a: C64, b: C64) -> f64 {
     (a - b).norm() / b.norm()

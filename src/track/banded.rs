@@ -58,6 +58,10 @@ pub struct Banded<T: Scalar> {
 pub struct BandedLu<T: Scalar> {
     a: Banded<T>,
     piv: Vec<usize>,
+    /// The multipliers of L again, column by column (column k's kl entries
+    /// below the diagonal at `k·kl`), so that the forward solve reads them
+    /// contiguously; `a` keeps them too, in its band layout.
+    lower: Vec<T>,
 }
 
 impl<T: Scalar> Banded<T> {
@@ -110,16 +114,28 @@ impl<T: Scalar> Banded<T> {
     /// y = A x.
     pub fn mul_vec(&self, x: &[T]) -> Vec<T> {
         let mut y = vec![T::zero(); self.n];
+        self.mul_vec_into(x, &mut y);
+        y
+    }
+
+    /// y = A x, into `y` (both of the matrix's order). Row i's band is one
+    /// contiguous run of `data` against one of `x`, summed in increasing
+    /// column order.
+    pub fn mul_vec_into(&self, x: &[T], y: &mut [T]) {
+        let (n, kl, ku, width) = (self.n, self.kl, self.ku, self.width);
+        let (x, y) = (&x[..n], &mut y[..n]);
         for (i, yi) in y.iter_mut().enumerate() {
-            let j0 = i.saturating_sub(self.kl);
-            let j1 = (i + self.ku + 1).min(self.n);
+            let j0 = i.saturating_sub(kl);
+            let j1 = (i + ku + 1).min(n);
+            // idx(i, j0) = i·width + (j0 + kl − i), and the row runs on.
+            let start = i * width + (j0 + kl - i);
+            let row = &self.data[start..start + (j1 - j0)];
             let mut s = T::zero();
-            for (j, xj) in x.iter().enumerate().take(j1).skip(j0) {
-                s = s + self.data[self.idx(i, j)] * *xj;
+            for (a, xj) in row.iter().zip(&x[j0..j1]) {
+                s = s + *a * *xj;
             }
             *yi = s;
         }
-        y
     }
 
     /// Factorises the matrix. Returns `None` when a zero pivot shows it is
@@ -129,6 +145,7 @@ impl<T: Scalar> Banded<T> {
         let n = self.n;
         let (kl, ku) = (self.kl, self.ku);
         let mut piv = vec![0usize; n];
+        let mut lower = vec![T::zero(); n * kl];
         for k in 0..n {
             let last_row = (k + kl + 1).min(n);
             let mut p = k;
@@ -152,23 +169,31 @@ impl<T: Scalar> Banded<T> {
                     self.data.swap(a, b);
                 }
             }
-            let pivot = self.data[self.idx(k, k)];
+            let rk = self.idx(k, k);
+            let pivot = self.data[rk];
+            let span = last_col - k; // row k's entries from the diagonal on
             for i in k + 1..last_row {
                 let ik = self.idx(i, k);
                 let l = self.data[ik] / pivot;
                 self.data[ik] = l;
+                lower[k * kl + (i - k - 1)] = l;
                 if l == T::zero() {
                     continue;
                 }
-                let rk = self.idx(k, k);
-                let ri = self.idx(i, k);
-                for off in 1..(last_col - k) {
-                    let v = self.data[rk + off];
-                    self.data[ri + off] -= l * v;
+                // Row i's entries from column k on follow row k's in `data`
+                // (ik > rk): split there to read one while writing the other.
+                let (head, tail) = self.data.split_at_mut(ik);
+                let pivot_row = &head[rk + 1..rk + span];
+                for (d, v) in tail[1..span].iter_mut().zip(pivot_row) {
+                    *d -= l * *v;
                 }
             }
         }
-        Some(BandedLu { a: self, piv })
+        Some(BandedLu {
+            a: self,
+            piv,
+            lower,
+        })
     }
 }
 
@@ -177,7 +202,9 @@ impl<T: Scalar> BandedLu<T> {
     pub fn solve_in_place(&self, b: &mut [T]) {
         let a = &self.a;
         let n = a.n;
-        let (kl, ku) = (a.kl, a.ku);
+        let (kl, ku, width) = (a.kl, a.ku, a.width);
+        let b = &mut b[..n];
+        // L y = P b, column by column.
         for k in 0..n {
             let p = self.piv[k];
             if p != k {
@@ -187,22 +214,23 @@ impl<T: Scalar> BandedLu<T> {
             if bk == T::zero() {
                 continue;
             }
-            for (i, bi) in b
-                .iter_mut()
-                .enumerate()
-                .take((k + kl + 1).min(n))
-                .skip(k + 1)
-            {
-                *bi -= a.data[a.idx(i, k)] * bk;
+            let end = (k + kl + 1).min(n);
+            let l = &self.lower[k * kl..k * kl + (end - k - 1)];
+            for (bi, li) in b[k + 1..end].iter_mut().zip(l) {
+                *bi -= *li * bk;
             }
         }
+        // U x = y, row by row from the last; row k's entries right of the
+        // diagonal are contiguous in `data` from idx(k, k) + 1.
         for k in (0..n).rev() {
             let mut s = b[k];
             let last_col = (k + ku + kl + 1).min(n);
-            for (j, bj) in b.iter().enumerate().take(last_col).skip(k + 1) {
-                s -= a.data[a.idx(k, j)] * *bj;
+            let diag = k * width + kl; // idx(k, k)
+            let row = &a.data[diag + 1..diag + (last_col - k)];
+            for (u, bj) in row.iter().zip(&b[k + 1..last_col]) {
+                s -= *u * *bj;
             }
-            b[k] = s / a.data[a.idx(k, k)];
+            b[k] = s / a.data[diag];
         }
     }
 }
