@@ -9,14 +9,26 @@
 //! then part at the integrator's tolerance (1e-7) instead of agreeing to
 //! rounding. The run's path (the integrator's step control, the contact's
 //! static compression, the wheel flat, the track forms' set-up) therefore
-//! calls these, which are `libm` on every target.
+//! calls these, which are `libm`'s code on every target (in wasm, `pow`
+//! and `ln` are the copy the standard library links there). So does the P2 force's
+//! low-pass filter (`tan`), which also keeps a second copy of the
+//! trigonometric argument reduction out of the page's module.
 
 use crate::C64;
 
 /// x^y.
 #[inline]
 pub fn pow(x: f64, y: f64) -> f64 {
-    libm::pow(x, y)
+    // In wasm the standard library's `powf` is the same `libm` code (linked
+    // for the charts' log axes anyway): one copy in the module.
+    #[cfg(target_arch = "wasm32")]
+    {
+        x.powf(y)
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        libm::pow(x, y)
+    }
 }
 
 /// e^x.
@@ -28,13 +40,27 @@ pub fn exp(x: f64) -> f64 {
 /// Natural logarithm.
 #[inline]
 pub fn ln(x: f64) -> f64 {
-    libm::log(x)
+    // As for [`pow`]: in wasm, the standard library's copy of `libm`'s `log`.
+    #[cfg(target_arch = "wasm32")]
+    {
+        x.ln()
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        libm::log(x)
+    }
 }
 
 /// Cosine.
 #[inline]
 pub fn cos(x: f64) -> f64 {
     libm::cos(x)
+}
+
+/// Tangent.
+#[inline]
+pub fn tan(x: f64) -> f64 {
+    libm::tan(x)
 }
 
 /// √(x² + y²) without overflow.

@@ -706,21 +706,32 @@ impl ValidationReport {
             .fold(0.0, |m, e| m.max(e.abs()))
     }
 
+    /// A Markdown table's header: the `lead` columns (`rule` their
+    /// alignment row), then one right-aligned column per path.
+    fn header(&self, s: &mut String, lead: &str, rule: &str) {
+        s.push_str(lead);
+        for f in &self.forms {
+            s.push_str(&format!(" {f} |"));
+        }
+        s.push('\n');
+        s.push_str(rule);
+        for _ in &self.forms {
+            s.push_str("---:|");
+        }
+        s.push('\n');
+    }
+
     /// The table as Markdown: figures with each path's value and relative
     /// error, a worst-error summary per path, and the wall times.
     pub fn to_markdown(&self, title: &str, notes: &str) -> String {
         use std::fmt::Write;
         let mut s = String::new();
         let _ = writeln!(s, "# {title}\n\n{notes}\n");
-        let _ = write!(s, "| case | km/h | figure | FE reference |");
-        for f in &self.forms {
-            let _ = write!(s, " {f} |");
-        }
-        let _ = write!(s, "\n|---|---:|---|---:|");
-        for _ in &self.forms {
-            let _ = write!(s, "---:|");
-        }
-        s.push('\n');
+        self.header(
+            &mut s,
+            "| case | km/h | figure | FE reference |",
+            "|---|---:|---|---:|",
+        );
         for r in &self.rows {
             let _ = write!(
                 s,
@@ -738,15 +749,8 @@ impl ValidationReport {
             }
             s.push('\n');
         }
-        let _ = write!(s, "\nWorst |relative error| per path:\n\n| figure |");
-        for f in &self.forms {
-            let _ = write!(s, " {f} |");
-        }
-        let _ = write!(s, "\n|---|");
-        for _ in &self.forms {
-            let _ = write!(s, "---:|");
-        }
-        s.push('\n');
+        s.push_str("\nWorst |relative error| per path:\n\n");
+        self.header(&mut s, "| figure |", "|---|");
         let mut names: Vec<&str> = Vec::new();
         for r in &self.rows {
             if !names.contains(&r.figure.as_str()) {

@@ -217,7 +217,7 @@ pub fn low_pass(y: &[f64], dt_s: f64, cutoff_hz: f64) -> Result<Vec<f64>, P2Erro
             nyquist_hz: 0.5 * sample_hz,
         });
     }
-    let k = (std::f64::consts::PI * cutoff_hz * dt_s).tan();
+    let k = crate::math::tan(std::f64::consts::PI * cutoff_hz * dt_s);
     let s2 = std::f64::consts::SQRT_2;
     let norm = 1.0 / (1.0 + s2 * k + k * k);
     let b0 = k * k * norm;

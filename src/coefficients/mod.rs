@@ -136,15 +136,11 @@ pub struct SectionPolynomial {
 
 /// A fitted coefficient set, as stored in `data/fits/<id>.json`.
 ///
-/// The browser's page module reads only what a run needs (the track, the
-/// sections and the model): the fit's options, its polynomial form, its
-/// error statistics and notes are left at their defaults there, which keeps
-/// their readers out of the page's code (the worker reads them all).
+/// The same type in every build. The browser's page module reads a file
+/// through [`RunFields`] (what a run needs), so that the readers of the fit's
+/// options, polynomial form, error statistics and notes stay out of its code.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(
-    not(all(target_arch = "wasm32", not(feature = "worker"))),
-    serde(deny_unknown_fields)
-)]
+#[serde(deny_unknown_fields)]
 pub struct CoefficientSet {
     /// [`COEFFICIENT_SCHEMA_VERSION`].
     pub schema_version: u32,
@@ -156,10 +152,6 @@ pub struct CoefficientSet {
     /// tell at a glance whether two sets share a track.
     pub track_hash: String,
     /// The options used.
-    #[cfg_attr(
-        all(target_arch = "wasm32", not(feature = "worker")),
-        serde(skip_deserializing)
-    )]
     pub options: GenerateOptions,
     /// Fit method that produced the model.
     pub method: MethodKind,
@@ -178,30 +170,66 @@ pub struct CoefficientSet {
     /// The fitted model, pole–residue form (poles rad/s, residues m/(N·s)).
     pub model: BayModel,
     /// The same model per section as the paper's polynomials (Eq. 1).
-    #[cfg_attr(
-        all(target_arch = "wasm32", not(feature = "worker")),
-        serde(skip_deserializing)
-    )]
     pub polynomials: Vec<SectionPolynomial>,
     /// Fit status.
     pub status: FitStatus,
     /// Fit errors per section (magnitude dB, phase degrees, per band).
-    #[cfg_attr(
-        all(target_arch = "wasm32", not(feature = "worker")),
-        serde(skip_deserializing)
-    )]
     pub errors: Vec<SectionErrors>,
     /// Notes of the fit (e.g. the 0 Hz phase forced to 0).
-    #[cfg_attr(
-        all(target_arch = "wasm32", not(feature = "worker")),
-        serde(skip_deserializing)
-    )]
     pub notes: Vec<String>,
     /// Sections over a stretch of non-identical bays (local support
     /// deviations), fitted with the same poles; absent for a periodic
     /// track.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stretch: Option<StretchFit>,
+}
+
+/// The fields of a [`CoefficientSet`] that a run needs, as the browser's page
+/// module reads a file: the fit's options, polynomial form, error statistics
+/// and notes are passed over (left at their defaults in the set), and other
+/// fields are not refused there (the native and worker readers refuse them).
+#[cfg(any(test, all(target_arch = "wasm32", not(feature = "worker"))))]
+#[derive(Deserialize)]
+struct RunFields {
+    schema_version: u32,
+    generator: String,
+    track: Track,
+    track_hash: String,
+    method: MethodKind,
+    band_hz: [f64; 2],
+    frequency_lines: usize,
+    sections_x_m: Vec<f64>,
+    symmetry: String,
+    order: usize,
+    model: BayModel,
+    status: FitStatus,
+    #[serde(default)]
+    stretch: Option<StretchFit>,
+}
+
+#[cfg(any(test, all(target_arch = "wasm32", not(feature = "worker"))))]
+impl From<RunFields> for CoefficientSet {
+    fn from(f: RunFields) -> Self {
+        CoefficientSet {
+            schema_version: f.schema_version,
+            generator: f.generator,
+            track: f.track,
+            track_hash: f.track_hash,
+            options: GenerateOptions::default(),
+            method: f.method,
+            band_hz: f.band_hz,
+            frequency_lines: f.frequency_lines,
+            sections_x_m: f.sections_x_m,
+            symmetry: f.symmetry,
+            order: f.order,
+            model: f.model,
+            polynomials: Vec::new(),
+            status: f.status,
+            errors: Vec::new(),
+            notes: Vec::new(),
+            stretch: f.stretch,
+        }
+    }
 }
 
 /// Section positions over half a bay: every 4 cm from 0, then L/2, dropping
@@ -336,8 +364,12 @@ impl CoefficientSet {
                 expected: COEFFICIENT_SCHEMA_VERSION,
             });
         }
-        let set: CoefficientSet = crate::json::document(text)
-            .map_err(|e| CoefficientError::Parse(format!("at {}: {}", e.path, e.message)))?;
+        #[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
+        let read = crate::json::document::<RunFields>(text).map(CoefficientSet::from);
+        #[cfg(not(all(target_arch = "wasm32", not(feature = "worker"))))]
+        let read = crate::json::document::<CoefficientSet>(text);
+        let set =
+            read.map_err(|e| CoefficientError::Parse(format!("at {}: {}", e.path, e.message)))?;
         set.validate()?;
         Ok(set)
     }
@@ -527,6 +559,33 @@ impl CoefficientSet {
             worst_mag_max_db_above_100_hz: worst(&band_max(true)),
             worst_mag_max_db_below_100_hz: worst(&band_max(false)),
             worst_phase_rms_deg: worst(&|e| e.overall.as_ref().map_or(0.0, |o| o.phase_rms_deg)),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The page's reading of every shipped set is the full reading with the
+    /// fit's options, polynomials, error statistics and notes at their
+    /// defaults: the same numbers to the bit (same parser, same fields).
+    #[test]
+    fn the_pages_reading_is_the_full_reading_less_the_fit_report() {
+        for name in SHIPPED_SETS {
+            let text = shipped_json(name).unwrap();
+            let mut full: CoefficientSet = crate::json::document(text).unwrap();
+            let light = CoefficientSet::from(crate::json::document::<RunFields>(text).unwrap());
+            assert!(
+                !full.polynomials.is_empty() && !full.errors.is_empty(),
+                "{name}"
+            );
+            full.options = GenerateOptions::default();
+            full.polynomials.clear();
+            full.errors.clear();
+            full.notes.clear();
+            assert_eq!(light, full, "{name}");
+            light.validate().unwrap();
         }
     }
 }

@@ -35,29 +35,46 @@ pub struct ChartMapping {
     pub y_bottom: f64,
 }
 
+/// `v` on the segment [a0, a1] carried onto [b0, b1] (linearly).
+fn carry(v: f64, (a0, a1): (f64, f64), (b0, b1): (f64, f64)) -> f64 {
+    b0 + (v - a0) / (a1 - a0) * (b1 - b0)
+}
+
 impl ChartMapping {
     /// Data x at horizontal pixel `px`.
     pub fn x_of_px(&self, px: f64) -> f64 {
-        self.x_left
-            + (px - self.left_px) / (self.right_px - self.left_px) * (self.x_right - self.x_left)
+        carry(
+            px,
+            (self.left_px, self.right_px),
+            (self.x_left, self.x_right),
+        )
     }
 
     /// Data y at vertical pixel `px`.
     pub fn y_of_px(&self, px: f64) -> f64 {
-        self.y_top
-            + (px - self.top_px) / (self.bottom_px - self.top_px) * (self.y_bottom - self.y_top)
+        carry(
+            px,
+            (self.top_px, self.bottom_px),
+            (self.y_top, self.y_bottom),
+        )
     }
 
     /// Horizontal pixel of data x.
     pub fn px_of_x(&self, x: f64) -> f64 {
-        self.left_px
-            + (x - self.x_left) / (self.x_right - self.x_left) * (self.right_px - self.left_px)
+        carry(
+            x,
+            (self.x_left, self.x_right),
+            (self.left_px, self.right_px),
+        )
     }
 
     /// Vertical pixel of data y.
     pub fn px_of_y(&self, y: f64) -> f64 {
-        self.top_px
-            + (y - self.y_top) / (self.y_bottom - self.y_top) * (self.bottom_px - self.top_px)
+        carry(
+            y,
+            (self.y_top, self.y_bottom),
+            (self.top_px, self.bottom_px),
+        )
     }
 }
 
@@ -489,20 +506,15 @@ pub fn sleepers_m(bay_m: f64, x_lo: f64, x_hi: f64) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::track::receptance::linspace;
     use approx::assert_relative_eq;
-
-    fn ramp(n: usize, lo: f64, hi: f64) -> Vec<f64> {
-        (0..n)
-            .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
-            .collect()
-    }
 
     #[test]
     fn decimation_keeps_every_columns_extremes_in_order() {
         // 100,000 samples of a slow wave with one deep one-sample dip and one
         // one-sample spike: both must survive a 300-column decimation.
         let n = 100_000;
-        let x = ramp(n, 0.0, 1.0);
+        let x = linspace(0.0, 1.0, n);
         let mut y: Vec<f64> = x.iter().map(|x| (20.0 * x).sin()).collect();
         y[31_337] = -5.0;
         y[77_777] = 7.0;

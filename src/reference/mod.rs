@@ -449,6 +449,114 @@ impl Setup {
             kstat,
         })
     }
+
+    /// The contact element and shape functions at x.
+    fn contact(&self, x: f64) -> Contact4 {
+        Contact4::at(&self.fe, self.h_uniform, self.mesh_x0, x, self.ei, self.kga)
+    }
+
+    /// The static deflection K⁻¹ Σ_i N(x_i)ᵀ W_i under `loads` (contact,
+    /// W_i), and the rail under each load (its bubble included).
+    fn static_state(&self, loads: &[(Contact4, f64)]) -> (Vec<f64>, Vec<f64>) {
+        let mut u = vec![0.0; self.fe.n_dof];
+        for (cp, w) in loads {
+            for (d, nv) in cp.dofs.iter().zip(cp.n) {
+                u[*d] += nv * w;
+            }
+        }
+        self.kstat.solve_in_place(&mut u);
+        let y = loads
+            .iter()
+            .map(|(cp, w)| dot4(cp, &u) + cp.bubble * w)
+            .collect();
+        (u, y)
+    }
+
+    /// The step's rail with no contact force, û = K_eff⁻¹ (history load −
+    /// relaxation history).
+    fn free_step(&self, u: &[f64], v: &[f64], a: &[f64], work: &mut [f64]) -> Vec<f64> {
+        let mut rhs = self.nm.history_load(u, v, a, work);
+        self.relax.subtract_history(u, &mut rhs, work);
+        self.nm.keff.solve_in_place(&mut rhs);
+        rhs
+    }
+
+    /// Moves the rail's state (u, u̇, ü) and the relaxation to `u_new`.
+    fn advance(&mut self, u_new: &[f64], u: &mut [f64], v: &mut [f64], a: &mut [f64]) {
+        self.relax.advance(u, u_new);
+        for (i, &un) in u_new.iter().enumerate() {
+            self.nm.advance(i, un, u, v, a);
+        }
+    }
+}
+
+/// A wheel's losses of contact, each end located by linear interpolation of
+/// the compression δ within the step where the force changes sign.
+struct ContactTrack {
+    in_contact: bool,
+    losses: Vec<ContactLoss>,
+}
+
+impl ContactTrack {
+    fn new() -> Self {
+        ContactTrack {
+            in_contact: true,
+            losses: Vec::new(),
+        }
+    }
+
+    /// The step from `(t, x, δ)` at `prev` to `now`, ending with force `f`.
+    fn step(&mut self, f: f64, prev: (f64, f64, f64), now: (f64, f64, f64)) {
+        let now_contact = f > 0.0;
+        if now_contact == self.in_contact {
+            return;
+        }
+        let ((tp, xp, dp), (t, x, delta)) = (prev, now);
+        let s = if (dp - delta).abs() > 0.0 {
+            (dp / (dp - delta)).clamp(0.0, 1.0)
+        } else {
+            0.5
+        };
+        let (tc, xc) = (tp + s * (t - tp), xp + s * (x - xp));
+        if self.in_contact {
+            self.losses.push(ContactLoss {
+                start_x_m: xc,
+                end_x_m: None,
+                start_t_s: tc,
+                end_t_s: None,
+            });
+        } else if let Some(last) = self.losses.last_mut() {
+            last.end_x_m = Some(xc);
+            last.end_t_s = Some(tc);
+        }
+        self.in_contact = now_contact;
+    }
+}
+
+/// The output samples due in the step from `x_prev` to `x` (the leading
+/// wheel's positions): for each, `emit(x_o, s)` with s ∈ [0, 1] its
+/// fraction of the step, for linear interpolation. `next_out` counts the
+/// samples taken; they are every `dx_out` from `x_start` over `length`.
+fn samples_due(
+    next_out: &mut usize,
+    (x_start, length, dx_out): (f64, f64, f64),
+    x_prev: f64,
+    x: f64,
+    mut emit: impl FnMut(f64, f64),
+) {
+    while *next_out as f64 * dx_out <= length + 1e-12 * length {
+        let xo = x_start + *next_out as f64 * dx_out;
+        if xo > x + 1e-12 {
+            break;
+        }
+        let s = if x > x_prev {
+            ((xo - x_prev) / (x - x_prev)).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        emit(xo, s);
+        *next_out += 1;
+    }
 }
 
 /// K_eff⁻¹ e_d for the four DOFs `dofs` of a contact's element (systems of
@@ -536,16 +644,7 @@ pub fn simulate_reference_local(
     }
     let l = track.sleeper_spacing_m;
     let x_start = run.x_start_m;
-    let Setup {
-        fe,
-        mesh_x0,
-        h_uniform,
-        ei,
-        kga,
-        nm,
-        mut relax,
-        kstat,
-    } = Setup::new(
+    let mut setup = Setup::new(
         track,
         supports,
         &parts,
@@ -553,7 +652,6 @@ pub fn simulate_reference_local(
         options,
     )?;
     let dt = options.dt_s;
-    let keff = &nm.keff;
 
     let profile = run.irregularity.prepare()?;
     let veh = &run.vehicle;
@@ -561,16 +659,11 @@ pub fn simulate_reference_local(
     let w_load = veh.wheel_load_n;
     let mw = veh.unsprung_mass_kg;
     let delta0 = veh.contact.static_compression_m(w_load)?;
-    let n = fe.n_dof;
+    let n = setup.fe.n_dof;
 
     // Static equilibrium at x_start.
-    let cp = Contact4::at(&fe, h_uniform, mesh_x0, x_start, ei, kga);
-    let mut u = vec![0.0; n];
-    for (d, nv) in cp.dofs.iter().zip(cp.n) {
-        u[*d] = nv * w_load;
-    }
-    kstat.solve_in_place(&mut u);
-    let y_static = dot4(&cp, &u) + cp.bubble * w_load;
+    let (mut u, y0s) = setup.static_state(&[(setup.contact(x_start), w_load)]);
+    let y_static = y0s[0];
     let mut v = vec![0.0; n];
     let mut a = vec![0.0; n];
     let mut xw = y_static + delta0 + profile.r_m(x_start);
@@ -584,11 +677,10 @@ pub fn simulate_reference_local(
     let speed = run.speed_m_per_s;
     let t_end = run.length_m / speed;
     let steps = (t_end / dt).ceil() as u64;
-    let dx_out = run.output_step_m;
+    let grid = (x_start, run.length_m, run.output_step_m);
     let mut rec = Recorder::new(&options.output, run.output_points() as usize, l)?;
     let mut next_out = 0usize;
-    let mut losses: Vec<ContactLoss> = Vec::new();
-    let mut in_contact = true;
+    let mut contact = ContactTrack::new();
     let mut prev = (0.0, x_start, xw, y, profile.r_m(x_start), f, delta0);
     let mut ext = Extremes::new(x_start, f, y, xw);
     let mut work = vec![0.0; n];
@@ -601,18 +693,16 @@ pub fn simulate_reference_local(
         }
         let t = step as f64 * dt;
         let x = x_start + speed * t;
-        let cp = Contact4::at(&fe, h_uniform, mesh_x0, x, ei, kga);
+        let cp = setup.contact(x);
         if cached.as_ref().is_none_or(|(e, _)| *e != cp.element) {
-            cached = Some((cp.element, unit_solves(keff, n, cp.dofs)));
+            cached = Some((cp.element, unit_solves(&setup.nm.keff, n, cp.dofs)));
             solves += 4;
         }
         let cols = match &cached {
             Some((_, c)) => c,
             None => return Err(ReferenceError::Singular),
         };
-        let mut rhs = nm.history_load(&u, &v, &a, &mut work);
-        relax.subtract_history(&u, &mut rhs, &mut work);
-        keff.solve_in_place(&mut rhs);
+        let rhs = setup.free_step(&u, &v, &a, &mut work);
         solves += 1;
         let y0 = dot4(&cp, &rhs);
         // g·N = Σ_k N_k col_k; its value under the wheel gives the flexibility.
@@ -633,10 +723,7 @@ pub fn simulate_reference_local(
             }
             *un = rhs[i] + fnew * g;
         }
-        relax.advance(&u, &u_new);
-        for (i, &un) in u_new.iter().enumerate() {
-            nm.advance(i, un, &mut u, &mut v, &mut a);
-        }
+        setup.advance(&u_new, &mut u, &mut v, &mut a);
         let xw_new = big_a - dt * dt / (4.0 * mw) * fnew;
         let aw_new = (w_load - fnew) / mw;
         vw += dt / 2.0 * (aw + aw_new);
@@ -648,41 +735,10 @@ pub fn simulate_reference_local(
         if !(xw.is_finite() && y.is_finite() && f.is_finite()) {
             return Err(ReferenceError::NonFinite { t_s: t });
         }
-        // Contact changes, located by linear interpolation of δ.
-        let now_contact = f > 0.0;
-        if now_contact != in_contact {
-            let (tp, xp, dp) = (prev.0, prev.1, prev.6);
-            let s = if (dp - delta).abs() > 0.0 {
-                (dp / (dp - delta)).clamp(0.0, 1.0)
-            } else {
-                0.5
-            };
-            let (tc, xc) = (tp + s * (t - tp), xp + s * (x - xp));
-            if in_contact {
-                losses.push(ContactLoss {
-                    start_x_m: xc,
-                    end_x_m: None,
-                    start_t_s: tc,
-                    end_t_s: None,
-                });
-            } else if let Some(last) = losses.last_mut() {
-                last.end_x_m = Some(xc);
-                last.end_t_s = Some(tc);
-            }
-            in_contact = now_contact;
-        }
+        contact.step(f, (prev.0, prev.1, prev.6), (t, x, delta));
         ext.update(x, f, y, xw);
         // Output samples by linear interpolation within the step.
-        while next_out as f64 * dx_out <= run.length_m + 1e-12 * run.length_m {
-            let xo = x_start + next_out as f64 * dx_out;
-            if xo > x + 1e-12 {
-                break;
-            }
-            let s = if x > prev.1 {
-                ((xo - prev.1) / (x - prev.1)).clamp(0.0, 1.0)
-            } else {
-                1.0
-            };
+        samples_due(&mut next_out, grid, prev.1, x, |xo, s| {
             let lerp = |p: f64, q: f64| p + s * (q - p);
             rec.sample(Sample {
                 t_s: lerp(prev.0, t),
@@ -692,8 +748,7 @@ pub fn simulate_reference_local(
                 r_m: lerp(prev.4, r),
                 force_n: lerp(prev.5, f),
             });
-            next_out += 1;
-        }
+        });
         rec.point(x, f);
         prev = (t, x, xw, y, r, f, delta);
     }
@@ -703,7 +758,7 @@ pub fn simulate_reference_local(
         min_force_n: ext.min_f,
         static_force_n: w_load,
         dynamic_increment: ext.max_f / w_load - 1.0,
-        contact_losses: losses,
+        contact_losses: contact.losses,
         max_rail_displacement_m: ext.max_y,
         max_rail_displacement_x_m: ext.max_y_x,
         max_wheel_displacement_m: ext.max_xw,

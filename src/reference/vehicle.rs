@@ -34,8 +34,8 @@
 //! Hertzian compression of W_i, the frame at its static state.
 
 use super::{
-    Contact4, Extremes, ReferenceError, ReferenceOptions, Setup, causal_parts, contact_force, dot4,
-    unit_solves,
+    Contact4, ContactTrack, Extremes, ReferenceError, ReferenceOptions, Setup, causal_parts,
+    contact_force, dot4, samples_due, unit_solves,
 };
 use crate::irregularity::{Irregularity, RailProfile};
 use crate::simulate::moving::ContactLoss;
@@ -309,16 +309,7 @@ pub fn simulate_reference_vehicle(
     let offsets: Vec<f64> = veh.wheels.iter().map(|w| w.offset_m).collect();
     let x_start = run.x_start_m;
     let s_last = offsets.iter().cloned().fold(0.0, f64::max);
-    let Setup {
-        fe,
-        mesh_x0,
-        h_uniform,
-        ei,
-        kga,
-        nm,
-        mut relax,
-        kstat,
-    } = Setup::new(
+    let mut setup = Setup::new(
         track,
         supports,
         &parts,
@@ -326,7 +317,6 @@ pub fn simulate_reference_vehicle(
         options,
     )?;
     let dt = options.dt_s;
-    let keff = &nm.keff;
     let vn = VehicleNewmark::new(veh, dt)?;
 
     let rail = run.rail.prepare()?;
@@ -348,23 +338,14 @@ pub fn simulate_reference_vehicle(
         .iter()
         .map(|&w| veh.contact.static_compression_m(w))
         .collect::<Result<_, _>>()?;
-    let n = fe.n_dof;
-    let contact = |x: f64, i: usize| Contact4::at(&fe, h_uniform, mesh_x0, x - offsets[i], ei, kga);
+    let n = setup.fe.n_dof;
+    let contact = |setup: &Setup, x: f64, i: usize| setup.contact(x - offsets[i]);
 
     // Static equilibrium at x_start: K u = Σ_i N_iᵀ W_i.
-    let mut u = vec![0.0; n];
-    let cps0: Vec<Contact4> = (0..nw).map(|i| contact(x_start, i)).collect();
-    for (cp, &w) in cps0.iter().zip(&loads) {
-        for (d, nv) in cp.dofs.iter().zip(cp.n) {
-            u[*d] += nv * w;
-        }
-    }
-    kstat.solve_in_place(&mut u);
-    let y_static: Vec<f64> = cps0
-        .iter()
-        .zip(&loads)
-        .map(|(cp, &w)| dot4(cp, &u) + cp.bubble * w)
+    let loaded: Vec<(Contact4, f64)> = (0..nw)
+        .map(|i| (contact(&setup, x_start, i), loads[i]))
         .collect();
+    let (mut u, y_static) = setup.static_state(&loaded);
     let x0: Vec<f64> = (0..nw)
         .map(|i| y_static[i] + delta0[i] + r_at(i, x_start))
         .collect();
@@ -384,7 +365,7 @@ pub fn simulate_reference_vehicle(
 
     let speed = run.speed_m_per_s;
     let steps = (run.length_m / speed / dt).ceil() as u64;
-    let dx_out = run.output_step_m;
+    let grid = (x_start, run.length_m, run.output_step_m);
     let mut next_out = 0usize;
     let mut out = VehicleResult {
         wheels: Vec::new(),
@@ -394,8 +375,7 @@ pub fn simulate_reference_vehicle(
         steps,
         solves: 0,
     };
-    let mut losses: Vec<Vec<ContactLoss>> = vec![Vec::new(); nw];
-    let mut in_contact = vec![true; nw];
+    let mut contacts: Vec<ContactTrack> = (0..nw).map(|_| ContactTrack::new()).collect();
     let mut ext: Vec<Extremes> = (0..nw)
         .map(|i| Extremes::new(x_start, f[i], y[i], x0[i]))
         .collect();
@@ -413,16 +393,14 @@ pub fn simulate_reference_vehicle(
         }
         let t = step as f64 * dt;
         let x = x_start + speed * t;
-        let cps: Vec<Contact4> = (0..nw).map(|i| contact(x, i)).collect();
+        let cps: Vec<Contact4> = (0..nw).map(|i| contact(&setup, x, i)).collect();
         for (i, cp) in cps.iter().enumerate() {
             if cached[i].as_ref().is_none_or(|(e, _)| *e != cp.element) {
-                cached[i] = Some((cp.element, unit_solves(keff, n, cp.dofs)));
+                cached[i] = Some((cp.element, unit_solves(&setup.nm.keff, n, cp.dofs)));
                 out.solves += 4;
             }
         }
-        let mut rhs = nm.history_load(&u, &v, &a, &mut work);
-        relax.subtract_history(&u, &mut rhs, &mut work);
-        keff.solve_in_place(&mut rhs);
+        let rhs = setup.free_step(&u, &v, &a, &mut work);
         out.solves += 1;
         // g_j = Σ_k N_jk col_jk, and the flexibility H_ij = N_i · g_j + δ_ij b_i.
         for (j, cp) in cps.iter().enumerate() {
@@ -452,10 +430,7 @@ pub fn simulate_reference_vehicle(
         for (idx, un) in u_new.iter_mut().enumerate() {
             *un = rhs[idx] + (0..nw).map(|j| fnew[j] * g[j][idx]).sum::<f64>();
         }
-        relax.advance(&u, &u_new);
-        for (idx, &un) in u_new.iter().enumerate() {
-            nm.advance(idx, un, &mut u, &mut v, &mut a);
-        }
+        setup.advance(&u_new, &mut u, &mut v, &mut a);
         vn.advance(&rv, &fnew, dt, &mut q, &mut qv, &mut qa);
         f = fnew;
         for i in 0..nw {
@@ -465,47 +440,16 @@ pub fn simulate_reference_vehicle(
             if !(xw.is_finite() && y[i].is_finite() && f[i].is_finite()) {
                 return Err(ReferenceError::NonFinite { t_s: t });
             }
-            let now = f[i] > 0.0;
-            if now != in_contact[i] {
-                let dp = d_prev[i];
-                let s = if (dp - delta[i]).abs() > 0.0 {
-                    (dp / (dp - delta[i])).clamp(0.0, 1.0)
-                } else {
-                    0.5
-                };
-                let (tc, xc) = (t_prev + s * (t - t_prev), x_prev + s * (x - x_prev));
-                if in_contact[i] {
-                    losses[i].push(ContactLoss {
-                        start_x_m: xc,
-                        end_x_m: None,
-                        start_t_s: tc,
-                        end_t_s: None,
-                    });
-                } else if let Some(last) = losses[i].last_mut() {
-                    last.end_x_m = Some(xc);
-                    last.end_t_s = Some(tc);
-                }
-                in_contact[i] = now;
-            }
+            contacts[i].step(f[i], (t_prev, x_prev, d_prev[i]), (t, x, delta[i]));
             ext[i].update(x, f[i], y[i], xw);
         }
-        while next_out as f64 * dx_out <= run.length_m + 1e-12 * run.length_m {
-            let xo = x_start + next_out as f64 * dx_out;
-            if xo > x + 1e-12 {
-                break;
-            }
-            let s = if x > x_prev {
-                ((xo - x_prev) / (x - x_prev)).clamp(0.0, 1.0)
-            } else {
-                1.0
-            };
+        samples_due(&mut next_out, grid, x_prev, x, |xo, s| {
             out.x_m.push(xo);
             for i in 0..nw {
                 out.force_n[i].push(f_prev[i] + s * (f[i] - f_prev[i]));
                 out.rail_m[i].push(y_prev[i] + s * (y[i] - y_prev[i]));
             }
-            next_out += 1;
-        }
+        });
         t_prev = t;
         x_prev = x;
         f_prev.clone_from(&f);
@@ -520,7 +464,7 @@ pub fn simulate_reference_vehicle(
             static_force_n: loads[i],
             max_rail_displacement_m: ext[i].max_y,
             static_rail_displacement_m: y_static[i],
-            contact_losses: std::mem::take(&mut losses[i]),
+            contact_losses: std::mem::take(&mut contacts[i].losses),
         })
         .collect();
     Ok(out)

@@ -47,7 +47,7 @@ use crate::fit::matrix::{bay_problem, fit_matrix};
 use crate::irregularity::Irregularity;
 use crate::math::round_micro;
 use crate::reference::vehicle::VehicleRun;
-use crate::simulate::moving::output::{BayPeak, force_events};
+use crate::simulate::moving::output::{BayPeak, bucket_len, force_events};
 #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
 use crate::simulate::moving::vehicle::MatrixTrackFit;
 use crate::simulate::moving::vehicle::VehicleSimResult;
@@ -249,10 +249,10 @@ pub(crate) fn vehicle_run(
 /// decimates one wheel's).
 fn kept_samples(res: &VehicleSimResult, max: Option<usize>) -> Vec<usize> {
     let n = res.x_m.len();
-    let bucket = match max {
-        Some(m) if n > m => n.div_ceil((m / 2).max(1)),
-        _ => return (0..n).collect(),
-    };
+    let bucket = bucket_len(max, n);
+    if bucket == 1 {
+        return (0..n).collect();
+    }
     let mut kept = Vec::with_capacity(2 * n.div_ceil(bucket));
     for start in (0..n).step_by(bucket) {
         let end = (start + bucket).min(n);

@@ -407,50 +407,50 @@ pub fn warnings(
 /// Inputs no real wheel, rail or contact has: each is computed as given, and
 /// flagged.
 fn implausible_inputs(s: &Scenario, weld: Option<WeldFacts>, out: &mut Vec<Warning>) {
-    let outside = |v: f64, [lo, hi]: [f64; 2]| !(lo..=hi).contains(&v);
     let v = &s.vehicle;
-    let [lo, hi] = PLAUSIBLE_WHEEL_LOAD_KN;
-    if outside(v.wheel_load_kn, PLAUSIBLE_WHEEL_LOAD_KN) {
-        out.push(Warning::new(
+    // (code, value, plausible range, what it is, unit, the range's meaning).
+    let checks = [
+        (
             WarningCode::WheelLoadImplausible,
-            format!(
-                "A static wheel load of {} kN is outside {}–{} kN, the range of real wheels \
-                 (the heaviest heavy-haul axles, 40 t, put about 196 kN on each wheel): check \
-                 that the load is per wheel, in kN.",
-                km_h(v.wheel_load_kn),
-                km_h(lo),
-                km_h(hi)
-            ),
-        ));
-    }
-    let [lo, hi] = PLAUSIBLE_UNSPRUNG_KG;
-    if outside(v.unsprung_mass_kg, PLAUSIBLE_UNSPRUNG_KG) {
-        out.push(Warning::new(
+            v.wheel_load_kn,
+            PLAUSIBLE_WHEEL_LOAD_KN,
+            "A static wheel load",
+            "kN",
+            "the range of real wheels (the heaviest heavy-haul axles, 40 t, put about 196 kN \
+             on each wheel): check that the load is per wheel, in kN.",
+        ),
+        (
             WarningCode::UnsprungMassImplausible,
-            format!(
-                "An unsprung mass of {} kg is outside {}–{} kg, the range of real wheels (a \
-                 wheel's share of its wheelset, about 300 kg on light rail to 2,000 kg on a \
-                 locomotive): check that the mass is per wheel, in kg.",
-                km_h(v.unsprung_mass_kg),
-                km_h(lo),
-                km_h(hi)
-            ),
-        ));
-    }
-    let [lo, hi] = PLAUSIBLE_HERTZ_GN_PER_M15;
-    if outside(v.hertz_gn_per_m15, PLAUSIBLE_HERTZ_GN_PER_M15) {
-        out.push(Warning::new(
+            v.unsprung_mass_kg,
+            PLAUSIBLE_UNSPRUNG_KG,
+            "An unsprung mass",
+            "kg",
+            "the range of real wheels (a wheel's share of its wheelset, about 300 kg on light \
+             rail to 2,000 kg on a locomotive): check that the mass is per wheel, in kg.",
+        ),
+        (
             WarningCode::HertzConstantImplausible,
-            format!(
-                "A Hertz constant of {} GN/m^1.5 is outside {}–{} GN/m^1.5, the values of \
-                 steel wheels on steel rails (Hertz's theory gives 61–120 for real wheel and \
-                 rail-head radii; the paper takes 93.7): the contact stiffness is not that of a \
-                 wheel on a rail.",
-                km_h(v.hertz_gn_per_m15),
-                km_h(lo),
-                km_h(hi)
-            ),
-        ));
+            v.hertz_gn_per_m15,
+            PLAUSIBLE_HERTZ_GN_PER_M15,
+            "A Hertz constant",
+            "GN/m^1.5",
+            "the values of steel wheels on steel rails (Hertz's theory gives 61–120 for real \
+             wheel and rail-head radii; the paper takes 93.7): the contact stiffness is not \
+             that of a wheel on a rail.",
+        ),
+    ];
+    for (code, value, [lo, hi], what, unit, meaning) in checks {
+        if !(lo..=hi).contains(&value) {
+            out.push(Warning::new(
+                code,
+                format!(
+                    "{what} of {} {unit} is outside {}–{} {unit}, {meaning}",
+                    km_h(value),
+                    km_h(lo),
+                    km_h(hi)
+                ),
+            ));
+        }
     }
     if let ContactFilter::MovingAverage { length_mm } = s.contact_filter.effective() {
         let span = weld.filter(|_| s.weld.is_some()).map(|w| w.span_mm);

@@ -203,20 +203,8 @@ impl FeTrack {
     ) -> Result<FeTrack, TrackError> {
         track.validate()?;
         validate_positions(if nodes_m.is_empty() { &[0.0] } else { nodes_m })?;
-        if options.bays_each_side < 2 {
-            return Err(TrackError::OutOfRange {
-                field: "fe.bays_each_side".into(),
-                value: options.bays_each_side as f64,
-                expected: "at least 2".into(),
-            });
-        }
-        if options.elements_per_bay < 2 {
-            return Err(TrackError::OutOfRange {
-                field: "fe.elements_per_bay".into(),
-                value: options.elements_per_bay as f64,
-                expected: "at least 2".into(),
-            });
-        }
+        super::at_least_two("fe.bays_each_side", options.bays_each_side)?;
+        super::at_least_two("fe.elements_per_bay", options.elements_per_bay)?;
         let l = track.sleeper_spacing_m;
         let nb = options.bays_each_side as i64;
         let ne = options.elements_per_bay;

@@ -466,6 +466,19 @@ fn positive(field: &str, value: f64) -> Result<(), TrackError> {
     }
 }
 
+/// A count of at least 2 (elements, bays, grid points).
+pub(crate) fn at_least_two(field: &str, count: usize) -> Result<(), TrackError> {
+    if count >= 2 {
+        Ok(())
+    } else {
+        Err(TrackError::OutOfRange {
+            field: field.to_string(),
+            value: count as f64,
+            expected: "at least 2".into(),
+        })
+    }
+}
+
 fn non_negative(field: &str, value: f64) -> Result<(), TrackError> {
     if value.is_finite() && value >= 0.0 {
         Ok(())

@@ -352,13 +352,7 @@ impl Basis {
                 expected: "a fraction below 1".into(),
             });
         }
-        if o.grid_points < 2 {
-            return Err(TrackError::OutOfRange {
-                field: "maxwell.grid_points".into(),
-                value: o.grid_points as f64,
-                expected: "at least 2".into(),
-            });
-        }
+        super::at_least_two("maxwell.grid_points", o.grid_points)?;
         let ext = 2f64.powf(o.extend_octaves);
         let (r_lo, r_hi) = (o.f_lo_hz / ext, o.f_hi_hz * ext);
         let decades = (r_hi / r_lo).log10();
@@ -768,21 +762,15 @@ fn fit_support_stiffness(
             // (t already divided by w).
             let mut r = C64::new(wt, 0.0) - k0 / t;
             let mut c = 0;
-            if free_p {
-                for (j, ph) in phi.iter().enumerate() {
-                    let v = dp * ph;
-                    a[(2 * k, c)] = v.re;
-                    a[(2 * k + 1, c)] = v.im;
-                    r += v * xp[j];
-                    c += 1;
+            for (free, d, x) in [(free_p, dp, &xp), (free_b, db, &xb)] {
+                if !free {
+                    continue;
                 }
-            }
-            if free_b {
                 for (j, ph) in phi.iter().enumerate() {
-                    let v = db * ph;
+                    let v = d * ph;
                     a[(2 * k, c)] = v.re;
                     a[(2 * k + 1, c)] = v.im;
-                    r += v * xb[j];
+                    r += v * x[j];
                     c += 1;
                 }
             }

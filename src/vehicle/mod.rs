@@ -345,19 +345,37 @@ impl VehicleDoc {
             }
         }
         if let Some(b) = &self.bogie {
-            let at = |f: &str| format!("bogie.{f}");
-            Field::new("frame_mass_kg", "frame mass", "kg")
-                .positive(b.frame_mass_kg)
-                .map_err(|e| e.at(at("frame_mass_kg")))?;
-            Field::new("frame_pitch_inertia_kg_m2", "frame pitch inertia", "kg m²")
-                .positive(b.frame_pitch_inertia_kg_m2)
-                .map_err(|e| e.at(at("frame_pitch_inertia_kg_m2")))?;
-            Field::new("primary_stiffness_mn_per_m", "primary stiffness", "MN/m")
-                .non_negative(b.primary_stiffness_mn_per_m)
-                .map_err(|e| e.at(at("primary_stiffness_mn_per_m")))?;
-            Field::new("primary_damping_kn_s_per_m", "primary damping", "kN s/m")
-                .non_negative(b.primary_damping_kn_s_per_m)
-                .map_err(|e| e.at(at("primary_damping_kn_s_per_m")))?;
+            // (field, value, whether 0 is allowed): the frame's inertias must
+            // be > 0, its suspension ≥ 0.
+            for (field, value, zero_allowed) in [
+                (
+                    Field::new("frame_mass_kg", "frame mass", "kg"),
+                    b.frame_mass_kg,
+                    false,
+                ),
+                (
+                    Field::new("frame_pitch_inertia_kg_m2", "frame pitch inertia", "kg m²"),
+                    b.frame_pitch_inertia_kg_m2,
+                    false,
+                ),
+                (
+                    Field::new("primary_stiffness_mn_per_m", "primary stiffness", "MN/m"),
+                    b.primary_stiffness_mn_per_m,
+                    true,
+                ),
+                (
+                    Field::new("primary_damping_kn_s_per_m", "primary damping", "kN s/m"),
+                    b.primary_damping_kn_s_per_m,
+                    true,
+                ),
+            ] {
+                let checked = if zero_allowed {
+                    field.non_negative(value)
+                } else {
+                    field.positive(value)
+                };
+                checked.map_err(|e| e.at(format!("bogie.{}", field.path)))?;
+            }
         }
         Ok(())
     }

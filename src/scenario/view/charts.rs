@@ -198,6 +198,7 @@ mod tests {
     use crate::plot::{
         ChartMapping, Overlay, PeakMark, PlotError, draw_line_chart, sleepers_m, svg_texts,
     };
+    use crate::track::receptance::linspace;
     use approx::assert_relative_eq;
     use plotters::prelude::SVGBackend;
 
@@ -207,15 +208,9 @@ mod tests {
         (svg, m)
     }
 
-    fn ramp(n: usize, lo: f64, hi: f64) -> Vec<f64> {
-        (0..n)
-            .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
-            .collect()
-    }
-
     #[test]
     fn force_chart_has_units_static_load_and_sleepers() {
-        let x = ramp(601, 0.0, 6.0);
+        let x = linspace(0.0, 6.0, 601);
         let f: Vec<f64> = x.iter().map(|x| 100.0 + 10.0 * (x * 10.0).sin()).collect();
         let chart = force_chart(&x, &f, 100.0, sleepers_m(0.6, 0.0, 6.0), "Force".into());
         let (svg, m) = render(&chart, (1200, 400), 1.0);
@@ -241,7 +236,7 @@ mod tests {
 
     #[test]
     fn displacement_axis_is_drawn_positive_down_with_true_tick_values() {
-        let x = ramp(101, 0.0, 6.0);
+        let x = linspace(0.0, 6.0, 101);
         let y: Vec<f64> = x.iter().map(|x| 0.7 + 0.1 * x.sin()).collect();
         let w: Vec<f64> = y.iter().map(|v| v + 0.1).collect();
         let chart = displacement_chart(&x, &w, &y, &y, vec![]);
@@ -261,7 +256,7 @@ mod tests {
 
     #[test]
     fn profile_chart_draws_dips_down_and_holds_a_given_range() {
-        let x = ramp(41, 0.0, 400.0);
+        let x = linspace(0.0, 400.0, 41);
         let r: Vec<f64> = x
             .iter()
             .map(|x| 0.1 * (1.0 - (2.0 * std::f64::consts::PI * x / 400.0).cos()))
@@ -326,7 +321,7 @@ mod tests {
     #[test]
     fn a_100k_sample_profile_draws_its_deepest_point() {
         let n = 100_000;
-        let x = ramp(n, 0.0, 100_000.0);
+        let x = linspace(0.0, 100_000.0, n);
         let mut r: Vec<f64> = x.iter().map(|x| 0.01 * (x / 700.0).sin()).collect();
         r[54_321] = 0.9; // one sample deep
         let chart = profile_chart(&x, &r, &x, &r, "filtered", None, None);
@@ -360,7 +355,7 @@ mod tests {
 
     #[test]
     fn small_areas_draw_with_fewer_ticks_and_the_legend_above_the_plot() {
-        let x = ramp(6001, 0.0, 6.0);
+        let x = linspace(0.0, 6.0, 6001);
         let f: Vec<f64> = x.iter().map(|x| 100.0 + 20.0 * (x * 10.0).sin()).collect();
         let mut chart = force_chart(&x, &f, 100.0, sleepers_m(0.6, 0.0, 6.0), "Force".into());
         chart.peak = Some(PeakMark {
@@ -414,7 +409,7 @@ mod tests {
 
     #[test]
     fn overlays_are_drawn_in_their_colours_and_named_in_the_legend() {
-        let x = ramp(601, 0.0, 6.0);
+        let x = linspace(0.0, 6.0, 601);
         let f: Vec<f64> = x.iter().map(|x| 100.0 + 10.0 * (x * 10.0).sin()).collect();
         let pins = [
             Overlay {

@@ -79,6 +79,21 @@ pub struct BayInterpolator {
     cells_per_m: f64,
 }
 
+/// The common length of the coefficient vectors, one per position, all
+/// finite.
+fn value_width(positions_m: &[f64], values: &[Vec<f64>]) -> Result<usize, BayError> {
+    if positions_m.is_empty() || values.len() != positions_m.len() {
+        return Err(BayError::Empty);
+    }
+    let width = values[0].len();
+    for (j, v) in values.iter().enumerate() {
+        if v.len() != width || !v.iter().all(|c| c.is_finite()) {
+            return Err(BayError::BadValues { index: j });
+        }
+    }
+    Ok(width)
+}
+
 impl BayInterpolator {
     /// Builds the interpolant. `sections_m[j]` ∈ [0, L/2], strictly
     /// increasing; `values[j]` is the coefficient vector there (all of the
@@ -89,15 +104,7 @@ impl BayInterpolator {
         values: &[Vec<f64>],
         interpolation: Interpolation,
     ) -> Result<Self, BayError> {
-        if sections_m.is_empty() || values.len() != sections_m.len() {
-            return Err(BayError::Empty);
-        }
-        let width = values[0].len();
-        for (j, v) in values.iter().enumerate() {
-            if v.len() != width || !v.iter().all(|c| c.is_finite()) {
-                return Err(BayError::BadValues { index: j });
-            }
-        }
+        let width = value_width(sections_m, values)?;
         let half = 0.5 * bay_m;
         let tol = POS_TOL * bay_m;
         for (j, &x) in sections_m.iter().enumerate() {
@@ -139,15 +146,7 @@ impl BayInterpolator {
         values: &[Vec<f64>],
         interpolation: Interpolation,
     ) -> Result<Self, BayError> {
-        if positions_m.is_empty() || values.len() != positions_m.len() {
-            return Err(BayError::Empty);
-        }
-        let width = values[0].len();
-        for (j, v) in values.iter().enumerate() {
-            if v.len() != width || !v.iter().all(|c| c.is_finite()) {
-                return Err(BayError::BadValues { index: j });
-            }
-        }
+        let width = value_width(positions_m, values)?;
         let tol = POS_TOL * bay_m;
         let first = positions_m[0];
         for (j, &x) in positions_m.iter().enumerate() {

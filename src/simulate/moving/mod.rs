@@ -88,7 +88,7 @@ use crate::contact::{Contact, ContactError};
 use crate::fit::FitError;
 use crate::irregularity::{Irregularity, IrregularityError, RailProfile};
 use crate::simulate::integrate::{
-    Crossing, IntegrateError, Method, OdeSystem, OutputGrid, Solver, SolverOptions, Stop,
+    Crossing, Event, IntegrateError, Method, OdeSystem, OutputGrid, Solver, SolverOptions, Stop,
 };
 use serde::{Deserialize, Serialize};
 
@@ -128,6 +128,48 @@ pub fn m_to_mm(m: f64) -> f64 {
 /// mm → m.
 pub fn mm_to_m(mm: f64) -> f64 {
     mm * 1e-3
+}
+
+/// The solver of a moving run: it stops after every step (the run counts
+/// the steps against `solver.max_steps` and watches the contact events) and
+/// gives the output samples every `dt_out` from t = 0.
+pub(crate) fn step_solver<S: OdeSystem + ?Sized>(
+    sys: &mut S,
+    y0: &[f64],
+    method: Method,
+    solver: SolverOptions,
+    dt_out: f64,
+) -> Result<Solver, SimError> {
+    let opts = SolverOptions {
+        max_steps: 1,
+        ..solver
+    };
+    let mut solver = Solver::new(sys, 0.0, y0, method, opts)?;
+    solver.set_output_grid(Some(OutputGrid {
+        t_first: 0.0,
+        dt: dt_out,
+    }))?;
+    Ok(solver)
+}
+
+/// A contact event's mark in a wheel's `losses`: a fall of the compression
+/// starts a loss at x (the leading wheel's position), a rise ends the open
+/// one.
+pub(crate) fn contact_event(losses: &mut Vec<ContactLoss>, e: &Event, x: f64) {
+    match e.direction {
+        Crossing::Falling => losses.push(ContactLoss {
+            start_x_m: x,
+            end_x_m: None,
+            start_t_s: e.t,
+            end_t_s: None,
+        }),
+        Crossing::Rising => {
+            if let Some(last) = losses.last_mut().filter(|l| l.end_t_s.is_none()) {
+                last.end_x_m = Some(x);
+                last.end_t_s = Some(e.t);
+            }
+        }
+    }
 }
 
 /// The run-in rule: a wheel starting at `x_start_m` rolls [`RUN_IN_BAYS`]
@@ -794,15 +836,7 @@ impl MovingTrack {
         let mut rec = output::Recorder::new(output, n_out, l)?;
         let mut ext = Extremes::new();
         let max_steps = run.solver.max_steps;
-        let opts = SolverOptions {
-            max_steps: 1,
-            ..run.solver
-        };
-        let mut solver = Solver::new(&mut sys, 0.0, &s0, run.method, opts)?;
-        solver.set_output_grid(Some(OutputGrid {
-            t_first: 0.0,
-            dt: dt_out,
-        }))?;
+        let mut solver = step_solver(&mut sys, &s0, run.method, run.solver, dt_out)?;
         let p0 = sys.point(0.0, &s0);
         ext.add(&p0);
         let mut losses: Vec<ContactLoss> = Vec::new();
@@ -826,20 +860,7 @@ impl MovingTrack {
             rec.point(p.x, p.force);
             match stop {
                 Stop::Reached => break SimStatus::Completed,
-                Stop::Event(e) => match e.direction {
-                    Crossing::Falling => losses.push(ContactLoss {
-                        start_x_m: p.x,
-                        end_x_m: None,
-                        start_t_s: e.t,
-                        end_t_s: None,
-                    }),
-                    Crossing::Rising => {
-                        if let Some(last) = losses.last_mut().filter(|l| l.end_t_s.is_none()) {
-                            last.end_x_m = Some(p.x);
-                            last.end_t_s = Some(e.t);
-                        }
-                    }
-                },
+                Stop::Event(e) => contact_event(&mut losses, &e, p.x),
                 Stop::MaxSteps { .. } => {}
             }
             attempts += 1;

@@ -69,6 +69,16 @@ impl Sample {
     }
 }
 
+/// How many output samples one bucket of the decimation spans, for `n`
+/// samples kept to at most `max_points` (each bucket keeps its smallest and
+/// largest force): 1, no decimation, when they fit.
+pub fn bucket_len(max_points: Option<usize>, n: usize) -> usize {
+    match max_points {
+        Some(m) if n > m => n.div_ceil((m / 2).max(1)),
+        _ => 1,
+    }
+}
+
 /// Records a run's output: the (possibly decimated) series and the bay
 /// peaks. Feed it every output sample in order ([`Recorder::sample`]) and
 /// every other full-resolution point ([`Recorder::point`]).
@@ -88,17 +98,14 @@ impl Recorder {
     /// A recorder for a run of `expected` output samples on bays of
     /// `bay_m` (sleepers at k·L).
     pub fn new(options: &OutputOptions, expected: usize, bay_m: f64) -> Result<Self, SimError> {
-        let bucket = match options.max_points {
-            Some(m) if m < MIN_OUTPUT_POINTS => {
-                return Err(SimError::InvalidParameter {
-                    field: "output.max_points",
-                    value: m as f64,
-                    reason: "must be at least 4",
-                });
-            }
-            Some(m) if expected > m => expected.div_ceil(m / 2),
-            _ => 1,
-        };
+        if let Some(m) = options.max_points.filter(|&m| m < MIN_OUTPUT_POINTS) {
+            return Err(SimError::InvalidParameter {
+                field: "output.max_points",
+                value: m as f64,
+                reason: "must be at least 4",
+            });
+        }
+        let bucket = bucket_len(options.max_points, expected);
         let kept = if bucket == 1 {
             expected
         } else {

@@ -58,16 +58,14 @@
 use super::bay::{BayError, BayInterpolator, Interpolation};
 use super::{
     ContactLoss, MAX_OUTPUT_POINTS, MAX_TRACK_ORDER, MovingTrack, Run, SimError, SimStatus,
-    Vehicle, check_run_in,
+    Vehicle, check_run_in, contact_event, step_solver,
 };
 use crate::contact::Contact;
 use crate::fit::PoleResidueModel;
 use crate::fit::matrix::{MatrixFit, upper_entries};
 use crate::irregularity::{Irregularity, RailProfile};
 use crate::reference::vehicle::{VehicleRun, WheelSummary};
-use crate::simulate::integrate::{
-    Crossing, Method, OdeSystem, OutputGrid, Solver, SolverOptions, Stop,
-};
+use crate::simulate::integrate::{Method, OdeSystem, SolverOptions, Stop};
 use serde::{Deserialize, Serialize};
 
 /// A fitted receptance matrix along the bay, as the moving vehicle takes
@@ -801,15 +799,7 @@ fn simulate_matrix(
         })
         .collect();
     let max_steps = method.solver.max_steps;
-    let opts = SolverOptions {
-        max_steps: 1,
-        ..method.solver
-    };
-    let mut solver = Solver::new(&mut sys, 0.0, &s0, method.method, opts)?;
-    solver.set_output_grid(Some(OutputGrid {
-        t_first: 0.0,
-        dt: dt_out,
-    }))?;
+    let mut solver = step_solver(&mut sys, &s0, method.method, method.solver, dt_out)?;
     let x = sys.point(0.0, &s0);
     for (i, e) in ext.iter_mut().enumerate() {
         e.add(x, sys.forces[i], sys.rails[i]);
@@ -839,23 +829,7 @@ fn simulate_matrix(
         }
         match stop {
             Stop::Reached => break SimStatus::Completed,
-            Stop::Event(e) => {
-                let wheel = &mut losses[e.index];
-                match e.direction {
-                    Crossing::Falling => wheel.push(ContactLoss {
-                        start_x_m: x,
-                        end_x_m: None,
-                        start_t_s: e.t,
-                        end_t_s: None,
-                    }),
-                    Crossing::Rising => {
-                        if let Some(last) = wheel.last_mut().filter(|l| l.end_t_s.is_none()) {
-                            last.end_x_m = Some(x);
-                            last.end_t_s = Some(e.t);
-                        }
-                    }
-                }
-            }
+            Stop::Event(e) => contact_event(&mut losses[e.index], &e, x),
             Stop::MaxSteps { .. } => {}
         }
         attempts += 1;
