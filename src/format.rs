@@ -100,23 +100,17 @@ mod tests {
     #[test]
     fn every_style_writes_its_examples() {
         // The examples of the module's table, one per style.
-        type Style = fn(f64) -> String;
-        let examples: [(Style, f64, &str); 12] = [
-            (short2, 0.25, "0.25"),
-            (short2, 460.0, "460"),
-            (short2, 1.0, "1"),
-            (sig3_fixed, 0.0141, "0.0141"),
-            (sig3_fixed, 1.364, "1.36"),
-            (sig3_fixed, 1.5, "1.50"),
-            (as_typed, 6.0, "6"),
-            (as_typed, 6.350_000_000_001, "6.35"),
-            (table4, 123.45, "123.5"),
-            (table4, 1.23456, "1.235"),
-            (table4, 0.123456, "0.1235"),
-            (table4, 0.0, "0"),
-        ];
-        for (style, x, text) in examples {
-            assert_eq!(style(x), text, "{x}");
-        }
+        assert_eq!(short2(0.25), "0.25");
+        assert_eq!(short2(460.0), "460");
+        assert_eq!(short2(1.0), "1");
+        assert_eq!(sig3_fixed(0.0141), "0.0141");
+        assert_eq!(sig3_fixed(1.364), "1.36");
+        assert_eq!(sig3_fixed(1.5), "1.50");
+        assert_eq!(as_typed(6.0), "6");
+        assert_eq!(as_typed(6.350_000_000_001), "6.35");
+        assert_eq!(table4(123.45), "123.5");
+        assert_eq!(table4(1.23456), "1.235");
+        assert_eq!(table4(0.123456), "0.1235");
+        assert_eq!(table4(0.0), "0");
     }
 }
