@@ -188,7 +188,10 @@ pub struct CoefficientSet {
 /// module reads a file: the fit's options, polynomial form, error statistics
 /// and notes are passed over (left at their defaults in the set), and other
 /// fields are not refused there (the native and worker readers refuse them).
-#[cfg(any(test, all(target_arch = "wasm32", not(feature = "worker"))))]
+#[cfg(any(
+    all(test, not(target_arch = "wasm32")),
+    all(target_arch = "wasm32", not(feature = "worker"))
+))]
 #[derive(Deserialize)]
 struct RunFields {
     schema_version: u32,
@@ -207,7 +210,10 @@ struct RunFields {
     stretch: Option<StretchFit>,
 }
 
-#[cfg(any(test, all(target_arch = "wasm32", not(feature = "worker"))))]
+#[cfg(any(
+    all(test, not(target_arch = "wasm32")),
+    all(target_arch = "wasm32", not(feature = "worker"))
+))]
 impl From<RunFields> for CoefficientSet {
     fn from(f: RunFields) -> Self {
         CoefficientSet {
@@ -563,7 +569,8 @@ impl CoefficientSet {
     }
 }
 
-#[cfg(test)]
+// The shipped sets' text is compiled into native builds only.
+#[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
 
