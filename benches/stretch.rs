@@ -8,12 +8,14 @@
 //! correa2012-table1, with one voided sleeper at the automatic N: the poles
 //! placed from every 4th stretch section (the default) against every
 //! section throughout (`pole_section_stride` 1), each printing the
-//! worst section's error so that the speed is seen with what it costs.
+//! worst section's error so that the speed is seen with what it costs; and
+//! the page worker's fit, from the set it holds (`generate_stretch_from`,
+//! the periodic fit not repeated).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use wheelrail::coefficients::stretch::STRETCH_POLE_SECTION_STRIDE;
-use wheelrail::coefficients::{StretchOptions, generate_stretch};
+use wheelrail::coefficients::{StretchOptions, generate_stretch, generate_stretch_from};
 use wheelrail::fixtures::shipped_set;
 use wheelrail::scenario::{Calculator, FlatInput, Scenario};
 use wheelrail::track::deviations::{Deviations, SupportDeviation};
@@ -129,6 +131,21 @@ fn bench(c: &mut Criterion) {
             },
         );
     }
+    // What the page's worker runs: the stretch from the set it holds (its
+    // periodic fit not repeated), the default stride.
+    let options = StretchOptions {
+        base: correa.options.clone(),
+        ..StretchOptions::default()
+    };
+    g.bench_function(
+        "correa2012-table1, one voided sleeper, from the page's set (as the worker)",
+        |b| {
+            b.iter(|| {
+                generate_stretch_from(&correa, &deviations, black_box(&options), &mut |_, _| true)
+                    .expect("fit")
+            })
+        },
+    );
     g.finish();
 }
 

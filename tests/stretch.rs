@@ -510,7 +510,7 @@ fn the_stretch_key_hashes_the_canonical_encoding_and_is_pinned() {
     );
     assert_eq!(
         wheelrail::coefficients::stretch_key("00d5ebd795970e3d", &d),
-        "6bdeb4efae5e4b65"
+        "ca20973f5041a43c"
     );
     // −0 is 0: the same key.
     let mut zero = d.clone();

@@ -29,7 +29,9 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 pub mod stretch;
-pub use stretch::{StretchFit, StretchOptions, generate_stretch, stretch_hash, stretch_key};
+pub use stretch::{
+    StretchFit, StretchOptions, generate_stretch, generate_stretch_from, stretch_hash, stretch_key,
+};
 mod summary;
 pub use summary::StretchSummary;
 

@@ -10,7 +10,9 @@
 //! state carries the wheel from the periodic track into the stretch and
 //! out again; only the residues vary with the wheel's position. The poles
 //! are placed from the half bay and every 4th stretch section
-//! ([`STRETCH_POLE_SECTION_STRIDE`]), then relocated once over every
+//! ([`STRETCH_POLE_SECTION_STRIDE`]) within two bays of a deviating sleeper
+//! and the sleepers and midspans beyond ([`STRETCH_POLE_NEAR_BAYS`]), then
+//! relocated once over every
 //! section, and every section gets its own residues: the relocations are the
 //! bulk of the fit's time, and the 1 cm sections in between add little to
 //! where the poles belong.
@@ -24,7 +26,7 @@
 //! **Receptances.** The periodic track's closed form with the deviating
 //! supports added as point springs ([`periodic_local`], the N → ∞ limit of
 //! the truncated superposition) for the dynamic lines and the static
-//! superposition with local supports ([`static_compliance_local`]) for the
+//! superposition with local supports ([`static_compliance_local_at`]) for the
 //! 0 Hz line; the periodic half bay as in [`generate`].
 
 use super::{
@@ -37,7 +39,7 @@ use crate::fit::{
 };
 use crate::track::deviations::{DeviationError, Deviations};
 use crate::track::receptance::{
-    ReceptanceProblem, periodic, periodic_local, static_compliance, static_compliance_local,
+    ReceptanceProblem, periodic, periodic_local, static_compliance, static_compliance_local_at,
 };
 use crate::track::{SupportOverrides, Track};
 use serde::{Deserialize, Serialize};
@@ -67,12 +69,20 @@ pub const STRETCH_EXTRA_PAIRS: usize = 2;
 /// Supports on each side in the static superposition (as [`generate`]).
 const STATIC_SUPPORTS_EACH_SIDE: usize = 40;
 /// The poles are placed from every 4th stretch section (4 cm; the sleepers
-/// always among them) and the periodic half bay; then one relocation over
+/// always among them) near the deviating sleepers
+/// ([`STRETCH_POLE_NEAR_BAYS`]) and the periodic half bay; then one relocation over
 /// every section and the residues of every section. The receptance varies
 /// smoothly along the rail at 1 cm, so the sections in between add little to
 /// where the poles belong, and each relocation costs a QR per section (the
 /// bulk of the fit's time). 1: every section throughout.
 pub const STRETCH_POLE_SECTION_STRIDE: usize = 4;
+/// The poles are placed from every [`STRETCH_POLE_SECTION_STRIDE`]-th
+/// section only within this many bays of a deviating sleeper; beyond, where
+/// the receptance is within a few per cent of the periodic track's (which
+/// the half bay already brings), from the sleepers and midspans. On the
+/// Table 1 track with one voided sleeper (±7 bays) that is 81 sections of
+/// 841 instead of 211, and the worst error moves from 0.7292 to 0.7293 dB.
+pub const STRETCH_POLE_NEAR_BAYS: f64 = 2.0;
 
 fn default_pole_stride() -> usize {
     STRETCH_POLE_SECTION_STRIDE
@@ -167,12 +177,14 @@ pub fn stretch_hash(track: &Track, deviations: &Deviations) -> String {
 /// [`stretch_hash`] from the track's hash (a set's `track_hash`), without
 /// serialising the track (the page's calculator needs only this): the
 /// FNV-1a 64-bit hash (hex, [`super::fnv1a_hex`]) of
-/// `stretch/1|<track_hash>|<deviations>`, the deviations in their canonical
+/// `stretch/2|<track_hash>|<deviations>`, the deviations in their canonical
 /// encoding ([`Deviations::canonical`]: versioned, fixed field order, each
-/// number by its bit pattern, supports sorted by sleeper).
+/// number by its bit pattern, supports sorted by sleeper). The version names
+/// the fit: 2 since the poles are placed from fewer sections away from the
+/// deviating sleepers ([`STRETCH_POLE_NEAR_BAYS`]).
 pub fn stretch_key(track_hash: &str, deviations: &Deviations) -> String {
     super::fnv1a_hex(&format!(
-        "stretch/1|{track_hash}|{}",
+        "stretch/2|{track_hash}|{}",
         deviations.canonical()
     ))
 }
@@ -249,6 +261,38 @@ pub fn generate_stretch(
     options: &StretchOptions,
     progress: &mut dyn FnMut(f64, &str) -> bool,
 ) -> Result<CoefficientSet, CoefficientError> {
+    fit_stretch(track, deviations, options, None, progress)
+}
+
+/// [`generate_stretch`] on the track of `periodic`, a set that [`generate`]
+/// gave for that track and `options.base`: the joint fit starts from its
+/// poles instead of fitting the periodic half bay again (the same set as
+/// [`generate_stretch`] gives, without the periodic fit's time; a set that
+/// already carries a stretch is fitted again). A set fitted with other
+/// options is refused.
+pub fn generate_stretch_from(
+    periodic: &CoefficientSet,
+    deviations: &Deviations,
+    options: &StretchOptions,
+    progress: &mut dyn FnMut(f64, &str) -> bool,
+) -> Result<CoefficientSet, CoefficientError> {
+    if periodic.options != options.base {
+        return Err(CoefficientError::Invalid {
+            field: "base".into(),
+            reason: "the periodic set was fitted with other options than the stretch's".into(),
+        });
+    }
+    let start = Some(periodic).filter(|p| p.stretch.is_none());
+    fit_stretch(&periodic.track, deviations, options, start, progress)
+}
+
+fn fit_stretch(
+    track: &Track,
+    deviations: &Deviations,
+    options: &StretchOptions,
+    given: Option<&CoefficientSet>,
+    progress: &mut dyn FnMut(f64, &str) -> bool,
+) -> Result<CoefficientSet, CoefficientError> {
     track.validate()?;
     let supports = overrides(track, deviations)?;
     let spacing = options.section_spacing_m;
@@ -317,19 +361,15 @@ pub fn generate_stretch(
         .collect();
     // Dynamic lines in chunks, for progress and cancellation.
     let dynamic_freqs = &freqs[1..];
-    let mut stretch: Vec<Vec<C64>> = xs
-        .iter()
-        .map(|&x| {
-            let mut v = Vec::with_capacity(freqs.len());
-            v.push(static_compliance_local(
-                track,
-                &supports,
-                x,
-                STATIC_SUPPORTS_EACH_SIDE,
-            )?);
-            Ok(v)
-        })
-        .collect::<Result<_, CoefficientError>>()?;
+    let mut stretch: Vec<Vec<C64>> =
+        static_compliance_local_at(track, &supports, &xs, STATIC_SUPPORTS_EACH_SIDE)?
+            .into_iter()
+            .map(|w| {
+                let mut v = Vec::with_capacity(freqs.len());
+                v.push(w);
+                v
+            })
+            .collect();
     const CHUNK: usize = 16;
     for (c, chunk) in dynamic_freqs.chunks(CHUNK).enumerate() {
         let done = (c * CHUNK) as f64 / dynamic_freqs.len() as f64;
@@ -368,7 +408,10 @@ pub fn generate_stretch(
     }
     // Start from the periodic set's poles and order: the stretch adds
     // little that the periodic track does not have.
-    let periodic_set = generate(track, &options.base)?;
+    let periodic_set = match given {
+        Some(set) => set.clone(),
+        None => generate(track, &options.base)?,
+    };
     let mut fit_options = options.base.fit.clone();
     if let (BayModel::SharedPoles(m), Method::VectorFitting(vo)) =
         (&periodic_set.model, &mut fit_options.method)
@@ -392,7 +435,9 @@ pub fn generate_stretch(
         weights: None,
     };
     // The poles from the periodic half bay and every `stride`-th stretch
-    // section (counted from each sleeper, so the sleepers are all in).
+    // section (counted from each sleeper, so the sleepers are all in) within
+    // STRETCH_POLE_NEAR_BAYS of a deviating sleeper, the sleepers and
+    // midspans beyond.
     let subset;
     let pole_problem = if stride > 1 {
         subset = FitProblem {
@@ -401,7 +446,22 @@ pub fn generate_stretch(
                 .responses
                 .iter()
                 .enumerate()
-                .filter(|(i, _)| *i < n_half || ((i - n_half) % per_bay).is_multiple_of(stride))
+                .filter(|(i, _)| {
+                    *i < n_half || {
+                        let q = i - n_half;
+                        // Bays from the nearest deviating sleeper.
+                        let d = supports
+                            .iter()
+                            .map(|(k, _)| (xs[q] / l - k as f64).abs())
+                            .fold(f64::INFINITY, f64::min);
+                        let p = q % per_bay;
+                        if d <= STRETCH_POLE_NEAR_BAYS {
+                            p.is_multiple_of(stride)
+                        } else {
+                            p == 0 || p == per_bay / 2
+                        }
+                    }
+                })
                 .map(|(_, r)| r.clone())
                 .collect(),
             weights: None,

@@ -5,7 +5,7 @@
 use super::ScenarioError;
 use crate::coefficients::stretch::MAX_RELATIVE_SLEEPER;
 use crate::coefficients::{
-    CoefficientError, CoefficientSet, StretchOptions, generate_stretch, stretch_key,
+    CoefficientError, CoefficientSet, StretchOptions, generate_stretch_from, stretch_key,
 };
 use crate::track::deviations::{DEVIATIONS_SCHEMA_VERSION, Deviations};
 
@@ -33,7 +33,7 @@ pub fn checked_stretch_key(
 }
 
 /// `set` fitted over the stretch of `deviations` on its track, with its own
-/// fit options (the joint fit of [`generate_stretch`]; seconds).
+/// fit options (the joint fit of [`generate_stretch_from`]; seconds).
 /// `progress(fraction, stage)` is called on the way; returning `false`
 /// stops the fit.
 pub fn fit_stretch(
@@ -45,7 +45,7 @@ pub fn fit_stretch(
         base: set.options.clone(),
         ..StretchOptions::default()
     };
-    generate_stretch(&set.track, deviations, &options, progress)
+    generate_stretch_from(set, deviations, &options, progress)
 }
 
 // The shipped sets are read natively only.

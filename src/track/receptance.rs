@@ -600,55 +600,90 @@ pub fn static_compliance_local(
     x0: f64,
     n_each_side: usize,
 ) -> Result<C64, TrackError> {
+    Ok(static_compliance_local_at(track, supports, &[x0], n_each_side)?[0])
+}
+
+/// [`static_compliance_local`] at each of the positions `xs` (m): one LU
+/// of the support system per nearest sleeper k₀, shared by the positions
+/// in a row that have it (each value as [`static_compliance_local`] gives it).
+pub fn static_compliance_local_at(
+    track: &Track,
+    supports: &SupportOverrides,
+    xs0: &[f64],
+    n_each_side: usize,
+) -> Result<Vec<C64>, TrackError> {
     track.validate()?;
-    validate_positions(&[x0])?;
+    validate_positions(xs0)?;
     let l = track.sleeper_spacing_m;
     let beam = track.beam(0.0);
-    let k0 = if supports.is_empty() {
-        0
-    } else {
-        (x0 / l).round() as i64
-    };
     let m = 2 * n_each_side + 1;
     let dim = m + 2;
-    let ks_of: Vec<C64> = (0..m)
-        .map(|i| {
-            track.local_support_stiffness(supports.at(k0 + i as i64 - n_each_side as i64), 0.0)
-        })
-        .collect();
-    let xs: Vec<f64> = (0..m)
-        .map(|i| (k0 as f64 + i as f64 - n_each_side as f64) * l)
-        .collect();
     let g = |x: f64| static_green(beam.ei, beam.kga, x);
     let one = C64::new(1.0, 0.0);
-    // Unknowns: R_0..R_{m-1}, a, b. Scale rows by K_s to keep them O(1).
-    let mut a = DMatrix::<C64>::zeros(dim, dim);
-    let mut rhs = DVector::<C64>::zeros(dim);
-    for i in 0..m {
-        // R_i / K_i + Σ_n R_n g(x_i − x_n) − a − b x_i = F g(x_i − x₀), with F = 1.
-        a[(i, i)] += one / ks_of[i];
-        for n in 0..m {
-            a[(i, n)] += g(xs[i] - xs[n]);
-        }
-        a[(i, m)] = -one;
-        a[(i, m + 1)] = C64::new(-xs[i], 0.0);
-        rhs[i] = g(xs[i] - x0);
-    }
-    for n in 0..m {
-        a[(m, n)] = one;
-        a[(m + 1, n)] = C64::new(xs[n], 0.0);
-    }
-    rhs[m] = one;
-    rhs[m + 1] = C64::new(x0, 0.0);
-    let sol = a.lu().solve(&rhs).ok_or(TrackError::Singular {
+    let singular = || TrackError::Singular {
         freq_hz: 0.0,
         model: "static",
-    })?;
-    let mut w = g(0.0) + sol[m] + sol[m + 1] * x0;
-    for n in 0..m {
-        w -= sol[n] * g(x0 - xs[n]);
+    };
+    // The nearest sleeper, the sleepers' positions and the system's LU.
+    type System = (
+        i64,
+        Vec<f64>,
+        nalgebra::LU<C64, nalgebra::Dyn, nalgebra::Dyn>,
+    );
+    let mut system: Option<System> = None;
+    let mut out = Vec::with_capacity(xs0.len());
+    for &x0 in xs0 {
+        let k0 = if supports.is_empty() {
+            0
+        } else {
+            (x0 / l).round() as i64
+        };
+        if system.as_ref().is_none_or(|(k, _, _)| *k != k0) {
+            let ks_of: Vec<C64> = (0..m)
+                .map(|i| {
+                    track.local_support_stiffness(
+                        supports.at(k0 + i as i64 - n_each_side as i64),
+                        0.0,
+                    )
+                })
+                .collect();
+            let xs: Vec<f64> = (0..m)
+                .map(|i| (k0 as f64 + i as f64 - n_each_side as f64) * l)
+                .collect();
+            // Unknowns: R_0..R_{m-1}, a, b. Scale rows by K_s to keep them O(1).
+            let mut a = DMatrix::<C64>::zeros(dim, dim);
+            for i in 0..m {
+                // R_i / K_i + Σ_n R_n g(x_i − x_n) − a − b x_i = F g(x_i − x₀), with F = 1.
+                a[(i, i)] += one / ks_of[i];
+                for n in 0..m {
+                    a[(i, n)] += g(xs[i] - xs[n]);
+                }
+                a[(i, m)] = -one;
+                a[(i, m + 1)] = C64::new(-xs[i], 0.0);
+            }
+            for n in 0..m {
+                a[(m, n)] = one;
+                a[(m + 1, n)] = C64::new(xs[n], 0.0);
+            }
+            system = Some((k0, xs, a.lu()));
+        }
+        let Some((_, xs, lu)) = &system else {
+            return Err(singular());
+        };
+        let mut rhs = DVector::<C64>::zeros(dim);
+        for i in 0..m {
+            rhs[i] = g(xs[i] - x0);
+        }
+        rhs[m] = one;
+        rhs[m + 1] = C64::new(x0, 0.0);
+        let sol = lu.solve(&rhs).ok_or_else(singular)?;
+        let mut w = g(0.0) + sol[m] + sol[m + 1] * x0;
+        for n in 0..m {
+            w -= sol[n] * g(x0 - xs[n]);
+        }
+        out.push(w);
     }
-    Ok(w)
+    Ok(out)
 }
 
 /// Drive-point receptance (m/N) of the same rail on a continuous foundation:

@@ -289,10 +289,32 @@ impl MatrixTrack {
         a * self.n - a * (a + 1) / 2 + b
     }
 
-    /// The rail under each wheel, y_i (m), from the scaled states.
+    /// The rail under each wheel, y_i (m), from the scaled states:
+    /// y_i = Σ_j (Σ_k c_ij,k w_jk), each inner sum in order of k.
     #[inline]
     pub fn rails_m(&self, coef: &[f64], z: &[f64], y: &mut [f64]) {
         let no = self.order;
+        if self.n == 2 && no > 0 {
+            // The four inner sums side by side (independent chains in flight),
+            // each still summed in order of k: the same values as below.
+            let (c00, c01, c11) = (&coef[..no], &coef[no..2 * no], &coef[2 * no..3 * no]);
+            let (w0, w1) = (&z[..no], &z[no..2 * no]);
+            let mut s = [
+                c00[0] * w0[0],
+                c01[0] * w1[0],
+                c01[0] * w0[0],
+                c11[0] * w1[0],
+            ];
+            for k in 1..no {
+                s[0] += c00[k] * w0[k];
+                s[1] += c01[k] * w1[k];
+                s[2] += c01[k] * w0[k];
+                s[3] += c11[k] * w1[k];
+            }
+            y[0] = 0.0 + s[0] + s[1];
+            y[1] = 0.0 + s[2] + s[3];
+            return;
+        }
         for (i, yi) in y.iter_mut().enumerate().take(self.n) {
             let mut acc = 0.0;
             for j in 0..self.n {
@@ -309,16 +331,27 @@ impl MatrixTrack {
     pub fn derivative(&self, z: &[f64], forces_n: &[f64], dz: &mut [f64]) {
         let no = self.order;
         let nr = self.real.len();
-        for (j, &f) in forces_n.iter().enumerate().take(self.n) {
-            let (w, d) = (&z[j * no..][..no], &mut dz[j * no..][..no]);
-            for k in 0..nr {
-                d[k] = self.real[k] * w[k] + self.scale[k] * f;
+        let (scale_r, scale_p) = self.scale.split_at(nr);
+        for ((w, d), &f) in z
+            .chunks_exact(no)
+            .zip(dz.chunks_exact_mut(no))
+            .zip(forces_n)
+            .take(self.n)
+        {
+            let (wr, wp) = w.split_at(nr);
+            let (dr, dp) = d.split_at_mut(nr);
+            for (((d, w), p), s) in dr.iter_mut().zip(wr).zip(&self.real).zip(scale_r) {
+                *d = p * w + s * f;
             }
-            for (q, &[sig, om]) in self.pairs.iter().enumerate() {
-                let i = nr + 2 * q;
-                let (z0, z1) = (w[i], w[i + 1]);
-                d[i] = sig * z0 + om * z1 + self.scale[i] * f;
-                d[i + 1] = -om * z0 + sig * z1;
+            for (((d, w), &[sig, om]), s) in dp
+                .chunks_exact_mut(2)
+                .zip(wp.chunks_exact(2))
+                .zip(&self.pairs)
+                .zip(scale_p.chunks_exact(2))
+            {
+                let (z0, z1) = (w[0], w[1]);
+                d[0] = sig * z0 + om * z1 + s[0] * f;
+                d[1] = -om * z0 + sig * z1;
             }
         }
     }
@@ -575,6 +608,11 @@ struct Coupled<'a> {
     rails: Vec<f64>,
     forces: Vec<f64>,
     r: Vec<f64>,
+    /// The (t, state) that `coef`, `rails`, `r` and `forces` were last
+    /// computed for: the step's last stage, its event check and the extremes
+    /// all evaluate the step's end, computed once.
+    last_t: f64,
+    last_s: Vec<f64>,
 }
 
 /// The frame's constants: levers σ_i = s_i − s̄, the pitch scale a, k, c,
@@ -594,6 +632,9 @@ impl Coupled<'_> {
     #[inline]
     fn point(&mut self, t: f64, s: &[f64]) -> f64 {
         let x = self.x0 + self.v * t;
+        if t == self.last_t && s == self.last_s.as_slice() {
+            return x;
+        }
         self.track.load_coefficients(x, &mut self.coef);
         self.track
             .rails_m(&self.coef, &s[..self.nt], &mut self.rails);
@@ -605,6 +646,9 @@ impl Coupled<'_> {
                 self.contact
                     .force_n(Contact::compression_m(wheel, self.rails[i], self.r[i]));
         }
+        self.last_t = t;
+        self.last_s.clear();
+        self.last_s.extend_from_slice(s);
         x
     }
 }
@@ -754,6 +798,8 @@ fn simulate_matrix(
         rails: vec![0.0; nw],
         forces: vec![0.0; nw],
         r: vec![0.0; nw],
+        last_t: f64::NAN,
+        last_s: Vec::new(),
     };
     // Static equilibrium at x_start under the loads W_i.
     let mut s0 = track.static_state(&loads);
