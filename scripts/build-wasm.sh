@@ -38,7 +38,7 @@ done
 files=(www/*.html www/*.css)
 for f in www/*.js; do [[ $f == www/sw.js ]] || files+=("$f"); done
 files+=(pkg/wheelrail.js pkg/wheelrail_bg.wasm pkg-worker/wheelrail.js pkg-worker/wheelrail_bg.wasm
-  data/fits/*.json data/welds/*.csv)
+  data/fits/*.json data/welds/*.csv data/vehicles/*.json)
 id=$(cat "${files[@]}" | sha256sum | cut -c1-12)
 {
   echo "// Written by scripts/build-wasm.sh: the service worker's build id and precache list."

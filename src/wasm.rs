@@ -213,15 +213,13 @@ pub fn default_scenario() -> Result<JsValue, JsValue> {
     to_js(&Scenario::default())
 }
 
-/// Reads a scenario document (JSON text: a saved file, a link, storage),
-/// refusing another schema version; returns it as a plain object.
+/// Reads a scenario document (a file, a link, storage; its schema version checked) as an object.
 #[wasm_bindgen(js_name = parseScenario)]
 pub fn parse_scenario(json: &str) -> Result<JsValue, JsValue> {
     to_js(&Scenario::from_json(json).map_err(scenario_error)?)
 }
 
-/// Checks every field of a scenario in its interface unit; throws the first
-/// problem, naming its field.
+/// Checks every field of a scenario in its unit; throws the first problem, naming its field.
 #[cfg(feature = "worker")]
 #[wasm_bindgen(js_name = checkScenario)]
 pub fn check_scenario(scenario: JsValue) -> Result<(), JsValue> {
@@ -349,9 +347,7 @@ impl Calculator {
         key
     }
 
-    /// The set's fitted stretch ([`crate::coefficients::StretchSummary`]:
-    /// `{ hash, bays_each_side, end_change, sections, order }`), or `null`
-    /// for a periodic set.
+    /// The set's fitted stretch ([`crate::coefficients::StretchSummary`]), or `null` for a periodic set.
     #[wasm_bindgen(getter)]
     pub fn stretch(&self) -> Result<JsValue, JsValue> {
         to_js(&self.core.set().stretch_summary())
@@ -408,6 +404,14 @@ impl Calculator {
         Ok(Float64Array::from(f.as_slice()))
     }
 
+    /// Fits the matrix track of the scenario's vehicle unless cached; true if fitted now.
+    #[cfg(feature = "worker")]
+    #[wasm_bindgen(js_name = fitVehicle)]
+    pub fn fit_vehicle(&self, scenario: JsValue) -> Result<bool, JsValue> {
+        let s = scenario_from_js(scenario)?;
+        self.core.fit_vehicle(&s).map_err(scenario_error)
+    }
+
     /// The worst case over the bay ([`crate::scenario::bay_sweep`]) with
     /// `positions` (≥ 9) places; the core's `BaySweep` as a plain object
     /// (forces in kN). In the worker's module (the page asks its worker).
@@ -440,13 +444,37 @@ impl Outcome {
 
 #[wasm_bindgen]
 impl Outcome {
-    /// Number of output samples.
+    /// The charts of a vehicle's run made in the worker, from its packed columns.
+    #[wasm_bindgen(js_name = fromChartColumns)]
+    pub fn from_chart_columns(columns: Vec<f64>) -> Result<Outcome, JsValue> {
+        let out = scenario::view::from_chart_columns(&columns).map_err(scenario_error)?;
+        Ok(Outcome {
+            view: OutcomeView::new(out),
+        })
+    }
+
+    /// The packed columns of the charts, for [`Outcome::from_chart_columns`].
+    #[cfg(feature = "worker")]
+    #[wasm_bindgen(js_name = chartColumns)]
+    pub fn chart_columns(&self) -> Float64Array {
+        Float64Array::from(scenario::view::chart_columns(&self.view.outcome).as_slice())
+    }
+
+    /// The outcome as JSON text (the worker's answer to the page).
+    #[cfg(feature = "worker")]
+    pub fn json(&self) -> String {
+        serde_json::to_string(&self.view.outcome).unwrap_or_default()
+    }
+
+    /// Number of output samples (the worker's module, for tests).
+    #[cfg(feature = "worker")]
     #[wasm_bindgen(getter)]
     pub fn len(&self) -> usize {
         self.view.outcome.series.len()
     }
 
     /// True when there are no samples.
+    #[cfg(feature = "worker")]
     #[wasm_bindgen(getter, js_name = isEmpty)]
     pub fn is_empty(&self) -> bool {
         self.view.outcome.series.is_empty()
@@ -630,8 +658,8 @@ impl ProfileView {
         Float64Array::from(self.view.filtered_r_mm.as_slice())
     }
 
-    /// Profile x of the deepest filtered point (what the weld position
-    /// places), mm.
+    /// Profile x of the deepest filtered point (the weld position's), mm (the worker's module).
+    #[cfg(feature = "worker")]
     #[wasm_bindgen(getter, js_name = deepestXMm)]
     pub fn deepest_x_mm(&self) -> f64 {
         self.view.deepest_x_mm

@@ -265,3 +265,118 @@ fn every_library_vehicle_runs() {
         );
     }
 }
+
+/// The rail under each wheel is in the series (the page's displacement
+/// chart draws it): the leading wheel's is the series' `rail_mm` itself,
+/// and each wheel's largest sample is its summary's largest rail
+/// displacement (which also takes the step ends: within 0.5 % below it).
+#[test]
+fn the_series_carries_the_rail_under_each_wheel() {
+    let mut calc = calculator();
+    let mut s = flat_case(100.0);
+    s.set_vehicle(&two_wheel_doc(true));
+    let out = calc.run(&s).expect("vehicle");
+    let rails = &out.series.wheel_rail_mm;
+    assert_eq!(rails.len(), 2);
+    assert_eq!(rails[0], out.series.rail_mm);
+    for (rail, w) in rails.iter().zip(&out.wheels) {
+        assert_eq!(rail.len(), out.series.len());
+        let max = rail.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+        let m = w.max_rail_displacement_mm;
+        assert!(max <= m + 1e-12 && max > 0.995 * m, "{max} vs {m} mm");
+        // At the start (two bays of run-in before the flat), the static deflection.
+        let r0 = rail[0];
+        assert!(
+            (r0 / w.static_rail_displacement_mm - 1.0).abs() < 0.01,
+            "{r0} mm"
+        );
+    }
+    // The single wheel has none.
+    let plain = calc.run(&flat_case(100.0)).expect("plain");
+    assert!(plain.series.wheel_rail_mm.is_empty());
+}
+
+/// The page's charts of a vehicle: one force curve per wheel in its own
+/// colour and named in the legend, against the leading wheel's x, and the
+/// largest force marked on the most loaded wheel's curve (its x the leading
+/// wheel's place at that instant: the wheel's own place plus its offset).
+#[test]
+fn a_vehicles_charts_have_a_curve_per_wheel_and_the_peak_on_its_wheel() {
+    use wheelrail::scenario::view::{OutcomeView, WHEEL_COLORS};
+    let mut calc = calculator();
+    let mut s = flat_case(100.0);
+    s.set_vehicle(&two_wheel_doc(true));
+    s.flat_wheel = 1;
+    let view = OutcomeView::new(calc.run(&s).expect("vehicle"));
+    let chart = view.force_chart();
+    let labels: Vec<&str> = chart.lines.iter().map(|l| l.label).collect();
+    assert_eq!(labels, ["wheel 1 (leading)", "wheel 2, 2.5 m behind, flat"]);
+    assert_eq!(chart.lines[0].color, WHEEL_COLORS[0]);
+    assert_eq!(chart.lines[1].color, WHEEL_COLORS[1]);
+    assert_ne!(WHEEL_COLORS[0], WHEEL_COLORS[1]);
+    assert!(chart.x_desc.starts_with("Leading wheel's position"));
+    let peak = chart.peak.as_ref().expect("peak");
+    assert!(peak.label.contains("wheel 2"), "{}", peak.label);
+    let (o, x) = (&view.outcome, &view.outcome.series.x_m);
+    assert_eq!(peak.x, o.summary.max_force_x_m + 2.5);
+    // The trailing wheel's curve reaches the peak there (the output samples
+    // every mm: within 1 % of the summary's step-end maximum).
+    let j = (0..x.len())
+        .min_by(|&a, &b| (x[a] - peak.x).abs().total_cmp(&(x[b] - peak.x).abs()))
+        .expect("samples");
+    let f = o.series.wheel_force_kn[1][j];
+    assert!((f / peak.y - 1.0).abs() < 0.01, "{f} vs {} kN", peak.y);
+    // The displacement chart: the rail under each wheel, then the leading wheel.
+    let d = view.displacement_chart();
+    assert_eq!(d.caption, "Rail displacement y under each wheel");
+    let labels: Vec<&str> = d.lines.iter().map(|l| l.label).collect();
+    assert_eq!(
+        labels,
+        [
+            "wheel 1 (leading)",
+            "wheel 2, 2.5 m behind, flat",
+            "wheel 1 x_w"
+        ]
+    );
+}
+
+/// The charts packed for the page ([`chart_columns`]) and read back draw the
+/// same charts as the outcome itself, for a vehicle and for the single
+/// wheel; a packing that does not add up is refused naming "chart".
+#[test]
+fn packed_chart_columns_draw_the_same_charts() {
+    use wheelrail::scenario::view::{OutcomeView, chart_columns, from_chart_columns};
+    let mut calc = calculator();
+    let mut s = flat_case(100.0);
+    s.set_vehicle(&two_wheel_doc(true));
+    for s in [s, flat_case(100.0)] {
+        let a = OutcomeView::new(calc.run(&s).expect("run"));
+        let c = chart_columns(&a.outcome);
+        let b = OutcomeView::new(from_chart_columns(&c).expect("columns"));
+        assert_eq!(a.force_chart(), b.force_chart());
+        assert_eq!(a.displacement_chart(), b.displacement_chart());
+        assert_eq!(
+            from_chart_columns(&c[..c.len() - 1]).unwrap_err().field(),
+            "chart"
+        );
+    }
+    assert_eq!(from_chart_columns(&[1.5; 12]).unwrap_err().field(), "chart");
+}
+
+/// The worker fits a vehicle's matrix track once per spacing: the first
+/// call fits, the next finds it; the single wheel needs none.
+#[test]
+fn the_matrix_fit_for_a_spacing_is_made_once() {
+    let calc = calculator();
+    let mut s = flat_case(100.0);
+    assert!(!calc.fit_vehicle(&s).expect("single"));
+    s.set_vehicle(&two_wheel_doc(false));
+    s.vehicle.wheels[1].offset_m = 2.2;
+    assert!(calc.fit_vehicle(&s).expect("first"));
+    assert!(!calc.fit_vehicle(&s).expect("second"));
+    s.vehicle.wheels[1].offset_m = -1.0;
+    assert_eq!(
+        calc.fit_vehicle(&s).unwrap_err().field(),
+        "vehicle.wheels[1].offset_m"
+    );
+}

@@ -28,6 +28,8 @@
 //   supports-report.js the report's table of deviating sleepers
 //   phone.js           narrow screens: the verdict tile and the compact summary that stays on screen
 //   worker-job.js      one long job in a worker of its own: progress, elapsed time, cancel
+//   vehicle.js         the vehicle chooser (one wheel, the library of data/vehicles/, custom) and the flat's wheel
+//   vehicle-run.js     a vehicle of several wheels run in a worker (the matrix fit for its spacing, once)
 //   format.js          the number formats, one per style
 //   util.js            small shared helpers
 import { $, EMBED, cloneProfile, el } from './util.js';
@@ -48,6 +50,8 @@ import * as report from './report.js';
 import * as embedView from './embed-view.js';
 import * as supports from './supports.js';
 import * as phone from './phone.js';
+import * as vehicle from './vehicle.js';
+import { lastFit as vehicleFit } from './vehicle-run.js';
 
 // ---------------------------------------------------------------- start-up helpers
 let selecting = 0;
@@ -180,6 +184,8 @@ async function main() {
   $('version').textContent = `v${version()}`;
   document.body.classList.toggle('embed', EMBED);
   for (const m of [inputs, run, editor, charts, assessment, customTrack, storage, downloads, verify, compare, report, embedView, events, supports, phone]) m.init();
+  // The vehicle library listed before a saved case or a link chooses from it.
+  await vehicle.init();
   const start = await storage.restore();
   storage.onOpen((saved) => startFrom(storage.applyRestored(saved)));
 
@@ -241,6 +247,10 @@ async function main() {
     /** The force and displacement charts' pixel ↔ data mappings (x in m) from their last draw. */
     get chartMappings() { return { ...charts.runMappings }; },
     get deviatingSleepers() { return state.lastOut?.deviatingSleepers ?? []; },
+    /** A vehicle's last run: each wheel's figures ([] for the single wheel). */
+    get wheels() { return structuredClone(state.lastOut?.wheels ?? []); },
+    /** The last matrix fit for a vehicle's spacing in the worker: { ms, fits, offsets }. */
+    get vehicleFit() { return { ...vehicleFit }; },
     /** The last custom-track fit: worker time (ms) and its error summary. */
     get fit() { return { running: state.fit.running, ms: state.fit.ms, summary: state.fit.summary }; },
     /** One synchronous re-simulation + redraw, ms. */

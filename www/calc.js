@@ -14,7 +14,7 @@
 // terminates to cancel). Charts are drawn here: plotters measures its text
 // through the page's DOM.
 import init, {
-  version as wasmVersion, Calculator, ProfileView,
+  version as wasmVersion, Calculator, ProfileView, Outcome,
   drawSweep as wasmDrawSweep, sweepSvg as wasmSweepSvg, drawFitView as wasmDrawFitView,
   fitViewSvg as wasmFitViewSvg,
   shippedCriteria as wasmShippedCriteria, defaultScenario as wasmDefaultScenario,
@@ -23,6 +23,7 @@ import init, {
   scenarioDifferences as wasmScenarioDifferences, sweepIsCurrent as wasmSweepIsCurrent,
 } from '../pkg/wheelrail.js';
 import { fetchText } from './util.js';
+import { isVehicle } from './vehicle.js';
 
 /** Loads and instantiates the wasm module (once per page). */
 export function load() {
@@ -237,8 +238,16 @@ class TrackCalculator {
     return this.#calc.resolved(scenario);
   }
 
-  /** One run of `scenario`: a RunOutput (free it when replaced). */
+  /**
+   * One run of `scenario`: a RunOutput (free it when replaced). A vehicle of
+   * several wheels runs in the worker (this module carries no such run):
+   * throws an Error (field "vehicle") whose `needsVehicle` is { set, scenario }.
+   */
   run(scenario) {
+    if (isVehicle(scenario)) {
+      throw Object.assign(new Error('vehicle: the vehicle is being computed in the background; the results follow when it is done'),
+        { field: 'vehicle', needsVehicle: { set: this.set, scenario } });
+    }
     const c = this.#pick(scenario);
     const out = new RunOutput(c.#calc.run(scenario));
     out.stretch = out.deviatingSleepers.length ? c.stretch : null;
@@ -260,33 +269,46 @@ class TrackCalculator {
   }
 }
 
-/** One run's output: the series (plain copies), the summary, the warnings, P2, the force and displacement charts. */
+/**
+ * One run's output: the series (plain copies), the summary, the warnings, P2,
+ * the force and displacement charts. A vehicle's run made in the worker
+ * (`plain`: its outcome as a plain object; `csv`: its series and events CSV)
+ * draws its charts from `out`, the page module's outcome of its chart columns.
+ */
 class RunOutput {
   #out;
+  #csv;
 
-  constructor(out) {
+  constructor(out, plain = null, csv = null) {
     this.#out = out;
-    this.series = {
+    this.#csv = csv;
+    const p = plain;
+    this.series = p ? {
+      x_m: p.series.x_m, t_s: p.series.t_s, force_kn: p.series.force_kn, wheel_mm: p.series.wheel_mm, rail_mm: p.series.rail_mm,
+      irregularity_mm: p.series.irregularity_mm, irregularity_raw_mm: p.series.irregularity_raw_mm,
+    } : {
       x_m: out.xM, t_s: out.tS, force_kn: out.forceKn, wheel_mm: out.wheelMm, rail_mm: out.railMm,
       irregularity_mm: out.irregularityMm, irregularity_raw_mm: out.irregularityRawMm,
     };
-    this.summary = out.summary;
-    this.assessment = out.assessment;
-    this.warnings = out.warnings;
-    this.p2 = out.p2;
-    this.events = out.events;
-    this.layout = out.layout;
-    this.weldSites = out.weldSites;
+    this.summary = p ? p.summary : out.summary;
+    this.assessment = p ? p.assessment : out.assessment;
+    this.warnings = p ? p.warnings : out.warnings;
+    this.p2 = p ? p.p2 : out.p2;
+    this.events = p ? p.events : out.events;
+    this.layout = p ? p.layout : out.layout;
+    this.weldSites = p ? p.weld_sites : out.weldSites;
     /** The sleepers whose support differs: [{ relative_sleeper, x_m, description }]. */
-    this.deviatingSleepers = out.deviatingSleepers;
+    this.deviatingSleepers = p ? p.deviating_sleepers : out.deviatingSleepers;
     /** The fitted stretch the run used (the core's StretchSummary), or null. */
     this.stretch = null;
+    /** A vehicle's wheels (each one's figures, in the vehicle's order); empty for the single wheel. */
+    this.wheels = p?.wheels ?? [];
   }
 
   /** The series as the CSV every front end writes (the core's column order, the scenario in its comments). */
-  seriesCsv(scenario) { return this.#out.seriesCsv(scenario); }
+  seriesCsv(scenario) { return this.#csv ? this.#csv.series : this.#out.seriesCsv(scenario); }
   /** The force events as the CSV every front end writes. */
-  eventsCsv() { return this.#out.eventsCsv(); }
+  eventsCsv() { return this.#csv ? this.#csv.events : this.#out.eventsCsv(); }
   forceSvg(w, h) { return this.#out.forceSvg(w, h); }
   displacementsSvg(w, h) { return this.#out.displacementsSvg(w, h); }
   drawForce(canvas, ratio) { return this.#out.drawForce(canvas, ratio); }
@@ -295,6 +317,14 @@ class RunOutput {
   setOverlays(force, wheel) { this.#out.setOverlays(force, wheel); }
   /** Releases the wasm memory of the output. */
   free() { this.#out.free(); }
+}
+
+/**
+ * A vehicle's run made in the worker (fit-worker.js's 'vehicle' answer: its
+ * outcome's JSON text, chart columns and CSV texts) as a RunOutput.
+ */
+export function vehicleOutput({ outcome, columns, series_csv: series, events_csv: events }) {
+  return new RunOutput(Outcome.fromChartColumns(columns), JSON.parse(outcome), { series, events });
 }
 
 const shipped = new Map(); // set name → TrackCalculator

@@ -15,6 +15,11 @@
 //                                         (posts { id, progress, stage } on the way; seconds)
 //   { op: 'verify', set, scenario }       the case on the fast model and the FE reference, side by side
 //                                         (posts { id, progress } on the way; seconds to a minute)
+//   { op: 'vehicle', set, scenario }     a vehicle of several wheels: the track's receptance matrix for its
+//                                         wheel spacing fitted unless this worker's calculator has it (cached by
+//                                         the core's key), then the run; { outcome (JSON text), columns (the
+//                                         charts' packed numbers), series_csv, events_csv, fitted, fit_ms }
+//                                         (posts { id, progress, stage } on the way)
 //   { op: 'warm' }                       nothing: the worker started, its module compiled and instantiated, and
 //                                         its reader run on a small table (the page asks once it is idle, so the
 //                                         first profile read does not wait for any of it)
@@ -84,6 +89,23 @@ async function work(d) {
         stretch: fitStretch(await setJson(d.set), d.deviations,
           (progress, stage) => self.postMessage({ id: d.id, progress, stage })),
       };
+    case 'vehicle': {
+      const json = await setJson(d.set);
+      if (!calculators.has(json)) calculators.set(json, new Calculator(json));
+      const calc = calculators.get(json);
+      self.postMessage({ id: d.id, progress: 0, stage: 'fitting the track for the wheel spacing' });
+      const t0 = performance.now();
+      const fitted = calc.fitVehicle(d.scenario);
+      const fitMs = performance.now() - t0;
+      self.postMessage({ id: d.id, progress: 0.9, stage: 'running the vehicle' });
+      const out = calc.run(d.scenario);
+      try {
+        return { outcome: out.json(), columns: out.chartColumns(), series_csv: out.seriesCsv(d.scenario),
+          events_csv: out.eventsCsv(), fitted, fit_ms: fitMs };
+      } finally {
+        out.free();
+      }
+    }
     case 'verify':
       return {
         verification: verifyScenario(await setJson(d.set), d.scenario,

@@ -9,6 +9,7 @@ import { $ } from './util.js';
 import { fixed } from './format.js';
 import { state, subscribe } from './state.js';
 import { defaultDeviations, defaultScenario } from './calc.js';
+import { applyVehicle, flatWheel, vehiclePart } from './vehicle.js';
 
 /** Scenario field (its first segments) → the form field that holds it. */
 const FIELD_OF = {
@@ -16,6 +17,11 @@ const FIELD_OF = {
   'vehicle.wheel_load_kn': 'wheel_load_kn',
   'vehicle.unsprung_mass_kg': 'unsprung_mass_kg',
   'vehicle.hertz_gn_per_m15': 'hertz_gn_per_m15',
+  'vehicle.bogie': 'vehicle_choice',
+  'vehicle.wheels': 'vehicle_offsets_m',
+  'vehicle.name': 'vehicle_choice',
+  vehicle: 'vehicle_choice',
+  flat_wheel: 'flat_wheel',
   'weld.position_fraction_of_bay': 'weld_position_fraction_of_bay',
   'weld.sleeper_at_mm': 'weld_sleeper_at_mm',
   'assessment.welds_x_mm': 'assessment_welds_x_mm',
@@ -44,7 +50,12 @@ const SLOT_OF = {
   kind: 'sweep', positions: 'assessment',
   p2_dip_angle_mrad: 'p2', p2_dip_base_mm: 'p2', p2_track_stiffness_mn_per_m: 'p2', p2_track_damping_kns_per_m: 'p2',
   p2_track_mass_kg: 'p2',
+  vehicle_choice: 'vehicle', vehicle_offsets_m: 'vehicle', vehicle_unsprung_kg: 'vehicle', vehicle_loads_kn: 'vehicle',
+  bogie_frame_mass_kg: 'vehicle', bogie_frame_pitch_inertia_kg_m2: 'vehicle', bogie_primary_stiffness_mn_per_m: 'vehicle',
+  bogie_primary_damping_kn_s_per_m: 'vehicle', flat_wheel: 'flat',
 };
+/** A vehicle's wheel field → its form field ("vehicle.wheels[1].unsprung_kg" → "vehicle_unsprung_kg"). */
+const WHEEL_FIELD = { offset_m: 'vehicle_offsets_m', unsprung_kg: 'vehicle_unsprung_kg', wheel_load_kn: 'vehicle_loads_kn' };
 /** The custom track's number fields (ids = the core's CustomTrack fields). */
 export const CUSTOM_NUMBERS = ['rail_bending_stiffness_mn_m2', 'rail_mass_kg_per_m', 'rail_damping',
   'pad_stiffness_kn_per_mm', 'pad_damping', 'sleeper_mass_kg', 'ballast_stiffness_kn_per_mm', 'ballast_damping',
@@ -64,6 +75,10 @@ export function formField(field) {
   if (custom && custom[1] !== 'base') return custom[1];
   const sweep = /^(speeds_kmh|fractions)\[/.exec(f);
   if (sweep) return sweep[1];
+  const wheel = /^vehicle\.wheels\[\d+\]\.([a-z_]+)/.exec(f);
+  if (wheel && WHEEL_FIELD[wheel[1]]) return WHEEL_FIELD[wheel[1]];
+  const bogie = /^vehicle\.bogie\.([a-z_0-9]+)/.exec(f);
+  if (bogie) return `bogie_${bogie[1]}`;
   for (const [path, id] of Object.entries(FIELD_OF)) {
     if (f === path || f.startsWith(`${path}.`) || f.startsWith(`${path}[`)) return id;
   }
@@ -146,7 +161,9 @@ export function readScenario({ fromForm = false } = {}) {
       wheel_load_kn: num('wheel_load_kn'),
       unsprung_mass_kg: num('unsprung_mass_kg'),
       hertz_gn_per_m15: num('hertz_gn_per_m15'),
+      ...vehiclePart(),
     },
+    flat_wheel: flatWheel(),
     weld: x_mm.length
       ? { ...(state.profileName ? { name: state.profileName } : {}), x_mm, r_mm,
         position_fraction_of_bay: num('weld_position_fraction_of_bay'),
@@ -197,6 +214,7 @@ export function applyScenario(s) {
   $('wheel_load_kn').value = text(s.vehicle?.wheel_load_kn);
   $('unsprung_mass_kg').value = text(s.vehicle?.unsprung_mass_kg);
   $('hertz_gn_per_m15').value = text(s.vehicle?.hertz_gn_per_m15);
+  applyVehicle(s);
   $('weld_position_fraction_of_bay').value = text(s.weld?.position_fraction_of_bay);
   $('weld_sleeper_at_mm').value = text(s.weld?.sleeper_at_mm);
   $('assessment_welds_x_mm').value = (s.assessment?.welds_x_mm ?? []).map(text).join(', ');

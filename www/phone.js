@@ -3,7 +3,7 @@
 // - the verdict tile beside the figures (a copy of the assessment panel's
 //   verdict, shown on narrow screens only);
 // - a compact summary fixed at the top of the screen once the tiles have
-//   scrolled away (the largest force, the verdict, "out of date" when the
+//   scrolled away (the largest force and, for a vehicle, its wheel, the verdict, "out of date" when the
 //   results no longer match the inputs), so the answer stays in sight while
 //   the inputs and the profile are edited further down.
 // Both copy text (textContent) from the elements the run fills; neither is
@@ -25,6 +25,10 @@ function copy() {
   tile.textContent = v || '—';
   tile.className = `v ${kind}`.trim();
   $('bar-force').textContent = force;
+  // A vehicle's: which wheel (run.js puts it on the tile).
+  const wheel = $('sum-max-force').dataset.wheel ?? '';
+  $('bar-wheel').textContent = wheel;
+  $('bar-wheel').hidden = !wheel;
   const bv = $('bar-verdict');
   bv.textContent = v;
   bv.className = `verdict ${kind}`.trim();
@@ -38,7 +42,7 @@ export function init() {
   const bar = $('sticky-summary');
   const watch = new MutationObserver(copy);
   for (const id of ['sum-max-force', 'assess-verdict']) {
-    watch.observe($(id), { childList: true, characterData: true, subtree: true, attributes: true, attributeFilter: ['class'] });
+    watch.observe($(id), { childList: true, characterData: true, subtree: true, attributes: true, attributeFilter: ['class', 'data-wheel'] });
   }
   watch.observe(document.body, { attributes: true, attributeFilter: ['data-stale'] });
   copy();

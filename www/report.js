@@ -35,6 +35,8 @@ function markActiveInputs() {
   if (!$('flat_on').checked) off.add('flat-inputs');
   off.add($('contact_filter').value === 'rolling_circle' ? 'filter_mm' : 'wheel_radius_mm');
   off.add('report-fields');
+  // One wheel: the flat is on it.
+  if ($('flat_wheel').disabled) off.add('flat_wheel');
   // The supports are printed as the report's own table (supports.js).
   off.add('supports');
   // The long-profile fields, when not used (the weld is placed in the bay, its welds proposed).
@@ -60,7 +62,7 @@ function fillHeader() {
   const refusal = printRefusal();
   $('print-meta').textContent = (refusal ? `OUT OF DATE. ${refusal} ` : '') + `wheelrail v${version()} (model of Correa et al., J. Sound Vib. 331 (2012)), ` +
     `${state.calc?.trackName ?? ''}; printed ${new Date().toISOString().slice(0, 16).replace('T', ' ')} UTC. ` +
-    `Weld profile: ${profileName()}. Displacements positive down; irregularity r positive = dip; straightedge rail high +, rail low −.`;
+    `Weld profile: ${profileName()}. Vehicle: ${$('vehicle_choice').selectedOptions[0]?.textContent ?? ''}. Displacements positive down; irregularity r positive = dip; straightedge rail high +, rail low −.`;
   const report = readReport();
   $('print-header').replaceChildren(...Object.entries(HEADER_NAMES).filter(([k]) => report[k])
     .flatMap(([k, name]) => [el('dt', { textContent: name }), el('dd', { textContent: report[k] })]));

@@ -14,7 +14,9 @@ import { errorsOnScreen, setRunStale, setSweepStale } from './stale.js';
 import { checkCurrent as checkVerification } from './verify.js';
 import { showSupports } from './supports.js';
 import { fitStretch } from './stretch-fit.js';
-import { sweepIsCurrent } from './calc.js';
+import { wheelName } from './vehicle.js';
+import { sweepIsCurrent, vehicleOutput } from './calc.js';
+import * as vehicleRun from './vehicle-run.js';
 
 /** Debounce of a full re-simulation after an input change, ms. */
 const DEBOUNCE_MS = 40;
@@ -26,7 +28,7 @@ export function showStatus(text, isError = false) {
   status.classList.toggle('error', isError);
 }
 
-function showSummary(s) {
+function showSummary(s, wheels = []) {
   const tile = (id, main, sub) => {
     const el = $(id);
     el.textContent = main;
@@ -35,7 +37,11 @@ function showSummary(s) {
     el.append(' ', small);
     el.title = `${main} ${sub}`; // the tile may cut a long text
   };
-  tile('sum-max-force', `${fixed(s.max_force_kn, 1)} kN`, `at x = ${fixed(s.max_force_x_m, 2)} m`);
+  const k = s.max_force_wheel;
+  const wheel = k == null ? '' : wheelName(k, wheels[k]?.offset_m ?? 0);
+  tile('sum-max-force', `${fixed(s.max_force_kn, 1)} kN`, `${wheel ? `${wheel}, ` : ''}at x = ${fixed(s.max_force_x_m, 2)} m`);
+  // The phone's bar says which wheel too (phone.js).
+  $('sum-max-force').dataset.wheel = k == null ? '' : `wheel ${k + 1}`;
   const inc = s.dynamic_increment_percent;
   tile('sum-increment', `${plus(inc, 1)} %`, `over W = ${fixed(s.static_force_kn, 1)} kN`);
   if (s.contact_lost) {
@@ -84,6 +90,13 @@ export function render() {
   try {
     out = calc.run(scenario);
   } catch (err) {
+    if (err.needsVehicle) {
+      // Several wheels: the worker runs them (vehicle-run.js), then show() draws the result.
+      vehicleRun.runVehicle(err.needsVehicle);
+      showStatus('Computing the vehicle in the background (see Vehicle); the figures follow when it is done.');
+      if (state.lastOut) setRunStale('the vehicle is being computed');
+      return NaN;
+    }
     if (err.needsFit) {
       // The supports differ from the track's: the worker fits the stretch, then this runs again.
       fitStretch(err.needsFit);
@@ -94,6 +107,12 @@ export function render() {
     report(err, 'general');
     return notRecomputed();
   }
+  return show(out, scenario, t0);
+}
+
+/** Shows a run's output `out` of `scenario` (charts, tiles, panels, status); `t0` when the run started. Returns the time taken, ms. */
+function show(out, scenario, t0) {
+  const calc = state.calc;
   setRunStale('');
   // Kept (copied out of wasm) for the CSV export.
   set({ series: out.series, seriesScenario: scenario });
@@ -102,7 +121,7 @@ export function render() {
   try {
     drawRun(out);
     const summary = out.summary;
-    showSummary(summary);
+    showSummary(summary, out.wheels);
     showRunWarnings(out.warnings);
     showLongRun(out);
     showAssessment(summary, out.p2);
@@ -126,7 +145,8 @@ export function render() {
   const extent = l.coordinates === 'profile'
     ? `${fixed(l.length_m, 1)} m in the profile's own x`
     : `${fixed(l.length_m, 1)} m from x = 0 over a sleeper`;
-  showStatus(`Computed and drawn in ${fixed(ms, 0)} ms (${calc.trackId}, ${s.track_path} form, ` +
+  const wheels = out.wheels.length ? `a vehicle of ${out.wheels.length} wheels, in the page's worker; ` : '';
+  showStatus(`Computed and drawn in ${fixed(ms, 0)} ms (${wheels}${calc.trackId}, ${s.track_path} form, ` +
     `${extent}; ${where}).`);
   document.body.dataset.runs = String(state.runs);
   document.body.dataset.ready = '1';
@@ -140,7 +160,34 @@ export function schedule(delay = DEBOUNCE_MS) {
   timer = setTimeout(render, delay);
 }
 
+/** A vehicle's answer from the worker (vehicle-run.js): shown if the inputs are still those it was computed for. */
+function vehicleDone(need, data) {
+  const now = readScenario();
+  if (JSON.stringify(now) !== JSON.stringify(need.scenario)) {
+    schedule(0);
+    return;
+  }
+  clearErrors();
+  if (!data.ok) {
+    report({ field: data.field, message: data.message }, 'vehicle');
+    showStatus(NOT_RECOMPUTED, true);
+    if (state.lastOut) setRunStale(errorsOnScreen());
+    return;
+  }
+  const t0 = performance.now();
+  let out;
+  try {
+    out = vehicleOutput(data);
+  } catch (err) {
+    report(err, 'general');
+    return;
+  }
+  drawProfile(now);
+  show(out, now, t0);
+}
+
 export function init() {
+  vehicleRun.init(vehicleDone);
   subscribe((changed, meta) => {
     if (meta.restore) return;
     if (changed.has('profile') || changed.has('criteria') || changed.has('pins') || (changed.has('calc') && state.calc) ||

@@ -121,6 +121,27 @@ impl Calculator {
         Ok(track)
     }
 
+    /// Makes sure the matrix track of `s`'s vehicle (its wheel offsets) is
+    /// in the cache, fitting it if it is not ([`Calculator::matrix_track`]);
+    /// returns whether it was fitted now (false: cached, or no vehicle of
+    /// several wheels). The page's worker calls it before the run, to say
+    /// how long the fit took. (Natively and in the worker's module.)
+    #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
+    pub fn fit_vehicle(&self, s: &Scenario) -> Result<bool, ScenarioError> {
+        if !s.has_vehicle() {
+            return Ok(false);
+        }
+        s.check_vehicle()?;
+        let mut offsets: Vec<f64> = s.vehicle.wheels.iter().map(|w| w.offset_m).collect();
+        if offsets.is_empty() {
+            offsets.push(0.0);
+        }
+        let key = vehicle::matrix_key(&self.set.track_hash, &offsets);
+        let cached = self.matrices.lock().is_ok_and(|m| m.contains_key(&key));
+        self.matrix_track(&offsets)?;
+        Ok(!cached)
+    }
+
     /// The matrix fit of this set's track for wheels at `offsets_m`
     /// ([`vehicle::fit_vehicle_track`]).
     #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
@@ -184,6 +205,7 @@ impl Calculator {
         let mut out = self.outcome(s, &v.result, &prepared);
         out.summary.max_force_wheel = Some(v.max_wheel);
         out.series.wheel_force_kn = v.force_kn;
+        out.series.wheel_rail_mm = v.rail_mm;
         out.wheels = v.wheels;
         out.events = v.events;
         Ok(out)

@@ -644,6 +644,7 @@ impl Scenario {
         WHEEL_LOAD.positive(self.vehicle.wheel_load_kn)?;
         UNSPRUNG.positive(self.vehicle.unsprung_mass_kg)?;
         HERTZ.positive(self.vehicle.hertz_gn_per_m15)?;
+        #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
         self.check_vehicle()?;
         if let Some(f) = self.weld.as_ref().and_then(|w| w.position_fraction_of_bay) {
             WELD_POSITION.fraction(f)?;

@@ -15,7 +15,7 @@ use crate::simulate::moving::{RUN_IN_BAYS, SimResult, n_to_kn};
 use serde::{Deserialize, Serialize};
 
 /// Everything a run gives.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Outcome {
     /// The figures.
     pub summary: Summary,
@@ -241,6 +241,7 @@ pub(crate) fn outcome(
         irregularity_mm: series.irregularity_mm(),
         irregularity_raw_mm,
         wheel_force_kn: Vec::new(),
+        wheel_rail_mm: Vec::new(),
     };
     // The force split low-passes the whole series: not a decimated one.
     let mut p2 = if site_mode {

@@ -19,7 +19,7 @@ pub struct ContactLossOut {
 }
 
 /// The figures of a run, in interface units.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     /// The track's id (of its definition, e.g. `"correa2012-table1"`).
     pub track: String,
@@ -76,7 +76,7 @@ pub struct Summary {
 
 /// One wheel of a vehicle's run, in interface units; positions are the
 /// wheel's own place on the rail.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct WheelOut {
     /// Distance behind the leading wheel, m.
     pub offset_m: f64,
@@ -194,6 +194,11 @@ pub struct Series {
     /// leading wheel's, x its position); empty for the single wheel.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub wheel_force_kn: Vec<Vec<f64>>,
+    /// With a vehicle of several wheels: the rail's displacement under each
+    /// wheel at the samples, mm, positive down, in the vehicle's order;
+    /// empty for the single wheel.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub wheel_rail_mm: Vec<Vec<f64>>,
 }
 
 impl Series {
@@ -293,10 +298,11 @@ pub struct ForceEventOut {
 }
 
 /// What a run's positions are measured in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Coordinates {
     /// `"run"`: x = 0 over the sleeper where the run starts.
+    #[default]
     Run,
     /// `"profile"`: the weld profile's own x, in m (its sleepers placed in
     /// it by `weld.sleeper_at_mm`).
@@ -304,7 +310,7 @@ pub enum Coordinates {
 }
 
 /// The run's layout along the track and what its series keeps.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct RunLayout {
     /// What the reported positions are measured in.
     pub coordinates: Coordinates,

@@ -112,6 +112,12 @@ impl Scenario {
 
     /// Checks the vehicle's wheels and bogie (each error naming its field,
     /// `vehicle.wheels[1].offset_m`) and the flat's wheel.
+    ///
+    /// Not in the page's own module (it stays within its download budget):
+    /// the page runs there the single wheel, or a library vehicle's one
+    /// wheel (each file checked natively), with the flat on it; its worker
+    /// checks and runs every other vehicle.
+    #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
     pub(crate) fn check_vehicle(&self) -> Result<(), ScenarioError> {
         if let Some(doc) = self.vehicle_doc() {
             doc.validate().map_err(vehicle_error)?;
@@ -292,6 +298,8 @@ pub(crate) struct VehicleOutput {
     pub wheels: Vec<WheelOut>,
     /// Each wheel's force at the series' samples, kN.
     pub force_kn: Vec<Vec<f64>>,
+    /// The rail's displacement under each wheel at the series' samples, mm.
+    pub rail_mm: Vec<Vec<f64>>,
     /// The largest forces of any wheel, one per impact, where on the rail
     /// (shifted to the profile's x), largest first.
     pub events: Vec<ForceEventOut>,
@@ -465,6 +473,11 @@ pub(crate) fn vehicle_output(
         .iter()
         .map(|w| kept.iter().map(|&j| n_to_kn(w.force_n[j])).collect())
         .collect();
+    let rail_mm = res
+        .series
+        .iter()
+        .map(|w| kept.iter().map(|&j| m_to_mm(w.rail_m[j])).collect())
+        .collect();
     Ok(VehicleOutput {
         result: SimResult {
             series,
@@ -475,5 +488,6 @@ pub(crate) fn vehicle_output(
         max_wheel,
         wheels,
         force_kn,
+        rail_mm,
     })
 }

@@ -4,8 +4,10 @@
 //! only hands them a canvas.
 
 pub mod charts;
+mod columns;
 pub(in crate::scenario) mod profile;
 
+pub use columns::{chart_columns, from_chart_columns};
 pub use profile::{PROFILE_VIEW_POINTS, ProfileMark, ProfileView};
 
 use super::ScenarioError;
@@ -13,12 +15,16 @@ use crate::coefficients::CoefficientSet;
 use crate::format::short2;
 use crate::plot;
 use crate::track::receptance::{ReceptanceProblem, logspace, periodic};
+use plotters::style::RGBColor;
 use serde::{Deserialize, Serialize};
 
 /// The most sleepers a force or displacement chart marks (a 36 m run at a
 /// 0.6 m bay); a longer run's charts leave them out, the events name the
 /// nearest sleeper.
 const MAX_SLEEPER_MARKS: f64 = 60.0;
+
+/// The x-axis title of a vehicle's charts.
+const VEHICLE_X_DESC: &str = "Leading wheel's position along the track x (m); S = sleeper";
 
 /// The fit view's data: exact and fitted |α| at the sleeper and at midspan
 /// on a log grid, and the set's stored errors there. Computed where the
@@ -170,6 +176,30 @@ pub struct OutcomeView {
     pub force_overlays: Vec<plot::Overlay>,
     /// Pinned runs' wheel displacements (mm against x m), drawn over the displacement chart.
     pub wheel_overlays: Vec<plot::Overlay>,
+    /// With a vehicle of several wheels: each wheel's legend text ("wheel 1
+    /// (leading), flat", "wheel 2, 2.56 m behind"), in the vehicle's order
+    /// (of its force, and of the rail under it).
+    wheel_labels: Vec<String>,
+}
+
+/// The curves' colours of a vehicle's wheels, in the vehicle's order (tab10
+/// blue, orange, green, cyan; neither the static load's red nor a pinned
+/// run's colour).
+pub const WHEEL_COLORS: [RGBColor; 4] = [
+    plot::colors::BLUE,
+    plot::colors::ORANGE,
+    plot::colors::GREEN,
+    RGBColor(23, 190, 207),
+];
+
+/// A wheel's name on the page and in reports: "wheel 1 (leading)", "wheel
+/// 2, 2.56 m behind" (numbered from 1, the leading wheel first).
+pub fn wheel_name(index: usize, offset_m: f64) -> String {
+    if index == 0 {
+        "wheel 1 (leading)".into()
+    } else {
+        format!("wheel {}, {} m behind", index + 1, short2(offset_m))
+    }
 }
 
 impl OutcomeView {
@@ -177,11 +207,21 @@ impl OutcomeView {
     pub fn new(outcome: super::Outcome) -> Self {
         let s = &outcome.summary;
         let (fx, fmax) = (s.max_force_x_m, s.max_force_kn);
+        let names: Vec<String> = outcome
+            .wheels
+            .iter()
+            .enumerate()
+            .map(|(i, w)| wheel_name(i, w.offset_m) + if w.flat { ", flat" } else { "" })
+            .collect();
+        let wheel = s
+            .max_force_wheel
+            .map_or(String::new(), |k| format!(", wheel {}", k + 1));
         Self {
-            max_force_label: format!("max force {fmax:.1} kN at x = {fx:.3} m"),
+            max_force_label: format!("max force {fmax:.1} kN{wheel} at x = {fx:.3} m"),
             rail_surface_mm: outcome.series.rail_surface_mm(),
             force_overlays: Vec::new(),
             wheel_overlays: Vec::new(),
+            wheel_labels: names,
             outcome,
         }
     }
@@ -221,13 +261,39 @@ impl OutcomeView {
                 s.max_force_kn
             ),
         );
+        // A vehicle's: one curve per wheel against the leading wheel's x;
+        // the peak drawn where the leading wheel was when it happened.
+        let mut peak_x = s.max_force_x_m;
+        if !series.wheel_force_kn.is_empty() {
+            chart.x_desc = VEHICLE_X_DESC;
+            chart.lines = self.wheel_lines(&series.wheel_force_kn, &self.wheel_labels);
+            let k = s.max_force_wheel.unwrap_or(0);
+            peak_x += self.outcome.wheels.get(k).map_or(0.0, |w| w.offset_m);
+        }
         chart.peak = Some(plot::PeakMark {
-            x: s.max_force_x_m,
+            x: peak_x,
             y: s.max_force_kn,
             label: self.max_force_label.clone(),
         });
         chart.supports = charts::support_marks(&self.outcome.deviating_sleepers);
         chart.with_overlays(&self.force_overlays)
+    }
+
+    /// One curve per wheel of `ys` (the vehicle's order), each in its
+    /// [`WHEEL_COLORS`] colour, against the leading wheel's x.
+    fn wheel_lines<'a>(&'a self, ys: &'a [Vec<f64>], labels: &'a [String]) -> Vec<plot::Line<'a>> {
+        ys.iter()
+            .zip(labels)
+            .enumerate()
+            .map(|(i, (y, label))| plot::Line {
+                label,
+                x: &self.outcome.series.x_m,
+                y,
+                color: WHEEL_COLORS[i % WHEEL_COLORS.len()],
+                width_css: if i == 0 { 1.8 } else { 1.5 },
+                dashed: i >= WHEEL_COLORS.len(),
+            })
+            .collect()
     }
 
     /// The displacement chart (wheel, rail, rail surface y + r).
@@ -240,6 +306,18 @@ impl OutcomeView {
             &self.rail_surface_mm,
             self.sleepers(),
         );
+        // A vehicle's: the rail under each wheel, and the leading wheel.
+        if !series.wheel_rail_mm.is_empty() {
+            chart.caption = "Rail displacement y under each wheel".into();
+            chart.x_desc = VEHICLE_X_DESC;
+            let wheel = chart.lines.pop();
+            chart.lines = self.wheel_lines(&series.wheel_rail_mm, &self.wheel_labels);
+            chart.lines.extend(wheel.map(|w| plot::Line {
+                label: "wheel 1 x_w",
+                color: plot::colors::RED,
+                ..w
+            }));
+        }
         chart.supports = charts::support_marks(&self.outcome.deviating_sleepers);
         chart.with_overlays(&self.wheel_overlays)
     }

@@ -1,0 +1,180 @@
+// End-to-end test of the vehicle on the page (www/vehicle.js, www/vehicle-run.js):
+// a one-wheel library vehicle gives exactly the single wheel's figures; the
+// passenger coach bogie with the paper's flat on its leading wheel runs in the
+// page's worker (the track's receptance matrix fitted for its 2.56 m spacing
+// there: timed and logged, the issue's target under 3 s); the force chart
+// draws one curve per wheel in distinct colours with a legend naming each
+// wheel (read from the chart's SVG, the printed report's), the tile and the
+// phone's bar name the most loaded wheel, the link carries the vehicle and
+// the flat's wheel and reproduces the figures, and the console stays clean.
+// Screenshots: target/e2e/vehicle-390.png (390 × 844) and vehicle-1400.png.
+//
+//   WHEELRAIL_E2E_URL=http://127.0.0.1:8080/www/ node --test tests/e2e/vehicle.test.mjs
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { createRequire } from 'node:module';
+import { mkdirSync, mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { ARGS, canvasStats } from './chromium.mjs';
+
+const root = resolve(dirname(fileURLToPath(import.meta.url)), '..', '..');
+const { chromium } = createRequire(join(root, '.tools', 'package.json'))('playwright-core');
+
+const url = process.env.WHEELRAIL_E2E_URL;
+const executablePath = process.env.CHROMIUM ?? '/usr/bin/chromium';
+const shots = join(root, 'target', 'e2e');
+/** The bogie of data/vehicles/manchester-benchmark-passenger-bogie.json. */
+const BOGIE = 'manchester-benchmark-passenger-bogie';
+/** The wheel curves' colours (src/scenario/view: WHEEL_COLORS): tab10 blue and orange. */
+const BLUE = [31, 119, 180];
+const ORANGE = [255, 127, 14];
+/** How long a vehicle's first run (the worker started, the matrix fitted) may take here, ms: a shared, loaded machine. */
+const FIRST_RUN_MS = 60_000;
+
+let userDataDir;
+let context;
+let page;
+const problems = [];
+
+before(async () => {
+  assert.ok(url, 'set WHEELRAIL_E2E_URL to the page, e.g. http://127.0.0.1:8080/www/');
+  mkdirSync(shots, { recursive: true });
+  userDataDir = mkdtempSync(join(tmpdir(), 'wheelrail-e2e-vehicle-'));
+  context = await chromium.launchPersistentContext(userDataDir, {
+    executablePath, args: ARGS, headless: true, viewport: { width: 1400, height: 900 }, deviceScaleFactor: 2,
+  });
+  page = context.pages()[0] ?? (await context.newPage());
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console error: ${m.text()}`); });
+  page.on('pageerror', (e) => problems.push(`uncaught exception: ${e.message}`));
+  page.on('response', (r) => { if (r.status() >= 400) problems.push(`HTTP ${r.status()} for ${r.url()}`); });
+});
+
+after(async () => {
+  await context?.close();
+  if (userDataDir) rmSync(userDataDir, { recursive: true, force: true });
+});
+
+const runs = () => page.evaluate(() => Number(document.body.dataset.runs ?? 0));
+const summary = () => page.evaluate(() => window.wheelrail.summary);
+
+async function fail(what, err) {
+  await page.screenshot({ path: join(shots, 'vehicle-failed.png'), fullPage: true });
+  assert.fail(`${what}: ${err.message}\nstatus: ${await page.textContent('#status')}\n` +
+    `vehicle: ${await page.textContent('#vehicle-status')}\n` +
+    `errors: ${await page.evaluate(() => [...document.querySelectorAll('.field-error')].map((e) => e.textContent).join(' | '))}\n` +
+    problems.join('\n'));
+}
+
+/** Waits for a run after `before` runs, and no vehicle job left running. */
+async function settled(before, timeout = 20_000) {
+  try {
+    await page.waitForFunction((n) => Number(document.body.dataset.runs ?? 0) > n && !document.body.dataset.vehicleRunning,
+      before, { timeout });
+  } catch (err) {
+    await fail('the run did not come', err);
+  }
+}
+
+/** Chooses `value` in the list `id` and waits for its run. */
+async function choose(id, value, timeout) {
+  const n = await runs();
+  await page.selectOption(`#${id}`, value);
+  await settled(n, timeout);
+}
+
+test('a bogie with a flat on its leading wheel: two curves, the wheel named, the link round trip', async () => {
+  await page.goto(url);
+  await page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 30_000 });
+  // The library is listed from data/vehicles/.
+  const options = await page.$$eval('#vehicle_choice option', (os) => os.map((o) => o.value));
+  assert.deepEqual(options, ['', BOGIE, 'correa2012-single-wheel', 'pieringer2008-single-wheel', 'custom']);
+
+  // A one-wheel vehicle (the paper's single wheel: W = 100 kN, m_w = 600 kg, the page's defaults) gives exactly the page's figures.
+  const plain = await summary();
+  await choose('vehicle_choice', 'correa2012-single-wheel');
+  assert.deepEqual(await summary(), plain, 'the one-wheel vehicle is the single wheel bit for bit');
+  assert.equal(await page.evaluate(() => window.wheelrail.wheels.length), 0);
+
+  // The paper's flat, on the leading wheel of the passenger bogie.
+  let n = await runs();
+  await page.check('#flat_on');
+  await settled(n);
+  const t0 = Date.now();
+  await choose('vehicle_choice', BOGIE, FIRST_RUN_MS);
+  const firstMs = Date.now() - t0;
+  const fit = await page.evaluate(() => window.wheelrail.vehicleFit);
+  console.log(`matrix fit for wheels at ${fit.offsets} m in the worker: ${(fit.ms / 1000).toFixed(2)} s ` +
+    `(target under 3 s); first vehicle run on screen after ${(firstMs / 1000).toFixed(1)} s (worker start included)`);
+  assert.equal(fit.fits, 1);
+  assert.deepEqual(fit.offsets, [0, 2.56]);
+  assert.ok(fit.ms > 0 && fit.ms < FIRST_RUN_MS, `${fit.ms} ms`);
+  await choose('flat_wheel', '0');
+  const wheels = await page.evaluate(() => window.wheelrail.wheels);
+  assert.equal(wheels.length, 2);
+  assert.ok(wheels[0].flat && !wheels[1].flat);
+  const s = await summary();
+  assert.equal(s.max_force_wheel, 0);
+  assert.equal(s.max_force_kn, wheels[0].max_force_kn);
+  // The flat's impact loads the trailing wheel too, through the rail, above its static load.
+  assert.ok(wheels[1].max_force_kn > wheels[1].static_force_kn, JSON.stringify(wheels[1]));
+  assert.ok(Math.abs(wheels[0].static_force_kn - 54.55) < 1e-9, 'the library wheel load');
+
+  // Two curves in distinct colours.
+  const blue = await canvasStats(page, 'force-chart', BLUE);
+  const orange = await canvasStats(page, 'force-chart', ORANGE);
+  assert.ok(blue.near > 2000 && orange.near > 2000, `blue ${blue.near}, orange ${orange.near} px`);
+  const rails = await canvasStats(page, 'displacement-chart', ORANGE);
+  assert.ok(rails.near > 2000, `the rail under the trailing wheel: ${rails.near} px`);
+
+  // The legend (the chart's SVG, as the printed report draws it) names each wheel; the report names the vehicle.
+  await page.evaluate(() => window.wheelrail.preparePrint());
+  const svg = await page.$eval('#force-chart ~ img.print-chart', (img) => decodeURIComponent(img.src.split(',').slice(1).join(',')));
+  for (const label of ['wheel 1 (leading), flat', 'wheel 2, 2.56 m behind', 'max force']) assert.ok(svg.includes(label), label);
+  const meta = await page.textContent('#print-meta');
+  assert.ok(meta.includes('Vehicle: passenger coach bogie'), meta);
+
+  // The tile, and the phone's bar, say which wheel.
+  const tile = await page.textContent('#sum-max-force');
+  assert.match(tile, /kN wheel 1 \(leading\), at x = /);
+  assert.equal(await page.textContent('#bar-wheel'), 'wheel 1');
+  await page.screenshot({ path: join(shots, 'vehicle-1400.png'), fullPage: false });
+
+  // A phone: the bar stays on top with the wheel once the tiles scroll away.
+  await page.setViewportSize({ width: 390, height: 844 });
+  n = await runs();
+  await page.waitForFunction((k) => Number(document.body.dataset.runs ?? 0) > k, n, { timeout: 10_000 }).catch(() => {});
+  await page.screenshot({ path: join(shots, 'vehicle-390.png'), fullPage: false });
+  await page.evaluate(() => document.getElementById('vehicle_choice').scrollIntoView());
+  await page.waitForFunction(() => !document.getElementById('sticky-summary').hidden, null, { timeout: 5000 });
+  assert.equal(await page.isVisible('#bar-wheel'), true);
+  await page.screenshot({ path: join(shots, 'vehicle-390-bar.png'), fullPage: false });
+  await page.setViewportSize({ width: 1400, height: 900 });
+
+  // The link carries the vehicle and the flat's wheel; opened afresh it gives the same figures.
+  const link = await page.evaluate(() => window.wheelrail.link());
+  const fresh = await context.newPage();
+  fresh.on('console', (m) => { if (m.type() === 'error') problems.push(`console error (link): ${m.text()}`); });
+  fresh.on('pageerror', (e) => problems.push(`uncaught exception (link): ${e.message}`));
+  await fresh.goto(link);
+  try {
+    await fresh.waitForFunction(() => window.wheelrail?.wheels?.length === 2 && !document.body.dataset.vehicleRunning,
+      null, { timeout: FIRST_RUN_MS });
+  } catch (err) {
+    await fail('the link did not give the vehicle', err);
+  }
+  assert.equal(await fresh.inputValue('#vehicle_choice'), BOGIE);
+  assert.equal(await fresh.inputValue('#flat_wheel'), '0');
+  assert.deepEqual(await fresh.evaluate(() => window.wheelrail.summary), s);
+  await fresh.close();
+
+  // A bad custom value is refused naming its field.
+  await page.selectOption('#vehicle_choice', 'custom');
+  await page.fill('#vehicle_offsets_m', '0, -1');
+  await page.waitForFunction(() => document.getElementById('err-vehicle').textContent.includes('vehicle.wheels[1].offset_m'),
+    null, { timeout: FIRST_RUN_MS }).catch((err) => fail('the bad offset was not named', err));
+  assert.ok(await page.evaluate(() => document.body.dataset.stale?.includes('results')), 'the figures marked out of date');
+
+  assert.deepEqual(problems, [], problems.join('\n'));
+});
