@@ -295,8 +295,7 @@ pub struct Calculator {
 
 #[wasm_bindgen]
 impl Calculator {
-    /// Parses a coefficient-set JSON text (`data/fits/*.json`); throws the
-    /// core's message (field `"track"`) if it is not a valid set.
+    /// Parses a coefficient-set JSON text (`data/fits/*.json`); throws naming `"track"`.
     #[wasm_bindgen(constructor)]
     pub fn new(coefficient_set_json: &str) -> Result<Calculator, JsValue> {
         Ok(Self {
@@ -372,8 +371,7 @@ impl Calculator {
         })
     }
 
-    /// Largest contact force (kN) at each speed of `speeds_kmh`, the rest of
-    /// the scenario as given.
+    /// Largest contact force (kN) at each speed of `speeds_kmh`, the rest as given.
     #[wasm_bindgen(js_name = sweepSpeeds)]
     pub fn sweep_speeds(
         &mut self,
@@ -634,13 +632,15 @@ impl ProfileView {
         })
     }
 
-    /// The samples' x, mm.
+    /// The samples' x, mm (the worker's module, for tests).
+    #[cfg(feature = "worker")]
     #[wasm_bindgen(getter, js_name = xMm)]
     pub fn x_mm(&self) -> Float64Array {
         Float64Array::from(self.view.x_mm.as_slice())
     }
 
     /// The samples' r, mm, dip positive.
+    #[cfg(feature = "worker")]
     #[wasm_bindgen(getter, js_name = rMm)]
     pub fn r_mm(&self) -> Float64Array {
         Float64Array::from(self.view.r_mm.as_slice())

@@ -2,7 +2,7 @@
 // criteria (straightedge band, gradient limit), the run's dynamic figures, the
 // worst case over the bay (the core's bay sweep), the criteria editor, and the
 // printable one-page report.
-import { isVehicle } from './vehicle.js';
+import { severalWheels } from './vehicle.js';
 import { $, el, bump } from './util.js';
 import { fixed, plus } from './format.js';
 import { state, set, subscribe } from './state.js';
@@ -112,7 +112,7 @@ export function scheduleBaySweep(scenario) {
   setCell('as-bay', any ? 'computing…' : '— (smooth rail, no flat)');
   $('as-bay').title = '';
   if (!any) return;
-  if (isVehicle(scenario)) {
+  if (severalWheels(scenario)) {
     setCell('as-bay', '— (the bay sweep runs one wheel: choose the single wheel to sweep the bay)');
     return;
   }

@@ -9,6 +9,7 @@
 import { $ } from './util.js';
 import { fixed } from './format.js';
 import { showRunning, startJob } from './worker-job.js';
+import { severalWheels } from './vehicle.js';
 
 let job = null; // the job running: { need, handle }
 let queued = null; // the latest request waiting for it
@@ -83,9 +84,10 @@ function finish(need, data, wallMs) {
   }
   if (data.ok) {
     const offsets = need.scenario.vehicle.wheels?.map((w) => w.offset_m).join(', ') ?? '0';
+    const matrix = severalWheels(need.scenario) ? ` (the track's matrix for wheels at ${offsets} m already fitted)` : '';
     status(data.fitted
       ? `The track's receptance matrix for wheels at ${offsets} m fitted in ${fixed(data.fit_ms / 1000, 1)} s (kept for this spacing); run in ${fixed(wallMs / 1000, 1)} s in all.`
-      : `Computed in the background in ${fixed(wallMs, 0)} ms (the track's matrix for wheels at ${offsets} m already fitted).`);
+      : `Computed in the background in ${fixed(wallMs, 0)} ms${matrix}.`);
   } else {
     status('Not computed: see the message below.');
   }

@@ -63,18 +63,21 @@ export function flatWheel() {
 }
 
 /**
- * Whether a scenario's vehicle runs in the worker: several wheels, a bogie,
- * any wheel not a library vehicle's, or the flat on another wheel than the
- * leading one (the worker's module checks them; the page's runs the single
- * wheel, and a library vehicle's one wheel, with the flat on it).
+ * Whether a scenario runs in the worker: any vehicle (several wheels, a
+ * bogie, or one wheel of its own), or the flat on another wheel than the
+ * leading one. The page's own module runs the plain single wheel only; the
+ * worker's checks and runs the rest (a one-wheel vehicle exactly as the
+ * single wheel with its values).
  */
 export function isVehicle(scenario) {
   const v = scenario?.vehicle;
-  const wheels = v?.wheels?.length ?? 0;
-  if (scenario?.flat_wheel) return true; // not the leading wheel: the worker checks it is one of the vehicle's
-  if (!v || (!wheels && !v.bogie)) return false;
-  return wheels > 1 || Boolean(v.bogie) ||
-    ![...docs.values()].some((d) => d.name === v.name && JSON.stringify(d.wheels) === JSON.stringify(v.wheels));
+  return Boolean(scenario?.flat_wheel || v?.wheels?.length || v?.bogie);
+}
+
+/** Whether a scenario's vehicle has several wheels or a bogie (the bay sweep runs one wheel). */
+export function severalWheels(scenario) {
+  const v = scenario?.vehicle;
+  return Boolean((v?.wheels?.length ?? 0) > 1 || v?.bogie);
 }
 
 /** A wheel's name on the page, numbered from 1 ("wheel 1 (leading)", "wheel 2, 2.56 m behind"). */

@@ -106,8 +106,17 @@ impl Scenario {
 
     /// Whether the run is a vehicle's (several wheels, or a bogie); false:
     /// the single wheel, the paper's model.
+    ///
+    /// In the page's own module (which stays within its download budget)
+    /// any `vehicle.wheels` list is a vehicle's, so that it runs nothing
+    /// but the plain single wheel: the page's worker runs every vehicle,
+    /// one wheel too (its module has [`Scenario::as_run`]).
     pub fn has_vehicle(&self) -> bool {
-        self.vehicle.wheels.len() > 1 || self.vehicle.bogie.is_some()
+        let v = &self.vehicle;
+        if cfg!(all(target_arch = "wasm32", not(feature = "worker"))) {
+            return !v.wheels.is_empty() || v.bogie.is_some();
+        }
+        v.wheels.len() > 1 || v.bogie.is_some()
     }
 
     /// Checks the vehicle's wheels and bogie (each error naming its field,
@@ -148,6 +157,10 @@ impl Scenario {
     /// own unsprung mass or load is the plain scenario with them, so that
     /// every figure (the run, P2, the warnings) is the plain run's.
     pub(crate) fn as_run(&self) -> std::borrow::Cow<'_, Scenario> {
+        // The page's own module meets no vehicle here ([`Scenario::has_vehicle`]).
+        #[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
+        return std::borrow::Cow::Borrowed(self);
+        #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
         match self.vehicle.wheels.as_slice() {
             [w] if self.vehicle.bogie.is_none()
                 && (w.unsprung_kg.is_some() || w.wheel_load_kn.is_some()) =>

@@ -139,12 +139,14 @@ test('a bogie with a flat on its leading wheel: two curves, the wheel named, the
   const tile = await page.textContent('#sum-max-force');
   assert.match(tile, /kN wheel 1 \(leading\), at x = /);
   assert.equal(await page.textContent('#bar-wheel'), 'wheel 1');
+  await page.evaluate(() => window.scrollTo(0, 0));
   await page.screenshot({ path: join(shots, 'vehicle-1400.png'), fullPage: false });
 
   // A phone: the bar stays on top with the wheel once the tiles scroll away.
   await page.setViewportSize({ width: 390, height: 844 });
   n = await runs();
   await page.waitForFunction((k) => Number(document.body.dataset.runs ?? 0) > k, n, { timeout: 10_000 }).catch(() => {});
+  await page.evaluate(() => document.getElementById('summary').scrollIntoView());
   await page.screenshot({ path: join(shots, 'vehicle-390.png'), fullPage: false });
   await page.evaluate(() => document.getElementById('vehicle_choice').scrollIntoView());
   await page.waitForFunction(() => !document.getElementById('sticky-summary').hidden, null, { timeout: 5000 });

@@ -63,16 +63,16 @@ pub fn chart_columns(out: &Outcome) -> Vec<f64> {
 /// An outcome that draws the charts packed in `c` (module docs); a layout
 /// that does not add up is refused (field `"chart"`).
 pub fn from_chart_columns(c: &[f64]) -> Result<Outcome, ScenarioError> {
-    let count = |v: f64| (v >= 0.0 && v.fract() == 0.0).then_some(v as usize);
-    let (n, w) = match c {
-        [n, w, ..] if c.len() >= HEAD => (count(*n).ok_or(BAD)?, count(*w).ok_or(BAD)?),
-        _ => return Err(BAD),
-    };
+    if c.len() < HEAD || !(c[0] >= 0.0 && c[1] >= 0.0) {
+        return Err(BAD);
+    }
+    let (n, w) = (c[0] as usize, c[1] as usize);
     let columns = if w > 0 { 5 + 2 * w } else { 5 };
     if c.len() != HEAD + w + columns * n {
         return Err(BAD);
     }
-    let wheel = |v: f64| count(v).filter(|&k| k < w);
+    // A wheel's index, or none (−1).
+    let wheel = |v: f64| (v >= 0.0).then_some(v as usize).filter(|&k| k < w);
     let mut cols = c[HEAD + w..].chunks(n.max(1)).map(<[f64]>::to_vec);
     let mut next = || cols.next().unwrap_or_default();
     let mut out = Outcome::default();
