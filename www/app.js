@@ -183,9 +183,9 @@ async function main() {
   }
   $('version').textContent = `v${version()}`;
   document.body.classList.toggle('embed', EMBED);
-  for (const m of [inputs, run, editor, charts, assessment, customTrack, storage, downloads, verify, compare, report, embedView, events, supports, phone]) m.init();
-  // The vehicle library listed before a saved case or a link chooses from it.
+  // The vehicle library listed before a saved case or a link chooses from it (and before any run saves the form).
   await vehicle.init();
+  for (const m of [inputs, run, editor, charts, assessment, customTrack, storage, downloads, verify, compare, report, embedView, events, supports, phone]) m.init();
   const start = await storage.restore();
   storage.onOpen((saved) => startFrom(storage.applyRestored(saved)));
 

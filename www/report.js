@@ -35,7 +35,8 @@ function markActiveInputs() {
   if (!$('flat_on').checked) off.add('flat-inputs');
   off.add($('contact_filter').value === 'rolling_circle' ? 'filter_mm' : 'wheel_radius_mm');
   off.add('report-fields');
-  // One wheel: the flat is on it.
+  // The single wheel: no vehicle to name (the wheel's fields say it all), and the flat is on it.
+  if (!$('vehicle_choice').value) off.add('vehicle_choice');
   if ($('flat_wheel').disabled) off.add('flat_wheel');
   // The supports are printed as the report's own table (supports.js).
   off.add('supports');
@@ -55,14 +56,21 @@ function markActiveInputs() {
       select.after(text);
     }
     text.textContent = select.id === 'example' ? profileName() : (select.selectedOptions[0]?.textContent ?? '');
+    // A list left out (the single wheel's vehicle chooser) leaves out its printed text too.
+    text.classList.toggle('print-off', select.classList.contains('print-off'));
   }
+}
+
+/** "Vehicle: <its name>. " for a vehicle chosen, else nothing (the single wheel). */
+function vehicleName() {
+  return $('vehicle_choice').value ? `Vehicle: ${$('vehicle_choice').selectedOptions[0]?.textContent ?? ''}. ` : '';
 }
 
 function fillHeader() {
   const refusal = printRefusal();
   $('print-meta').textContent = (refusal ? `OUT OF DATE. ${refusal} ` : '') + `wheelrail v${version()} (model of Correa et al., J. Sound Vib. 331 (2012)), ` +
     `${state.calc?.trackName ?? ''}; printed ${new Date().toISOString().slice(0, 16).replace('T', ' ')} UTC. ` +
-    `Weld profile: ${profileName()}. Vehicle: ${$('vehicle_choice').selectedOptions[0]?.textContent ?? ''}. Displacements positive down; irregularity r positive = dip; straightedge rail high +, rail low −.`;
+    `Weld profile: ${profileName()}. ${vehicleName()}Displacements positive down; irregularity r positive = dip; straightedge rail high +, rail low −.`;
   const report = readReport();
   $('print-header').replaceChildren(...Object.entries(HEADER_NAMES).filter(([k]) => report[k])
     .flatMap(([k, name]) => [el('dt', { textContent: name }), el('dd', { textContent: report[k] })]));
