@@ -106,12 +106,27 @@ impl Scenario {
 
     /// Whether the run is a vehicle's (several wheels, or a bogie); false:
     /// the single wheel, the paper's model.
+    ///
+    /// In the page's own module (which stays within its download budget)
+    /// any `vehicle.wheels` list is a vehicle's, so that it runs nothing
+    /// but the plain single wheel: the page's worker runs every vehicle,
+    /// one wheel too (its module has [`Scenario::as_run`]).
     pub fn has_vehicle(&self) -> bool {
-        self.vehicle.wheels.len() > 1 || self.vehicle.bogie.is_some()
+        let v = &self.vehicle;
+        if cfg!(all(target_arch = "wasm32", not(feature = "worker"))) {
+            return !v.wheels.is_empty() || v.bogie.is_some();
+        }
+        v.wheels.len() > 1 || v.bogie.is_some()
     }
 
     /// Checks the vehicle's wheels and bogie (each error naming its field,
     /// `vehicle.wheels[1].offset_m`) and the flat's wheel.
+    ///
+    /// Not in the page's own module (it stays within its download budget):
+    /// the page runs there the single wheel, or a library vehicle's one
+    /// wheel (each file checked natively), with the flat on it; its worker
+    /// checks and runs every other vehicle.
+    #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
     pub(crate) fn check_vehicle(&self) -> Result<(), ScenarioError> {
         if let Some(doc) = self.vehicle_doc() {
             doc.validate().map_err(vehicle_error)?;
@@ -142,6 +157,10 @@ impl Scenario {
     /// own unsprung mass or load is the plain scenario with them, so that
     /// every figure (the run, P2, the warnings) is the plain run's.
     pub(crate) fn as_run(&self) -> std::borrow::Cow<'_, Scenario> {
+        // The page's own module meets no vehicle here ([`Scenario::has_vehicle`]).
+        #[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
+        return std::borrow::Cow::Borrowed(self);
+        #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
         match self.vehicle.wheels.as_slice() {
             [w] if self.vehicle.bogie.is_none()
                 && (w.unsprung_kg.is_some() || w.wheel_load_kn.is_some()) =>
@@ -292,6 +311,8 @@ pub(crate) struct VehicleOutput {
     pub wheels: Vec<WheelOut>,
     /// Each wheel's force at the series' samples, kN.
     pub force_kn: Vec<Vec<f64>>,
+    /// The rail's displacement under each wheel at the series' samples, mm.
+    pub rail_mm: Vec<Vec<f64>>,
     /// The largest forces of any wheel, one per impact, where on the rail
     /// (shifted to the profile's x), largest first.
     pub events: Vec<ForceEventOut>,
@@ -465,6 +486,11 @@ pub(crate) fn vehicle_output(
         .iter()
         .map(|w| kept.iter().map(|&j| n_to_kn(w.force_n[j])).collect())
         .collect();
+    let rail_mm = res
+        .series
+        .iter()
+        .map(|w| kept.iter().map(|&j| m_to_mm(w.rail_m[j])).collect())
+        .collect();
     Ok(VehicleOutput {
         result: SimResult {
             series,
@@ -475,5 +501,6 @@ pub(crate) fn vehicle_output(
         max_wheel,
         wheels,
         force_kn,
+        rail_mm,
     })
 }
