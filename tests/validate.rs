@@ -89,7 +89,7 @@ fn fast_model_against_the_fe_reference() {
     // point over it, the smooth rail), at 100 and 180 km/h: the fast model
     // on the stretch fit against the FE reference with the same supports,
     // peak force within 2 % and peak rail displacement within 3 % (the
-    // goal; measured worst 0.3 % and 0.5 %, docs/accuracy.md).
+    // goal; measured worst 0.4 % and 0.5 %, docs/accuracy.md).
     let dev = &report.deviation_rows;
     assert_eq!(dev.len(), 2 * 3 * 2, "3 cases × 2 speeds × 2 figures");
     for r in dev {
