@@ -144,11 +144,15 @@ lane_page() {
   stage "release wasm build (scripts/build-wasm.sh)"
   bash scripts/build-wasm.sh
 
-  # The e2e tests time the page (a fit in the worker, the main thread kept
-  # responsive): they start when the other lanes are done, with the machine
-  # to themselves.
-  stage "wait for the native and browser lanes"
-  until [ -e "$LOGS/native.done" ] && [ -e "$LOGS/browser.done" ]; do sleep 1; done
+  # The e2e tests wait for the browser lane, whose wasm32 build and browser
+  # tests would take the machine from them, but not for the native lane: by
+  # now it is mostly running its tests, and the e2e, which mostly waits on the
+  # browser (about half a core for its three minutes), runs beside them. Their
+  # timing limits are loose (an interactive re-run under a second, a stretch
+  # fit under 30 s, the main thread's longest pause relative to the fit's
+  # length), and the figures they print are for reading, not asserted.
+  stage "wait for the browser lane"
+  until [ -e "$LOGS/browser.done" ]; do sleep 1; done
 
   # The e2e files run two at a time (WHEELRAIL_E2E_CONCURRENCY; one runs
   # alone, below): each has its own browser (its own profile directory, so its own storage and service
