@@ -11,7 +11,7 @@ import { fixed } from './format.js';
 import { update } from './state.js';
 import { report } from './inputs.js';
 import { addStretchedCalculator } from './calc.js';
-import { showRunning, startJob } from './worker-job.js';
+import { showRunning, startJobWithStatus } from './worker-job.js';
 import * as cache from './fit-cache.js';
 
 let job = null;
@@ -83,22 +83,11 @@ function restore(need, entry, t0) {
 
 /** The fit itself, in a worker (no cached fit for these supports). */
 function fitInWorker(need) {
-  let fraction = 0;
-  let stage = 'starting';
-  let seconds = 0;
-  const status = () => fitStatus(`Fitting the track over the deviating sleepers… ${fixed(100 * fraction, 0)} % ` +
-    `(${stage}; ${fixed(seconds, 0)} s). Usually a few seconds.`, true);
-  const mine = startJob({ op: 'stretch', set: need.set, deviations: need.deviations }, {
-    onProgress: (f, s) => {
-      fraction = f;
-      stage = s || stage;
-      $('supports-progress').value = fraction;
-      status();
-    },
-    onTick: (s) => {
-      seconds = s;
-      status();
-    },
+  const status = ({ fraction, stage, seconds }) => fitStatus(`Fitting the track over the deviating sleepers… ` +
+    `${fixed(100 * fraction, 0)} % (${stage}; ${fixed(seconds, 0)} s). Usually a few seconds.`, true);
+  const mine = startJobWithStatus({ op: 'stretch', set: need.set, deviations: need.deviations }, {
+    progressBar: 'supports-progress',
+    show: status,
   });
   job = mine;
   mine.done.then((data) => {

@@ -8,7 +8,7 @@
 // discards the worker; the figures on screen stay marked out of date.
 import { $ } from './util.js';
 import { fixed } from './format.js';
-import { showRunning, startJob } from './worker-job.js';
+import { showRunning, startJobWithStatus } from './worker-job.js';
 import { severalWheels } from './vehicle.js';
 
 let job = null; // the job running: { need, handle }
@@ -43,23 +43,13 @@ function next() {
   const need = queued;
   queued = null;
   if (!need) return;
-  let fraction = 0;
-  let stage = 'starting';
-  let seconds = 0;
-  const show = () => status(`Computing the vehicle in the background… ${fixed(100 * fraction, 0)} % (${stage}; ${fixed(seconds, 1)} s).`, true);
+  const show = ({ fraction, stage, seconds }) =>
+    status(`Computing the vehicle in the background… ${fixed(100 * fraction, 0)} % (${stage}; ${fixed(seconds, 1)} s).`, true);
   setRunning(true);
   document.body.dataset.vehicleRunning = '1';
-  const handle = startJob({ op: 'vehicle', set: need.set, scenario: need.scenario }, {
-    onProgress: (f, s) => {
-      fraction = f;
-      stage = s || stage;
-      $('vehicle-progress').value = fraction;
-      show();
-    },
-    onTick: (s) => {
-      seconds = s;
-      show();
-    },
+  const handle = startJobWithStatus({ op: 'vehicle', set: need.set, scenario: need.scenario }, {
+    progressBar: 'vehicle-progress',
+    show,
   });
   job = { need, handle };
   handle.done.then((data) => finish(need, data, handle.elapsedMs()), (err) => {

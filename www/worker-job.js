@@ -66,6 +66,28 @@ export function startJob(request, { onProgress = () => {}, onTick = null, tickMs
 }
 
 /**
+ * [`startJob`] with a status line: `show({ fraction, stage, seconds })` is
+ * called with each progress message and each tick of the clock (the stage
+ * is the last one the worker named, 'starting' before any), and the progress
+ * bar `progressBar` (an element id) follows the fraction done.
+ */
+export function startJobWithStatus(request, { progressBar, show }) {
+  const now = { fraction: 0, stage: 'starting', seconds: 0 };
+  return startJob(request, {
+    onProgress: (fraction, stage) => {
+      now.fraction = fraction;
+      now.stage = stage || now.stage;
+      $(progressBar).value = fraction;
+      show(now);
+    },
+    onTick: (seconds) => {
+      now.seconds = seconds;
+      show(now);
+    },
+  });
+}
+
+/**
  * Shows a job's controls while it runs (`on`) and hides them after: its
  * cancel button and progress bar (element ids; the bar back at 0), and the
  * button that starts it, disabled meanwhile (`start`, optional).
