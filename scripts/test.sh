@@ -120,10 +120,6 @@ check_browser_modules() {
 
 lane_browser() {
   export CARGO_TARGET_DIR="$ROOT/target/wasm-tests"
-  # At a lower priority than the other two lanes: the native lane is the
-  # longest chain, and the e2e's page waits on its own browser; this lane
-  # takes the CPU they leave (its commands inherit the niceness).
-  renice -n 10 -p "$BASHPID" >/dev/null
   # src/wasm.rs and tests/web.rs only exist for wasm32: lint them there too (the
   # native-only test files are left out: under wasm32 their tests are dead code).
   stage "lint wasm32 (cargo clippy --target wasm32-unknown-unknown, page and worker features, browser tests)"
@@ -148,12 +144,15 @@ lane_page() {
   stage "release wasm build (scripts/build-wasm.sh)"
   bash scripts/build-wasm.sh
 
-  # The e2e tests start as soon as the page is built, beside the other
-  # lanes: they mostly wait on the browser (about half a core for their three
-  # minutes), the browser lane runs at a lower priority (lane_browser), and
-  # their timing limits are loose (an interactive re-run under a second, a
-  # stretch fit under 30 s, the main thread's longest pause relative to the
-  # fit's length); the figures they print are for reading, not asserted.
+  # The e2e tests wait for the browser lane, whose wasm32 build and browser
+  # tests would take the machine from them, but not for the native lane: by
+  # now it is mostly running its tests, and the e2e, which mostly waits on the
+  # browser (about half a core for its three minutes), runs beside them. Their
+  # timing limits are loose (an interactive re-run under a second, a stretch
+  # fit under 30 s, the main thread's longest pause relative to the fit's
+  # length), and the figures they print are for reading, not asserted.
+  stage "wait for the browser lane"
+  until [ -e "$LOGS/browser.done" ]; do sleep 1; done
 
   # The e2e files run two at a time (WHEELRAIL_E2E_CONCURRENCY; one runs
   # alone, below): each has its own browser (its own profile directory, so its own storage and service
