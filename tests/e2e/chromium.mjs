@@ -1,5 +1,9 @@
-// What the e2e files share: Debian's Chromium's flags for the tests, and a
-// chart canvas's pixel statistics. (A helper, not a test file: node --test
+import { mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+
+// What the e2e files share: Debian's Chromium's flags for the tests, a browser
+// with a profile of its own, and a chart canvas's pixel statistics. (A helper, not a test file: node --test
 // tests/e2e/*.test.mjs does not run it.)
 
 /** Headless, no sandbox (root in CI), no GPU, nothing from the network but the test's own. */
@@ -8,6 +12,30 @@ export const ARGS = [
   '--disable-background-networking', '--disable-component-update', '--disable-sync',
   '--disable-dev-shm-usage',
 ];
+
+/**
+ * Launches a headless Chromium (playwright-core's `chromium`) with a profile
+ * of its own, a temporary directory named after `name` (so its own storage
+ * and service worker), and returns its context, its first page at `viewport`
+ * (device scale 2, a high-DPI screen) and `close()`, which ends it and
+ * removes the profile. Console errors, uncaught exceptions and failed
+ * requests of that page are pushed onto `problems`.
+ */
+export async function launchPage(chromium, { name, viewport, problems }) {
+  const userDataDir = mkdtempSync(join(tmpdir(), `wheelrail-e2e-${name}-`));
+  const context = await chromium.launchPersistentContext(userDataDir, {
+    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args: ARGS, headless: true, viewport, deviceScaleFactor: 2,
+  });
+  const page = context.pages()[0] ?? (await context.newPage());
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console error: ${m.text()}`); });
+  page.on('pageerror', (e) => problems.push(`uncaught exception: ${e.message}`));
+  page.on('response', (r) => { if (r.status() >= 400) problems.push(`HTTP ${r.status()} for ${r.url()}`); });
+  const close = async () => {
+    await context.close();
+    rmSync(userDataDir, { recursive: true, force: true });
+  };
+  return { context, page, close };
+}
 
 /**
  * The canvas `id` in `target` (a page or a frame): its backing-store size, its

@@ -11,42 +11,32 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { createRequire } from 'node:module';
-import { mkdirSync, mkdtempSync, rmSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { mkdirSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { ARGS } from './chromium.mjs';
+import { launchPage } from './chromium.mjs';
 
 const root = resolve(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const { chromium } = createRequire(join(root, '.tools', 'package.json'))('playwright-core');
 
 const url = process.env.WHEELRAIL_E2E_URL;
-const executablePath = process.env.CHROMIUM ?? '/usr/bin/chromium';
 const shots = join(root, 'target', 'e2e');
 /** The issue's limit on the worker's fit, s. */
 const FIT_LIMIT_S = 30;
 
-let userDataDir;
 let context;
+let close;
 let page;
 const problems = [];
 
 before(async () => {
   assert.ok(url, 'set WHEELRAIL_E2E_URL to the page, e.g. http://127.0.0.1:8080/www/');
   mkdirSync(shots, { recursive: true });
-  userDataDir = mkdtempSync(join(tmpdir(), 'wheelrail-e2e-supports-'));
-  context = await chromium.launchPersistentContext(userDataDir, {
-    executablePath, args: ARGS, headless: true, viewport: { width: 1280, height: 900 }, deviceScaleFactor: 2,
-  });
-  page = context.pages()[0] ?? (await context.newPage());
-  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console error: ${m.text()}`); });
-  page.on('pageerror', (e) => problems.push(`uncaught exception: ${e.message}`));
-  page.on('response', (r) => { if (r.status() >= 400) problems.push(`HTTP ${r.status()} for ${r.url()}`); });
+  ({ context, page, close } = await launchPage(chromium, { name: 'supports', viewport: { width: 1280, height: 900 }, problems }));
 });
 
 after(async () => {
-  await context?.close();
-  if (userDataDir) rmSync(userDataDir, { recursive: true, force: true });
+  await close?.();
 });
 
 const runs = () => page.evaluate(() => Number(document.body.dataset.runs ?? 0));

@@ -13,17 +13,15 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { createRequire } from 'node:module';
-import { mkdirSync, mkdtempSync, rmSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { mkdirSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { ARGS, canvasStats } from './chromium.mjs';
+import { canvasStats, launchPage } from './chromium.mjs';
 
 const root = resolve(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const { chromium } = createRequire(join(root, '.tools', 'package.json'))('playwright-core');
 
 const url = process.env.WHEELRAIL_E2E_URL;
-const executablePath = process.env.CHROMIUM ?? '/usr/bin/chromium';
 const shots = join(root, 'target', 'e2e');
 /** The bogie of data/vehicles/manchester-benchmark-passenger-bogie.json. */
 const BOGIE = 'manchester-benchmark-passenger-bogie';
@@ -33,27 +31,19 @@ const ORANGE = [255, 127, 14];
 /** How long a vehicle's first run (the worker started, the matrix fitted) may take here, ms: a shared, loaded machine. */
 const FIRST_RUN_MS = 60_000;
 
-let userDataDir;
 let context;
+let close;
 let page;
 const problems = [];
 
 before(async () => {
   assert.ok(url, 'set WHEELRAIL_E2E_URL to the page, e.g. http://127.0.0.1:8080/www/');
   mkdirSync(shots, { recursive: true });
-  userDataDir = mkdtempSync(join(tmpdir(), 'wheelrail-e2e-vehicle-'));
-  context = await chromium.launchPersistentContext(userDataDir, {
-    executablePath, args: ARGS, headless: true, viewport: { width: 1400, height: 900 }, deviceScaleFactor: 2,
-  });
-  page = context.pages()[0] ?? (await context.newPage());
-  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console error: ${m.text()}`); });
-  page.on('pageerror', (e) => problems.push(`uncaught exception: ${e.message}`));
-  page.on('response', (r) => { if (r.status() >= 400) problems.push(`HTTP ${r.status()} for ${r.url()}`); });
+  ({ context, page, close } = await launchPage(chromium, { name: 'vehicle', viewport: { width: 1400, height: 900 }, problems }));
 });
 
 after(async () => {
-  await context?.close();
-  if (userDataDir) rmSync(userDataDir, { recursive: true, force: true });
+  await close?.();
 });
 
 const runs = () => page.evaluate(() => Number(document.body.dataset.runs ?? 0));
