@@ -145,7 +145,7 @@ fn two_wheels_and_a_bogie_against_the_fe_reference() {
 /// | two wheels | −0.02 % / +0.14 % (231.0 / 126.4 kN) | +0.26 % / −0.24 % (204.9 / 142.4 kN) | −0.09 % / +0.27 % (366.9 / 238.9 kN) |
 /// | bogie | −0.03 % / +0.30 % (226.0 / 125.2 kN) | +0.26 % / −0.24 % (202.5 / 142.1 kN) | −0.04 % / +0.23 % (367.2 / 239.8 kN) |
 #[test]
-#[ignore = "six FE runs, about 50 s: cargo test --test vehicle_moving -- --ignored"]
+#[ignore = "six FE runs, about 50 s: cargo test --test native vehicle_moving:: -- --ignored"]
 fn every_case_against_the_fe_reference() {
     let track = Track::standard("pieringer2008").expect("track");
     let fast = fast_track(&track);
