@@ -327,20 +327,7 @@ pub fn static_flexibility(
     let m = xs.len();
     let g = |x: f64| super::beam::static_green(beam.ei, beam.kga, x);
     let one = C64::new(1.0, 0.0);
-    let mut a = DMatrix::<C64>::zeros(m + 2, m + 2);
-    for i in 0..m {
-        a[(i, i)] += one / ks;
-        for n in 0..m {
-            a[(i, n)] += g(xs[i] - xs[n]);
-        }
-        a[(i, m)] = -one;
-        a[(i, m + 1)] = C64::new(-xs[i], 0.0);
-    }
-    for n in 0..m {
-        a[(m, n)] = one;
-        a[(m + 1, n)] = C64::new(xs[n], 0.0);
-    }
-    let lu = a.lu();
+    let lu = super::receptance::static_support_system(&xs, &vec![ks; m], g).lu();
     let nc = contacts_m.len();
     let mut f = DMatrix::<C64>::zeros(nc, nc);
     for (j, &xj) in contacts_m.iter().enumerate() {

@@ -603,6 +603,34 @@ pub fn static_compliance_local(
     Ok(static_compliance_local_at(track, supports, &[x0], n_each_side)?[0])
 }
 
+/// The static system of supports at `xs` (stiffnesses `ks`, N/m) under a
+/// beam of static Green's function `g`, m + 2 unknowns R_0..R_{m-1}, a, b:
+/// rows i < m are R_i / K_i + Σ_n R_n g(x_i − x_n) − a − b x_i (their right-hand
+/// side the load's g(x_i − x₀)), and the last two the equilibrium of forces
+/// Σ R_n and of moments Σ R_n x_n (the load's 1 and x₀).
+pub(crate) fn static_support_system(
+    xs: &[f64],
+    ks: &[C64],
+    g: impl Fn(f64) -> C64,
+) -> DMatrix<C64> {
+    let m = xs.len();
+    let one = C64::new(1.0, 0.0);
+    let mut a = DMatrix::<C64>::zeros(m + 2, m + 2);
+    for i in 0..m {
+        a[(i, i)] += one / ks[i];
+        for n in 0..m {
+            a[(i, n)] += g(xs[i] - xs[n]);
+        }
+        a[(i, m)] = -one;
+        a[(i, m + 1)] = C64::new(-xs[i], 0.0);
+    }
+    for n in 0..m {
+        a[(m, n)] = one;
+        a[(m + 1, n)] = C64::new(xs[n], 0.0);
+    }
+    a
+}
+
 /// [`static_compliance_local`] at each of the positions `xs` (m): one LU
 /// of the support system per nearest sleeper k₀, shared by the positions
 /// in a row that have it (each value as [`static_compliance_local`] gives it).
@@ -650,21 +678,7 @@ pub fn static_compliance_local_at(
             let xs: Vec<f64> = (0..m)
                 .map(|i| (k0 as f64 + i as f64 - n_each_side as f64) * l)
                 .collect();
-            // Unknowns: R_0..R_{m-1}, a, b. Scale rows by K_s to keep them O(1).
-            let mut a = DMatrix::<C64>::zeros(dim, dim);
-            for i in 0..m {
-                // R_i / K_i + Σ_n R_n g(x_i − x_n) − a − b x_i = F g(x_i − x₀), with F = 1.
-                a[(i, i)] += one / ks_of[i];
-                for n in 0..m {
-                    a[(i, n)] += g(xs[i] - xs[n]);
-                }
-                a[(i, m)] = -one;
-                a[(i, m + 1)] = C64::new(-xs[i], 0.0);
-            }
-            for n in 0..m {
-                a[(m, n)] = one;
-                a[(m + 1, n)] = C64::new(xs[n], 0.0);
-            }
+            let a = static_support_system(&xs, &ks_of, g);
             system = Some((k0, xs, a.lu()));
         }
         let Some((_, xs, lu)) = &system else {
