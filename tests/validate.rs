@@ -156,120 +156,50 @@ fn fast_model_against_the_fe_reference() {
 /// The vehicle rows of `docs/accuracy.md` ("Two wheels and a bogie"): the
 /// fast moving vehicle (the scenario's matrix fit of `pieringer2008` for
 /// wheels 2.5 m apart) against the FE reference with the same vehicle, two
-/// wheels and the bogie of `tests/vehicle_common` (W = 117.72 kN, m_w =
-/// 592.5 kg), at 36, 100 and 180 km/h. One run per vehicle and speed
-/// carries both defects, far enough apart that the first's response has
-/// died out: the paper's flat (0.9 × 100 mm) on the leading wheel, met over
-/// the sleeper at 3L, and the shipped weld (its deepest point 10 cm before
-/// the sleeper at 7L) that both wheels pass. Each peak is the largest
-/// output sample (1 mm) in its window: the flat's (the leading wheel from
-/// 3L to 5L, both wheels), and the weld's (each wheel within a bay of the
-/// weld, at its own place). Tolerances: the wheel with the defect within
-/// 1 % (the flat's wheel; at the weld, each wheel as it passes), the other
-/// (the trailing wheel at the flat's impact) within 3 %. Six FE runs, two
-/// at a time (about 40 s in the test profile); the committed rows are
-/// checked against the run.
+/// wheels and the bogie of `wheelrail::accuracy::vehicle` (W = 117.72 kN,
+/// m_w = 592.5 kg), at 36, 100 and 180 km/h, as `wheelrail validate`
+/// writes them. One run per vehicle and speed carries both defects, far
+/// enough apart that the first's response has died out: the paper's flat
+/// (0.9 × 100 mm) on the leading wheel, met over the sleeper at 3L, and the
+/// shipped weld (its deepest point 10 cm before the sleeper at 7L) that
+/// both wheels pass. Each peak is the largest output sample (1 mm) in its
+/// window. Tolerances: the wheel with the defect within 1 % (the flat's
+/// wheel; at the weld, each wheel as it passes), the other (the trailing
+/// wheel at the flat's impact) within 3 %. Six FE runs, two at a time
+/// (about 40 s in the test profile); the committed rows are checked
+/// against the run.
 #[test]
 fn vehicle_rows_against_the_fe_reference() {
-    use crate::vehicle_common::{two_wheels, vehicle_run};
-    use wheelrail::fixtures::pieringer_flat;
-    use wheelrail::irregularity::{Irregularity, Placement, Weld};
-    use wheelrail::reference::ReferenceOptions;
-    use wheelrail::reference::vehicle::simulate_reference_vehicle;
-    use wheelrail::scenario::vehicle::fit_vehicle_track;
-    use wheelrail::simulate::moving::vehicle::{MatrixTrack, VehicleMethod, VehicleTrack};
-    use wheelrail::track::{SupportOverrides, Track};
+    use wheelrail::accuracy::vehicle::{VehicleCases, vehicle_rows};
 
-    let track = Track::standard("pieringer2008").expect("track");
-    let l = track.sleeper_spacing_m;
-    let fast = VehicleTrack::Matrix(
-        MatrixTrack::new(&fit_vehicle_track(&track, &[0.0, 2.5]).expect("fit")).expect("track"),
+    let weld = "synthetic-dip-0.15mm-1mm.csv";
+    let cases =
+        VehicleCases::pieringer2008(weld.into(), weld_profile(weld), vec![36.0, 100.0, 180.0])
+            .expect("cases");
+    let got = vehicle_rows(&cases).expect("rows");
+    assert_eq!(
+        got.len(),
+        2 * 3 * 4,
+        "two vehicles × three speeds × four peaks"
     );
-    let weld_x = 7.0 * l - 0.1;
-    let weld = Weld::new(
-        weld_profile("synthetic-dip-0.15mm-1mm.csv"),
-        Placement::new(l, 0.0, 6, (weld_x - 6.0 * l) / l).expect("placement"),
-    );
-    let length = weld_x + 2.5 + l;
-    // Per case: [flat leading, flat trailing, weld leading, weld trailing]
-    // peaks (kN), fast and FE.
-    let run_case = |bogie: bool, kmh: f64| -> Peaks {
-        let mut run =
-            vehicle_run(two_wheels(bogie), kmh, length).with_flat_on(0, pieringer_flat(3.0 * l));
-        run.rail = Irregularity::Weld(weld.clone());
-        run.output_step_m = 1e-3;
-        let windows = |x: &[f64], force: &[Vec<f64>]| -> [f64; 4] {
-            let peak = |w: usize, lo: f64, hi: f64| {
-                x.iter()
-                    .zip(&force[w])
-                    .filter(|(x, _)| **x >= lo && **x <= hi)
-                    .fold(f64::MIN, |m, (_, f)| m.max(*f))
-                    * 1e-3
-            };
-            [
-                peak(0, 3.0 * l, 5.0 * l),
-                peak(1, 3.0 * l, 5.0 * l),
-                peak(0, weld_x - l, weld_x + l),
-                peak(1, weld_x - l + 2.5, weld_x + l + 2.5),
-            ]
-        };
-        let f = fast
-            .simulate(&run, &VehicleMethod::default())
-            .expect("fast");
-        let forces: Vec<Vec<f64>> = f.series.iter().map(|s| s.force_n.clone()).collect();
-        let a = windows(&f.x_m, &forces);
-        let fe = simulate_reference_vehicle(
-            &track,
-            &SupportOverrides::none(),
-            &run,
-            &ReferenceOptions::default(),
-            &mut |_| {},
-        )
-        .expect("FE");
-        (a, windows(&fe.x_m, &fe.force_n))
+    // (case, wheel) → tolerance on (fast − FE)/FE.
+    let tolerance = |case: &str, wheel: &str| match (case, wheel) {
+        ("flat on the leading wheel", "leading (flat)") => 0.01, // the wheel with the defect
+        ("flat on the leading wheel", "trailing") => 0.03,       // loaded through the rail only
+        ("weld under both wheels", _) => 0.01,                   // each wheel as it passes the weld
+        other => panic!("unexpected row {other:?}"),
     };
-    let speeds = [36.0, 100.0, 180.0];
-    type Peaks = ([f64; 4], [f64; 4]);
-    let results: Vec<(bool, Vec<Peaks>)> = std::thread::scope(|scope| {
-        let handles: Vec<_> = [false, true]
-            .into_iter()
-            .map(|bogie| {
-                let run_case = &run_case;
-                scope.spawn(move || (bogie, speeds.iter().map(|&v| run_case(bogie, v)).collect()))
-            })
-            .collect();
-        handles
-            .into_iter()
-            .map(|h| h.join().expect("thread"))
-            .collect()
-    });
-    let figures = [
-        ("flat on the leading wheel", "leading (flat)", 0.01),
-        ("flat on the leading wheel", "trailing", 0.03),
-        ("weld under both wheels", "leading", 0.01),
-        ("weld under both wheels", "trailing", 0.01),
-    ];
     let mut rows = Vec::new();
-    for (bogie, cases) in &results {
-        for (&kmh, (fast, fe)) in speeds.iter().zip(cases) {
-            for (k, (case, wheel, tol)) in figures.iter().enumerate() {
-                let d = fast[k] / fe[k] - 1.0;
-                let row = format!(
-                    "| {} | {case} | {wheel} | {kmh} | {:.1} | {:.1} ({:+.2} %) |",
-                    if *bogie {
-                        "bogie, wheelbase 2.5 m"
-                    } else {
-                        "two wheels, 2.5 m apart"
-                    },
-                    fe[k],
-                    fast[k],
-                    100.0 * d
-                );
-                println!("{row}");
-                assert!(d.abs() < *tol, "{row}: beyond {} %", 100.0 * tol);
-                rows.push(row);
-            }
-        }
+    for r in &got {
+        let row = r.to_markdown();
+        println!("{row}");
+        let tol = tolerance(&r.case, &r.wheel);
+        assert!(
+            r.relative_error().abs() < tol,
+            "{row}: beyond {} %",
+            100.0 * tol
+        );
+        rows.push(row);
     }
     let doc = read("docs/accuracy.md");
     for row in &rows {
@@ -278,4 +208,9 @@ fn vehicle_rows_against_the_fe_reference() {
             "docs/accuracy.md lacks the run's row\n{row}"
         );
     }
+    // The whole section, as `wheelrail validate --out` writes it.
+    assert!(
+        doc.contains(&wheelrail::accuracy::vehicle::to_markdown(&got, weld)),
+        "docs/accuracy.md's section \"Two wheels and a bogie\" is not the one `wheelrail validate` writes"
+    );
 }

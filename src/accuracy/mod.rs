@@ -33,6 +33,8 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
+pub mod vehicle;
+
 /// A weld profile with the name it is reported under.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct NamedProfile {
@@ -81,6 +83,8 @@ pub struct ValidationProblem {
     pub output_step_m: f64,
     /// Cases over a stretch of non-identical bays, if any.
     pub deviations: Option<DeviationCases>,
+    /// The rows of two wheels and a bogie, if any.
+    pub vehicles: Option<vehicle::VehicleCases>,
 }
 
 /// The table's cases over local support deviations: the paper's flat
@@ -127,6 +131,7 @@ impl ValidationProblem {
             reference: ReferenceOptions::default(),
             output_step_m: 1e-3,
             deviations: None,
+            vehicles: None,
         })
     }
 }
@@ -211,6 +216,12 @@ pub struct ValidationReport {
     /// What the deviation cases are ([`DeviationCases::label`]).
     #[serde(default)]
     pub deviation_label: String,
+    /// The rows of two wheels and a bogie ([`vehicle::vehicle_rows`]).
+    #[serde(default)]
+    pub vehicle_rows: Vec<vehicle::VehicleRow>,
+    /// The weld those rows pass ([`vehicle::VehicleCases::weld_name`]).
+    #[serde(default)]
+    pub vehicle_weld: String,
 }
 
 /// Errors of a validation run.
@@ -412,12 +423,18 @@ pub fn validate(problem: &ValidationProblem) -> Result<ValidationReport, Validat
         deviation_rows = r;
         timings.append(&mut t);
     }
+    let (vehicle_rows, vehicle_weld) = match &problem.vehicles {
+        Some(vc) => (vehicle::vehicle_rows(vc)?, vc.weld_name.clone()),
+        None => (Vec::new(), String::new()),
+    };
     Ok(ValidationReport {
         forms: problem.forms.iter().map(|(n, _)| n.clone()).collect(),
         rows,
         timings,
         deviation_rows,
         deviation_label,
+        vehicle_rows,
+        vehicle_weld,
     })
 }
 
@@ -764,6 +781,12 @@ impl ValidationReport {
             }
             s.push('\n');
         }
+        if !self.vehicle_rows.is_empty() {
+            s.push_str(&vehicle::to_markdown(
+                &self.vehicle_rows,
+                &self.vehicle_weld,
+            ));
+        }
         if !self.deviation_rows.is_empty() {
             let _ = write!(
                 s,
@@ -811,8 +834,13 @@ impl ValidationReport {
         }
         let _ = write!(
             s,
-            "\nWall time per run (release build, cases run two at a time on this machine):\n\n\
-             | case | km/h | length (m) | FE reference (s) |"
+            "\nWall time per run ({} build, cases run two at a time on this machine):\n\n\
+             | case | km/h | length (m) | FE reference (s) |",
+            if cfg!(debug_assertions) {
+                "dev"
+            } else {
+                "release"
+            }
         );
         for f in &self.forms {
             let _ = write!(s, " {f} (ms) |");
