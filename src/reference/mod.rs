@@ -47,8 +47,9 @@
 
 use crate::contact::ContactError;
 use crate::irregularity::IrregularityError;
+use crate::simulate::integrate::Stats;
 use crate::simulate::moving::output::{OutputOptions, Recorder, Sample};
-use crate::simulate::moving::{ContactLoss, Run, SimError, SimResult, SimStatus, Summary};
+use crate::simulate::moving::{ContactLoss, Extremes, Run, SimError, SimResult, SimStatus};
 use crate::track::banded::Banded;
 use crate::track::banded::BandedLu;
 use crate::track::fe::{FeTrack, Part, shape};
@@ -682,7 +683,8 @@ pub fn simulate_reference_local(
     let mut next_out = 0usize;
     let mut contact = ContactTrack::new();
     let mut prev = (0.0, x_start, xw, y, profile.r_m(x_start), f, delta0);
-    let mut ext = Extremes::new(x_start, f, y, xw);
+    let mut ext = Extremes::new();
+    ext.update(x_start, f, y, xw);
     let mut work = vec![0.0; n];
     let mut u_new = vec![0.0; n];
     let mut solves = 0u64;
@@ -752,23 +754,18 @@ pub fn simulate_reference_local(
         rec.point(x, f);
         prev = (t, x, xw, y, r, f, delta);
     }
-    let summary = Summary {
-        max_force_n: ext.max_f,
-        max_force_x_m: ext.max_f_x,
-        min_force_n: ext.min_f,
-        static_force_n: w_load,
-        dynamic_increment: ext.max_f / w_load - 1.0,
-        contact_losses: contact.losses,
-        max_rail_displacement_m: ext.max_y,
-        max_rail_displacement_x_m: ext.max_y_x,
-        max_wheel_displacement_m: ext.max_xw,
-        static_rail_displacement_m: y_static,
-        static_compression_m: delta0,
-        steps,
-        rejected_steps: 0,
+    let stats = Stats {
+        accepted_steps: steps,
         rhs_evals: solves,
-        status: SimStatus::Completed,
+        ..Stats::default()
     };
+    let summary = ext.summary(
+        w_load,
+        (y_static, delta0),
+        contact.losses,
+        stats,
+        SimStatus::Completed,
+    );
     let (series, bay_peaks) = rec.finish()?;
     Ok(SimResult {
         series,
@@ -886,40 +883,6 @@ pub fn harmonic_receptance_local(
 #[inline]
 fn dot4(cp: &Contact4, u: &[f64]) -> f64 {
     cp.dofs.iter().zip(cp.n).map(|(d, nv)| nv * u[*d]).sum()
-}
-
-struct Extremes {
-    max_f: f64,
-    max_f_x: f64,
-    min_f: f64,
-    max_y: f64,
-    max_y_x: f64,
-    max_xw: f64,
-}
-
-impl Extremes {
-    fn new(x: f64, f: f64, y: f64, xw: f64) -> Self {
-        Extremes {
-            max_f: f,
-            max_f_x: x,
-            min_f: f,
-            max_y: y,
-            max_y_x: x,
-            max_xw: xw,
-        }
-    }
-    fn update(&mut self, x: f64, f: f64, y: f64, xw: f64) {
-        if f > self.max_f {
-            self.max_f = f;
-            self.max_f_x = x;
-        }
-        self.min_f = self.min_f.min(f);
-        if y > self.max_y {
-            self.max_y = y;
-            self.max_y_x = x;
-        }
-        self.max_xw = self.max_xw.max(xw);
-    }
 }
 
 #[cfg(test)]

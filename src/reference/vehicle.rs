@@ -34,11 +34,11 @@
 //! Hertzian compression of W_i, the frame at its static state.
 
 use super::{
-    Contact4, ContactTrack, Extremes, ReferenceError, ReferenceOptions, Setup, causal_parts,
-    contact_force, dot4, samples_due, unit_solves,
+    Contact4, ContactTrack, ReferenceError, ReferenceOptions, Setup, causal_parts, contact_force,
+    dot4, samples_due, unit_solves,
 };
 use crate::irregularity::{Irregularity, RailProfile};
-use crate::simulate::moving::ContactLoss;
+use crate::simulate::moving::{ContactLoss, Extremes};
 use crate::track::{SupportOverrides, Track};
 use crate::vehicle::VehicleModel;
 use nalgebra::{DMatrix, DVector};
@@ -377,7 +377,11 @@ pub fn simulate_reference_vehicle(
     };
     let mut contacts: Vec<ContactTrack> = (0..nw).map(|_| ContactTrack::new()).collect();
     let mut ext: Vec<Extremes> = (0..nw)
-        .map(|i| Extremes::new(x_start, f[i], y[i], x0[i]))
+        .map(|i| {
+            let mut e = Extremes::new();
+            e.update(x_start, f[i], y[i], x0[i]);
+            e
+        })
         .collect();
     let (mut t_prev, mut x_prev) = (0.0, x_start);
     let mut f_prev = f.clone();
@@ -457,14 +461,12 @@ pub fn simulate_reference_vehicle(
         d_prev = delta.iter().cloned().collect();
     }
     out.wheels = (0..nw)
-        .map(|i| WheelSummary {
-            max_force_n: ext[i].max_f,
-            max_force_x_m: ext[i].max_f_x,
-            min_force_n: ext[i].min_f,
-            static_force_n: loads[i],
-            max_rail_displacement_m: ext[i].max_y,
-            static_rail_displacement_m: y_static[i],
-            contact_losses: std::mem::take(&mut contacts[i].losses),
+        .map(|i| {
+            ext[i].wheel_summary(
+                loads[i],
+                y_static[i],
+                std::mem::take(&mut contacts[i].losses),
+            )
         })
         .collect();
     Ok(out)

@@ -44,47 +44,49 @@ pub(super) fn plausibility(
         Some(u) => format!("if it is in {u}, set {option} {u}"),
         None => "check the unit".to_string(),
     };
+    // "0.012 m (12 mm)": a length in the file's unit, then in mm.
+    let in_unit =
+        |mm: f64, u: LengthUnit| format!("{} {u} ({} mm)", short(mm / u.to_mm()), short(mm));
+    let mut warn = |code, message| warnings.push(ReadWarning { code, message });
     if span < MIN_PLAUSIBLE_X_SPAN_MM {
-        warnings.push(ReadWarning {
-            code: WarningCode::XSpanShort,
-            message: format!(
-                "x spans only {} {xu} ({} mm), shorter than any weld profile (at least {MIN_PLAUSIBLE_X_SPAN_MM} mm): {}",
-                short(span / xu.to_mm()),
-                short(span),
+        warn(
+            WarningCode::XSpanShort,
+            format!(
+                "x spans only {}, shorter than any weld profile (at least {MIN_PLAUSIBLE_X_SPAN_MM} mm): {}",
+                in_unit(span, xu),
                 suggest(xu.larger(), "x_unit")
             ),
-        });
+        );
     } else if span > MAX_PLAUSIBLE_X_SPAN_MM {
-        warnings.push(ReadWarning {
-            code: WarningCode::XSpanLong,
-            message: format!(
+        warn(
+            WarningCode::XSpanLong,
+            format!(
                 "x spans {} {xu} ({} km), longer than {} km: {}",
                 short(span / xu.to_mm()),
                 short(span * 1e-6),
                 MAX_PLAUSIBLE_X_SPAN_MM * 1e-6,
                 suggest(xu.smaller(), "x_unit")
             ),
-        });
+        );
     }
     if range > MAX_PLAUSIBLE_R_RANGE_MM {
-        warnings.push(ReadWarning {
-            code: WarningCode::RRangeLarge,
-            message: format!(
-                "r ranges over {} {ru} ({} mm), more than {MAX_PLAUSIBLE_R_RANGE_MM} mm for a rail surface: {}",
-                short(range / ru.to_mm()),
-                short(range),
+        warn(
+            WarningCode::RRangeLarge,
+            format!(
+                "r ranges over {}, more than {MAX_PLAUSIBLE_R_RANGE_MM} mm for a rail surface: {}",
+                in_unit(range, ru),
                 suggest(ru.smaller(), "r_unit")
             ),
-        });
+        );
     } else if range > 0.0 && range < MIN_PLAUSIBLE_R_RANGE_MM {
-        warnings.push(ReadWarning {
-            code: WarningCode::RRangeSmall,
-            message: format!(
+        warn(
+            WarningCode::RRangeSmall,
+            format!(
                 "r ranges over only {:e} {ru} ({:e} mm), below {MIN_PLAUSIBLE_R_RANGE_MM} mm (0.1 µm): {}",
                 range / ru.to_mm(),
                 range,
                 suggest(ru.larger(), "r_unit")
             ),
-        });
+        );
     }
 }

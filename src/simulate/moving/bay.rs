@@ -22,6 +22,8 @@
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
+use super::SimError;
+
 /// How coefficients are interpolated between sections along the bay.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -49,6 +51,32 @@ pub(crate) enum BayError {
     BadValues { index: usize },
     /// No sections.
     Empty,
+}
+
+impl BayError {
+    /// The run's error: unsorted sections and bad values mean the same for
+    /// every model; a section outside the half bay and an empty model are
+    /// the caller's to name (`outside` gets the index and position, m).
+    pub(crate) fn into_sim(
+        self,
+        outside: impl FnOnce(usize, f64) -> SimError,
+        empty: impl FnOnce() -> SimError,
+    ) -> SimError {
+        match self {
+            BayError::OutsideHalfBay { index, x_m } => outside(index, x_m),
+            BayError::Unsorted {
+                index,
+                x_m,
+                previous_m,
+            } => SimError::UnsortedSections {
+                index,
+                x_m,
+                previous_m,
+            },
+            BayError::BadValues { index } => SimError::NonFiniteFit { section: index },
+            BayError::Empty => empty(),
+        }
+    }
 }
 
 /// Relative tolerance on section positions (fraction of L, 0.6 µm on a 0.6 m

@@ -87,8 +87,10 @@ pub use track::{
 use crate::contact::{Contact, ContactError};
 use crate::fit::FitError;
 use crate::irregularity::{Irregularity, IrregularityError, RailProfile};
+use crate::reference::vehicle::WheelSummary;
 use crate::simulate::integrate::{
-    Crossing, Event, IntegrateError, Method, OdeSystem, OutputGrid, Solver, SolverOptions, Stop,
+    Crossing, Event, IntegrateError, Method, OdeSystem, OutputGrid, Solver, SolverOptions, Stats,
+    Stop,
 };
 use serde::{Deserialize, Serialize};
 
@@ -708,18 +710,21 @@ impl OdeSystem for Coupled<'_> {
     }
 }
 
-/// Running extremes.
-struct Extremes {
-    max_f: f64,
+/// Running extremes of one wheel's run: the largest and smallest contact
+/// force f (and where the largest is), the largest rail displacement y at
+/// the contact (and where), and the largest wheel displacement x_w, all
+/// positive down. Shared by the fast model and the FE reference.
+pub(crate) struct Extremes {
+    pub(crate) max_f: f64,
     max_f_x: f64,
-    min_f: f64,
-    max_rail: f64,
+    pub(crate) min_f: f64,
+    pub(crate) max_rail: f64,
     max_rail_x: f64,
     max_wheel: f64,
 }
 
 impl Extremes {
-    fn new() -> Self {
+    pub(crate) fn new() -> Self {
         Self {
             max_f: f64::NEG_INFINITY,
             max_f_x: f64::NAN,
@@ -730,17 +735,72 @@ impl Extremes {
         }
     }
 
+    /// Takes the point at x (m): force f (N), rail y and wheel x_w (m).
+    pub(crate) fn update(&mut self, x: f64, force: f64, rail: f64, wheel: f64) {
+        if force > self.max_f {
+            self.max_f = force;
+            self.max_f_x = x;
+        }
+        self.min_f = self.min_f.min(force);
+        if rail > self.max_rail {
+            self.max_rail = rail;
+            self.max_rail_x = x;
+        }
+        self.max_wheel = self.max_wheel.max(wheel);
+    }
+
     fn add(&mut self, p: &Point) {
-        if p.force > self.max_f {
-            self.max_f = p.force;
-            self.max_f_x = p.x;
+        self.update(p.x, p.force, p.rail, p.wheel);
+    }
+
+    /// The run's [`Summary`]: these extremes against the static load W (N,
+    /// dynamic increment max f / W − 1), with the static rail displacement
+    /// and contact compression δ0 (m), the contact losses, and the solver's
+    /// counts and end.
+    pub(crate) fn summary(
+        &self,
+        static_force_n: f64,
+        (static_rail_displacement_m, static_compression_m): (f64, f64),
+        contact_losses: Vec<ContactLoss>,
+        stats: Stats,
+        status: SimStatus,
+    ) -> Summary {
+        Summary {
+            max_force_n: self.max_f,
+            max_force_x_m: self.max_f_x,
+            min_force_n: self.min_f,
+            static_force_n,
+            dynamic_increment: self.max_f / static_force_n - 1.0,
+            contact_losses,
+            max_rail_displacement_m: self.max_rail,
+            max_rail_displacement_x_m: self.max_rail_x,
+            max_wheel_displacement_m: self.max_wheel,
+            static_rail_displacement_m,
+            static_compression_m,
+            steps: stats.accepted_steps,
+            rejected_steps: stats.rejected_steps,
+            rhs_evals: stats.rhs_evals,
+            status,
         }
-        self.min_f = self.min_f.min(p.force);
-        if p.rail > self.max_rail {
-            self.max_rail = p.rail;
-            self.max_rail_x = p.x;
+    }
+
+    /// One wheel's [`WheelSummary`] of a vehicle run: these extremes with
+    /// its static load (N), static rail displacement (m) and contact losses.
+    pub(crate) fn wheel_summary(
+        &self,
+        static_force_n: f64,
+        static_rail_displacement_m: f64,
+        contact_losses: Vec<ContactLoss>,
+    ) -> WheelSummary {
+        WheelSummary {
+            max_force_n: self.max_f,
+            max_force_x_m: self.max_f_x,
+            min_force_n: self.min_f,
+            static_force_n,
+            max_rail_displacement_m: self.max_rail,
+            static_rail_displacement_m,
+            contact_losses,
         }
-        self.max_wheel = self.max_wheel.max(p.wheel);
     }
 }
 
@@ -871,23 +931,7 @@ impl MovingTrack {
         let stats = solver.stats();
         // No NaN in a result.
         let (series, bay_peaks) = rec.finish()?;
-        let summary = Summary {
-            max_force_n: ext.max_f,
-            max_force_x_m: ext.max_f_x,
-            min_force_n: ext.min_f,
-            static_force_n: w_n,
-            dynamic_increment: ext.max_f / w_n - 1.0,
-            contact_losses: losses,
-            max_rail_displacement_m: ext.max_rail,
-            max_rail_displacement_x_m: ext.max_rail_x,
-            max_wheel_displacement_m: ext.max_wheel,
-            static_rail_displacement_m: y0,
-            static_compression_m: delta0,
-            steps: stats.accepted_steps,
-            rejected_steps: stats.rejected_steps,
-            rhs_evals: stats.rhs_evals,
-            status,
-        };
+        let summary = ext.summary(w_n, (y0, delta0), losses, stats, status);
         let figures = [
             ("max_force_n", summary.max_force_n),
             ("max_rail_displacement_m", summary.max_rail_displacement_m),

@@ -188,27 +188,17 @@ pub struct MovingTrack {
 }
 
 fn bay_error(e: BayError, fit: &TrackFit) -> SimError {
-    match e {
-        BayError::OutsideHalfBay { index, x_m } => SimError::SectionOutsideHalfBay {
+    e.into_sim(
+        |index, x_m| SimError::SectionOutsideHalfBay {
             index,
             x_m,
             half_bay_m: 0.5 * fit.bay_m,
         },
-        BayError::Unsorted {
-            index,
-            x_m,
-            previous_m,
-        } => SimError::UnsortedSections {
-            index,
-            x_m,
-            previous_m,
-        },
-        BayError::BadValues { index } => SimError::NonFiniteFit { section: index },
-        BayError::Empty => SimError::SectionCountMismatch {
+        || SimError::SectionCountMismatch {
             positions: fit.sections_m.len(),
             model_sections: fit.model.n_sections(),
         },
-    }
+    )
 }
 
 /// Largest relative difference allowed between a section's fit and the

@@ -57,8 +57,8 @@
 
 use super::bay::{BayError, BayInterpolator, Interpolation};
 use super::{
-    ContactLoss, MAX_OUTPUT_POINTS, MAX_TRACK_ORDER, MovingTrack, Run, SimError, SimStatus,
-    Vehicle, check_run_in, contact_event, step_solver,
+    ContactLoss, Extremes, MAX_OUTPUT_POINTS, MAX_TRACK_ORDER, MovingTrack, Run, SimError,
+    SimStatus, Vehicle, check_run_in, contact_event, step_solver,
 };
 use crate::contact::Contact;
 use crate::fit::PoleResidueModel;
@@ -116,20 +116,10 @@ pub struct MatrixTrack {
 }
 
 fn bay_error(e: BayError) -> SimError {
-    match e {
-        BayError::Unsorted {
-            index,
-            x_m,
-            previous_m,
-        } => SimError::UnsortedSections {
-            index,
-            x_m,
-            previous_m,
-        },
-        BayError::BadValues { index } => SimError::NonFiniteFit { section: index },
-        BayError::OutsideHalfBay { index, .. } => SimError::NonFiniteFit { section: index },
-        BayError::Empty => SimError::EmptyModel { section: 0 },
-    }
+    e.into_sim(
+        |index, _| SimError::NonFiniteFit { section: index },
+        || SimError::EmptyModel { section: 0 },
+    )
 }
 
 impl MatrixTrack {
@@ -696,25 +686,6 @@ impl OdeSystem for Coupled<'_> {
     }
 }
 
-/// Running extremes of one wheel.
-struct Extremes {
-    max_f: f64,
-    max_f_x: f64,
-    min_f: f64,
-    max_rail: f64,
-}
-
-impl Extremes {
-    fn add(&mut self, x: f64, f: f64, rail: f64) {
-        if f > self.max_f {
-            self.max_f = f;
-            self.max_f_x = x;
-        }
-        self.min_f = self.min_f.min(f);
-        self.max_rail = self.max_rail.max(rail);
-    }
-}
-
 /// Several wheels on the matrix track (module docs).
 fn simulate_matrix(
     track: &MatrixTrack,
@@ -836,19 +807,12 @@ fn simulate_matrix(
         rhs_evals: 0,
         status: SimStatus::Completed,
     };
-    let mut ext: Vec<Extremes> = (0..nw)
-        .map(|_| Extremes {
-            max_f: f64::NEG_INFINITY,
-            max_f_x: f64::NAN,
-            min_f: f64::INFINITY,
-            max_rail: f64::NEG_INFINITY,
-        })
-        .collect();
+    let mut ext: Vec<Extremes> = (0..nw).map(|_| Extremes::new()).collect();
     let max_steps = method.solver.max_steps;
     let mut solver = step_solver(&mut sys, &s0, method.method, method.solver, dt_out)?;
     let x = sys.point(0.0, &s0);
     for (i, e) in ext.iter_mut().enumerate() {
-        e.add(x, sys.forces[i], sys.rails[i]);
+        e.update(x, sys.forces[i], sys.rails[i], s0[sys.nt + 2 * i]);
     }
     let mut losses: Vec<Vec<ContactLoss>> = vec![Vec::new(); nw];
     let mut attempts: u64 = 0;
@@ -865,13 +829,14 @@ fn simulate_matrix(
                 }
             }
             for (i, e) in ext.iter_mut().enumerate() {
-                e.add(x, sys.forces[i], sys.rails[i]);
+                e.update(x, sys.forces[i], sys.rails[i], y[sys.nt + 2 * i]);
             }
         })?;
         let t = solver.t();
-        let x = sys.point(t, solver.y());
+        let y = solver.y();
+        let x = sys.point(t, y);
         for (i, e) in ext.iter_mut().enumerate() {
-            e.add(x, sys.forces[i], sys.rails[i]);
+            e.update(x, sys.forces[i], sys.rails[i], y[sys.nt + 2 * i]);
         }
         match stop {
             Stop::Reached => break SimStatus::Completed,
@@ -898,15 +863,8 @@ fn simulate_matrix(
                 return Err(SimError::NonFiniteResult { field, t_s: t_end });
             }
         }
-        out.wheels.push(WheelSummary {
-            max_force_n: e.max_f,
-            max_force_x_m: e.max_f_x,
-            min_force_n: e.min_f,
-            static_force_n: loads[i],
-            max_rail_displacement_m: e.max_rail,
-            static_rail_displacement_m: y_static[i],
-            contact_losses: std::mem::take(&mut losses[i]),
-        });
+        out.wheels
+            .push(e.wheel_summary(loads[i], y_static[i], std::mem::take(&mut losses[i])));
     }
     Ok(out)
 }
