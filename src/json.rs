@@ -34,6 +34,24 @@ pub fn schema_version(text: &str) -> Result<u32, String> {
         .map_err(|e| e.to_string())
 }
 
+/// Checks a versioned file's `schema_version` ([`schema_version`]) against
+/// the `expected` one before the rest is read: `unreadable` builds the
+/// module's error for a missing or unreadable version, `other` the one for a
+/// file of another version (found, expected).
+pub fn version_is<E>(
+    text: &str,
+    expected: u32,
+    unreadable: impl FnOnce(String) -> E,
+    other: impl FnOnce(u32, u32) -> E,
+) -> Result<(), E> {
+    let found = schema_version(text).map_err(unreadable)?;
+    if found == expected {
+        Ok(())
+    } else {
+        Err(other(found, expected))
+    }
+}
+
 /// Reads `text`, naming the path of the first problem.
 pub fn tracked<T: DeserializeOwned>(text: &str) -> Result<T, JsonError> {
     #[cfg(all(target_arch = "wasm32", not(feature = "worker")))]

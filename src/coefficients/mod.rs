@@ -365,13 +365,9 @@ impl CoefficientSet {
     /// positions (increasing, in [0, L/2]) and model shape (one model per
     /// section, every pole stable).
     pub fn from_json(text: &str) -> Result<CoefficientSet, CoefficientError> {
-        let found = crate::json::schema_version(text).map_err(CoefficientError::Parse)?;
-        if found != COEFFICIENT_SCHEMA_VERSION {
-            return Err(CoefficientError::SchemaVersion {
-                found,
-                expected: COEFFICIENT_SCHEMA_VERSION,
-            });
-        }
+        let unreadable = CoefficientError::Parse;
+        let other = |found, expected| CoefficientError::SchemaVersion { found, expected };
+        crate::json::version_is(text, COEFFICIENT_SCHEMA_VERSION, unreadable, other)?;
         #[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
         let read = crate::json::document::<RunFields>(text).map(CoefficientSet::from);
         #[cfg(not(all(target_arch = "wasm32", not(feature = "worker"))))]

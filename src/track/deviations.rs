@@ -627,13 +627,9 @@ impl Deviations {
     /// structure (unknown fields refused). Values are checked against a
     /// track by [`Deviations::supports_at`].
     pub fn from_json(text: &str) -> Result<Deviations, DeviationError> {
-        let found = crate::json::schema_version(text).map_err(DeviationError::Parse)?;
-        if found != DEVIATIONS_SCHEMA_VERSION {
-            return Err(DeviationError::SchemaVersion {
-                found,
-                expected: DEVIATIONS_SCHEMA_VERSION,
-            });
-        }
+        let unreadable = DeviationError::Parse;
+        let other = |found, expected| DeviationError::SchemaVersion { found, expected };
+        crate::json::version_is(text, DEVIATIONS_SCHEMA_VERSION, unreadable, other)?;
         crate::json::document(text)
             .map_err(|e| DeviationError::Parse(format!("at {}: {}", e.path, e.message)))
     }

@@ -189,13 +189,9 @@ pub struct BeamProps {
 impl Track {
     /// Parses and validates a track definition from JSON text.
     pub fn from_json(text: &str) -> Result<Track, TrackError> {
-        let found = crate::json::schema_version(text).map_err(TrackError::Parse)?;
-        if found != TRACK_SCHEMA_VERSION {
-            return Err(TrackError::SchemaVersion {
-                found,
-                expected: TRACK_SCHEMA_VERSION,
-            });
-        }
+        let unreadable = TrackError::Parse;
+        let other = |found, expected| TrackError::SchemaVersion { found, expected };
+        crate::json::version_is(text, TRACK_SCHEMA_VERSION, unreadable, other)?;
         let t: Track = crate::json::document(text)
             .map_err(|e| TrackError::Parse(format!("at {}: {}", e.path, e.message)))?;
         t.validate()?;

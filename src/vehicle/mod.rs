@@ -283,16 +283,12 @@ impl VehicleDoc {
     /// Parses a vehicle file: the schema version first, then the structure
     /// (unknown fields refused), then every value ([`VehicleDoc::validate`]).
     pub fn from_json(text: &str) -> Result<VehicleDoc, VehicleError> {
-        let found = crate::json::schema_version(text).map_err(|message| VehicleError::Parse {
+        let unreadable = |message| VehicleError::Parse {
             path: "schema_version".into(),
             message,
-        })?;
-        if found != VEHICLE_SCHEMA_VERSION {
-            return Err(VehicleError::SchemaVersion {
-                found,
-                expected: VEHICLE_SCHEMA_VERSION,
-            });
-        }
+        };
+        let other = |found, expected| VehicleError::SchemaVersion { found, expected };
+        crate::json::version_is(text, VEHICLE_SCHEMA_VERSION, unreadable, other)?;
         let doc: VehicleDoc = crate::json::document(text).map_err(|e| VehicleError::Parse {
             path: e.path,
             message: e.message,
