@@ -10,7 +10,7 @@
 //! so that poles, residues and polynomial coefficients are of order one
 //! (STYLE.md: "avoid fitting on unnormalised frequencies").
 
-use super::error::FitError;
+use super::error::{FitError, same_length};
 use super::stability::Margin;
 use crate::C64;
 use serde::{Deserialize, Serialize};
@@ -159,14 +159,7 @@ pub(crate) fn prepare(
         }
     }
     for (j, r) in p.responses.iter().enumerate() {
-        if r.len() != nf {
-            return Err(FitError::LengthMismatch {
-                field: "responses",
-                section: j,
-                expected: nf,
-                found: r.len(),
-            });
-        }
+        same_length("responses", j, nf, r.len())?;
         if let Some(k) = r
             .iter()
             .position(|z| !(z.re.is_finite() && z.im.is_finite()))
@@ -179,23 +172,9 @@ pub(crate) fn prepare(
         }
     }
     if let Some(ws) = &p.weights {
-        if ws.len() != p.responses.len() {
-            return Err(FitError::LengthMismatch {
-                field: "weights",
-                section: 0,
-                expected: p.responses.len(),
-                found: ws.len(),
-            });
-        }
+        same_length("weights", 0, p.responses.len(), ws.len())?;
         for (j, w) in ws.iter().enumerate() {
-            if w.len() != nf {
-                return Err(FitError::LengthMismatch {
-                    field: "weights",
-                    section: j,
-                    expected: nf,
-                    found: w.len(),
-                });
-            }
+            same_length("weights", j, nf, w.len())?;
             if let Some(k) = w.iter().position(|v| !v.is_finite() || *v < 0.0) {
                 return Err(FitError::InvalidWeight {
                     section: j,

@@ -125,3 +125,24 @@ pub enum FitError {
         stage: &'static str,
     },
 }
+
+/// `Ok` when `found` = `expected`, else [`FitError::LengthMismatch`] of
+/// `field` in `section` (0 when the field is not per section).
+pub(crate) fn same_length(
+    field: &'static str,
+    section: usize,
+    expected: usize,
+    found: usize,
+) -> Result<(), FitError> {
+    let mismatch = FitError::LengthMismatch {
+        field,
+        section,
+        expected,
+        found,
+    };
+    if found == expected {
+        Ok(())
+    } else {
+        Err(mismatch)
+    }
+}

@@ -18,7 +18,7 @@
 //! (vector fitting); the paper's method gives each section its own model
 //! ([`BayModel::PerSection`]). Time convention e^{iωt}.
 
-use super::error::FitError;
+use super::error::{FitError, same_length};
 use crate::C64;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
@@ -213,22 +213,8 @@ impl PoleResidueModel {
     /// Checks that the residue lists match the pole lists.
     pub fn check_shape(&self) -> Result<(), FitError> {
         for (j, s) in self.sections.iter().enumerate() {
-            if s.real.len() != self.real_poles.len() {
-                return Err(FitError::LengthMismatch {
-                    field: "sections.real",
-                    section: j,
-                    expected: self.real_poles.len(),
-                    found: s.real.len(),
-                });
-            }
-            if s.pairs.len() != self.pair_poles.len() {
-                return Err(FitError::LengthMismatch {
-                    field: "sections.pairs",
-                    section: j,
-                    expected: self.pair_poles.len(),
-                    found: s.pairs.len(),
-                });
-            }
+            same_length("sections.real", j, self.real_poles.len(), s.real.len())?;
+            same_length("sections.pairs", j, self.pair_poles.len(), s.pairs.len())?;
         }
         Ok(())
     }
@@ -334,14 +320,7 @@ impl StateSpace {
     /// cross-check).
     pub fn eval(&self, omega: f64) -> Result<C64, FitError> {
         let n = self.b.len();
-        if self.c.len() != n {
-            return Err(FitError::LengthMismatch {
-                field: "c",
-                section: 0,
-                expected: n,
-                found: self.c.len(),
-            });
-        }
+        same_length("c", 0, n, self.c.len())?;
         if self.a.len() != n || self.a.iter().any(|r| r.len() != n) {
             return Err(FitError::LengthMismatch {
                 field: "a",

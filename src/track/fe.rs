@@ -23,7 +23,7 @@
 //! model ([`super::spring_complex`]).
 
 use super::banded::{Banded, BandedLu, Scalar};
-use super::receptance::{Receptance, ReceptanceProblem};
+use super::receptance::{Receptance, ReceptanceProblem, finite};
 use super::{
     SupportOverrides, SupportScale, Track, TrackError, spring_complex_scaled, validate_frequencies,
     validate_positions,
@@ -492,15 +492,7 @@ pub fn fe_local_receptance(
             rhs.iter_mut().for_each(|v| *v = C64::new(0.0, 0.0));
             rhs[d] = C64::new(1.0, 0.0);
             lu.solve_in_place(&mut rhs);
-            let v = rhs[d];
-            if !v.is_finite() {
-                return Err(TrackError::NonFinite {
-                    x_m: problem.positions_m[p],
-                    freq_hz: f,
-                    model: "fe",
-                });
-            }
-            alpha[p].push(v);
+            alpha[p].push(finite(rhs[d], problem.positions_m[p], f, "fe")?);
         }
     }
     Ok(Receptance {

@@ -28,7 +28,7 @@
 //!   and the response read at each: the ω → 0 limit of both.
 
 use super::fe::{FeOptions, FeTrack};
-use super::receptance::Floquet;
+use super::receptance::{Floquet, finite};
 use super::{SupportOverrides, Track, TrackError, validate_frequencies, validate_positions};
 use crate::C64;
 use nalgebra::{DMatrix, DVector};
@@ -192,14 +192,7 @@ fn closed_form_matrix(
             let mut m = DMatrix::<C64>::zeros(n, n);
             for i in 0..n {
                 for j in if mirror { i..n } else { 0..n } {
-                    let v = transfer(&fl, xs[i], xs[j]);
-                    if !v.is_finite() {
-                        return Err(TrackError::NonFinite {
-                            x_m: xs[i],
-                            freq_hz: f,
-                            model: "analytic",
-                        });
-                    }
+                    let v = finite(transfer(&fl, xs[i], xs[j]), xs[i], f, "analytic")?;
                     m[(i, j)] = v;
                     if mirror {
                         m[(j, i)] = v;
@@ -242,14 +235,7 @@ pub fn fe_matrix(
                 rhs[dj] = C64::new(1.0, 0.0);
                 lu.solve_in_place(&mut rhs);
                 for (i, &di) in dofs.iter().enumerate() {
-                    if !rhs[di].is_finite() {
-                        return Err(TrackError::NonFinite {
-                            x_m: xs[i],
-                            freq_hz: f,
-                            model: "fe",
-                        });
-                    }
-                    m[(i, j)] = rhs[di];
+                    m[(i, j)] = finite(rhs[di], xs[i], f, "fe")?;
                 }
             }
             row.push(m);

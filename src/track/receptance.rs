@@ -151,21 +151,27 @@ pub fn periodic(problem: &ReceptanceProblem) -> Result<Receptance, TrackError> {
     for &f in &problem.freq_hz {
         let fl = Floquet::new(track, f)?;
         for (p, &x0) in local.iter().enumerate() {
-            alpha[p].push(finite(fl.point(x0), problem.positions_m[p], f)?);
+            alpha[p].push(finite(fl.point(x0), problem.positions_m[p], f, "analytic")?);
         }
     }
     Ok(closed_form(problem, alpha))
 }
 
-/// A closed-form value, refused when not finite.
-fn finite(v: C64, x_m: f64, freq_hz: f64) -> Result<C64, TrackError> {
+/// A receptance of `model` ("analytic", "fe") at x (m) and f (Hz), refused
+/// when not finite.
+pub(crate) fn finite(
+    v: C64,
+    x_m: f64,
+    freq_hz: f64,
+    model: &'static str,
+) -> Result<C64, TrackError> {
     if v.is_finite() {
         Ok(v)
     } else {
         Err(TrackError::NonFinite {
             x_m,
             freq_hz,
-            model: "analytic",
+            model,
         })
     }
 }
@@ -349,7 +355,7 @@ pub fn periodic_local(
                     v -= rhs[k] * dk[k] * u[k];
                 }
             }
-            alpha[p].push(finite(v, x, f)?);
+            alpha[p].push(finite(v, x, f, "analytic")?);
         }
     }
     Ok(closed_form(problem, alpha))
@@ -503,14 +509,7 @@ fn per_frequency(
         )?;
         let (values, n) = solve(f, omega, &green)?;
         for (i, v) in values.into_iter().enumerate() {
-            if !v.is_finite() {
-                return Err(TrackError::NonFinite {
-                    x_m: problem.positions_m[i],
-                    freq_hz: f,
-                    model: "analytic",
-                });
-            }
-            alpha[i].push(v);
+            alpha[i].push(finite(v, problem.positions_m[i], f, "analytic")?);
         }
         n_used.push(Some(n));
     }
