@@ -9,6 +9,39 @@
 
 use serde::Serialize;
 
+/// A parameter of a core computation (SI, named as the core names it, e.g.
+/// `"dt_s"`, `"x_mm"`) out of its range: the check of the core's own
+/// options, below the interface checks of [`InputError`]. The modules whose
+/// errors carry it take it through `From`.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("{field} = {value} is invalid: {reason}")]
+pub struct InvalidValue {
+    /// The parameter.
+    pub field: &'static str,
+    /// Its value.
+    pub value: f64,
+    /// What is required.
+    pub reason: &'static str,
+}
+
+/// `Ok` when `ok` holds and `value` is finite, else [`InvalidValue`].
+pub fn finite_where(
+    field: &'static str,
+    value: f64,
+    ok: bool,
+    reason: &'static str,
+) -> Result<(), InvalidValue> {
+    if ok && value.is_finite() {
+        Ok(())
+    } else {
+        Err(InvalidValue {
+            field,
+            value,
+            reason,
+        })
+    }
+}
+
 /// A number the user gave that the model cannot take. `field` is the
 /// interface field (the path in a scenario file, e.g. `"speed_kmh"`,
 /// `"custom_track.pad_stiffness_kn_per_mm"`); the message says what it is,

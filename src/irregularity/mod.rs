@@ -47,6 +47,7 @@
 //! assert_eq!(rail.r_m(0.0), 0.0);
 //! ```
 
+use crate::input::{InvalidValue, finite_where};
 use serde::{Deserialize, Serialize};
 
 mod rolling;
@@ -112,6 +113,16 @@ pub enum IrregularityError {
     TooLarge(#[from] TooMuchWork),
 }
 
+impl From<InvalidValue> for IrregularityError {
+    fn from(e: InvalidValue) -> Self {
+        IrregularityError::InvalidParameter {
+            field: e.field,
+            value: e.value,
+            reason: e.reason,
+        }
+    }
+}
+
 /// A computation over a profile that would take too much work (too many
 /// samples for its spacing or reach, e.g. a kilometre at 1 µm).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -127,23 +138,6 @@ pub struct TooMuchWork {
     pub unit: &'static str,
     /// The limit.
     pub max: f64,
-}
-
-fn param(
-    field: &'static str,
-    value: f64,
-    ok: bool,
-    reason: &'static str,
-) -> Result<(), IrregularityError> {
-    if ok && value.is_finite() {
-        Ok(())
-    } else {
-        Err(IrregularityError::InvalidParameter {
-            field,
-            value,
-            reason,
-        })
-    }
 }
 
 /// A measured (or synthetic) rail profile: samples x in mm (strictly
@@ -310,13 +304,13 @@ impl MeasuredProfile {
     /// (zero-extended, piecewise-linear) profile over [x − L/2, x + L/2],
     /// r_f(x) = (1/L)∫ r ds, mm. `length_mm` = L > 0.
     pub fn moving_average_mm(&self, x_mm: f64, length_mm: f64) -> Result<f64, IrregularityError> {
-        param(
+        finite_where(
             "length_mm",
             length_mm,
             length_mm > 0.0,
             "must be finite and > 0",
         )?;
-        param("x_mm", x_mm, true, "must be finite")?;
+        finite_where("x_mm", x_mm, true, "must be finite")?;
         let cum = self.cumulative();
         let h = 0.5 * length_mm;
         Ok((self.integral_to(&cum, x_mm + h) - self.integral_to(&cum, x_mm - h)) / length_mm)
@@ -463,7 +457,7 @@ impl ContactFilter {
         match self {
             ContactFilter::None => Ok((profile.clone(), 0.0)),
             ContactFilter::MovingAverage { length_mm } => {
-                param(
+                finite_where(
                     "filter.length_mm",
                     length_mm,
                     length_mm > 0.0,
@@ -555,24 +549,25 @@ impl Placement {
 
     /// Checks the ranges.
     pub fn validate(&self) -> Result<(), IrregularityError> {
-        param(
+        finite_where(
             "sleeper_spacing_m",
             self.sleeper_spacing_m,
             self.sleeper_spacing_m > 0.0,
             "must be finite and > 0",
         )?;
-        param(
+        finite_where(
             "first_sleeper_m",
             self.first_sleeper_m,
             true,
             "must be finite",
         )?;
-        param(
+        finite_where(
             "fraction_of_spacing",
             self.fraction_of_spacing,
             (0.0..1.0).contains(&self.fraction_of_spacing),
             "must be in [0, 1)",
-        )
+        )?;
+        Ok(())
     }
 
     /// Anchor position along the track, m.
@@ -642,27 +637,27 @@ pub struct WheelFlat {
 impl WheelFlat {
     /// Checks the ranges (and that the flat is shorter than the circumference).
     pub fn validate(&self) -> Result<(), IrregularityError> {
-        param(
+        finite_where(
             "depth_mm",
             self.depth_mm,
             self.depth_mm >= 0.0,
             "must be finite and ≥ 0",
         )?;
-        param(
+        finite_where(
             "length_mm",
             self.length_mm,
             self.length_mm > 0.0,
             "must be finite and > 0",
         )?;
-        param(
+        finite_where(
             "first_contact_m",
             self.first_contact_m,
             true,
             "must be finite",
         )?;
         if let Some(r) = self.wheel_radius_m {
-            param("wheel_radius_m", r, r > 0.0, "must be finite and > 0")?;
-            param(
+            finite_where("wheel_radius_m", r, r > 0.0, "must be finite and > 0")?;
+            finite_where(
                 "wheel_radius_m",
                 r,
                 2.0 * std::f64::consts::PI * r * 1e3 > self.length_mm,
@@ -838,7 +833,7 @@ impl WeldGrid {
     fn of(w: &Weld) -> Result<Self, IrregularityError> {
         w.placement.validate()?;
         let g = w.grid_step_mm;
-        param("grid_step_mm", g, g > 0.0, "must be finite and > 0")?;
+        finite_where("grid_step_mm", g, g > 0.0, "must be finite and > 0")?;
         let (filtered, half) = w.filter.apply(&w.profile)?;
         let prof = match w.detrend {
             Detrend::None => filtered,

@@ -33,7 +33,8 @@
 //! the dynamics. The surface beyond the measured ends is unknown and is
 //! not used.
 
-use super::{IrregularityError, MeasuredProfile, TooMuchWork, param};
+use super::{IrregularityError, MeasuredProfile, TooMuchWork};
+use crate::input::finite_where;
 
 /// A typical wheel radius, mm (a 920 mm diameter wheel).
 pub const DEFAULT_WHEEL_RADIUS_MM: f64 = 460.0;
@@ -49,7 +50,7 @@ pub fn rolling_circle(
     profile: &MeasuredProfile,
     radius_mm: f64,
 ) -> Result<MeasuredProfile, IrregularityError> {
-    param(
+    finite_where(
         "wheel_radius_mm",
         radius_mm,
         radius_mm > 0.0,

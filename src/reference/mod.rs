@@ -46,6 +46,7 @@
 //! equivalent, [`Track::causal_equivalent`], is not).
 
 use crate::contact::ContactError;
+use crate::input::{InvalidValue, finite_where};
 use crate::irregularity::IrregularityError;
 use crate::simulate::integrate::Stats;
 use crate::simulate::moving::output::{OutputOptions, Recorder, Sample};
@@ -86,15 +87,8 @@ pub enum ReferenceError {
     #[error(transparent)]
     Contact(#[from] ContactError),
     /// An option is invalid.
-    #[error("{field} = {value}: {reason}")]
-    Option {
-        /// The option.
-        field: &'static str,
-        /// Its value.
-        value: f64,
-        /// What is wrong.
-        reason: &'static str,
-    },
+    #[error("{} = {}: {}", .0.field, .0.value, .0.reason)]
+    Option(#[from] InvalidValue),
     /// The effective matrix could not be factorised.
     #[error("the FE track matrix is singular")]
     Singular,
@@ -636,13 +630,8 @@ pub fn simulate_reference_local(
     track.validate()?;
     let parts = causal_parts(track)?; // refuse hysteretic tracks before meshing
     run.validate_output(&options.output)?;
-    if !(options.dt_s.is_finite() && options.dt_s > 0.0) {
-        return Err(ReferenceError::Option {
-            field: "dt_s",
-            value: options.dt_s,
-            reason: "must be a finite time step > 0",
-        });
-    }
+    let dt = options.dt_s;
+    finite_where("dt_s", dt, dt > 0.0, "must be a finite time step > 0")?;
     let l = track.sleeper_spacing_m;
     let x_start = run.x_start_m;
     let mut setup = Setup::new(
@@ -812,16 +801,12 @@ pub fn harmonic_receptance_local(
 ) -> Result<crate::C64, ReferenceError> {
     track.validate()?;
     let parts = causal_parts(track)?; // refuse hysteretic tracks before meshing
-    if !(freq_hz.is_finite() && freq_hz > 0.0)
-        || measure_cycles == 0
-        || total_cycles <= ramp_cycles + measure_cycles
-    {
-        return Err(ReferenceError::Option {
-            field: "freq_hz / cycles",
-            value: freq_hz,
-            reason: "need f > 0 and total > ramp + measure > ramp",
-        });
-    }
+    finite_where(
+        "freq_hz / cycles",
+        freq_hz,
+        freq_hz > 0.0 && measure_cycles != 0 && total_cycles > ramp_cycles + measure_cycles,
+        "need f > 0 and total > ramp + measure > ramp",
+    )?;
     let l = track.sleeper_spacing_m;
     let margin = options.margin_bays as i64;
     let fe = FeTrack::spanning_with(track, supports, -margin, margin, options.elements_per_bay)?;

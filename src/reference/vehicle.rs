@@ -37,6 +37,7 @@ use super::{
     Contact4, ContactTrack, ReferenceError, ReferenceOptions, Setup, causal_parts, contact_force,
     dot4, samples_due, unit_solves,
 };
+use crate::input::finite_where;
 use crate::irregularity::{Irregularity, RailProfile};
 use crate::simulate::moving::{ContactLoss, Extremes};
 use crate::track::{SupportOverrides, Track};
@@ -112,23 +113,6 @@ pub struct VehicleResult {
     pub steps: u64,
     /// Solves with the factorised K_eff.
     pub solves: u64,
-}
-
-fn option(
-    field: &'static str,
-    value: f64,
-    ok: bool,
-    reason: &'static str,
-) -> Result<(), ReferenceError> {
-    if ok && value.is_finite() {
-        Ok(())
-    } else {
-        Err(ReferenceError::Option {
-            field,
-            value,
-            reason,
-        })
-    }
 }
 
 /// The vehicle's Newmark matrices (module docs): K_v,eff⁻¹ (dense, n or
@@ -274,33 +258,33 @@ pub fn simulate_reference_vehicle(
     let parts = causal_parts(track)?;
     let veh = &run.vehicle;
     let nw = veh.len();
-    option(
+    finite_where(
         "vehicle.wheels",
         nw as f64,
         nw > 0,
         "needs at least one wheel",
     )?;
-    option(
+    finite_where(
         "treads",
         run.treads.len() as f64,
         run.treads.is_empty() || run.treads.len() == nw,
         "give none or one per wheel",
     )?;
-    option(
+    finite_where(
         "speed_m_per_s",
         run.speed_m_per_s,
         run.speed_m_per_s > 0.0,
         "must be > 0",
     )?;
-    option("length_m", run.length_m, run.length_m > 0.0, "must be > 0")?;
-    option("x_start_m", run.x_start_m, true, "must be finite")?;
-    option(
+    finite_where("length_m", run.length_m, run.length_m > 0.0, "must be > 0")?;
+    finite_where("x_start_m", run.x_start_m, true, "must be finite")?;
+    finite_where(
         "output_step_m",
         run.output_step_m,
         run.output_step_m > 0.0 && run.length_m / run.output_step_m < 1e7,
         "must be > 0 and give at most 10 million samples",
     )?;
-    option(
+    finite_where(
         "dt_s",
         options.dt_s,
         options.dt_s > 0.0,
