@@ -149,11 +149,6 @@ impl P2Args {
         if self.dip_angle_mrad.is_some() {
             p.dip_angle_mrad = self.dip_angle_mrad;
         }
-        let set = |v: Option<f64>, f: &mut f64| {
-            if let Some(v) = v {
-                *f = v;
-            }
-        };
         set(self.dip_base_mm, &mut p.dip_base_mm);
         set(
             self.track_stiffness_mn_per_m,
@@ -162,6 +157,13 @@ impl P2Args {
         set(self.track_damping_kns_per_m, &mut p.track_damping_kns_per_m);
         set(self.track_mass_kg, &mut p.track_mass_kg);
         set(self.low_pass_hz, &mut p.low_pass_hz);
+    }
+}
+
+/// An option given on the command line replaces the scenario's value.
+pub fn set<T>(given: Option<T>, value: &mut T) {
+    if let Some(v) = given {
+        *value = v;
     }
 }
 

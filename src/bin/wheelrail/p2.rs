@@ -2,7 +2,7 @@
 //! (given, or read from a weld profile), a speed, a vehicle and the
 //! equivalent track; the formula and its inputs printed with it.
 
-use crate::common::{P2Args, weld_from_file};
+use crate::common::{P2Args, set, weld_from_file};
 use std::path::PathBuf;
 use wheelrail::irregularity::ContactFilter;
 use wheelrail::scenario::Scenario;
@@ -43,12 +43,8 @@ pub fn run(a: &P2CliArgs) -> Result<(), String> {
         speed_kmh: a.speed_kmh,
         ..Scenario::default()
     };
-    if let Some(v) = a.unsprung_kg {
-        s.vehicle.unsprung_mass_kg = v;
-    }
-    if let Some(v) = a.wheel_load_kn {
-        s.vehicle.wheel_load_kn = v;
-    }
+    set(a.unsprung_kg, &mut s.vehicle.unsprung_mass_kg);
+    set(a.wheel_load_kn, &mut s.vehicle.wheel_load_kn);
     if let Some(l) = a.filter_mm {
         s.contact_filter = ContactFilter::MovingAverage { length_mm: l };
     }

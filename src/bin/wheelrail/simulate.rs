@@ -3,7 +3,7 @@
 //! its summary; `--print-scenario` prints the scenario with every default
 //! filled in, which `--scenario` takes back to reproduce the run exactly.
 
-use crate::common::{coefficient_set, write_atomically};
+use crate::common::{coefficient_set, set, write_atomically};
 use clap::ValueEnum;
 use std::path::{Path, PathBuf};
 use wheelrail::coefficients::CoefficientSet;
@@ -221,18 +221,10 @@ pub fn scenario(a: &SimulateArgs) -> Result<(Scenario, Option<ReadReport>), Stri
             ModelArg::Fe => Model::Fe,
         };
     }
-    if let Some(v) = a.speed_kmh {
-        s.speed_kmh = v;
-    }
-    if let Some(v) = a.wheel_load_kn {
-        s.vehicle.wheel_load_kn = v;
-    }
-    if let Some(v) = a.unsprung_kg {
-        s.vehicle.unsprung_mass_kg = v;
-    }
-    if let Some(v) = a.hertz_gn {
-        s.vehicle.hertz_gn_per_m15 = v;
-    }
+    set(a.speed_kmh, &mut s.speed_kmh);
+    set(a.wheel_load_kn, &mut s.vehicle.wheel_load_kn);
+    set(a.unsprung_kg, &mut s.vehicle.unsprung_mass_kg);
+    set(a.hertz_gn, &mut s.vehicle.hertz_gn_per_m15);
     if let Some(p) = &a.weld {
         let (w, r) = crate::common::weld_from_file(p, &a.read)?;
         s.weld = Some(w);
@@ -315,9 +307,7 @@ pub fn scenario(a: &SimulateArgs) -> Result<(Scenario, Option<ReadReport>), Stri
     if let Some(v) = a.length_m {
         s.run.length_m = Some(v);
     }
-    if let Some(v) = a.output_step_mm {
-        s.run.output_step_mm = v;
-    }
+    set(a.output_step_mm, &mut s.run.output_step_mm);
     if let Some(v) = a.sleeper_at_mm {
         match &mut s.weld {
             Some(w) => w.sleeper_at_mm = Some(v),
@@ -331,15 +321,9 @@ pub fn scenario(a: &SimulateArgs) -> Result<(Scenario, Option<ReadReport>), Stri
     if !a.welds_x_mm.is_empty() {
         s.assessment.welds_x_mm = a.welds_x_mm.clone();
     }
-    if let Some(v) = a.propose_welds {
-        s.assessment.propose_welds = v;
-    }
-    if let Some(v) = a.events {
-        s.run.events = v;
-    }
-    if let Some(v) = a.max_output_points {
-        s.run.max_output_points = v;
-    }
+    set(a.propose_welds, &mut s.assessment.propose_welds);
+    set(a.events, &mut s.run.events);
+    set(a.max_output_points, &mut s.run.max_output_points);
     Ok((s, report))
 }
 

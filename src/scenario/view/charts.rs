@@ -6,6 +6,7 @@
 use crate::format::short;
 use crate::plot::{Line, LineChart, Markers, SupportMark, colors};
 use crate::scenario::DeviatingSleeper;
+use plotters::style::RGBColor;
 
 /// The marks of a run's deviating sleepers: each at its position, labelled
 /// with its relative sleeper and its condition ("voided", "changed",
@@ -25,6 +26,52 @@ pub fn support_marks(sleepers: &[DeviatingSleeper]) -> Vec<SupportMark> {
         .collect()
 }
 
+/// A curve: `label`, its points (x, y), colour, stroke width (CSS px) and
+/// whether it is dashed.
+fn line<'a>(
+    label: &'a str,
+    (x, y): (&'a [f64], &'a [f64]),
+    color: RGBColor,
+    width_css: f64,
+    dashed: bool,
+) -> Line<'a> {
+    Line {
+        label,
+        x,
+        y,
+        color,
+        width_css,
+        dashed,
+    }
+}
+
+/// The static load W (kN) as a labelled reference line.
+fn static_load(static_kn: f64) -> (f64, String) {
+    (
+        static_kn,
+        format!("static load W = {} kN", short(static_kn)),
+    )
+}
+
+/// A chart of a run along the track: `lines` against the contact position
+/// x (m), the sleepers marked "S".
+fn along_track<'a>(
+    caption: String,
+    y_desc: &'a str,
+    lines: Vec<Line<'a>>,
+    sleepers_m: Vec<f64>,
+) -> LineChart<'a> {
+    LineChart {
+        caption,
+        x_desc: "Contact position along the track x (m); S = sleeper",
+        y_desc,
+        lines,
+        v_marks: sleepers_m,
+        v_mark_label: "S",
+        ..Default::default()
+    }
+}
+
 /// The contact force chart: f (kN) against the contact position x (m),
 /// with the static load W and the sleepers ("S") marked.
 pub fn force_chart<'a>(
@@ -34,25 +81,10 @@ pub fn force_chart<'a>(
     sleepers_m: Vec<f64>,
     caption: String,
 ) -> LineChart<'a> {
+    let force = line("contact force f", (x_m, force_kn), colors::BLUE, 1.8, false);
     LineChart {
-        caption,
-        x_desc: "Contact position along the track x (m); S = sleeper",
-        y_desc: "Contact force f (kN)",
-        lines: vec![Line {
-            label: "contact force f",
-            x: x_m,
-            y: force_kn,
-            color: colors::BLUE,
-            width_css: 1.8,
-            dashed: false,
-        }],
-        h_refs: vec![(
-            static_kn,
-            format!("static load W = {} kN", short(static_kn)),
-        )],
-        v_marks: sleepers_m,
-        v_mark_label: "S",
-        ..Default::default()
+        h_refs: vec![static_load(static_kn)],
+        ..along_track(caption, "Contact force f (kN)", vec![force], sleepers_m)
     }
 }
 
@@ -66,42 +98,28 @@ pub fn displacement_chart<'a>(
     rail_surface_mm: &'a [f64],
     sleepers_m: Vec<f64>,
 ) -> LineChart<'a> {
+    // The surface first, so the rail line is drawn over it where they
+    // coincide (everywhere but at the irregularity).
+    let lines = vec![
+        line(
+            "rail surface y + r",
+            (x_m, rail_surface_mm),
+            colors::GREEN,
+            1.2,
+            false,
+        ),
+        line("rail y", (x_m, rail_mm), colors::BLUE, 1.8, false),
+        line("wheel x_w", (x_m, wheel_mm), colors::ORANGE, 1.8, true),
+    ];
+    let caption = "Displacements at the contact".into();
     LineChart {
-        caption: "Displacements at the contact".into(),
-        x_desc: "Contact position along the track x (m); S = sleeper",
-        y_desc: "Displacement (mm), positive down",
         y_down: true,
-        // The surface first, so the rail line is drawn over it where they
-        // coincide (everywhere but at the irregularity).
-        lines: vec![
-            Line {
-                label: "rail surface y + r",
-                x: x_m,
-                y: rail_surface_mm,
-                color: colors::GREEN,
-                width_css: 1.2,
-                dashed: false,
-            },
-            Line {
-                label: "rail y",
-                x: x_m,
-                y: rail_mm,
-                color: colors::BLUE,
-                width_css: 1.8,
-                dashed: false,
-            },
-            Line {
-                label: "wheel x_w",
-                x: x_m,
-                y: wheel_mm,
-                color: colors::ORANGE,
-                width_css: 1.8,
-                dashed: true,
-            },
-        ],
-        v_marks: sleepers_m,
-        v_mark_label: "S",
-        ..Default::default()
+        ..along_track(
+            caption,
+            "Displacement (mm), positive down",
+            lines,
+            sleepers_m,
+        )
     }
 }
 
@@ -131,22 +149,14 @@ pub fn profile_chart<'a>(
         y_desc: "Dip r (mm), drawn down",
         y_down: true,
         lines: vec![
-            Line {
-                label: "samples (raw)",
-                x: x_mm,
-                y: r_mm,
-                color: colors::BLUE,
-                width_css: 1.2,
-                dashed: false,
-            },
-            Line {
-                label: filter_label,
-                x: filtered_x_mm,
-                y: filtered_r_mm,
-                color: colors::ORANGE,
-                width_css: 2.0,
-                dashed: false,
-            },
+            line("samples (raw)", (x_mm, r_mm), colors::BLUE, 1.2, false),
+            line(
+                filter_label,
+                (filtered_x_mm, filtered_r_mm),
+                colors::ORANGE,
+                2.0,
+                false,
+            ),
         ],
         markers: Some(markers),
         include_zero: true,
@@ -169,14 +179,13 @@ pub fn sweep_chart<'a>(
         caption,
         x_desc,
         y_desc: "Largest contact force (kN)",
-        lines: vec![Line {
-            label: "largest contact force",
-            x,
-            y: max_force_kn,
-            color: colors::BLUE,
-            width_css: 1.8,
-            dashed: false,
-        }],
+        lines: vec![line(
+            "largest contact force",
+            (x, max_force_kn),
+            colors::BLUE,
+            1.8,
+            false,
+        )],
         markers: Some(Markers {
             x,
             y: max_force_kn,
@@ -184,10 +193,7 @@ pub fn sweep_chart<'a>(
             radius_css: 3.0,
             highlight: None,
         }),
-        h_refs: vec![(
-            static_kn,
-            format!("static load W = {} kN", short(static_kn)),
-        )],
+        h_refs: vec![static_load(static_kn)],
         ..Default::default()
     }
 }
