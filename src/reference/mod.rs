@@ -672,8 +672,7 @@ pub fn simulate_reference_local(
     let mut next_out = 0usize;
     let mut contact = ContactTrack::new();
     let mut prev = (0.0, x_start, xw, y, profile.r_m(x_start), f, delta0);
-    let mut ext = Extremes::new();
-    ext.update(x_start, f, y, xw);
+    let mut ext = Extremes::starting_at(x_start, f, y, xw);
     let mut work = vec![0.0; n];
     let mut u_new = vec![0.0; n];
     let mut solves = 0u64;

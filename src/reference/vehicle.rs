@@ -361,11 +361,7 @@ pub fn simulate_reference_vehicle(
     };
     let mut contacts: Vec<ContactTrack> = (0..nw).map(|_| ContactTrack::new()).collect();
     let mut ext: Vec<Extremes> = (0..nw)
-        .map(|i| {
-            let mut e = Extremes::new();
-            e.update(x_start, f[i], y[i], x0[i]);
-            e
-        })
+        .map(|i| Extremes::starting_at(x_start, f[i], y[i], x0[i]))
         .collect();
     let (mut t_prev, mut x_prev) = (0.0, x_start);
     let mut f_prev = f.clone();

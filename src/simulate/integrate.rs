@@ -47,6 +47,7 @@
 //! assert!((sol.y[4] - (-1.0f64).exp()).abs() < 1e-6); // default rtol 1e-6
 //! ```
 
+use crate::input::{InvalidValue, finite_where};
 use serde::{Deserialize, Serialize};
 
 /// A first-order system y' = f(t, y) with optional event functions g_i(t, y).
@@ -231,20 +232,13 @@ pub enum IntegrateError {
     EndBeforeStart { t: f64, t_end: f64 },
 }
 
-fn check(
-    field: &'static str,
-    value: f64,
-    ok: bool,
-    reason: &'static str,
-) -> Result<(), IntegrateError> {
-    if ok && value.is_finite() {
-        Ok(())
-    } else {
-        Err(IntegrateError::InvalidOption {
-            field,
-            value,
-            reason,
-        })
+impl From<InvalidValue> for IntegrateError {
+    fn from(e: InvalidValue) -> Self {
+        IntegrateError::InvalidOption {
+            field: e.field,
+            value: e.value,
+            reason: e.reason,
+        }
     }
 }
 
@@ -252,17 +246,17 @@ impl Method {
     /// Checks the parameters' ranges.
     pub fn validate(&self) -> Result<(), IntegrateError> {
         match *self {
-            Method::Rk4 { dt } => check("dt", dt, dt > 0.0, "must be finite and > 0"),
+            Method::Rk4 { dt } => Ok(finite_where("dt", dt, dt > 0.0, "must be finite and > 0")?),
             Method::Dopri5 { rtol, atol, h_max } => {
-                check(
+                finite_where(
                     "rtol",
                     rtol,
                     (1e-14..1.0).contains(&rtol),
                     "must be in [1e-14, 1)",
                 )?;
-                check("atol", atol, atol > 0.0, "must be finite and > 0")?;
+                finite_where("atol", atol, atol > 0.0, "must be finite and > 0")?;
                 if let Some(h) = h_max {
-                    check("h_max", h, h > 0.0, "must be finite and > 0")?;
+                    finite_where("h_max", h, h > 0.0, "must be finite and > 0")?;
                 }
                 Ok(())
             }
@@ -274,9 +268,9 @@ impl SolverOptions {
     /// Checks the options' ranges.
     pub fn validate(&self) -> Result<(), IntegrateError> {
         if let Some(h) = self.h_init {
-            check("h_init", h, h > 0.0, "must be finite and > 0")?;
+            finite_where("h_init", h, h > 0.0, "must be finite and > 0")?;
         }
-        check(
+        finite_where(
             "h_min",
             self.h_min,
             self.h_min >= 0.0,
@@ -289,20 +283,22 @@ impl SolverOptions {
                 reason: "must be ≥ 1",
             });
         }
-        check(
+        finite_where(
             "event_time_tol",
             self.event_time_tol,
             self.event_time_tol > 0.0,
             "must be finite and > 0",
-        )
+        )?;
+        Ok(())
     }
 }
 
 impl OutputGrid {
     /// Checks `t_first` finite and `dt` finite and > 0.
     pub fn validate(&self) -> Result<(), IntegrateError> {
-        check("t_first", self.t_first, true, "must be finite")?;
-        check("dt", self.dt, self.dt > 0.0, "must be finite and > 0")
+        finite_where("t_first", self.t_first, true, "must be finite")?;
+        finite_where("dt", self.dt, self.dt > 0.0, "must be finite and > 0")?;
+        Ok(())
     }
 }
 
@@ -433,7 +429,7 @@ impl Solver {
     ) -> Result<Self, IntegrateError> {
         method.validate()?;
         options.validate()?;
-        check("t0", t0, true, "must be finite")?;
+        finite_where("t0", t0, true, "must be finite")?;
         let n = sys.dim();
         if y0.len() != n {
             return Err(IntegrateError::DimensionMismatch {
@@ -577,7 +573,7 @@ impl Solver {
         t: f64,
         y: &[f64],
     ) -> Result<(), IntegrateError> {
-        check("t", t, true, "must be finite")?;
+        finite_where("t", t, true, "must be finite")?;
         if y.len() != self.n {
             return Err(IntegrateError::DimensionMismatch {
                 field: "y",
@@ -615,7 +611,7 @@ impl Solver {
         S: OdeSystem + ?Sized,
         F: FnMut(&mut S, f64, &[f64]),
     {
-        check("t_end", t_end, true, "must be finite")?;
+        finite_where("t_end", t_end, true, "must be finite")?;
         if t_end < self.t {
             return Err(IntegrateError::EndBeforeStart { t: self.t, t_end });
         }
@@ -1141,7 +1137,7 @@ pub fn solve<S: OdeSystem + ?Sized>(
     output_dt: f64,
 ) -> Result<Solution, IntegrateError> {
     let mut solver = Solver::new(sys, t0, y0, method, options)?;
-    check("t_end", t_end, t_end >= t0, "must be finite and ≥ t0")?;
+    finite_where("t_end", t_end, t_end >= t0, "must be finite and ≥ t0")?;
     solver.set_output_grid(Some(OutputGrid {
         t_first: t0,
         dt: output_dt,

@@ -735,6 +735,14 @@ impl Extremes {
         }
     }
 
+    /// The extremes of a run that starts at x (m) with force f (N), rail y
+    /// and wheel x_w (m): [`Extremes::update`] from [`Extremes::new`].
+    pub(crate) fn starting_at(x: f64, force: f64, rail: f64, wheel: f64) -> Self {
+        let mut e = Self::new();
+        e.update(x, force, rail, wheel);
+        e
+    }
+
     /// Takes the point at x (m): force f (N), rail y and wheel x_w (m).
     pub(crate) fn update(&mut self, x: f64, force: f64, rail: f64, wheel: f64) {
         if force > self.max_f {
