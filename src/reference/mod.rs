@@ -46,9 +46,11 @@
 //! equivalent, [`Track::causal_equivalent`], is not).
 
 use crate::contact::ContactError;
+use crate::input::{InvalidValue, finite_where};
 use crate::irregularity::IrregularityError;
+use crate::simulate::integrate::Stats;
 use crate::simulate::moving::output::{OutputOptions, Recorder, Sample};
-use crate::simulate::moving::{ContactLoss, Run, SimError, SimResult, SimStatus, Summary};
+use crate::simulate::moving::{ContactLoss, Extremes, Run, SimError, SimResult, SimStatus};
 use crate::track::banded::Banded;
 use crate::track::banded::BandedLu;
 use crate::track::fe::{FeTrack, Part, shape};
@@ -85,15 +87,8 @@ pub enum ReferenceError {
     #[error(transparent)]
     Contact(#[from] ContactError),
     /// An option is invalid.
-    #[error("{field} = {value}: {reason}")]
-    Option {
-        /// The option.
-        field: &'static str,
-        /// Its value.
-        value: f64,
-        /// What is wrong.
-        reason: &'static str,
-    },
+    #[error("{} = {}: {}", .0.field, .0.value, .0.reason)]
+    Option(#[from] InvalidValue),
     /// The effective matrix could not be factorised.
     #[error("the FE track matrix is singular")]
     Singular,
@@ -635,13 +630,8 @@ pub fn simulate_reference_local(
     track.validate()?;
     let parts = causal_parts(track)?; // refuse hysteretic tracks before meshing
     run.validate_output(&options.output)?;
-    if !(options.dt_s.is_finite() && options.dt_s > 0.0) {
-        return Err(ReferenceError::Option {
-            field: "dt_s",
-            value: options.dt_s,
-            reason: "must be a finite time step > 0",
-        });
-    }
+    let dt = options.dt_s;
+    finite_where("dt_s", dt, dt > 0.0, "must be a finite time step > 0")?;
     let l = track.sleeper_spacing_m;
     let x_start = run.x_start_m;
     let mut setup = Setup::new(
@@ -682,7 +672,7 @@ pub fn simulate_reference_local(
     let mut next_out = 0usize;
     let mut contact = ContactTrack::new();
     let mut prev = (0.0, x_start, xw, y, profile.r_m(x_start), f, delta0);
-    let mut ext = Extremes::new(x_start, f, y, xw);
+    let mut ext = Extremes::starting_at(x_start, f, y, xw);
     let mut work = vec![0.0; n];
     let mut u_new = vec![0.0; n];
     let mut solves = 0u64;
@@ -752,23 +742,18 @@ pub fn simulate_reference_local(
         rec.point(x, f);
         prev = (t, x, xw, y, r, f, delta);
     }
-    let summary = Summary {
-        max_force_n: ext.max_f,
-        max_force_x_m: ext.max_f_x,
-        min_force_n: ext.min_f,
-        static_force_n: w_load,
-        dynamic_increment: ext.max_f / w_load - 1.0,
-        contact_losses: contact.losses,
-        max_rail_displacement_m: ext.max_y,
-        max_rail_displacement_x_m: ext.max_y_x,
-        max_wheel_displacement_m: ext.max_xw,
-        static_rail_displacement_m: y_static,
-        static_compression_m: delta0,
-        steps,
-        rejected_steps: 0,
+    let stats = Stats {
+        accepted_steps: steps,
         rhs_evals: solves,
-        status: SimStatus::Completed,
+        ..Stats::default()
     };
+    let summary = ext.summary(
+        w_load,
+        (y_static, delta0),
+        contact.losses,
+        stats,
+        SimStatus::Completed,
+    );
     let (series, bay_peaks) = rec.finish()?;
     Ok(SimResult {
         series,
@@ -815,16 +800,12 @@ pub fn harmonic_receptance_local(
 ) -> Result<crate::C64, ReferenceError> {
     track.validate()?;
     let parts = causal_parts(track)?; // refuse hysteretic tracks before meshing
-    if !(freq_hz.is_finite() && freq_hz > 0.0)
-        || measure_cycles == 0
-        || total_cycles <= ramp_cycles + measure_cycles
-    {
-        return Err(ReferenceError::Option {
-            field: "freq_hz / cycles",
-            value: freq_hz,
-            reason: "need f > 0 and total > ramp + measure > ramp",
-        });
-    }
+    finite_where(
+        "freq_hz / cycles",
+        freq_hz,
+        freq_hz > 0.0 && measure_cycles != 0 && total_cycles > ramp_cycles + measure_cycles,
+        "need f > 0 and total > ramp + measure > ramp",
+    )?;
     let l = track.sleeper_spacing_m;
     let margin = options.margin_bays as i64;
     let fe = FeTrack::spanning_with(track, supports, -margin, margin, options.elements_per_bay)?;
@@ -886,40 +867,6 @@ pub fn harmonic_receptance_local(
 #[inline]
 fn dot4(cp: &Contact4, u: &[f64]) -> f64 {
     cp.dofs.iter().zip(cp.n).map(|(d, nv)| nv * u[*d]).sum()
-}
-
-struct Extremes {
-    max_f: f64,
-    max_f_x: f64,
-    min_f: f64,
-    max_y: f64,
-    max_y_x: f64,
-    max_xw: f64,
-}
-
-impl Extremes {
-    fn new(x: f64, f: f64, y: f64, xw: f64) -> Self {
-        Extremes {
-            max_f: f,
-            max_f_x: x,
-            min_f: f,
-            max_y: y,
-            max_y_x: x,
-            max_xw: xw,
-        }
-    }
-    fn update(&mut self, x: f64, f: f64, y: f64, xw: f64) {
-        if f > self.max_f {
-            self.max_f = f;
-            self.max_f_x = x;
-        }
-        self.min_f = self.min_f.min(f);
-        if y > self.max_y {
-            self.max_y = y;
-            self.max_y_x = x;
-        }
-        self.max_xw = self.max_xw.max(xw);
-    }
 }
 
 #[cfg(test)]
