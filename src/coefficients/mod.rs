@@ -209,7 +209,7 @@ struct RunFields {
     model: BayModel,
     status: FitStatus,
     #[serde(default)]
-    stretch: Option<StretchFit>,
+    stretch: Option<stretch::StretchRunFields>,
 }
 
 #[cfg(any(
@@ -235,7 +235,7 @@ impl From<RunFields> for CoefficientSet {
             status: f.status,
             errors: Vec::new(),
             notes: Vec::new(),
-            stretch: f.stretch,
+            stretch: f.stretch.map(StretchFit::from),
         }
     }
 }
@@ -596,5 +596,38 @@ mod tests {
             assert_eq!(light, full, "{name}");
             light.validate().unwrap();
         }
+    }
+
+    /// The page's reading of a set with a stretch is the full reading with
+    /// the stretch's deviations and fit errors left empty: the same
+    /// sections, residues, hash and end change (same parser, same fields).
+    #[test]
+    fn the_pages_reading_of_a_stretch_is_the_full_reading_less_its_report() {
+        let text = shipped_json("correa2012-table1").unwrap();
+        let mut set: CoefficientSet = crate::json::document(text).unwrap();
+        let BayModel::SharedPoles(model) = &set.model else {
+            panic!("Table 1 is fitted with shared poles");
+        };
+        set.stretch = Some(StretchFit {
+            deviations: serde_json::from_str(
+                r#"{"schema_version": 1, "supports": [{"relative_sleeper": 0, "preset": "voided"}]}"#,
+            )
+            .unwrap(),
+            hash: "00ff".into(),
+            bays_each_side: 4,
+            end_change: 0.0042,
+            sections_x_m: vec![-0.3, 0.0, 0.3],
+            sections: model.sections[..3].to_vec(),
+            errors: set.errors[..3].to_vec(),
+        });
+        let text = set.to_json();
+        let full: CoefficientSet = crate::json::document(&text).unwrap();
+        assert_eq!(full, set, "the full reading is the set written");
+        let light = CoefficientSet::from(crate::json::document::<RunFields>(&text).unwrap());
+        let (mut want, got) = (full.stretch.unwrap(), light.stretch.unwrap());
+        assert!(!want.deviations.supports.is_empty() && !want.errors.is_empty());
+        want.deviations = crate::track::deviations::Deviations::default();
+        want.errors.clear();
+        assert_eq!(got, want);
     }
 }

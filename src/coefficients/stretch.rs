@@ -119,19 +119,16 @@ impl Default for StretchOptions {
 
 /// The fitted stretch of a [`CoefficientSet`]: sections over the disturbed
 /// bays, with the set's poles.
+///
+/// The same type in every build. The browser's page module reads it
+/// through [`StretchRunFields`] (what a run needs: `hash` identifies the
+/// fit), so that the readers of the deviations and the fit errors stay out
+/// of its code.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(
-    not(all(target_arch = "wasm32", not(feature = "worker"))),
-    serde(deny_unknown_fields)
-)]
+#[serde(deny_unknown_fields)]
 pub struct StretchFit {
     /// The deviations fitted (relative sleepers; 0 is the reference
-    /// sleeper, at x = 0 of `sections_x_m`). The page's module does not
-    /// read them: `hash` identifies the fit.
-    #[cfg_attr(
-        all(target_arch = "wasm32", not(feature = "worker")),
-        serde(skip_deserializing)
-    )]
+    /// sleeper, at x = 0 of `sections_x_m`).
     pub deviations: Deviations,
     /// FNV-1a hash (hex) of the track and the deviations, the key the page
     /// caches fits under ([`stretch_hash`]).
@@ -147,11 +144,42 @@ pub struct StretchFit {
     /// Residues per section (poles: the set's `model`), m/(N·s).
     pub sections: Vec<SectionResidues>,
     /// Fit errors per section (magnitude dB, phase degrees, per band).
-    #[cfg_attr(
-        all(target_arch = "wasm32", not(feature = "worker")),
-        serde(skip_deserializing)
-    )]
     pub errors: Vec<SectionErrors>,
+}
+
+/// The fields of a [`StretchFit`] that a run needs, as the browser's page
+/// module reads a set: the deviations and the fit errors are passed over
+/// (left empty in the fit), and other fields are not refused there (the
+/// native and worker readers refuse them).
+#[cfg(any(
+    all(test, not(target_arch = "wasm32")),
+    all(target_arch = "wasm32", not(feature = "worker"))
+))]
+#[derive(Deserialize)]
+pub(super) struct StretchRunFields {
+    hash: String,
+    bays_each_side: usize,
+    end_change: f64,
+    sections_x_m: Vec<f64>,
+    sections: Vec<SectionResidues>,
+}
+
+#[cfg(any(
+    all(test, not(target_arch = "wasm32")),
+    all(target_arch = "wasm32", not(feature = "worker"))
+))]
+impl From<StretchRunFields> for StretchFit {
+    fn from(f: StretchRunFields) -> Self {
+        StretchFit {
+            deviations: Deviations::default(),
+            hash: f.hash,
+            bays_each_side: f.bays_each_side,
+            end_change: f.end_change,
+            sections_x_m: f.sections_x_m,
+            sections: f.sections,
+            errors: Vec::new(),
+        }
+    }
 }
 
 impl StretchFit {

@@ -82,9 +82,26 @@ pub fn draw_receptance_chart<DB: DrawingBackend>(
     let area = header(&root, &chart.caption, &entries, pr, fs)?;
     // m/N → nm/N: tick labels without exponents.
     let (n_lo, n_hi) = (m_lo * 1e9 / 1.3, m_hi * 1e9 * 1.3);
+    // Plotted over log10 f and log10 |α| with the line chart's linear
+    // coordinates (one copy of plotters' chart code in the module).
+    let (x_lo, x_hi) = (f_lo.log10(), f_hi.log10());
+    let (y_lo, y_hi) = (n_lo.log10(), n_hi.log10());
     let mut ctx = plot_area(&area, pr, fs)
-        .build_cartesian_2d((f_lo..f_hi).log_scale(), (n_lo..n_hi).log_scale())
+        .build_cartesian_2d(x_lo..x_hi, y_lo..y_hi)
         .map_err(draw_err)?;
+    // The light grid at 2…9 × 10^n, under the decades' lines.
+    let light = RGBColor(240, 240, 240).stroke_width(px(1.0));
+    for x in light_lines(x_lo, x_hi) {
+        ctx.draw_series(LineSeries::new([(x, y_lo), (x, y_hi)], light))
+            .map_err(draw_err)?;
+    }
+    for y in light_lines(y_lo, y_hi) {
+        ctx.draw_series(LineSeries::new([(x_lo, y), (x_hi, y)], light))
+            .map_err(draw_err)?;
+    }
+    // As many labels as whole decades in range: the linear key points are
+    // then the decades themselves (labelled 10^n).
+    let decade_label = |v: &f64| sig3(10f64.powf(*v));
     grid(
         &mut ctx.configure_mesh(),
         "Frequency f (Hz)",
@@ -92,15 +109,19 @@ pub fn draw_receptance_chart<DB: DrawingBackend>(
         pr,
         fs,
     )
-    .x_label_formatter(&|v| sig3(*v))
-    .y_label_formatter(&|v| sig3(*v))
+    .x_labels(decades(x_lo, x_hi))
+    .y_labels(decades(y_lo, y_hi))
+    .x_max_light_lines(0)
+    .y_max_light_lines(0)
+    .x_label_formatter(&decade_label)
+    .y_label_formatter(&decade_label)
     .draw()
     .map_err(draw_err)?;
     for (l, style) in chart.lines.iter().zip(styles) {
         let pts = f
             .iter()
-            .copied()
-            .zip(l.magnitude_m_per_n.iter().map(|m| m * 1e9));
+            .zip(l.magnitude_m_per_n)
+            .map(|(f, m)| (f.log10(), (m * 1e9).log10()));
         if l.dashed {
             ctx.draw_series(DashedLineSeries::new(pts, px(6.0), px(4.0), style))
                 .map_err(draw_err)?;
@@ -111,6 +132,27 @@ pub fn draw_receptance_chart<DB: DrawingBackend>(
     }
     root.present().map_err(draw_err)?;
     Ok(())
+}
+
+/// How many whole decades (integers n) lie in [lo, hi] (log10 units).
+fn decades(lo: f64, hi: f64) -> usize {
+    (hi.floor() - lo.ceil() + 1.0).max(0.0) as usize
+}
+
+/// log10(k·10^n), k = 2…9, inside [lo, hi]: a log axis's light grid.
+fn light_lines(lo: f64, hi: f64) -> Vec<f64> {
+    let mut out = Vec::new();
+    let mut n = lo.floor();
+    while n <= hi {
+        for k in 2..=9 {
+            let v = n + f64::from(k).log10();
+            if (lo..=hi).contains(&v) {
+                out.push(v);
+            }
+        }
+        n += 1.0;
+    }
+    out
 }
 
 #[cfg(test)]
