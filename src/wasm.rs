@@ -285,6 +285,22 @@ pub fn sweep_is_current(kind: JsValue, drawn: JsValue, now: JsValue) -> Result<b
     ))
 }
 
+/// Whether scenarios `a` and `b` agree on every input that changes a run
+/// ([`scenario::compare::changed_inputs`] is empty).
+#[wasm_bindgen(js_name = sameInputs)]
+pub fn same_inputs(a: JsValue, b: JsValue) -> Result<bool, JsValue> {
+    let (a, b) = (scenario_from_js(a)?, scenario_from_js(b)?);
+    Ok(scenario::compare::changed_inputs(&a, &b).is_empty())
+}
+
+/// The wheels' names ([`scenario::view::wheel_name`]) from their offsets
+/// behind the leading wheel, m.
+#[wasm_bindgen(js_name = wheelNames)]
+pub fn wheel_names(offsets_m: Vec<f64>) -> Vec<String> {
+    let name = |(i, x): (usize, &f64)| scenario::view::wheel_name(i, *x);
+    offsets_m.iter().enumerate().map(name).collect()
+}
+
 // ---- The calculator
 
 /// The wheel-over-weld calculator for one coefficient set (a fitted track).

@@ -21,6 +21,7 @@ import init, {
   parseScenario as wasmParseScenario, coefficientSetName as wasmCoefficientSetName,
   describeSupports as wasmDescribeSupports, defaultDeviations as wasmDefaultDeviations,
   scenarioDifferences as wasmScenarioDifferences, sweepIsCurrent as wasmSweepIsCurrent,
+  sameInputs as wasmSameInputs, wheelNames as wasmWheelNames,
 } from '../pkg/wheelrail.js';
 import { fetchText } from './util.js';
 import { isVehicle } from './vehicle.js';
@@ -52,12 +53,27 @@ export function differences(a, b) {
 
 /** Whether a sweep of `kind` ("speed" | "position") computed for scenario `drawn` still holds for `now` (the core's rule; false for a scenario it cannot read). */
 export function sweepIsCurrent(kind, drawn, now) {
+  return unlessUnreadable(() => wasmSweepIsCurrent(kind, drawn, now));
+}
+
+/** Whether scenarios `a` and `b` agree on every input that changes a run (the core's rule; false for a scenario it cannot read). */
+export function sameInputs(a, b) {
+  return unlessUnreadable(() => wasmSameInputs(a, b));
+}
+
+/** `ask()`, or false when the core cannot read a scenario it is given (a panic still throws). */
+function unlessUnreadable(ask) {
   try {
-    return wasmSweepIsCurrent(kind, drawn, now);
+    return ask();
   } catch (err) {
     if (err instanceof WebAssembly.RuntimeError) throw err;
     return false;
   }
+}
+
+/** The wheels' names, the core's ("wheel 1 (leading)", "wheel 2, 2.56 m behind"), from their offsets behind the leading wheel, m. */
+export function wheelNames(offsetsM) {
+  return wasmWheelNames(Float64Array.from(offsetsM, Number));
 }
 
 /** A scenario document (JSON text) read and checked for its schema version; throws naming the field. */

@@ -14,8 +14,7 @@ import { errorsOnScreen, setRunStale, setSweepStale } from './stale.js';
 import { checkCurrent as checkVerification } from './verify.js';
 import { showSupports } from './supports.js';
 import { fitStretch } from './stretch-fit.js';
-import { wheelName } from './vehicle.js';
-import { sweepIsCurrent, vehicleOutput } from './calc.js';
+import { sameInputs, sweepIsCurrent, vehicleOutput, wheelNames } from './calc.js';
 import * as vehicleRun from './vehicle-run.js';
 
 /** Debounce of a full re-simulation after an input change, ms. */
@@ -38,7 +37,7 @@ function showSummary(s, wheels = []) {
     el.title = `${main} ${sub}`; // the tile may cut a long text
   };
   const k = s.max_force_wheel;
-  const wheel = k == null ? '' : wheelName(k, wheels[k]?.offset_m ?? 0);
+  const wheel = k == null ? '' : wheelNames(wheels.map((w) => w.offset_m))[k] ?? '';
   tile('sum-max-force', `${fixed(s.max_force_kn, 1)} kN`, `${wheel ? `${wheel}, ` : ''}at x = ${fixed(s.max_force_x_m, 2)} m`);
   // The phone's bar says which wheel too (phone.js).
   $('sum-max-force').dataset.wheel = k == null ? '' : `wheel ${k + 1}`;
@@ -163,7 +162,7 @@ export function schedule(delay = DEBOUNCE_MS) {
 /** A vehicle's answer from the worker (vehicle-run.js): shown if the inputs are still those it was computed for. */
 function vehicleDone(need, data) {
   const now = readScenario();
-  if (JSON.stringify(now) !== JSON.stringify(need.scenario)) {
+  if (!sameInputs(now, need.scenario)) {
     schedule(0);
     return;
   }

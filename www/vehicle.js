@@ -7,6 +7,7 @@
 // to the vehicle's fields. A vehicle of several wheels runs in the page's
 // worker (vehicle-run.js); one wheel runs on the page as before.
 import { $, el, fetchText } from './util.js';
+import { wheelNames } from './calc.js';
 
 /** The library's vehicle documents (data/vehicles/<name>.json), in the chooser's order. */
 export const LIBRARY = ['manchester-benchmark-passenger-bogie', 'correa2012-single-wheel', 'pieringer2008-single-wheel'];
@@ -80,18 +81,14 @@ export function severalWheels(scenario) {
   return Boolean((v?.wheels?.length ?? 0) > 1 || v?.bogie);
 }
 
-/** A wheel's name on the page, numbered from 1 ("wheel 1 (leading)", "wheel 2, 2.56 m behind"). */
-export function wheelName(index, offsetM) {
-  return index === 0 ? 'wheel 1 (leading)' : `wheel ${index + 1}, ${offsetM} m behind`;
-}
-
 /** The flat-wheel list for the chosen vehicle's wheels, its choice kept when it still exists. */
 function fillFlatWheels() {
   const part = vehiclePart();
   const wheels = part.wheels?.length ? part.wheels : [{ offset_m: 0 }];
   const sel = $('flat_wheel');
   const keep = sel.value;
-  sel.replaceChildren(...wheels.map((w, i) => el('option', { value: String(i), textContent: wheelName(i, w.offset_m) })));
+  const names = wheelNames(wheels.map((w) => w.offset_m));
+  sel.replaceChildren(...names.map((name, i) => el('option', { value: String(i), textContent: name })));
   if (Number(keep) < wheels.length) sel.value = keep;
   sel.disabled = wheels.length < 2;
 }

@@ -30,34 +30,30 @@
 //! [`Calculator`](super::Calculator) fits on first use and caches by
 //! [`matrix_key`]. Support deviations are not fitted under a vehicle yet.
 
-// The page's own module runs one wheel (the run of several wheels is not
-// linked into it, to keep it within its download budget): there, the run's
-// parts below are unused.
-#![cfg_attr(
-    all(target_arch = "wasm32", not(feature = "worker")),
-    allow(dead_code, unused_imports)
-)]
-
-use super::error::sim_error;
-use super::prepare::Prepared;
-use super::summary::{ContactLossOut, ForceEventOut, WheelOut};
-use super::{Scenario, ScenarioError};
+use super::Scenario;
+use crate::vehicle::{VEHICLE_SCHEMA_VERSION, VehicleDoc};
+// The check, fit and run of a vehicle: natively and in the page's worker
+// (the page's own module runs one wheel, and stays within its download
+// budget).
 #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
-use crate::fit::matrix::{bay_problem, fit_matrix};
-use crate::irregularity::Irregularity;
-use crate::math::round_micro;
-use crate::reference::vehicle::VehicleRun;
-use crate::simulate::moving::output::{BayPeak, bucket_len, force_events};
-#[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
-use crate::simulate::moving::vehicle::MatrixTrackFit;
-use crate::simulate::moving::vehicle::VehicleSimResult;
-use crate::simulate::moving::{
-    ContactLoss, RUN_IN_BAYS, Run, Series as CoreSeries, SimResult, Summary as CoreSummary,
-    m_to_mm, n_to_kn,
+use {
+    super::ScenarioError,
+    super::error::sim_error,
+    super::prepare::Prepared,
+    super::summary::{ContactLossOut, ForceEventOut, WheelOut},
+    crate::fit::matrix::{bay_problem, fit_matrix},
+    crate::irregularity::Irregularity,
+    crate::math::round_micro,
+    crate::reference::vehicle::VehicleRun,
+    crate::simulate::moving::output::{BayPeak, bucket_len, force_events},
+    crate::simulate::moving::vehicle::{MatrixTrackFit, VehicleSimResult},
+    crate::simulate::moving::{
+        ContactLoss, RUN_IN_BAYS, Run, Series as CoreSeries, SimResult, Summary as CoreSummary,
+        m_to_mm, n_to_kn,
+    },
+    crate::track::Track,
+    crate::vehicle::{VehicleError, VehicleModel},
 };
-#[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
-use crate::track::Track;
-use crate::vehicle::{VEHICLE_SCHEMA_VERSION, VehicleDoc, VehicleError, VehicleModel};
 
 /// Order of the vehicle's matrix fit (the worst error on two wheels 2.5 m
 /// apart on `pieringer2008`: 0.044 dB / 0.43° on the transfer entry; peaks
@@ -71,6 +67,7 @@ pub const MATRIX_SECTIONS: usize = 8;
 pub const MATRIX_LINES: usize = 160;
 
 /// A vehicle error as the scenario's, its field under `vehicle.`.
+#[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
 fn vehicle_error(e: VehicleError) -> ScenarioError {
     ScenarioError::Vehicle {
         field: format!("vehicle.{}", e.field()),
@@ -146,6 +143,7 @@ impl Scenario {
     }
 
     /// The vehicle in SI on the scenario's wheel (`run.vehicle`), checked.
+    #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
     pub(crate) fn vehicle_model(&self, run: &Run) -> Result<VehicleModel, ScenarioError> {
         match self.vehicle_doc() {
             Some(doc) => doc.model(&run.vehicle).map_err(vehicle_error),
@@ -214,6 +212,7 @@ pub fn fit_vehicle_track(
 
 /// The rail's irregularity (the weld) and the tread's (the flat) of a
 /// prepared run.
+#[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
 fn split(irregularity: Irregularity) -> (Irregularity, Option<Irregularity>) {
     match irregularity {
         f @ Irregularity::Flat(_) => (Irregularity::None, Some(f)),
@@ -235,6 +234,7 @@ fn split(irregularity: Irregularity) -> (Irregularity, Option<Irregularity>) {
 
 /// The vehicle's run of the prepared scenario (module docs); the run's
 /// length is set in `prepared` too (its layout).
+#[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
 pub(crate) fn vehicle_run(
     s: &Scenario,
     prepared: &mut Prepared,
@@ -266,6 +266,7 @@ pub(crate) fn vehicle_run(
 /// each bucket of consecutive samples those of the smallest and the largest
 /// force of any wheel, in order (as [`crate::simulate::moving::output`]
 /// decimates one wheel's).
+#[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
 fn kept_samples(res: &VehicleSimResult, max: Option<usize>) -> Vec<usize> {
     let n = res.x_m.len();
     let bucket = bucket_len(max, n);
@@ -301,6 +302,7 @@ fn kept_samples(res: &VehicleSimResult, max: Option<usize>) -> Vec<usize> {
 }
 
 /// A vehicle run's result as the scenario reads it.
+#[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
 pub(crate) struct VehicleOutput {
     /// The run in the single wheel's terms: the leading wheel's series,
     /// the most loaded wheel's summary, the bay peaks of every wheel.
@@ -321,6 +323,7 @@ pub(crate) struct VehicleOutput {
 /// The vehicle's result in the single wheel's terms (module docs).
 /// Positions are shifted by `offset_m` in `wheels` (the profile's x), as
 /// the outcome shifts the rest.
+#[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
 pub(crate) fn vehicle_output(
     s: &Scenario,
     res: &VehicleSimResult,
