@@ -29,10 +29,10 @@ use web_sys::HtmlCanvasElement;
 
 #[cfg(feature = "worker")]
 use crate::contact::PAPER_C_H_GN_PER_M15;
-use crate::irregularity::ContactFilter;
+use crate::irregularity::{ContactFilter, MeasuredProfile};
 #[cfg(feature = "worker")]
 use crate::irregularity::{
-    CsvError, CsvOptions, MeasuredProfile, parse_profile_csv, preview_profile_table, read_profile,
+    CsvError, CsvOptions, parse_profile_csv, preview_profile_table, read_profile,
 };
 use crate::plot::{self, ChartMapping};
 use crate::scenario::view::{FitView, OutcomeView, ProfileView as CoreProfileView, SweepKind};
@@ -314,9 +314,8 @@ impl Calculator {
     /// Parses a coefficient-set JSON text (`data/fits/*.json`); throws naming `"track"`.
     #[wasm_bindgen(constructor)]
     pub fn new(coefficient_set_json: &str) -> Result<Calculator, JsValue> {
-        Ok(Self {
-            core: scenario::Calculator::from_json(coefficient_set_json).map_err(scenario_error)?,
-        })
+        let core = scenario::Calculator::from_json(coefficient_set_json).map_err(scenario_error)?;
+        Ok(Self { core })
     }
 
     /// The track's id, e.g. `"correa2012-table1"`.
@@ -370,52 +369,29 @@ impl Calculator {
 
     /// The scenario with every default filled in for this set.
     pub fn resolved(&self, scenario: JsValue) -> Result<JsValue, JsValue> {
-        to_js(
-            &self
-                .core
-                .resolved(&scenario_from_js(scenario)?)
-                .map_err(scenario_error)?,
-        )
+        let resolved = self.core.resolved(&scenario_from_js(scenario)?);
+        to_js(&resolved.map_err(scenario_error)?)
     }
 
     /// Runs a scenario (see [`crate::scenario::Scenario`]) on the fast model.
     pub fn run(&mut self, scenario: JsValue) -> Result<Outcome, JsValue> {
         let s = scenario_from_js(scenario)?;
         let out = self.core.run(&s).map_err(scenario_error)?;
-        Ok(Outcome {
-            view: OutcomeView::new(out),
-        })
+        let view = OutcomeView::new(out);
+        Ok(Outcome { view })
     }
 
     /// Largest contact force (kN) at each speed of `speeds_kmh`, the rest as given.
     #[wasm_bindgen(js_name = sweepSpeeds)]
-    pub fn sweep_speeds(
-        &mut self,
-        scenario: JsValue,
-        speeds_kmh: Vec<f64>,
-    ) -> Result<Float64Array, JsValue> {
-        let s = scenario_from_js(scenario)?;
-        let f = self
-            .core
-            .sweep_speeds(&s, &speeds_kmh)
-            .map_err(scenario_error)?;
-        Ok(Float64Array::from(f.as_slice()))
+    pub fn sweep_speeds(&mut self, scenario: JsValue, speeds_kmh: Vec<f64>) -> Sweep {
+        self.sweep(scenario, &speeds_kmh, scenario::Calculator::sweep_speeds)
     }
 
     /// Largest contact force (kN) with the weld's deepest point at each
     /// fraction of the bay in `fractions`.
     #[wasm_bindgen(js_name = sweepPositions)]
-    pub fn sweep_positions(
-        &mut self,
-        scenario: JsValue,
-        fractions: Vec<f64>,
-    ) -> Result<Float64Array, JsValue> {
-        let s = scenario_from_js(scenario)?;
-        let f = self
-            .core
-            .sweep_positions(&s, &fractions)
-            .map_err(scenario_error)?;
-        Ok(Float64Array::from(f.as_slice()))
+    pub fn sweep_positions(&mut self, scenario: JsValue, fractions: Vec<f64>) -> Sweep {
+        self.sweep(scenario, &fractions, scenario::Calculator::sweep_positions)
     }
 
     /// Fits the matrix track of the scenario's vehicle unless cached; true if fitted now.
@@ -433,14 +409,25 @@ impl Calculator {
     #[wasm_bindgen(js_name = baySweep)]
     pub fn bay_sweep(&mut self, scenario: JsValue, positions: u32) -> Result<JsValue, JsValue> {
         let s = scenario_from_js(scenario)?;
-        to_js(
-            &self
-                .core
-                .bay_sweep(&s, positions as usize)
-                .map_err(scenario_error)?,
-        )
+        let sweep = self.core.bay_sweep(&s, positions as usize);
+        to_js(&sweep.map_err(scenario_error)?)
     }
 }
+
+/// A sweep's largest contact forces, kN.
+type Sweep = Result<Float64Array, JsValue>;
+
+impl Calculator {
+    /// The sweep `run` of the core's calculator over `values`.
+    fn sweep(&mut self, scenario: JsValue, values: &[f64], run: CoreSweep) -> Sweep {
+        let f = run(&mut self.core, &scenario_from_js(scenario)?, values);
+        Ok(Float64Array::from(f.map_err(scenario_error)?.as_slice()))
+    }
+}
+
+/// A sweep of the core's calculator ([`scenario::Calculator::sweep_speeds`]).
+type CoreSweep =
+    fn(&mut scenario::Calculator, &Scenario, &[f64]) -> Result<Vec<f64>, ScenarioError>;
 
 /// The result of one run: the series as `Float64Array`s, the summary and
 /// the assessment as plain objects, and the charts.
@@ -462,9 +449,8 @@ impl Outcome {
     #[wasm_bindgen(js_name = fromChartColumns)]
     pub fn from_chart_columns(columns: Vec<f64>) -> Result<Outcome, JsValue> {
         let out = scenario::view::from_chart_columns(&columns).map_err(scenario_error)?;
-        Ok(Outcome {
-            view: OutcomeView::new(out),
-        })
+        let view = OutcomeView::new(out);
+        Ok(Outcome { view })
     }
 
     /// The packed columns of the charts, for [`Outcome::from_chart_columns`].
@@ -539,6 +525,18 @@ impl Outcome {
         pixel_ratio: f64,
     ) -> Result<JsValue, JsValue> {
         line_chart_canvas(&self.view.displacement_chart(), canvas, pixel_ratio)
+    }
+
+    /// The contact force chart as an SVG document of `widthCss`×`heightCss` px.
+    #[wasm_bindgen(js_name = forceSvg)]
+    pub fn force_svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
+        line_chart_svg(&self.view.force_chart(), width_css, height_css)
+    }
+
+    /// The displacement chart as an SVG document of `widthCss`×`heightCss` px.
+    #[wasm_bindgen(js_name = displacementsSvg)]
+    pub fn displacements_svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
+        line_chart_svg(&self.view.displacement_chart(), width_css, height_css)
     }
 }
 
@@ -622,6 +620,16 @@ impl ProfileView {
     }
 }
 
+/// The weld profile of samples `x_mm`, `r_mm` (checked as a scenario's weld).
+fn weld_profile(x_mm: Vec<f64>, r_mm: Vec<f64>) -> Result<MeasuredProfile, JsValue> {
+    let samples = scenario::WeldInput {
+        x_mm,
+        r_mm,
+        ..Default::default()
+    };
+    samples.profile().map_err(scenario_error)
+}
+
 #[wasm_bindgen]
 impl ProfileView {
     /// Validates and filters a profile (`xMm`, `rMm`: arrays of mm, x
@@ -637,15 +645,9 @@ impl ProfileView {
         contact_filter: JsValue,
     ) -> Result<ProfileView, JsValue> {
         let filter: ContactFilter = from_js(contact_filter, "contact_filter")?;
-        let samples = scenario::WeldInput {
-            x_mm,
-            r_mm,
-            ..Default::default()
-        };
-        let profile = samples.profile().map_err(scenario_error)?;
-        Ok(Self {
-            view: CoreProfileView::new(&profile, filter).map_err(scenario_error)?,
-        })
+        let profile = weld_profile(x_mm, r_mm)?;
+        let view = CoreProfileView::new(&profile, filter).map_err(scenario_error)?;
+        Ok(Self { view })
     }
 
     /// The samples' x, mm (the worker's module, for tests).
@@ -687,13 +689,7 @@ impl ProfileView {
     /// reading and the largest gradient.
     pub fn assess(&mut self, scenario: JsValue) -> Result<JsValue, JsValue> {
         let s = scenario_from_js(scenario)?;
-        let profile = scenario::WeldInput {
-            x_mm: self.view.x_mm.clone(),
-            r_mm: self.view.r_mm.clone(),
-            ..Default::default()
-        }
-        .profile()
-        .map_err(scenario_error)?;
+        let profile = weld_profile(self.view.x_mm.clone(), self.view.r_mm.clone())?;
         let a = s.assess_profile(&profile).map_err(scenario_error)?;
         self.view.mark(&a).map_err(scenario_error)?;
         to_js(&a)
@@ -718,21 +714,27 @@ impl ProfileView {
         r_min_mm: Option<f64>,
         r_max_mm: Option<f64>,
     ) -> Result<JsValue, JsValue> {
-        let chart = self
-            .view
-            .chart(highlight.map(|i| i as usize), r_min_mm.zip(r_max_mm));
+        let highlight = highlight.map(|i| i as usize);
+        let chart = self.view.chart(highlight, r_min_mm.zip(r_max_mm));
         line_chart_canvas(&chart, canvas, pixel_ratio)
+    }
+
+    /// The profile chart as an SVG document of `widthCss`×`heightCss` px.
+    pub fn svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
+        line_chart_svg(&self.view.chart(None, None), width_css, height_css)
     }
 }
 
-/// The reader's options from JS (`undefined`/`null`: all detected).
+/// Options from JS as [`from_js`] reads them; `undefined`/`null`: the defaults.
 #[cfg(feature = "worker")]
-fn csv_options_from_js(options: JsValue) -> Result<CsvOptions, JsValue> {
+fn options_from_js<T: DeserializeOwned + Default>(
+    options: JsValue,
+    root: &str,
+) -> Result<T, JsValue> {
     if options.is_undefined() || options.is_null() {
-        Ok(CsvOptions::default())
-    } else {
-        from_js(options, "csv_options")
+        return Ok(T::default());
     }
+    from_js(options, root)
 }
 
 /// A profile table's error: its message names the line and column; the
@@ -758,7 +760,7 @@ fn profile_object(p: &MeasuredProfile) -> Result<js_sys::Object, JsValue> {
 /// the line (field `"csv"`).
 #[wasm_bindgen(js_name = parseProfileCsv)]
 pub fn parse_profile_csv_js(text: &str, options: JsValue) -> Result<JsValue, JsValue> {
-    let opts = csv_options_from_js(options)?;
+    let opts: CsvOptions = options_from_js(options, "csv_options")?;
     let profile = parse_profile_csv(text, &opts).map_err(csv_error)?;
     Ok(profile_object(&profile)?.into())
 }
@@ -771,7 +773,7 @@ pub fn parse_profile_csv_js(text: &str, options: JsValue) -> Result<JsValue, JsV
 /// line). Throws naming the line and column (field `"csv"`).
 #[wasm_bindgen(js_name = readProfileTable)]
 pub fn read_profile_table_js(text: &str, options: JsValue) -> Result<JsValue, JsValue> {
-    let opts = csv_options_from_js(options)?;
+    let opts: CsvOptions = options_from_js(options, "csv_options")?;
     let read = read_profile(text, &opts).map_err(csv_error)?;
     let obj = profile_object(&read.profile)?;
     js_sys::Reflect::set(&obj, &"report".into(), &to_js(&read.report)?)?;
@@ -790,7 +792,7 @@ pub fn preview_profile_table_js(
     max_lines: u32,
     options: JsValue,
 ) -> Result<JsValue, JsValue> {
-    let opts = csv_options_from_js(options)?;
+    let opts: CsvOptions = options_from_js(options, "csv_options")?;
     let p = preview_profile_table(text, &opts, max_lines as usize).map_err(csv_error)?;
     to_js(&p)
 }
@@ -811,11 +813,8 @@ pub fn draw_sweep(
     static_kn: f64,
 ) -> Result<JsValue, JsValue> {
     let kind: SweepKind = from_js(kind, "kind")?;
-    line_chart_canvas(
-        &scenario::view::sweep_chart(kind, &x, &max_force_kn, static_kn),
-        canvas,
-        pixel_ratio,
-    )
+    let chart = scenario::view::sweep_chart(kind, &x, &max_force_kn, static_kn);
+    line_chart_canvas(&chart, canvas, pixel_ratio)
 }
 
 // ---- Criteria and custom tracks
@@ -851,11 +850,7 @@ pub fn fit_custom_track(parameters: JsValue, options: JsValue) -> Result<JsValue
         fmax_hz: Option<f64>,
     }
     let track: CustomTrack = from_js(parameters, "custom_track")?;
-    let options: Options = if options.is_undefined() || options.is_null() {
-        Options::default()
-    } else {
-        from_js(options, "fit_options")?
-    };
+    let options: Options = options_from_js(options, "fit_options")?;
     let set = scenario::fit_custom_track(&track, options.sections, options.fmax_hz)
         .map_err(scenario_error)?;
     #[derive(Serialize)]
@@ -948,6 +943,25 @@ pub fn verify_scenario(
     to_js(&v)
 }
 
+/// The curves of a [`FitView`] (the data of the worker's [`fit_view`]): the
+/// sections' fit errors are passed over (the page's text reads them), and
+/// so is their reader in the page's module.
+fn fit_view_curves(view: JsValue) -> Result<FitView, JsValue> {
+    #[derive(serde::Deserialize)]
+    struct Curves {
+        caption: String,
+        freq_hz: Vec<f64>,
+        lines: Vec<scenario::view::FitViewLine>,
+    }
+    let c: Curves = from_js(view, "fit_view")?;
+    Ok(FitView {
+        caption: c.caption,
+        freq_hz: c.freq_hz,
+        lines: c.lines,
+        sections: Vec::new(),
+    })
+}
+
 /// Draws the fit view from the data of the worker's [`fit_view`]: the
 /// fitted receptance magnitude (dashed) against the exact periodic one
 /// (solid) at the sleeper and at midspan, log–log.
@@ -957,43 +971,17 @@ pub fn draw_fit_view(
     pixel_ratio: f64,
     view: JsValue,
 ) -> Result<(), JsValue> {
-    let view: FitView = from_js(view, "fit_view")?;
-    plot::draw_receptance_chart(backend(canvas)?, &view.chart(), pixel_ratio)
-        .map(|_| ())
-        .map_err(plot_err)
+    let view = fit_view_curves(view)?;
+    plot::draw_receptance_chart(backend(canvas)?, &view.chart(), pixel_ratio).map_err(plot_err)
 }
 
 /// The fit view (data of [`fit_view`]) as an SVG document of
 /// `widthCss`×`heightCss` px.
 #[wasm_bindgen(js_name = fitViewSvg)]
 pub fn fit_view_svg(view: JsValue, width_css: u32, height_css: u32) -> Result<String, JsValue> {
-    let view: FitView = from_js(view, "fit_view")?;
-    svg_string(width_css, height_css, |b| {
-        plot::draw_receptance_chart(b, &view.chart(), 1.0)
-    })
-}
-
-#[wasm_bindgen]
-impl Outcome {
-    /// The contact force chart as an SVG document of `widthCss`×`heightCss` px.
-    #[wasm_bindgen(js_name = forceSvg)]
-    pub fn force_svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
-        line_chart_svg(&self.view.force_chart(), width_css, height_css)
-    }
-
-    /// The displacement chart as an SVG document of `widthCss`×`heightCss` px.
-    #[wasm_bindgen(js_name = displacementsSvg)]
-    pub fn displacements_svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
-        line_chart_svg(&self.view.displacement_chart(), width_css, height_css)
-    }
-}
-
-#[wasm_bindgen]
-impl ProfileView {
-    /// The profile chart as an SVG document of `widthCss`×`heightCss` px.
-    pub fn svg(&self, width_css: u32, height_css: u32) -> Result<String, JsValue> {
-        line_chart_svg(&self.view.chart(None, None), width_css, height_css)
-    }
+    let view = fit_view_curves(view)?;
+    let draw = |b| plot::draw_receptance_chart(b, &view.chart(), 1.0);
+    svg_string(width_css, height_css, draw)
 }
 
 /// A sweep chart (see [`draw_sweep`]) as an SVG document.
@@ -1007,9 +995,6 @@ pub fn sweep_svg(
     static_kn: f64,
 ) -> Result<String, JsValue> {
     let kind: SweepKind = from_js(kind, "kind")?;
-    line_chart_svg(
-        &scenario::view::sweep_chart(kind, &x, &max_force_kn, static_kn),
-        width_css,
-        height_css,
-    )
+    let chart = scenario::view::sweep_chart(kind, &x, &max_force_kn, static_kn);
+    line_chart_svg(&chart, width_css, height_css)
 }
