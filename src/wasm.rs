@@ -980,7 +980,7 @@ pub fn draw_fit_view(
 #[wasm_bindgen(js_name = fitViewSvg)]
 pub fn fit_view_svg(view: JsValue, width_css: u32, height_css: u32) -> Result<String, JsValue> {
     let view = fit_view_curves(view)?;
-    let draw = |b| plot::draw_receptance_chart(b, &view.chart(), 1.0);
+    let draw = |b: plot::AnyBackend<'_>| plot::draw_receptance_chart(b, &view.chart(), 1.0);
     svg_string(width_css, height_css, draw)
 }
 

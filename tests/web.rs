@@ -676,6 +676,45 @@ fn draws_the_fit_view_from_the_workers_data() {
     let svg = wasm::fit_view_svg(out, 900, 300).unwrap();
     assert!(svg.matches("<polyline").count() >= 4, "fit view curves");
     assert!(svg.contains("Receptance"), "no axis title");
+    // The frequency axis is logarithmic: its decades 10, 100 and 1000 Hz are
+    // labelled at equal steps (a linear axis would put 100 → 1000 ten times
+    // as far as 10 → 100); 1 px: plotters rounds each position to a pixel.
+    let at = |label: &str| -> f64 {
+        let texts = svg_texts(&svg);
+        let (attrs, _) = texts
+            .iter()
+            .find(|(_, t)| *t == label)
+            .unwrap_or_else(|| panic!("no tick label {label:?} in {texts:?}"));
+        let x = attrs
+            .split("x=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap();
+        x.parse().unwrap()
+    };
+    let (x10, x100, x1000) = (at("10"), at("100"), at("1000"));
+    assert!(x10 < x100 && x100 < x1000, "{x10} {x100} {x1000}");
+    assert!(
+        ((x1000 - x100) - (x100 - x10)).abs() <= 1.0,
+        "decades {x10}, {x100}, {x1000} px"
+    );
+    // The magnitudes' decades (nm/N) are labelled too.
+    for label in ["0.1", "1"] {
+        at(label);
+    }
+}
+
+/// The `<text>` elements of an SVG document: (attributes, text).
+fn svg_texts(svg: &str) -> Vec<(&str, &str)> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let (attrs, rest) = t.split_once('>')?;
+            Some((attrs, rest.split_once("</text>")?.0.trim()))
+        })
+        .collect()
 }
 
 /// Each chart exports as an SVG document with its axis titles and curves;
@@ -1060,4 +1099,39 @@ fn a_flat_only_position_sweep_stays_current_when_the_flat_moves() {
         wasm::sweep_is_current("sideways".into(), flat(0.0), flat(0.0)).unwrap_err(),
     );
     assert_eq!(field, "kind");
+}
+
+/// Whether a vehicle's result still holds is the core's rule
+/// (`changed_inputs`), not the text of the two scenarios: the same inputs
+/// written in another order are the same run; another wheel offset is not.
+#[wasm_bindgen_test]
+fn the_same_inputs_are_those_the_core_compares() {
+    let doc = |text: &str| js_sys::JSON::parse(text).unwrap();
+    let drawn = doc(
+        r#"{"schema_version": 1, "speed_kmh": 80, "vehicle": {"wheels": [{"offset_m": 0}, {"offset_m": 2.5}]}}"#,
+    );
+    let reordered = doc(
+        r#"{"vehicle": {"wheels": [{"offset_m": 0}, {"offset_m": 2.5}]}, "speed_kmh": 80, "schema_version": 1}"#,
+    );
+    let moved = doc(
+        r#"{"schema_version": 1, "speed_kmh": 80, "vehicle": {"wheels": [{"offset_m": 0}, {"offset_m": 2.56}]}}"#,
+    );
+    let text = |v: &JsValue| js_sys::JSON::stringify(v).unwrap().as_string();
+    assert_ne!(text(&drawn), text(&reordered));
+    assert!(wasm::same_inputs(drawn.clone(), reordered).unwrap());
+    assert!(!wasm::same_inputs(drawn.clone(), moved).unwrap());
+    let bad = doc(r#"{"schema_version": 1, "speed_kmh": "fast"}"#);
+    let (field, _) = field_and_message(wasm::same_inputs(bad, drawn).unwrap_err());
+    assert_eq!(field, "speed_kmh");
+}
+
+/// The page's wheel names are the core's.
+#[wasm_bindgen_test]
+fn wheel_names_are_the_cores() {
+    let offsets = [0.0, 2.56, 5.0];
+    let names = wasm::wheel_names(offsets.to_vec());
+    assert_eq!(names[..2], ["wheel 1 (leading)", "wheel 2, 2.56 m behind"]);
+    for (i, &x) in offsets.iter().enumerate() {
+        assert_eq!(names[i], wheelrail::scenario::view::wheel_name(i, x));
+    }
 }

@@ -101,6 +101,9 @@ test('a bogie with a flat on its leading wheel: two curves, the wheel named, the
   assert.deepEqual(fit.offsets, [0, 2.56]);
   assert.ok(fit.ms > 0 && fit.ms < FIRST_RUN_MS, `${fit.ms} ms`);
   await choose('flat_wheel', '0');
+  // The flat's wheel is chosen by the core's wheel names (those of the chart's legend).
+  assert.deepEqual(await page.$$eval('#flat_wheel option', (os) => os.map((o) => o.textContent)),
+    ['wheel 1 (leading)', 'wheel 2, 2.56 m behind']);
   const wheels = await page.evaluate(() => window.wheelrail.wheels);
   assert.equal(wheels.length, 2);
   assert.ok(wheels[0].flat && !wheels[1].flat);
