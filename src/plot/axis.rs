@@ -3,9 +3,10 @@
 //! the check of its drawing area.
 
 use super::{MIN_CHART_PX, PEAK_COLOR, PlotError, check_pixel_ratio, draw_err};
-use plotters::chart::MeshStyle;
+use plotters::chart::{ChartContext, MeshStyle};
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::Ranged;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -206,4 +207,25 @@ pub(super) fn grid<'m, 'a, 'b, X: Ranged, Y: Ranged, DB: DrawingBackend>(
         .bold_line_style(RGBColor(215, 215, 215).stroke_width(px(1.0)))
         .light_line_style(RGBColor(240, 240, 240).stroke_width(px(1.0)))
         .set_all_tick_mark_size(px(4.0))
+}
+
+/// The coordinates of a line or receptance chart's plotting area.
+pub(super) type Plot<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draws a polyline through `points` on a chart: solid, or dashed with
+/// `dash` = (dash, gap) in device px. Every curve and mark of the charts
+/// goes through here with one point type, so that plotters' path code is
+/// compiled once.
+pub(super) fn polyline<DB: DrawingBackend>(
+    ctx: &mut Plot<'_, DB>,
+    points: Vec<(f64, f64)>,
+    style: ShapeStyle,
+    dash: Option<(u32, u32)>,
+) -> Result<(), PlotError> {
+    match dash {
+        Some((d, gap)) => ctx.draw_series(DashedLineSeries::new(points, d, gap, style)),
+        None => ctx.draw_series(LineSeries::new(points, style)),
+    }
+    .map(|_| ())
+    .map_err(draw_err)
 }

@@ -3,7 +3,7 @@
 //! pixel ↔ data mapping it returns.
 
 use super::axis::{
-    Swatch, check_area, extent, grid, header, layout, padded, plot_area, tick_decimals,
+    Swatch, check_area, extent, grid, header, layout, padded, plot_area, polyline, tick_decimals,
 };
 use super::{PlotError, colors, draw_err};
 use plotters::prelude::*;
@@ -388,13 +388,13 @@ pub fn draw_line_chart<DB: DrawingBackend>(
 
     // Sleeper marks: thin dashed verticals with their label at the top.
     for &x in chart.v_marks.iter().filter(|x| (x_lo..=x_hi).contains(*x)) {
-        ctx.draw_series(DashedLineSeries::new(
-            [(x, p_lo), (x, p_hi)],
-            px(4.0),
-            px(4.0),
-            colors::GREY.stroke_width(px(1.0)),
-        ))
-        .map_err(draw_err)?;
+        let grey = colors::GREY.stroke_width(px(1.0));
+        polyline(
+            &mut ctx,
+            vec![(x, p_lo), (x, p_hi)],
+            grey,
+            Some((px(4.0), px(4.0))),
+        )?;
         let (bx, by) = ctx.backend_coord(&(x, p_hi));
         root.draw(&Text::new(
             chart.v_mark_label.to_string(),
@@ -405,11 +405,8 @@ pub fn draw_line_chart<DB: DrawingBackend>(
     }
     // Deviating supports: a solid line, labelled below the "S".
     for (k, m) in supports.iter().enumerate() {
-        ctx.draw_series(LineSeries::new(
-            [(m.x, p_lo), (m.x, p_hi)],
-            SUPPORT_COLOR.stroke_width(px(2.5)),
-        ))
-        .map_err(draw_err)?;
+        let teal = SUPPORT_COLOR.stroke_width(px(2.5));
+        polyline(&mut ctx, vec![(m.x, p_lo), (m.x, p_hi)], teal, None)?;
         let (bx, by) = ctx.backend_coord(&(m.x, p_hi));
         // Neighbouring sleepers' labels on alternate rows, so that they do not overlap.
         let row = 16.0 + 14.0 * (k % 2) as f64;
@@ -421,26 +418,20 @@ pub fn draw_line_chart<DB: DrawingBackend>(
         .map_err(draw_err)?;
     }
     for (y, _) in &chart.h_refs {
-        let p = sign * y;
-        ctx.draw_series(DashedLineSeries::new(
-            [(x_lo, p), (x_hi, p)],
-            px(8.0),
-            px(5.0),
-            colors::RED.stroke_width(px(1.5)),
-        ))
-        .map_err(draw_err)?;
+        let (p, red) = (sign * y, colors::RED.stroke_width(px(1.5)));
+        polyline(
+            &mut ctx,
+            vec![(x_lo, p), (x_hi, p)],
+            red,
+            Some((px(8.0), px(5.0))),
+        )?;
     }
     for l in &chart.lines {
         let style = l.color.stroke_width(px(l.width_css));
         let keep = decimate_indices(l.x, l.y, x_lo, x_hi, columns);
         let pts = keep.into_iter().map(|i| (l.x[i], sign * l.y[i]));
-        if l.dashed {
-            ctx.draw_series(DashedLineSeries::new(pts, px(6.0), px(4.0), style))
-                .map_err(draw_err)?;
-        } else {
-            ctx.draw_series(LineSeries::new(pts, style))
-                .map_err(draw_err)?;
-        }
+        let dash = l.dashed.then(|| (px(6.0), px(4.0)));
+        polyline(&mut ctx, pts.collect(), style, dash)?;
     }
     if let Some(m) = &chart.markers {
         let r = px(m.radius_css);

@@ -1,6 +1,6 @@
 //! The fit view's chart: receptance magnitudes against frequency, log–log.
 
-use super::axis::{Swatch, check_area, extent, grid, header, layout, plot_area};
+use super::axis::{Swatch, check_area, extent, grid, header, layout, plot_area, polyline};
 use super::{PlotError, draw_err};
 use crate::format::sig3;
 use plotters::prelude::*;
@@ -92,12 +92,10 @@ pub fn draw_receptance_chart<DB: DrawingBackend>(
     // The light grid at 2…9 × 10^n, under the decades' lines.
     let light = RGBColor(240, 240, 240).stroke_width(px(1.0));
     for x in light_lines(x_lo, x_hi) {
-        ctx.draw_series(LineSeries::new([(x, y_lo), (x, y_hi)], light))
-            .map_err(draw_err)?;
+        polyline(&mut ctx, vec![(x, y_lo), (x, y_hi)], light, None)?;
     }
     for y in light_lines(y_lo, y_hi) {
-        ctx.draw_series(LineSeries::new([(x_lo, y), (x_hi, y)], light))
-            .map_err(draw_err)?;
+        polyline(&mut ctx, vec![(x_lo, y), (x_hi, y)], light, None)?;
     }
     // As many labels as whole decades in range: the linear key points are
     // then the decades themselves (labelled 10^n).
@@ -122,13 +120,8 @@ pub fn draw_receptance_chart<DB: DrawingBackend>(
             .iter()
             .zip(l.magnitude_m_per_n)
             .map(|(f, m)| (f.log10(), (m * 1e9).log10()));
-        if l.dashed {
-            ctx.draw_series(DashedLineSeries::new(pts, px(6.0), px(4.0), style))
-                .map_err(draw_err)?;
-        } else {
-            ctx.draw_series(LineSeries::new(pts, style))
-                .map_err(draw_err)?;
-        }
+        let dash = l.dashed.then(|| (px(6.0), px(4.0)));
+        polyline(&mut ctx, pts.collect(), style, dash)?;
     }
     root.present().map_err(draw_err)?;
     Ok(())
