@@ -56,11 +56,9 @@ id=$(cat "${files[@]}" | sha256sum | cut -c1-12)
 echo "[build-wasm] pkg/build-id.js: build $id, ${#files[@]} files precached by www/sw.js"
 
 # The page's own module stays small: the fitting and exact-receptance code live in the worker's.
-# Its budget is 250 KiB gzip (gzip -9; the end-to-end test checks it by zlib level 9 too). It is
-# at 252.5 KiB (gzip -9) since the scenario reads and checks a vehicle of several wheels, so the
-# hard ceiling here is 256 KiB until those 2.5 KiB are recovered; it must not grow further.
+# Its budget is 250 KiB gzip (gzip -9; the end-to-end test checks it by zlib level 9 too).
 page_gz=$(gzip -9 -c pkg/wheelrail_bg.wasm | wc -c)
-if [ "$page_gz" -gt $((256 * 1024)) ]; then
-  echo "[build-wasm] pkg/wheelrail_bg.wasm is $((page_gz / 1024)) KiB gzip, over the page's 256 KiB ceiling (budget 250 KiB)" >&2
+if [ "$page_gz" -gt $((250 * 1024)) ]; then
+  echo "[build-wasm] pkg/wheelrail_bg.wasm is $((page_gz / 1024)) KiB gzip, over the page's 250 KiB budget" >&2
   exit 1
 fi
