@@ -3,9 +3,11 @@
 //! pixel ↔ data mapping it returns.
 
 use super::axis::{
-    Swatch, check_area, extent, grid, header, layout, padded, plot_area, polyline, tick_decimals,
+    Plot, Swatch, check_area, extent, grid, header, layout, padded, plot_area, polyline,
+    tick_decimals,
 };
 use super::{PlotError, colors, draw_err};
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
 /// The pixel ↔ data mapping of a drawn chart's plotting area, for
@@ -389,33 +391,31 @@ pub fn draw_line_chart<DB: DrawingBackend>(
     // Sleeper marks: thin dashed verticals with their label at the top.
     for &x in chart.v_marks.iter().filter(|x| (x_lo..=x_hi).contains(*x)) {
         let grey = colors::GREY.stroke_width(px(1.0));
-        polyline(
+        let label = font(12.0).into_font().color(&colors::GREY);
+        let at = (px(3.0) as i32, px(2.0) as i32);
+        let line = (grey, Some((px(4.0), px(4.0))));
+        vertical_mark(
             &mut ctx,
-            vec![(x, p_lo), (x, p_hi)],
-            grey,
-            Some((px(4.0), px(4.0))),
+            &root,
+            (x, p_lo, p_hi),
+            line,
+            (chart.v_mark_label, at, label),
         )?;
-        let (bx, by) = ctx.backend_coord(&(x, p_hi));
-        root.draw(&Text::new(
-            chart.v_mark_label.to_string(),
-            (bx + px(3.0) as i32, by + px(2.0) as i32),
-            font(12.0).into_font().color(&colors::GREY),
-        ))
-        .map_err(draw_err)?;
     }
     // Deviating supports: a solid line, labelled below the "S".
     for (k, m) in supports.iter().enumerate() {
         let teal = SUPPORT_COLOR.stroke_width(px(2.5));
-        polyline(&mut ctx, vec![(m.x, p_lo), (m.x, p_hi)], teal, None)?;
-        let (bx, by) = ctx.backend_coord(&(m.x, p_hi));
+        let label = font(12.0).into_font().color(&SUPPORT_COLOR);
         // Neighbouring sleepers' labels on alternate rows, so that they do not overlap.
         let row = 16.0 + 14.0 * (k % 2) as f64;
-        root.draw(&Text::new(
-            m.label.clone(),
-            (bx + px(4.0) as i32, by + px(row * fs) as i32),
-            font(12.0).into_font().color(&SUPPORT_COLOR),
-        ))
-        .map_err(draw_err)?;
+        let at = (px(4.0) as i32, px(row * fs) as i32);
+        vertical_mark(
+            &mut ctx,
+            &root,
+            (m.x, p_lo, p_hi),
+            (teal, None),
+            (&m.label, at, label),
+        )?;
     }
     for (y, _) in &chart.h_refs {
         let (p, red) = (sign * y, colors::RED.stroke_width(px(1.5)));
@@ -482,6 +482,22 @@ pub fn draw_line_chart<DB: DrawingBackend>(
         y_top: sign * p_hi,
         y_bottom: sign * p_lo,
     })
+}
+
+/// A vertical mark across the plot at x = `x` from `lo` to `hi`: a line of
+/// `style`, dashed by `dash` ([`polyline`]), and `label` drawn at `at`
+/// (device px) from the mark's top.
+fn vertical_mark<DB: DrawingBackend>(
+    ctx: &mut Plot<'_, DB>,
+    root: &DrawingArea<DB, Shift>,
+    (x, lo, hi): (f64, f64, f64),
+    (style, dash): (ShapeStyle, Option<(u32, u32)>),
+    (label, (dx, dy), font): (&str, (i32, i32), TextStyle),
+) -> Result<(), PlotError> {
+    polyline(ctx, vec![(x, lo), (x, hi)], style, dash)?;
+    let (bx, by) = ctx.backend_coord(&(x, hi));
+    let text = Text::new(label.to_string(), (bx + dx, by + dy), font);
+    root.draw(&text).map_err(draw_err)
 }
 
 /// Sleeper positions k·L (m) inside [x_lo, x_hi].
