@@ -679,31 +679,41 @@ fn draws_the_fit_view_from_the_workers_data() {
     // The frequency axis is logarithmic: its decades 10, 100 and 1000 Hz are
     // labelled at equal steps (a linear axis would put 100 → 1000 ten times
     // as far as 10 → 100); 1 px: plotters rounds each position to a pixel.
-    let at = |label: &str| -> f64 {
-        let texts = svg_texts(&svg);
-        let (attrs, _) = texts
+    // (x, y) of each tick label `label` (the y axis has a "10" too).
+    let texts = svg_texts(&svg);
+    let at = |label: &str| -> Vec<(f64, f64)> {
+        let attr = |attrs: &str, name: &str| -> f64 {
+            let v = attrs.split(&format!(" {name}=\"")).nth(1).unwrap();
+            v.split('"').next().unwrap().parse().unwrap()
+        };
+        let found: Vec<(f64, f64)> = texts
             .iter()
-            .find(|(_, t)| *t == label)
-            .unwrap_or_else(|| panic!("no tick label {label:?} in {texts:?}"));
-        let x = attrs
-            .split("x=\"")
-            .nth(1)
-            .unwrap()
-            .split('"')
-            .next()
-            .unwrap();
-        x.parse().unwrap()
+            .filter(|(_, t)| *t == label)
+            .map(|(attrs, _)| (attr(attrs, "x"), attr(attrs, "y")))
+            .collect();
+        assert!(!found.is_empty(), "no tick label {label:?} in {texts:?}");
+        found
     };
-    let (x10, x100, x1000) = (at("10"), at("100"), at("1000"));
+    // The frequency axis's labels: the lowest row of text.
+    let bottom = |label: &str| {
+        let p = at(label);
+        p.into_iter()
+            .fold((0.0, f64::MIN), |a, b| if b.1 > a.1 { b } else { a })
+    };
+    let (x10, x100, x1000) = (bottom("10").0, bottom("100").0, bottom("1000").0);
     assert!(x10 < x100 && x100 < x1000, "{x10} {x100} {x1000}");
     assert!(
         ((x1000 - x100) - (x100 - x10)).abs() <= 1.0,
         "decades {x10}, {x100}, {x1000} px"
     );
-    // The magnitudes' decades (nm/N) are labelled too.
-    for label in ["0.1", "1"] {
-        at(label);
-    }
+    // The magnitudes' decades (nm/N) are labelled too, at equal steps.
+    let y_of = |label: &str| at(label)[0].1;
+    let (y01, y1) = (y_of("0.1"), y_of("1"));
+    let y10 = at("10").iter().map(|p| p.1).fold(f64::MAX, f64::min);
+    assert!(
+        ((y01 - y1) - (y1 - y10)).abs() <= 1.0,
+        "decades {y01}, {y1}, {y10} px"
+    );
 }
 
 /// The `<text>` elements of an SVG document: (attributes, text).
