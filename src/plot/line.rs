@@ -3,9 +3,11 @@
 //! pixel ↔ data mapping it returns.
 
 use super::axis::{
-    Swatch, check_area, extent, grid, header, layout, padded, plot_area, tick_decimals,
+    Plot, Swatch, check_area, extent, grid, header, layout, padded, plot_area, polyline,
+    tick_decimals,
 };
 use super::{PlotError, colors, draw_err};
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
 /// The pixel ↔ data mapping of a drawn chart's plotting area, for
@@ -388,59 +390,48 @@ pub fn draw_line_chart<DB: DrawingBackend>(
 
     // Sleeper marks: thin dashed verticals with their label at the top.
     for &x in chart.v_marks.iter().filter(|x| (x_lo..=x_hi).contains(*x)) {
-        ctx.draw_series(DashedLineSeries::new(
-            [(x, p_lo), (x, p_hi)],
-            px(4.0),
-            px(4.0),
-            colors::GREY.stroke_width(px(1.0)),
-        ))
-        .map_err(draw_err)?;
-        let (bx, by) = ctx.backend_coord(&(x, p_hi));
-        root.draw(&Text::new(
-            chart.v_mark_label.to_string(),
-            (bx + px(3.0) as i32, by + px(2.0) as i32),
-            font(12.0).into_font().color(&colors::GREY),
-        ))
-        .map_err(draw_err)?;
+        let grey = colors::GREY.stroke_width(px(1.0));
+        let label = font(12.0).into_font().color(&colors::GREY);
+        let at = (px(3.0) as i32, px(2.0) as i32);
+        let line = (grey, Some((px(4.0), px(4.0))));
+        vertical_mark(
+            &mut ctx,
+            &root,
+            (x, p_lo, p_hi),
+            line,
+            (chart.v_mark_label, at, label),
+        )?;
     }
     // Deviating supports: a solid line, labelled below the "S".
     for (k, m) in supports.iter().enumerate() {
-        ctx.draw_series(LineSeries::new(
-            [(m.x, p_lo), (m.x, p_hi)],
-            SUPPORT_COLOR.stroke_width(px(2.5)),
-        ))
-        .map_err(draw_err)?;
-        let (bx, by) = ctx.backend_coord(&(m.x, p_hi));
+        let teal = SUPPORT_COLOR.stroke_width(px(2.5));
+        let label = font(12.0).into_font().color(&SUPPORT_COLOR);
         // Neighbouring sleepers' labels on alternate rows, so that they do not overlap.
         let row = 16.0 + 14.0 * (k % 2) as f64;
-        root.draw(&Text::new(
-            m.label.clone(),
-            (bx + px(4.0) as i32, by + px(row * fs) as i32),
-            font(12.0).into_font().color(&SUPPORT_COLOR),
-        ))
-        .map_err(draw_err)?;
+        let at = (px(4.0) as i32, px(row * fs) as i32);
+        vertical_mark(
+            &mut ctx,
+            &root,
+            (m.x, p_lo, p_hi),
+            (teal, None),
+            (&m.label, at, label),
+        )?;
     }
     for (y, _) in &chart.h_refs {
-        let p = sign * y;
-        ctx.draw_series(DashedLineSeries::new(
-            [(x_lo, p), (x_hi, p)],
-            px(8.0),
-            px(5.0),
-            colors::RED.stroke_width(px(1.5)),
-        ))
-        .map_err(draw_err)?;
+        let (p, red) = (sign * y, colors::RED.stroke_width(px(1.5)));
+        polyline(
+            &mut ctx,
+            vec![(x_lo, p), (x_hi, p)],
+            red,
+            Some((px(8.0), px(5.0))),
+        )?;
     }
     for l in &chart.lines {
         let style = l.color.stroke_width(px(l.width_css));
         let keep = decimate_indices(l.x, l.y, x_lo, x_hi, columns);
         let pts = keep.into_iter().map(|i| (l.x[i], sign * l.y[i]));
-        if l.dashed {
-            ctx.draw_series(DashedLineSeries::new(pts, px(6.0), px(4.0), style))
-                .map_err(draw_err)?;
-        } else {
-            ctx.draw_series(LineSeries::new(pts, style))
-                .map_err(draw_err)?;
-        }
+        let dash = l.dashed.then(|| (px(6.0), px(4.0)));
+        polyline(&mut ctx, pts.collect(), style, dash)?;
     }
     if let Some(m) = &chart.markers {
         let r = px(m.radius_css);
@@ -491,6 +482,22 @@ pub fn draw_line_chart<DB: DrawingBackend>(
         y_top: sign * p_hi,
         y_bottom: sign * p_lo,
     })
+}
+
+/// A vertical mark across the plot at x = `x` from `lo` to `hi`: a line of
+/// `style`, dashed by `dash` ([`polyline`]), and `label` drawn at `at`
+/// (device px) from the mark's top.
+fn vertical_mark<DB: DrawingBackend>(
+    ctx: &mut Plot<'_, DB>,
+    root: &DrawingArea<DB, Shift>,
+    (x, lo, hi): (f64, f64, f64),
+    (style, dash): (ShapeStyle, Option<(u32, u32)>),
+    (label, (dx, dy), font): (&str, (i32, i32), TextStyle),
+) -> Result<(), PlotError> {
+    polyline(ctx, vec![(x, lo), (x, hi)], style, dash)?;
+    let (bx, by) = ctx.backend_coord(&(x, hi));
+    let text = Text::new(label.to_string(), (bx + dx, by + dy), font);
+    root.draw(&text).map_err(draw_err)
 }
 
 /// Sleeper positions k·L (m) inside [x_lo, x_hi].
