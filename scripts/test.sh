@@ -8,12 +8,18 @@
 # serial work (a large crate's front end, the release build's single-unit
 # LTO link, a test binary's slowest tests, the browser) leaves the other
 # core to the others:
-#   native   lint native, then the native tests           (target/debug)
-#   browser  lint wasm32, then the browser tests          (target/wasm-tests:
-#            its own directory, so that its host build does not wait for the
-#            native lane's lock on target/debug)
-#   page     the release wasm build, then the end-to-end page tests
-#                                                         (target/release, target/wasm32-unknown-unknown/release)
+#   native   the native tests: the integration tests first (the longest
+#            chain of the run: the library's build at opt-level 2, then the
+#            274 tests), then the library's unit tests, then the doctests
+#                                                         (target/debug)
+#   browser  lint native, lint wasm32, then the browser tests
+#                                                         (target/wasm-tests:
+#            its own directory, so that it does not wait for the native
+#            lane's lock on target/debug; the lints only check, and share
+#            the host's build scripts and proc macros there with the wasm32
+#            build)
+#   page     the release wasm build, then the end-to-end page tests, three
+#            files at a time      (target/release, target/wasm32-unknown-unknown/release)
 # Each lane's output goes to target/test-logs/LANE.log and is printed when
 # the lane ends; a failing lane stops the others.
 set -euo pipefail
@@ -93,11 +99,21 @@ lane_done() { # [exit status]
 # ---- the lanes ----
 
 lane_native() {
-  stage "lint native (cargo clippy --all-targets)"
-  cargo clippy --all-targets -- -D warnings
+  # Everything `cargo test` runs, in three steps. The integration tests
+  # (tests/native.rs, tests/simulate_track.rs, tests/browser.rs, empty
+  # natively) first: they need the library at opt-level 2 and run longest.
+  stage "native tests (cargo test --test '*': the integration tests)"
+  cargo test --test '*'
 
-  stage "native tests (cargo test, incl. doctests)"
-  cargo test
+  # The library's unit tests (its #[cfg(test)] modules, about 90 small
+  # tests that run in well under a second): their harness is a second
+  # compile of the whole library, here at opt-level 0, which costs a
+  # fraction of opt-level 2's and gives the same f64 results.
+  stage "unit tests (cargo test --lib, the harness at opt-level 0)"
+  cargo test --lib --config 'profile.dev.package.wheelrail.opt-level=0'
+
+  stage "doctests (cargo test --doc)"
+  cargo test --doc
 }
 
 # The browser tests are one test target, tests/browser.rs, whose modules are
@@ -120,8 +136,12 @@ check_browser_modules() {
 
 lane_browser() {
   export CARGO_TARGET_DIR="$ROOT/target/wasm-tests"
-  # src/wasm.rs and tests/web.rs only exist for wasm32: lint them there too (the
-  # native-only test files are left out: under wasm32 their tests are dead code).
+  # Lint: natively every target, then wasm32, where src/wasm.rs and
+  # tests/web.rs exist (the native-only test files are left out there: under
+  # wasm32 their tests are dead code).
+  stage "lint native (cargo clippy --all-targets)"
+  cargo clippy --all-targets -- -D warnings
+
   stage "lint wasm32 (cargo clippy --target wasm32-unknown-unknown, page and worker features, browser tests)"
   cargo clippy --target wasm32-unknown-unknown --lib -- -D warnings
   cargo clippy --target wasm32-unknown-unknown --lib --features worker --test browser -- -D warnings
@@ -129,14 +149,16 @@ lane_browser() {
   # The browser tests (tests/browser.rs: tests/web*.rs, and the core's tests
   # in tests/fit_*.rs that also run in the browser), with the worker's
   # `worker` feature, so the custom-track fit and the SVG exports are tested
-  # too.
-  stage "browser tests (wasm-pack test --headless --chrome --features worker --test browser)"
+  # too. `cargo test` with wasm-bindgen's runner in headless Chrome, as
+  # `wasm-pack test --headless --chrome` runs it (the same three variables),
+  # but without its first step, `cargo build --tests`, which would also
+  # build the library's unit-test harness for wasm32 (a second compile of
+  # the library at opt-level 2, never run: those tests are native).
+  stage "browser tests (cargo test --target wasm32-unknown-unknown --features worker --test browser, headless Chrome)"
   check_browser_modules
-  # Every cargo option after the `--` (wasm-pack keeps a second `--` for
-  # the test binaries): its `cargo build --tests` and its `cargo test` then
-  # both see the feature and build (dev, then test: the same profile, see
-  # Cargo.toml, so the second reuses the first) and run only this binary.
-  wasm-pack --log-level warn test --mode no-install --headless --chrome --chromedriver /usr/bin/chromedriver -- --features worker --test browser
+  CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
+    CHROMEDRIVER=/usr/bin/chromedriver WASM_BINDGEN_TEST_ONLY_WEB=1 \
+    cargo test --target wasm32-unknown-unknown --features worker --test browser
 }
 
 lane_page() {
@@ -144,21 +166,16 @@ lane_page() {
   stage "release wasm build (scripts/build-wasm.sh)"
   bash scripts/build-wasm.sh
 
-  # The e2e tests wait for the browser lane, whose wasm32 build and browser
-  # tests would take the machine from them, but not for the native lane: by
-  # now it is mostly running its tests, and the e2e, which mostly waits on the
-  # browser (about half a core for its three minutes), runs beside them. Their
-  # timing limits are loose (an interactive re-run under a second, a stretch
-  # fit under 30 s, the main thread's longest pause relative to the fit's
-  # length), and the figures they print are for reading, not asserted.
-  stage "wait for the browser lane"
-  until [ -e "$LOGS/browser.done" ]; do sleep 1; done
-
-  # The e2e files run two at a time (WHEELRAIL_E2E_CONCURRENCY; one runs
-  # alone, below): each has its own browser (its own profile directory, so its own storage and service
-  # worker) and its own screenshot names in target/e2e/; they share only the
-  # static server.
-  local jobs=${WHEELRAIL_E2E_CONCURRENCY:-2}
+  # The e2e tests start once the page is built, beside the other lanes'
+  # last stages: they mostly wait on the browser (about half a core), and
+  # their timing limits are loose (an interactive re-run under a second, a
+  # stretch fit under 30 s, the main thread's longest pause relative to the
+  # fit's length); the figures they print are for reading, not asserted.
+  # The files run three at a time (WHEELRAIL_E2E_CONCURRENCY), longest
+  # first: each has its own browser (its own profile directory, so its own
+  # storage and service worker) and its own screenshot names in target/e2e/;
+  # they share only the static server.
+  local jobs=${WHEELRAIL_E2E_CONCURRENCY:-3}
   stage "end-to-end page tests (node --test --test-concurrency=$jobs tests/e2e/)"
   port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
   python3 -m http.server --bind 127.0.0.1 --directory "$ROOT" "$port" >"$ROOT/target/e2e-server.log" 2>&1 &
@@ -171,13 +188,18 @@ lane_page() {
     sleep 0.2
   done
   rm -rf target/e2e
-  # supports.test.mjs times a stretch fit in the page's worker against a limit
-  # (30 s; about 11 s alone): it runs by itself, after the others.
-  local alone=tests/e2e/supports.test.mjs together=()
-  for f in tests/e2e/*.test.mjs; do [ "$f" = "$alone" ] || together+=("$f"); done
+  # Longest first (measured alone, s: workbench 100, page 70, page-tracks
+  # 60, supports 50, long-profile 45, page-assess 45, docsite 35, vehicle
+  # 20), then any other file.
+  local files=() f
+  for f in workbench page page-tracks supports long-profile page-assess docsite vehicle; do
+    [ -e "tests/e2e/$f.test.mjs" ] && files+=("tests/e2e/$f.test.mjs")
+  done
+  for f in tests/e2e/*.test.mjs; do
+    case " ${files[*]} " in *" $f "*) ;; *) files+=("$f") ;; esac
+  done
   export WHEELRAIL_E2E_URL="http://127.0.0.1:$port/www/"
-  node --test --test-concurrency="$jobs" --test-reporter=spec "${together[@]}"
-  node --test --test-reporter=spec "$alone"
+  node --test --test-concurrency="$jobs" --test-reporter=spec "${files[@]}"
   echo "[test] screenshots: $(ls target/e2e/*.png | tr '\n' ' ')"
 }
 
