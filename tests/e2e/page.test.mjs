@@ -231,6 +231,48 @@ test('inputs and the edited profile survive a reload', async () => {
   assert.deepEqual(problems, []);
 });
 
+// (Right after the reload test: this page's saved record is what it shows;
+// the link tests below open other pages of this profile, which save theirs.)
+test('after the first load the page works offline (service worker)', async () => {
+  // The service worker registered on the first load and controls the page.
+  await page.waitForFunction(() => navigator.serviceWorker?.controller != null, null, { timeout: 20_000 });
+  const cached = await page.evaluate(async () => {
+    const names = await caches.keys();
+    const c = await caches.open(names.find((n) => n.startsWith('wheelrail-')));
+    return { names, urls: (await c.keys()).map((r) => new URL(r.url).pathname) };
+  });
+  assert.equal(cached.names.filter((n) => n.startsWith('wheelrail-')).length, 1, `caches: ${cached.names}`);
+  for (const f of ['/www/', '/www/app.js', '/pkg/wheelrail_bg.wasm', '/data/fits/correa2012-table1.json']) {
+    assert.ok(cached.urls.includes(f), `${f} not cached: ${cached.urls}`);
+  }
+  const text = await summaryText();
+  const failedBefore = problems.length;
+  await context.setOffline(true);
+  try {
+    // Offline: a plain fetch from the page fails, so what loads next comes from the cache.
+    const online = await page.evaluate(() => fetch('http://127.0.0.1:9/').then(() => true, () => false));
+    assert.equal(online, false);
+    await page.waitForTimeout(100);
+    problems.splice(failedBefore); // the probe's own failure
+    // and its request (to a closed port, not one of the page's: the request test below checks those)
+    requests.splice(0, requests.length, ...requests.filter((u) => u !== 'http://127.0.0.1:9/'));
+    await page.reload({ waitUntil: 'load' });
+    await page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 30_000 });
+    await waitForRun(0, 'offline reload');
+    assert.equal(await summaryText(), text);
+    assertChartDrawn(await canvasStats('force-chart'));
+    // A custom-track fit offline: the worker and the wasm come from the cache too.
+    const fits = await page.evaluate(() => Number(document.body.dataset.customFits ?? 0));
+    await page.selectOption('#track', 'custom');
+    await page.waitForFunction((k) => Number(document.body.dataset.customFits ?? 0) > k, fits, { timeout: 60_000 });
+    await page.screenshot({ path: join(shots, 'page-offline.png'), fullPage: true });
+    await page.selectOption('#track', 'correa2012-table1.json');
+  } finally {
+    await context.setOffline(false);
+  }
+  assert.deepEqual(problems, []);
+});
+
 test('the paper track path and a flat run too; timings (printed)', async () => {
   // Back to the shipped synthetic weld at the paper's defaults.
   let n = await runs();
@@ -507,44 +549,6 @@ test('every request is for the page\'s own files (same origin)', () => {
   assert.ok(requests.some((u) => u.endsWith('/pkg/wheelrail_bg.wasm')), 'the wasm was requested');
   assert.ok(requests.some((u) => u.endsWith('/www/fit-worker.js')), 'the worker was requested');
   console.log(`[e2e] ${requests.length} requests, all to ${origin}: ${[...new Set(requests.map((u) => new URL(u).pathname))].sort().join(' ')}`);
-});
-
-test('after the first load the page works offline (service worker)', async () => {
-  // The service worker registered on the first load and controls the page.
-  await page.waitForFunction(() => navigator.serviceWorker?.controller != null, null, { timeout: 20_000 });
-  const cached = await page.evaluate(async () => {
-    const names = await caches.keys();
-    const c = await caches.open(names.find((n) => n.startsWith('wheelrail-')));
-    return { names, urls: (await c.keys()).map((r) => new URL(r.url).pathname) };
-  });
-  assert.equal(cached.names.filter((n) => n.startsWith('wheelrail-')).length, 1, `caches: ${cached.names}`);
-  for (const f of ['/www/', '/www/app.js', '/pkg/wheelrail_bg.wasm', '/data/fits/correa2012-table1.json']) {
-    assert.ok(cached.urls.includes(f), `${f} not cached: ${cached.urls}`);
-  }
-  const text = await summaryText();
-  const failedBefore = problems.length;
-  await context.setOffline(true);
-  try {
-    // Offline: a plain fetch from the page fails, so what loads next comes from the cache.
-    const online = await page.evaluate(() => fetch('http://127.0.0.1:9/').then(() => true, () => false));
-    assert.equal(online, false);
-    await page.waitForTimeout(100);
-    problems.splice(failedBefore); // the probe's own failure
-    await page.reload({ waitUntil: 'load' });
-    await page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 30_000 });
-    await waitForRun(0, 'offline reload');
-    assert.equal(await summaryText(), text);
-    assertChartDrawn(await canvasStats('force-chart'));
-    // A custom-track fit offline: the worker and the wasm come from the cache too.
-    const fits = await page.evaluate(() => Number(document.body.dataset.customFits ?? 0));
-    await page.selectOption('#track', 'custom');
-    await page.waitForFunction((k) => Number(document.body.dataset.customFits ?? 0) > k, fits, { timeout: 60_000 });
-    await page.screenshot({ path: join(shots, 'page-offline.png'), fullPage: true });
-    await page.selectOption('#track', 'correa2012-table1.json');
-  } finally {
-    await context.setOffline(false);
-  }
-  assert.deepEqual(problems, []);
 });
 
 test('page sizes (gzip -9, reported; the page\'s wasm within its 250 KiB budget)', () => {
