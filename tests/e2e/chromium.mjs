@@ -38,6 +38,21 @@ export async function launchPage(chromium, { name, viewport, problems }) {
 }
 
 /**
+ * Waits until the page's run counter (`data-runs` on its body) has not moved
+ * for 150 ms: the inputs' debounce has settled after a run.
+ */
+export async function settleRuns(page) {
+  const runs = () => page.evaluate(() => Number(document.body.dataset.runs ?? 0));
+  let n = await runs();
+  for (;;) {
+    await page.waitForTimeout(150);
+    const m = await runs();
+    if (m === n) break;
+    n = m;
+  }
+}
+
+/**
  * The canvas `id` in `target` (a page or a frame): its backing-store size, its
  * CSS size, the share of pixels that are not white, and how many are within
  * 30 per channel of `rgb` (default: the charts' blue force curve).

@@ -11,7 +11,7 @@ import { mkdirSync, mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { ARGS } from './chromium.mjs';
+import { ARGS, settleRuns } from './chromium.mjs';
 
 export { ARGS };
 export const root = resolve(dirname(fileURLToPath(import.meta.url)), '..', '..');
@@ -143,14 +143,7 @@ export async function waitForRun(runsBefore, what) {
       `errors: ${await page.evaluate(() => [...document.querySelectorAll('.field-error')].map((e) => e.textContent).join(' | '))}\n` +
       problems.join('\n'));
   }
-  // Let the debounce settle: no further run for a moment.
-  let n = await runs();
-  for (;;) {
-    await page.waitForTimeout(150);
-    const m = await runs();
-    if (m === n) break;
-    n = m;
-  }
+  await settleRuns(page);
 }
 
 /** Parses "123.4 kN" out of the max-force tile. */

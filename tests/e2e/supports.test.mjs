@@ -14,7 +14,7 @@ import { createRequire } from 'node:module';
 import { mkdirSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { launchPage } from './chromium.mjs';
+import { launchPage, settleRuns } from './chromium.mjs';
 
 const root = resolve(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const { chromium } = createRequire(join(root, '.tools', 'package.json'))('playwright-core');
@@ -57,13 +57,7 @@ async function waitForRun(before, what, timeout = 20_000) {
   } catch (err) {
     await fail(`${what}: no re-simulation`, err);
   }
-  let n = await runs();
-  for (;;) {
-    await page.waitForTimeout(150);
-    const m = await runs();
-    if (m === n) break;
-    n = m;
-  }
+  await settleRuns(page);
 }
 
 const summary = () => page.evaluate(() => window.wheelrail.summary);
