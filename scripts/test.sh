@@ -154,10 +154,14 @@ lane_browser() {
   # but without its first step, `cargo build --tests`, which would also
   # build the library's unit-test harness for wasm32 (a second compile of
   # the library at opt-level 2, never run: those tests are native).
+  # WASM_BINDGEN_TEST_TIMEOUT is the runner's budget for the whole binary in
+  # the browser (default 20 s): its 48 tests take 6 s on an idle machine and
+  # 17–25 s beside the native tests and the release build, so it guards
+  # against a hang here, not the speed (that is benchmarked).
   stage "browser tests (cargo test --target wasm32-unknown-unknown --features worker --test browser, headless Chrome)"
   check_browser_modules
   CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
-    CHROMEDRIVER=/usr/bin/chromedriver WASM_BINDGEN_TEST_ONLY_WEB=1 \
+    CHROMEDRIVER=/usr/bin/chromedriver WASM_BINDGEN_TEST_ONLY_WEB=1 WASM_BINDGEN_TEST_TIMEOUT=300 \
     cargo test --target wasm32-unknown-unknown --features worker --test browser
 }
 
