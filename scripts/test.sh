@@ -149,20 +149,21 @@ lane_browser() {
   # The browser tests (tests/browser.rs: tests/web*.rs, and the core's tests
   # in tests/fit_*.rs that also run in the browser), with the worker's
   # `worker` feature, so the custom-track fit and the SVG exports are tested
-  # too. `cargo test` with wasm-bindgen's runner in headless Chrome, as
-  # `wasm-pack test --headless --chrome` runs it (the same three variables),
-  # but without its first step, `cargo build --tests`, which would also
-  # build the library's unit-test harness for wasm32 (a second compile of
-  # the library at opt-level 2, never run: those tests are native).
+  # too. Every cargo option after the `--` (wasm-pack keeps a second `--` for
+  # the test binaries): its `cargo build --tests` and its `cargo test` then
+  # both see the feature and build (dev, then test: the same profile, see
+  # Cargo.toml, so the second reuses the first) and run only this binary.
+  # `cargo build --tests` also builds the library's own unit-test harness for
+  # wasm32, which is empty there (src/lib.rs: those tests are native), so it
+  # costs seconds, not a second compile of the library.
   # WASM_BINDGEN_TEST_TIMEOUT is the runner's budget for the whole binary in
   # the browser (default 20 s): its 48 tests take 6 s on an idle machine and
   # 17–25 s beside the native tests and the release build, so it guards
   # against a hang here, not the speed (that is benchmarked).
-  stage "browser tests (cargo test --target wasm32-unknown-unknown --features worker --test browser, headless Chrome)"
+  stage "browser tests (wasm-pack test --headless --chrome --features worker --test browser)"
   check_browser_modules
-  CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
-    CHROMEDRIVER=/usr/bin/chromedriver WASM_BINDGEN_TEST_ONLY_WEB=1 WASM_BINDGEN_TEST_TIMEOUT=300 \
-    cargo test --target wasm32-unknown-unknown --features worker --test browser
+  WASM_BINDGEN_TEST_TIMEOUT=300 wasm-pack --log-level warn test --mode no-install --headless --chrome \
+    --chromedriver /usr/bin/chromedriver -- --features worker --test browser
 }
 
 lane_page() {

@@ -16,6 +16,12 @@
 //! Conventions everywhere in the core: SI units, time dependence e^{iωt},
 //! displacements positive downward, irregularity r positive = dip (paper, Eq. 7).
 
+// The library's unit tests are native `#[test]`s: built as a test harness
+// for wasm32 (as `wasm-pack test`'s `cargo build --tests` does), the crate
+// is empty, so that the browser tests' build does not compile the library a
+// second time.
+#![cfg(not(all(test, target_arch = "wasm32")))]
+
 // Front ends above the scenario (native only): the folder run of
 // `wheelrail assess` and the accuracy table of `wheelrail validate`.
 #[cfg(not(target_arch = "wasm32"))]

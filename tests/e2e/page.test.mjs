@@ -570,10 +570,8 @@ test('page sizes (gzip -9, reported; the page\'s wasm within its 250 KiB budget)
     `worker ${worker.map(([f, b]) => `${f} ${kib(b)}`).join(', ')}`);
   const wasm = parts.find(([f]) => f === 'pkg/wheelrail_bg.wasm')[1];
   // It is downloaded before the page can compute (see scripts/build-wasm.sh): its budget is
-  // 250 KiB; it is at about 254 KiB by zlib since the scenario reads a vehicle of several wheels,
-  // so the ceiling is 256 KiB until that is recovered (it must not grow further).
-  if (wasm > 250 * 1024) console.log(`[e2e] the page's wasm is ${kib(wasm)} gzip, over its 250 KiB budget`);
-  assert.ok(wasm <= 256 * 1024, `the page's wasm is ${kib(wasm)} gzip, over its 256 KiB ceiling`);
+  // 250 KiB gzip.
+  assert.ok(wasm <= 250 * 1024, `the page's wasm is ${kib(wasm)} gzip, over its 250 KiB budget`);
 });
 
 test('no console errors, uncaught exceptions or failed requests', () => {
