@@ -379,6 +379,9 @@ pub const CSV_COLUMNS: &[&str] = &[
     "dynamic_increment",
     "min_force_kn",
     "contact_loss",
+    "vehicle",
+    "worst_wheel",
+    "worst_wheel_offset_m",
     "p2_kn",
     "p2_dip_angle_mrad",
     "p2_dip_base_mm",
@@ -391,6 +394,70 @@ pub const CSV_COLUMNS: &[&str] = &[
     "warnings",
     "error",
 ];
+
+/// The `vehicle`, `worst_wheel` and `worst_wheel_offset_m` columns: the
+/// vehicle's name, and the wheel of the worst force over the bay (its
+/// index, 0 the leading wheel, and its offset behind the leading wheel, m);
+/// all empty for the single wheel.
+fn wheel_columns(s: &Scenario, sweep: &BaySweep) -> [String; 3] {
+    let name = match s.vehicle_doc() {
+        Some(_) => s.vehicle.name.clone().unwrap_or_default(),
+        None => String::new(),
+    };
+    match sweep.worst_wheel {
+        Some(k) => [
+            name,
+            k.to_string(),
+            s.vehicle
+                .wheels
+                .get(k)
+                .map_or(String::new(), |w| format!("{:.6}", w.offset_m)),
+        ],
+        None => [name, String::new(), String::new()],
+    }
+}
+
+/// The vehicle of the report's runs, in words (HTML-escaped).
+fn vehicle_text(s: &Scenario) -> String {
+    match s.vehicle_doc() {
+        None => "one wheel".into(),
+        Some(doc) => format!(
+            "vehicle &ldquo;{}&rdquo;, {} wheel(s), each weld passing every wheel: {}{}; the worst force is that of any wheel",
+            escape(&doc.name),
+            doc.wheels.len().max(1),
+            doc.wheels
+                .iter()
+                .map(|w| format!(
+                    "{} m behind the leading wheel ({} kN, {} kg)",
+                    crate::format::short2(w.offset_m),
+                    w.wheel_load_kn.unwrap_or(s.vehicle.wheel_load_kn),
+                    w.unsprung_kg.unwrap_or(s.vehicle.unsprung_mass_kg)
+                ))
+                .collect::<Vec<_>>()
+                .join(", "),
+            if doc.bogie.is_some() {
+                ", on a bogie"
+            } else {
+                ""
+            },
+        ),
+    }
+}
+
+/// Which wheel gives the worst force, in words (empty for the single
+/// wheel).
+fn worst_wheel_text(s: &Scenario, sweep: &BaySweep) -> String {
+    match sweep.worst_wheel {
+        None => String::new(),
+        Some(k) => format!(
+            " on wheels[{k}] ({} m behind the leading wheel)",
+            s.vehicle
+                .wheels
+                .get(k)
+                .map_or("0".into(), |w| crate::format::short2(w.offset_m))
+        ),
+    }
+}
 
 fn verdict(pass: bool) -> &'static str {
     if pass { "pass" } else { "fail" }
@@ -437,6 +504,7 @@ pub fn write_csv<W: Write>(
                     num(s.min_force_kn),
                     s.contact_loss.to_string(),
                 ];
+                record.extend(wheel_columns(&options.scenario, s));
                 let p2 = &options.scenario.assessment.p2;
                 let v = &options.scenario.vehicle;
                 match &f.p2 {
@@ -604,7 +672,7 @@ pub fn html_report(rows: &[WeldRow], options: &BatchOptions) -> String {
     h.push_str(&format!(
         "<h2>Criteria</h2><ul><li>Straightedge on a {base} mm base (feet at the ends of the window centred on the weld; rail high +, rail low &minus;): band {band}. Source: {bsrc}</li>\
 <li>Gradient index (5 mm resampling, 5-sample average): limit {limit} mrad at {v} km/h (table interpolated {interp}, clamped outside it). Source: {gsrc}</li>\
-<li>Dynamic: max contact force over {pos} weld positions in the bay, contact filter: {filter}, wheel load {w} kN, unsprung mass {m} kg.</li>\
+<li>Dynamic: max contact force over {pos} weld positions in the bay, contact filter: {filter}, wheel load {w} kN, unsprung mass {m} kg, {vehicle}.</li>\
 <li>P2 force: {p2formula}; dip angle {p2angle}, track Kt {kt} MN/m, Ct {ct} kN&middot;s/m, Mt {mt} kg, Mu {m} kg, P0 {w} kN.</li>\
 <li>Profiles read as x in {xu}, vertical in {ru}, {sign}; straightedge centred on {centre}.</li>{supports}</ul>\n",
         supports = match options.scenario.deviations.as_ref().filter(|d| !d.supports.is_empty()) {
@@ -641,6 +709,7 @@ pub fn html_report(rows: &[WeldRow], options: &BatchOptions) -> String {
         interp = g.interpolation,
         gsrc = escape(&g.source),
         pos = options.sweep.positions,
+        vehicle = vehicle_text(&options.scenario),
         filter = options.scenario.contact_filter,
         w = options.scenario.vehicle.wheel_load_kn,
         m = options.scenario.vehicle.unsprung_mass_kg,
@@ -704,7 +773,7 @@ pub fn html_report(rows: &[WeldRow], options: &BatchOptions) -> String {
 <p>Straightedge: peak {ph:+.3} mm (rail high) at x = {phx} mm, dip {dl:+.3} mm (rail low) at x = {dlx} mm: <span class=\"{sv}\">{sv}</span>. \
 Gradient index {gi:.2} mrad at x = {gx} mm, limit {gl:.2}: <span class=\"{gv}\">{gv}</span>. \
 Deepest point seen (dip +): raw {d0:.3} mm, {ma} mm average {d1:.3} mm, rolling circle {d2:.3} mm. \
-Worst force over the bay {wf:.1} kN at {wp:.3}·L (dynamic increment {di:.3}{loss}).</p>",
+Worst force over the bay {wf:.1} kN{wheel} at {wp:.3}·L (dynamic increment {di:.3}{loss}).</p>",
             file = escape(&r.file.display().to_string()),
             v = verdict(a.pass),
             ph = a.straightedge.peak_high_mm,
@@ -722,6 +791,7 @@ Worst force over the bay {wf:.1} kN at {wp:.3}·L (dynamic increment {di:.3}{los
             d2 = a.filters.dip_rolling_circle_mm,
             wf = s.worst_max_force_kn,
             wp = s.worst_fraction,
+            wheel = worst_wheel_text(&options.scenario, s),
             di = s.dynamic_increment,
             loss = if s.contact_loss { ", contact lost" } else { "" },
         ));

@@ -177,21 +177,7 @@ impl Calculator {
     /// [`super::vehicle`]) on the matrix track of its offsets.
     #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
     fn run_vehicle(&self, s: &Scenario) -> Result<Outcome, ScenarioError> {
-        if s.deviations
-            .as_ref()
-            .is_some_and(|d| !d.supports.is_empty())
-        {
-            return Err(ScenarioError::Unsupported {
-                field: "deviations",
-                reason: "support deviations are not fitted under a vehicle of several wheels yet: run one wheel",
-            });
-        }
-        if s.track_path == TrackPath::Paper {
-            return Err(ScenarioError::Unsupported {
-                field: "track_path",
-                reason: "a vehicle of several wheels runs on the common-pole matrix fit: leave track_path at common-pole",
-            });
-        }
+        vehicle_supported(s)?;
         let mut prepared = s.prepare(self.bay_m())?;
         let run = vehicle::vehicle_run(s, &mut prepared)?;
         let offsets: Vec<f64> = run.vehicle.wheels.iter().map(|w| w.offset_m).collect();
@@ -396,10 +382,7 @@ impl Calculator {
         options: &super::BaySweepOptions,
     ) -> Result<super::BaySweep, ScenarioError> {
         if s.has_vehicle() {
-            return Err(ScenarioError::Unsupported {
-                field: "vehicle.wheels",
-                reason: "the bay sweep runs one wheel: leave out the vehicle's wheels",
-            });
+            return self.sweep_bay_vehicle(s, options);
         }
         let s = &*s.as_run();
         let facts = TrackFacts::of(&self.set);
@@ -407,6 +390,61 @@ impl Calculator {
         let track = self.built_track(s.track_path)?;
         super::sweep::bay_sweep_with(track, stretch.as_ref(), &facts, s, options)
     }
+
+    /// The bay sweep of a vehicle of several wheels or a bogie
+    /// ([`super::sweep::vehicle_bay_sweep`]) on the matrix track of its
+    /// offsets, fitted once here (or taken from the cache) for every place.
+    #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
+    fn sweep_bay_vehicle(
+        &self,
+        s: &Scenario,
+        options: &super::BaySweepOptions,
+    ) -> Result<super::BaySweep, ScenarioError> {
+        vehicle_supported(s)?;
+        s.check_vehicle()?;
+        let model = s.vehicle_model(&s.prepare(self.bay_m())?.run)?;
+        let offsets: Vec<f64> = model.wheels.iter().map(|w| w.offset_m).collect();
+        let track = self.matrix_track(&offsets)?;
+        let facts = TrackFacts::of(&self.set);
+        super::sweep::vehicle_bay_sweep(&track, self.bay_m(), &facts, s, options)
+    }
+
+    /// The page's own module sweeps one wheel (the vehicle's run is in its
+    /// worker and the command-line tool).
+    #[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
+    fn sweep_bay_vehicle(
+        &self,
+        _s: &Scenario,
+        _options: &super::BaySweepOptions,
+    ) -> Result<super::BaySweep, ScenarioError> {
+        Err(ScenarioError::Unsupported {
+            field: "vehicle.wheels",
+            reason: "the page's bay sweep runs one wheel: the command-line tool sweeps a vehicle",
+        })
+    }
+}
+
+/// What a vehicle of several wheels does not run with yet: support
+/// deviations, and the paper's track path (its run is on the common-pole
+/// matrix fit).
+#[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
+fn vehicle_supported(s: &Scenario) -> Result<(), ScenarioError> {
+    if s.deviations
+        .as_ref()
+        .is_some_and(|d| !d.supports.is_empty())
+    {
+        return Err(ScenarioError::Unsupported {
+            field: "deviations",
+            reason: "support deviations are not fitted under a vehicle of several wheels yet: run one wheel",
+        });
+    }
+    if s.track_path == TrackPath::Paper {
+        return Err(ScenarioError::Unsupported {
+            field: "track_path",
+            reason: "a vehicle of several wheels runs on the common-pole matrix fit: leave track_path at common-pole",
+        });
+    }
+    Ok(())
 }
 
 /// Runs the scenario on the FE reference ([`crate::reference`]) over the

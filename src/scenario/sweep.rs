@@ -7,7 +7,7 @@ use super::error::sim_error;
 use super::{Scenario, ScenarioError};
 use crate::input::Field;
 use crate::irregularity::{Irregularity, Placement, Weld};
-use crate::simulate::moving::{MovingTrack, RUN_IN_BAYS, n_to_kn};
+use crate::simulate::moving::{MovingTrack, OutputOptions, RUN_IN_BAYS, Run, n_to_kn};
 use serde::{Deserialize, Serialize};
 
 /// Weld positions of the default sweep: fractions k/9 of the bay, k = 0…8.
@@ -73,6 +73,11 @@ pub struct BaySweep {
     pub steps: u64,
     /// Where the answer may not hold, over all runs (each code once).
     pub warnings: Vec<super::Warning>,
+    /// A vehicle's sweep: the wheel with the largest force over the bay,
+    /// its index in the vehicle's wheels (0 the leading wheel); absent for
+    /// the single wheel.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub worst_wheel: Option<usize>,
 }
 
 const POSITIONS: Field = Field::new("positions", "bay positions", "");
@@ -193,6 +198,53 @@ pub fn bay_sweep_with(
     options: &BaySweepOptions,
 ) -> Result<BaySweep, ScenarioError> {
     let l = track.bay_m();
+    sweep_places(l, facts, s, options, |run, output, dx| {
+        let r = match stretch {
+            None => track.simulate_with(run, output),
+            Some(st) => {
+                let moved = crate::simulate::moving::StretchPlacement {
+                    sleeper_m: st.sleeper_m + (dx / l).round() * l,
+                    ..st.clone()
+                };
+                track
+                    .with_stretch(&moved)
+                    .and_then(|t| t.simulate_with(run, output))
+            }
+        }
+        .map_err(sim_error)?
+        .summary;
+        Ok(PlaceResult {
+            min_force_n: r.min_force_n,
+            contact_loss: !r.contact_losses.is_empty(),
+            wheel: None,
+            summary: r,
+        })
+    })
+}
+
+/// What one run of the sweep gave.
+struct PlaceResult {
+    /// The run's summary (a vehicle's: its most loaded wheel's, which the
+    /// warnings read).
+    summary: crate::simulate::moving::Summary,
+    /// Smallest contact force of any wheel, N.
+    min_force_n: f64,
+    /// Whether any wheel lost contact.
+    contact_loss: bool,
+    /// The most loaded wheel of a vehicle (`None`: the single wheel).
+    wheel: Option<usize>,
+}
+
+/// The sweep's checks, layout and figures ([`bay_sweep`]);
+/// `run_at(run, output, dx)` runs one place: `run` laid out with the
+/// scenario's irregularities moved on by `dx` m, `output` the scenario's.
+fn sweep_places(
+    l: f64,
+    facts: &super::TrackFacts,
+    s: &Scenario,
+    options: &BaySweepOptions,
+    mut run_at: impl FnMut(&Run, &OutputOptions, f64) -> Result<PlaceResult, ScenarioError>,
+) -> Result<BaySweep, ScenarioError> {
     // The scenario's own checks, with its layout.
     let prepared = s.prepare(l)?;
     let n = options.positions;
@@ -246,7 +298,8 @@ pub fn bay_sweep_with(
     let fractions: Vec<f64> = (0..n).map(|k| k as f64 / n as f64).collect();
     let mut max_force_kn = Vec::with_capacity(n);
     let (mut min_force_n, mut contact_loss, mut steps) = (f64::INFINITY, false, 0u64);
-    let mut static_n = prepared.run.vehicle.wheel_load_n;
+    let mut static_n = Vec::with_capacity(n);
+    let mut wheels = Vec::with_capacity(n);
     let mut warnings = Vec::new();
     for &f in &fractions {
         // Forward by the fraction's distance (mod one bay), then by whole
@@ -271,26 +324,18 @@ pub fn bay_sweep_with(
         } else {
             after
         };
-        let run = crate::simulate::moving::Run {
+        let run = Run {
             irregularity: irr,
             x_start_m: x_start,
             length_m: end - x_start,
             ..prepared.run.clone()
         };
-        let r = match stretch {
-            None => track.simulate_with(&run, &prepared.output),
-            Some(st) => {
-                let moved = crate::simulate::moving::StretchPlacement {
-                    sleeper_m: st.sleeper_m + (dx / l).round() * l,
-                    ..st.clone()
-                };
-                track
-                    .with_stretch(&moved)
-                    .and_then(|t| t.simulate_with(&run, &prepared.output))
-            }
-        }
-        .map_err(sim_error)?
-        .summary;
+        let PlaceResult {
+            summary: r,
+            min_force_n: min_n,
+            contact_loss: lost,
+            wheel,
+        } = run_at(&run, &prepared.output, dx)?;
         let placed = super::summary::Placed {
             weld_anchor_m: prepared.placed.weld_anchor_m.map(|x| x + dx),
             flat_first_contact_m: prepared.placed.flat_first_contact_m.map(|x| x + dx),
@@ -303,10 +348,11 @@ pub fn bay_sweep_with(
             }
         }
         max_force_kn.push(n_to_kn(r.max_force_n));
-        min_force_n = min_force_n.min(r.min_force_n);
-        contact_loss |= !r.contact_losses.is_empty();
+        min_force_n = min_force_n.min(min_n);
+        contact_loss |= lost;
         steps += r.steps;
-        static_n = r.static_force_n;
+        static_n.push(r.static_force_n);
+        wheels.push(wheel);
     }
     let (k, &worst) = max_force_kn
         .iter()
@@ -322,11 +368,62 @@ pub fn bay_sweep_with(
         fractions,
         max_force_kn,
         worst_max_force_kn: worst,
-        static_force_kn: n_to_kn(static_n),
-        dynamic_increment: worst / n_to_kn(static_n) - 1.0,
+        static_force_kn: n_to_kn(static_n[k]),
+        dynamic_increment: worst / n_to_kn(static_n[k]) - 1.0,
         min_force_kn: n_to_kn(min_force_n),
         contact_loss,
         steps,
         warnings,
+        worst_wheel: wheels[k],
+    })
+}
+
+/// [`bay_sweep`] of a vehicle of several wheels or a bogie
+/// ([`super::vehicle`]) on `track`, the matrix track of its wheel offsets
+/// on a bay of `bay_m`: at each place the whole vehicle rolls over the
+/// irregularities (the weld seen by every wheel at its own place, the flat
+/// on wheel `flat_wheel`), each run laid out as the single wheel's with
+/// the last wheel's offset added to its length, so that every wheel passes
+/// them. A place's force is the largest of any wheel; `worst_wheel` is the
+/// wheel of the worst place and `static_force_kn` its static load W_i (the
+/// dynamic increment is against it); the smallest force and the contact
+/// loss are of any wheel; the warnings read the most loaded wheel's run.
+#[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
+pub(crate) fn vehicle_bay_sweep(
+    track: &crate::simulate::moving::vehicle::VehicleTrack,
+    bay_m: f64,
+    facts: &super::TrackFacts,
+    s: &Scenario,
+    options: &BaySweepOptions,
+) -> Result<BaySweep, ScenarioError> {
+    use super::vehicle::{vehicle_output, vehicle_run};
+    // The scenario's run length does not apply (each run is laid out by
+    // the sweep): without one, the vehicle's run adds the last offset.
+    let laid = Scenario {
+        run: super::RunOptions {
+            length_m: None,
+            ..s.run.clone()
+        },
+        ..s.clone()
+    };
+    let mut own = laid.prepare(bay_m)?;
+    let method = crate::simulate::moving::vehicle::VehicleMethod {
+        method: own.run.method,
+        solver: own.run.solver,
+    };
+    sweep_places(bay_m, facts, s, options, |run, _, _| {
+        own.run = run.clone();
+        let vrun = vehicle_run(&laid, &mut own)?;
+        let res = track.simulate(&vrun, &method).map_err(sim_error)?;
+        let v = vehicle_output(&laid, &res, &vrun, &own)?;
+        Ok(PlaceResult {
+            min_force_n: res
+                .wheels
+                .iter()
+                .fold(f64::INFINITY, |a, w| a.min(w.min_force_n)),
+            contact_loss: res.wheels.iter().any(|w| !w.contact_losses.is_empty()),
+            wheel: Some(v.max_wheel),
+            summary: v.result.summary,
+        })
     })
 }

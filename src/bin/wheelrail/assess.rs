@@ -105,6 +105,9 @@ pub struct AssessArgs {
     /// Support deviations (a voided sleeper, a worn pad) in a JSON file, counted from the sleeper nearest each weld's deepest point; fitted on the fly (cached by hash) unless --fit carries their stretch.
     #[arg(long)]
     deviations: Option<std::path::PathBuf>,
+    /// A vehicle file (JSON: wheels at offsets in m behind the leading wheel, an optional bogie; see data/vehicles/): each weld's bay sweep runs the whole vehicle over it, and the report says which wheel gives the worst force. Its wheels' mass and load default to --unsprung-kg and --wheel-load-kn.
+    #[arg(long)]
+    vehicle: Option<std::path::PathBuf>,
     /// Also count out-of-tolerance welds in the exit status.
     #[arg(long)]
     strict: bool,
@@ -135,6 +138,11 @@ pub fn run(a: &AssessArgs) -> Result<u8, String> {
     o.scenario.vehicle.wheel_load_kn = a.wheel_load_kn;
     o.scenario.vehicle.unsprung_mass_kg = a.unsprung_kg;
     o.scenario.deviations = deviations;
+    if let Some(p) = &a.vehicle {
+        o.scenario.set_vehicle(&crate::common::load_vehicle(p)?);
+        // The vehicle's receptance matrix fitted once, before any file.
+        calc.fit_vehicle(&o.scenario).map_err(|e| e.to_string())?;
+    }
     a.p2.apply(&mut o.scenario.assessment.p2);
     o.scenario.contact_filter = match a.filter {
         AssessFilterArg::MovingAverage => ContactFilter::MovingAverage {
