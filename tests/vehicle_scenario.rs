@@ -206,14 +206,15 @@ fn bad_vehicles_are_refused_naming_the_field() {
     let e = Scenario::from_json(r#"{"vehicle": {"wheels": [{"offset_m": 0, "mass": 3}]}}"#)
         .unwrap_err();
     assert!(e.field().starts_with("vehicle.wheels"), "{}", e.field());
-    // The bay sweep takes one wheel.
+    // The bay sweep of a vehicle checks its positions as the single
+    // wheel's (the sweep itself: `tests/vehicle_sweep.rs`).
     let mut s = flat_case(100.0);
     s.set_vehicle(&two_wheel_doc(false));
     s.run = RunOptions {
         length_m: Some(6.0),
         ..RunOptions::default()
     };
-    assert_eq!(calc.bay_sweep(&s, 8).unwrap_err().field(), "vehicle.wheels");
+    assert_eq!(calc.bay_sweep(&s, 8).unwrap_err().field(), "positions");
 }
 
 /// Every file of the vehicle library (`data/vehicles/`) reads, cites its
