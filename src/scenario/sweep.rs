@@ -402,7 +402,7 @@ pub(crate) fn vehicle_bay_sweep(
     let laid = Scenario {
         run: super::RunOptions {
             length_m: None,
-            ..s.run.clone()
+            ..s.run
         },
         ..s.clone()
     };
