@@ -84,6 +84,37 @@ fn a_bogies_sweep_is_the_largest_of_its_full_runs() {
     assert!(json.contains("\"worst_wheel\":"), "{json}");
 }
 
+/// The paper's flat (0.9 × 100 mm) on the trailing wheel of two wheels
+/// 2.5 m apart, at 100 km/h: the flat's wheel gives the worst force, at
+/// each place the full run's (`sweep_positions`) within the layout's
+/// tolerance: the sweep's runs roll on past the flat under the last wheel.
+#[test]
+fn a_flat_on_the_trailing_wheel_is_swept_on_its_wheel() {
+    let mut calc = Calculator::new(shipped_set("pieringer2008"));
+    let mut s = weld_case();
+    s.weld = None;
+    s.flat = Some(wheelrail::scenario::FlatInput {
+        depth_mm: 0.9,
+        length_mm: 100.0,
+        ..Default::default()
+    });
+    s.set_vehicle(&two_wheel_doc(false));
+    s.flat_wheel = 1;
+    let b = calc
+        .sweep_bay(&s, &BaySweepOptions::default())
+        .expect("vehicle sweep");
+    assert_eq!(b.worst_wheel, Some(1), "{b:?}");
+    let full = calc.sweep_positions(&s, &b.fractions).expect("full runs");
+    for (k, (&sweep, &run)) in b.max_force_kn.iter().zip(&full).enumerate() {
+        assert!(
+            (sweep / run - 1.0).abs() < LAYOUT_REL_TOL,
+            "place {k}: sweep {sweep} kN, full run {run} kN"
+        );
+    }
+    // The flat's impact, far above the static load.
+    assert!(b.worst_max_force_kn > 1.5 * b.static_force_kn, "{b:?}");
+}
+
 /// A one-wheel vehicle file (its own load and mass) is the plain sweep
 /// with that load and mass: the same `BaySweep`, compared with `==`, and
 /// the same JSON (no `worst_wheel`).
