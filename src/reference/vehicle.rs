@@ -98,17 +98,22 @@ pub struct WheelSummary {
 }
 
 /// The run's result: per wheel, its summary and, at every output point
-/// (the leading wheel's position), its contact force and the rail under it.
+/// (the leading wheel's position), its contact force, the rail under it and
+/// its own displacement.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VehicleResult {
     /// Per wheel, in the vehicle's order.
     pub wheels: Vec<WheelSummary>,
     /// Leading wheel's positions of the samples, m.
     pub x_m: Vec<f64>,
+    /// Times of the samples, s.
+    pub t_s: Vec<f64>,
     /// Contact force per wheel at each sample, N.
     pub force_n: Vec<Vec<f64>>,
     /// Rail displacement under each wheel at each sample, m.
     pub rail_m: Vec<Vec<f64>>,
+    /// Each wheel's displacement at each sample, m, positive down.
+    pub wheel_m: Vec<Vec<f64>>,
     /// Time steps.
     pub steps: u64,
     /// Solves with the factorised K_eff.
@@ -354,8 +359,10 @@ pub fn simulate_reference_vehicle(
     let mut out = VehicleResult {
         wheels: Vec::new(),
         x_m: Vec::new(),
+        t_s: Vec::new(),
         force_n: vec![Vec::new(); nw],
         rail_m: vec![Vec::new(); nw],
+        wheel_m: vec![Vec::new(); nw],
         steps,
         solves: 0,
     };
@@ -366,6 +373,8 @@ pub fn simulate_reference_vehicle(
     let (mut t_prev, mut x_prev) = (0.0, x_start);
     let mut f_prev = f.clone();
     let mut y_prev = y.clone();
+    let mut xw_prev = x0.clone();
+    let mut xw = x0.clone();
     let mut d_prev = delta0.clone();
     let mut work = vec![0.0; n];
     let mut u_new = vec![0.0; n];
@@ -419,25 +428,29 @@ pub fn simulate_reference_vehicle(
         f = fnew;
         for i in 0..nw {
             y[i] = y0[i] + (0..nw).map(|j| hflex[(i, j)] * f[j]).sum::<f64>();
-            let xw = x0[i] + q[i];
-            delta[i] = xw - y[i] - r[i];
-            if !(xw.is_finite() && y[i].is_finite() && f[i].is_finite()) {
+            xw[i] = x0[i] + q[i];
+            delta[i] = xw[i] - y[i] - r[i];
+            if !(xw[i].is_finite() && y[i].is_finite() && f[i].is_finite()) {
                 return Err(ReferenceError::NonFinite { t_s: t });
             }
             contacts[i].step(f[i], (t_prev, x_prev, d_prev[i]), (t, x, delta[i]));
-            ext[i].update(x, f[i], y[i], xw);
+            ext[i].update(x, f[i], y[i], xw[i]);
         }
         samples_due(&mut next_out, grid, x_prev, x, |xo, s| {
+            let lerp = |p: f64, q: f64| p + s * (q - p);
             out.x_m.push(xo);
+            out.t_s.push(lerp(t_prev, t));
             for i in 0..nw {
-                out.force_n[i].push(f_prev[i] + s * (f[i] - f_prev[i]));
-                out.rail_m[i].push(y_prev[i] + s * (y[i] - y_prev[i]));
+                out.force_n[i].push(lerp(f_prev[i], f[i]));
+                out.rail_m[i].push(lerp(y_prev[i], y[i]));
+                out.wheel_m[i].push(lerp(xw_prev[i], xw[i]));
             }
         });
         t_prev = t;
         x_prev = x;
         f_prev.clone_from(&f);
         y_prev.clone_from(&y);
+        xw_prev.clone_from(&xw);
         d_prev = delta.iter().cloned().collect();
     }
     out.wheels = (0..nw)

@@ -201,14 +201,7 @@ impl Calculator {
             solver: prepared.run.solver,
         };
         let res = track.simulate(&run, &method).map_err(sim_error)?;
-        let v = vehicle::vehicle_output(s, &res, &run, &prepared)?;
-        let mut out = self.outcome(s, &v.result, &prepared);
-        out.summary.max_force_wheel = Some(v.max_wheel);
-        out.series.wheel_force_kn = v.force_kn;
-        out.series.wheel_rail_mm = v.rail_mm;
-        out.wheels = v.wheels;
-        out.events = v.events;
-        Ok(out)
+        vehicle::vehicle_outcome(s, &res, &run, &prepared, |r| self.outcome(s, r, &prepared))
     }
 
     /// The scenario with every default filled in for this set: the weld's
@@ -428,15 +421,34 @@ pub fn run_reference_with_progress(
     options: &crate::reference::ReferenceOptions,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Outcome, ScenarioError> {
-    if s.has_vehicle() {
-        return Err(ScenarioError::Unsupported {
-            field: "run.model",
-            reason: "the FE reference of the scenario runs one wheel: leave out the vehicle's wheels",
-        });
-    }
     let s = &*s.as_run();
-    let prepared = s.prepare(set.track.sleeper_spacing_m)?;
+    let fe = Scenario {
+        run: RunOptions {
+            model: Model::Fe,
+            ..s.run
+        },
+        ..s.clone()
+    };
+    let labels = Calculator::new(set.clone()).labels(&fe);
+    let labels = [
+        labels[0].as_str(),
+        labels[1].as_str(),
+        labels[2].as_str(),
+        labels[3].as_str(),
+    ];
+    let mut prepared = s.prepare(set.track.sleeper_spacing_m)?;
     let supports = prepared.supports(s, &set.track)?;
+    if s.has_vehicle() {
+        return run_reference_vehicle(
+            set,
+            &fe,
+            &mut prepared,
+            &supports,
+            options,
+            progress,
+            labels,
+        );
+    }
     let options = crate::reference::ReferenceOptions {
         output: prepared.output,
         ..*options
@@ -448,28 +460,69 @@ pub fn run_reference_with_progress(
         &options,
         progress,
     )
-    .map_err(|e| match e {
-        crate::reference::ReferenceError::Run(e) => sim_error(e),
-        e => ScenarioError::Reference {
-            message: e.to_string(),
-        },
-    })?;
-    let calc = Calculator::new(set.clone());
-    let fe = Scenario {
-        run: RunOptions {
-            model: Model::Fe,
-            ..s.run
-        },
-        ..s.clone()
-    };
-    let labels = calc.labels(&fe);
+    .map_err(reference_error)?;
     Ok(outcome(
         &fe,
         &result,
         &prepared,
-        [&labels[0], &labels[1], &labels[2], &labels[3]],
+        labels,
         TrackFacts::of(set),
     ))
+}
+
+/// A reference run's error as the scenario's.
+fn reference_error(e: crate::reference::ReferenceError) -> ScenarioError {
+    match e {
+        crate::reference::ReferenceError::Run(e) => sim_error(e),
+        e => ScenarioError::Reference {
+            message: e.to_string(),
+        },
+    }
+}
+
+/// The FE reference of a vehicle's scenario `s` ([`crate::reference::vehicle`]):
+/// the same [`vehicle::vehicle_run`] as the fast vehicle run (the layout,
+/// the flat on its wheel, the weld seen by every wheel) over the FE track
+/// with the scenario's deviating supports, its result ([`vehicle::fe_result`])
+/// made the outcome by the fast run's code ([`vehicle::vehicle_outcome`]).
+#[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
+fn run_reference_vehicle(
+    set: &CoefficientSet,
+    s: &Scenario,
+    prepared: &mut Prepared,
+    supports: &crate::track::SupportOverrides,
+    options: &crate::reference::ReferenceOptions,
+    progress: &mut dyn FnMut(f64),
+    labels: [&str; 4],
+) -> Result<Outcome, ScenarioError> {
+    s.check_vehicle()?;
+    let run = vehicle::vehicle_run(s, prepared)?;
+    let res = crate::reference::vehicle::simulate_reference_vehicle(
+        &set.track, supports, &run, options, progress,
+    )
+    .map_err(reference_error)?;
+    let res = vehicle::fe_result(res);
+    vehicle::vehicle_outcome(s, &res, &run, prepared, |r| {
+        outcome(s, r, prepared, labels, TrackFacts::of(set))
+    })
+}
+
+/// The page's own module runs the FE reference of one wheel (it stays
+/// within its download budget): its worker runs a vehicle's.
+#[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
+fn run_reference_vehicle(
+    _set: &CoefficientSet,
+    _s: &Scenario,
+    _prepared: &mut Prepared,
+    _supports: &crate::track::SupportOverrides,
+    _options: &crate::reference::ReferenceOptions,
+    _progress: &mut dyn FnMut(f64),
+    _labels: [&str; 4],
+) -> Result<Outcome, ScenarioError> {
+    Err(ScenarioError::Unsupported {
+        field: "vehicle.wheels",
+        reason: "the FE reference of a vehicle of several wheels runs in the page's worker and the command-line tool",
+    })
 }
 
 /// Computes the receptances of a custom track at the shipped sets' sections

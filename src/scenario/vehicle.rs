@@ -29,6 +29,11 @@
 //! [`MATRIX_SECTIONS`] sections over the bay), which the
 //! [`Calculator`](super::Calculator) fits on first use and caches by
 //! [`matrix_key`]. Support deviations are not fitted under a vehicle yet.
+//!
+//! **The FE reference** runs the same [`VehicleRun`] on the finite-element
+//! track ([`crate::reference::vehicle`], deviating supports included); its
+//! result ([`fe_result`]) becomes the outcome by the same code as the fast
+//! run's ([`vehicle_outcome`]).
 
 use super::Scenario;
 use crate::vehicle::{VEHICLE_SCHEMA_VERSION, VehicleDoc};
@@ -37,6 +42,7 @@ use crate::vehicle::{VEHICLE_SCHEMA_VERSION, VehicleDoc};
 // budget).
 #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
 use {
+    super::Outcome,
     super::ScenarioError,
     super::error::sim_error,
     super::prepare::Prepared,
@@ -44,12 +50,12 @@ use {
     crate::fit::matrix::{bay_problem, fit_matrix},
     crate::irregularity::Irregularity,
     crate::math::round_micro,
-    crate::reference::vehicle::VehicleRun,
+    crate::reference::vehicle::{VehicleResult, VehicleRun},
     crate::simulate::moving::output::{BayPeak, bucket_len, force_events},
-    crate::simulate::moving::vehicle::{MatrixTrackFit, VehicleSimResult},
+    crate::simulate::moving::vehicle::{MatrixTrackFit, VehicleSimResult, WheelSeries},
     crate::simulate::moving::{
-        ContactLoss, RUN_IN_BAYS, Run, Series as CoreSeries, SimResult, Summary as CoreSummary,
-        m_to_mm, n_to_kn,
+        ContactLoss, RUN_IN_BAYS, Run, Series as CoreSeries, SimResult, SimStatus,
+        Summary as CoreSummary, m_to_mm, n_to_kn,
     },
     crate::track::Track,
     crate::vehicle::{VehicleError, VehicleModel},
@@ -301,6 +307,57 @@ fn kept_samples(res: &VehicleSimResult, max: Option<usize>) -> Vec<usize> {
     kept
 }
 
+/// The FE reference's vehicle result in the fast run's terms: the same
+/// samples, per wheel its series and figures; the steps are the Newmark
+/// steps (none rejected), the right-hand-side evaluations its solves, as
+/// the single-wheel reference counts them.
+#[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
+pub(crate) fn fe_result(r: VehicleResult) -> VehicleSimResult {
+    let series = r
+        .force_n
+        .into_iter()
+        .zip(r.rail_m)
+        .zip(r.wheel_m)
+        .map(|((force_n, rail_m), wheel_m)| WheelSeries {
+            force_n,
+            rail_m,
+            wheel_m,
+        })
+        .collect();
+    VehicleSimResult {
+        x_m: r.x_m,
+        t_s: r.t_s,
+        series,
+        wheels: r.wheels,
+        steps: r.steps,
+        rejected_steps: 0,
+        rhs_evals: r.solves,
+        status: SimStatus::Completed,
+    }
+}
+
+/// A vehicle's [`Outcome`] (fast or FE, the one place both are built): the
+/// single wheel's outcome (`single`, of the run in the single wheel's terms,
+/// [`vehicle_output`]) with the most loaded wheel named, the series per
+/// wheel, each wheel's figures and the force events of every wheel.
+#[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
+pub(crate) fn vehicle_outcome(
+    s: &Scenario,
+    res: &VehicleSimResult,
+    run: &VehicleRun,
+    prepared: &Prepared,
+    single: impl FnOnce(&SimResult) -> Outcome,
+) -> Result<Outcome, ScenarioError> {
+    let v = vehicle_output(s, res, run, prepared)?;
+    let mut out = single(&v.result);
+    out.summary.max_force_wheel = Some(v.max_wheel);
+    out.series.wheel_force_kn = v.force_kn;
+    out.series.wheel_rail_mm = v.rail_mm;
+    out.wheels = v.wheels;
+    out.events = v.events;
+    Ok(out)
+}
+
 /// A vehicle run's result as the scenario reads it.
 #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
 pub(crate) struct VehicleOutput {
@@ -324,7 +381,7 @@ pub(crate) struct VehicleOutput {
 /// Positions are shifted by `offset_m` in `wheels` (the profile's x), as
 /// the outcome shifts the rest.
 #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
-pub(crate) fn vehicle_output(
+fn vehicle_output(
     s: &Scenario,
     res: &VehicleSimResult,
     run: &VehicleRun,

@@ -5,6 +5,12 @@
 //! damping, custom ones included); a hysteretic track is refused with the
 //! reason. The front ends run the two models (and time them); this module
 //! compares.
+//!
+//! **A vehicle** of several wheels runs on both models too (the FE reference
+//! with the same vehicle, [`crate::reference::vehicle`]): every wheel's peak
+//! force, lowest force and contact loss are compared ([`WheelDifferences`],
+//! in the vehicle's order), and the main comparison is that of the wheel
+//! the FE reference finds most loaded (`wheel`), its figures on both models.
 
 use super::{Calculator, Model, Outcome, Scenario, ScenarioError, Summary, Warning};
 use crate::coefficients::CoefficientSet;
@@ -30,30 +36,81 @@ pub struct VerifyFigures {
 }
 
 impl VerifyFigures {
-    /// The figures of `out`.
+    /// The figures of `out` (the single wheel, or a vehicle's summary).
     pub fn of(out: &Outcome) -> Self {
         let x_end = out.series.x_m.last().copied().unwrap_or(0.0);
-        let contact_loss_mm = out
-            .summary
-            .contact_losses
-            .iter()
-            .map(|l| l.length_mm.unwrap_or((x_end - l.start_x_m) * 1e3))
+        Self::new(
+            out.summary.max_force_kn,
+            out.summary.min_force_kn,
+            out.summary.contact_losses.iter().map(|l| l.length_mm),
+            out.summary.contact_losses.iter().map(|l| l.start_x_m),
+            x_end,
+            &out.series.rail_mm,
+        )
+    }
+
+    /// The figures of wheel `i` of a vehicle's `out` (`None`: no such
+    /// wheel): its own forces, contact losses (a flight still open ends
+    /// where the wheel is at the end of the run) and the rail under it.
+    pub fn of_wheel(out: &Outcome, i: usize) -> Option<Self> {
+        let w = out.wheels.get(i)?;
+        let x_end = out.series.x_m.last().copied().unwrap_or(0.0) - w.offset_m;
+        Some(Self::new(
+            w.max_force_kn,
+            w.min_force_kn,
+            w.contact_losses.iter().map(|l| l.length_mm),
+            w.contact_losses.iter().map(|l| l.start_x_m),
+            x_end,
+            out.series.wheel_rail_mm.get(i)?,
+        ))
+    }
+
+    fn new(
+        max_force_kn: f64,
+        min_force_kn: f64,
+        lengths_mm: impl Iterator<Item = Option<f64>>,
+        starts_m: impl Iterator<Item = f64>,
+        x_end_m: f64,
+        rail_mm: &[f64],
+    ) -> Self {
+        let contact_loss_mm = lengths_mm
+            .zip(starts_m)
+            .map(|(len, start)| len.unwrap_or((x_end_m - start) * 1e3))
             .sum();
-        let (lo, hi) = out
-            .series
-            .rail_mm
+        let (lo, hi) = rail_mm
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &y| {
                 (lo.min(y), hi.max(y))
             });
         Self {
-            max_force_kn: out.summary.max_force_kn,
-            min_force_kn: out.summary.min_force_kn,
+            max_force_kn,
+            min_force_kn,
             contact_loss_mm,
             rail_min_mm: lo,
             rail_max_mm: hi,
             rail_range_mm: hi - lo,
         }
+    }
+
+    /// The four compared figures of both models, in the verification's
+    /// order.
+    fn differences(a: &Self, b: &Self) -> Vec<Difference> {
+        vec![
+            Difference::new("peak contact force", "kN", a.max_force_kn, b.max_force_kn),
+            Difference::new("lowest contact force", "kN", a.min_force_kn, b.min_force_kn),
+            Difference::new(
+                "contact loss (total length)",
+                "mm",
+                a.contact_loss_mm,
+                b.contact_loss_mm,
+            ),
+            Difference::new(
+                "rail displacement range",
+                "mm",
+                a.rail_range_mm,
+                b.rail_range_mm,
+            ),
+        ]
     }
 }
 
@@ -89,6 +146,20 @@ impl Difference {
     }
 }
 
+/// One wheel of a vehicle on both models.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WheelDifferences {
+    /// The wheel's index in the vehicle's wheels (0 the leading wheel).
+    pub wheel: usize,
+    /// Its distance behind the leading wheel, m.
+    pub offset_m: f64,
+    /// Whether it carries the flat.
+    pub flat: bool,
+    /// Its peak force, lowest force, contact loss and the range of the rail
+    /// under it.
+    pub differences: Vec<Difference>,
+}
+
 /// The verification of a case: both summaries, the compared figures and
 /// their differences, and how long each model took.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -97,8 +168,17 @@ pub struct Verification {
     pub fast: Summary,
     /// The FE reference's summary.
     pub fe: Summary,
-    /// Peak, lowest force, contact loss and rail displacement range.
+    /// Peak, lowest force, contact loss and rail displacement range (of a
+    /// vehicle: of wheel `wheel`).
     pub differences: Vec<Difference>,
+    /// With a vehicle of several wheels: the wheel of `differences`, the
+    /// one the FE reference finds most loaded (absent: the single wheel).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wheel: Option<usize>,
+    /// With a vehicle of several wheels: each wheel's comparison, in the
+    /// vehicle's order (absent: the single wheel).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub wheels: Vec<WheelDifferences>,
     /// Wall time of the fast run, ms.
     pub fast_ms: f64,
     /// Wall time of the FE run, ms.
@@ -108,27 +188,39 @@ pub struct Verification {
 }
 
 /// Compares the fast outcome with the FE one (timed by the caller).
+/// A vehicle's outcomes compare wheel by wheel (module docs); outcomes
+/// whose wheels differ in number compare as single wheels.
 pub fn compare(fast: &Outcome, fe: &Outcome, fast_ms: f64, fe_ms: f64) -> Verification {
-    let (a, b) = (VerifyFigures::of(fast), VerifyFigures::of(fe));
+    let per_wheel = |i: usize| {
+        VerifyFigures::of_wheel(fast, i)
+            .zip(VerifyFigures::of_wheel(fe, i))
+            .map(|(a, b)| VerifyFigures::differences(&a, &b))
+    };
+    let wheels: Vec<WheelDifferences> = if fast.wheels.len() == fe.wheels.len() {
+        (0..fe.wheels.len())
+            .map_while(|i| {
+                per_wheel(i).map(|differences| WheelDifferences {
+                    wheel: i,
+                    offset_m: fe.wheels[i].offset_m,
+                    flat: fe.wheels[i].flat,
+                    differences,
+                })
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let wheel = fe.summary.max_force_wheel.filter(|&k| k < wheels.len());
+    let differences = match wheel {
+        Some(k) => wheels[k].differences.clone(),
+        None => VerifyFigures::differences(&VerifyFigures::of(fast), &VerifyFigures::of(fe)),
+    };
     Verification {
         fast: fast.summary.clone(),
         fe: fe.summary.clone(),
-        differences: vec![
-            Difference::new("peak contact force", "kN", a.max_force_kn, b.max_force_kn),
-            Difference::new("lowest contact force", "kN", a.min_force_kn, b.min_force_kn),
-            Difference::new(
-                "contact loss (total length)",
-                "mm",
-                a.contact_loss_mm,
-                b.contact_loss_mm,
-            ),
-            Difference::new(
-                "rail displacement range",
-                "mm",
-                a.rail_range_mm,
-                b.rail_range_mm,
-            ),
-        ],
+        differences,
+        wheel,
+        wheels,
         fast_ms,
         fe_ms,
         warnings: fast.warnings.clone(),

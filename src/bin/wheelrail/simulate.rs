@@ -391,9 +391,33 @@ fn verify(set: &CoefficientSet, s: &Scenario, json: bool) -> Result<(), String> 
         "{} at {} km/h: fast model ({} form, {fast_ms:.1} ms) against the full finite-element model ({fe_ms:.0} ms)",
         v.fast.coefficient_set, v.fast.speed_kmh, v.fast.track_path
     );
-    for d in &v.differences {
+    if let Some(k) = v.wheel {
         println!(
-            "  {:<28} fast {:>9.3} {u:<2}  FE {:>9.3} {u:<2}  difference {:>+9.3} {u}{}",
+            "vehicle of {} wheels: the figures below are of wheels[{k}], the most loaded on the FE model; then each wheel's",
+            v.wheels.len()
+        );
+    }
+    print_differences(&v.differences, "  ");
+    for w in &v.wheels {
+        println!(
+            "  wheels[{}] at {} m{}:",
+            w.wheel,
+            w.offset_m,
+            if w.flat { " (flat)" } else { "" }
+        );
+        print_differences(&w.differences, "    ");
+    }
+    for w in &v.warnings {
+        println!("warning ({}): {}", w.code.name(), w.message);
+    }
+    Ok(())
+}
+
+/// The lines of a verification's differences, each indented by `indent`.
+fn print_differences(differences: &[wheelrail::scenario::verify::Difference], indent: &str) {
+    for d in differences {
+        println!(
+            "{indent}{:<28} fast {:>9.3} {u:<2}  FE {:>9.3} {u:<2}  difference {:>+9.3} {u}{}",
             d.figure,
             d.fast,
             d.fe,
@@ -403,10 +427,6 @@ fn verify(set: &CoefficientSet, s: &Scenario, json: bool) -> Result<(), String> 
             u = d.unit
         );
     }
-    for w in &v.warnings {
-        println!("warning ({}): {}", w.code.name(), w.message);
-    }
-    Ok(())
 }
 
 /// Runs the subcommand.
