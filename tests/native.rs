@@ -125,6 +125,8 @@ mod vehicle_receptance;
 mod vehicle_reference;
 #[path = "vehicle_scenario.rs"]
 mod vehicle_scenario;
+#[path = "vehicle_verify.rs"]
+mod vehicle_verify;
 
 /// Every `tests/*.rs` is a module here, a module of the browser tests
 /// (`tests/browser.rs`) or a `[[test]]` of its own in `Cargo.toml` (the
