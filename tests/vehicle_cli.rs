@@ -31,7 +31,7 @@ fn vehicle_file(bogie: bool) -> std::path::PathBuf {
     p
 }
 
-const CASE: [&str; 17] = [
+pub const CASE: [&str; 17] = [
     "simulate",
     "--track",
     "pieringer2008",

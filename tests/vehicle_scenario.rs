@@ -27,7 +27,7 @@ pub fn two_wheel_doc(bogie: bool) -> VehicleDoc {
 
 /// The FE-reference case: `pieringer2008`, W = 117.72 kN, m_w = 592.5 kg,
 /// the paper's flat (0.9 × 100 mm) met over a sleeper, at `speed_kmh`.
-fn flat_case(speed_kmh: f64) -> Scenario {
+pub fn flat_case(speed_kmh: f64) -> Scenario {
     let mut s = Scenario {
         track: "pieringer2008".into(),
         speed_kmh,

@@ -4,17 +4,19 @@
 //! directly with the same inputs, bit for bit; the fast and FE peaks agree
 //! per wheel within the accuracy table's tolerances; a one-wheel vehicle's
 //! FE run is the plain single-wheel FE run; `simulate --vehicle V --verify
-//! --json` compares every wheel. Short runs (five bays, 3 m at 100 km/h).
+//! --json` compares every wheel. Short runs: five bays at 100 km/h, the
+//! command line's 3.25 m at 180 km/h.
 
 use crate::cli_common;
+use crate::vehicle_cli::CASE;
 use crate::vehicle_common;
-use crate::vehicle_scenario::two_wheel_doc;
+use crate::vehicle_scenario::{flat_case, two_wheel_doc};
 
 use wheelrail::fixtures::{pieringer_flat, shipped_set};
 use wheelrail::reference::ReferenceOptions;
 use wheelrail::reference::vehicle::{VehicleRun, simulate_reference_vehicle};
 use wheelrail::scenario::verify::compare;
-use wheelrail::scenario::{Calculator, FlatInput, Scenario, run_reference};
+use wheelrail::scenario::{Calculator, Scenario, run_reference};
 use wheelrail::track::SupportOverrides;
 use wheelrail::vehicle::VehicleDoc;
 
@@ -24,24 +26,12 @@ use wheelrail::vehicle::VehicleDoc;
 const FLAT_WHEEL_TOLERANCE: f64 = 0.01;
 const OTHER_WHEEL_TOLERANCE: f64 = 0.03;
 
-/// The FE-reference case: `pieringer2008`, W = 117.72 kN, m_w = 592.5 kg,
-/// the paper's flat (0.9 × 100 mm) on the leading wheel at 100 km/h, over
+/// The FE-reference case (`pieringer2008`, W = 117.72 kN, m_w = 592.5 kg,
+/// the paper's flat on the leading wheel) at 100 km/h with the bogie, over
 /// five bays (the flat met over the sleeper at 3L).
 fn bogie_case() -> (Scenario, f64) {
-    let set = shipped_set("pieringer2008");
-    let l = set.track.sleeper_spacing_m;
-    let mut s = Scenario {
-        track: "pieringer2008".into(),
-        speed_kmh: 100.0,
-        flat: Some(FlatInput {
-            depth_mm: 0.9,
-            length_mm: 100.0,
-            ..FlatInput::default()
-        }),
-        ..Scenario::default()
-    };
-    s.vehicle.wheel_load_kn = 117.72;
-    s.vehicle.unsprung_mass_kg = 592.5;
+    let l = shipped_set("pieringer2008").track.sleeper_spacing_m;
+    let mut s = flat_case(100.0);
     s.set_vehicle(&two_wheel_doc(true));
     s.run.length_m = Some(5.0 * l);
     (s, l)
@@ -143,75 +133,58 @@ fn a_one_wheel_vehicles_fe_run_is_the_plain_fe_run() {
     assert_eq!(b.summary.static_force_kn, 90.0);
 }
 
-/// `simulate --vehicle V --verify --json`: a comparison per wheel in the
-/// file's order (which wheel, its offset, whether it has the flat), the
-/// main comparison that of the most loaded wheel on the FE model, the peaks
-/// within the accuracy table's tolerances.
+/// `simulate --vehicle V --verify --json` on the issue's case (the bogie,
+/// 180 km/h, 3.25 m): a comparison per wheel in the file's order (which
+/// wheel, its offset, whether it has the flat), the main comparison that of
+/// the most loaded wheel on the FE model, the peaks within the accuracy
+/// table's tolerances, the trailing wheel's about twice its static load.
 #[test]
 fn verify_with_a_vehicle_compares_every_wheel() {
     let p = std::env::temp_dir().join(format!(
         "wheelrail-verify-bogie-{}.json",
         std::process::id()
     ));
-    std::fs::write(
-        &p,
-        r#"{"schema_version": 1, "name": "bogie, wheelbase 2.5 m",
-            "wheels": [{"offset_m": 0.0}, {"offset_m": 2.5}],
-            "bogie": {"frame_mass_kg": 2600, "frame_pitch_inertia_kg_m2": 1500,
-                      "primary_stiffness_mn_per_m": 1.2, "primary_damping_kn_s_per_m": 12}}"#,
-    )
-    .expect("vehicle file");
-    let (code, out, err) = cli_common::run(&[
-        "simulate",
-        "--track",
-        "pieringer2008",
-        "--wheel-load-kn",
-        "117.72",
-        "--unsprung-kg",
-        "592.5",
-        "--flat-depth-mm",
-        "0.9",
-        "--flat-length-mm",
-        "100",
-        "--speed-kmh",
-        "100",
-        "--length-m",
-        "3",
-        "--vehicle",
-        p.to_str().expect("path"),
-        "--verify",
-        "--json",
-    ]);
+    let doc = r#"{"schema_version": 1, "name": "bogie, wheelbase 2.5 m",
+        "wheels": [{"offset_m": 0.0}, {"offset_m": 2.5}],
+        "bogie": {"frame_mass_kg": 2600, "frame_pitch_inertia_kg_m2": 1500,
+                  "primary_stiffness_mn_per_m": 1.2, "primary_damping_kn_s_per_m": 12}}"#;
+    std::fs::write(&p, doc).expect("vehicle file");
+    let mut args = CASE.to_vec();
+    args.extend(["--vehicle", p.to_str().expect("path"), "--verify", "--json"]);
+    let (code, out, err) = cli_common::run(&args);
     let _ = std::fs::remove_file(&p);
     assert_eq!(code, Some(0), "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
     assert_eq!(v["fe"]["model"], "fe");
     assert_eq!(v["wheel"], 0);
     assert_eq!(v["fe"]["max_force_wheel"], 0);
+    assert_eq!(v["differences"][0]["figure"], "peak contact force");
     let wheels = v["wheels"].as_array().expect("wheels");
     assert_eq!(wheels.len(), 2);
+    assert_eq!(v["differences"], wheels[0]["differences"]);
     for (i, tol) in [(0, FLAT_WHEEL_TOLERANCE), (1, OTHER_WHEEL_TOLERANCE)] {
         let w = &wheels[i];
         assert_eq!(w["wheel"], i);
         assert_eq!(w["offset_m"].as_f64(), Some(2.5 * i as f64));
         assert_eq!(w["flat"], i == 0);
-        let names: Vec<&str> = w["differences"]
-            .as_array()
-            .expect("differences")
-            .iter()
-            .map(|d| d["figure"].as_str().expect("figure"))
-            .collect();
-        assert_eq!(
-            names,
-            [
-                "peak contact force",
-                "lowest contact force",
-                "contact loss (total length)",
-                "rail displacement range"
-            ]
+        let figures = |d: &serde_json::Value| -> Vec<serde_json::Value> {
+            d.as_array()
+                .expect("differences")
+                .iter()
+                .map(|d| d["figure"].clone())
+                .collect()
+        };
+        assert_eq!(figures(&w["differences"]), figures(&v["differences"]));
+        let peak = &w["differences"][0];
+        let rel = peak["relative"].as_f64().expect("relative");
+        println!(
+            "wheels[{i}]: fast {} kN, FE {} kN",
+            peak["fast"], peak["fe"]
         );
-        let rel = w["differences"][0]["relative"].as_f64().expect("relative");
         assert!(rel.abs() < tol, "wheels[{i}]: {rel}");
     }
-    assert_eq!(v["differences"], wheels[0]["differences"]);
+    // The trailing wheel, with a perfect tread, at about twice its static
+    // load on the FE model (the issue's finding: 238 kN of 117.72 kN).
+    let trailing = wheels[1]["differences"][0]["fe"].as_f64().expect("FE peak");
+    assert!((1.9..2.15).contains(&(trailing / 117.72)), "{trailing}");
 }

@@ -1,11 +1,12 @@
 // "Verify with the full finite-element model": the case on screen run on the
 // fast model and on the FE reference in a worker of its own (fit-worker.js,
 // op 'verify'), with progress and cancel (the worker is discarded), then the
-// figures side by side with their differences and times. A result whose
-// inputs have changed since is marked out of date.
+// figures side by side with their differences and times (a vehicle's for
+// every wheel). A result whose inputs have changed since is marked out of date.
 import { $, el, bump } from './util.js';
 import { fixed, signed } from './format.js';
 import { state } from './state.js';
+import { wheelNames } from './calc.js';
 import { readScenario, report } from './inputs.js';
 import { showRunning, startJob } from './worker-job.js';
 
@@ -30,16 +31,30 @@ export function cancel() {
   delete document.body.dataset.verifying;
 }
 
+/** One figure of both models as a table row; `label` before the figure's name (a vehicle's wheel). */
+function differenceRow(d, label = '', attrs = { 'data-figure': d.figure }) {
+  const dec = d.unit === 'kN' ? 1 : 3;
+  const rel = d.relative == null ? '' : ` (${signed(100 * d.relative, 2)} %)`;
+  return el('tr', attrs,
+    el('td', { textContent: `${label}${d.figure}` }),
+    el('td', { textContent: `${fixed(d.fast, dec)} ${d.unit}` }),
+    el('td', { textContent: `${fixed(d.fe, dec)} ${d.unit}` }),
+    el('td', { textContent: `${signed(d.difference, dec)} ${d.unit}${rel}` }));
+}
+
 function showResult(v) {
-  const rows = v.differences.map((d) => {
-    const dec = d.unit === 'kN' ? 1 : 3;
-    const rel = d.relative == null ? '' : ` (${signed(100 * d.relative, 2)} %)`;
-    return el('tr', { 'data-figure': d.figure },
-      el('td', { textContent: d.figure }),
-      el('td', { textContent: `${fixed(d.fast, dec)} ${d.unit}` }),
-      el('td', { textContent: `${fixed(d.fe, dec)} ${d.unit}` }),
-      el('td', { textContent: `${signed(d.difference, dec)} ${d.unit}${rel}` }));
-  });
+  // A vehicle: first the wheel the finite-element model finds most loaded, then every wheel,
+  // each named as the core names it ("wheel 2, 2.5 m behind").
+  const wheels = v.wheels ?? [];
+  const names = wheelNames(wheels.map((w) => w.offset_m));
+  const label = (w) => `${names[w.wheel] ?? ''}${w.flat ? ', flat' : ''}: `;
+  const main = v.wheel == null ? '' : `most loaded, ${label(wheels[v.wheel])}`;
+  const rows = v.differences.map((d) => differenceRow(d, main));
+  for (const w of wheels) {
+    for (const d of w.differences) {
+      rows.push(differenceRow(d, label(w), { 'data-wheel': String(w.wheel), 'data-wheel-figure': d.figure }));
+    }
+  }
   rows.push(el('tr', {},
     el('td', { textContent: 'time' }),
     el('td', { textContent: `${fixed(v.fast_ms, 0)} ms` }),
