@@ -404,7 +404,10 @@ impl Calculator {
 
 /// Runs the scenario on the FE reference ([`crate::reference`]) over the
 /// track of `set` (causal tracks only; a hysteretic one is refused with the
-/// reason), with the same layout, vehicle and filter as the fast model.
+/// reason), with the same layout, vehicle and filter as the fast model. A
+/// vehicle of several wheels (or a bogie) runs the FE reference with that
+/// vehicle ([`crate::reference::vehicle`]), its outcome per wheel as the fast
+/// vehicle run's.
 pub fn run_reference(
     set: &CoefficientSet,
     s: &Scenario,
