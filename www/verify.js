@@ -31,30 +31,29 @@ export function cancel() {
   delete document.body.dataset.verifying;
 }
 
-/** One figure of both models as a table row; `label` before the figure's name (a vehicle's wheel). */
-function differenceRow(d, label = '', attrs = { 'data-figure': d.figure }) {
+/** One figure of both models as a table row (`attrs`: a vehicle's wheel too). */
+function differenceRow(d, attrs = {}) {
   const dec = d.unit === 'kN' ? 1 : 3;
   const rel = d.relative == null ? '' : ` (${signed(100 * d.relative, 2)} %)`;
-  return el('tr', attrs,
-    el('td', { textContent: `${label}${d.figure}` }),
+  return el('tr', { 'data-figure': d.figure, ...attrs },
+    el('td', { textContent: d.figure }),
     el('td', { textContent: `${fixed(d.fast, dec)} ${d.unit}` }),
     el('td', { textContent: `${fixed(d.fe, dec)} ${d.unit}` }),
     el('td', { textContent: `${signed(d.difference, dec)} ${d.unit}${rel}` }));
 }
 
 function showResult(v) {
-  // A vehicle: first the wheel the finite-element model finds most loaded, then every wheel,
-  // each named as the core names it ("wheel 2, 2.5 m behind").
+  // A vehicle: each wheel's figures under a row naming it as the core does ("wheel 2, 2.5 m
+  // behind"), the one the finite-element model finds most loaded said so.
   const wheels = v.wheels ?? [];
   const names = wheelNames(wheels.map((w) => w.offset_m));
-  const label = (w) => `${names[w.wheel] ?? ''}${w.flat ? ', flat' : ''}: `;
-  const main = v.wheel == null ? '' : `most loaded, ${label(wheels[v.wheel])}`;
-  const rows = v.differences.map((d) => differenceRow(d, main));
-  for (const w of wheels) {
-    for (const d of w.differences) {
-      rows.push(differenceRow(d, label(w), { 'data-wheel': String(w.wheel), 'data-wheel-figure': d.figure }));
-    }
-  }
+  const heading = (w) => el('tr', { 'data-wheel-heading': String(w.wheel) },
+    el('th', { scope: 'colgroup', colSpan: 4,
+      textContent: `${names[w.wheel] ?? ''}${w.flat ? ', flat' : ''}${w.wheel === v.wheel ? ' (the most loaded)' : ''}` }));
+  const rows = wheels.length === 0
+    ? v.differences.map((d) => differenceRow(d))
+    : wheels.flatMap((w) => [heading(w),
+      ...w.differences.map((d) => differenceRow(d, { 'data-wheel': String(w.wheel) }))]);
   rows.push(el('tr', {},
     el('td', { textContent: 'time' }),
     el('td', { textContent: `${fixed(v.fast_ms, 0)} ms` }),
