@@ -127,6 +127,8 @@ mod vehicle_reference;
 mod vehicle_scenario;
 #[path = "vehicle_sweep.rs"]
 mod vehicle_sweep;
+#[path = "vehicle_verify.rs"]
+mod vehicle_verify;
 
 /// Every `tests/*.rs` is a module here, a module of the browser tests
 /// (`tests/browser.rs`) or a `[[test]]` of its own in `Cargo.toml` (the
