@@ -381,7 +381,7 @@ pub(crate) struct VehicleOutput {
 /// Positions are shifted by `offset_m` in `wheels` (the profile's x), as
 /// the outcome shifts the rest.
 #[cfg(any(not(target_arch = "wasm32"), feature = "worker"))]
-fn vehicle_output(
+pub(crate) fn vehicle_output(
     s: &Scenario,
     res: &VehicleSimResult,
     run: &VehicleRun,
