@@ -2,11 +2,10 @@
 // criteria (straightedge band, gradient limit), the run's dynamic figures, the
 // worst case over the bay (the core's bay sweep), the criteria editor, and the
 // printable one-page report.
-import { severalWheels } from './vehicle.js';
 import { $, el, bump } from './util.js';
 import { fixed, plus } from './format.js';
 import { state, set, subscribe } from './state.js';
-import { shippedCriteria } from './calc.js';
+import { shippedCriteria, wheelNames } from './calc.js';
 import { showBayWarnings } from './warnings.js';
 
 /** Delay of the bay sweep after a run, ms: it runs once the edits settle. */
@@ -104,7 +103,7 @@ export function showAssessment(summary, p2) {
   }
 }
 
-/** The worst case over the bay (the run's weld, flat or both at 9 places in the bay at this speed), after the edits settle. */
+/** The worst case over the bay (the run's weld, flat or both at 9 places in the bay at this speed; under a vehicle, every wheel passes them, in the worker), after the edits settle. */
 export function scheduleBaySweep(scenario) {
   clearTimeout(bayTimer);
   bayToken++;
@@ -112,10 +111,6 @@ export function scheduleBaySweep(scenario) {
   setCell('as-bay', any ? 'computing…' : '— (smooth rail, no flat)');
   $('as-bay').title = '';
   if (!any) return;
-  if (severalWheels(scenario)) {
-    setCell('as-bay', '— (the bay sweep runs one wheel: choose the single wheel to sweep the bay)');
-    return;
-  }
   const calc = state.calc;
   const token = ++bayToken;
   bayTimer = setTimeout(async () => {
@@ -124,8 +119,11 @@ export function scheduleBaySweep(scenario) {
       const b = await calc.baySweep(scenario, 9);
       if (token !== bayToken) return; // a later run has asked again
       const ms = performance.now() - t0;
+      // A vehicle's sweep names the wheel with the worst force (the core's wheel names).
+      const wheels = scenario.vehicle?.wheels ?? [];
+      const on = b.worst_wheel == null ? '' : `, on ${wheelNames(wheels.map((w) => w.offset_m))[b.worst_wheel] ?? ''}`;
       setCell('as-bay', `${fixed(b.worst_max_force_kn, 1)} kN (+${fixed(100 * b.dynamic_increment, 1)} %) at ` +
-        `${fixed(b.worst_fraction, 2)} of the bay; swept: ${b.covers}`);
+        `${fixed(b.worst_fraction, 2)} of the bay${on}; swept: ${b.covers}`);
       $('as-bay').title = `${fixed(b.speed_kmh, 0)} km/h, ${fixed(ms, 0)} ms: ` +
         b.max_force_kn.map((f, k) => `${fixed(b.fractions[k], 2)}: ${fixed(f, 1)} kN`).join(', ');
       showBayWarnings(b.warnings);

@@ -75,7 +75,7 @@ export function isVehicle(scenario) {
   return Boolean(scenario?.flat_wheel || v?.wheels?.length || v?.bogie);
 }
 
-/** Whether a scenario's vehicle has several wheels or a bogie (the bay sweep runs one wheel). */
+/** Whether a scenario's vehicle has several wheels or a bogie (then it runs in the worker). */
 export function severalWheels(scenario) {
   const v = scenario?.vehicle;
   return Boolean((v?.wheels?.length ?? 0) > 1 || v?.bogie);

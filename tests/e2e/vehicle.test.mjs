@@ -128,6 +128,13 @@ test('a bogie with a flat on its leading wheel: two curves, the wheel named, the
   const meta = await page.textContent('#print-meta');
   assert.ok(meta.includes('Vehicle: passenger coach bogie'), meta);
 
+  // The worst case over the bay runs the whole vehicle (in the worker) and names the wheel.
+  await page.waitForFunction(() => document.getElementById('as-bay').textContent.includes('of the bay'),
+    null, { timeout: FIRST_RUN_MS }).catch((err) => fail('the bay sweep of the bogie', err));
+  const bay = await page.textContent('#as-bay');
+  assert.match(bay, /^\d+\.\d kN \(\+\d+\.\d %\) at \d\.\d\d of the bay, on wheel [12]/, bay);
+  console.log(`[e2e] the bogie's worst case over the bay: ${bay}`);
+
   // The tile, and the phone's bar, say which wheel.
   const tile = await page.textContent('#sum-max-force');
   assert.match(tile, /kN wheel 1 \(leading\), at x = /);
