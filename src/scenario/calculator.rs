@@ -167,10 +167,7 @@ impl Calculator {
     /// run it.
     #[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
     fn run_vehicle(&self, _s: &Scenario) -> Result<Outcome, ScenarioError> {
-        Err(ScenarioError::Unsupported {
-            field: "vehicle.wheels",
-            reason: "a vehicle of several wheels runs in the command-line tool; the page runs one wheel",
-        })
+        Err(vehicle_not_in_page_module())
     }
 
     /// A vehicle's run of `s` (several wheels or a bogie,
@@ -410,10 +407,19 @@ impl Calculator {
         _s: &Scenario,
         _options: &super::BaySweepOptions,
     ) -> Result<super::BaySweep, ScenarioError> {
-        Err(ScenarioError::Unsupported {
-            field: "vehicle.wheels",
-            reason: "the page's bay sweep runs one wheel: the command-line tool sweeps a vehicle",
-        })
+        Err(vehicle_not_in_page_module())
+    }
+}
+
+/// The page's own module carries no run of several wheels (it stays within
+/// its download budget): its run, bay sweep and FE reference refuse a
+/// vehicle with this one error; the page's worker and the command-line tool
+/// run it.
+#[cfg(all(target_arch = "wasm32", not(feature = "worker")))]
+fn vehicle_not_in_page_module() -> ScenarioError {
+    ScenarioError::Unsupported {
+        field: "vehicle.wheels",
+        reason: "a vehicle of several wheels runs in the page's worker and the command-line tool, not in the page's own module",
     }
 }
 
@@ -560,10 +566,7 @@ fn run_reference_vehicle(
     _progress: &mut dyn FnMut(f64),
     _labels: [&str; 4],
 ) -> Result<Outcome, ScenarioError> {
-    Err(ScenarioError::Unsupported {
-        field: "vehicle.wheels",
-        reason: "the FE reference of a vehicle of several wheels runs in the page's worker and the command-line tool",
-    })
+    Err(vehicle_not_in_page_module())
 }
 
 /// Computes the receptances of a custom track at the shipped sets' sections
